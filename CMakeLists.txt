@@ -1,0 +1,94 @@
+cmake_minimum_required(VERSION 3.18)
+project(beamequip VERSION 0.1.0 LANGUAGES CXX)
+
+option(BEAMEQUIP_BUILD_PYTHON "Build the pybind11 extension beamequip._core" OFF)
+option(BEAMEQUIP_BUILD_TESTS "Build the GoogleTest suite (ctest)" OFF)
+option(BEAMEQUIP_BUILD_BENCH "Build the Google Benchmark programs" OFF)
+option(BEAMEQUIP_WERROR "Treat compiler warnings as errors" OFF)
+set(BEAMEQUIP_SANITIZE "" CACHE STRING "Sanitizers for the core and tests, e.g. address,undefined")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/FindEigenFallback.cmake)
+
+# ---- the core library: no Python anywhere below this line -------------------------------
+add_library(beamequip_core STATIC
+  cpp/src/validate.cpp
+  cpp/src/beam.cpp
+  cpp/src/equipment.cpp
+  cpp/src/load.cpp
+  cpp/src/system.cpp
+  cpp/src/modal.cpp
+  cpp/src/history.cpp
+  cpp/src/newmark.cpp
+  cpp/src/propagator.cpp
+  cpp/src/build_info.cpp)
+add_library(beamequip::core ALIAS beamequip_core)
+set_target_properties(beamequip_core PROPERTIES
+  EXPORT_NAME core OUTPUT_NAME beamequip POSITION_INDEPENDENT_CODE ON)
+target_include_directories(beamequip_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(beamequip_core PUBLIC Eigen3::Eigen)
+target_compile_features(beamequip_core PUBLIC cxx_std_17)
+set_source_files_properties(cpp/src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+  "BEAMEQUIP_VERSION=\"${PROJECT_VERSION}\";BEAMEQUIP_EIGEN_SOURCE=\"${BEAMEQUIP_EIGEN_SOURCE}\";BEAMEQUIP_EIGEN_DIR=\"${Eigen3_DIR}\";BEAMEQUIP_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(beamequip_core PRIVATE -Wall -Wextra -Wpedantic)
+  if(BEAMEQUIP_WERROR)
+    target_compile_options(beamequip_core PRIVATE -Werror)
+  endif()
+  if(BEAMEQUIP_SANITIZE)
+    target_compile_options(beamequip_core PUBLIC -fsanitize=${BEAMEQUIP_SANITIZE} -fno-omit-frame-pointer)
+    target_link_options(beamequip_core PUBLIC -fsanitize=${BEAMEQUIP_SANITIZE})
+  endif()
+endif()
+
+# ---- Python extension ---------------------------------------------------------------------
+if(BEAMEQUIP_BUILD_PYTHON)
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_core MODULE
+    python/bindings/module.cpp
+    python/bindings/bind_model.cpp
+    python/bindings/bind_load.cpp
+    python/bindings/bind_system.cpp
+    python/bindings/bind_results.cpp)
+  target_link_libraries(_core PRIVATE beamequip::core)
+  install(TARGETS _core LIBRARY DESTINATION beamequip)
+endif()
+
+# ---- C++ tests and benchmarks -------------------------------------------------------------
+if(BEAMEQUIP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+if(BEAMEQUIP_BUILD_BENCH)
+  add_subdirectory(bench/cpp)
+endif()
+
+# ---- install(EXPORT) + package config for C++ users (not inside a wheel) --------------------
+if(NOT SKBUILD)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS beamequip_core EXPORT beamequipTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY cpp/include/beamequip DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT beamequipTargets NAMESPACE beamequip::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beamequip)
+  configure_package_config_file(cmake/beamequipConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/beamequipConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beamequip)
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/beamequipConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/beamequipConfig.cmake
+    ${CMAKE_CURRENT_BINARY_DIR}/beamequipConfigVersion.cmake
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beamequip)
+endif()

@@ -1,0 +1,51 @@
+#include "beamequip/beam.hpp"
+
+#include <cmath>
+
+#include "beamequip/validate.hpp"
+
+namespace beamequip {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+void require_mode(const char* name, int i) {
+    if (i < 1) fail(name, ">= 1", static_cast<double>(i));
+}
+}  // namespace
+
+Beam::Beam(double EI, double rhoA, double L) : m_EI(EI), m_rhoA(rhoA), m_L(L) {
+    require_positive("EI", EI);
+    require_positive("rhoA", rhoA);
+    require_positive("L", L);
+}
+
+double Beam::frequency(int i) const {
+    require_mode("i", i);
+    const double k = i * kPi / m_L;
+    return k * k * std::sqrt(m_EI / m_rhoA);
+}
+
+Eigen::VectorXd Beam::frequencies(int n) const {
+    require_mode("n", n);
+    Eigen::VectorXd w(n);
+    for (int i = 0; i < n; ++i) w[i] = frequency(i + 1);
+    return w;
+}
+
+double Beam::mode_shape(int i, double x) const {
+    require_mode("i", i);
+    require_in_beam("x", x, m_L);
+    return std::sqrt(2.0 / (m_rhoA * m_L)) * std::sin(i * kPi * x / m_L);
+}
+
+Eigen::VectorXd Beam::mode_shapes(int n, double x) const {
+    require_mode("n", n);
+    require_in_beam("x", x, m_L);
+    Eigen::VectorXd phi(n);
+    const double a = std::sqrt(2.0 / (m_rhoA * m_L));
+    for (int i = 0; i < n; ++i) phi[i] = a * std::sin((i + 1) * kPi * x / m_L);
+    return phi;
+}
+
+}  // namespace beamequip

@@ -1,0 +1,41 @@
+#include "beamequip/equipment.hpp"
+
+#include <cmath>
+
+#include "beamequip/validate.hpp"
+
+namespace beamequip {
+
+Equipment::Equipment(double mass, double stiffness, double damping, double x)
+    : m_mass(mass), m_stiffness(stiffness), m_damping(damping), m_x(x) {
+    require_positive("mass", mass);
+    require_positive("stiffness", stiffness);
+    require_non_negative("damping", damping);
+    require_finite("x", x);
+}
+
+Equipment Equipment::tuned(const Beam& beam, int mode, double mass_ratio, double x,
+                           double detuning, double damping_ratio) {
+    if (mode < 1) fail("mode", ">= 1", static_cast<double>(mode));
+    require_positive("mass_ratio", mass_ratio);
+    require_in_beam("x", x, beam.L());
+    require_finite("detuning", detuning);
+    if (std::abs(detuning) >= 2.0) fail("detuning", "in (-2, 2)", detuning);
+    require_non_negative("damping_ratio", damping_ratio);
+    const double s = std::sin(mode * 3.14159265358979323846 * x / beam.L());
+    // At a node the item does not couple to the mode: gamma = 0 for every mass.
+    if (std::abs(s) < 1e-8) {
+        fail("x", "away from the nodes of mode " + std::to_string(mode), x);
+    }
+    const double mass = mass_ratio * beam.rhoA() * beam.L() / (2.0 * s * s);
+    const double omega = beam.frequency(mode) * (2.0 + detuning) / (2.0 - detuning);
+    return Equipment(mass, mass * omega * omega, 2.0 * damping_ratio * mass * omega, x);
+}
+
+double Equipment::frequency() const { return std::sqrt(m_stiffness / m_mass); }
+
+double Equipment::damping_ratio() const {
+    return m_damping / (2.0 * std::sqrt(m_stiffness * m_mass));
+}
+
+}  // namespace beamequip

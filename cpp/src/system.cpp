@@ -1,0 +1,59 @@
+#include "beamequip/system.hpp"
+
+#include <string>
+
+#include "beamequip/validate.hpp"
+
+namespace beamequip {
+
+System::System(Beam beam, std::vector<Equipment> equipment, int n_modes,
+               double beam_damping_ratio)
+    : m_beam(std::move(beam)),
+      m_equipment(std::move(equipment)),
+      m_n(n_modes),
+      m_beam_damping_ratio(beam_damping_ratio) {
+    if (n_modes < 1) fail("n_modes", ">= 1", static_cast<double>(n_modes));
+    require_non_negative("beam_damping_ratio", beam_damping_ratio);
+    const int m = n_equipment();
+    for (int r = 0; r < m; ++r) {
+        require_in_beam("equipment[" + std::to_string(r) + "].x", m_equipment[r].x(), m_beam.L());
+    }
+    const int N = m + m_n;
+    m_Omega = m_beam.frequencies(m_n);
+    m_phi.resize(m, m_n);
+    for (int r = 0; r < m; ++r) m_phi.row(r) = m_beam.mode_shapes(m_n, m_equipment[r].x()).transpose();
+
+    m_mdiag = Eigen::VectorXd::Ones(N);
+    m_M = Eigen::MatrixXd::Zero(N, N);
+    m_K = Eigen::MatrixXd::Zero(N, N);
+    m_C = Eigen::MatrixXd::Zero(N, N);
+    for (int i = 0; i < m_n; ++i) {
+        m_K(m + i, m + i) = m_Omega[i] * m_Omega[i];
+        m_C(m + i, m + i) = 2.0 * beam_damping_ratio * m_Omega[i];
+    }
+    // Each item adds k_r (u_r - y(x_r))^2 / 2 to the potential energy (Eq. 1.2) and the
+    // matching dissipation (Eqs. 1.3-1.4): a rank-one block per item.
+    for (int r = 0; r < m; ++r) {
+        const Equipment& e = m_equipment[r];
+        m_mdiag[r] = e.mass();
+        const Eigen::VectorXd phi = m_phi.row(r).transpose();
+        m_K(r, r) = e.stiffness();
+        m_C(r, r) = e.damping();
+        m_K.block(m, r, m_n, 1) = -e.stiffness() * phi;
+        m_K.block(r, m, 1, m_n) = -e.stiffness() * phi.transpose();
+        m_C.block(m, r, m_n, 1) = -e.damping() * phi;
+        m_C.block(r, m, 1, m_n) = -e.damping() * phi.transpose();
+        m_K.block(m, m, m_n, m_n) += e.stiffness() * phi * phi.transpose();
+        m_C.block(m, m, m_n, m_n) += e.damping() * phi * phi.transpose();
+    }
+    m_M.diagonal() = m_mdiag;
+}
+
+Eigen::VectorXd System::load_vector(double x_p) const {
+    require_in_beam("x_p", x_p, m_beam.L());
+    Eigen::VectorXd P = Eigen::VectorXd::Zero(n_dof());
+    P.tail(m_n) = m_beam.mode_shapes(m_n, x_p);
+    return P;
+}
+
+}  // namespace beamequip

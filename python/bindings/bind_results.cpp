@@ -1,0 +1,96 @@
+#include "beamequip/history.hpp"
+#include "beamequip/modal.hpp"
+#include "bindings.hpp"
+
+using beamequip::ModalResult;
+using beamequip::TimeHistory;
+using beamequip::TunedPair;
+
+void bind_results(py::module_& m) {
+    py::class_<TunedPair>(m, "TunedPair",
+                          "An (equipment item, beam mode) pair treated as tuned (§3.1).")
+        .def_readonly("item", &TunedPair::item, "Equipment index r (0-based).")
+        .def_readonly("mode", &TunedPair::mode, "Beam mode number l (1-based).")
+        .def_readonly("Omega", &TunedPair::Omega, "Average frequency Ω = (ω_k + Ω_l)/2 [rad/s].")
+        .def_readonly("alpha", &TunedPair::alpha, "Detuning α = (ω_k − Ω_l)/Ω.")
+        .def_readonly("gamma", &TunedPair::gamma, "Effective mass ratio γ_kl.")
+        .def_readonly("zeta", &TunedPair::zeta, "Eigenvector factor ζ (Eq. 3.1.9).")
+        .def("__repr__", [](const TunedPair& p) {
+            return "TunedPair(item=" + std::to_string(p.item) + ", mode=" + std::to_string(p.mode) +
+                   ", Omega=" + fmt(p.Omega) + ", alpha=" + fmt(p.alpha) +
+                   ", gamma=" + fmt(p.gamma) + ", zeta=" + fmt(p.zeta) + ")";
+        });
+
+    py::class_<ModalResult>(m, "ModalResult", R"doc(
+Modal properties of the combined system.
+
+Attributes
+----------
+frequencies : ndarray (N,)
+    Natural frequencies ω_j [rad/s], ascending.
+shapes : ndarray (N, N)
+    Column j is mode j in Y = (u_1..u_m, U_1..U_n), mass-normalized (Φᵀ M̄ Φ = I). In each
+    column the entry of largest |M̄^{1/2} φ| is positive.
+periods : ndarray (N,)
+    2π/ω_j [s].
+method : str
+tuned_pairs : list of TunedPair
+)doc")
+        .def_readonly("frequencies", &ModalResult::frequencies)
+        .def_readonly("shapes", &ModalResult::shapes)
+        .def_property_readonly("periods", &ModalResult::periods)
+        .def_readonly("method", &ModalResult::method)
+        .def_readonly("tuned_pairs", &ModalResult::tuned_pairs)
+        .def("__repr__", [](const ModalResult& r) {
+            std::string s = "ModalResult(method='" + r.method + "', N=" +
+                            std::to_string(r.frequencies.size()) + ", frequencies=[";
+            for (Eigen::Index j = 0; j < std::min<Eigen::Index>(r.frequencies.size(), 4); ++j) {
+                s += (j ? ", " : "") + fmt(r.frequencies[j]);
+            }
+            return s + (r.frequencies.size() > 4 ? ", ...]" : "]") + " rad/s, tuned_pairs=" +
+                   std::to_string(r.tuned_pairs.size()) + ")";
+        });
+
+    py::class_<TimeHistory>(m, "TimeHistory", R"doc(
+Time history of all unknowns Y = (u_1..u_m, U_1..U_n); rows are time points.
+
+Attributes
+----------
+t : ndarray (nt,)
+    Times [s].
+displacement, velocity, acceleration : ndarray (nt, N)
+    Items first (u_r [length]), then beam modal coordinates U_i.
+equipment_displacement : ndarray (nt, m)
+    u_r(t) [length], relative to the fixed supports.
+equipment_relative_displacement : ndarray (nt, m)
+    u_r(t) − y(x_r, t) [length]: the stretch of each item's spring.
+method : str
+)doc")
+        .def_readonly("t", &TimeHistory::t)
+        .def_readonly("displacement", &TimeHistory::displacement)
+        .def_readonly("velocity", &TimeHistory::velocity)
+        .def_readonly("acceleration", &TimeHistory::acceleration)
+        .def_readonly("method", &TimeHistory::method)
+        .def_property_readonly("equipment_displacement", &TimeHistory::equipment_displacement)
+        .def_property_readonly("equipment_relative_displacement",
+                               &TimeHistory::equipment_relative_displacement)
+        .def(
+            "beam_displacement",
+            [](const TimeHistory& h, py::object x) -> py::object {
+                if (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) {
+                    return py::cast(h.beam_displacement(x.cast<double>()));
+                }
+                const auto xs = x.cast<Eigen::VectorXd>();
+                Eigen::MatrixXd y(h.t.size(), xs.size());
+                for (Eigen::Index j = 0; j < xs.size(); ++j) y.col(j) = h.beam_displacement(xs[j]);
+                return py::cast(y);
+            },
+            "x"_a,
+            "Beam deflection y(x, t) = Σ φ_i(x) U_i(t) [length]: (nt,) for a float x, "
+            "(nt, len(x)) for an array.")
+        .def("__repr__", [](const TimeHistory& h) {
+            return "TimeHistory(method='" + h.method + "', nt=" + std::to_string(h.t.size()) +
+                   ", t_end=" + fmt(h.t.size() ? h.t[h.t.size() - 1] : 0.0) +
+                   ", N=" + std::to_string(h.displacement.cols()) + ")";
+        });
+}

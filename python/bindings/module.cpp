@@ -1,0 +1,28 @@
+#include "beamequip/build_info.hpp"
+#include "beamequip/validate.hpp"
+#include "bindings.hpp"
+
+std::string fmt(double v) { return beamequip::format_value(v); }
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "beamequip._core: the C++/Eigen core of beamequip (see beamequip for the API).";
+    bind_model(m);
+    bind_load(m);
+    bind_results(m);
+    bind_system(m);
+    m.def(
+        "build_info",
+        [] {
+            const auto b = beamequip::build_info();
+            py::dict d;
+            d["version"] = b.version;
+            d["eigen_version"] = b.eigen_version;
+            d["eigen_source"] = b.eigen_source;
+            d["eigen_dir"] = b.eigen_dir;
+            d["compiler"] = b.compiler;
+            d["build_type"] = b.build_type;
+            return d;
+        },
+        "How the core was built: Eigen version and source ('system' or 'cmeel'), compiler, "
+        "build type.");
+}

@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+add_executable(beamequip_tests
+  test_model.cpp
+  test_newmark.cpp)
+target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(beamequip_tests PRIVATE -Wall -Wextra -Wpedantic)
+  if(BEAMEQUIP_WERROR)
+    target_compile_options(beamequip_tests PRIVATE -Werror)
+  endif()
+endif()
+include(GoogleTest)
+gtest_discover_tests(beamequip_tests)
