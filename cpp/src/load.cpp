@@ -10,21 +10,21 @@ namespace beamequip {
 ImpactLoad::ImpactLoad(Eigen::VectorXd times, Eigen::VectorXd values, double x, std::string kind)
     : m_t(std::move(times)), m_p(std::move(values)), m_x(x), m_kind(std::move(kind)) {
     if (m_t.size() != m_p.size()) {
-        fail("values", "of the same length as times (" + std::to_string(m_t.size()) + ")",
+        fail("p", "of the same length as t (" + std::to_string(m_t.size()) + ")",
              static_cast<double>(m_p.size()));
     }
-    if (m_t.size() < 2) fail("times", "of length >= 2", static_cast<double>(m_t.size()));
+    if (m_t.size() < 2) fail("t", "of length >= 2", static_cast<double>(m_t.size()));
     for (Eigen::Index k = 0; k < m_t.size(); ++k) {
-        require_finite("times[" + std::to_string(k) + "]", m_t[k]);
-        require_finite("values[" + std::to_string(k) + "]", m_p[k]);
+        require_finite("t[" + std::to_string(k) + "]", m_t[k]);
+        require_finite("p[" + std::to_string(k) + "]", m_p[k]);
         if (k > 0 && !(m_t[k] > m_t[k - 1])) {
-            fail("times", "strictly increasing (times[" + std::to_string(k) +
-                              "] = " + format_value(m_t[k]) + " after " +
+            fail("t", "strictly increasing (t[" + std::to_string(k) +
+                          "] = " + format_value(m_t[k]) + " after " +
                               format_value(m_t[k - 1]) + ")",
                  m_t[k]);
         }
     }
-    require_non_negative("times[0]", m_t[0]);
+    require_non_negative("t[0]", m_t[0]);
     require_finite("x", x);
 }
 
@@ -65,6 +65,7 @@ ImpactLoad ImpactLoad::sampled(const Eigen::VectorXd& times, const Eigen::Vector
 }
 
 double ImpactLoad::evaluate(double t) const {
+    require_finite("t", t);
     const Eigen::Index n = m_t.size();
     if (!(t >= m_t[0]) || t > m_t[n - 1]) return 0.0;
     if (t == m_t[n - 1]) return m_p[n - 1];

@@ -10,6 +10,7 @@ PYBIND11_MODULE(_core, m) {
     bind_load(m);
     bind_results(m);
     bind_system(m);
+    bind_spectrum(m);
     m.def(
         "build_info",
         [] {

@@ -1,0 +1,44 @@
+#pragma once
+/// \file spectrum.hpp
+/// Response spectra of an impact force (paper §4): peaks of the unit-mass oscillator
+/// x'' + 2 xi w x' + w^2 x = p(t) from rest, exact for piecewise-linear p.
+
+#include <Eigen/Core>
+
+#include "beamequip/load.hpp"
+
+namespace beamequip {
+
+/// Peaks of one oscillator under one load.
+struct OscillatorPeaks {
+    double displacement = 0.0;           ///< max |x| over t >= 0 [force * time^2 / mass = length * mass / mass]
+    double velocity = 0.0;               ///< max |x'| over t >= 0
+    double residual_displacement = 0.0;  ///< max |x| over t >= t_last (free vibration)
+    double residual_velocity = 0.0;      ///< max |x'| over t >= t_last
+};
+
+/// Exact peaks of x'' + 2 xi w x' + w^2 x = p(t), x(0) = x'(0) = 0, for the piecewise-linear
+/// load. Each linear piece is solved in closed form; inside a piece the extrema of x' lie at
+/// the roots of x'' (closed form, spaced pi/w_d), so x' is monotone between them and each root
+/// of x' (an extremum of x) is bracketed and found by safeguarded Newton to round-off. After
+/// the last knot the free vibration's first extremum is found in closed form.
+/// \param omega          w [rad/s], > 0
+/// \param damping_ratio  xi, in [0, 1)
+OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double damping_ratio);
+
+/// Response spectrum over an array of frequencies.
+struct ResponseSpectrum {
+    Eigen::VectorXd omega;  ///< w [rad/s]
+    Eigen::VectorXd SD;     ///< spectral displacement max |x| [force * s^2 per unit mass]
+    Eigen::VectorXd SV;     ///< relative velocity max |x'|
+    Eigen::VectorXd PSV;    ///< pseudo-velocity w SD
+    Eigen::VectorXd PSA;    ///< pseudo-acceleration w^2 SD
+    double damping_ratio = 0.0;
+    bool residual = false;  ///< true: peaks of the free vibration after the load only
+};
+
+/// SD, SV, PSV, PSA of `load` for every frequency in `omega` (non-empty, each > 0).
+ResponseSpectrum response_spectrum(const ImpactLoad& load, const Eigen::VectorXd& omega,
+                                   double damping_ratio, bool residual = false);
+
+}  // namespace beamequip

@@ -1,0 +1,141 @@
+"""Input validation shared by every class of :mod:`beamequip.reference`.
+
+Every failed check raises :class:`ValueError` with the message form fixed by
+``docs/api.md``::
+
+    "<name> must be <requirement>, got <value>"
+
+where numbers are printed with ``f"{v:.6g}"`` (the C++ core uses
+``std::ostringstream`` with ``setprecision(6)``, which prints the same text).
+NaN and infinity are rejected everywhere.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "fmt",
+    "as_float",
+    "finite",
+    "positive",
+    "nonnegative",
+    "integer_at_least",
+    "in_beam",
+    "finite_array",
+    "in_beam_array",
+    "choice",
+]
+
+
+def fmt(value: Any) -> str:
+    """Format a value for an error message (``%.6g`` for numbers)."""
+    if isinstance(value, str):
+        return repr(value)
+    try:
+        return f"{value:.6g}"
+    except (TypeError, ValueError):
+        return repr(value)
+
+
+def as_float(name: str, value: Any) -> float:
+    """Convert ``value`` to ``float``; a non-number is a ``TypeError`` naming ``name``."""
+    if isinstance(value, bool):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a real number, got {value!r}") from None
+
+
+def finite(name: str, value: Any) -> float:
+    """Return ``value`` as ``float`` after checking that it is finite."""
+    v = as_float(name, value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {fmt(v)}")
+    return v
+
+
+def positive(name: str, value: Any) -> float:
+    """Return ``value`` as ``float`` after checking ``0 < value < inf``."""
+    v = as_float(name, value)
+    if not (math.isfinite(v) and v > 0.0):
+        raise ValueError(f"{name} must be positive and finite, got {fmt(v)}")
+    return v
+
+
+def nonnegative(name: str, value: Any) -> float:
+    """Return ``value`` as ``float`` after checking ``0 <= value < inf``."""
+    v = as_float(name, value)
+    if not (math.isfinite(v) and v >= 0.0):
+        raise ValueError(f"{name} must be non-negative and finite, got {fmt(v)}")
+    return v
+
+
+def integer_at_least(name: str, value: Any, minimum: int) -> int:
+    """Return ``value`` as ``int`` after checking it is an integer ``>= minimum``.
+
+    Integral floats (``3.0``) are accepted; ``3.5``, NaN and booleans are not.
+    """
+    if isinstance(value, bool):
+        raise TypeError(f"{name} must be an integer, got {value!r}")
+    try:
+        n = operator.index(value)
+    except TypeError:
+        v = as_float(name, value)
+        if not (math.isfinite(v) and v == math.floor(v)):
+            raise ValueError(
+                f"{name} must be an integer >= {minimum}, got {fmt(v)}"
+            ) from None
+        n = int(v)
+    if n < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {n}")
+    return int(n)
+
+
+def in_beam(name: str, value: Any, length: float) -> float:
+    """Return a position as ``float`` after checking it is finite and in ``[0, L]``."""
+    v = finite(name, value)
+    if not (0.0 <= v <= length):
+        raise ValueError(
+            f"{name} must be in [0, L] = [0, {fmt(length)}], got {fmt(v)}"
+        )
+    return v
+
+
+def finite_array(name: str, value: Any) -> np.ndarray:
+    """Return ``value`` as a float64 array (a copy) whose entries are all finite."""
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of real numbers") from None
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        first = arr.reshape(-1)[np.flatnonzero(bad.reshape(-1))[0]]
+        raise ValueError(f"{name} must be finite, got {fmt(first)}")
+    return arr
+
+
+def in_beam_array(name: str, value: Any, length: float) -> np.ndarray:
+    """Array version of :func:`in_beam`: the first bad entry is reported."""
+    arr = finite_array(name, value)
+    bad = (arr < 0.0) | (arr > length)
+    if bad.any():
+        first = arr.reshape(-1)[np.flatnonzero(bad.reshape(-1))[0]]
+        raise ValueError(
+            f"{name} must be in [0, L] = [0, {fmt(length)}], got {fmt(first)}"
+        )
+    return arr
+
+
+def choice(name: str, value: Any, valid: Sequence[str]) -> str:
+    """Check that a ``method=`` style string is one of ``valid``."""
+    if not isinstance(value, str) or value not in valid:
+        listed = ", ".join(repr(v) for v in valid)
+        raise ValueError(f"{name} must be one of {listed}, got {fmt(value)}")
+    return value

@@ -1,0 +1,374 @@
+"""The combined beam–equipment system of Eq. 1.6 and its exact analyses."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+from . import _validate as _v
+from .beam import Beam
+from .equipment import Equipment
+from .load import ImpactLoad
+from .newmark import integrate, n_steps_for
+from .results import ModalResult, TimeHistory
+
+__all__ = ["System"]
+
+_MODES_METHODS = ("exact", "perturbation")
+_PEAK_METHODS = ("newmark",)
+
+
+class System:
+    r"""A simply supported beam carrying m equipment items, in n beam modes.
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam.
+    equipment : iterable of Equipment
+        The items (may be empty); each item's x must lie in [0, L].
+    n_modes : int
+        Number n of beam modes kept, >= 1.
+    beam_damping_ratio : float, optional
+        Modal damping ratio :math:`\zeta_b` of every beam mode, >= 0 and finite
+        (the paper's beam is undamped: 0).
+
+    Notes
+    -----
+    Unknowns :math:`Y = (u_1..u_m, U_1..U_n)` (equipment displacements
+    relative to the fixed supports, then beam modal coordinates). The
+    matrices are those of Eq. 1.6 (with the beam block
+    :math:`\Omega_i^2\delta_{ij}`, printed as :math:`\delta_i^2` in the OCR):
+
+    * :math:`\bar M = \mathrm{diag}(m_1..m_m, 1..1)`;
+    * :math:`\bar K_{rr} = k_r`, :math:`\bar K_{r,m+i} = \bar K_{m+i,r} = -k_r\varphi_i(x_r)`,
+      :math:`\bar K_{m+i,m+j} = \Omega_i^2\delta_{ij} + \sum_r k_r\varphi_i(x_r)\varphi_j(x_r)`;
+    * :math:`\bar C`: the same pattern with :math:`c_r`, plus
+      :math:`2\zeta_b\Omega_i\delta_{ij}` in the beam block;
+    * :math:`P = (0, p(t)\varphi_i(x_p))^T`.
+    """
+
+    __slots__ = ("_beam", "_eq", "_n", "_zb", "_M", "_C", "_K", "_phi_r", "_modes")
+
+    def __init__(
+        self,
+        beam: Beam,
+        equipment: Iterable[Equipment],
+        n_modes: int,
+        beam_damping_ratio: float = 0.0,
+    ) -> None:
+        if not isinstance(beam, Beam):
+            raise TypeError(f"beam must be a Beam, got {type(beam).__name__}")
+        items = list(equipment)
+        for r, e in enumerate(items):
+            if not isinstance(e, Equipment):
+                raise TypeError(
+                    f"equipment[{r}] must be an Equipment, got {type(e).__name__}"
+                )
+        n = _v.integer_at_least("n_modes", n_modes, 1)
+        zb = _v.nonnegative("beam_damping_ratio", beam_damping_ratio)
+        for r, e in enumerate(items):
+            _v.in_beam(f"equipment[{r}].x", e.x, beam.L)
+        self._beam = beam
+        self._eq = items
+        self._n = n
+        self._zb = zb
+        self._modes: ModalResult | None = None
+        self._assemble()
+
+    # ------------------------------------------------------------------ assembly
+    def _assemble(self) -> None:
+        """Build M̄, C̄, K̄ of Eq. 1.6."""
+        m, n = len(self._eq), self._n
+        N = m + n
+        omega = self._beam.frequencies(n)
+        phi_r = np.array([self._beam.mode_shapes(n, e.x) for e in self._eq]).reshape(m, n)
+        k = np.array([e.stiffness for e in self._eq], dtype=np.float64)
+        c = np.array([e.damping for e in self._eq], dtype=np.float64)
+        mass = np.array([e.mass for e in self._eq], dtype=np.float64)
+
+        M = np.zeros((N, N))
+        M[np.arange(m), np.arange(m)] = mass
+        M[np.arange(m, N), np.arange(m, N)] = 1.0
+
+        def pattern(coef: np.ndarray, beam_diag: np.ndarray) -> np.ndarray:
+            A = np.zeros((N, N))
+            A[np.arange(m), np.arange(m)] = coef
+            coupling = -coef[:, None] * phi_r  # (m, n): -coef_r phi_i(x_r)
+            A[:m, m:] = coupling
+            A[m:, :m] = coupling.T
+            beam_block = np.diag(beam_diag)
+            for r in range(m):  # sum over items, in the order given
+                beam_block = beam_block + coef[r] * np.outer(phi_r[r], phi_r[r])
+            A[m:, m:] = beam_block
+            return A
+
+        K = pattern(k, omega * omega)
+        C = pattern(c, 2.0 * self._zb * omega)
+        for arr in (M, C, K):
+            arr.flags.writeable = False
+        self._M, self._C, self._K = M, C, K
+        phi_r.flags.writeable = False
+        self._phi_r = phi_r
+
+    # ------------------------------------------------------------------ attributes
+    @property
+    def beam(self) -> Beam:
+        """The beam."""
+        return self._beam
+
+    @property
+    def equipment(self) -> list[Equipment]:
+        """The items, in the order given (a copy of the list)."""
+        return list(self._eq)
+
+    @property
+    def n_modes(self) -> int:
+        """Number n of beam modes."""
+        return self._n
+
+    @property
+    def n_equipment(self) -> int:
+        """Number m of equipment items."""
+        return len(self._eq)
+
+    @property
+    def n_dof(self) -> int:
+        """N = m + n."""
+        return len(self._eq) + self._n
+
+    @property
+    def beam_damping_ratio(self) -> float:
+        """Modal damping ratio of the beam."""
+        return self._zb
+
+    @property
+    def M(self) -> np.ndarray:
+        """Mass matrix :math:`\\bar M` of Eq. 1.6, (N, N), read-only."""
+        return self._M
+
+    @property
+    def C(self) -> np.ndarray:
+        """Damping matrix :math:`\\bar C` of Eq. 1.6, (N, N), read-only."""
+        return self._C
+
+    @property
+    def K(self) -> np.ndarray:
+        """Stiffness matrix :math:`\\bar K` of Eq. 1.6, (N, N), read-only."""
+        return self._K
+
+    def load_vector(self, x_p: float) -> np.ndarray:
+        r"""The vector :math:`P/p(t) = (0..0, \varphi_1(x_p)..\varphi_n(x_p))` of Eq. 1.6.
+
+        Parameters
+        ----------
+        x_p : float
+            Load position [length] in [0, L].
+
+        Returns
+        -------
+        ndarray, shape (N,)
+            [1/sqrt(mass)] in the beam entries.
+        """
+        xs = _v.in_beam("x_p", x_p, self._beam.L)
+        P = np.zeros(self.n_dof)
+        P[self.n_equipment :] = self._beam.mode_shapes(self._n, xs)
+        return P
+
+    # ------------------------------------------------------------------ modes
+    def modes(self, method: str = "exact", **kw: Any) -> ModalResult:
+        r"""Natural frequencies and mode shapes of Eq. 1.7.
+
+        Parameters
+        ----------
+        method : {"exact", "perturbation"}
+            "exact": the generalized symmetric-definite eigenproblem
+            :math:`\bar K\psi = \lambda\bar M\psi` of Eq. 1.7, solved as the
+            standard problem for :math:`\bar M^{-1/2}\bar K\bar M^{-1/2}`
+            (:math:`\bar M` is diagonal) with ``numpy.linalg.eigh``.
+            "perturbation": the matrix-perturbation results of §2.1/§3.1,
+            delegated to :func:`beamequip.reference.perturbation.perturbation_modes`.
+        **kw
+            Options of the chosen method ("exact" takes none).
+
+        Returns
+        -------
+        ModalResult
+            Frequencies ascending [rad/s], shapes with :math:`\Phi^T\bar M\Phi = I`
+            and the sign convention of :class:`ModalResult`.
+        """
+        _v.choice("method", method, _MODES_METHODS)
+        if method == "perturbation":
+            try:
+                from .perturbation import perturbation_modes
+            except ImportError as exc:  # written in another issue
+                raise NotImplementedError(
+                    "method='perturbation' is not available in beamequip.reference yet"
+                ) from exc
+            return perturbation_modes(self, **kw)
+        if kw:
+            raise TypeError(
+                f"modes(method='exact') takes no options, got {sorted(kw)!r}"
+            )
+        return self._exact_modes()
+
+    def _exact_modes(self) -> ModalResult:
+        if self._modes is None:
+            s = 1.0 / np.sqrt(np.diag(self._M))  # M^{-1/2}
+            A = s[:, None] * self._K * s[None, :]
+            A = 0.5 * (A + A.T)
+            lam, V = np.linalg.eigh(A)  # ascending; columns orthonormal = M^{1/2} phi
+            # sign convention: entry of largest |M^{1/2} phi| positive (first on ties)
+            absV = np.abs(V)
+            big = absV.max(axis=0)
+            pick = np.argmax(absV >= big * (1.0 - 1e-12), axis=0)
+            signs = np.where(V[pick, np.arange(V.shape[1])] < 0.0, -1.0, 1.0)
+            V = V * signs[None, :]
+            shapes = s[:, None] * V
+            freqs = np.sqrt(np.maximum(lam, 0.0))
+            self._modes = ModalResult(freqs, shapes, "exact", [])
+        return self._modes
+
+    def default_t_end(self, load: ImpactLoad) -> float:
+        r"""Default response window that contains the beat maximum of a tuned pair.
+
+        :math:`t_{end} = t_d + \max(10 T_1, 2\pi/\Delta\omega_{min})`, capped at
+        :math:`t_d + 1000 T_1`, with :math:`t_d` = ``load.duration``,
+        :math:`T_1 = 2\pi/\omega_{min}` the longest exact period and
+        :math:`\Delta\omega_{min}` the smallest gap between consecutive exact
+        frequencies (a beat at Δω peaks half a beat period, π/Δω, after the
+        impulse; the window holds a whole beat period).
+
+        Parameters
+        ----------
+        load : ImpactLoad
+            The load.
+
+        Returns
+        -------
+        float
+            [time].
+        """
+        if not isinstance(load, ImpactLoad):
+            raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
+        w = self._exact_modes().frequencies
+        T1 = 2.0 * math.pi / w[0]
+        gaps = np.diff(w)
+        window = 10.0 * T1
+        gaps = gaps[gaps > 0.0]  # exactly equal frequencies are independent modes: no beat
+        if gaps.size:
+            window = max(window, 2.0 * math.pi / float(gaps.min()))
+        window = min(window, 1000.0 * T1)
+        return load.duration + window
+
+    # ------------------------------------------------------------------ time histories
+    def _check_run(
+        self, load: Any, dt: Any, t_end: Any, beta: Any, gamma: Any
+    ) -> tuple[float, float, float, float, int, np.ndarray]:
+        if not isinstance(load, ImpactLoad):
+            raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
+        xp = _v.in_beam("load.x", load.x, self._beam.L)
+        dtv = _v.positive("dt", dt)
+        te = _v.finite("t_end", t_end)
+        if not te >= dtv:
+            raise ValueError(f"t_end must be >= dt ({_v.fmt(dtv)}), got {_v.fmt(te)}")
+        b = _v.positive("beta", beta)
+        g = _v.nonnegative("gamma", gamma)
+        return dtv, te, b, g, n_steps_for(dtv, te), self.load_vector(xp)
+
+    def newmark(
+        self,
+        load: ImpactLoad,
+        dt: float,
+        t_end: float,
+        beta: float = 0.25,
+        gamma: float = 0.5,
+    ) -> TimeHistory:
+        r"""Implicit Newmark integration of Eq. 1.6 from rest (see ``docs/api.md``).
+
+        Moment-matched step loads and the acceleration jump between steps make
+        every step's impulse exact for a piecewise-linear p(t).
+
+        Parameters
+        ----------
+        load : ImpactLoad
+            p(t) at ``load.x`` (in [0, L]).
+        dt : float
+            Time step [time], > 0 and finite.
+        t_end : float
+            End of the window [time], finite, >= dt;
+            ``floor(t_end/dt + 1e-9)`` steps are taken.
+        beta, gamma : float, optional
+            Newmark parameters (default: average acceleration, 1/4 and 1/2);
+            beta > 0, gamma >= 0.
+
+        Returns
+        -------
+        TimeHistory
+            Samples at :math:`t_k = k\,dt`, k = 0..n_steps.
+        """
+        dtv, _, b, g, n_steps, P = self._check_run(load, dt, t_end, beta, gamma)
+        U, V, A = integrate(
+            self._M, self._C, self._K, P, load, dtv, n_steps, b, g, history=True
+        )
+        t = np.arange(n_steps + 1, dtype=np.float64) * dtv
+        return TimeHistory(t, U, V, A, self, "newmark")
+
+    def peak_response(
+        self,
+        load: ImpactLoad,
+        method: str = "newmark",
+        dt: float = 1e-4,
+        t_end: float | None = None,
+    ) -> np.ndarray:
+        r"""Peak :math:`\max_{0\le t\le t_{end}} |u_r(t)|` of every item [length].
+
+        Parameters
+        ----------
+        load : ImpactLoad
+            p(t) at ``load.x`` (in [0, L]).
+        method : {"newmark"}
+            "newmark": :meth:`newmark` with beta = 1/4, gamma = 1/2, tracking
+            the peak while stepping (no history kept: O(N) memory).
+        dt : float, optional
+            Time step [time], > 0 and finite.
+        t_end : float or None, optional
+            End of the window [time]; None means :meth:`default_t_end`.
+
+        Returns
+        -------
+        ndarray, shape (m,)
+            One peak per item, in the order given.
+        """
+        _v.choice("method", method, _PEAK_METHODS)
+        if t_end is None:
+            if not isinstance(load, ImpactLoad):
+                raise TypeError(
+                    f"load must be an ImpactLoad, got {type(load).__name__}"
+                )
+            t_end = self.default_t_end(load)
+        dtv, _, b, g, n_steps, P = self._check_run(load, dt, t_end, 0.25, 0.5)
+        if self.n_equipment == 0:
+            return np.zeros(0)
+        return integrate(
+            self._M,
+            self._C,
+            self._K,
+            P,
+            load,
+            dtv,
+            n_steps,
+            b,
+            g,
+            history=False,
+            n_peak=self.n_equipment,
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"System(beam={self._beam!r}, n_equipment={self.n_equipment}, "
+            f"n_modes={self._n}, beam_damping_ratio={self._zb!r})"
+        )
