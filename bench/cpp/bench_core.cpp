@@ -1,0 +1,81 @@
+// Google Benchmark programs for the kernels of the core (issue 5): assembly + exact modes,
+// Newmark steps, exact propagation, the response spectrum. Run:
+//   cmake -S . -B build -DBEAMEQUIP_BUILD_BENCH=ON && cmake --build build && build/bench/cpp/beamequip_bench
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "beamequip/modal.hpp"
+#include "beamequip/newmark.hpp"
+#include "beamequip/propagator.hpp"
+#include "beamequip/spectrum.hpp"
+
+using namespace beamequip;
+
+namespace {
+
+Beam paper_beam() { return Beam(1.728e10, 0.3729, 120.0); }
+
+// m items spread along the beam, the first tuned to mode 1 (the paper's case for m = 1).
+System make_system(int m, int n) {
+    const Beam b = paper_beam();
+    std::vector<Equipment> items;
+    for (int r = 0; r < m; ++r) {
+        const double x = b.L() * (0.25 + 0.5 * r / std::max(m, 2));
+        items.push_back(Equipment::tuned(b, 1 + r % 3, 0.01, x, 0.05 * r, 0.001));
+    }
+    return System(b, items, n);
+}
+
+const ImpactLoad& pulse() {
+    static const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
+    return load;
+}
+
+void BM_AssembleAndExactModes(benchmark::State& st) {
+    const int m = static_cast<int>(st.range(0)), n = static_cast<int>(st.range(1));
+    for (auto _ : st) {
+        const System s = make_system(m, n);
+        benchmark::DoNotOptimize(exact_modes(s).frequencies.data());
+    }
+}
+BENCHMARK(BM_AssembleAndExactModes)->Args({1, 20})->Args({10, 50});
+
+void BM_NewmarkPeak(benchmark::State& st) {
+    const int m = static_cast<int>(st.range(0)), n = static_cast<int>(st.range(1));
+    const System s = make_system(m, n);
+    NewmarkOptions o;
+    o.dt = 1e-4;
+    o.t_end = 4.0;  // 40 000 steps
+    for (auto _ : st) benchmark::DoNotOptimize(newmark_peak(s, pulse(), o).data());
+    st.counters["ns_per_step"] = benchmark::Counter(
+        40000.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_NewmarkPeak)->Args({1, 20})->Args({10, 50})->Unit(benchmark::kMillisecond);
+
+void BM_ExactPeak(benchmark::State& st) {
+    const int m = static_cast<int>(st.range(0)), n = static_cast<int>(st.range(1));
+    const System s = make_system(m, n);
+    for (auto _ : st) benchmark::DoNotOptimize(exact_peak(s, pulse(), 1e-4, 4.0).data());
+    st.counters["ns_per_step"] = benchmark::Counter(
+        40000.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ExactPeak)->Args({1, 20})->Args({1, 200})->Unit(benchmark::kMillisecond);
+
+void BM_ResponseSpectrum(benchmark::State& st) {
+    // The 0.05 s pulse sampled on 20 000 points over 2 s, 1000 frequencies.
+    const int ns = 20000, nw = 1000;
+    Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(ns, 0.0, 2.0), p(ns);
+    for (int k = 0; k < ns; ++k) p[k] = t[k] <= 0.05 ? 1.0 : 0.0;
+    const ImpactLoad load = ImpactLoad::sampled(t, p, 90.0);
+    const Eigen::VectorXd w = Eigen::VectorXd::LinSpaced(nw, 10.0, 3000.0);
+    for (auto _ : st) benchmark::DoNotOptimize(response_spectrum(load, w, 0.05).SD.data());
+    st.counters["ns_per_oscillator_sample"] =
+        benchmark::Counter(double(ns) * nw, benchmark::Counter::kIsIterationInvariantRate |
+                                                benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ResponseSpectrum)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,528 @@
+r"""Closed-form equipment response (§2.2, §3.2) and peak estimates (§4).
+
+Every Green's function of the first-order modal model is written as a sum of
+complex exponentials,
+
+.. math::  u_r(t) = \sum_j 2\,\mathrm{Re}\Big[c_{rj}\int_0^t e^{s_j(t-\tau)}p(\tau)\,d\tau\Big],
+
+with poles :math:`s_j` in the upper half plane:
+
+* a detuned equipment mode r (Eqs. 2.2.1–2.2.2) and a detuned beam mode i
+  (Eq. 2.2.3) are single-degree-of-freedom oscillators,
+  :math:`h_{\omega,\xi}(t) = e^{-\xi\omega t}\sin(\omega_d t)/\omega_d
+  = 2\,\mathrm{Re}[e^{st}/(2i\omega_d)]`, :math:`s = -\xi\omega + i\omega_d`;
+* a tuned pair (item k, beam mode l) is the 2×2 system of Eqs. 3.2.3–3.2.5,
+  inverted by the Laplace transform and residues (Eqs. 3.2.6–3.2.8) to first
+  order: two poles near :math:`i\Omega`.
+
+The convolution of :math:`e^{s(t-\tau)}` with a linear load segment is exact
+(:math:`\varphi_1, \varphi_2` functions), so the histories carry no
+quadrature error: what separates them from :func:`~.exact.exact_response` is
+the first-order perturbation model alone.
+
+Peak estimates: SRSS (Eq. 4.1.1, re-derived from Eq. 2.2.4: the
+contributions of all beam modes to the item's own modal coordinate add before
+squaring) for detuned items, and the tuned estimate (Eqs. 4.1.5/4.1.7) for an
+item of a tuned pair, with the *residual* (free-vibration) pseudo-velocity
+spectrum at :math:`(\Omega, \xi/2)`. Derivations: ``docs/derivation-response.md``.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _validate as _v
+from .spectrum import response_spectrum
+
+__all__ = [
+    "TunedPairInfo",
+    "ClosedFormHistory",
+    "PeakEstimate",
+    "tuned_pairs",
+    "pair_parameters",
+    "closed_form_response",
+    "peak_estimate",
+    "peak_estimate_array",
+]
+
+DEFAULT_TUNING_THRESHOLD = 3.0
+_SPECTRA = ("residual_psv", "residual_sv", "psv", "sv")
+
+
+# ---------------------------------------------------------------------- pairs
+@dataclass(frozen=True)
+class TunedPairInfo:
+    r"""A tuned (item k, beam mode l) pair with the §3 parameters.
+
+    ``item`` 0-based, ``mode`` 1-based; ``zeta`` is Eq. 3.1.9 with the signed
+    :math:`g_{kl} = \sqrt{m_k}\varphi_l(x_k)` in place of :math:`\gamma^{1/2}`,
+    so that the pair's first-order modes are (1, −ζ) (upper) and (ζ, 1) (lower)
+    in :math:`(\sqrt{m_k}u_k, U_l)` -- the convention of
+    ``perturbation.TunedPair``.
+    """
+
+    item: int
+    mode: int
+    Omega: float
+    alpha: float
+    gamma: float
+    zeta: float
+
+
+def _local_pairs(system: Any, tau: float) -> list[TunedPairInfo]:
+    r"""Tuned pairs by the §3.1 rule: item r and beam mode i are tuned when
+    :math:`|\alpha_{ri}| \le \tau\gamma_{ri}^{1/2}`.
+
+    Only a fallback for when ``perturbation.py`` (the project's one definition
+    of tuning) is not importable.
+    """
+    beam = system.beam
+    n = int(system.n_modes)
+    Om = np.asarray(beam.frequencies(n), dtype=np.float64)
+    out = []
+    for r, e in enumerate(system.equipment):
+        w = e.frequency
+        g = math.sqrt(e.mass) * np.asarray(beam.mode_shapes(n, e.x), dtype=np.float64)
+        for i in range(n):
+            if abs(math.sin((i + 1) * math.pi * e.x / beam.L)) <= 1e-8:
+                continue
+            Omega = 0.5 * (w + Om[i])
+            alpha = (w - Om[i]) / Omega
+            if abs(alpha) <= tau * abs(g[i]):
+                gamma = g[i] ** 2
+                zeta = (math.sqrt(alpha * alpha + gamma) - alpha) / g[i]
+                out.append(TunedPairInfo(r, i + 1, Omega, alpha, gamma, zeta))
+    return out
+
+
+def tuned_pairs(system: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD) -> list[TunedPairInfo]:
+    r"""The tuned (item, mode) pairs of ``system``.
+
+    Uses ``perturbation.perturbation_modes(system, tuning_threshold).tuned_pairs``
+    when that module is available (one definition for the project), else
+    :func:`_local_pairs` (same rule).
+    """
+    tau = _v.positive("tuning_threshold", tuning_threshold)
+    try:
+        from .perturbation import perturbation_modes
+    except ImportError:  # pragma: no cover - until perturbation.py lands
+        return _local_pairs(system, tau)
+    res = perturbation_modes(system, tau)
+    return [
+        TunedPairInfo(int(p.item), int(p.mode), float(p.Omega), float(p.alpha), float(p.gamma), float(p.zeta))
+        for p in res.tuned_pairs
+    ]
+
+
+def pair_parameters(gamma: float, alpha: float, xi: float) -> tuple[float, float]:
+    r"""θ and ρ of Eqs. 3.2.12–3.2.13 (corrected).
+
+    With :math:`a = \gamma - \xi^2 + \alpha^2` and :math:`b = 2\xi\alpha`,
+    :math:`\theta + i\rho = \sqrt{a + ib}`:
+
+    .. math::  \theta = \tfrac{1}{\sqrt2}\{[a^2 + 4\xi^2\alpha^2]^{1/2} + a\}^{1/2},\qquad
+               \rho = \tfrac{\mathrm{sgn}(\alpha\xi)}{\sqrt2}\{[a^2 + 4\xi^2\alpha^2]^{1/2} - a\}^{1/2}.
+
+    The pair's poles are :math:`s = \Omega[-\xi/2 \pm \rho/2 + i(1 \mp \theta/2)]`.
+    """
+    z = cmath.sqrt(complex(gamma - xi * xi + alpha * alpha, 2.0 * xi * alpha))
+    return z.real, z.imag
+
+
+# ---------------------------------------------------------------------- model
+@dataclass
+class _Term:
+    """A Green's-function term: poles s_j (upper half plane) and, per item,
+    complex coefficients c_rj: u_r = sum_j 2 Re[c_rj (e^{s_j .} * p)]."""
+
+    poles: list = field(default_factory=list)
+    coefs: list = field(default_factory=list)  # each (m,) complex
+
+
+@dataclass
+class _Model:
+    poles: np.ndarray  # (nP,) complex
+    coefs: np.ndarray  # (m, nP) complex
+    pairs: list
+    # per item the SRSS ingredients: list of (coefficient, omega, xi)
+    srss: list
+    # per pair: dict of the tuned-estimate ingredients
+    tuned: dict
+
+
+def _sdof_pole(w: float, xi: float) -> tuple[complex, complex]:
+    """Pole and residue factor of h_{w,xi} = 2 Re[e^{st}/(2 i w_d)]."""
+    wd = w * math.sqrt(1.0 - xi * xi)
+    return complex(-xi * w, wd), 1.0 / (2j * wd)
+
+
+def _build(system: Any, xp: float, tau: float) -> _Model:
+    r"""First-order modal model of §2.1/§3.1 and its Green's functions.
+
+    Transformed space :math:`\psi' = (\sqrt{m_r}u_r, U_i)`;
+    :math:`W_{r,m+i} = -\omega_r^2 g_{ri}` (Eq. 1.12). Zeroth-order basis:
+    unit vectors for detuned items/modes, :math:`v_+ = e_k - \zeta e_{m+l}`,
+    :math:`v_- = \zeta e_k + e_{m+l}` for a tuned pair; first-order
+    corrections :math:`\sum_j (e_j^T W v)/(\lambda^{(0)} - \lambda^{(0)}_j) e_j`
+    over the unit vectors outside the vector's own block, where a unit vector
+    of a pair has :math:`\lambda^{(0)} = \Omega^2` (the degenerate value).
+    """
+    beam = system.beam
+    n = int(system.n_modes)
+    eq = list(system.equipment)
+    m = len(eq)
+    zb = float(system.beam_damping_ratio)
+    Om = np.asarray(beam.frequencies(n), dtype=np.float64)
+    phi_p = np.asarray(beam.mode_shapes(n, xp), dtype=np.float64)
+    phi_r = np.array([beam.mode_shapes(n, e.x) for e in eq], dtype=np.float64).reshape(m, n)
+    mass = np.array([e.mass for e in eq], dtype=np.float64)
+    w = np.array([e.frequency for e in eq], dtype=np.float64)
+    xi = np.array([e.damping_ratio for e in eq], dtype=np.float64)
+    if (xi >= 1.0).any() or zb >= 1.0:
+        raise ValueError("damping_ratio must be < 1 for the closed form, got an over-damped item or beam")
+    sq = np.sqrt(mass)
+    g = sq[:, None] * phi_r  # signed sqrt of the effective mass ratios
+    pairs = tuned_pairs(system, tau)
+    item_pair = {}
+    mode_pair = {}
+    for p in pairs:
+        if p.item in item_pair or p.mode in mode_pair:
+            raise NotImplementedError(
+                "closed form / peak estimate support disjoint tuned pairs only "
+                f"(item {p.item} / beam mode {p.mode} is in more than one pair)"
+            )
+        item_pair[p.item] = p
+        mode_pair[p.mode - 1] = p
+    lam_item = np.where([r in item_pair for r in range(m)], 0.0, w * w)
+    for r, p in item_pair.items():
+        lam_item[r] = p.Omega**2
+    lam_mode = Om * Om
+    for i, p in mode_pair.items():
+        lam_mode[i] = p.Omega**2
+    Wrm = -(w * w)[:, None] * g  # W_{r, m+i}, (m, n)
+
+    poles: list[complex] = []
+    coefs: list[np.ndarray] = []
+    srss: list[list] = [[] for _ in range(m)]
+
+    # --- detuned equipment modes (Eqs. 2.1.3-2.1.5, 2.2.1-2.2.2)
+    for r in range(m):
+        if r in item_pair:
+            continue
+        # D_r = sum_i W_{m+i,r}/(omega_r^2 - lambda0_i) phi_i(x_p): all beam
+        # modes add into ONE modal load (the SRSS of Eq. 4.1.1 must square the sum)
+        D = float(np.sum(Wrm[r] / (w[r] ** 2 - lam_mode) * phi_p))
+        cr = np.zeros(m, dtype=complex)
+        s, fac = _sdof_pole(w[r], xi[r])
+        cr[r] = D / sq[r] * fac
+        poles.append(s)
+        coefs.append(cr)
+        srss[r].append((D / sq[r], w[r], xi[r]))
+
+    # --- detuned beam modes (Eq. 2.2.3); equipment rows m_r^{-1/2} W_{r,m+i}/(Omega_i^2 - lambda0_r)
+    for i in range(n):
+        if i in mode_pair:
+            continue
+        if phi_p[i] == 0.0:
+            continue
+        rows = (Wrm[:, i] / (Om[i] ** 2 - lam_item)) / sq  # (m,)
+        s, fac = _sdof_pole(Om[i], zb)
+        poles.append(s)
+        coefs.append(rows * phi_p[i] * fac)
+        for r in range(m):
+            srss[r].append((rows[r] * phi_p[i], Om[i], zb))
+
+    # --- tuned pairs (Eqs. 3.2.3-3.2.9 by residues)
+    tuned = {}
+    for p in pairs:
+        k, l = p.item, p.mode - 1
+        z, R, Omg = p.zeta, math.sqrt(p.alpha**2 + p.gamma), p.Omega
+        N = 1.0 + z * z
+        # modal loads a_+ = v_+^T P' + corrections, a_- likewise (Eq. 3.2.5's p)
+        others = [i for i in range(n) if i != l]
+        corr = sum(Wrm[k, i] / (Omg**2 - lam_mode[i]) * phi_p[i] for i in others)
+        a = np.array([-z * phi_p[l] + corr, phi_p[l] + z * corr])
+        # equipment rows of (psi_+, psi_-) in real space
+        rows = np.zeros((m, 2))
+        rows[k] = np.array([1.0, z]) / sq[k]
+        for r in range(m):
+            if r == k:
+                continue
+            # e_r^T W v_+ = W_{r,m+l}(-zeta), e_r^T W v_- = W_{r,m+l}
+            rows[r] = np.array([-z, 1.0]) * Wrm[r, l] / (Omg**2 - lam_item[r]) / sq[r]
+        # 2x2 damping (Eq. 3.2.4, plus beam damping of mode l) and stiffness
+        ce = 2.0 * xi[k] * Omg * np.array([[1.0, z], [z, z * z]])
+        cb = 2.0 * zb * Omg * np.array([[z * z, -z], [-z, 1.0]])
+        cc = ce + cb
+        G = np.diag([R, -R]).astype(complex) + 1j * cc / (N * Omg)
+        tr = G[0, 0] + G[1, 1]
+        det = G[0, 0] * G[1, 1] - G[0, 1] * G[1, 0]
+        disc = cmath.sqrt(tr * tr / 4.0 - det)
+        if abs(disc) < 1e-6 * max(R, 1e-300):
+            disc = 1e-6 * max(R, 1e-300)  # double root: split symmetrically (O(1e-12) error)
+        wr = [-tr / 2.0 + disc, -tr / 2.0 - disc]
+        for j in range(2):
+            wj, wo = wr[j], wr[1 - j]
+            Q = np.eye(2) * wj + G
+            adj = np.array([[Q[1, 1], -Q[0, 1]], [-Q[1, 0], Q[0, 0]]])
+            res = adj / (2j * N * Omg * (wj - wo))
+            sj = 1j * Omg - 1j * Omg * wj / 2.0
+            poles.append(sj)
+            coefs.append(rows @ (res @ a))
+        # ingredients of the tuned estimate (Eq. 4.1.5): beat rate theta and
+        # mean decay xi_m of the envelope, from the pole pair
+        theta = abs(disc.real)
+        rho = abs(disc.imag)
+        xi_m = (tr / 2.0).imag  # = xi (+ zeta_b) : envelope e^{-xi_m Omega t / 2}
+        tuned[k] = dict(pair=p, theta=theta, rho=rho, xi=xi_m, Omega=Omg,
+                        amp=abs(phi_p[l] * phi_r[k, l]))
+        # non-dominant part of u_k from the pair: the load S (1, zeta) drives
+        # m_k^{-1/2}(h_+ + zeta^2 h_-)/N S ~ m_k^{-1/2} S h_Omega
+        srss[k].append((corr / sq[k], Omg, 0.5 * xi_m))
+        # the pair's two modes as uncoupled SDOFs for the SRSS of other items
+        for j in range(2):
+            sj = poles[-2 + j]
+            wj = abs(sj)
+            xj = -sj.real / wj
+            # modal load of mode j: a_j / N ; equipment row r: rows[r, j]
+            for r in range(m):
+                if r != k:
+                    srss[r].append((rows[r, j] * a[j] / N, wj, xj))
+    return _Model(np.array(poles, dtype=complex), np.array(coefs, dtype=complex).T.reshape(m, -1)
+                  if coefs else np.zeros((m, 0), complex), pairs, srss, tuned)
+
+
+
+# ---------------------------------------------------------------------- convolution
+def _phi12(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    r""":math:`\varphi_1(z) = (e^z - 1)/z`, :math:`\varphi_2(z) = (e^z - 1 - z)/z^2`.
+
+    Taylor series for |z| < 1 (20 terms: remainder < 1/22! ≈ 1e-21), the closed
+    forms otherwise (no cancellation there)."""
+    z = np.asarray(z, dtype=complex)
+    small = np.abs(z) < 1.0
+    p1 = np.empty_like(z)
+    p2 = np.empty_like(z)
+    zs = z[small]
+    t1 = np.zeros_like(zs)
+    t2 = np.zeros_like(zs)
+    for k in range(20, -1, -1):  # Horner: sum z^k/(k+1)!, sum z^k/(k+2)!
+        t1 = t1 * zs / (k + 2) + 1.0
+        t2 = t2 * zs / (k + 3) + 1.0
+    p1[small] = t1
+    p2[small] = t2 / 2.0
+    zl = z[~small]
+    ez = np.exp(zl)
+    p1[~small] = (ez - 1.0) / zl
+    p2[~small] = (ez - 1.0 - zl) / (zl * zl)
+    return p1, p2
+
+
+def _convolve(poles: np.ndarray, times: np.ndarray, values: np.ndarray, t: np.ndarray) -> np.ndarray:
+    r""":math:`q_j(t) = \int_0^t e^{s_j(t-\tau)}p(\tau)d\tau` at the times t, exactly.
+
+    On a load segment starting at a with :math:`p = q_0 + \sigma(\tau - a)`:
+    :math:`q(a + h) = e^{sh}q(a) + q_0 h\varphi_1(sh) + \sigma h^2\varphi_2(sh)`.
+    Returns (nt, nP) complex.
+    """
+    nP = poles.size
+    out = np.zeros((t.size, nP), dtype=complex)
+    q = np.zeros(nP, dtype=complex)
+    # pieces: before the first knot (zero load, q stays 0), segments, after
+    for j in range(times.size - 1):
+        a, b = float(times[j]), float(times[j + 1])
+        q0 = float(values[j])
+        sl = (float(values[j + 1]) - q0) / (b - a)
+        sel = np.flatnonzero((t > a) & (t <= b))
+        if sel.size:
+            tau = (t[sel] - a)[:, None]
+            z = poles[None, :] * tau
+            p1, p2 = _phi12(z)
+            out[sel] = np.exp(z) * q[None, :] + q0 * tau * p1 + sl * tau * tau * p2
+        h = b - a
+        z = poles * h
+        p1, p2 = _phi12(z)
+        q = np.exp(z) * q + q0 * h * p1 + sl * h * h * p2
+    tl = float(times[-1])
+    sel = np.flatnonzero(t > tl)
+    if sel.size:
+        out[sel] = np.exp(poles[None, :] * (t[sel] - tl)[:, None]) * q[None, :]
+    return out
+
+
+# ---------------------------------------------------------------------- API
+class ClosedFormHistory:
+    """Equipment histories from the closed form (§2.2/§3.2).
+
+    Attributes: ``t`` (nt,), ``equipment_displacement`` (nt, m),
+    ``equipment_velocity`` (nt, m), ``method`` = "closed_form",
+    ``tuned_pairs`` (list of :class:`TunedPairInfo`).
+    """
+
+    __slots__ = ("t", "equipment_displacement", "equipment_velocity", "method", "tuned_pairs")
+
+    def __init__(self, t, u, v, pairs):
+        self.t = t
+        self.equipment_displacement = u
+        self.equipment_velocity = v
+        self.method = "closed_form"
+        self.tuned_pairs = list(pairs)
+
+    def __repr__(self) -> str:
+        return f"ClosedFormHistory(nt={self.t.size}, m={self.equipment_displacement.shape[1]})"
+
+
+def _check(system: Any, load: Any) -> float:
+    if not (hasattr(load, "times") and hasattr(load, "values") and hasattr(load, "x")):
+        raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
+    if not hasattr(system, "equipment"):
+        raise TypeError(f"system must be a System, got {type(system).__name__}")
+    return _v.in_beam("load.x", load.x, system.beam.L)
+
+
+def closed_form_response(
+    system: Any, load: Any, t: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD
+) -> ClosedFormHistory:
+    r"""Equipment displacements :math:`u_r(t)` from the closed form of §2.2/§3.2.
+
+    Detuned items: Eq. 2.2.4,
+    :math:`u_r = \sum_i c_{ri}\,[h_{\omega_r,\xi_r} - h_{\Omega_i}] * p` with
+    :math:`c_{ri} = \omega_r^2\varphi_i(x_r)\varphi_i(x_p)/(\Omega_i^2 - \omega_r^2)`.
+    Tuned pair (k, l): Eqs. 3.2.9/3.2.13–3.2.14, the 2×2 Green's functions by
+    residues (see the module docstring). The convolution with the
+    piecewise-linear load is exact.
+
+    Parameters
+    ----------
+    system : System
+    load : ImpactLoad
+    t : array_like
+        Times [time], 1-D, finite, >= 0.
+    tuning_threshold : float
+        τ of the tuned-pair rule (|α| <~ τ γ^{1/2}).
+    """
+    xp = _check(system, load)
+    ta = _v.finite_array("t", t)
+    if ta.ndim != 1:
+        raise ValueError(f"t must be one-dimensional, got {ta.ndim} dimensions")
+    if ta.size and ta.min() < 0.0:
+        raise ValueError(f"t must be >= 0, got {_v.fmt(ta.min())}")
+    model = _build(system, xp, tuning_threshold)
+    m = int(system.n_equipment)
+    if model.poles.size == 0 or m == 0:
+        z = np.zeros((ta.size, m))
+        return ClosedFormHistory(ta, z, z.copy(), model.pairs)
+    Q = _convolve(model.poles, np.asarray(load.times, float), np.asarray(load.values, float), ta)
+    u = 2.0 * (Q @ model.coefs.T).real
+    # d/dt q = s q + p(t); sum_j 2 Re c_rj = 0 (G(0) = 0), so u' = sum 2 Re[c s q]
+    v = 2.0 * ((Q * model.poles[None, :]) @ model.coefs.T).real
+    return ClosedFormHistory(ta, u, v, model.pairs)
+
+
+@dataclass(frozen=True)
+class PeakEstimate:
+    r"""Estimated peak :math:`|u_r|` of one item.
+
+    ``formula`` is "srss" (Eq. 4.1.1) or "tuned" (Eqs. 4.1.5/4.1.7);
+    ``details`` holds the ingredients (spectrum values, θ, ρ, Γ, ...).
+    """
+
+    item: int
+    estimate: float
+    formula: str
+    details: dict = field(default_factory=dict, compare=False)
+
+
+def _sd_terms(load: Any, terms: list) -> np.ndarray:
+    """Whole-history S_D(omega_j, xi_j) for SRSS terms (coefficient, omega, xi)."""
+    return np.array([float(response_spectrum(load, wj, xj).SD[0]) for _, wj, xj in terms])
+
+
+def _srss(load: Any, terms: list) -> float:
+    if not terms:
+        return 0.0
+    coef = np.array([c for c, _, _ in terms])
+    return float(math.sqrt(np.sum((coef * _sd_terms(load, terms)) ** 2)))
+
+
+def peak_estimate(
+    system: Any,
+    load: Any,
+    tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
+    spectrum: str = "residual_psv",
+) -> list[PeakEstimate]:
+    r"""Peak equipment displacement from the response spectrum of the load (§4).
+
+    * Detuned item r (Eq. 4.1.1 derived from Eq. 2.2.4): with the modal
+      coefficients of :func:`closed_form_response`,
+
+      .. math::  |u_r|_{max} \approx \Big\{\Big[\sum_i c_{ri}\Big]^2 S_D(\omega_r, \xi_r)^2
+                 + \sum_i c_{ri}^2 S_D(\Omega_i, \zeta_b)^2\Big\}^{1/2}
+
+      (whole-history :math:`S_D`; the pair modes of other items enter as two
+      more terms).
+    * Item k of a tuned pair (Eq. 4.1.5, combined in quadrature with the SRSS
+      of its non-dominant terms -- the other beam modes and the pair's response
+      to the non-dominant part of its load -- which the paper drops; they are
+      O(gamma^1/2) of the dominant term, so they change the estimate at O(gamma),
+      and they are all there is when the load sits at a node of mode l):
+
+      .. math::  |u_k|_{max} \approx \frac{|\varphi_l(x_p)\varphi_l(x_k)|\,e^{-\Gamma}}
+                 {\Omega(\theta^2 + \xi^2)^{1/2}}\,S(\Omega, \xi/2),\qquad
+                 \Gamma = \frac{\arctan(\theta/\xi)}{\theta/\xi},
+
+      with θ of Eq. 3.2.12 (corrected) and, by default,
+      :math:`S = \Omega\,S_D^{res}(\Omega, \xi/2)`, the pseudo-velocity of the
+      free vibration after the load (``spectrum="residual_psv"``). The
+      alternatives "residual_sv" (relative velocity of the free vibration),
+      "psv" and "sv" (whole-history values) exist to show the choice
+      (``docs/derivation-response.md`` §5).
+
+    Returns
+    -------
+    list of PeakEstimate, one per item (in item order).
+    """
+    xp = _check(system, load)
+    _v.choice("spectrum", spectrum, _SPECTRA)
+    model = _build(system, xp, tuning_threshold)
+    out = []
+    for r in range(int(system.n_equipment)):
+        if r in model.tuned:
+            d = model.tuned[r]
+            th, xm, Om = d["theta"], d["xi"], d["Omega"]
+            ratio = th / xm if xm > 0.0 else math.inf
+            Gam = 0.0 if math.isinf(ratio) else math.atan(ratio) / ratio
+            res = spectrum.startswith("residual")
+            sp = response_spectrum(load, Om, 0.5 * xm, residual=res)
+            S = float(sp.PSV[0]) if spectrum.endswith("psv") else float(sp.SV[0])
+            dom = d["amp"] * math.exp(-Gam) * S / (Om * math.sqrt(th * th + xm * xm))
+            # the non-dominant terms (other beam modes, the pair's response to
+            # the load's non-dominant part) in quadrature: O(gamma) relative when
+            # the pair is excited, and the whole answer when phi_l(x_p) = 0
+            nd = _srss(load, model.srss[r])
+            est = math.hypot(dom, nd)
+            det = dict(mode=d["pair"].mode, Omega=Om, alpha=d["pair"].alpha,
+                       gamma=d["pair"].gamma, theta=th, rho=d["rho"], xi=xm,
+                       Gamma=Gam, spectrum=spectrum, S=S, dominant=dom, non_dominant=nd)
+            out.append(PeakEstimate(r, est, "tuned", det))
+        else:
+            terms = model.srss[r]
+            if not terms:
+                out.append(PeakEstimate(r, 0.0, "srss", {}))
+                continue
+            coef = np.array([c for c, _, _ in terms])
+            SD = _sd_terms(load, terms)
+            est = float(math.sqrt(np.sum((coef * SD) ** 2)))
+            out.append(PeakEstimate(r, est, "srss", dict(coefficients=coef, SD=SD)))
+    return out
+
+
+def peak_estimate_array(system: Any, load: Any, **kw: Any) -> np.ndarray:
+    """The estimates of :func:`peak_estimate` as an array (m,), the form of
+    ``System.peak_response(load, method="spectrum")``."""
+    return np.array([p.estimate for p in peak_estimate(system, load, **kw)], dtype=np.float64)
