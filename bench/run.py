@@ -1,0 +1,214 @@
+#!/usr/bin/env python
+"""Benchmarks: the C++ core against the NumPy reference, side by side in one process.
+
+    python bench/run.py            # full run (a few minutes on 2 cores)
+    python bench/run.py --quick    # under a minute: fewer repeats, smaller reference cases
+    python bench/run.py --json out.json
+
+Each case runs the same inputs through ``beamequip`` (the core) and
+``beamequip.reference``; the table gives the median wall time of each, the speed-up
+(reference / core) and the cost per unit (per step, per oscillator-sample, per
+configuration). Where the reference is too slow to run a case in full, it runs a smaller
+instance of the same kernel and its time is scaled by the unit count (marked ``~``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+
+import beamequip as core
+import beamequip.reference as ref
+from beamequip import paper
+
+
+@dataclass
+class Result:
+    case: str
+    unit: str
+    core_units: float
+    core_s: float
+    ref_units: float | None = None
+    ref_s: float | None = None
+    notes: str = ""
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def core_per_unit(self) -> float:
+        return self.core_s / self.core_units
+
+    @property
+    def ref_per_unit(self) -> float | None:
+        return None if self.ref_s is None else self.ref_s / self.ref_units
+
+    @property
+    def speedup(self) -> float | None:
+        r = self.ref_per_unit
+        return None if r is None else r / self.core_per_unit
+
+
+def median_time(fn: Callable[[], Any], repeats: int, min_time: float = 0.0) -> float:
+    """Median wall time of fn() over `repeats` runs (at least one run past min_time)."""
+    times = []
+    t_start = time.perf_counter()
+    while len(times) < repeats or (time.perf_counter() - t_start < min_time and len(times) < 50):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def make_system(mod, m: int, n: int):
+    """m items spread along the paper's beam, the first tuned to mode 1 (the paper's case)."""
+    beam = mod.Beam(paper.EI, paper.RHOA, paper.L)
+    items = []
+    for r in range(m):
+        x = paper.L * (0.25 + 0.5 * r / max(m, 2))
+        items.append(mod.Equipment.tuned(beam, 1 + r % 3, 0.01, x, 0.05 * r, 0.001))
+    return mod.System(beam, items, n)
+
+
+def bench_modes(q: bool) -> list[Result]:
+    out = []
+    for m, n in [(1, 20), (10, 50)]:
+        rep = 5 if q else 20
+        c = median_time(lambda: make_system(core, m, n).modes(), rep, 0.2)
+        r = median_time(lambda: make_system(ref, m, n).modes(), rep, 0.2)
+        out.append(Result(f"assembly + modes() m={m} n={n}", "config", 1, c, 1, r))
+    return out
+
+
+def bench_newmark(q: bool) -> list[Result]:
+    out = []
+    for m, n, steps, ref_steps in [(1, 20, 40000, 4000 if q else 40000), (10, 50, 40000, 2000 if q else 10000)]:
+        sc, sr = make_system(core, m, n), make_system(ref, m, n)
+        lc, lr = paper.load(impl=core), paper.load(impl=ref)
+        dt = 1e-4
+        c = median_time(lambda: sc.peak_response(lc, method="newmark", dt=dt, t_end=steps * dt), 3 if q else 7)
+        r = median_time(lambda: sr.peak_response(lr, method="newmark", dt=dt, t_end=ref_steps * dt), 1 if q else 3)
+        out.append(Result(f"newmark peak m={m} n={n} dt=1e-4", "step", steps, c, ref_steps, r,
+                          notes="" if ref_steps == steps else "~"))
+    return out
+
+
+def bench_exact(q: bool) -> list[Result]:
+    out = []
+    for n, steps, ref_steps in [(20, 40000, 4000 if q else 40000), (200, 40000, 500 if q else 2000)]:
+        sc, sr = make_system(core, 1, n), make_system(ref, 1, n)
+        lc, lr = paper.load(impl=core), paper.load(impl=ref)
+        dt = 1e-4
+        c = median_time(lambda: sc.peak_response(lc, method="exact", dt=dt, t_end=steps * dt), 3 if q else 5)
+        has_ref = True
+        try:
+            r = median_time(lambda: sr.peak_response(lr, method="exact", dt=dt, t_end=ref_steps * dt), 1)
+        except ValueError:
+            has_ref, r = False, None
+        out.append(Result(f"exact peak m=1 n={n} dt=1e-4", "step", steps, c,
+                          ref_steps if has_ref else None, r, notes="(incl. set-up) ~"))
+    return out
+
+
+def bench_spectrum(q: bool) -> list[Result]:
+    ns, nw = 20000, 1000
+    t = np.linspace(0.0, 2.0, ns)
+    p = np.where(t <= 0.05, 1.0, 0.0)
+    w = np.linspace(10.0, 3000.0, nw)
+    lc, lr = core.ImpactLoad.sampled(t, p, 90.0), ref.ImpactLoad.sampled(t, p, 90.0)
+    nw_ref = 20 if q else 100
+    w_ref = np.linspace(10.0, 3000.0, nw_ref)
+    c = median_time(lambda: core.response_spectrum(lc, w, 0.05), 3 if q else 5)
+    r = median_time(lambda: ref.response_spectrum(lr, w_ref, 0.05), 1 if q else 3)
+    res = [Result(f"response spectrum {nw} w x {ns} samples", "oscillator-sample", ns * nw, c,
+                  ns * nw_ref, r, notes="~")]
+    try:
+        import eqsig  # noqa: F401  (optional `bench` extra)
+    except ImportError:
+        res[0].notes += " (eqsig not installed)"
+    else:
+        res.append(bench_eqsig(t, p, w, c, lc))
+    return res
+
+
+def bench_eqsig(t, p, w, core_s, lc) -> Result:
+    import eqsig
+
+    dt = t[1] - t[0]
+    periods = 2 * np.pi / w
+    sig = eqsig.AccSignal(p, dt)
+    e = median_time(lambda: eqsig.sdof.pseudo_response_spectra(p, dt, periods, xi=0.05), 1)
+    sd_e = eqsig.sdof.pseudo_response_spectra(p, dt, periods, xi=0.05)[0]
+    sd_c = core.response_spectrum(lc, w, 0.05).SD
+    diff = float(np.max(np.abs(sd_e - sd_c) / sd_c))
+    del sig
+    return Result("eqsig.sdof.pseudo_response_spectra (same pulse)", "oscillator-sample",
+                  t.size * w.size, core_s, t.size * w.size, e,
+                  notes=f"largest relative SD difference {diff:.2e}")
+
+
+CASES = {
+    "modes": bench_modes,
+    "newmark": bench_newmark,
+    "exact": bench_exact,
+    "spectrum": bench_spectrum,
+}
+
+
+def fmt_time(s: float | None) -> str:
+    if s is None:
+        return "-"
+    for unit, f in (("s", 1.0), ("ms", 1e-3), ("us", 1e-6), ("ns", 1e-9)):
+        if s >= f:
+            return f"{s / f:.3g} {unit}"
+    return f"{s / 1e-9:.3g} ns"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="finish in under a minute")
+    ap.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+    ap.add_argument("--only", nargs="*", choices=sorted(CASES), help="run only these cases")
+    args = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    results: list[Result] = []
+    for name, fn in CASES.items():
+        if args.only and name not in args.only:
+            continue
+        results.extend(fn(args.quick))
+    head = f"{'case':46} {'unit':>17} {'core median':>12} {'core/unit':>10} {'ref/unit':>10} {'speed-up':>9}"
+    print(head)
+    print("-" * len(head))
+    for r in results:
+        sp = "-" if r.speedup is None else f"{r.speedup:.1f}x"
+        print(f"{r.case:46} {r.unit:>17} {fmt_time(r.core_s):>12} {fmt_time(r.core_per_unit):>10} "
+              f"{fmt_time(r.ref_per_unit):>10} {sp:>9}  {r.notes}")
+    info = {
+        "machine": platform.machine(), "processor": platform.processor(),
+        "cpus": os.cpu_count(), "python": sys.version.split()[0], "numpy": np.__version__,
+        "build": core.build_info(), "quick": args.quick,
+        "total_s": time.perf_counter() - t0,
+    }
+    print(f"\n{info['cpus']} CPUs, {info['machine']}, Python {info['python']}, NumPy {info['numpy']}, "
+          f"Eigen {info['build']['eigen_version']} ({info['build']['eigen_source']}); "
+          f"{info['total_s']:.1f} s")
+    if args.json:
+        rows = []
+        for r in results:
+            d = asdict(r)
+            d.update(core_per_unit=r.core_per_unit, ref_per_unit=r.ref_per_unit, speedup=r.speedup)
+            rows.append(d)
+        with open(args.json, "w", encoding="utf-8") as fh:
+            json.dump({"info": info, "results": rows}, fh, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

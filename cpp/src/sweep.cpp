@@ -1,0 +1,147 @@
+#include "beamequip/sweep.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "beamequip/modal.hpp"
+#include "beamequip/newmark.hpp"
+#include "beamequip/propagator.hpp"
+#include "beamequip/validate.hpp"
+
+namespace beamequip {
+
+namespace {
+
+enum class Method { spectrum, exact, newmark };
+
+Method parse_method(const std::string& s) {
+    if (s == "spectrum") return Method::spectrum;
+    if (s == "exact") return Method::exact;
+    if (s == "newmark") return Method::newmark;
+    throw std::invalid_argument("methods must contain only 'spectrum', 'exact', 'newmark', got '" +
+                                s + "'");
+}
+
+void require_list(const char* name, const std::vector<double>& v) {
+    if (v.empty()) fail(name, "a non-empty list", "an empty list");
+}
+
+}  // namespace
+
+std::size_t sweep_size(const SweepGrid& g) {
+    return g.mass_ratio.size() * g.detuning.size() * g.position.size() * g.damping_ratio.size();
+}
+
+// Defined in peak.cpp: the spectrum estimate of one item (formula returned through `formula`).
+double spectrum_peak_of_item(const System& system, const ImpactLoad& load, int item,
+                             double tuning_threshold, const std::string& spectrum,
+                             std::string& formula);
+
+SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& grid,
+                  const SweepOptions& o) {
+    require_list("mass_ratio", grid.mass_ratio);
+    require_list("detuning", grid.detuning);
+    require_list("position", grid.position);
+    require_list("damping_ratio", grid.damping_ratio);
+    if (o.item < 0 || o.item >= base.n_equipment()) {
+        fail("item", "in [0, " + std::to_string(base.n_equipment()) + ")",
+             static_cast<double>(o.item));
+    }
+    if (o.mode < 1) fail("mode", ">= 1", static_cast<double>(o.mode));
+    if (o.methods.empty()) fail("methods", "a non-empty list", "an empty list");
+    std::vector<Method> methods;
+    for (const auto& s : o.methods) methods.push_back(parse_method(s));
+    require_positive("dt", o.dt);
+    require_non_negative("t_end", o.t_end);
+    require_in_beam("load.x", load.x(), base.beam().L());
+    // Every configuration's item must be constructible: check the whole grid up front so a
+    // bad value is reported before threads start.
+    for (double g : grid.mass_ratio) require_positive("mass_ratio", g);
+    for (double a : grid.detuning) {
+        require_finite("detuning", a);
+        if (std::abs(a) >= 2.0) fail("detuning", "in (-2, 2)", a);
+    }
+    for (double x : grid.position) (void)Equipment::tuned(base.beam(), o.mode, 0.01, x);
+    for (double xi : grid.damping_ratio) require_non_negative("damping_ratio", xi);
+
+    const std::size_t n = sweep_size(grid);
+    SweepResult out;
+    out.methods = o.methods;
+    out.peaks = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n),
+                                      static_cast<Eigen::Index>(methods.size()));
+    out.formula.assign(n, "");
+    out.shape = {static_cast<Eigen::Index>(grid.mass_ratio.size()),
+                 static_cast<Eigen::Index>(grid.detuning.size()),
+                 static_cast<Eigen::Index>(grid.position.size()),
+                 static_cast<Eigen::Index>(grid.damping_ratio.size())};
+
+    const std::size_t nA = grid.detuning.size(), nX = grid.position.size(),
+                      nZ = grid.damping_ratio.size();
+    auto evaluate = [&](std::size_t c) {
+        const std::size_t iz = c % nZ, ix = (c / nZ) % nX, ia = (c / (nZ * nX)) % nA,
+                          ig = c / (nZ * nX * nA);
+        std::vector<Equipment> items = base.equipment();
+        items[o.item] = Equipment::tuned(base.beam(), o.mode, grid.mass_ratio[ig],
+                                         grid.position[ix], grid.detuning[ia],
+                                         grid.damping_ratio[iz]);
+        const System s(base.beam(), std::move(items), base.n_modes(), base.beam_damping_ratio());
+        double t_end = o.t_end;
+        for (std::size_t j = 0; j < methods.size(); ++j) {
+            double peak = 0.0;
+            switch (methods[j]) {
+                case Method::spectrum:
+                    peak = spectrum_peak_of_item(s, load, o.item, o.tuning_threshold, o.spectrum,
+                                                 out.formula[c]);
+                    break;
+                case Method::exact:
+                    if (t_end == 0.0) t_end = default_t_end(s, load);
+                    peak = exact_peak(s, load, o.dt, std::max(t_end, o.dt))[o.item];
+                    break;
+                case Method::newmark: {
+                    if (t_end == 0.0) t_end = default_t_end(s, load);
+                    NewmarkOptions no;
+                    no.dt = o.dt;
+                    no.t_end = std::max(t_end, o.dt);
+                    peak = newmark_peak(s, load, no)[o.item];
+                    break;
+                }
+            }
+            out.peaks(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(j)) = peak;
+        }
+        if (o.progress) o.progress->fetch_add(1, std::memory_order_relaxed);
+    };
+
+    unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads)
+                                     : std::max(1u, std::thread::hardware_concurrency());
+    threads = static_cast<unsigned>(std::min<std::size_t>(threads, n));
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    auto worker = [&] {
+        for (;;) {
+            const std::size_t c = next.fetch_add(1, std::memory_order_relaxed);
+            if (c >= n) return;
+            try {
+                evaluate(c);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(error_mutex);
+                if (!error) error = std::current_exception();
+                next.store(n);  // stop handing out work
+                return;
+            }
+        }
+    };
+    if (threads <= 1) {
+        worker();
+    } else {
+        std::vector<std::thread> pool;
+        for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
+        for (auto& t : pool) t.join();
+    }
+    if (error) std::rethrow_exception(error);
+    return out;
+}
+
+}  // namespace beamequip
