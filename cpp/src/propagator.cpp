@@ -158,8 +158,11 @@ void ExactPropagator::prepare(double h, StepCache& c) const {
 void ExactPropagator::advance_piece(double h, double p0, double p1, bool whole_step) {
     // Whole steps of the usual length reuse their exponentials; the pieces of a step that a
     // load knot splits are rare and get their own.
+    // On a grid t_k = k dt the differences t_{k+1} - t_k wander from dt by ~k eps dt; reusing
+    // the cached step within 1e-9 relative keeps the state at the sum of the cached steps,
+    // which stays within ~k eps dt of t_k, i.e. round-off of the grid itself.
     StepCache& c = whole_step ? m_cache : m_piece;
-    if (!(std::abs(h - c.h) <= 1e-12 * c.h)) prepare(h, c);
+    if (!(std::abs(h - c.h) <= 1e-9 * c.h)) prepare(h, c);
     if (m_modal) {
         m_q = c.e.cwiseProduct(m_q) + m_b.cwiseProduct(p0 * c.psi0 + (p1 - p0) * c.psi1);
     } else {
