@@ -53,6 +53,26 @@ void BM_NewmarkPeak(benchmark::State& st) {
 }
 BENCHMARK(BM_NewmarkPeak)->Args({1, 20})->Args({10, 50})->Unit(benchmark::kMillisecond);
 
+// The floating-point work of one Newmark step on N = 21, counted as in issue 5: two dense
+// matrix-vector products and two triangular solves, nothing else.
+void BM_NewmarkStepFloor(benchmark::State& st) {
+    const System s = make_system(1, 20);
+    const int N = s.n_dof();
+    Eigen::MatrixXd keff = s.K() + 2e4 * s.C();
+    keff.diagonal() += s.mass_diagonal() * 4e8;
+    const Eigen::LLT<Eigen::MatrixXd> llt(keff);
+    Eigen::VectorXd x = Eigen::VectorXd::Ones(N), y(N), z(N);
+    for (auto _ : st) {
+        y.noalias() = s.C() * x;
+        z.noalias() = s.K() * y;
+        llt.matrixL().solveInPlace(z);
+        llt.matrixU().solveInPlace(z);
+        x = z * 1e-9;
+        benchmark::DoNotOptimize(x.data());
+    }
+}
+BENCHMARK(BM_NewmarkStepFloor);
+
 void BM_ExactPeak(benchmark::State& st) {
     const int m = static_cast<int>(st.range(0)), n = static_cast<int>(st.range(1));
     const System s = make_system(m, n);

@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 add_executable(beamequip_tests
   test_model.cpp
-  test_newmark.cpp)
+  test_newmark.cpp
+  test_no_alloc.cpp)
 target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(beamequip_tests PRIVATE -Wall -Wextra -Wpedantic)
