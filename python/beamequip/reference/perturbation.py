@@ -1,0 +1,525 @@
+r"""First-order matrix-perturbation modal properties (§2.1, §3.1), NumPy twin.
+
+The combined system's modes are built from the subsystems' modes alone
+(``docs/derivation-modal.md`` has the derivation and every correction to the
+OCR text). In the transformed space :math:`\psi = \bar T\psi'`,
+:math:`\bar T = \mathrm{diag}(m_r^{-1/2}, I)` (Eq. 1.8), the eigenproblem is
+:math:`\lambda\psi' = \bar E\psi'` (Eq. 1.9) with
+
+* :math:`H = \mathrm{diag}(\omega_r^2, \Omega_i^2)` (Eq. 1.11),
+* :math:`W_{r,m+i} = W_{m+i,r} = -\omega_r^2 g_{ri}` (Eq. 1.12), first order,
+  :math:`g_{ri} = \sqrt{m_r}\,\varphi_i(x_r)` (signed, :math:`g_{ri}^2 = \gamma_{ri}`),
+* :math:`V_{m+i,m+j} = \sum_r \omega_r^2 g_{ri} g_{rj}`, second order (dropped
+  by the paper's first-order theory; used here only to split what first order
+  leaves degenerate).
+
+The unperturbed states (items and beam modes) are grouped into *clusters*:
+
+(a) item r and beam mode i are tuned when
+    :math:`|\alpha_{ri}| \le \min(\tau|g_{ri}|, \alpha_{max})`
+    (``tuning_threshold`` τ; :data:`ALPHA_MAX`);
+(b) two items are tuned to each other when their gap is within 2τ times their
+    second-order (van Vleck) coupling through the beam modes;
+(c) a guard applies (a) between a solved cluster mode and every outside state
+    and merges what it finds (a near-resonance no pairwise rule can see).
+
+Each cluster's first-order block -- H with the item-mode couplings
+:math:`-\omega_r\Omega_{ri}g_{ri}`, :math:`\Omega_{ri} = (\omega_r+\Omega_i)/2`, which equal
+W's to first order and follow the exact reduction of Eq. 1.7 more closely --
+is solved exactly (the subspace method; for one item and one mode it is the
+2×2 block behind Eqs. 3.1.3–3.1.8); block
+eigenvalues that first order leaves degenerate on the scale of the
+second-order coupling (within 2τ of it) are split by the second-order
+operator, as degenerate perturbation theory prescribes. A single state is the
+non-degenerate case, Eqs. 2.1.1–2.1.5. Every mode then gets its first-order
+components on the states outside its cluster.
+
+The numerical core :func:`_perturbation_core` takes plain arrays so that it
+ports to C++ line by line.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from . import _validate as _v
+from .results import ModalResult
+
+__all__ = [
+    "DEFAULT_TUNING_THRESHOLD",
+    "ALPHA_MAX",
+    "TunedPair",
+    "Cluster",
+    "PerturbationResult",
+    "tuned_pair",
+    "perturbation_modes",
+]
+
+DEFAULT_TUNING_THRESHOLD: float = 3.0
+r"""Default :math:`\tau`: item and mode are tuned when :math:`|\alpha| \le 3\gamma^{1/2}`.
+
+At the switch the detuned formulas miss the pair's own level shift, a relative
+frequency error of about :math:`\gamma^{1/2}/(4\tau)`; keeping it within the
+paper's "about 3%" for every γ <= 0.1 needs τ >= 2.64. The switch's
+mode-shape error is about :math:`1/(64\tau^6)` = 2e-5 at τ = 3, below the
+tuned pair's own first-order shape error (≈ 0.08 γ) for γ >~ 3e-4. At the
+boundary ζ = (τ² + 1)^{1/2} − τ = 0.16. ``docs/derivation-modal.md`` ("Tuning
+detection") has the α-sweep behind these numbers
+(:func:`beamequip.reference._tables.threshold_sweep`).
+"""
+
+ALPHA_MAX: float = 6.0 - 4.0 * math.sqrt(2.0)
+r"""Largest |α| ever treated as tuned: 6 − 4√2 = 0.343, i.e. ω/Ω_l within (1/√2, √2).
+
+Beyond it a first-order block is no better than the detuned formulas for the
+pair's own second-order terms (for the H + W block the crossover is exactly
+here; for the block used, 2 − √2 = 0.586), and clusters that take in far,
+strongly coupled modes lose accuracy fast (the α-sweep in
+docs/derivation-modal.md, §4: at γ = 0.1, tuned to mode 3 at L/4, the
+largest frequency error over |α| <= 0.4 is 16% with this cap, 43% with 0.586).
+"""
+
+# |sin(i pi x / L)| at or below this counts as a node: no coupling (the same
+# rule as Equipment.tuned in docs/api.md).
+_NODE_TOL = 1e-8
+
+
+@dataclass(frozen=True)
+class TunedPair:
+    r"""An (equipment item, beam mode) pair treated as tuned (§3.1).
+
+    Attributes
+    ----------
+    item : int
+        Equipment index k (0-based).
+    mode : int
+        Beam mode number l (1-based).
+    Omega : float
+        Average frequency :math:`\Omega = (\omega_k + \Omega_l)/2` [rad/s].
+    alpha : float
+        Detuning :math:`\alpha = (\omega_k - \Omega_l)/\Omega`.
+    gamma : float
+        Effective mass ratio :math:`\gamma_{kl} = g_{kl}^2 = (2 m_k/\rho A L)\sin^2(l\pi x_k/L)`.
+    zeta : float
+        :math:`\zeta = [(\alpha^2 + \gamma)^{1/2} - \alpha]/g_{kl}` (Eq. 3.1.9 with the
+        signed :math:`g_{kl}` in place of :math:`\gamma^{1/2}`; its sign is that of
+        :math:`\varphi_l(x_k)`). To first order the pair's modes are
+        :math:`(1, -\zeta)` (upper) and :math:`(\zeta, 1)` (lower) in
+        (:math:`\sqrt{m_k}u_k`, :math:`U_l`).
+    """
+
+    item: int
+    mode: int
+    Omega: float
+    alpha: float
+    gamma: float
+    zeta: float
+
+
+@dataclass(frozen=True)
+class Cluster:
+    """A group of unperturbed states solved together (more than one state).
+
+    Attributes
+    ----------
+    items : tuple of int
+        Equipment indices (0-based), ascending.
+    modes : tuple of int
+        Beam mode numbers (1-based), ascending.
+    """
+
+    items: tuple[int, ...]
+    modes: tuple[int, ...]
+
+
+class PerturbationResult(ModalResult):
+    """A :class:`ModalResult` of the perturbation method, with its clusters.
+
+    ``clusters`` lists every group of more than one unperturbed state that was
+    solved as one block (tuned pairs, an item with several modes, several
+    items on one mode, items tuned to each other).
+    """
+
+    __slots__ = ("_clusters",)
+
+    def __init__(
+        self,
+        frequencies: Any,
+        shapes: Any,
+        method: str,
+        tuned_pairs: Sequence[TunedPair] = (),
+        clusters: Sequence[Cluster] = (),
+    ) -> None:
+        super().__init__(frequencies, shapes, method, tuned_pairs)
+        self._clusters = list(clusters)
+
+    @property
+    def clusters(self) -> list[Cluster]:
+        """The clusters of more than one state (a copy of the list)."""
+        return list(self._clusters)
+
+
+def tuned_pair(item: int, mode: int, omega: float, Omega_l: float, g: float) -> TunedPair:
+    r"""The §3.1 parameters of item ``item`` (ω, signed g) against beam mode ``mode`` (Ω_l).
+
+    :math:`\Omega = (\omega + \Omega_l)/2`, :math:`\alpha = (\omega - \Omega_l)/\Omega`,
+    :math:`\gamma = g^2`, ζ of Eq. 3.1.9 (signed, see :class:`TunedPair`).
+
+    Raises
+    ------
+    ValueError
+        If g = 0 (the item sits at a node of the mode: γ = 0 and ζ is undefined)
+        or a value is not finite / not positive.
+    """
+    w = _v.positive("omega", omega)
+    wl = _v.positive("Omega_l", Omega_l)
+    gg = _v.finite("g", g)
+    if gg == 0.0:
+        raise ValueError(
+            f"g must be nonzero (equipment[{item}] at a node of beam mode {mode} "
+            f"has gamma = 0 and zeta undefined), got {_v.fmt(gg)}"
+        )
+    Om = 0.5 * (w + wl)
+    alpha = (w - wl) / Om
+    gamma = gg * gg
+    zeta = (math.sqrt(alpha * alpha + gamma) - alpha) / gg  # Eq. 3.1.9
+    return TunedPair(int(item), int(mode), Om, alpha, gamma, zeta)
+
+
+# --------------------------------------------------------------------------- core
+def _find(parent: list[int], a: int) -> int:
+    while parent[a] != a:
+        parent[a] = parent[parent[a]]
+        a = parent[a]
+    return a
+
+
+def _union(parent: list[int], a: int, b: int) -> None:
+    ra, rb = _find(parent, a), _find(parent, b)
+    if ra != rb:
+        parent[max(ra, rb)] = min(ra, rb)
+
+
+def _vv(wa: float, wb: float, da: float, db: float) -> float:
+    """van Vleck second-order term wa*wb*(1/da + 1/db)/2.
+
+    0 when a numerator is 0 (no coupling), and when a gap is exactly 0: that
+    outside state is resonant with the cluster, and the merge guard of
+    _perturbation_core takes it into the cluster before the result is used.
+    """
+    if wa == 0.0 or wb == 0.0 or da == 0.0 or db == 0.0:
+        return 0.0
+    return 0.5 * wa * wb * (1.0 / da + 1.0 / db)
+
+
+def _perturbation_core(
+    masses: np.ndarray,
+    omegas: np.ndarray,
+    Omegas: np.ndarray,
+    g: np.ndarray,
+    tuning_threshold: float,
+) -> tuple[np.ndarray, np.ndarray, list[TunedPair], list[Cluster]]:
+    r"""First-order perturbation modes from plain arrays (§2.1, §3.1 + clusters).
+
+    Parameters
+    ----------
+    masses : (m,) item masses :math:`m_r` (> 0).
+    omegas : (m,) fixed-base item frequencies :math:`\omega_r` [rad/s] (> 0).
+    Omegas : (n,) beam frequencies :math:`\Omega_i` [rad/s] (> 0, ascending).
+    g : (m, n) signed :math:`g_{ri} = \sqrt{m_r}\varphi_i(x_r)`; exact zeros mean
+        no coupling (nodes).
+    tuning_threshold : τ > 0.
+
+    Returns
+    -------
+    frequencies (N,) ascending, shapes (N, N) in Y = (u, U) (column j is mode j,
+    :math:`\Phi^T\bar M\Phi = I + O(\gamma)`, largest :math:`|\bar M^{1/2}\varphi|`
+    entry positive), tuned pairs, clusters (> 1 state).
+    """
+    m, n = omegas.size, Omegas.size
+    N = m + n
+    tau = float(tuning_threshold)
+    lam0 = np.concatenate([omegas * omegas, Omegas * Omegas])  # Eqs. 2.1.1-2.1.2
+    # W of Eq. 1.12: W[r, m+i] = W[m+i, r] = -omega_r^2 g_ri
+    W = np.zeros((N, N))
+    W[:m, m:] = -(omegas * omegas)[:, None] * g
+    W[m:, :m] = W[:m, m:].T
+    # V: second order, beam block of E (Eq. 1.9): sum_r omega_r^2 g_ri g_rj
+    V = np.zeros((N, N))
+    V[m:, m:] = (g * (omegas * omegas)[:, None]).T @ g
+
+    parent = list(range(N))
+
+    # (a) item r tuned to beam mode i: |alpha_ri| <= tau |g_ri| (section 3.1)
+    pairs: list[TunedPair] = []
+    tuned = np.zeros((m, n), dtype=bool)
+    for r in range(m):
+        for i in range(n):
+            if g[r, i] == 0.0:
+                continue
+            Om = 0.5 * (omegas[r] + Omegas[i])
+            alpha = (omegas[r] - Omegas[i]) / Om
+            if abs(alpha) <= min(tau * abs(g[r, i]), ALPHA_MAX):
+                tuned[r, i] = True
+                pairs.append(tuned_pair(r, i + 1, omegas[r], Omegas[i], g[r, i]))
+                _union(parent, r, m + i)
+
+    # (b) items tuned to each other: their coupling is second order (through the
+    # beam modes tuned to neither); van Vleck form, gaps bounded away from 0 by (a)
+    for r in range(m):
+        for s in range(r + 1, m):
+            h = 0.0
+            for i in range(n):
+                if tuned[r, i] or tuned[s, i]:
+                    continue
+                h += _vv(W[r, m + i], W[m + i, s], lam0[r] - lam0[m + i], lam0[s] - lam0[m + i])
+            if h != 0.0 and abs(lam0[r] - lam0[s]) <= 2.0 * tau * abs(h):
+                _union(parent, r, s)
+
+    # Solve every cluster. An outside state that rule (a), applied to a cluster
+    # mode instead of an unperturbed state, finds tuned to it (a near-resonance
+    # the pairwise rules cannot see) is merged in, and all is solved again;
+    # clusters only grow, so this ends (at worst with one block of all states).
+    while True:
+        roots: dict[int, list[int]] = {}
+        for p in range(N):
+            roots.setdefault(_find(parent, p), []).append(p)
+        clusters = sorted(roots.values())
+        lam = np.zeros(N)
+        Psi = np.zeros((N, N))  # transformed space psi', column per mode
+        merged = False
+        col = 0
+        for P in clusters:
+            Pa = np.array(P)
+            inP = np.zeros(N, dtype=bool)
+            inP[Pa] = True
+            Q = np.flatnonzero(~inP)
+            mu, C = _solve_cluster(Pa, Q, lam0, W, V, tau, m, g)
+            for a in range(Pa.size):
+                num = W[np.ix_(Q, Pa)] @ C[:, a]  # first-order numerators
+                den = mu[a] - lam0[Q]
+                # guard: rule (a) between an outside state q and this cluster mode,
+                # |alpha_qa| <= tau g_qa, g_qa = |num| / (item's eigenvalue): lam_q if
+                # q is an item, mu_a if q is a beam mode. For a single state it is
+                # rule (a) itself, so it only ever adds states to real clusters.
+                sq, sm = np.sqrt(lam0[Q]), math.sqrt(mu[a])
+                lam_item = np.where(Q < m, lam0[Q], mu[a])
+                aq = np.abs(sq - sm) / (0.5 * (sq + sm))
+                big = (aq <= tau * np.abs(num) / lam_item) & (aq <= ALPHA_MAX)
+                big &= num != 0.0
+                if np.any(big):
+                    for q in Q[big]:
+                        _union(parent, int(Pa[0]), int(q))
+                    merged = True
+                psi = np.zeros(N)
+                psi[Pa] = C[:, a]
+                # den = 0 with num != 0 is a resonance the guard has just merged
+                ok = (num != 0.0) & (den != 0.0)
+                psi[Q[ok]] = num[ok] / den[ok]
+                lam[col] = mu[a]
+                Psi[:, col] = psi
+                col += 1
+        if not merged:
+            break
+
+    order = np.argsort(lam, kind="stable")
+    lam = lam[order]
+    Psi = Psi[:, order]
+    # sign convention of ModalResult: largest |M^{1/2} phi| = |psi'| entry positive
+    absP = np.abs(Psi)
+    big = absP.max(axis=0)
+    pick = np.argmax(absP >= big * (1.0 - 1e-12), axis=0)
+    signs = np.where(Psi[pick, np.arange(N)] < 0.0, -1.0, 1.0)
+    Psi = Psi * signs[None, :]
+    Tdiag = np.concatenate([1.0 / np.sqrt(masses), np.ones(n)])  # Eq. 1.8
+    shapes = Tdiag[:, None] * Psi
+    freqs = np.sqrt(lam)
+
+    out_clusters = [
+        Cluster(tuple(p for p in P if p < m), tuple(p - m + 1 for p in P if p >= m))
+        for P in clusters
+        if len(P) > 1
+    ]
+    pairs.sort(key=lambda t: (t.item, t.mode))
+    return freqs, shapes, pairs, out_clusters
+
+
+def _solve_cluster(
+    Pa: np.ndarray,
+    Q: np.ndarray,
+    lam0: np.ndarray,
+    W: np.ndarray,
+    V: np.ndarray,
+    tau: float,
+    m: int,
+    g: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    r"""Eigenpairs of one cluster: its first-order block, split at second order where needed.
+
+    Returns the eigenvalues mu (k,) and unit eigenvectors C (k, k) in the
+    cluster's states. A single state gives (lam0_p, [1]) (Eqs. 2.1.1-2.1.2).
+    Block eigenvalues that first order leaves degenerate on the scale of the
+    second-order coupling S (|mu_a - mu_b| <= 2 tau |S_ab|) are grouped and
+    the group is re-diagonalized with diag(mu) + S (textbook degenerate
+    perturbation theory at the next order).
+    """
+    k = Pa.size
+    if k == 1:
+        return np.array([lam0[Pa[0]]]), np.ones((1, 1))
+    # First-order block: H_P plus the item-beam couplings -omega_r Omega_ri g_ri,
+    # Omega_ri = (omega_r + Omega_i)/2 (the pair's Omega of section 3.1). The exact
+    # reduction of Eq. 1.7 couples with omega_r lambda^{1/2} g_ri and has no
+    # O(gamma) diagonal term; W's -omega_r^2 g_ri is the same to first order
+    # (docs/derivation-modal.md, section 3).
+    sq = np.sqrt(lam0[Pa])
+    B = np.diag(lam0[Pa])
+    for a in range(k):
+        for b in range(k):
+            if Pa[a] < m <= Pa[b] or Pa[b] < m <= Pa[a]:
+                w_item = sq[a] if Pa[a] < m else sq[b]
+                B[a, b] = W[Pa[a], Pa[b]] * 0.5 * (sq[a] + sq[b]) / w_item
+    mu, C = np.linalg.eigh(B)
+    _check_positive(mu, Pa, m, g)
+    # second-order operator between block eigenvectors (van Vleck form)
+    WQ = W[np.ix_(Q, Pa)] @ C  # (|Q|, k): coupling of outside state q to vector a
+    S = C.T @ V[np.ix_(Pa, Pa)] @ C
+    for a in range(k):
+        for b in range(k):
+            for qi in range(Q.size):
+                S[a, b] += _vv(WQ[qi, a], WQ[qi, b], mu[a] - lam0[Q[qi]], mu[b] - lam0[Q[qi]])
+    S = 0.5 * (S + S.T)
+    parent = list(range(k))
+    for a in range(k):
+        for b in range(a + 1, k):
+            if S[a, b] != 0.0 and abs(mu[a] - mu[b]) <= 2.0 * tau * abs(S[a, b]):
+                _union(parent, a, b)
+    groups: dict[int, list[int]] = {}
+    for a in range(k):
+        groups.setdefault(_find(parent, a), []).append(a)
+    for G in groups.values():
+        if len(G) < 2:
+            continue
+        Ga = np.array(G)
+        nu, R = np.linalg.eigh(np.diag(mu[Ga]) + S[np.ix_(Ga, Ga)])
+        C[:, Ga] = C[:, Ga] @ R
+        mu[Ga] = nu
+    _check_positive(mu, Pa, m, g)
+    return mu, C
+
+
+def _check_positive(mu: np.ndarray, Pa: np.ndarray, m: int, g: np.ndarray) -> None:
+    """A cluster eigenvalue <= 0: the coupling is too large for the method.
+
+    The first-order block drops the O(gamma) terms that keep E (Eq. 1.9)
+    positive definite; a pair's block [[w^2, -w Om g], [-w Om g, W_l^2]]
+    stays positive definite only while Om^2 g^2 < W_l^2 (tuned: gamma < 1).
+    """
+    if np.all(mu > 0.0):
+        return
+    items = [int(p) for p in Pa if p < m]
+    modes = [int(p) - m + 1 for p in Pa if p >= m]
+    gam = max((float(g[r, i - 1]) ** 2 for r in items for i in modes), default=0.0)
+    raise ValueError(
+        f"gamma must be small for method='perturbation' (the first-order block of "
+        f"equipment {items} and beam modes {modes} has the eigenvalue "
+        f"{_v.fmt(float(mu.min()))} <= 0; use method='exact'), got {_v.fmt(gam)}"
+    )
+
+
+# --------------------------------------------------------------------------- facade
+def _coupling(system: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """masses, omegas, Omegas and the signed g (nodes set to exactly 0) of a System."""
+    beam = system.beam
+    items = list(system.equipment)
+    n = int(system.n_modes)
+    m = len(items)
+    masses = np.array([e.mass for e in items], dtype=np.float64)
+    omegas = np.array([math.sqrt(e.stiffness / e.mass) for e in items], dtype=np.float64)
+    Omegas = np.asarray(beam.frequencies(n), dtype=np.float64)
+    amp = math.sqrt(2.0 / (beam.rhoA * beam.L))
+    g = np.zeros((m, n))
+    for r, e in enumerate(items):
+        for i in range(1, n + 1):
+            phi = float(beam.mode_shape(i, e.x))
+            if abs(phi) <= _NODE_TOL * amp:  # |sin(i pi x/L)| <= 1e-8: a node
+                continue
+            g[r, i - 1] = math.sqrt(e.mass) * phi
+    return masses, omegas, Omegas, g
+
+
+def _check_truncation(system: Any, omegas: np.ndarray, tau: float) -> None:
+    """Raise if an item is tuned (rule (a)) to a beam mode above n_modes.
+
+    Such an item is not coupled to that mode in the truncated model, so the
+    tuned splitting is lost without a warning; the remedy is a larger n_modes.
+    """
+    beam = system.beam
+    n = int(system.n_modes)
+    items = list(system.equipment)
+    if not items:
+        return
+    W1 = float(beam.frequencies(1)[0])
+    amp = math.sqrt(2.0 / (beam.rhoA * beam.L))
+    for r, e in enumerate(items):
+        # Omega_i = i^2 Omega_1: the modes nearest to omega_r are around sqrt(omega_r/Omega_1)
+        c = math.sqrt(omegas[r] / W1)
+        found: list[tuple[int, float, float]] = []
+        for i in range(max(n + 1, int(math.floor(c)) - 1), int(math.ceil(c)) + 2):
+            phi = float(beam.mode_shape(i, e.x))
+            if abs(phi) <= _NODE_TOL * amp:
+                continue
+            Wi = W1 * i * i
+            alpha = (omegas[r] - Wi) / (0.5 * (omegas[r] + Wi))
+            gri = math.sqrt(e.mass) * phi
+            if abs(alpha) <= min(tau * abs(gri), ALPHA_MAX):  # rule (a) of the core
+                found.append((i, alpha, gri * gri))
+        if found:
+            i, alpha, gam = min(found, key=lambda t: abs(t[1]))
+            need = max(t[0] for t in found)
+            raise ValueError(
+                f"n_modes must be >= {need} to include beam mode(s) "
+                f"{[t[0] for t in found]}, to which equipment[{r}] is tuned "
+                f"(mode {i}: alpha = {_v.fmt(alpha)}, gamma = {_v.fmt(gam)}), got {n}"
+            )
+
+
+def perturbation_modes(
+    system: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD
+) -> PerturbationResult:
+    r"""Modes of ``system`` by first-order matrix perturbation (§2.1, §3.1, clusters).
+
+    Parameters
+    ----------
+    system : System
+        Only ``beam`` (``rhoA``, ``L``, ``frequencies``, ``mode_shape``),
+        ``equipment`` (``mass``, ``stiffness``, ``x``) and ``n_modes`` are read.
+    tuning_threshold : float, optional
+        :math:`\tau` > 0: item r and beam mode i are tuned when
+        :math:`|\alpha_{ri}| \le \tau\gamma_{ri}^{1/2}`; default
+        :data:`DEFAULT_TUNING_THRESHOLD` (= 3).
+
+    Returns
+    -------
+    PerturbationResult
+        ``frequencies`` ascending [rad/s]; ``shapes`` (N, N) in Y = (u, U),
+        mass-normalized to first order (:math:`\Phi^T\bar M\Phi = I + O(\gamma)`);
+        ``method`` = "perturbation"; ``tuned_pairs`` (:class:`TunedPair`, by
+        item then mode); ``clusters`` (:class:`Cluster`, every block of more
+        than one state).
+
+    Raises
+    ------
+    ValueError
+        ``tuning_threshold`` not positive and finite; an item tuned to a beam
+        mode above ``n_modes`` ("n_modes must be >= l ..."); a coupling so
+        large that a block eigenvalue is not positive.
+    """
+    tau = _v.positive("tuning_threshold", tuning_threshold)
+    masses, omegas, Omegas, g = _coupling(system)
+    _check_truncation(system, omegas, tau)
+    freqs, shapes, pairs, clusters = _perturbation_core(masses, omegas, Omegas, g, tau)
+    return PerturbationResult(freqs, shapes, "perturbation", pairs, clusters)
