@@ -29,6 +29,9 @@ add_library(beamequip_core STATIC
   cpp/src/newmark.cpp
   cpp/src/propagator.cpp
   cpp/src/spectrum.cpp
+  cpp/src/perturbation.cpp
+  cpp/src/green.cpp
+  cpp/src/peak.cpp
   cpp/src/build_info.cpp)
 add_library(beamequip::core ALIAS beamequip_core)
 set_target_properties(beamequip_core PROPERTIES
@@ -62,7 +65,8 @@ if(BEAMEQUIP_BUILD_PYTHON)
     python/bindings/bind_load.cpp
     python/bindings/bind_system.cpp
     python/bindings/bind_results.cpp
-    python/bindings/bind_spectrum.cpp)
+    python/bindings/bind_spectrum.cpp
+    python/bindings/bind_response.cpp)
   target_link_libraries(_core PRIVATE beamequip::core)
   install(TARGETS _core LIBRARY DESTINATION beamequip)
 endif()

@@ -15,12 +15,16 @@ from typing import Any
 
 from ._core import (
     Beam,
+    Cluster,
     Equipment,
     ImpactLoad,
     ModalResult,
+    PeakEstimate,
+    ResponseSpectrum,
     System,
     TimeHistory,
     TunedPair,
+    response_spectrum,
 )
 from ._core import build_info as _build_info
 
@@ -28,13 +32,17 @@ __version__ = "0.1.0"
 
 __all__ = [
     "Beam",
+    "Cluster",
     "Equipment",
     "ImpactLoad",
     "ModalResult",
+    "PeakEstimate",
+    "ResponseSpectrum",
     "System",
     "TimeHistory",
     "TunedPair",
     "build_info",
+    "response_spectrum",
 ]
 
 

@@ -13,8 +13,11 @@ linear in it, so the default is 1 lb.
 
 from __future__ import annotations
 
+import math
 from types import ModuleType
 from typing import Any
+
+import numpy as np
 
 EI: float = 1.728e10
 """Bending stiffness [lb·in²] (§5.2)."""
@@ -107,4 +110,163 @@ def example_rows(dt: float = 1e-4, n_frequencies: int = 3) -> list[dict[str, Any
                 "newmark_peak": float(s.peak_response(p, method="newmark", dt=dt)[0]),
             }
         )
+    return rows
+
+
+# --------------------------------------------------------------------------- §5.1 tables
+def table1(impl: ModuleType | None = None, **kw: Any) -> list[dict[str, Any]]:
+    """Table 1 regenerated: one item tuned to beam mode 1, at L/4 and at L/2, γ = 0.001, 0.01, 0.1.
+
+    Each row: ``position`` [in], ``x_over_L``, ``gamma``, ``mode`` (combined mode j),
+    ``tuned``, ``exact_frequency`` and ``perturbation_frequency`` [rad/s],
+    ``relative_error``, ``shape_error`` (e_jᵀ M̄ e_j, e_j = exact − perturbation shape, both
+    mass-normalized, signs aligned), and the paper's own formulas for comparison
+    (``paper_frequency``, ``paper_relative_error``, ``paper_shape_error``).
+    Keywords go to :func:`beamequip.reference._tables.table` (``n_modes``, ``n_show``,
+    ``tuning_threshold``, ``positions``, ``mass_ratios``).
+    """
+    from .reference import _tables
+
+    return _tables.table(1, impl=_impl(impl), **kw)
+
+
+def table2(impl: ModuleType | None = None, **kw: Any) -> list[dict[str, Any]]:
+    """Table 2 regenerated: as :func:`table1` with the item tuned to beam mode 3."""
+    from .reference import _tables
+
+    return _tables.table(3, impl=_impl(impl), **kw)
+
+
+def fig2_data(**kw: Any) -> dict[str, Any]:
+    """Figs. 2a–2b: ρ/θ (Eqs. 3.2.12–3.2.13, corrected) over α for several ξ and γ.
+
+    Returns ``alpha``, ``xi``, ``gamma``, ``rho_over_theta`` (nγ, nξ, nα), ``max_over_alpha``
+    and ``argmax_alpha`` (nγ, nξ). The paper's claim ρ/θ < 0.04 at γ = ξ = 0.01 holds only for
+    |α| < 0.05 or |α| > 0.2: the maximum is 0.050 at |α| = 0.0995
+    (``docs/derivation-modal.md``).
+    """
+    from .reference import _tables
+
+    return _tables.fig2_data(**kw)
+
+
+def format_table(rows: list[dict[str, Any]], title: str) -> str:
+    """Plain-text rendering of :func:`table1` / :func:`table2` rows."""
+    lines = [title,
+             f"{'x/L':>5} {'gamma':>6} {'mode':>4} {'':1} {'exact [rad/s]':>13} "
+             f"{'perturbation':>13} {'rel. error':>11} {'e^T M e':>10}"]
+    for r in rows:
+        lines.append(
+            f"{r['x_over_L']:5.2f} {r['gamma']:6.3g} {r['mode']:4d} {'*' if r['tuned'] else ' ':1} "
+            f"{r['exact_frequency']:13.4f} {r['perturbation_frequency']:13.4f} "
+            f"{r['relative_error']:+11.3e} {r['shape_error']:10.2e}"
+        )
+    lines.append("(* = one of the two tuned modes)")
+    return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------- §5.2 figures
+def fig3_data(
+    gamma: float,
+    detuning: Any = None,
+    damping_ratio: float = DAMPING_RATIO,
+    dt: float = 1e-4,
+    threads: int | None = None,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """Fig. 3a–c: peak |u| of the item at L/4 against the detuning α, estimate and exact.
+
+    The item is tuned to mode 1 with mass ratio ``gamma``; the 0.05 s pulse of 1 lb acts at
+    3L/4. The estimate is ``peak_response(method="spectrum")`` (Eq. 4.1.1 when detuned,
+    Eq. 4.1.5 when tuned); the exact peak is the exact state-space solution sampled every
+    ``dt`` over ``System.default_t_end``.
+
+    Returns
+    -------
+    dict
+        ``alpha`` (n,), ``estimate`` and ``exact`` [in/lb] (n,), ``formula`` (n,),
+        ``relative_error`` = estimate/exact − 1, ``gamma``, ``damping_ratio``.
+    """
+    from .sweep import sweep
+
+    if detuning is None:
+        detuning = np.linspace(-0.3, 0.3, 61)
+    alphas = np.asarray(detuning, dtype=float)
+    res = sweep(system(mass_ratio=gamma, damping_ratio=damping_ratio), load(),
+                mass_ratio=gamma, detuning=alphas, damping_ratio=damping_ratio,
+                methods=("spectrum", "exact"), mode=1, dt=dt, threads=threads,
+                progress=progress)
+    est = res.peaks["spectrum"][0, :, 0, 0]
+    ex = res.peaks["exact"][0, :, 0, 0]
+    return {
+        "gamma": gamma,
+        "damping_ratio": damping_ratio,
+        "alpha": alphas,
+        "estimate": est,
+        "exact": ex,
+        "formula": res.formula[0, :, 0, 0],
+        "relative_error": est / ex - 1.0,
+    }
+
+
+def fig4_data(
+    gamma: float = 0.01,
+    damping_ratio: float = 0.05,
+    detuning: float = 0.0,
+    t_end: float = 2.0,
+    dt: float = 1e-4,
+) -> dict[str, Any]:
+    """Fig. 4: the damped beat u(t) of the tuned item (α = 0, ξ = 0.05, γ = 0.01).
+
+    Returns the closed-form history (§3.2, ``response(method="closed_form")``) beside the exact
+    one, and the beat period measured from the exact history (the mean spacing of the minima
+    of its envelope) next to the prediction 2π/(θΩ) with θ of Eq. 3.2.12 (the paper: about
+    0.5 s).
+    """
+    s = system(mass_ratio=gamma, detuning=detuning, damping_ratio=damping_ratio)
+    p = load()
+    t = np.arange(int(round(t_end / dt)) + 1) * dt
+    exact = s.response(p, t, method="exact").equipment_displacement[:, 0]
+    closed = s.response(p, t, method="closed_form").equipment_displacement[:, 0]
+    pair = s.modes(method="perturbation").tuned_pairs[0]
+    A = pair.gamma - damping_ratio**2 + pair.alpha**2
+    theta = math.sqrt(0.5 * (math.hypot(A, 2 * damping_ratio * pair.alpha) + A))
+    return {
+        "t": t,
+        "exact": exact,
+        "closed_form": closed,
+        "beat_period_measured": _beat_period(t, exact),
+        "beat_period_predicted": 2 * math.pi / (theta * pair.Omega),
+        "theta": theta,
+        "Omega": pair.Omega,
+    }
+
+
+def _beat_period(t: np.ndarray, u: np.ndarray) -> float:
+    """Mean spacing of the envelope minima of a beat (envelope: the peaks of |u| per half cycle)."""
+    a = np.abs(u)
+    k = np.flatnonzero((a[1:-1] > a[:-2]) & (a[1:-1] >= a[2:])) + 1  # peaks of |u|
+    env_t, env = t[k], a[k]
+    j = np.flatnonzero((env[1:-1] < env[:-2]) & (env[1:-1] <= env[2:])) + 1  # envelope minima
+    if j.size < 2:
+        return float("nan") if j.size == 0 else float(2 * env_t[j[0]])
+    return float(np.mean(np.diff(env_t[j])))
+
+
+def peak_table(
+    detunings: tuple[float, ...] = (-0.1, 0.0, 0.1),
+    mass_ratios: tuple[float, ...] = MASS_RATIOS,
+    dt: float = 1e-4,
+) -> list[dict[str, Any]]:
+    """Estimate against exact peak for a few (γ, α): the main job's summary of §5.2."""
+    rows = []
+    for gamma in mass_ratios:
+        for alpha in detunings:
+            s = system(mass_ratio=gamma, detuning=alpha)
+            p = load()
+            est = s.peak_estimate(p)[0]
+            exact = float(s.peak_response(p, method="exact", dt=dt)[0])
+            rows.append({"gamma": gamma, "alpha": alpha, "estimate": est.estimate,
+                         "formula": est.formula, "exact": exact,
+                         "relative_error": est.estimate / exact - 1.0})
     return rows

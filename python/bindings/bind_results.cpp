@@ -2,6 +2,7 @@
 #include "beamequip/modal.hpp"
 #include "bindings.hpp"
 
+using beamequip::Cluster;
 using beamequip::ModalResult;
 using beamequip::TimeHistory;
 using beamequip::TunedPair;
@@ -21,6 +22,35 @@ void bind_results(py::module_& m) {
                    ", gamma=" + fmt(p.gamma) + ", zeta=" + fmt(p.zeta) + ")";
         });
 
+    py::class_<Cluster>(m, "Cluster", R"doc(
+A group of unperturbed states solved as one block by the perturbation method (more than one
+state: a tuned pair, an item with several modes, several items on one mode, items tuned to
+each other).
+
+Attributes
+----------
+items : tuple of int
+    Equipment indices (0-based), ascending.
+modes : tuple of int
+    Beam mode numbers (1-based), ascending.
+)doc")
+        .def_property_readonly(
+            "items", [](const Cluster& c) { return py::tuple(py::cast(c.items)); },
+            "Equipment indices (0-based), ascending.")
+        .def_property_readonly(
+            "modes", [](const Cluster& c) { return py::tuple(py::cast(c.modes)); },
+            "Beam mode numbers (1-based), ascending.")
+        .def("__repr__", [](const Cluster& c) {
+            const auto tup = [](const std::vector<int>& v) {
+                std::string s = "(";
+                for (std::size_t j = 0; j < v.size(); ++j) {
+                    s += (j ? ", " : "") + std::to_string(v[j]);
+                }
+                return s + (v.size() == 1 ? ",)" : ")");
+            };
+            return "Cluster(items=" + tup(c.items) + ", modes=" + tup(c.modes) + ")";
+        });
+
     py::class_<ModalResult>(m, "ModalResult", R"doc(
 Modal properties of the combined system.
 
@@ -35,12 +65,17 @@ periods : ndarray (N,)
     2π/ω_j [s].
 method : str
 tuned_pairs : list of TunedPair
+    The (item, mode) pairs treated as tuned by 'perturbation', by item then mode; empty for
+    'exact'.
+clusters : list of Cluster
+    Every block of more than one state solved together by 'perturbation'; empty for 'exact'.
 )doc")
         .def_readonly("frequencies", &ModalResult::frequencies)
         .def_readonly("shapes", &ModalResult::shapes)
         .def_property_readonly("periods", &ModalResult::periods)
         .def_readonly("method", &ModalResult::method)
         .def_readonly("tuned_pairs", &ModalResult::tuned_pairs)
+        .def_readonly("clusters", &ModalResult::clusters)
         .def("__repr__", [](const ModalResult& r) {
             std::string s = "ModalResult(method='" + r.method + "', N=" +
                             std::to_string(r.frequencies.size()) + ", frequencies=[";

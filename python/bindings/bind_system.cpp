@@ -1,11 +1,20 @@
 #include <optional>
 
+#include "beamequip/green.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/newmark.hpp"
+#include "beamequip/peak.hpp"
 #include "beamequip/propagator.hpp"
 #include "beamequip/system.hpp"
 #include "beamequip/validate.hpp"
 #include "bindings.hpp"
+
+// Declared in beamequip/perturbation.hpp. That header is not included here while green.hpp
+// (included above) still defines its own kDefaultTuningThreshold: the two definitions would
+// collide in this file. Include perturbation.hpp instead once green.hpp does.
+namespace beamequip {
+ModalResult perturbation_modes(const System& system, double tuning_threshold);
+}
 
 using beamequip::ImpactLoad;
 using beamequip::NewmarkOptions;
@@ -70,21 +79,45 @@ supports, U_i the modal coordinate of beam mode i. A System never changes after 
              "P/p(t) = (0, ..., 0, φ_1(x_p), ..., φ_n(x_p)) of Eq. 1.6; x_p in [0, L].")
         .def(
             "modes",
-            [](const System& s, const std::string& method) {
+            [](const System& s, const std::string& method, double tuning_threshold) {
                 if (method == "exact") return beamequip::exact_modes(s);
-                bad_method(method, {"exact"});
+                if (method == "perturbation") {
+                    return beamequip::perturbation_modes(s, tuning_threshold);
+                }
+                bad_method(method, {"exact", "perturbation"});
             },
-            "method"_a = "exact", py::call_guard<py::gil_scoped_release>(), R"doc(
+            "method"_a = "exact", "tuning_threshold"_a = 3.0,
+            py::call_guard<py::gil_scoped_release>(), R"doc(
 Modal properties of the combined system.
 
 Parameters
 ----------
-method : {'exact'}
-    'exact': the generalized symmetric-definite eigenproblem K̄ψ = λM̄ψ (Eq. 1.7).
+method : {'exact', 'perturbation'}
+    'exact': the generalized symmetric-definite eigenproblem K̄ψ = λM̄ψ (Eq. 1.7), solved as
+    the standard problem for M̄^{-1/2} K̄ M̄^{-1/2}.
+    'perturbation': first-order matrix perturbation from the subsystems' modes, no eigen-solve
+    of the whole system. Detuned states: Eqs. 2.1.1–2.1.5 (zeroth-order frequencies, first-order
+    eigenvectors through the couplings −ω_r² g_ri, g_ri = m_r^{1/2} φ_i(x_r) signed). Tuned and
+    nearly tuned item–mode pairs (|α| <= τ γ^{1/2}, |α| <= 6 − 4√2): the degenerate (subspace)
+    method of Eqs. 3.1.1–3.1.9, with ζ of Eq. 3.1.9 in ``tuned_pairs``. Larger clusters (two
+    items on one mode, items tuned to each other) are solved as one small block, split at
+    second order where first order leaves them degenerate (``clusters``).
+tuning_threshold : float, default 3
+    τ > 0 of the tuning rule |α_ri| <= τ γ_ri^{1/2} (§3.1); used by 'perturbation' only.
 
 Returns
 -------
 ModalResult
+    Frequencies ascending [rad/s]; shapes (N, N) in Y = (u, U), mass-normalized (exactly for
+    'exact', to first order, Φᵀ M̄ Φ = I + O(γ), for 'perturbation'); in each column the entry
+    of largest |M̄^{1/2} φ| is positive.
+
+Raises
+------
+ValueError
+    An unknown method; for 'perturbation': tuning_threshold not positive and finite, an item
+    tuned to a beam mode above n_modes ("n_modes must be >= l ..."), or a coupling so large
+    that a block eigenvalue is not positive ("gamma must be small ...").
 )doc")
         .def("default_t_end", &beamequip::default_t_end, "load"_a,
              py::call_guard<py::gil_scoped_release>(),
@@ -123,7 +156,7 @@ TimeHistory
         .def(
             "peak_response",
             [](const System& s, const ImpactLoad& load, const std::string& method, double dt,
-               std::optional<double> t_end) {
+               std::optional<double> t_end, double tuning_threshold) {
                 if (method == "newmark") {
                     return beamequip::newmark_peak(s, load, options(s, load, dt, t_end, 0.25, 0.5));
                 }
@@ -131,36 +164,88 @@ TimeHistory
                     const auto o = options(s, load, dt, t_end, 0.25, 0.5);
                     return beamequip::exact_peak(s, load, o.dt, o.t_end);
                 }
-                bad_method(method, {"newmark", "exact"});
+                if (method == "spectrum") {
+                    return beamequip::spectrum_peak(s, load,
+                                                    beamequip::tuned_pairs(s, tuning_threshold));
+                }
+                bad_method(method, {"newmark", "exact", "spectrum"});
             },
             "load"_a, "method"_a = "newmark", "dt"_a = 1e-4, "t_end"_a = py::none(),
+            "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
             py::call_guard<py::gil_scoped_release>(), R"doc(
 Peak |u_r| of every item [length], in the order the items were given.
 
 Parameters
 ----------
 load : ImpactLoad
-method : {'newmark', 'exact'}
+method : {'newmark', 'exact', 'spectrum'}
     'newmark': average-acceleration Newmark, stepping without storing the history.
     'exact': exact state-space propagation (complex modes; exact for piecewise-linear loads),
-    sampled on the same grid.
+    sampled on the same grid t_k = k dt.
+    'spectrum': the estimate of §4 from the response spectrum of the load, no time
+    integration (see ``peak_estimate``; ``dt`` and ``t_end`` are not used).
 dt : float
     Step [s] (for 'exact': the sampling interval of the peak search).
 t_end : float, optional
     End of the window [s]; default ``default_t_end(load)``.
+tuning_threshold : float, default 3
+    τ of the tuned-pair rule |α| <= τ γ^{1/2} (§3.1), for 'spectrum'.
 
 Returns
 -------
 ndarray (m,)
 )doc")
         .def(
+            "peak_estimate",
+            [](const System& s, const ImpactLoad& load, double tuning_threshold,
+               const std::string& spectrum) {
+                return beamequip::peak_estimate(s, load, beamequip::tuned_pairs(s, tuning_threshold),
+                                                spectrum);
+            },
+            "load"_a, "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
+            "spectrum"_a = "residual_psv", py::call_guard<py::gil_scoped_release>(), R"doc(
+Peak displacement of every item estimated from the response spectrum of the load (§4).
+
+Detuned items: Eq. 4.1.1, re-derived from Eq. 2.2.4 (SRSS; the beam modes' contributions to
+the item's own modal coordinate add before squaring). An item of a tuned pair (§3.1):
+Eqs. 4.1.5/4.1.7 (corrected), |φ_l(x_p)φ_l(x_k)| e^{−Γ} S/(Ω(θ² + ξ²)^{1/2}),
+Γ = arctan(θ/ξ)/(θ/ξ), θ of Eq. 3.2.12, combined in quadrature with the SRSS of the
+non-dominant terms. Derivation: docs/derivation-response.md §5.
+
+Parameters
+----------
+load : ImpactLoad
+tuning_threshold : float, default 3
+    τ: item r and beam mode i are a tuned pair when |α_ri| <= τ γ_ri^{1/2} (§3.1).
+spectrum : {'residual_psv', 'residual_sv', 'psv', 'sv'}
+    S of the tuned estimate at (Ω, ξ/2). 'residual_psv' (default): the pseudo-velocity
+    ΩS_D of the free vibration after the load, which the derivation gives; 'residual_sv':
+    its relative velocity; 'psv', 'sv': whole-history values (for comparison).
+
+Returns
+-------
+list of PeakEstimate
+    One per item, in item order.
+
+Raises
+------
+NotImplementedError
+    An item or a beam mode in more than one tuned pair.
+)doc")
+        .def(
             "response",
             [](const System& s, const ImpactLoad& load, const Eigen::VectorXd& t,
-               const std::string& method) {
+               const std::string& method, double tuning_threshold) {
                 if (method == "exact") return beamequip::exact_response_at(s, load, t);
-                bad_method(method, {"exact"});
+                if (method == "closed_form") {
+                    return beamequip::closed_form_response(
+                        s, load, t, beamequip::tuned_pairs(s, tuning_threshold));
+                }
+                bad_method(method, {"exact", "closed_form"});
             },
-            "load"_a, "t"_a, "method"_a = "exact", py::call_guard<py::gil_scoped_release>(),
+            "load"_a, "t"_a, "method"_a = "exact",
+            "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
+            py::call_guard<py::gil_scoped_release>(),
             R"doc(
 Time history at the given times.
 
@@ -168,14 +253,24 @@ Parameters
 ----------
 load : ImpactLoad
 t : array_like (nt,)
-    Non-decreasing times [s], t[0] >= 0.
-method : {'exact'}
+    Times [s], each >= 0 (non-decreasing for 'exact').
+method : {'exact', 'closed_form'}
     'exact': state-space propagation with complex modes, exact for piecewise-linear loads
     (the interval between two times is split at the load's knots).
+    'closed_form': the first-order modal model of §2.2/§3.2 (Eq. 2.2.4 for detuned items, the
+    tuned pair's Green's functions of Eqs. 3.2.6–3.2.9 by residues), convolved exactly with
+    the load; all N unknowns (acceleration from q' = s q + p, with p(t+)).
+tuning_threshold : float, default 3
+    τ of the tuned-pair rule |α| <= τ γ^{1/2} (§3.1), for 'closed_form'.
 
 Returns
 -------
 TimeHistory
+
+Raises
+------
+NotImplementedError
+    'closed_form' with an item or a beam mode in more than one tuned pair.
 )doc")
         .def("__repr__", [](const System& s) {
             return "System(beam=" + py::repr(py::cast(s.beam())).cast<std::string>() +

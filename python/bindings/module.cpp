@@ -9,8 +9,9 @@ PYBIND11_MODULE(_core, m) {
     bind_model(m);
     bind_load(m);
     bind_results(m);
-    bind_system(m);
     bind_spectrum(m);
+    bind_response(m);  // before bind_system: System.peak_estimate returns PeakEstimate
+    bind_system(m);
     m.def(
         "build_info",
         [] {

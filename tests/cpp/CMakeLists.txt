@@ -2,6 +2,8 @@ find_package(GTest REQUIRED)
 add_executable(beamequip_tests
   test_model.cpp
   test_newmark.cpp
+  test_perturbation.cpp
+  test_response.cpp
   test_no_alloc.cpp)
 target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -114,7 +114,10 @@ def test_result_form_and_sign_convention(pimpl):
     np.testing.assert_allclose(pt.periods, 2 * np.pi / f)
     V = np.sqrt(np.diag(s.M))[:, None] * S  # M^{1/2} phi
     for j in range(10):
-        k = int(np.argmax(np.abs(V[:, j])))
+        # api.md: the first entry within 1e-12 of the largest |M^{1/2} phi| (an exactly tuned
+        # pair has two entries 2^{-1/2} that tie to round-off)
+        a = np.abs(V[:, j])
+        k = int(np.argmax(a >= a.max() * (1.0 - 1e-12)))
         assert V[k, j] > 0
     assert [(p.item, p.mode) for p in pt.tuned_pairs] == [(0, 1), (1, 3)]
 

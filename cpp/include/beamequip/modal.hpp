@@ -21,12 +21,23 @@ struct TunedPair {
     double zeta = 0.0;   ///< eigenvector factor zeta of Eq. 3.1.9 [-]
 };
 
+/// A group of unperturbed states (equipment items and beam modes) that the perturbation
+/// analysis solved as one block: a tuned pair (§3.1), an item with several modes, several items
+/// on one mode, items tuned to each other. Only groups of more than one state are reported.
+struct Cluster {
+    std::vector<int> items;  ///< equipment indices r (0-based), ascending
+    std::vector<int> modes;  ///< beam mode numbers i (1-based), ascending
+};
+
 /// Modal properties: frequencies ascending [rad/s], mass-normalized shapes (columns).
 struct ModalResult {
     Eigen::VectorXd frequencies;        ///< omega_j [rad/s], ascending
     Eigen::MatrixXd shapes;             ///< column j is mode j in Y = (u, U), Phi^T M Phi = I
     std::string method;                 ///< "exact" or "perturbation"
     std::vector<TunedPair> tuned_pairs; ///< empty for "exact"
+    /// Blocks of more than one state solved together by "perturbation", ordered by their
+    /// first state (items before beam modes); empty for "exact".
+    std::vector<Cluster> clusters;
     /// Periods 2 pi / omega_j [s].
     Eigen::VectorXd periods() const;
 };

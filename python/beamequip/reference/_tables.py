@@ -107,7 +107,7 @@ def paper_shapes(system: System, item: int, mode: int) -> tuple[np.ndarray, np.n
     W = b.frequencies(n)
     g = np.array(
         [[math.sqrt(e.mass) * b.mode_shape(i, e.x) for i in range(1, n + 1)] for e in items]
-    )
+    ).reshape(m, n)
     k, l = item, mode - 1
     lam: list[float] = []
     cols: list[np.ndarray] = []
@@ -157,6 +157,7 @@ def table(
     n_modes: int = TABLE_N_MODES,
     n_show: int | None = 5,
     tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
+    impl: Any = None,
 ) -> list[dict[str, Any]]:
     r"""Rows of Table 1 (``mode=1``) or Table 2 (``mode=3``).
 
@@ -180,15 +181,24 @@ def table(
         paper's vectors of :func:`paper_shapes`, *not* normalized, as the paper
         seems to have computed it: about 2(1 - 2^-1/2)^2 = 0.17 in the tuned pair
         at any γ, its "essentially independent of the mass ratio").
+
+    ``impl`` is the implementation that builds and solves the systems: a module with
+    ``Beam``, ``Equipment``, ``System`` (default: this NumPy reference; ``beamequip.paper``
+    passes the C++ core).
     """
-    b = Beam(EI, RHOA, L)
+    if impl is None:
+        b = Beam(EI, RHOA, L)
+        make_item, make_system = Equipment.tuned, System
+    else:
+        b = impl.Beam(EI, RHOA, L)
+        make_item, make_system = impl.Equipment.tuned, impl.System
     rows: list[dict[str, Any]] = []
     for x in positions:
         for gamma in mass_ratios:
-            item = Equipment.tuned(b, mode, gamma, x)
-            s = System(b, [item], n_modes)
+            item = make_item(b, mode, gamma, x)
+            s = make_system(b, [item], n_modes)
             ex = s.modes()
-            pt = perturbation_modes(s, tuning_threshold=tuning_threshold)
+            pt = s.modes(method="perturbation", tuning_threshold=tuning_threshold)
             M = s.M
             N = s.n_dof
             lam_p, Phi_p = paper_shapes(s, 0, mode)

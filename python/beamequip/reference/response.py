@@ -3,9 +3,11 @@ r"""Closed-form equipment response (§2.2, §3.2) and peak estimates (§4).
 Every Green's function of the first-order modal model is written as a sum of
 complex exponentials,
 
-.. math::  u_r(t) = \sum_j 2\,\mathrm{Re}\Big[c_{rj}\int_0^t e^{s_j(t-\tau)}p(\tau)\,d\tau\Big],
+.. math::  Y(t) = \sum_j 2\,\mathrm{Re}\Big[c_j\int_0^t e^{s_j(t-\tau)}p(\tau)\,d\tau\Big],
 
-with poles :math:`s_j` in the upper half plane:
+with poles :math:`s_j` in the upper half plane and one coefficient vector
+:math:`c_j` per pole over all N unknowns (the m equipment rows and the n
+beam-modal rows of the first-order mode vectors):
 
 * a detuned equipment mode r (Eqs. 2.2.1–2.2.2) and a detuned beam mode i
   (Eq. 2.2.3) are single-degree-of-freedom oscillators,
@@ -37,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
+from .results import TimeHistory
 from .spectrum import response_spectrum
 
 __all__ = [
@@ -136,18 +139,9 @@ def pair_parameters(gamma: float, alpha: float, xi: float) -> tuple[float, float
 
 # ---------------------------------------------------------------------- model
 @dataclass
-class _Term:
-    """A Green's-function term: poles s_j (upper half plane) and, per item,
-    complex coefficients c_rj: u_r = sum_j 2 Re[c_rj (e^{s_j .} * p)]."""
-
-    poles: list = field(default_factory=list)
-    coefs: list = field(default_factory=list)  # each (m,) complex
-
-
-@dataclass
 class _Model:
     poles: np.ndarray  # (nP,) complex
-    coefs: np.ndarray  # (m, nP) complex
+    coefs: np.ndarray  # (N, nP) complex: Y = sum_j 2 Re[coefs[:, j] (e^{s_j .} * p)]
     pairs: list
     # per item the SRSS ingredients: list of (coefficient, omega, xi)
     srss: list
@@ -159,6 +153,23 @@ def _sdof_pole(w: float, xi: float) -> tuple[complex, complex]:
     """Pole and residue factor of h_{w,xi} = 2 Re[e^{st}/(2 i w_d)]."""
     wd = w * math.sqrt(1.0 - xi * xi)
     return complex(-xi * w, wd), 1.0 / (2j * wd)
+
+
+# |sin(i pi x / L)| at or below this is a node: no coupling (Equipment.tuned's rule)
+_NODE_TOL = 1e-8
+
+
+def _ratio(num: float, den: float, item: int, mode: int) -> float:
+    """A first-order coefficient num/den: 0 without coupling (num == 0); a coupled
+    exact resonance (den == 0) only a tuned pair can represent."""
+    if num == 0.0:
+        return 0.0
+    if den == 0.0:
+        raise ValueError(
+            f"pairs must contain every resonant (item, mode) pair (equipment[{item}] and "
+            f"beam mode {mode} have equal frequencies), got no such pair"
+        )
+    return num / den
 
 
 def _build(system: Any, xp: float, tau: float) -> _Model:
@@ -178,20 +189,29 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
     m = len(eq)
     zb = float(system.beam_damping_ratio)
     Om = np.asarray(beam.frequencies(n), dtype=np.float64)
-    phi_p = np.asarray(beam.mode_shapes(n, xp), dtype=np.float64)
+    n_dof = m + n
+    amp = math.sqrt(2.0 / (beam.rhoA * beam.L))
+    phi_p = np.array(beam.mode_shapes(n, xp), dtype=np.float64)
     phi_r = np.array([beam.mode_shapes(n, e.x) for e in eq], dtype=np.float64).reshape(m, n)
+    # couplings at a node are exactly 0 (no 0/0 at an exact resonance with a node)
+    phi_p[np.abs(phi_p) <= _NODE_TOL * amp] = 0.0
+    phi_r[np.abs(phi_r) <= _NODE_TOL * amp] = 0.0
     mass = np.array([e.mass for e in eq], dtype=np.float64)
     w = np.array([e.frequency for e in eq], dtype=np.float64)
     xi = np.array([e.damping_ratio for e in eq], dtype=np.float64)
-    if (xi >= 1.0).any() or zb >= 1.0:
-        raise ValueError("damping_ratio must be < 1 for the closed form, got an over-damped item or beam")
+    if zb >= 1.0:
+        raise ValueError(f"beam_damping_ratio must be < 1 for the closed form (under-damped), got {_v.fmt(zb)}")
+    for r in np.flatnonzero(xi >= 1.0)[:1]:
+        raise ValueError(
+            f"equipment[{r}].damping_ratio must be < 1 for the closed form (under-damped), got {_v.fmt(xi[r])}"
+        )
     sq = np.sqrt(mass)
     g = sq[:, None] * phi_r  # signed sqrt of the effective mass ratios
     pairs = tuned_pairs(system, tau)
     item_pair = {}
     mode_pair = {}
     for p in pairs:
-        if p.item in item_pair or p.mode in mode_pair:
+        if p.item in item_pair or (p.mode - 1) in mode_pair:
             raise NotImplementedError(
                 "closed form / peak estimate support disjoint tuned pairs only "
                 f"(item {p.item} / beam mode {p.mode} is in more than one pair)"
@@ -216,10 +236,12 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
             continue
         # D_r = sum_i W_{m+i,r}/(omega_r^2 - lambda0_i) phi_i(x_p): all beam
         # modes add into ONE modal load (the SRSS of Eq. 4.1.1 must square the sum)
-        D = float(np.sum(Wrm[r] / (w[r] ** 2 - lam_mode) * phi_p))
-        cr = np.zeros(m, dtype=complex)
+        comp = np.array([_ratio(Wrm[r, i], w[r] ** 2 - lam_mode[i], r, i + 1) for i in range(n)])
+        D = float(np.sum(comp * phi_p))
+        cr = np.zeros(n_dof, dtype=complex)
         s, fac = _sdof_pole(w[r], xi[r])
         cr[r] = D / sq[r] * fac
+        cr[m:] = comp * D * fac  # beam rows of psi_r: W_{m+i,r}/(omega_r^2 - lambda0_i)
         poles.append(s)
         coefs.append(cr)
         srss[r].append((D / sq[r], w[r], xi[r]))
@@ -230,10 +252,14 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
             continue
         if phi_p[i] == 0.0:
             continue
-        rows = (Wrm[:, i] / (Om[i] ** 2 - lam_item)) / sq  # (m,)
+        rows = np.array([_ratio(Wrm[r, i], Om[i] ** 2 - lam_item[r], r, i + 1) for r in range(m)])
+        rows = rows / sq  # (m,)
         s, fac = _sdof_pole(Om[i], zb)
+        c = np.zeros(n_dof, dtype=complex)
+        c[:m] = rows * phi_p[i] * fac
+        c[m + i] = phi_p[i] * fac
         poles.append(s)
-        coefs.append(rows * phi_p[i] * fac)
+        coefs.append(c)
         for r in range(m):
             srss[r].append((rows[r] * phi_p[i], Om[i], zb))
 
@@ -244,17 +270,23 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
         z, R, Omg = p.zeta, math.sqrt(p.alpha**2 + p.gamma), p.Omega
         N = 1.0 + z * z
         # modal loads a_+ = v_+^T P' + corrections, a_- likewise (Eq. 3.2.5's p)
-        others = [i for i in range(n) if i != l]
-        corr = sum(Wrm[k, i] / (Omg**2 - lam_mode[i]) * phi_p[i] for i in others)
+        # first-order components of v_+, v_- toward the beam modes i != l (via W_{m+i,k})
+        beam_comp = np.array([0.0 if i == l else _ratio(Wrm[k, i], Omg**2 - lam_mode[i], k, i + 1)
+                              for i in range(n)])
+        corr = float(np.sum(beam_comp * phi_p))
         a = np.array([-z * phi_p[l] + corr, phi_p[l] + z * corr])
-        # equipment rows of (psi_+, psi_-) in real space
-        rows = np.zeros((m, 2))
+        # rows of (psi_+, psi_-) in real space, all N unknowns
+        rows = np.zeros((n_dof, 2))
         rows[k] = np.array([1.0, z]) / sq[k]
         for r in range(m):
             if r == k:
                 continue
             # e_r^T W v_+ = W_{r,m+l}(-zeta), e_r^T W v_- = W_{r,m+l}
-            rows[r] = np.array([-z, 1.0]) * Wrm[r, l] / (Omg**2 - lam_item[r]) / sq[r]
+            rows[r] = np.array([-z, 1.0]) * _ratio(Wrm[r, l], Omg**2 - lam_item[r], r, l + 1) / sq[r]
+        rows[m + l] = np.array([-z, 1.0])
+        # e_{m+i}^T W v_+ = W_{m+i,k}, e_{m+i}^T W v_- = W_{m+i,k} zeta
+        rows[m:, 0] += beam_comp
+        rows[m:, 1] += z * beam_comp
         # 2x2 damping (Eq. 3.2.4, plus beam damping of mode l) and stiffness
         ce = 2.0 * xi[k] * Omg * np.array([[1.0, z], [z, z * z]])
         cb = 2.0 * zb * Omg * np.array([[z * z, -z], [-z, 1.0]])
@@ -293,8 +325,8 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
             for r in range(m):
                 if r != k:
                     srss[r].append((rows[r, j] * a[j] / N, wj, xj))
-    return _Model(np.array(poles, dtype=complex), np.array(coefs, dtype=complex).T.reshape(m, -1)
-                  if coefs else np.zeros((m, 0), complex), pairs, srss, tuned)
+    return _Model(np.array(poles, dtype=complex), np.array(coefs, dtype=complex).T.reshape(n_dof, -1)
+                  if coefs else np.zeros((n_dof, 0), complex), pairs, srss, tuned)
 
 
 
@@ -356,25 +388,32 @@ def _convolve(poles: np.ndarray, times: np.ndarray, values: np.ndarray, t: np.nd
 
 
 # ---------------------------------------------------------------------- API
-class ClosedFormHistory:
-    """Equipment histories from the closed form (§2.2/§3.2).
+class ClosedFormHistory(TimeHistory):
+    """A closed-form history (§2.2/§3.2) of all N unknowns: a :class:`TimeHistory`
+    with ``method`` = "closed_form".
 
-    Attributes: ``t`` (nt,), ``equipment_displacement`` (nt, m),
-    ``equipment_velocity`` (nt, m), ``method`` = "closed_form",
-    ``tuned_pairs`` (list of :class:`TunedPairInfo`).
+    Extra attributes: ``equipment_velocity`` (nt, m) = ``velocity[:, :m]`` and
+    ``tuned_pairs`` (list of :class:`TunedPairInfo`: the pairs the model used).
     """
 
-    __slots__ = ("t", "equipment_displacement", "equipment_velocity", "method", "tuned_pairs")
+    __slots__ = ("_pairs",)
 
-    def __init__(self, t, u, v, pairs):
-        self.t = t
-        self.equipment_displacement = u
-        self.equipment_velocity = v
-        self.method = "closed_form"
-        self.tuned_pairs = list(pairs)
+    def __init__(self, t, d, v, a, system, pairs):
+        super().__init__(t, d, v, a, system, "closed_form")
+        self._pairs = list(pairs)
+
+    @property
+    def equipment_velocity(self) -> np.ndarray:
+        """u_r'(t_k), shape (nt, m)."""
+        return self.velocity[:, : self._m]
+
+    @property
+    def tuned_pairs(self) -> list:
+        """The tuned pairs of the model (a copy of the list)."""
+        return list(self._pairs)
 
     def __repr__(self) -> str:
-        return f"ClosedFormHistory(nt={self.t.size}, m={self.equipment_displacement.shape[1]})"
+        return f"ClosedFormHistory(nt={self.t.size}, m={self._m}, n_dof={self.displacement.shape[1]})"
 
 
 def _check(system: Any, load: Any) -> float:
@@ -388,23 +427,33 @@ def _check(system: Any, load: Any) -> float:
 def closed_form_response(
     system: Any, load: Any, t: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD
 ) -> ClosedFormHistory:
-    r"""Equipment displacements :math:`u_r(t)` from the closed form of §2.2/§3.2.
+    r"""History of all N unknowns from the closed form of §2.2/§3.2.
 
     Detuned items: Eq. 2.2.4,
     :math:`u_r = \sum_i c_{ri}\,[h_{\omega_r,\xi_r} - h_{\Omega_i}] * p` with
     :math:`c_{ri} = \omega_r^2\varphi_i(x_r)\varphi_i(x_p)/(\Omega_i^2 - \omega_r^2)`.
     Tuned pair (k, l): Eqs. 3.2.9/3.2.13–3.2.14, the 2×2 Green's functions by
-    residues (see the module docstring). The convolution with the
-    piecewise-linear load is exact.
+    residues (see the module docstring). The beam-modal rows come from the same
+    first-order mode vectors. The convolution with the piecewise-linear load is
+    exact. With :math:`q_j' = s_j q_j + p`: velocity
+    :math:`\sum_j 2\mathrm{Re}[c_j s_j q_j]` (every Green's function starts at
+    0) and acceleration :math:`\sum_j 2\mathrm{Re}[c_j s_j^2 q_j] + p(t^+)\sum_j
+    2\mathrm{Re}[c_j s_j]`, with the right limit :math:`p(t^+)` (0 at and after
+    the last knot, as in :func:`~.exact.exact_response`).
 
     Parameters
     ----------
     system : System
     load : ImpactLoad
     t : array_like
-        Times [time], 1-D, finite, >= 0.
+        Times [time], 1-D, finite, >= 0 (any order).
     tuning_threshold : float
         τ of the tuned-pair rule (|α| <~ τ γ^{1/2}).
+
+    Returns
+    -------
+    ClosedFormHistory
+        A :class:`TimeHistory` (nt, N) with ``method`` = "closed_form".
     """
     xp = _check(system, load)
     ta = _v.finite_array("t", t)
@@ -413,41 +462,114 @@ def closed_form_response(
     if ta.size and ta.min() < 0.0:
         raise ValueError(f"t must be >= 0, got {_v.fmt(ta.min())}")
     model = _build(system, xp, tuning_threshold)
-    m = int(system.n_equipment)
-    if model.poles.size == 0 or m == 0:
-        z = np.zeros((ta.size, m))
-        return ClosedFormHistory(ta, z, z.copy(), model.pairs)
+    N = int(system.n_dof)
+    if model.poles.size == 0 or ta.size == 0:
+        z = np.zeros((ta.size, N))
+        return ClosedFormHistory(ta, z, z, z, system, model.pairs)
     Q = _convolve(model.poles, np.asarray(load.times, float), np.asarray(load.values, float), ta)
-    u = 2.0 * (Q @ model.coefs.T).real
-    # d/dt q = s q + p(t); sum_j 2 Re c_rj = 0 (G(0) = 0), so u' = sum 2 Re[c s q]
-    v = 2.0 * ((Q * model.poles[None, :]) @ model.coefs.T).real
-    return ClosedFormHistory(ta, u, v, model.pairs)
+    C = model.coefs.T  # (nP, N)
+    d = 2.0 * (Q @ C).real
+    Q = Q * model.poles[None, :]
+    # d/dt q = s q + p(t); sum_j 2 Re c_j = 0 (G(0) = 0), so Y' = sum 2 Re[c s q]
+    v = 2.0 * (Q @ C).real
+    Q = Q * model.poles[None, :]
+    p = np.asarray(load.evaluate(ta), dtype=np.float64)
+    p = np.where(ta >= float(np.asarray(load.times)[-1]), 0.0, p)  # p(t+)
+    jump = 2.0 * (model.coefs @ model.poles).real  # sum_j 2 Re[c_j s_j], (N,)
+    a = 2.0 * (Q @ C).real + np.outer(p, jump)
+    return ClosedFormHistory(ta, d, v, a, system, model.pairs)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class PeakEstimate:
-    r"""Estimated peak :math:`|u_r|` of one item.
+    r"""Estimated peak :math:`|u_r|` of one item (§4).
 
-    ``formula`` is "srss" (Eq. 4.1.1) or "tuned" (Eqs. 4.1.5/4.1.7);
-    ``details`` holds the ingredients (spectrum values, θ, ρ, Γ, ...).
+    Attributes
+    ----------
+    item : int
+        Equipment index r (0-based).
+    estimate : float
+        Estimated max |u_r(t)| [length].
+    formula : str
+        "srss" (Eq. 4.1.1, re-derived) or "tuned" (Eqs. 4.1.5/4.1.7).
+    mode : int
+        Tuned beam mode l (1-based); 0 for "srss".
+    Omega, alpha, gamma : float
+        The pair's mean frequency [rad/s], detuning, effective mass ratio (0 for "srss").
+    theta, rho : float
+        θ, ρ of Eqs. 3.2.12–3.2.13 (corrected), from the pair's poles.
+    xi : float
+        Mean envelope decay ratio of the pair's poles (ξ_k + ζ_b).
+    Gamma : float
+        Γ = arctan(θ/ξ)/(θ/ξ) of Eq. 4.1.5.
+    spectrum : str
+        Which spectrum value S the tuned formula used ("" for "srss").
+    spectrum_value : float
+        S at (Ω, ξ/2) [force·time].
+    dominant, non_dominant : float
+        The Eq. 4.1.5 term and the SRSS of the non-dominant terms [length] (0 for "srss").
+    coefficients, omegas, damping_ratios, SD : ndarray
+        The SRSS terms :math:`c_j (h_{\omega_j,\xi_j} * p)`: coefficient [1/mass],
+        frequency, damping ratio, whole-history :math:`S_D(\omega_j, \xi_j)`; all
+        terms for "srss", the non-dominant ones for "tuned".
+    details : dict
+        Everything above but item, estimate and formula, by name.
     """
 
     item: int
     estimate: float
     formula: str
-    details: dict = field(default_factory=dict, compare=False)
+    mode: int = 0
+    Omega: float = 0.0
+    alpha: float = 0.0
+    gamma: float = 0.0
+    theta: float = 0.0
+    rho: float = 0.0
+    xi: float = 0.0
+    Gamma: float = 0.0
+    spectrum: str = ""
+    spectrum_value: float = 0.0
+    dominant: float = 0.0
+    non_dominant: float = 0.0
+    coefficients: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    omegas: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    damping_ratios: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    SD: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def details(self) -> dict:
+        """The fields other than item, estimate and formula, by name."""
+        return {k: getattr(self, k) for k in _DETAIL_KEYS}
+
+    def __repr__(self) -> str:
+        s = f"PeakEstimate(item={self.item}, estimate={self.estimate:.6g}, formula='{self.formula}'"
+        if self.formula == "tuned":
+            s += f", mode={self.mode}"
+        return s + ")"
 
 
-def _sd_terms(load: Any, terms: list) -> np.ndarray:
-    """Whole-history S_D(omega_j, xi_j) for SRSS terms (coefficient, omega, xi)."""
-    return np.array([float(response_spectrum(load, wj, xj).SD[0]) for _, wj, xj in terms])
+_DETAIL_KEYS = ("mode", "Omega", "alpha", "gamma", "theta", "rho", "xi", "Gamma", "spectrum",
+                "spectrum_value", "dominant", "non_dominant", "coefficients", "omegas",
+                "damping_ratios", "SD")
 
 
-def _srss(load: Any, terms: list) -> float:
-    if not terms:
-        return 0.0
-    coef = np.array([c for c, _, _ in terms])
-    return float(math.sqrt(np.sum((coef * _sd_terms(load, terms)) ** 2)))
+def _gamma_factor(x: float) -> float:
+    """arctan(x)/x with its limit 1 at x = 0 (series below 1e-4: next term x^6/7 < 1e-24)."""
+    if x < 1e-4:
+        return 1.0 - x * x / 3.0 + x**4 / 5.0
+    return math.atan(x) / x
+
+
+def _terms(load: Any, terms: list) -> tuple[dict, float]:
+    """The SRSS term arrays (coefficients, omegas, damping_ratios, whole-history SD) and
+    their SRSS."""
+    coef = np.array([c for c, _, _ in terms], dtype=np.float64)
+    om = np.array([wj for _, wj, _ in terms], dtype=np.float64)
+    xs = np.array([xj for _, _, xj in terms], dtype=np.float64)
+    SD = np.array([float(response_spectrum(load, wj, xj).SD[0]) for _, wj, xj in terms],
+                  dtype=np.float64)
+    srss = float(math.sqrt(np.sum((coef * SD) ** 2))) if terms else 0.0
+    return dict(coefficients=coef, omegas=om, damping_ratios=xs, SD=SD), srss
 
 
 def peak_estimate(
@@ -492,33 +614,27 @@ def peak_estimate(
     model = _build(system, xp, tuning_threshold)
     out = []
     for r in range(int(system.n_equipment)):
+        arrays, srss = _terms(load, model.srss[r])
         if r in model.tuned:
             d = model.tuned[r]
             th, xm, Om = d["theta"], d["xi"], d["Omega"]
-            ratio = th / xm if xm > 0.0 else math.inf
-            Gam = 0.0 if math.isinf(ratio) else math.atan(ratio) / ratio
+            Gam = _gamma_factor(th / xm) if xm > 0.0 else 0.0  # xi = 0: Gamma -> 0
             res = spectrum.startswith("residual")
             sp = response_spectrum(load, Om, 0.5 * xm, residual=res)
             S = float(sp.PSV[0]) if spectrum.endswith("psv") else float(sp.SV[0])
+            # theta^2 + xi^2 > 0: theta = 0 needs alpha xi = 0 and xi^2 >= gamma > 0
             dom = d["amp"] * math.exp(-Gam) * S / (Om * math.sqrt(th * th + xm * xm))
             # the non-dominant terms (other beam modes, the pair's response to
             # the load's non-dominant part) in quadrature: O(gamma) relative when
             # the pair is excited, and the whole answer when phi_l(x_p) = 0
-            nd = _srss(load, model.srss[r])
-            est = math.hypot(dom, nd)
-            det = dict(mode=d["pair"].mode, Omega=Om, alpha=d["pair"].alpha,
-                       gamma=d["pair"].gamma, theta=th, rho=d["rho"], xi=xm,
-                       Gamma=Gam, spectrum=spectrum, S=S, dominant=dom, non_dominant=nd)
-            out.append(PeakEstimate(r, est, "tuned", det))
+            est = math.hypot(dom, srss)
+            p = d["pair"]
+            out.append(PeakEstimate(r, est, "tuned", mode=int(p.mode), Omega=Om, alpha=p.alpha,
+                                    gamma=p.gamma, theta=th, rho=d["rho"], xi=xm, Gamma=Gam,
+                                    spectrum=spectrum, spectrum_value=S, dominant=dom,
+                                    non_dominant=srss, **arrays))
         else:
-            terms = model.srss[r]
-            if not terms:
-                out.append(PeakEstimate(r, 0.0, "srss", {}))
-                continue
-            coef = np.array([c for c, _, _ in terms])
-            SD = _sd_terms(load, terms)
-            est = float(math.sqrt(np.sum((coef * SD) ** 2)))
-            out.append(PeakEstimate(r, est, "srss", dict(coefficients=coef, SD=SD)))
+            out.append(PeakEstimate(r, srss, "srss", **arrays))
     return out
 
 

@@ -83,6 +83,14 @@ class ModalResult:
         """Tuned pairs (a copy of the list; empty for the exact method)."""
         return list(self._pairs)
 
+    @property
+    def clusters(self) -> list:
+        """Blocks of more than one state solved together: none here (the exact method).
+
+        :class:`~beamequip.reference.perturbation.PerturbationResult` overrides it.
+        """
+        return []
+
     def __repr__(self) -> str:
         return f"ModalResult(method={self._method!r}, n={self._f.size})"
 

@@ -9,6 +9,8 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
+from . import exact as _exact
+from . import response as _response
 from .beam import Beam
 from .equipment import Equipment
 from .load import ImpactLoad
@@ -18,7 +20,8 @@ from .results import ModalResult, TimeHistory
 __all__ = ["System"]
 
 _MODES_METHODS = ("exact", "perturbation")
-_PEAK_METHODS = ("newmark",)
+_PEAK_METHODS = ("newmark", "exact", "spectrum")
+_RESPONSE_METHODS = ("exact", "closed_form")
 
 
 class System:
@@ -323,6 +326,7 @@ class System:
         method: str = "newmark",
         dt: float = 1e-4,
         t_end: float | None = None,
+        tuning_threshold: float = _response.DEFAULT_TUNING_THRESHOLD,
     ) -> np.ndarray:
         r"""Peak :math:`\max_{0\le t\le t_{end}} |u_r(t)|` of every item [length].
 
@@ -330,13 +334,20 @@ class System:
         ----------
         load : ImpactLoad
             p(t) at ``load.x`` (in [0, L]).
-        method : {"newmark"}
+        method : {"newmark", "exact", "spectrum"}
             "newmark": :meth:`newmark` with beta = 1/4, gamma = 1/2, tracking
             the peak while stepping (no history kept: O(N) memory).
+            "exact": the exact state-space solution
+            (:func:`~beamequip.reference.exact.exact_peak`) sampled on the same
+            grid :math:`t_k = k\,dt`, k = 0..floor(t_end/dt + 1e-9).
+            "spectrum": the estimate of §4 from the response spectrum of the
+            load (:meth:`peak_estimate`); ``dt`` and ``t_end`` are not used.
         dt : float, optional
-            Time step [time], > 0 and finite.
+            Time step / sampling interval [time], > 0 and finite.
         t_end : float or None, optional
             End of the window [time]; None means :meth:`default_t_end`.
+        tuning_threshold : float, optional
+            τ of the tuned-pair rule :math:`|\alpha| \le \tau\gamma^{1/2}` (§3.1), for "spectrum".
 
         Returns
         -------
@@ -344,15 +355,17 @@ class System:
             One peak per item, in the order given.
         """
         _v.choice("method", method, _PEAK_METHODS)
+        if not isinstance(load, ImpactLoad):
+            raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
+        if method == "spectrum":
+            return _response.peak_estimate_array(self, load, tuning_threshold=tuning_threshold)
         if t_end is None:
-            if not isinstance(load, ImpactLoad):
-                raise TypeError(
-                    f"load must be an ImpactLoad, got {type(load).__name__}"
-                )
             t_end = self.default_t_end(load)
-        dtv, _, b, g, n_steps, P = self._check_run(load, dt, t_end, 0.25, 0.5)
+        dtv, te, b, g, n_steps, P = self._check_run(load, dt, t_end, 0.25, 0.5)
         if self.n_equipment == 0:
             return np.zeros(0)
+        if method == "exact":
+            return _exact.exact_peak(self, load, dtv, te)
         return integrate(
             self._M,
             self._C,
@@ -366,6 +379,71 @@ class System:
             history=False,
             n_peak=self.n_equipment,
         )
+
+    def response(
+        self,
+        load: ImpactLoad,
+        t: Any,
+        method: str = "exact",
+        tuning_threshold: float = _response.DEFAULT_TUNING_THRESHOLD,
+    ) -> TimeHistory:
+        r"""Time history of all N unknowns at the times ``t``, from rest.
+
+        Parameters
+        ----------
+        load : ImpactLoad
+            p(t) at ``load.x`` (in [0, L]).
+        t : array_like
+            Output times [time], 1-D, finite, >= 0 ("exact": strictly increasing).
+        method : {"exact", "closed_form"}
+            "exact": the exact state-space solution
+            (:func:`~beamequip.reference.exact.exact_response`).
+            "closed_form": the first-order modal model of §2.2/§3.2 convolved
+            exactly with the load
+            (:func:`~beamequip.reference.response.closed_form_response`).
+        tuning_threshold : float, optional
+            τ of the tuned-pair rule (§3.1), for "closed_form".
+
+        Returns
+        -------
+        TimeHistory
+        """
+        _v.choice("method", method, _RESPONSE_METHODS)
+        if not isinstance(load, ImpactLoad):
+            raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
+        if method == "closed_form":
+            return _response.closed_form_response(self, load, t, tuning_threshold)
+        return _exact.exact_response(self, load, t)
+
+    def peak_estimate(
+        self,
+        load: ImpactLoad,
+        tuning_threshold: float = _response.DEFAULT_TUNING_THRESHOLD,
+        spectrum: str = "residual_psv",
+    ) -> list:
+        r"""Peak displacement of every item estimated from the response spectrum (§4).
+
+        SRSS (Eq. 4.1.1, re-derived) for detuned items, the tuned estimate
+        (Eqs. 4.1.5/4.1.7, corrected) for an item of a tuned pair; see
+        :func:`~beamequip.reference.response.peak_estimate`.
+
+        Parameters
+        ----------
+        load : ImpactLoad
+        tuning_threshold : float, optional
+            τ: item r and beam mode i are tuned when :math:`|\alpha_{ri}| \le \tau\gamma_{ri}^{1/2}`.
+        spectrum : {"residual_psv", "residual_sv", "psv", "sv"}
+            The spectrum value S of the tuned estimate at (Ω, ξ/2).
+
+        Returns
+        -------
+        list of PeakEstimate
+            One per item, in item order.
+        """
+        if not isinstance(load, ImpactLoad):
+            raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
+        return _response.peak_estimate(self, load, tuning_threshold=tuning_threshold,
+                                       spectrum=spectrum)
 
     def __repr__(self) -> str:
         return (

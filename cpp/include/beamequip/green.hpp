@@ -1,0 +1,114 @@
+#pragma once
+/// \file green.hpp
+/// Closed-form response of the combined system from the first-order modal model (paper §2.1,
+/// §2.2, §3.1, §3.2; derivation: docs/derivation-response.md §3–4).
+///
+/// Every Green's function of the first-order model is a sum of complex exponentials,
+///
+///     Y(t) = sum_j 2 Re[ c_j q_j(t) ],    q_j(t) = int_0^t e^{s_j (t - tau)} p(tau) dtau,
+///
+/// with poles s_j in the upper half plane and one coefficient vector c_j (N entries: the m
+/// equipment rows, then the n beam-modal rows) per pole:
+///   * a detuned equipment mode r (Eqs. 2.1.3–2.1.5, 2.2.1–2.2.2) and a detuned beam mode i
+///     (Eq. 2.2.3) are single-degree-of-freedom oscillators, h_{w,xi}(t) = e^{-xi w t}
+///     sin(w_d t)/w_d = 2 Re[e^{s t}/(2 i w_d)], s = -xi w + i w_d;
+///   * a tuned pair (item k, beam mode l) is the 2x2 system of Eqs. 3.2.3–3.2.5, inverted by
+///     the Laplace transform and residues (Eqs. 3.2.6–3.2.8, regenerated; the printed
+///     Eqs. 3.2.10–3.2.13 are garbled): two poles near i Omega.
+/// The convolution of e^{s(t - tau)} with a linear load piece is exact (phi_1, phi_2
+/// functions), so the closed form carries no quadrature error: what separates it from
+/// exact_response_at is the first-order perturbation model alone (O(gamma) for detuned items,
+/// O(gamma^{1/2}) for a tuned pair).
+
+#include <Eigen/Core>
+#include <complex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "beamequip/history.hpp"
+#include "beamequip/load.hpp"
+#include "beamequip/modal.hpp"
+#include "beamequip/perturbation.hpp"  // perturbation_modes, kDefaultTuningThreshold
+#include "beamequip/system.hpp"
+
+namespace beamequip {
+
+/// Thrown for inputs the closed form does not cover (an item or a beam mode in more than one
+/// tuned pair); the Python binding maps it to NotImplementedError.
+class NotImplementedError : public std::logic_error {
+public:
+    using std::logic_error::logic_error;
+};
+
+/// One single-degree-of-freedom contribution coefficient * (h_{omega, xi} * p)(t) to an item's
+/// displacement: a term of the SRSS estimate (Eq. 4.1.1 as re-derived from Eq. 2.2.4).
+struct SrssTerm {
+    double coefficient = 0.0;    ///< [1/mass]: item displacement per unit-mass oscillator response
+    double omega = 0.0;          ///< oscillator frequency [rad/s]
+    double damping_ratio = 0.0;  ///< oscillator damping ratio [-], in [0, 1)
+};
+
+/// The ingredients of the tuned estimate (Eq. 4.1.5) of one pair, from its two poles.
+struct TunedPairModel {
+    TunedPair pair;          ///< the pair as given
+    double theta = 0.0;      ///< beat rate theta of Eq. 3.2.12 (corrected): |Re sqrt(disc)| [-]
+    double rho = 0.0;        ///< decay split rho of Eq. 3.2.13 (corrected) [-]
+    double xi = 0.0;         ///< mean envelope decay xi_m (= xi_k + zeta_b): e^{-xi_m Omega t/2}
+    double amplitude = 0.0;  ///< |phi_l(x_p) phi_l(x_k)| [1/mass]
+};
+
+/// The first-order modal model of a System for one load position.
+struct GreenModel {
+    Eigen::VectorXcd poles;          ///< s_j [rad/s], Im s_j > 0 (nP)
+    Eigen::MatrixXcd coefficients;   ///< (N, nP): Y(t) = sum_j 2 Re[coefficients(:, j) q_j(t)]
+    std::vector<TunedPair> pairs;    ///< the tuned pairs used (as given)
+    std::vector<int> pair_of_item;   ///< per item: index into `pairs`/`tuned`, or -1 if detuned
+    std::vector<std::vector<SrssTerm>> srss;  ///< per item: its SRSS terms (Eq. 4.1.1); for a
+                                              ///< tuned item the non-dominant terms (§5.2a)
+    std::vector<TunedPairModel> tuned;        ///< per pair, in the order of `pairs`
+};
+
+/// Build the first-order model (Eqs. 2.1.3–2.1.5, 3.2.3–3.2.9) for a load at x_p.
+/// Couplings at a node (|sin(i pi x / L)| <= 1e-8, the rule of Equipment::tuned) are exactly 0.
+/// \param pairs  the tuned pairs (from the perturbation analysis, see tuned_pairs()); only
+///               disjoint pairs are supported (one item per mode and one mode per item).
+///               Omega, alpha, gamma and zeta of each pair are used as given.
+/// \throws std::invalid_argument  x_p outside [0, L]; a pair with item outside [0, m), mode
+///         outside [1, n], non-finite or non-positive Omega/gamma, non-finite alpha/zeta; an
+///         over-damped item or beam (damping ratio >= 1); an item resonant with a beam mode
+///         (omega_r = Omega_i, coupled) that is not in `pairs`
+/// \throws NotImplementedError    an item or a mode in more than one pair
+GreenModel green_model(const System& system, double x_p, const std::vector<TunedPair>& pairs);
+
+/// The tuned pairs by the rule of §3.1 alone (a port of reference/response.py `_local_pairs`):
+/// item r and beam mode i (not at a node) are tuned when |alpha_ri| <= tau |g_ri|,
+/// g_ri = sqrt(m_r) phi_i(x_r), with Omega = (omega_r + Omega_i)/2, alpha = (omega_r - Omega_i)/Omega,
+/// gamma = g^2, zeta = ((alpha^2 + gamma)^{1/2} - alpha)/g (Eq. 3.1.9, signed).
+/// Unlike perturbation_modes it has no cap on |alpha| (ALPHA_MAX = 0.343) and no check for an
+/// item tuned to a mode above n_modes. Sorted by item, then mode.
+/// \throws std::invalid_argument  tau not positive and finite
+std::vector<TunedPair> detect_tuned_pairs_simple(const System& system, double tau);
+
+/// The project's tuned pairs for the closed form and the peak estimates: those of the
+/// perturbation analysis, perturbation_modes(system, tau).tuned_pairs (the one definition of
+/// tuning; rule (a) of perturbation.hpp).
+/// \throws std::invalid_argument  as perturbation_modes: tau not positive and finite, an item
+///         tuned to a beam mode above n_modes, a coupling too large for the method
+std::vector<TunedPair> tuned_pairs(const System& system,
+                                   double tuning_threshold = kDefaultTuningThreshold);
+
+/// Closed-form history of all N unknowns at the times t (any order, each finite and >= 0):
+/// displacement Y = sum_j 2 Re[c_j q_j], velocity Y' = sum_j 2 Re[c_j s_j q_j] (every Green's
+/// function starts at 0), acceleration Y'' = sum_j 2 Re[c_j s_j^2 q_j] + p(t+) sum_j 2 Re[c_j s_j]
+/// (from q' = s q + p, with the right limit p(t+), 0 at and after the last knot, as the exact
+/// history of docs/api.md). Detuned items: Eq. 2.2.4; a tuned pair: Eqs. 3.2.9/3.2.13–3.2.14.
+/// method = "closed_form".
+/// \throws std::invalid_argument  a bad t or a bad input of green_model
+TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
+                                 const Eigen::VectorXd& t, const std::vector<TunedPair>& pairs);
+
+/// phi_1(z) = (e^z - 1)/z and phi_2(z) = (e^z - 1 - z)/z^2 (Taylor series for |z| < 1).
+void phi12(std::complex<double> z, std::complex<double>& p1, std::complex<double>& p2);
+
+}  // namespace beamequip

@@ -1,0 +1,362 @@
+#include "beamequip/green.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "beamequip/validate.hpp"
+
+namespace beamequip {
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr double kPi = 3.14159265358979323846;
+// |sin(i pi x / L)| at or below this is a node: no coupling (the rule of Equipment::tuned and
+// of the perturbation analysis).
+constexpr double kNodeTol = 1e-8;
+
+std::string idx(const char* name, int k) { return std::string(name) + "[" + std::to_string(k) + "]"; }
+
+// Pole and residue factor of h_{w,xi}(t) = e^{-xi w t} sin(w_d t)/w_d = 2 Re[fac e^{s t}].
+void sdof_pole(double w, double xi, cd& s, cd& fac) {
+    const double wd = w * std::sqrt(1.0 - xi * xi);
+    s = cd(-xi * w, wd);
+    fac = 1.0 / cd(0.0, 2.0 * wd);
+}
+
+// A first-order coefficient num/den; 0 when there is no coupling (num == 0), and an error for
+// a coupled exact resonance, which only a tuned pair can represent.
+double ratio(double num, double den, int item, int mode) {
+    if (num == 0.0) return 0.0;
+    if (den == 0.0) {
+        fail("pairs",
+             "to contain every resonant (item, mode) pair (equipment[" + std::to_string(item) +
+                 "] and beam mode " + std::to_string(mode) + " have equal frequencies)",
+             "no such pair");
+    }
+    return num / den;
+}
+
+void check_pair(const TunedPair& p, int k, int m, int n) {
+    const std::string base = idx("pairs", k);
+    if (p.item < 0 || p.item >= m) {
+        fail(base + ".item", "in [0, " + std::to_string(m) + ")", static_cast<double>(p.item));
+    }
+    if (p.mode < 1 || p.mode > n) {
+        fail(base + ".mode", "in [1, " + std::to_string(n) + "]", static_cast<double>(p.mode));
+    }
+    require_positive(base + ".Omega", p.Omega);
+    require_finite(base + ".alpha", p.alpha);
+    require_positive(base + ".gamma", p.gamma);
+    require_finite(base + ".zeta", p.zeta);
+}
+
+}  // namespace
+
+void phi12(cd z, cd& p1, cd& p2) {
+    if (std::abs(z) < 1.0) {
+        // Horner on sum z^k/(k+1)! and sum z^k/(k+2)!, 21 terms: remainder < 1/22! ~ 1e-21.
+        cd t1 = 0.0, t2 = 0.0;
+        for (int k = 20; k >= 0; --k) {
+            t1 = t1 * z / static_cast<double>(k + 2) + 1.0;
+            t2 = t2 * z / static_cast<double>(k + 3) + 1.0;
+        }
+        p1 = t1;
+        p2 = t2 / 2.0;
+    } else {
+        // no cancellation for |z| >= 1
+        const cd ez = std::exp(z);
+        p1 = (ez - 1.0) / z;
+        p2 = (ez - 1.0 - z) / (z * z);
+    }
+}
+
+GreenModel green_model(const System& system, double x_p, const std::vector<TunedPair>& pairs) {
+    const Beam& beam = system.beam();
+    require_in_beam("load.x", x_p, beam.L());
+    const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
+    const double zb = system.beam_damping_ratio();
+    if (zb >= 1.0) fail("beam_damping_ratio", "< 1 for the closed form (under-damped)", zb);
+    const double amp = std::sqrt(2.0 / (beam.rhoA() * beam.L()));
+    const Eigen::VectorXd& Om = system.beam_frequencies();
+    Eigen::VectorXd phi_p = beam.mode_shapes(n, x_p);
+    Eigen::MatrixXd phi_r = system.mode_shapes_at_items();
+    for (int i = 0; i < n; ++i) {
+        if (std::abs(phi_p[i]) <= kNodeTol * amp) phi_p[i] = 0.0;
+        for (int r = 0; r < m; ++r) {
+            if (std::abs(phi_r(r, i)) <= kNodeTol * amp) phi_r(r, i) = 0.0;
+        }
+    }
+    Eigen::VectorXd sq(m), w(m), xi(m);
+    for (int r = 0; r < m; ++r) {
+        const Equipment& e = system.equipment()[r];
+        sq[r] = std::sqrt(e.mass());
+        w[r] = e.frequency();
+        xi[r] = e.damping_ratio();
+        if (xi[r] >= 1.0) {
+            fail(idx("equipment", r) + ".damping_ratio", "< 1 for the closed form (under-damped)",
+                 xi[r]);
+        }
+    }
+    // W_{r, m+i} = -omega_r^2 g_ri, g_ri = sqrt(m_r) phi_i(x_r) (Eq. 1.12)
+    Eigen::MatrixXd Wrm(m, n);
+    for (int r = 0; r < m; ++r) {
+        for (int i = 0; i < n; ++i) Wrm(r, i) = -(w[r] * w[r]) * (sq[r] * phi_r(r, i));
+    }
+
+    GreenModel out;
+    out.pairs = pairs;
+    out.pair_of_item.assign(m, -1);
+    std::vector<int> pair_of_mode(n, -1);
+    for (int k = 0; k < static_cast<int>(pairs.size()); ++k) {
+        const TunedPair& p = pairs[k];
+        check_pair(p, k, m, n);
+        if (out.pair_of_item[p.item] >= 0 || pair_of_mode[p.mode - 1] >= 0) {
+            throw NotImplementedError(
+                "closed form / peak estimate support disjoint tuned pairs only (item " +
+                std::to_string(p.item) + " / beam mode " + std::to_string(p.mode) +
+                " is in more than one pair)");
+        }
+        out.pair_of_item[p.item] = k;
+        pair_of_mode[p.mode - 1] = k;
+    }
+    // zeroth-order eigenvalues; a unit vector of a pair has the degenerate value Omega^2
+    Eigen::VectorXd lam_item = w.cwiseProduct(w), lam_mode = Om.cwiseProduct(Om);
+    for (const TunedPair& p : pairs) {
+        lam_item[p.item] = p.Omega * p.Omega;
+        lam_mode[p.mode - 1] = p.Omega * p.Omega;
+    }
+
+    std::vector<cd> poles;
+    std::vector<Eigen::VectorXcd> coefs;
+    out.srss.assign(m, {});
+
+    // --- detuned equipment modes (Eqs. 2.1.3-2.1.5, 2.2.1-2.2.2): the beam modes' first-order
+    // components all feed ONE modal load D_r (the SRSS of Eq. 4.1.1 must square the sum)
+    for (int r = 0; r < m; ++r) {
+        if (out.pair_of_item[r] >= 0) continue;
+        Eigen::VectorXd comp(n);  // beam rows of psi_r: W_{m+i,r}/(omega_r^2 - lambda0_i)
+        double D = 0.0;
+        for (int i = 0; i < n; ++i) {
+            comp[i] = ratio(Wrm(r, i), w[r] * w[r] - lam_mode[i], r, i + 1);
+            D += comp[i] * phi_p[i];
+        }
+        cd s, fac;
+        sdof_pole(w[r], xi[r], s, fac);
+        Eigen::VectorXcd c = Eigen::VectorXcd::Zero(N);
+        c[r] = D / sq[r] * fac;
+        for (int i = 0; i < n; ++i) c[m + i] = comp[i] * D * fac;
+        poles.push_back(s);
+        coefs.push_back(std::move(c));
+        out.srss[r].push_back({D / sq[r], w[r], xi[r]});
+    }
+
+    // --- detuned beam modes (Eq. 2.2.3); equipment rows m_r^{-1/2} W_{r,m+i}/(Omega_i^2 - lambda0_r)
+    for (int i = 0; i < n; ++i) {
+        if (pair_of_mode[i] >= 0 || phi_p[i] == 0.0) continue;
+        cd s, fac;
+        sdof_pole(Om[i], zb, s, fac);
+        Eigen::VectorXcd c = Eigen::VectorXcd::Zero(N);
+        for (int r = 0; r < m; ++r) {
+            const double row = ratio(Wrm(r, i), Om[i] * Om[i] - lam_item[r], r, i + 1) / sq[r];
+            c[r] = row * phi_p[i] * fac;
+            out.srss[r].push_back({row * phi_p[i], Om[i], zb});
+        }
+        c[m + i] = phi_p[i] * fac;
+        poles.push_back(s);
+        coefs.push_back(std::move(c));
+    }
+
+    // --- tuned pairs (Eqs. 3.2.3-3.2.9 by residues)
+    for (const TunedPair& p : pairs) {
+        const int k = p.item, l = p.mode - 1;
+        const double z = p.zeta, R = std::sqrt(p.alpha * p.alpha + p.gamma), Omg = p.Omega;
+        const double Nn = 1.0 + z * z, Om2 = Omg * Omg;
+        // first-order components of v_+ = e_k - zeta e_{m+l}, v_- = zeta e_k + e_{m+l}
+        // toward the outside unit vectors: beam modes i != l couple through W_{m+i,k}
+        Eigen::VectorXd beam_comp = Eigen::VectorXd::Zero(n);
+        double corr = 0.0;  // S of a_+ = -zeta phi_l + S, a_- = phi_l + zeta S
+        for (int i = 0; i < n; ++i) {
+            if (i == l) continue;
+            beam_comp[i] = ratio(Wrm(k, i), Om2 - lam_mode[i], k, i + 1);
+            corr += beam_comp[i] * phi_p[i];
+        }
+        const double a[2] = {-z * phi_p[l] + corr, phi_p[l] + z * corr};
+        // real-space rows (N x 2) of (psi_+, psi_-)
+        Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(N, 2);
+        rows(k, 0) = 1.0 / sq[k];
+        rows(k, 1) = z / sq[k];
+        for (int r = 0; r < m; ++r) {
+            if (r == k) continue;
+            // e_r^T W v_+ = W_{r,m+l}(-zeta), e_r^T W v_- = W_{r,m+l}
+            const double f = ratio(Wrm(r, l), Om2 - lam_item[r], r, l + 1) / sq[r];
+            rows(r, 0) = -z * f;
+            rows(r, 1) = f;
+        }
+        rows(m + l, 0) = -z;
+        rows(m + l, 1) = 1.0;
+        for (int i = 0; i < n; ++i) {
+            if (i == l) continue;
+            rows(m + i, 0) = beam_comp[i];
+            rows(m + i, 1) = z * beam_comp[i];
+        }
+        // 2x2 damping (Eq. 3.2.4 plus the beam damping of mode l): G = diag(R, -R) + i c/(N Omega)
+        const double ce = 2.0 * xi[k] * Omg, cb = 2.0 * zb * Omg;
+        const double c00 = ce + cb * z * z, c01 = ce * z - cb * z, c11 = ce * z * z + cb;
+        const double sc = 1.0 / (Nn * Omg);
+        const cd G00(R, c00 * sc), G01(0.0, c01 * sc), G11(-R, c11 * sc);
+        const cd tr = G00 + G11, det = G00 * G11 - G01 * G01;
+        cd disc = std::sqrt(tr * tr / 4.0 - det);
+        const double split = 1e-6 * std::max(R, 1e-300);
+        if (std::abs(disc) < split) disc = split;  // double root: split symmetrically (O(1e-12))
+        const cd wr[2] = {-tr / 2.0 + disc, -tr / 2.0 - disc};
+        cd sp[2];
+        for (int j = 0; j < 2; ++j) {
+            const cd wj = wr[j], wo = wr[1 - j];
+            // adj(Q(w_j)), Q = w I + G
+            const cd q00 = wj + G00, q11 = wj + G11;
+            const cd den = cd(0.0, 2.0) * Nn * Omg * (wj - wo);
+            const cd r0 = (q11 * a[0] - G01 * a[1]) / den;  // (adj Q a)/den, row +
+            const cd r1 = (-G01 * a[0] + q00 * a[1]) / den;  // row -
+            sp[j] = cd(0.0, Omg) - cd(0.0, Omg) * wj / 2.0;
+            poles.push_back(sp[j]);
+            coefs.push_back(rows.col(0).cast<cd>() * r0 + rows.col(1).cast<cd>() * r1);
+        }
+        TunedPairModel tm;
+        tm.pair = p;
+        tm.theta = std::abs(disc.real());
+        tm.rho = std::abs(disc.imag());
+        tm.xi = (tr / 2.0).imag();  // = xi_k + zeta_b: envelope e^{-xi_m Omega t / 2}
+        tm.amplitude = std::abs(phi_p[l] * phi_r(k, l));
+        out.tuned.push_back(tm);
+        // non-dominant part of u_k from the pair: the load S (1, zeta) drives
+        // m_k^{-1/2}(h_+ + zeta^2 h_-)/N S ~ m_k^{-1/2} S h_Omega
+        out.srss[k].push_back({corr / sq[k], Omg, 0.5 * tm.xi});
+        // the pair's two modes as uncoupled oscillators for the SRSS of the other items
+        for (int j = 0; j < 2; ++j) {
+            const double wj = std::abs(sp[j]), xj = -sp[j].real() / wj;
+            for (int r = 0; r < m; ++r) {
+                if (r != k) out.srss[r].push_back({rows(r, j) * a[j] / Nn, wj, xj});
+            }
+        }
+    }
+
+    const Eigen::Index nP = static_cast<Eigen::Index>(poles.size());
+    out.poles.resize(nP);
+    out.coefficients.resize(N, nP);
+    for (Eigen::Index j = 0; j < nP; ++j) {
+        out.poles[j] = poles[j];
+        out.coefficients.col(j) = coefs[j];
+    }
+    return out;
+}
+
+std::vector<TunedPair> detect_tuned_pairs_simple(const System& system, double tau) {
+    require_positive("tuning_threshold", tau);
+    const Beam& beam = system.beam();
+    const int n = system.n_modes();
+    const Eigen::VectorXd& Om = system.beam_frequencies();
+    const Eigen::MatrixXd& phi_r = system.mode_shapes_at_items();
+    std::vector<TunedPair> out;
+    for (int r = 0; r < system.n_equipment(); ++r) {
+        const Equipment& e = system.equipment()[r];
+        const double w = e.frequency(), sq = std::sqrt(e.mass());
+        for (int i = 0; i < n; ++i) {
+            if (std::abs(std::sin((i + 1) * kPi * e.x() / beam.L())) <= kNodeTol) continue;
+            const double Omega = 0.5 * (w + Om[i]);
+            const double alpha = (w - Om[i]) / Omega;
+            const double g = sq * phi_r(r, i);
+            if (std::abs(alpha) <= tau * std::abs(g)) {
+                TunedPair p;
+                p.item = r;
+                p.mode = i + 1;
+                p.Omega = Omega;
+                p.alpha = alpha;
+                p.gamma = g * g;
+                p.zeta = (std::sqrt(alpha * alpha + p.gamma) - alpha) / g;  // Eq. 3.1.9, signed
+                out.push_back(p);
+            }
+        }
+    }
+    return out;
+}
+
+std::vector<TunedPair> tuned_pairs(const System& system, double tuning_threshold) {
+    return perturbation_modes(system, tuning_threshold).tuned_pairs;
+}
+
+TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
+                                 const Eigen::VectorXd& t, const std::vector<TunedPair>& pairs) {
+    for (Eigen::Index k = 0; k < t.size(); ++k) {
+        const std::string name = idx("t", static_cast<int>(k));
+        require_finite(name, t[k]);
+        if (t[k] < 0.0) fail(name, ">= 0", t[k]);
+    }
+    const GreenModel g = green_model(system, load.x(), pairs);
+    const Eigen::Index nt = t.size(), nP = g.poles.size();
+    TimeHistory h(system, nt, "closed_form");
+    h.t = t;
+    h.displacement.setZero();
+    h.velocity.setZero();
+    h.acceleration.setZero();
+    if (nP == 0 || nt == 0) return h;
+
+    // q_j at every knot by the exact recurrence over the linear pieces:
+    // q(a + h) = e^{s h} q(a) + p0 h phi_1(s h) + slope h^2 phi_2(s h)
+    const Eigen::VectorXd& tk = load.times();
+    const Eigen::VectorXd& pk = load.values();
+    const Eigen::Index nk = tk.size();
+    Eigen::MatrixXcd qk(nP, nk);
+    qk.col(0).setZero();
+    for (Eigen::Index k = 0; k + 1 < nk; ++k) {
+        const double hk = tk[k + 1] - tk[k], p0 = pk[k], sl = (pk[k + 1] - pk[k]) / hk;
+        for (Eigen::Index j = 0; j < nP; ++j) {
+            const cd z = g.poles[j] * hk;
+            cd p1, p2;
+            phi12(z, p1, p2);
+            qk(j, k + 1) = std::exp(z) * qk(j, k) + p0 * hk * p1 + sl * hk * hk * p2;
+        }
+    }
+    // q_j at the output times: zero up to the first knot, the piece's formula inside, the free
+    // decay e^{s (t - t_last)} q(t_last) after the last knot
+    Eigen::MatrixXcd Q(nP, nt);
+    Eigen::VectorXd p_right(nt);  // p(t+), 0 at and after t_last
+    const double* kb = tk.data();
+    const double* ke = kb + nk;
+    const double t_last = tk[nk - 1];
+    for (Eigen::Index i = 0; i < nt; ++i) {
+        const double ti = t[i];
+        p_right[i] = ti >= t_last ? 0.0 : load.evaluate(ti);
+        if (ti <= tk[0]) {
+            Q.col(i).setZero();
+        } else if (ti > t_last) {
+            const double tau = ti - t_last;
+            for (Eigen::Index j = 0; j < nP; ++j) Q(j, i) = std::exp(g.poles[j] * tau) * qk(j, nk - 1);
+        } else {
+            // the piece [t_k, t_{k+1}] with t_k < ti <= t_{k+1}
+            const Eigen::Index k1 = std::lower_bound(kb, ke, ti) - kb;
+            const Eigen::Index k = k1 - 1;
+            const double tau = ti - tk[k], p0 = pk[k], sl = (pk[k1] - pk[k]) / (tk[k1] - tk[k]);
+            for (Eigen::Index j = 0; j < nP; ++j) {
+                const cd z = g.poles[j] * tau;
+                cd p1, p2;
+                phi12(z, p1, p2);
+                Q(j, i) = std::exp(z) * qk(j, k) + p0 * tau * p1 + sl * tau * tau * p2;
+            }
+        }
+    }
+    const Eigen::MatrixXcd CT = g.coefficients.transpose();  // (nP, N)
+    h.displacement = 2.0 * (Q.transpose() * CT).real();
+    // Y' = sum 2 Re[c s q] (+ p sum 2 Re c = 0: every Green's function starts at 0)
+    Q.array().colwise() *= g.poles.array();
+    h.velocity = 2.0 * (Q.transpose() * CT).real();
+    // Y'' = sum 2 Re[c s^2 q] + p(t+) sum 2 Re[c s]
+    Q.array().colwise() *= g.poles.array();
+    const Eigen::VectorXd jump = 2.0 * (g.coefficients * g.poles).real();
+    h.acceleration = 2.0 * (Q.transpose() * CT).real() + p_right * jump.transpose();
+    return h;
+}
+
+}  // namespace beamequip
