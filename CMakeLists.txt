@@ -29,6 +29,7 @@ add_library(beamequip_core STATIC
   cpp/src/newmark.cpp
   cpp/src/propagator.cpp
   cpp/src/spectrum.cpp
+  cpp/src/sweep.cpp
   cpp/src/perturbation.cpp
   cpp/src/green.cpp
   cpp/src/peak.cpp
@@ -66,6 +67,7 @@ if(BEAMEQUIP_BUILD_PYTHON)
     python/bindings/bind_system.cpp
     python/bindings/bind_results.cpp
     python/bindings/bind_spectrum.cpp
+    python/bindings/bind_sweep.cpp
     python/bindings/bind_response.cpp)
   target_link_libraries(_core PRIVATE beamequip::core)
   install(TARGETS _core LIBRARY DESTINATION beamequip)

@@ -256,8 +256,10 @@ TimeHistory exact_response_at(const System& system, const ImpactLoad& load,
         const Eigen::VectorXd& v = p.velocity();
         h.displacement.row(k) = u.transpose();
         h.velocity.row(k) = v.transpose();
-        // Acceleration from the equation of motion with the right-continuous load value.
-        const Eigen::VectorXd rhs = P * load.evaluate(t[k]) - system.C() * v - system.K() * u;
+        // Acceleration from the equation of motion with the load's right limit p(t+), the
+        // convention of Newmark's recorded acceleration (0 at and after the last knot).
+        const double p_right = t[k] >= load.duration() ? 0.0 : load.evaluate(t[k]);
+        const Eigen::VectorXd rhs = P * p_right - system.C() * v - system.K() * u;
         h.acceleration.row(k) = minv.cwiseProduct(rhs).transpose();
     }
     return h;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 #include <string>
 
 #include "beamequip/validate.hpp"
@@ -33,20 +35,31 @@ struct Damped {
     // Bound on |y| and |y'| over tau >= 0 (e^{-s tau} <= 1, |A cos + B sin| <= hypot(A, B)).
     double value_bound() const { return std::hypot(y0, (v0 + sigma * y0) / wd); }
     double rate_bound() const { return std::hypot(v0, (w2 * y0 + sigma * v0) / wd); }
-    // Roots of y'' in (lo, hi): y'' = e^{-s t} (a cos + b sin) = 0 at wd t = phi + pi/2 + n pi.
+    // Zeros in (lo, hi) of e^{-s t}(a cos wd t + b sin wd t): wd t = atan2(b, a) + pi/2 + n pi;
+    // f(t) is called for each in order, at most max_count times.
     template <class F>
-    void accel_roots(double lo, double hi, F&& f) const {
-        const double a0 = -2.0 * sigma * v0 - w2 * y0;
-        const double a = a0, b = -(w2 * v0 + sigma * a0) / wd;
+    void sinusoid_roots(double a, double b, double lo, double hi, int max_count, F&& f) const {
         if (a == 0.0 && b == 0.0) return;
         const double phi = std::atan2(b, a) + 0.5 * kPi;
         double n = std::ceil((wd * lo - phi) / kPi);
-        for (;; n += 1.0) {
+        for (int found = 0; found < max_count; n += 1.0) {
             const double t = (phi + n * kPi) / wd;
             if (t <= lo) continue;
             if (t >= hi) break;
             f(t);
+            ++found;
         }
+    }
+    // Zeros of y'' (the extrema of y') in (lo, hi).
+    template <class F>
+    void accel_roots(double lo, double hi, F&& f, int max_count = 1 << 30) const {
+        const double a0 = -2.0 * sigma * v0 - w2 * y0;
+        sinusoid_roots(a0, -(w2 * v0 + sigma * a0) / wd, lo, hi, max_count, f);
+    }
+    // Zeros of y' (the extrema of y) in (lo, hi).
+    template <class F>
+    void rate_roots(double lo, double hi, F&& f, int max_count = 1 << 30) const {
+        sinusoid_roots(v0, -(w2 * y0 + sigma * v0) / wd, lo, hi, max_count, f);
     }
 };
 
@@ -83,8 +96,12 @@ struct Tracker {
     }
 };
 
-// Extrema of x = xp + y and x' = s_over_w2 + y' on (0, h): x' extrema at roots of y'', x extrema
-// at the roots of x' (one at most between consecutive roots of y'').
+// Extrema of x = xp + y and x' = B + y' on (0, h), xp linear, B = slope/w^2 constant.
+// The extrema of a damped sinusoid alternate in sign and shrink (e^{-sigma pi/wd} per half
+// period), so x' = B + y' takes its extreme values at the first two zeros of y'' in the piece;
+// on a constant piece (slope 0) the same holds for x and the zeros of y'. A sloped piece
+// needs every zero of x' = B + y': x' is monotone between consecutive zeros of y'', so each
+// is bracketed and found by safeguarded Newton.
 void scan_piece(const Damped& d, double p_a, double slope, double w2, double sigma, double h,
                 Tracker& tr) {
     const double off_v = slope / w2;
@@ -92,37 +109,65 @@ void scan_piece(const Damped& d, double p_a, double slope, double w2, double sig
     const double pmax = std::max(std::abs(xp(0.0)), std::abs(xp(h)));
     const bool need_x = pmax + d.value_bound() > tr.x;
     const bool need_v = std::abs(off_v) + d.rate_bound() > tr.v;
-    if (!need_x && !need_v) return;
+    if (need_v) {
+        d.accel_roots(0.0, h, [&](double t) { tr.v = std::max(tr.v, std::abs(off_v + d.rate(t))); },
+                      2);
+    }
+    if (!need_x) return;
+    if (slope == 0.0) {
+        d.rate_roots(0.0, h, [&](double t) { tr.x = std::max(tr.x, std::abs(xp(t) + d.value(t))); },
+                     2);
+        return;
+    }
     double prev = 0.0;
     double gprev = off_v + d.rate(0.0);
     auto interval = [&](double next) {
         const double gnext = off_v + d.rate(next);
-        if (need_x && ((gprev < 0.0) != (gnext < 0.0)) && gprev != 0.0 && gnext != 0.0) {
+        if (((gprev < 0.0) != (gnext < 0.0)) && gprev != 0.0 && gnext != 0.0) {
             const double r = rate_root(d, off_v, prev, next);
             tr.x = std::max(tr.x, std::abs(xp(r) + d.value(r)));
         }
         prev = next;
         gprev = gnext;
     };
-    d.accel_roots(0.0, h, [&](double t) {
-        if (need_v) tr.v = std::max(tr.v, std::abs(off_v + d.rate(t)));
-        interval(t);
-    });
+    d.accel_roots(0.0, h, interval);
     interval(h);
 }
 
 }  // namespace
 
-OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double xi) {
-    require_positive("omega", omega);
-    require_finite("damping_ratio", xi);
-    if (xi < 0.0 || xi >= 1.0) fail("damping_ratio", "in [0, 1)", xi);
+namespace {
+
+// The load's knots with every interior knot that lies on the line through its neighbours
+// removed (to 4 ulp of the largest |p|): the same piecewise-linear function, so the same exact
+// response, in fewer pieces. A sampled pulse with a long constant or zero tail becomes a few
+// pieces.
+void merge_collinear(const ImpactLoad& load, std::vector<double>& t, std::vector<double>& p) {
+    const Eigen::VectorXd& T = load.times();
+    const Eigen::VectorXd& P = load.values();
+    const double tol = 4.0 * std::numeric_limits<double>::epsilon() * P.cwiseAbs().maxCoeff();
+    t.assign(1, T[0]);
+    p.assign(1, P[0]);
+    const Eigen::Index n = T.size();
+    for (Eigen::Index k = 1; k + 1 < n; ++k) {
+        const double ta = t.back(), pa = p.back();
+        const double on_line = pa + (P[k + 1] - pa) * (T[k] - ta) / (T[k + 1] - ta);
+        if (std::abs(P[k] - on_line) > tol) {
+            t.push_back(T[k]);
+            p.push_back(P[k]);
+        }
+    }
+    t.push_back(T[n - 1]);
+    p.push_back(P[n - 1]);
+}
+
+OscillatorPeaks peaks_on_pieces(const std::vector<double>& t, const std::vector<double>& p,
+                                double omega, double xi) {
     const double w2 = omega * omega, sigma = xi * omega, wd = omega * std::sqrt(1.0 - xi * xi);
-    const Eigen::VectorXd& t = load.times();
-    const Eigen::VectorXd& p = load.values();
     double x = 0.0, v = 0.0;  // at rest until the first knot
     Tracker tr;
-    for (Eigen::Index k = 1; k < t.size(); ++k) {
+    double h_cached = -1.0, e = 0.0, c = 0.0, sn = 0.0;
+    for (std::size_t k = 1; k < t.size(); ++k) {
         const double h = t[k] - t[k - 1];
         const double slope = (p[k] - p[k - 1]) / h;
         // Particular solution of the linear piece p_a + slope tau: xp = (p_a + slope tau)/w^2
@@ -130,8 +175,14 @@ OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double xi
         const double xp0 = p[k - 1] / w2 - 2.0 * sigma * slope / (w2 * w2);
         const Damped d{sigma, wd, w2, x - xp0, v - slope / w2};
         scan_piece(d, p[k - 1], slope, w2, sigma, h, tr);
-        x = xp0 + slope * h / w2 + d.value(h);
-        v = slope / w2 + d.rate(h);
+        if (h != h_cached) {  // uniformly sampled loads reuse the piece's exponentials
+            h_cached = h;
+            e = std::exp(-sigma * h);
+            c = std::cos(wd * h);
+            sn = std::sin(wd * h);
+        }
+        x = xp0 + slope * h / w2 + e * (d.y0 * c + (d.v0 + sigma * d.y0) / wd * sn);
+        v = slope / w2 + e * (d.v0 * c - (w2 * d.y0 + sigma * d.v0) / wd * sn);
         tr.see(x, v);
     }
     // Free vibration after the last knot (the load drops to zero there).
@@ -147,26 +198,31 @@ OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double xi
         // Extremum amplitudes decay by e^{-sigma pi / wd} from one to the next: the first
         // extremum after the end of the load is the largest.
         const double period = kPi / wd;
-        double first_v_root = -1.0;
-        f.accel_roots(0.0, 2.0 * period, [&](double r) {
-            if (first_v_root < 0.0) first_v_root = r;
-        });
-        if (first_v_root >= 0.0) res.v = std::max(res.v, std::abs(f.rate(first_v_root)));
-        // Roots of y' = e^{-s t}(v0 cos - ((w2 y0 + s v0)/wd) sin): closed form.
-        const double a = v, b = -(w2 * x + sigma * v) / wd;
-        if (a != 0.0 || b != 0.0) {
-            const double phi = std::atan2(b, a) + 0.5 * kPi;
-            double n = std::ceil(-phi / kPi);
-            double r = (phi + n * kPi) / wd;
-            if (r <= 0.0) r += period;
-            res.x = std::max(res.x, std::abs(f.value(r)));
-        }
+        f.accel_roots(
+            0.0, 2.0 * period, [&](double r) { res.v = std::max(res.v, std::abs(f.rate(r))); }, 1);
+        f.rate_roots(
+            0.0, 2.0 * period, [&](double r) { res.x = std::max(res.x, std::abs(f.value(r))); }, 1);
     }
     out.residual_displacement = res.x;
     out.residual_velocity = res.v;
     out.displacement = std::max(tr.x, res.x);
     out.velocity = std::max(tr.v, res.v);
     return out;
+}
+
+void check_oscillator(double omega, double xi) {
+    require_positive("omega", omega);
+    require_finite("damping_ratio", xi);
+    if (xi < 0.0 || xi >= 1.0) fail("damping_ratio", "in [0, 1)", xi);
+}
+
+}  // namespace
+
+OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double xi) {
+    check_oscillator(omega, xi);
+    std::vector<double> t, p;
+    merge_collinear(load, t, p);
+    return peaks_on_pieces(t, p, omega, xi);
 }
 
 ResponseSpectrum response_spectrum(const ImpactLoad& load, const Eigen::VectorXd& omega,
@@ -184,8 +240,10 @@ ResponseSpectrum response_spectrum(const ImpactLoad& load, const Eigen::VectorXd
     const Eigen::Index n = omega.size();
     s.SD.resize(n);
     s.SV.resize(n);
+    std::vector<double> t, p;
+    merge_collinear(load, t, p);
     for (Eigen::Index j = 0; j < n; ++j) {
-        const OscillatorPeaks pk = oscillator_peaks(load, omega[j], damping_ratio);
+        const OscillatorPeaks pk = peaks_on_pieces(t, p, omega[j], damping_ratio);
         s.SD[j] = residual ? pk.residual_displacement : pk.displacement;
         s.SV[j] = residual ? pk.residual_velocity : pk.velocity;
     }

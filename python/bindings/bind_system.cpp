@@ -4,17 +4,11 @@
 #include "beamequip/modal.hpp"
 #include "beamequip/newmark.hpp"
 #include "beamequip/peak.hpp"
+#include "beamequip/perturbation.hpp"
 #include "beamequip/propagator.hpp"
 #include "beamequip/system.hpp"
 #include "beamequip/validate.hpp"
 #include "bindings.hpp"
-
-// Declared in beamequip/perturbation.hpp. That header is not included here while green.hpp
-// (included above) still defines its own kDefaultTuningThreshold: the two definitions would
-// collide in this file. Include perturbation.hpp instead once green.hpp does.
-namespace beamequip {
-ModalResult perturbation_modes(const System& system, double tuning_threshold);
-}
 
 using beamequip::ImpactLoad;
 using beamequip::NewmarkOptions;
@@ -86,7 +80,7 @@ supports, U_i the modal coordinate of beam mode i. A System never changes after 
                 }
                 bad_method(method, {"exact", "perturbation"});
             },
-            "method"_a = "exact", "tuning_threshold"_a = 3.0,
+            "method"_a = "exact", "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
             py::call_guard<py::gil_scoped_release>(), R"doc(
 Modal properties of the combined system.
 

@@ -16,6 +16,7 @@ void bind_load(py::module_& m);
 void bind_results(py::module_& m);
 void bind_system(py::module_& m);
 void bind_spectrum(py::module_& m);
+void bind_sweep(py::module_& m);
 void bind_response(py::module_& m);
 
 /// "%.6g" as in every message of the project.

@@ -10,6 +10,7 @@ PYBIND11_MODULE(_core, m) {
     bind_load(m);
     bind_results(m);
     bind_spectrum(m);
+    bind_sweep(m);
     bind_response(m);  // before bind_system: System.peak_estimate returns PeakEstimate
     bind_system(m);
     m.def(
