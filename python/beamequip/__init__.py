@@ -27,6 +27,7 @@ from ._core import (
     response_spectrum,
 )
 from ._core import build_info as _build_info
+from ._sweep import SweepResult, sweep
 
 __version__ = "0.1.0"
 
@@ -38,11 +39,13 @@ __all__ = [
     "ModalResult",
     "PeakEstimate",
     "ResponseSpectrum",
+    "SweepResult",
     "System",
     "TimeHistory",
     "TunedPair",
     "build_info",
     "response_spectrum",
+    "sweep",
 ]
 
 

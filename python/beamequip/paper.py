@@ -187,7 +187,7 @@ def fig3_data(
         ``alpha`` (n,), ``estimate`` and ``exact`` [in/lb] (n,), ``formula`` (n,),
         ``relative_error`` = estimate/exact − 1, ``gamma``, ``damping_ratio``.
     """
-    from .sweep import sweep
+    from ._sweep import sweep
 
     if detuning is None:
         detuning = np.linspace(-0.3, 0.3, 61)
@@ -235,22 +235,30 @@ def fig4_data(
         "t": t,
         "exact": exact,
         "closed_form": closed,
-        "beat_period_measured": _beat_period(t, exact),
+        "beat_period_measured": _beat_period(t, exact, pair.Omega),
         "beat_period_predicted": 2 * math.pi / (theta * pair.Omega),
         "theta": theta,
         "Omega": pair.Omega,
     }
 
 
-def _beat_period(t: np.ndarray, u: np.ndarray) -> float:
-    """Mean spacing of the envelope minima of a beat (envelope: the peaks of |u| per half cycle)."""
-    a = np.abs(u)
-    k = np.flatnonzero((a[1:-1] > a[:-2]) & (a[1:-1] >= a[2:])) + 1  # peaks of |u|
-    env_t, env = t[k], a[k]
-    j = np.flatnonzero((env[1:-1] < env[:-2]) & (env[1:-1] <= env[2:])) + 1  # envelope minima
-    if j.size < 2:
-        return float("nan") if j.size == 0 else float(2 * env_t[j[0]])
-    return float(np.mean(np.diff(env_t[j])))
+def _beat_period(t: np.ndarray, u: np.ndarray, carrier: float) -> float | None:
+    """Mean spacing of the nodes of a beat u(t) whose carrier is ``carrier`` [rad/s].
+
+    The envelope is the maximum of |u| over consecutive carrier periods; a node is a local
+    minimum of it that falls below half of the envelope's maximum so far (the beat's nodes, not
+    the ripple of the other modes).
+    """
+    dt = float(t[1] - t[0])
+    w = max(1, int(round(2 * math.pi / carrier / dt)))
+    nb = u.size // w
+    env = np.abs(u[: nb * w]).reshape(nb, w).max(axis=1)
+    tc = t[: nb * w].reshape(nb, w).mean(axis=1)
+    nodes = [tc[j] for j in range(1, nb - 1)
+             if env[j] < env[j - 1] and env[j] <= env[j + 1] and env[j] < 0.5 * env[:j].max()]
+    if len(nodes) < 2:
+        return None  # fewer than two nodes in the window: no period to measure
+    return float(np.mean(np.diff(nodes)))
 
 
 def peak_table(
