@@ -16,6 +16,7 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/FindEigenFallback.cmake)
+find_package(Threads REQUIRED)  # the sweep's thread pool
 
 # ---- the core library: no Python anywhere below this line -------------------------------
 add_library(beamequip_core STATIC
@@ -40,7 +41,7 @@ set_target_properties(beamequip_core PROPERTIES
 target_include_directories(beamequip_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(beamequip_core PUBLIC Eigen3::Eigen)
+target_link_libraries(beamequip_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_features(beamequip_core PUBLIC cxx_std_17)
 set_source_files_properties(cpp/src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
   "BEAMEQUIP_VERSION=\"${PROJECT_VERSION}\";BEAMEQUIP_EIGEN_SOURCE=\"${BEAMEQUIP_EIGEN_SOURCE}\";BEAMEQUIP_EIGEN_DIR=\"${Eigen3_DIR}\";BEAMEQUIP_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
@@ -51,7 +52,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(beamequip_core PRIVATE -Werror)
   endif()
   if(BEAMEQUIP_SANITIZE)
-    target_compile_options(beamequip_core PUBLIC -fsanitize=${BEAMEQUIP_SANITIZE} -fno-omit-frame-pointer)
+    target_compile_options(beamequip_core PUBLIC -fsanitize=${BEAMEQUIP_SANITIZE}
+      -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(beamequip_core PUBLIC -fsanitize=${BEAMEQUIP_SANITIZE})
   endif()
 endif()

@@ -68,12 +68,15 @@ def median_time(fn: Callable[[], Any], repeats: int, min_time: float = 0.0) -> f
 
 
 def make_system(mod, m: int, n: int):
-    """m items spread along the paper's beam, the first tuned to mode 1 (the paper's case)."""
+    """m items, item r tuned to beam mode r + 1 at one of its antinodes (γ = 0.001, so the
+    pairs stay disjoint); item 0 is the paper's item at L/4 tuned to mode 1, γ = 0.01 (as in
+    bench/cpp/bench_core.cpp)."""
     beam = mod.Beam(paper.EI, paper.RHOA, paper.L)
     items = []
     for r in range(m):
-        x = paper.L * (0.25 + 0.5 * r / max(m, 2))
-        items.append(mod.Equipment.tuned(beam, 1 + r % 3, 0.01, x, 0.05 * r, 0.001))
+        k = r + 1
+        x = paper.L / 4 if r == 0 else paper.L * (2 * (k // 3) + 1) / (2.0 * k)
+        items.append(mod.Equipment.tuned(beam, k, 0.01 if r == 0 else 0.001, x, 0.0, 0.001))
     return mod.System(beam, items, n)
 
 
@@ -84,6 +87,20 @@ def bench_modes(q: bool) -> list[Result]:
         c = median_time(lambda: make_system(core, m, n).modes(), rep, 0.2)
         r = median_time(lambda: make_system(ref, m, n).modes(), rep, 0.2)
         out.append(Result(f"assembly + modes() m={m} n={n}", "config", 1, c, 1, r))
+    return out
+
+
+def bench_perturbation(q: bool) -> list[Result]:
+    out = []
+    for m, n in [(1, 20), (10, 50)]:
+        sc, sr = make_system(core, m, n), make_system(ref, m, n)
+        rep = 5 if q else 20
+        c = median_time(lambda: sc.modes(method="perturbation"), rep, 0.2)
+        r = median_time(lambda: sr.modes(method="perturbation"), rep, 0.2)
+        ce = median_time(lambda: sc.modes(), rep, 0.2)
+        out.append(Result(f"modes(perturbation) m={m} n={n}", "config", 1, c, 1, r,
+                          notes=f"core exact modes() {fmt_time(ce)}: {ce / c:.1f}x the perturbation time",
+                          extra={"core_exact_s": ce}))
     return out
 
 
@@ -101,20 +118,60 @@ def bench_newmark(q: bool) -> list[Result]:
 
 
 def bench_exact(q: bool) -> list[Result]:
+    """Exact propagator cost per step, set-up excluded: (T(s steps) − T(1 step))/(s − 1)."""
     out = []
-    for n, steps, ref_steps in [(20, 40000, 4000 if q else 40000), (200, 40000, 500 if q else 2000)]:
+    dt = 1e-4
+    for n, s2, r2 in [(20, 40000, 4000), (200, 40000, 400)]:
         sc, sr = make_system(core, 1, n), make_system(ref, 1, n)
         lc, lr = paper.load(impl=core), paper.load(impl=ref)
-        dt = 1e-4
-        c = median_time(lambda: sc.peak_response(lc, method="exact", dt=dt, t_end=steps * dt), 3 if q else 5)
-        has_ref = True
-        try:
-            r = median_time(lambda: sr.peak_response(lr, method="exact", dt=dt, t_end=ref_steps * dt), 1)
-        except ValueError:
-            has_ref, r = False, None
-        out.append(Result(f"exact peak m=1 n={n} dt=1e-4", "step", steps, c,
-                          ref_steps if has_ref else None, r, notes="(incl. set-up) ~"))
+        rep = 3 if q else 5
+        c1 = median_time(lambda: sc.peak_response(lc, method="exact", dt=dt, t_end=dt), rep)
+        c2 = median_time(lambda: sc.peak_response(lc, method="exact", dt=dt, t_end=s2 * dt), rep)
+        r1t = median_time(lambda: sr.peak_response(lr, method="exact", dt=dt, t_end=dt), 1)
+        r2t = median_time(lambda: sr.peak_response(lr, method="exact", dt=dt, t_end=r2 * dt), 1)
+        nm = median_time(lambda: sc.peak_response(lc, method="newmark", dt=dt, t_end=s2 * dt), rep)
+        out.append(Result(f"exact propagator per step m=1 n={n}", "step", s2 - 1, c2 - c1,
+                          r2 - 1, r2t - r1t,
+                          notes=f"set-up {fmt_time(c1)}; core Newmark {fmt_time(nm / s2)}/step",
+                          extra={"core_setup_s": c1, "core_newmark_per_step_s": nm / s2}))
     return out
+
+
+def bench_peaks(q: bool) -> list[Result]:
+    """peak_response by "spectrum", "exact" and "newmark" for the same configuration: the
+    paper's item (m = 1, n = 20), dt = 1e-4, Newmark over the benchmark's 40 000 steps and over
+    System.default_t_end (the window that contains the beat maximum)."""
+    sc = make_system(core, 1, 20)
+    sr = make_system(ref, 1, 20)
+    lc, lr = paper.load(impl=core), paper.load(impl=ref)
+    rep = 5 if q else 15
+    spec = median_time(lambda: sc.peak_response(lc, method="spectrum"), rep, 0.3)
+    spec_r = median_time(lambda: sr.peak_response(lr, method="spectrum"), rep, 0.3)
+    t_def = sc.default_t_end(lc)
+    ex = median_time(lambda: sc.peak_response(lc, method="exact", dt=1e-4), rep)
+    nm_def = median_time(lambda: sc.peak_response(lc, method="newmark", dt=1e-4), rep)
+    nm_40k = median_time(lambda: sc.peak_response(lc, method="newmark", dt=1e-4, t_end=4.0), 3)
+    return [
+        Result("peak_response spectrum (m=1 n=20)", "config", 1, spec, 1, spec_r,
+               notes=f"newmark/spectrum: {nm_40k / spec:.0f}x (40 000 steps), "
+                     f"{nm_def / spec:.0f}x (default window {t_def:.2f} s); "
+                     f"exact/spectrum: {ex / spec:.0f}x",
+               extra={"exact_s": ex, "newmark_default_s": nm_def, "newmark_40k_s": nm_40k,
+                      "default_t_end": t_def}),
+    ]
+
+
+def bench_sweep(q: bool) -> list[Result]:
+    """Fig. 3 sweep (spectrum + exact) on one and two threads."""
+    s = make_system(core, 1, 20)
+    lc = paper.load(impl=core)
+    alphas = np.linspace(-0.3, 0.3, 24 if q else 61)
+    rep = 3 if q else 5
+    t1 = median_time(lambda: core.sweep(s, lc, detuning=alphas, threads=1), rep)
+    t2 = median_time(lambda: core.sweep(s, lc, detuning=alphas, threads=2), rep)
+    return [Result(f"sweep {alphas.size} detunings, 1 thread", "config", alphas.size, t1),
+            Result(f"sweep {alphas.size} detunings, 2 threads", "config", alphas.size, t2,
+                   notes=f"two threads {t1 / t2:.2f}x one thread", extra={"speedup_2_threads": t1 / t2})]
 
 
 def bench_spectrum(q: bool) -> list[Result]:
@@ -129,6 +186,15 @@ def bench_spectrum(q: bool) -> list[Result]:
     r = median_time(lambda: ref.response_spectrum(lr, w_ref, 0.05), 1 if q else 3)
     res = [Result(f"response spectrum {nw} w x {ns} samples", "oscillator-sample", ns * nw, c,
                   ns * nw_ref, r, notes="~")]
+    # The same record with noise on every sample: no knot merges, every piece sloped.
+    rng = np.random.default_rng(1)
+    pn = p + 0.01 * rng.standard_normal(ns)
+    lcn, lrn = core.ImpactLoad.sampled(t, pn, 90.0), ref.ImpactLoad.sampled(t, pn, 90.0)
+    nw_n = 100 if q else 1000
+    cn = median_time(lambda: core.response_spectrum(lcn, w[:nw_n], 0.05), 1 if q else 3)
+    rn = median_time(lambda: ref.response_spectrum(lrn, w_ref[:10], 0.05), 1)
+    res.append(Result(f"response spectrum, noisy record, {nw_n} w x {ns}", "oscillator-sample",
+                      ns * nw_n, cn, ns * 10, rn, notes="~"))
     try:
         import eqsig  # noqa: F401  (optional `bench` extra)
     except ImportError:
@@ -156,9 +222,12 @@ def bench_eqsig(t, p, w, core_s, lc) -> Result:
 
 CASES = {
     "modes": bench_modes,
+    "perturbation": bench_perturbation,
     "newmark": bench_newmark,
     "exact": bench_exact,
     "spectrum": bench_spectrum,
+    "peaks": bench_peaks,
+    "sweep": bench_sweep,
 }
 
 

@@ -6,6 +6,10 @@
 #include <vector>
 
 #include "beamequip/modal.hpp"
+#include "beamequip/peak.hpp"
+#include "beamequip/perturbation.hpp"
+#include "beamequip/green.hpp"
+#include "beamequip/sweep.hpp"
 #include "beamequip/newmark.hpp"
 #include "beamequip/propagator.hpp"
 #include "beamequip/spectrum.hpp"
@@ -16,13 +20,15 @@ namespace {
 
 Beam paper_beam() { return Beam(1.728e10, 0.3729, 120.0); }
 
-// m items spread along the beam, the first tuned to mode 1 (the paper's case for m = 1).
+// m items, item r tuned to beam mode r + 1 at one of its antinodes (gamma 0.001 but for item 0:
+// the pairs stay disjoint); item 0 is the paper's item at L/4 tuned to mode 1, gamma 0.01.
 System make_system(int m, int n) {
     const Beam b = paper_beam();
     std::vector<Equipment> items;
     for (int r = 0; r < m; ++r) {
-        const double x = b.L() * (0.25 + 0.5 * r / std::max(m, 2));
-        items.push_back(Equipment::tuned(b, 1 + r % 3, 0.01, x, 0.05 * r, 0.001));
+        const int k = r + 1, j = k / 3;
+        const double x = r == 0 ? b.L() / 4 : b.L() * (2 * j + 1) / (2.0 * k);
+        items.push_back(Equipment::tuned(b, k, r == 0 ? 0.01 : 0.001, x, 0.0, 0.001));
     }
     return System(b, items, n);
 }
@@ -40,6 +46,26 @@ void BM_AssembleAndExactModes(benchmark::State& st) {
     }
 }
 BENCHMARK(BM_AssembleAndExactModes)->Args({1, 20})->Args({10, 50});
+
+void BM_PerturbationModes(benchmark::State& st) {
+    const System s = make_system(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
+    for (auto _ : st) benchmark::DoNotOptimize(perturbation_modes(s, 3.0).frequencies.data());
+}
+BENCHMARK(BM_PerturbationModes)->Args({1, 20})->Args({10, 50});
+
+void BM_TunedPairs(benchmark::State& st) {
+    const System s = make_system(1, 20);
+    for (auto _ : st) benchmark::DoNotOptimize(tuned_pairs(s, 3.0).data());
+}
+BENCHMARK(BM_TunedPairs);
+
+void BM_SpectrumPeak(benchmark::State& st) {
+    const System s = make_system(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
+    for (auto _ : st) {
+        benchmark::DoNotOptimize(spectrum_peak(s, pulse(), tuned_pairs(s, 3.0)).data());
+    }
+}
+BENCHMARK(BM_SpectrumPeak)->Args({1, 20})->Args({10, 50});
 
 void BM_NewmarkPeak(benchmark::State& st) {
     const int m = static_cast<int>(st.range(0)), n = static_cast<int>(st.range(1));
@@ -97,5 +123,19 @@ void BM_ResponseSpectrum(benchmark::State& st) {
 BENCHMARK(BM_ResponseSpectrum)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+void BM_Sweep(benchmark::State& st) {
+    // Fig. 3 style: 24 detunings of the paper's item, spectrum estimate and exact peak.
+    const System s = make_system(1, 20);
+    SweepGrid grid;
+    grid.mass_ratio = {0.01};
+    for (int k = 0; k < 24; ++k) grid.detuning.push_back(-0.3 + 0.6 * k / 23.0);
+    grid.position = {30.0};
+    grid.damping_ratio = {0.001};
+    SweepOptions o;
+    o.threads = static_cast<int>(st.range(0));
+    for (auto _ : st) benchmark::DoNotOptimize(sweep(s, pulse(), grid, o).peaks.data());
+}
+BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

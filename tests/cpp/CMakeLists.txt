@@ -1,11 +1,13 @@
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 add_executable(beamequip_tests
   test_model.cpp
   test_newmark.cpp
   test_perturbation.cpp
   test_response.cpp
-  test_no_alloc.cpp)
-target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main)
+  test_no_alloc.cpp
+  test_sweep.cpp)
+target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main Threads::Threads)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(beamequip_tests PRIVATE -Wall -Wextra -Wpedantic)
   if(BEAMEQUIP_WERROR)
@@ -14,3 +16,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 include(GoogleTest)
 gtest_discover_tests(beamequip_tests)
+
+# The threaded sweep alone, for the ThreadSanitizer run in CI (builds in a fraction of the time).
+add_executable(beamequip_sweep_tests test_sweep.cpp)
+target_link_libraries(beamequip_sweep_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main
+  Threads::Threads)
+gtest_discover_tests(beamequip_sweep_tests TEST_PREFIX "tsan.")

@@ -1,0 +1,97 @@
+// Threaded sweeps: the same numbers on any number of threads, equal to one-off computations.
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "beamequip/modal.hpp"
+#include "beamequip/newmark.hpp"
+#include "beamequip/peak.hpp"
+#include "beamequip/propagator.hpp"
+#include "beamequip/sweep.hpp"
+
+using namespace beamequip;
+
+namespace {
+struct Paper {
+    Beam beam{1.728e10, 0.3729, 120.0};
+    ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
+    System base{beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.001)}, 8};
+};
+}  // namespace
+
+TEST(Sweep, ThreadsGiveIdenticalResults) {
+    Paper p;
+    SweepGrid grid;
+    grid.mass_ratio = {0.001, 0.01};
+    grid.detuning = {-0.2, -0.05, 0.0, 0.05, 0.2};
+    grid.position = {30.0, 40.0};
+    grid.damping_ratio = {0.001};
+    SweepOptions o;
+    o.t_end = 0.3;
+    std::atomic<std::size_t> done{0};
+    o.progress = &done;
+    o.threads = 1;
+    const SweepResult one = sweep(p.base, p.load, grid, o);
+    EXPECT_EQ(done.load(), sweep_size(grid));
+    o.threads = 2;
+    const SweepResult two = sweep(p.base, p.load, grid, o);
+    o.threads = 7;  // more threads than cores: still the same answer
+    const SweepResult seven = sweep(p.base, p.load, grid, o);
+    ASSERT_EQ(one.peaks.rows(), 20);
+    EXPECT_EQ(one.peaks, two.peaks);  // bitwise: every configuration is computed alone
+    EXPECT_EQ(one.peaks, seven.peaks);
+    EXPECT_EQ(one.formula, two.formula);
+}
+
+TEST(Sweep, EqualsOneOffComputation) {
+    Paper p;
+    SweepGrid grid;
+    grid.mass_ratio = {0.01};
+    grid.detuning = {0.1};
+    grid.position = {40.0};
+    grid.damping_ratio = {0.02};
+    SweepOptions o;
+    o.methods = {"spectrum", "exact", "newmark"};
+    o.t_end = 0.4;
+    const SweepResult r = sweep(p.base, p.load, grid, o);
+    const System s(p.beam, {Equipment::tuned(p.beam, 1, 0.01, 40.0, 0.1, 0.02)}, 8);
+    std::string formula;
+    EXPECT_DOUBLE_EQ(r.peaks(0, 0), spectrum_peak_of_item(s, p.load, 0, 3.0, "residual_psv", formula));
+    EXPECT_EQ(r.formula[0], formula);
+    EXPECT_DOUBLE_EQ(r.peaks(0, 1), exact_peak(s, p.load, 1e-4, 0.4)[0]);
+    NewmarkOptions no;
+    no.t_end = 0.4;
+    EXPECT_DOUBLE_EQ(r.peaks(0, 2), newmark_peak(s, p.load, no)[0]);
+}
+
+TEST(Sweep, RejectsBadGridBeforeWork) {
+    Paper p;
+    SweepGrid grid{{0.01}, {0.0}, {30.0}, {0.001}};
+    SweepOptions o;
+    grid.mass_ratio = {};
+    EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
+    grid.mass_ratio = {-0.01};
+    EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
+    grid.mass_ratio = {0.01};
+    grid.position = {60.0};
+    o.mode = 2;  // L/2 is a node of mode 2
+    EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
+    o.mode = 1;
+    grid.position = {30.0};
+    o.methods = {"spline"};
+    EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
+    o.methods = {"exact"};
+    o.item = 3;
+    EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
+}
+
+TEST(Sweep, ErrorInsideAWorkerReachesTheCaller) {
+    // gamma = 5 makes the perturbation block indefinite: spectrum estimation throws inside a
+    // worker thread; the sweep must rethrow it, not crash or return garbage.
+    Paper p;
+    SweepGrid grid{{0.01, 5.0}, {0.0, 0.01}, {30.0}, {0.001}};
+    SweepOptions o;
+    o.methods = {"spectrum"};
+    o.threads = 2;
+    EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
+}
