@@ -16,7 +16,7 @@ double gamma_factor(double x) {
     return std::atan(x) / x;
 }
 
-void fill_terms(const std::vector<SrssTerm>& terms, const ImpactLoad& load, PeakEstimate& e,
+void fill_terms(const std::vector<SrssTerm>& terms, const PreparedLoad& load, PeakEstimate& e,
                 double& srss) {
     const Eigen::Index nt = static_cast<Eigen::Index>(terms.size());
     e.coefficients.resize(nt);
@@ -29,7 +29,7 @@ void fill_terms(const std::vector<SrssTerm>& terms, const ImpactLoad& load, Peak
         e.coefficients[j] = t.coefficient;
         e.omegas[j] = t.omega;
         e.damping_ratios[j] = t.damping_ratio;
-        e.SD[j] = oscillator_peaks(load, t.omega, t.damping_ratio).displacement;
+        e.SD[j] = load.peaks(t.omega, t.damping_ratio, false).displacement;
         const double c = t.coefficient * e.SD[j];
         sum += c * c;
     }
@@ -52,12 +52,13 @@ std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& 
     const GreenModel g = green_model(system, load.x(), pairs);
     const bool residual = spectrum.rfind("residual", 0) == 0;
     const bool pseudo = spectrum.size() >= 3 && spectrum.compare(spectrum.size() - 3, 3, "psv") == 0;
+    const PreparedLoad prepared(load);
     std::vector<PeakEstimate> out;
     for (int r = 0; r < system.n_equipment(); ++r) {
         PeakEstimate e;
         e.item = r;
         double srss = 0.0;
-        fill_terms(g.srss[r], load, e, srss);
+        fill_terms(g.srss[r], prepared, e, srss);
         const int k = g.pair_of_item[r];
         if (k < 0) {
             e.formula = "srss";
@@ -66,7 +67,7 @@ std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& 
             const TunedPairModel& t = g.tuned[k];
             const double th = t.theta, xm = t.xi, Om = t.pair.Omega;
             const double Gam = xm > 0.0 ? gamma_factor(th / xm) : 0.0;  // xi = 0: Gamma -> 0
-            const OscillatorPeaks pk = oscillator_peaks(load, Om, 0.5 * xm);
+            const OscillatorPeaks pk = prepared.peaks(Om, 0.5 * xm, !pseudo);
             const double sd = residual ? pk.residual_displacement : pk.displacement;
             const double sv = residual ? pk.residual_velocity : pk.velocity;
             const double S = pseudo ? Om * sd : sv;

@@ -1,7 +1,7 @@
 // First-order matrix-perturbation modal properties (§2.1, §3.1, clusters).
 //
 // A line-by-line port of python/beamequip/reference/perturbation.py; the comments name the
-// reference function each piece comes from. docs/derivation-modal.md has the derivation.
+// reference function each piece comes from. docs/derivation.md (Part II) has the derivation.
 #include "beamequip/perturbation.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -209,7 +209,7 @@ void solve_cluster(const std::vector<int>& Pa, const std::vector<int>& Q,
     // First-order block: H_P plus the item-beam couplings -omega_r Omega_ri g_ri,
     // Omega_ri = (omega_r + Omega_i)/2 (the pair's Omega of §3.1). The exact reduction of
     // Eq. 1.7 couples with omega_r lambda^{1/2} g_ri and has no O(gamma) diagonal term; W's
-    // -omega_r^2 g_ri is the same to first order (docs/derivation-modal.md §3).
+    // -omega_r^2 g_ri is the same to first order (docs/derivation.md (Part II) §3).
     Eigen::VectorXd sq(k);
     for (int a = 0; a < k; ++a) sq[a] = std::sqrt(lam0[Pa[a]]);
     Eigen::MatrixXd B = Eigen::MatrixXd::Zero(k, k);

@@ -103,12 +103,12 @@ struct Tracker {
 // needs every zero of x' = B + y': x' is monotone between consecutive zeros of y'', so each
 // is bracketed and found by safeguarded Newton.
 void scan_piece(const Damped& d, double p_a, double slope, double w2, double sigma, double h,
-                Tracker& tr) {
+                Tracker& tr, bool velocity) {
     const double off_v = slope / w2;
     auto xp = [&](double t) { return (p_a + slope * t) / w2 - 2.0 * sigma * slope / (w2 * w2); };
     const double pmax = std::max(std::abs(xp(0.0)), std::abs(xp(h)));
     const bool need_x = pmax + d.value_bound() > tr.x;
-    const bool need_v = std::abs(off_v) + d.rate_bound() > tr.v;
+    const bool need_v = velocity && std::abs(off_v) + d.rate_bound() > tr.v;
     if (need_v) {
         d.accel_roots(0.0, h, [&](double t) { tr.v = std::max(tr.v, std::abs(off_v + d.rate(t))); },
                       2);
@@ -162,7 +162,7 @@ void merge_collinear(const ImpactLoad& load, std::vector<double>& t, std::vector
 }
 
 OscillatorPeaks peaks_on_pieces(const std::vector<double>& t, const std::vector<double>& p,
-                                double omega, double xi) {
+                                double omega, double xi, bool velocity) {
     const double w2 = omega * omega, sigma = xi * omega, wd = omega * std::sqrt(1.0 - xi * xi);
     double x = 0.0, v = 0.0;  // at rest until the first knot
     Tracker tr;
@@ -174,7 +174,7 @@ OscillatorPeaks peaks_on_pieces(const std::vector<double>& t, const std::vector<
         // - 2 xi slope / w^3; the rest is free motion from the remaining initial state.
         const double xp0 = p[k - 1] / w2 - 2.0 * sigma * slope / (w2 * w2);
         const Damped d{sigma, wd, w2, x - xp0, v - slope / w2};
-        scan_piece(d, p[k - 1], slope, w2, sigma, h, tr);
+        scan_piece(d, p[k - 1], slope, w2, sigma, h, tr, velocity);
         if (h != h_cached) {  // uniformly sampled loads reuse the piece's exponentials
             h_cached = h;
             e = std::exp(-sigma * h);
@@ -193,20 +193,24 @@ OscillatorPeaks peaks_on_pieces(const std::vector<double>& t, const std::vector<
     if (xi == 0.0) {
         // Undamped: every extremum reaches the residual amplitude.
         res.x = std::max(res.x, f.value_bound());
-        res.v = std::max(res.v, f.rate_bound());
+        if (velocity) res.v = std::max(res.v, f.rate_bound());
     } else {
         // Extremum amplitudes decay by e^{-sigma pi / wd} from one to the next: the first
         // extremum after the end of the load is the largest.
         const double period = kPi / wd;
-        f.accel_roots(
-            0.0, 2.0 * period, [&](double r) { res.v = std::max(res.v, std::abs(f.rate(r))); }, 1);
+        if (velocity) {
+            f.accel_roots(
+                0.0, 2.0 * period, [&](double r) { res.v = std::max(res.v, std::abs(f.rate(r))); },
+                1);
+        }
         f.rate_roots(
             0.0, 2.0 * period, [&](double r) { res.x = std::max(res.x, std::abs(f.value(r))); }, 1);
     }
     out.residual_displacement = res.x;
     out.residual_velocity = res.v;
     out.displacement = std::max(tr.x, res.x);
-    out.velocity = std::max(tr.v, res.v);
+    out.velocity = velocity ? std::max(tr.v, res.v) : 0.0;
+    if (!velocity) out.residual_velocity = 0.0;
     return out;
 }
 
@@ -219,10 +223,14 @@ void check_oscillator(double omega, double xi) {
 }  // namespace
 
 OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double xi) {
+    return PreparedLoad(load).peaks(omega, xi);
+}
+
+PreparedLoad::PreparedLoad(const ImpactLoad& load) { merge_collinear(load, m_t, m_p); }
+
+OscillatorPeaks PreparedLoad::peaks(double omega, double xi, bool velocity) const {
     check_oscillator(omega, xi);
-    std::vector<double> t, p;
-    merge_collinear(load, t, p);
-    return peaks_on_pieces(t, p, omega, xi);
+    return peaks_on_pieces(m_t, m_p, omega, xi, velocity);
 }
 
 ResponseSpectrum response_spectrum(const ImpactLoad& load, const Eigen::VectorXd& omega,
@@ -240,10 +248,9 @@ ResponseSpectrum response_spectrum(const ImpactLoad& load, const Eigen::VectorXd
     const Eigen::Index n = omega.size();
     s.SD.resize(n);
     s.SV.resize(n);
-    std::vector<double> t, p;
-    merge_collinear(load, t, p);
+    const PreparedLoad prepared(load);
     for (Eigen::Index j = 0; j < n; ++j) {
-        const OscillatorPeaks pk = peaks_on_pieces(t, p, omega[j], damping_ratio);
+        const OscillatorPeaks pk = prepared.peaks(omega[j], damping_ratio);
         s.SD[j] = residual ? pk.residual_displacement : pk.displacement;
         s.SV[j] = residual ? pk.residual_velocity : pk.velocity;
     }

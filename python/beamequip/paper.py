@@ -143,7 +143,7 @@ def fig2_data(**kw: Any) -> dict[str, Any]:
     Returns ``alpha``, ``xi``, ``gamma``, ``rho_over_theta`` (nγ, nξ, nα), ``max_over_alpha``
     and ``argmax_alpha`` (nγ, nξ). The paper's claim ρ/θ < 0.04 at γ = ξ = 0.01 holds only for
     |α| < 0.05 or |α| > 0.2: the maximum is 0.050 at |α| = 0.0995
-    (``docs/derivation-modal.md``).
+    (``docs/derivation.md (Part II)``).
     """
     from .reference import _tables
 

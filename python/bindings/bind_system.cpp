@@ -204,7 +204,7 @@ Detuned items: Eq. 4.1.1, re-derived from Eq. 2.2.4 (SRSS; the beam modes' contr
 the item's own modal coordinate add before squaring). An item of a tuned pair (§3.1):
 Eqs. 4.1.5/4.1.7 (corrected), |φ_l(x_p)φ_l(x_k)| e^{−Γ} S/(Ω(θ² + ξ²)^{1/2}),
 Γ = arctan(θ/ξ)/(θ/ξ), θ of Eq. 3.2.12, combined in quadrature with the SRSS of the
-non-dominant terms. Derivation: docs/derivation-response.md §5.
+non-dominant terms. Derivation: docs/derivation.md (Part III) §5.
 
 Parameters
 ----------

@@ -1,6 +1,6 @@
 """Perturbation modal properties (§2.1, §3.1, clusters) against the exact eigen-solution.
 
-The orders asserted come from ``docs/derivation-modal.md``:
+The orders asserted come from ``docs/derivation.md (Part II)``:
 
 * eigenvalues are first order: the neglected terms (the second-order beam block V
   of Eq. 1.9 and the couplings W to states outside a cluster, at second order)

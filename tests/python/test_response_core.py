@@ -7,7 +7,7 @@ Tolerances (each is set by what separates the two implementations):
 * response spectrum: two independent implementations of the same exact recurrence; they differ
   by round-off, except that for omega h << 1 (h the shortest load segment) the particular part
   a/omega^2 nearly cancels the free part, a relative round-off of ~eps/(omega h)^2 in each
-  (docs/derivation-response.md §1): rtol = 1e-10 + 4 eps/(omega h)^2.
+  (docs/derivation.md (Part III) §1): rtol = 1e-10 + 4 eps/(omega h)^2.
 * closed form, peak estimates: the same formulas evaluated in the same order, so only the
   summation order of NumPy and Eigen differs: 1e-10 relative (per column for histories: every
   column is compared with its own scale, so the small beam-modal rows are held as tightly as the
@@ -346,7 +346,7 @@ def test_core_spectrum_estimate_within_5_percent_near_tuning(alpha):
     # The paper's example at gamma = 0.001, |alpha| <= gamma^1/2 = 0.032 (near tuning). The
     # first-order model is good to ~gamma^1/2 = 3%, and the short-pulse step of Eq. 4.1.4
     # costs ~(lambda t_d)^2/2 with lambda t_d = 0.12: 5% is the budget
-    # (docs/derivation-response.md §5.3 measured -3.6% .. +5.9% over |alpha| <= 0.05).
+    # (docs/derivation.md (Part III) §5.3 measured -3.6% .. +5.9% over |alpha| <= 0.05).
     s, load = paper_system(core, 0.001, alpha), pulse(core)
     est = s.peak_response(load, method="spectrum")
     exact = s.peak_response(load, method="exact", dt=1e-4, t_end=s.default_t_end(load))

@@ -1,7 +1,7 @@
 #pragma once
 /// \file green.hpp
 /// Closed-form response of the combined system from the first-order modal model (paper §2.1,
-/// §2.2, §3.1, §3.2; derivation: docs/derivation-response.md §3–4).
+/// §2.2, §3.1, §3.2; derivation: docs/derivation.md (Part III) §3–4).
 ///
 /// Every Green's function of the first-order model is a sum of complex exponentials,
 ///

@@ -1,7 +1,7 @@
 #pragma once
 /// \file peak.hpp
 /// Peak equipment displacement from the response spectrum of the load, without time
-/// integration (paper §4; derivation: docs/derivation-response.md §5).
+/// integration (paper §4; derivation: docs/derivation.md (Part III) §5).
 ///
 /// * Detuned item r, Eq. 4.1.1 re-derived from Eq. 2.2.4 (the contributions of all beam modes
 ///   to the item's own modal coordinate add before squaring):

@@ -1,7 +1,7 @@
 #pragma once
 /// \file perturbation.hpp
 /// Modal properties of the combined system by first-order matrix perturbation (paper §2.1,
-/// §3.1; derivation and every correction to the OCR text: docs/derivation-modal.md).
+/// §3.1; derivation and every correction to the OCR text: docs/derivation.md (Part II)).
 ///
 /// The combined system's modes are built from the subsystems' modes alone. In the transformed
 /// space psi = T psi', T = diag(m_r^{-1/2}, I) (Eq. 1.8), the eigenproblem is
@@ -36,11 +36,11 @@ namespace beamequip {
 /// |alpha_ri| <= tau gamma_ri^{1/2} (§3.1). At the switch the detuned formulas miss the pair's
 /// own level shift, a relative frequency error of about gamma^{1/2}/(4 tau) (within the
 /// paper's "about 3%" for gamma <= 0.1 needs tau >= 2.64); the switch's mode-shape error is
-/// about 1/(64 tau^6) = 2e-5 at tau = 3 (docs/derivation-modal.md §5).
+/// about 1/(64 tau^6) = 2e-5 at tau = 3 (docs/derivation.md (Part II) §5).
 constexpr double kDefaultTuningThreshold = 3.0;
 
 /// Largest |alpha| ever treated as tuned: 6 - 4 sqrt(2) = 0.343, i.e. omega/Omega_l within
-/// (1/sqrt(2), sqrt(2)) (docs/derivation-modal.md §4). The literal is sqrt(2) rounded to
+/// (1/sqrt(2), sqrt(2)) (docs/derivation.md (Part II) §4). The literal is sqrt(2) rounded to
 /// the nearest double, so the value equals 6.0 - 4.0 * std::sqrt(2.0) bit for bit (and the
 /// reference's ALPHA_MAX).
 constexpr double kAlphaMax = 6.0 - 4.0 * 1.41421356237309504880;

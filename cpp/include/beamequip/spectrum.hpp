@@ -4,6 +4,8 @@
 /// x'' + 2 xi w x' + w^2 x = p(t) from rest, exact for piecewise-linear p.
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <vector>
 
 #include "beamequip/load.hpp"
 
@@ -25,6 +27,19 @@ struct OscillatorPeaks {
 /// \param omega          w [rad/s], > 0
 /// \param damping_ratio  xi, in [0, 1)
 OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double damping_ratio);
+
+/// A load prepared for many oscillators: its knots with the collinear interior ones merged
+/// (the same piecewise-linear function in fewer pieces).
+class PreparedLoad {
+public:
+    explicit PreparedLoad(const ImpactLoad& load);
+    /// As oscillator_peaks(); with `velocity` false the velocity peaks are left 0 (cheaper).
+    OscillatorPeaks peaks(double omega, double damping_ratio, bool velocity = true) const;
+    std::size_t n_pieces() const { return m_t.size() - 1; }
+
+private:
+    std::vector<double> m_t, m_p;
+};
 
 /// Response spectrum over an array of frequencies.
 struct ResponseSpectrum {

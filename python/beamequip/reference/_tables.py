@@ -5,7 +5,7 @@ r"""The paper's Tables 1–2 and Fig. 2, regenerated with the NumPy reference.
   0.1, tuned to beam mode 1 (Table 1) or 3 (Table 2).
 * :func:`rho_over_theta` / :func:`fig2_data`: ρ/θ of Eqs. 3.2.12–3.2.13
   (re-derived: the roots of the damped tuned 2×2 block, see
-  ``docs/derivation-modal.md``).
+  ``docs/derivation.md (Part II)``).
 * :func:`threshold_sweep`: the α-sweep behind the default tuning threshold.
 
 The paper's beam (§5.2, consistent imperial units): EI = 1.728e10 lb·in²,

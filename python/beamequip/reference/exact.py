@@ -25,7 +25,7 @@ Runs of equal steps are evaluated with a stack of powers
 :math:`E, E^2, \dots, E^{L}` (one matrix-vector product per output point,
 batched), which keeps long windows cheap.
 
-Derivation: ``docs/derivation-response.md`` §2.
+Derivation: ``docs/derivation.md (Part III)`` §2.
 """
 
 from __future__ import annotations

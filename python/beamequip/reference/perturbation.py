@@ -1,7 +1,7 @@
 r"""First-order matrix-perturbation modal properties (§2.1, §3.1), NumPy twin.
 
 The combined system's modes are built from the subsystems' modes alone
-(``docs/derivation-modal.md`` has the derivation and every correction to the
+(``docs/derivation.md (Part II)`` has the derivation and every correction to the
 OCR text). In the transformed space :math:`\psi = \bar T\psi'`,
 :math:`\bar T = \mathrm{diag}(m_r^{-1/2}, I)` (Eq. 1.8), the eigenproblem is
 :math:`\lambda\psi' = \bar E\psi'` (Eq. 1.9) with
@@ -67,7 +67,7 @@ frequency error of about :math:`\gamma^{1/2}/(4\tau)`; keeping it within the
 paper's "about 3%" for every γ <= 0.1 needs τ >= 2.64. The switch's
 mode-shape error is about :math:`1/(64\tau^6)` = 2e-5 at τ = 3, below the
 tuned pair's own first-order shape error (≈ 0.08 γ) for γ >~ 3e-4. At the
-boundary ζ = (τ² + 1)^{1/2} − τ = 0.16. ``docs/derivation-modal.md`` ("Tuning
+boundary ζ = (τ² + 1)^{1/2} − τ = 0.16. ``docs/derivation.md (Part II)`` ("Tuning
 detection") has the α-sweep behind these numbers
 (:func:`beamequip.reference._tables.threshold_sweep`).
 """
@@ -79,7 +79,7 @@ Beyond it a first-order block is no better than the detuned formulas for the
 pair's own second-order terms (for the H + W block the crossover is exactly
 here; for the block used, 2 − √2 = 0.586), and clusters that take in far,
 strongly coupled modes lose accuracy fast (the α-sweep in
-docs/derivation-modal.md, §4: at γ = 0.1, tuned to mode 3 at L/4, the
+docs/derivation.md (Part II), §4: at γ = 0.1, tuned to mode 3 at L/4, the
 largest frequency error over |α| <= 0.4 is 16% with this cap, 43% with 0.586).
 """
 
@@ -374,7 +374,7 @@ def _solve_cluster(
     # Omega_ri = (omega_r + Omega_i)/2 (the pair's Omega of section 3.1). The exact
     # reduction of Eq. 1.7 couples with omega_r lambda^{1/2} g_ri and has no
     # O(gamma) diagonal term; W's -omega_r^2 g_ri is the same to first order
-    # (docs/derivation-modal.md, section 3).
+    # (docs/derivation.md (Part II), section 3).
     sq = np.sqrt(lam0[Pa])
     B = np.diag(lam0[Pa])
     for a in range(k):

@@ -26,7 +26,7 @@ Peak estimates: SRSS (Eq. 4.1.1, re-derived from Eq. 2.2.4: the
 contributions of all beam modes to the item's own modal coordinate add before
 squaring) for detuned items, and the tuned estimate (Eqs. 4.1.5/4.1.7) for an
 item of a tuned pair, with the *residual* (free-vibration) pseudo-velocity
-spectrum at :math:`(\Omega, \xi/2)`. Derivations: ``docs/derivation-response.md``.
+spectrum at :math:`(\Omega, \xi/2)`. Derivations: ``docs/derivation.md (Part III)``.
 """
 
 from __future__ import annotations
@@ -603,7 +603,7 @@ def peak_estimate(
       free vibration after the load (``spectrum="residual_psv"``). The
       alternatives "residual_sv" (relative velocity of the free vibration),
       "psv" and "sv" (whole-history values) exist to show the choice
-      (``docs/derivation-response.md`` §5).
+      (``docs/derivation.md (Part III)`` §5).
 
     Returns
     -------

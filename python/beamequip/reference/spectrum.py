@@ -25,7 +25,7 @@ integrator), and the peaks are located exactly:
   the amplitude :math:`\sqrt{x^2 + (\dot x/\omega)^2}`, for ξ > 0 the first
   extremum after the end (found analytically) is the largest.
 
-The derivation is in ``docs/derivation-response.md`` §1.
+The derivation is in ``docs/derivation.md (Part III)`` §1.
 """
 
 from __future__ import annotations
