@@ -31,6 +31,7 @@ add_library(beamequip_core STATIC
   cpp/src/propagator.cpp
   cpp/src/spectrum.cpp
   cpp/src/sweep.cpp
+  cpp/src/advice.cpp
   cpp/src/perturbation.cpp
   cpp/src/green.cpp
   cpp/src/peak.cpp

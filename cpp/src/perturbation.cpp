@@ -259,7 +259,13 @@ void solve_cluster(const std::vector<int>& Pa, const std::vector<int>& Q,
     std::iota(parent.begin(), parent.end(), 0);
     for (int a = 0; a < k; ++a) {
         for (int b = a + 1; b < k; ++b) {
-            if (S(a, b) != 0.0 && std::abs(mu[a] - mu[b]) <= 2.0 * tau * std::abs(S(a, b))) {
+            // Degenerate on the scale of the second-order coupling, or exactly degenerate (the
+            // eigen-solver's basis of an exactly degenerate pair may happen to diagonalize S,
+            // S_ab = 0, and the pair must still get its second-order split: without this the
+            // result depended on the order in which identical items were listed).
+            const double gap = std::abs(mu[a] - mu[b]);
+            const bool degenerate = gap <= 1e-12 * std::max(std::abs(mu[a]), std::abs(mu[b]));
+            if ((S(a, b) != 0.0 && gap <= 2.0 * tau * std::abs(S(a, b))) || degenerate) {
                 unite(parent, a, b);
             }
         }

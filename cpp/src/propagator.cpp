@@ -86,7 +86,10 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
                     total += 1.0;
                 }
             }
-            ok = total == 2.0 * N && m_rcond > 1e-10 && lam.allFinite();
+            // The modal form loses about eps/rcond(V): near an exceptional point (a damped
+            // tuned pair whose poles coalesce) V degenerates, and the dense exponential keeps
+            // full accuracy instead.
+            ok = total == 2.0 * N && m_rcond > 1e-4 && lam.allFinite();
             if (ok) {
                 const int K = static_cast<int>(keep.size());
                 m_lambda.resize(K);

@@ -21,7 +21,7 @@ namespace beamequip {
 
 /// How the exact propagator advances the state.
 enum class PropagatorKind {
-    automatic,  ///< complex modal unless V is ill-conditioned (rcond < 1e-10), then dense
+    automatic,  ///< complex modal unless V is ill-conditioned (rcond < 1e-4), then dense
     modal,      ///< complex modal recurrence, O(N) per step
     dense       ///< augmented matrix exponential, O(N^2) per step
 };

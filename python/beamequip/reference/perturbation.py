@@ -395,7 +395,12 @@ def _solve_cluster(
     parent = list(range(k))
     for a in range(k):
         for b in range(a + 1, k):
-            if S[a, b] != 0.0 and abs(mu[a] - mu[b]) <= 2.0 * tau * abs(S[a, b]):
+            # degenerate on the scale of the second-order coupling, or exactly degenerate (an
+            # eigenbasis of an exactly degenerate pair may diagonalize S, S_ab = 0: the pair
+            # still needs its second-order split, else the result depends on the item order)
+            gap = abs(mu[a] - mu[b])
+            degenerate = gap <= 1e-12 * max(abs(mu[a]), abs(mu[b]))
+            if (S[a, b] != 0.0 and gap <= 2.0 * tau * abs(S[a, b])) or degenerate:
                 _union(parent, a, b)
     groups: dict[int, list[int]] = {}
     for a in range(k):

@@ -1,0 +1,108 @@
+#include "beamequip/advice.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "beamequip/validate.hpp"
+
+namespace beamequip {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+std::string item_name(int r) { return "equipment[" + std::to_string(r) + "]"; }
+}  // namespace
+
+std::vector<std::string> perturbation_advice(const System& system, double tau) {
+    std::vector<std::string> out;
+    const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
+    const Eigen::VectorXd& Om = system.beam_frequencies();
+    const double node = 1e-8 * std::sqrt(2.0 / (system.beam().rhoA() * system.beam().L()));
+    for (int r = 0; r < system.n_equipment(); ++r) {
+        const Equipment& e = system.equipment()[r];
+        const double w = e.frequency();
+        double gmax = 0.0;
+        int imax = 0;
+        for (int i = 0; i < system.n_modes(); ++i) {
+            if (std::abs(phi(r, i)) <= node) continue;
+            const double g = std::sqrt(e.mass()) * phi(r, i);
+            if (g * g > gmax) {
+                gmax = g * g;
+                imax = i + 1;
+            }
+            const double alpha = (w - Om[i]) / (0.5 * (w + Om[i]));
+            const double edge = tau * std::abs(g);
+            if (std::abs(alpha) > std::min(edge, 6.0 - 4.0 * std::sqrt(2.0)) &&
+                std::abs(alpha) <= 1.5 * edge) {
+                out.push_back(item_name(r) + " is treated as detuned from beam mode " +
+                              std::to_string(i + 1) + " with |alpha| = " +
+                              format_value(std::abs(alpha)) +
+                              ", within 1.5x of the tuning threshold tau*gamma^(1/2) = " +
+                              format_value(edge) +
+                              ": the detuned formulas are least accurate there; compare with "
+                              "method='exact'");
+            }
+        }
+        if (gmax > kValidatedMassRatio) {
+            out.push_back(item_name(r) + " has the effective mass ratio gamma = " +
+                          format_value(gmax) + " against beam mode " + std::to_string(imax) +
+                          ", beyond " + format_value(kValidatedMassRatio) +
+                          ", the largest the validation tables cover (Tables 1-2: tuned "
+                          "frequency errors up to 3.2% for mode 1, 7.4% for mode 3 at 0.1); "
+                          "compare with method='exact'");
+        }
+    }
+    return out;
+}
+
+std::vector<std::string> time_step_advice(const System& system, double dt) {
+    std::vector<std::string> out;
+    double w_items = system.beam_frequencies()[0];
+    for (const auto& e : system.equipment()) w_items = std::max(w_items, e.frequency());
+    const double limit = 2.0 * kPi / (kStepsPerPeriod * dt);  // highest resolved frequency
+    const double needed = 3.0 * w_items;
+    if (needed > limit) {
+        out.push_back("dt = " + format_value(dt) + " s gives fewer than " +
+                      format_value(kStepsPerPeriod) + " steps per period to modes up to " +
+                      format_value(needed) +
+                      " rad/s (3x the highest item or fundamental frequency): use dt <= " +
+                      format_value(2.0 * kPi / (kStepsPerPeriod * needed)) +
+                      " s for period errors below 0.8%");
+    }
+    return out;
+}
+
+std::vector<std::string> truncation_advice(const System& system, const ImpactLoad& load) {
+    std::vector<std::string> out;
+    double w_items = 0.0;
+    for (const auto& e : system.equipment()) w_items = std::max(w_items, e.frequency());
+    // Shortest piece of the load, collinear knots merged (a sampled constant run is one piece).
+    const Eigen::VectorXd& t = load.times();
+    const Eigen::VectorXd& p = load.values();
+    const double tol = 4.0 * 2.220446049250313e-16 * p.cwiseAbs().maxCoeff();
+    double t_min = t[t.size() - 1] - t[0], ta = t[0], pa = p[0];
+    for (Eigen::Index k = 1; k < t.size(); ++k) {
+        const bool last = k + 1 == t.size();
+        const bool collinear =
+            !last && std::abs(p[k] - (pa + (p[k + 1] - pa) * (t[k] - ta) / (t[k + 1] - ta))) <= tol;
+        if (!collinear) {
+            t_min = std::min(t_min, t[k] - ta);
+            ta = t[k];
+            pa = p[k];
+        }
+    }
+    const double needed = std::max(3.0 * w_items, 6.0 * kPi / t_min);
+    const double top = system.beam_frequencies()[system.n_modes() - 1];
+    if (top < needed) {
+        int n = system.n_modes();
+        while (system.beam().frequency(n) < needed && n < 100000) ++n;
+        out.push_back("n_modes = " + std::to_string(system.n_modes()) +
+                      " retains beam modes up to " + format_value(top) +
+                      " rad/s, below " + format_value(needed) +
+                      " rad/s = max(3x the highest item frequency, 3x 2pi/" +
+                      format_value(t_min) + " s, the load's shortest piece): use n_modes >= " +
+                      std::to_string(n));
+    }
+    return out;
+}
+
+}  // namespace beamequip
