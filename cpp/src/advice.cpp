@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "beamequip/perturbation.hpp"
 #include "beamequip/validate.hpp"
 
 namespace beamequip {
@@ -20,8 +21,8 @@ std::vector<std::string> perturbation_advice(const System& system, double tau) {
     for (int r = 0; r < system.n_equipment(); ++r) {
         const Equipment& e = system.equipment()[r];
         const double w = e.frequency();
-        double gmax = 0.0;
-        int imax = 0;
+        double gmax = 0.0, worst = 0.0, worst_alpha = 0.0, worst_edge = 0.0;
+        int imax = 0, iworst = 0;
         for (int i = 0; i < system.n_modes(); ++i) {
             if (std::abs(phi(r, i)) <= node) continue;
             const double g = std::sqrt(e.mass()) * phi(r, i);
@@ -29,18 +30,24 @@ std::vector<std::string> perturbation_advice(const System& system, double tau) {
                 gmax = g * g;
                 imax = i + 1;
             }
-            const double alpha = (w - Om[i]) / (0.5 * (w + Om[i]));
-            const double edge = tau * std::abs(g);
-            if (std::abs(alpha) > std::min(edge, 6.0 - 4.0 * std::sqrt(2.0)) &&
-                std::abs(alpha) <= 1.5 * edge) {
-                out.push_back(item_name(r) + " is treated as detuned from beam mode " +
-                              std::to_string(i + 1) + " with |alpha| = " +
-                              format_value(std::abs(alpha)) +
-                              ", within 1.5x of the tuning threshold tau*gamma^(1/2) = " +
-                              format_value(edge) +
-                              ": the detuned formulas are least accurate there; compare with "
-                              "method='exact'");
+            // The tuning rule of perturbation_modes: tuned when |alpha| <= min(tau|g|, alpha_max).
+            const double alpha = std::abs(w - Om[i]) / (0.5 * (w + Om[i]));
+            const double edge = std::min(tau * std::abs(g), kAlphaMax);
+            const double closeness = edge / alpha;  // in [2/3, 1): detuned, near the threshold
+            if (alpha > edge && alpha <= 1.5 * edge && closeness > worst) {
+                worst = closeness;
+                iworst = i + 1;
+                worst_alpha = alpha;
+                worst_edge = edge;
             }
+        }
+        if (iworst > 0) {
+            out.push_back(item_name(r) + " is treated as detuned from beam mode " +
+                          std::to_string(iworst) + " with |alpha| = " + format_value(worst_alpha) +
+                          ", within 1.5x of the tuning threshold min(tau*gamma^(1/2), 0.343) = " +
+                          format_value(worst_edge) +
+                          ": the detuned formulas are least accurate there; compare with "
+                          "method='exact'");
         }
         if (gmax > kValidatedMassRatio) {
             out.push_back(item_name(r) + " has the effective mass ratio gamma = " +

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from ._warnings import AccuracyWarning
 from ._core import (
     Beam,
     Cluster,
@@ -32,6 +33,7 @@ from ._sweep import SweepResult, sweep
 __version__ = "0.1.0"
 
 __all__ = [
+    "AccuracyWarning",
     "Beam",
     "Cluster",
     "Equipment",

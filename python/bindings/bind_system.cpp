@@ -1,5 +1,6 @@
 #include <optional>
 
+#include "beamequip/advice.hpp"
 #include "beamequip/green.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/newmark.hpp"
@@ -35,6 +36,23 @@ NewmarkOptions options(const System& s, const ImpactLoad& load, double dt,
     o.gamma = gamma;
     o.t_end = t_end ? *t_end : beamequip::default_t_end(s, load);
     return o;
+}
+
+// Run f without the GIL; the advisories it collects are issued as AccuracyWarning afterwards
+// (warnings need the GIL).
+template <class F>
+auto run_and_advise(F&& f) {
+    std::vector<std::string> advice;
+    auto result = [&] {
+        py::gil_scoped_release release;
+        return f(advice);
+    }();
+    warn_accuracy(advice);
+    return result;
+}
+
+void append(std::vector<std::string>& to, std::vector<std::string> from) {
+    to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
 }
 
 }  // namespace
@@ -74,14 +92,18 @@ supports, U_i the modal coordinate of beam mode i. A System never changes after 
         .def(
             "modes",
             [](const System& s, const std::string& method, double tuning_threshold) {
-                if (method == "exact") return beamequip::exact_modes(s);
-                if (method == "perturbation") {
-                    return beamequip::perturbation_modes(s, tuning_threshold);
-                }
-                bad_method(method, {"exact", "perturbation"});
+                return run_and_advise([&](std::vector<std::string>& advice) {
+                    if (method == "exact") return beamequip::exact_modes(s);
+                    if (method == "perturbation") {
+                        auto r = beamequip::perturbation_modes(s, tuning_threshold);
+                        advice = beamequip::perturbation_advice(s, tuning_threshold);
+                        return r;
+                    }
+                    bad_method(method, {"exact", "perturbation"});
+                });
             },
             "method"_a = "exact", "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
-            py::call_guard<py::gil_scoped_release>(), R"doc(
+            R"doc(
 Modal properties of the combined system.
 
 Parameters
@@ -121,10 +143,14 @@ ValueError
             "newmark",
             [](const System& s, const ImpactLoad& load, double dt, double t_end, double beta,
                double gamma) {
-                return beamequip::newmark(s, load, options(s, load, dt, t_end, beta, gamma));
+                return run_and_advise([&](std::vector<std::string>& advice) {
+                    auto h = beamequip::newmark(s, load, options(s, load, dt, t_end, beta, gamma));
+                    advice = beamequip::time_step_advice(s, dt);
+                    append(advice, beamequip::truncation_advice(s, load));
+                    return h;
+                });
             },
-            "load"_a, "dt"_a, "t_end"_a, "beta"_a = 0.25, "gamma"_a = 0.5,
-            py::call_guard<py::gil_scoped_release>(), R"doc(
+            "load"_a, "dt"_a, "t_end"_a, "beta"_a = 0.25, "gamma"_a = 0.5, R"doc(
 Time history of Eq. 1.6 by implicit Newmark with a constant step, from rest.
 
 Parameters
@@ -151,22 +177,27 @@ TimeHistory
             "peak_response",
             [](const System& s, const ImpactLoad& load, const std::string& method, double dt,
                std::optional<double> t_end, double tuning_threshold) {
-                if (method == "newmark") {
-                    return beamequip::newmark_peak(s, load, options(s, load, dt, t_end, 0.25, 0.5));
-                }
-                if (method == "exact") {
-                    const auto o = options(s, load, dt, t_end, 0.25, 0.5);
-                    return beamequip::exact_peak(s, load, o.dt, o.t_end);
-                }
-                if (method == "spectrum") {
-                    return beamequip::spectrum_peak(s, load,
-                                                    beamequip::tuned_pairs(s, tuning_threshold));
-                }
-                bad_method(method, {"newmark", "exact", "spectrum"});
+                return run_and_advise([&](std::vector<std::string>& advice) {
+                    if (method == "newmark" || method == "exact") {
+                        const auto o = options(s, load, dt, t_end, 0.25, 0.5);
+                        auto r = method == "newmark" ? beamequip::newmark_peak(s, load, o)
+                                                     : beamequip::exact_peak(s, load, o.dt, o.t_end);
+                        advice = beamequip::time_step_advice(s, dt);
+                        append(advice, beamequip::truncation_advice(s, load));
+                        return r;
+                    }
+                    if (method == "spectrum") {
+                        auto r = beamequip::spectrum_peak(
+                            s, load, beamequip::tuned_pairs(s, tuning_threshold));
+                        advice = beamequip::perturbation_advice(s, tuning_threshold);
+                        append(advice, beamequip::truncation_advice(s, load));
+                        return r;
+                    }
+                    bad_method(method, {"newmark", "exact", "spectrum"});
+                });
             },
             "load"_a, "method"_a = "newmark", "dt"_a = 1e-4, "t_end"_a = py::none(),
-            "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
-            py::call_guard<py::gil_scoped_release>(), R"doc(
+            "tuning_threshold"_a = beamequip::kDefaultTuningThreshold, R"doc(
 Peak |u_r| of every item [length], in the order the items were given.
 
 Parameters
@@ -193,11 +224,16 @@ ndarray (m,)
             "peak_estimate",
             [](const System& s, const ImpactLoad& load, double tuning_threshold,
                const std::string& spectrum) {
-                return beamequip::peak_estimate(s, load, beamequip::tuned_pairs(s, tuning_threshold),
-                                                spectrum);
+                return run_and_advise([&](std::vector<std::string>& advice) {
+                    auto r = beamequip::peak_estimate(
+                        s, load, beamequip::tuned_pairs(s, tuning_threshold), spectrum);
+                    advice = beamequip::perturbation_advice(s, tuning_threshold);
+                    append(advice, beamequip::truncation_advice(s, load));
+                    return r;
+                });
             },
             "load"_a, "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
-            "spectrum"_a = "residual_psv", py::call_guard<py::gil_scoped_release>(), R"doc(
+            "spectrum"_a = "residual_psv", R"doc(
 Peak displacement of every item estimated from the response spectrum of the load (§4).
 
 Detuned items: Eq. 4.1.1, re-derived from Eq. 2.2.4 (SRSS; the beam modes' contributions to
@@ -230,16 +266,19 @@ NotImplementedError
             "response",
             [](const System& s, const ImpactLoad& load, const Eigen::VectorXd& t,
                const std::string& method, double tuning_threshold) {
-                if (method == "exact") return beamequip::exact_response_at(s, load, t);
-                if (method == "closed_form") {
-                    return beamequip::closed_form_response(
-                        s, load, t, beamequip::tuned_pairs(s, tuning_threshold));
-                }
-                bad_method(method, {"exact", "closed_form"});
+                return run_and_advise([&](std::vector<std::string>& advice) {
+                    advice = beamequip::truncation_advice(s, load);
+                    if (method == "exact") return beamequip::exact_response_at(s, load, t);
+                    if (method == "closed_form") {
+                        append(advice, beamequip::perturbation_advice(s, tuning_threshold));
+                        return beamequip::closed_form_response(
+                            s, load, t, beamequip::tuned_pairs(s, tuning_threshold));
+                    }
+                    bad_method(method, {"exact", "closed_form"});
+                });
             },
             "load"_a, "t"_a, "method"_a = "exact",
             "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
-            py::call_guard<py::gil_scoped_release>(),
             R"doc(
 Time history at the given times.
 

@@ -7,6 +7,7 @@
 
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -18,6 +19,9 @@ void bind_system(py::module_& m);
 void bind_spectrum(py::module_& m);
 void bind_sweep(py::module_& m);
 void bind_response(py::module_& m);
+
+/// Issue every message as a beamequip.AccuracyWarning (the GIL must be held).
+void warn_accuracy(const std::vector<std::string>& messages);
 
 /// "%.6g" as in every message of the project.
 std::string fmt(double v);

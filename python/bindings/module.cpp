@@ -2,10 +2,26 @@
 #include "beamequip/validate.hpp"
 #include "bindings.hpp"
 
+#include <pybind11/warnings.h>
+
 std::string fmt(double v) { return beamequip::format_value(v); }
+
+namespace {
+py::handle g_accuracy_warning;  // the AccuracyWarning type, owned by the module
+}
+
+void warn_accuracy(const std::vector<std::string>& messages) {
+    for (const auto& msg : messages) py::warnings::warn(msg.c_str(), g_accuracy_warning, 2);
+}
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "beamequip._core: the C++/Eigen core of beamequip (see beamequip for the API).";
+    // Results that are computed right but may mislead (docs/errors.md lists the rules).
+    // The category lives in pure Python (beamequip._warnings) so that the NumPy twin raises the
+    // very same class; the module keeps it alive.
+    py::object category = py::module_::import("beamequip._warnings").attr("AccuracyWarning");
+    m.attr("AccuracyWarning") = category;
+    g_accuracy_warning = category;
     bind_model(m);
     bind_load(m);
     bind_results(m);

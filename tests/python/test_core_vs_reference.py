@@ -157,3 +157,33 @@ def test_same_error_messages(name, call):
         call(ref)
     assert name in str(ec.value)
     assert str(ec.value) == str(er.value)
+
+
+ADVICE_CASES = [
+    # (description, builder of (system kwargs), call) — each triggers a different rule
+    ("mass ratio beyond the tables", dict(mass_ratio=0.2), lambda s, p: s.modes(method="perturbation")),
+    ("near the tuning threshold", dict(mass_ratio=0.001, detuning=0.12), lambda s, p: s.peak_estimate(p)),
+    ("coarse step", dict(mass_ratio=0.01), lambda s, p: s.peak_response(p, method="newmark", dt=5e-3, t_end=0.2)),
+    ("too few modes", dict(mass_ratio=0.01, n_modes=1), lambda s, p: s.peak_response(p, method="spectrum")),
+    ("none for the paper's example", dict(mass_ratio=0.01), lambda s, p: s.peak_response(p, method="exact")),
+]
+
+
+@pytest.mark.parametrize("what,kw,call", ADVICE_CASES, ids=[c[0] for c in ADVICE_CASES])
+def test_accuracy_warnings_agree(what, kw, call):
+    """Both implementations issue the same AccuracyWarnings (docs/errors.md) for the same input."""
+    import warnings
+
+    from beamequip import paper
+
+    got = []
+    for mod in (core, ref):
+        with warnings.catch_warnings(record=True) as rec:
+            warnings.simplefilter("always")
+            call(paper.system(impl=mod, **kw), paper.load(impl=mod))
+        got.append([str(w.message) for w in rec if issubclass(w.category, core.AccuracyWarning)])
+    assert got[0] == got[1]
+    if what.startswith("none"):
+        assert got[0] == []
+    else:
+        assert len(got[0]) >= 1

@@ -22,8 +22,9 @@ constexpr double kStepsPerPeriod = 20.0;
 
 /// Perturbation results (method "perturbation" and the spectrum estimates built on it):
 ///  - any item-mode coupling gamma_ri > kValidatedMassRatio (beyond the validation tables);
-///  - an item treated as detuned from a mode with tau |g| < |alpha| <= 1.5 tau |g|, i.e. within
-///    1.5x of the tuning threshold, where the detuned formulas are least accurate.
+///  - an item treated as detuned from a mode with a < |alpha| <= 1.5 a, a = min(tau |g|,
+///    kAlphaMax) the tuning threshold, where the detuned formulas are least accurate (one
+///    message per item, for the mode nearest to its threshold).
 std::vector<std::string> perturbation_advice(const System& system, double tuning_threshold);
 
 /// A time grid of step dt for Newmark or the sampled exact peak: every exact mode up to 3x the

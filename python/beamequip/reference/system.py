@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _advice
 from . import _validate as _v
 from . import exact as _exact
 from . import response as _response
@@ -211,7 +212,10 @@ class System:
                 raise NotImplementedError(
                     "method='perturbation' is not available in beamequip.reference yet"
                 ) from exc
-            return perturbation_modes(self, **kw)
+            result = perturbation_modes(self, **kw)
+            _advice.warn(_advice.perturbation_advice(
+                self, kw.get("tuning_threshold", _response.DEFAULT_TUNING_THRESHOLD)))
+            return result
         if kw:
             raise TypeError(
                 f"modes(method='exact') takes no options, got {sorted(kw)!r}"
@@ -318,6 +322,7 @@ class System:
             self._M, self._C, self._K, P, load, dtv, n_steps, b, g, history=True
         )
         t = np.arange(n_steps + 1, dtype=np.float64) * dtv
+        _advice.warn(_advice.time_step_advice(self, dtv) + _advice.truncation_advice(self, load))
         return TimeHistory(t, U, V, A, self, "newmark")
 
     def peak_response(
@@ -358,14 +363,23 @@ class System:
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
         if method == "spectrum":
-            return _response.peak_estimate_array(self, load, tuning_threshold=tuning_threshold)
+            result = _response.peak_estimate_array(self, load, tuning_threshold=tuning_threshold)
+            _advice.warn(_advice.perturbation_advice(self, tuning_threshold)
+                         + _advice.truncation_advice(self, load))
+            return result
         if t_end is None:
             t_end = self.default_t_end(load)
         dtv, te, b, g, n_steps, P = self._check_run(load, dt, t_end, 0.25, 0.5)
         if self.n_equipment == 0:
-            return np.zeros(0)
-        if method == "exact":
-            return _exact.exact_peak(self, load, dtv, te)
+            result = np.zeros(0)
+        elif method == "exact":
+            result = _exact.exact_peak(self, load, dtv, te)
+        else:
+            result = self._newmark_peak(load, P, dtv, n_steps, b, g)
+        _advice.warn(_advice.time_step_advice(self, dtv) + _advice.truncation_advice(self, load))
+        return result
+
+    def _newmark_peak(self, load, P, dtv, n_steps, b, g) -> np.ndarray:
         return integrate(
             self._M,
             self._C,
@@ -412,8 +426,13 @@ class System:
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
         if method == "closed_form":
-            return _response.closed_form_response(self, load, t, tuning_threshold)
-        return _exact.exact_response(self, load, t)
+            result = _response.closed_form_response(self, load, t, tuning_threshold)
+            _advice.warn(_advice.truncation_advice(self, load)
+                         + _advice.perturbation_advice(self, tuning_threshold))
+            return result
+        result = _exact.exact_response(self, load, t)
+        _advice.warn(_advice.truncation_advice(self, load))
+        return result
 
     def peak_estimate(
         self,
@@ -442,8 +461,11 @@ class System:
         """
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
-        return _response.peak_estimate(self, load, tuning_threshold=tuning_threshold,
-                                       spectrum=spectrum)
+        result = _response.peak_estimate(self, load, tuning_threshold=tuning_threshold,
+                                         spectrum=spectrum)
+        _advice.warn(_advice.perturbation_advice(self, tuning_threshold)
+                     + _advice.truncation_advice(self, load))
+        return result
 
     def __repr__(self) -> str:
         return (
