@@ -82,21 +82,17 @@ std::vector<std::string> truncation_advice(const System& system, const ImpactLoa
     std::vector<std::string> out;
     double w_items = 0.0;
     for (const auto& e : system.equipment()) w_items = std::max(w_items, e.frequency());
-    // Shortest piece of the load, collinear knots merged (a sampled constant run is one piece).
+    // The load's rise time max|p| / max|dp/dt| over its sloped pieces (its fastest change; a
+    // jump is left to the quasi-static response of the retained modes), or its length when it
+    // has no sloped piece (a rectangular pulse).
     const Eigen::VectorXd& t = load.times();
     const Eigen::VectorXd& p = load.values();
-    const double tol = 4.0 * 2.220446049250313e-16 * p.cwiseAbs().maxCoeff();
-    double t_min = t[t.size() - 1] - t[0], ta = t[0], pa = p[0];
+    double slope = 0.0;
     for (Eigen::Index k = 1; k < t.size(); ++k) {
-        const bool last = k + 1 == t.size();
-        const bool collinear =
-            !last && std::abs(p[k] - (pa + (p[k + 1] - pa) * (t[k] - ta) / (t[k + 1] - ta))) <= tol;
-        if (!collinear) {
-            t_min = std::min(t_min, t[k] - ta);
-            ta = t[k];
-            pa = p[k];
-        }
+        slope = std::max(slope, std::abs(p[k] - p[k - 1]) / (t[k] - t[k - 1]));
     }
+    const double pmax = p.cwiseAbs().maxCoeff();
+    const double t_min = slope > 0.0 && pmax > 0.0 ? pmax / slope : t[t.size() - 1] - t[0];
     const double needed = std::max(3.0 * w_items, 6.0 * kPi / t_min);
     const double top = system.beam_frequencies()[system.n_modes() - 1];
     if (top < needed) {
@@ -106,7 +102,7 @@ std::vector<std::string> truncation_advice(const System& system, const ImpactLoa
                       " retains beam modes up to " + format_value(top) +
                       " rad/s, below " + format_value(needed) +
                       " rad/s = max(3x the highest item frequency, 3x 2pi/" +
-                      format_value(t_min) + " s, the load's shortest piece): use n_modes >= " +
+                      format_value(t_min) + " s, the load's rise time): use n_modes >= " +
                       std::to_string(n));
     }
     return out;

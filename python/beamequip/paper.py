@@ -245,17 +245,38 @@ def fig4_data(
 def _beat_period(t: np.ndarray, u: np.ndarray, carrier: float) -> float | None:
     """Mean spacing of the nodes of a beat u(t) whose carrier is ``carrier`` [rad/s].
 
-    The envelope is the maximum of |u| over consecutive carrier periods; a node is a local
-    minimum of it that falls below half of the envelope's maximum so far (the beat's nodes, not
-    the ripple of the other modes).
+    The envelope is sampled at every extremum of u (|u| at the crests and troughs, two per
+    carrier period); a node is the smallest envelope value within five carrier periods on either
+    side and below half of the largest there (the beat's nodes, not the ripple of the other
+    modes), located between samples by the vertex of the parabola through the three envelope
+    points around it.
     """
-    dt = float(t[1] - t[0])
-    w = max(1, int(round(2 * math.pi / carrier / dt)))
-    nb = u.size // w
-    env = np.abs(u[: nb * w]).reshape(nb, w).max(axis=1)
-    tc = t[: nb * w].reshape(nb, w).mean(axis=1)
-    nodes = [tc[j] for j in range(1, nb - 1)
-             if env[j] < env[j - 1] and env[j] <= env[j + 1] and env[j] < 0.5 * env[:j].max()]
+    k = np.flatnonzero((np.abs(u[1:-1]) >= np.abs(u[:-2])) & (np.abs(u[1:-1]) > np.abs(u[2:]))
+                       & (np.sign(u[1:-1]) != 0)) + 1
+    # keep one extremum per half carrier period (the largest), so ripple does not split them
+    half = math.pi / carrier
+    te, ee = [], []
+    for i in k:
+        if te and t[i] - te[-1] < 0.5 * half:
+            if abs(u[i]) > ee[-1]:
+                te[-1], ee[-1] = t[i], abs(u[i])
+            continue
+        te.append(t[i])
+        ee.append(abs(u[i]))
+    te, ee = np.asarray(te), np.asarray(ee)
+    nodes = []
+    window = 5 * 2 * math.pi / carrier
+    for j in range(1, ee.size - 1):
+        near = np.abs(te - te[j]) <= window
+        if te[j] - window < te[0] or te[j] + window > te[-1]:
+            continue  # the window must lie inside the record
+        if ee[j] == ee[near].min() and ee[j] < 0.5 * ee[near].max():
+            x0, x1, x2 = te[j - 1], te[j], te[j + 1]
+            y0, y1, y2 = ee[j - 1], ee[j], ee[j + 1]
+            den = (x0 - x1) * (x0 - x2) * (x1 - x2)
+            a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den
+            b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / den
+            nodes.append(-b / (2 * a) if a > 0 else x1)
     if len(nodes) < 2:
         return None  # fewer than two nodes in the window: no period to measure
     return float(np.mean(np.diff(nodes)))

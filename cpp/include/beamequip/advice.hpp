@@ -32,9 +32,9 @@ std::vector<std::string> perturbation_advice(const System& system, double tuning
 std::vector<std::string> time_step_advice(const System& system, double dt);
 
 /// Beam-mode truncation: the highest retained beam frequency Omega_n should reach
-/// max(3 x the highest item frequency, 3 x 2 pi / t_min), t_min the shortest piece of the load
-/// (its knots with the collinear ones merged): the modes the items and the load's fastest
-/// change excite.
+/// max(3 x the highest item frequency, 3 x 2 pi / t_rise), t_rise = max|p| / max|dp/dt| over
+/// the load's sloped pieces (its length if none is sloped): the modes the items and the load's
+/// fastest change excite.
 std::vector<std::string> truncation_advice(const System& system, const ImpactLoad& load);
 
 }  // namespace beamequip

@@ -77,17 +77,15 @@ def time_step_advice(system: Any, dt: float) -> list[str]:
 
 
 def truncation_advice(system: Any, load: Any) -> list[str]:
-    """Ω_n should reach max(3x the highest item frequency, 3·2π/t_min)."""
+    """Ω_n should reach max(3x the highest item frequency, 3·2π/t_rise).
+
+    t_rise = max|p| / max|dp/dt| over the load's sloped pieces (its length if none is sloped).
+    """
     w_items = max((e.frequency for e in system.equipment), default=0.0)
     t, p = [float(v) for v in load.times], [float(v) for v in load.values]
-    tol = 4.0 * 2.220446049250313e-16 * max(abs(v) for v in p)
-    t_min, ta, pa = t[-1] - t[0], t[0], p[0]
-    for k in range(1, len(t)):
-        last = k + 1 == len(t)
-        collinear = (not last) and abs(p[k] - (pa + (p[k + 1] - pa) * (t[k] - ta) / (t[k + 1] - ta))) <= tol
-        if not collinear:
-            t_min = min(t_min, t[k] - ta)
-            ta, pa = t[k], p[k]
+    slope = max(abs(p[k] - p[k - 1]) / (t[k] - t[k - 1]) for k in range(1, len(t)))
+    pmax = max(abs(v) for v in p)
+    t_min = pmax / slope if slope > 0.0 and pmax > 0.0 else t[-1] - t[0]
     needed = max(3.0 * w_items, 6.0 * math.pi / t_min)
     top = float(system.beam.frequencies(system.n_modes)[-1])
     if top < needed:
@@ -97,7 +95,7 @@ def truncation_advice(system: Any, load: Any) -> list[str]:
         return [
             f"n_modes = {system.n_modes} retains beam modes up to {fmt(top)} rad/s, below "
             f"{fmt(needed)} rad/s = max(3x the highest item frequency, 3x 2pi/{fmt(t_min)} s, the "
-            f"load's shortest piece): use n_modes >= {n}"
+            f"load's rise time): use n_modes >= {n}"
         ]
     return []
 

@@ -1,0 +1,505 @@
+"""Figures: mode shapes, time histories with their beat envelope, peak against detuning
+(the paper's Fig. 3), response spectra, and the paper's Figs. 2 and 4.
+
+Needs matplotlib (``python -m pip install "beamequip[plot]"``); it is imported when a
+function here is first called, with the non-interactive Agg backend when there is no display.
+Every function returns the matplotlib ``Figure``; :func:`save` writes it to a PNG and closes it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+__all__ = [
+    "beat_envelope",
+    "fig2",
+    "fig4",
+    "mode_shapes",
+    "peak_vs_detuning",
+    "pyplot",
+    "response_spectrum",
+    "save",
+    "time_history",
+]
+
+_COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2",
+           "#7f7f7f")
+
+
+def _has_display() -> bool:
+    if sys.platform in ("win32", "darwin"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def pyplot() -> Any:
+    """``matplotlib.pyplot``, imported on first use (Agg backend when there is no display).
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed (with the command that installs it).
+    """
+    if "matplotlib.pyplot" in sys.modules:
+        return sys.modules["matplotlib.pyplot"]
+    try:
+        import matplotlib
+    except ImportError:
+        raise ImportError(
+            "beamequip.plot needs matplotlib: python -m pip install \"beamequip[plot]\" "
+            "(or python -m pip install matplotlib)"
+        ) from None
+    if not os.environ.get("MPLBACKEND") and not _has_display():
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save(fig: Any, path: str | Path, dpi: int = 150) -> Path:
+    """Write ``fig`` to ``path`` (format from the suffix, e.g. .png) and close it."""
+    plt = pyplot()
+    p = Path(path)
+    fig.savefig(p, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    return p
+
+
+def _new(nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] = (7.5, 4.5),
+         **kw: Any) -> tuple[Any, Any]:
+    plt = pyplot()
+    fig, axes = plt.subplots(nrows, ncols, figsize=figsize, squeeze=False, **kw)
+    return fig, axes
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _scale(values: Any, units: str) -> tuple[float, str]:
+    """A power of ten for a linear axis and the unit label with it: values × factor are
+    O(1–1000), the label reads "[10⁻⁵ in/lb]"."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    top = float(np.max(np.abs(v))) if v.size else 0.0
+    if top == 0.0:
+        return 1.0, units
+    e = int(math.floor(math.log10(top)))
+    if -2 <= e <= 3:
+        return 1.0, units
+    return 10.0**-e, f"10{str(e).translate(_SUPERSCRIPT)} {units}"
+
+
+# ------------------------------------------------------------------------- mode shapes
+def mode_shapes(
+    system: Any,
+    modes: Any = None,
+    which: Sequence[int] | None = None,
+    n: int = 4,
+    item_names: Sequence[str] | None = None,
+    units: str = "length",
+    title: str | None = None,
+    x_points: int = 401,
+) -> Any:
+    """Mode shapes of the combined system along the beam, with the items marked.
+
+    One panel per mode: the beam deflection y(x) = Σ_i φ_i(x) ψ_{m+i}, scaled to a maximum of
+    1, and at each item's position a stem from the beam to the item's own displacement u_r in
+    the same scale (clipped at ±1.6 and marked with a triangle when larger); the label gives
+    u_r / y(x_r), whose sign tells whether the item moves with the beam or against it.
+
+    Parameters
+    ----------
+    system : System
+    modes : ModalResult, optional
+        Default ``system.modes()`` (exact).
+    which : sequence of int, optional
+        Mode numbers to show, counted from 1; default the first ``n``.
+    item_names : sequence of str, optional
+    units : str
+        Length unit of the x axis.
+    """
+    plt = pyplot()
+    if modes is None:
+        modes = system.modes()
+    which = list(range(1, min(n, system.n_dof) + 1)) if which is None else list(which)
+    beam = system.beam
+    items = list(system.equipment)
+    m = len(items)
+    names = list(item_names) if item_names else [f"item {r + 1}" for r in range(m)]
+    x = np.linspace(0.0, beam.L, x_points)
+    phi = np.array([beam.mode_shape(i, x) for i in range(1, system.n_modes + 1)])  # (n, nx)
+    fig, axes = _new(len(which), 1, figsize=(7.5, 2.1 * len(which) + 0.9), sharex=True)
+    clip = 1.6
+    for row, j in enumerate(which):
+        ax = axes[row, 0]
+        psi = modes.shapes[:, j - 1]
+        y = psi[m:] @ phi
+        s = float(np.max(np.abs(y))) or 1.0
+        ax.axhline(0.0, color="0.75", lw=0.8, zorder=0)
+        ax.plot(x, y / s, color="k", lw=1.8, label="beam deflection y(x)" if row == 0 else None)
+        for r, e in enumerate(items):
+            yb = float(psi[m:] @ np.array([beam.mode_shape(i, e.x)
+                                           for i in range(1, system.n_modes + 1)])) / s
+            u = float(psi[r]) / s
+            c = _COLORS[r % len(_COLORS)]
+            shown = max(-clip, min(clip, u))
+            ax.plot([e.x, e.x], [yb, shown], color=c, lw=1.2, ls=":")
+            marker = "o" if abs(u) <= clip else ("^" if u > 0 else "v")
+            ax.plot([e.x], [shown], marker=marker, ms=8, color=c, ls="none")
+            if row == 0:
+                ax.plot([], [], marker="o", ms=8, color=c, ls="none",
+                        label=f"{names[r]}: displacement u")
+            ratio = u / yb if abs(yb) > 1e-9 * max(1.0, abs(u)) else math.inf
+            txt = f"u/y = {ratio:+.3g}" if math.isfinite(ratio) else "y(x) = 0"
+            ax.annotate(txt, (e.x, 0.5 * (yb + shown)), xytext=(7, 0),
+                        textcoords="offset points", fontsize=8, color=c, va="center",
+                        bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 0.5})
+        ax.plot([0, beam.L], [0, 0], ls="none", marker="^", ms=9, color="0.35",
+                label="supports" if row == 0 else None)
+        w = float(modes.frequencies[j - 1])
+        ax.set_ylim(-1.95, 1.95)
+        ax.set_yticks([-1, 0, 1])
+        ax.set_ylabel("shape")
+        ax.set_title(f"mode {j}: ω = {w:.5g} rad/s, f = {w / (2 * math.pi):.4g} Hz",
+                     loc="left", fontsize=9, pad=3)
+    axes[-1, 0].set_xlabel(f"position along the beam x [{units}]")
+    axes[-1, 0].set_xlim(-0.02 * beam.L, 1.02 * beam.L)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", ncol=min(3, len(labels)), fontsize=9,
+               frameon=False, bbox_to_anchor=(0.5, 1.0))
+    axes[-1, 0].annotate("u/y: item displacement over the beam's under it "
+                         "(▲/▼: beyond the axis)", (0.0, -0.42), xycoords="axes fraction",
+                         fontsize=8, color="0.3")
+    fig.suptitle(title or f"{modes.method} modes (beam scaled to max |y| = 1)", y=1.04,
+                 fontsize=11)
+    fig.tight_layout()
+    return fig
+
+
+# ------------------------------------------------------------------------ time history
+def beat_envelope(t: np.ndarray, u: np.ndarray, carrier: float | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Envelope of an oscillation: the line through its crests (the points where |u| is the
+    largest within a quarter of the carrier period T either side).
+
+    ``carrier`` [rad/s] defaults to the mean zero-crossing rate of u. Returns the crest times
+    (with the first and last time) and the envelope values there.
+    """
+    t = np.asarray(t, dtype=float)
+    u = np.asarray(u, dtype=float)
+    dt = float(t[1] - t[0])
+    if carrier is None:
+        sgn = np.signbit(u[np.abs(u) > 1e-12 * (np.max(np.abs(u)) or 1.0)])
+        n_cross = int(np.count_nonzero(sgn[1:] != sgn[:-1]))
+        span = float(t[-1] - t[0])
+        carrier = math.pi * n_cross / span if n_cross >= 2 and span > 0 else 2 * math.pi / span
+    w = max(1, int(round(2 * math.pi / carrier / dt)))
+    if u.size < 2 * w:
+        return t, np.abs(u)
+    au = np.abs(u)
+    if u.size * w > 50_000_000:  # long histories: block maxima
+        nb = u.size // w
+        env = au[: nb * w].reshape(nb, w).max(axis=1)
+        k = np.argmax(au[: nb * w].reshape(nb, w), axis=1) + w * np.arange(nb)
+        return t[k], env
+    # the crests of |u| (T/2 apart): the points where |u| is the largest within T/4 either side
+    h = max(1, w // 4)
+    a = np.pad(au, (h, h), mode="constant")
+    runmax = np.lib.stride_tricks.sliding_window_view(a, 2 * h + 1).max(axis=1)
+    crest = np.flatnonzero((au >= runmax) & (au > 0))
+    if crest.size < 2:
+        return t, au
+    idx = np.concatenate([[0], crest, [u.size - 1]])
+    return t[idx], np.concatenate([[au[0]], au[crest], [au[crest[-1]]]])
+
+
+def _history_arrays(history: Any) -> tuple[np.ndarray, np.ndarray, str]:
+    if hasattr(history, "equipment_displacement"):
+        return (np.asarray(history.t), np.asarray(history.equipment_displacement),
+                str(getattr(history, "method", "")))
+    t, u = history
+    u = np.asarray(u, dtype=float)
+    return np.asarray(t, dtype=float), (u[:, None] if u.ndim == 1 else u), ""
+
+
+def time_history(
+    history: Any,
+    items: Sequence[int] | None = None,
+    item_names: Sequence[str] | None = None,
+    units: str = "length",
+    envelope: bool = True,
+    title: str | None = None,
+    separate: bool | None = None,
+) -> Any:
+    """Equipment displacement u_r(t), with the beat envelope and the peak marked.
+
+    Parameters
+    ----------
+    history : TimeHistory or (t, u)
+        A ``TimeHistory`` (its ``equipment_displacement`` is plotted) or arrays t (nt,) and
+        u (nt,) or (nt, m).
+    items : sequence of int, optional
+        Item indices (from 0) to show; default all.
+    units : str
+        Length unit of the displacement axis.
+    envelope : bool
+        Draw ±(max |u| over each carrier period) as a dashed line.
+    separate : bool, optional
+        One panel per item (default when there is more than one item).
+    """
+    t, U, method = _history_arrays(history)
+    idx = list(range(U.shape[1])) if items is None else list(items)
+    names = list(item_names) if item_names else [f"item {r + 1}" for r in range(U.shape[1])]
+    if separate is None:
+        separate = len(idx) > 1
+    nrows = len(idx) if separate else 1
+    fig, axes = _new(nrows, 1, figsize=(8.0, 2.6 * nrows + 1.4 if separate else 4.6),
+                     sharex=True)
+    for k, r in enumerate(idx):
+        ax = axes[k if separate else 0, 0]
+        c = _COLORS[r % len(_COLORS)]
+        f, ulab = _scale(U[:, r] if separate else U[:, idx], units)
+        u = U[:, r] * f
+        j = int(np.argmax(np.abs(u)))
+        ax.plot(t, u, color=c, lw=0.9, label=f"{names[r]}: u(t)")
+        if envelope and u.size > 4:
+            tc, env = beat_envelope(t, u)
+            ax.plot(tc, env, color=c, lw=1.3, ls="--", alpha=0.8,
+                    label="envelope (through the crests of |u|)" if (k == 0 or separate) else None)
+            ax.plot(tc, -env, color=c, lw=1.3, ls="--", alpha=0.8)
+        ax.plot([t[j]], [u[j]], "o", color="k", ms=5, zorder=5, mfc=c,
+                label=f"peak |u| = {abs(u[j]) / f:.4g} {units} at t = {t[j]:.4g} s")
+        ax.axhline(0.0, color="0.75", lw=0.7, zorder=0)
+        ax.set_ylabel(f"u [{ulab}]")
+        top = float(np.max(np.abs(U[:, idx] * f))) if not separate else abs(float(u[j]))
+        if top > 0:
+            ax.set_ylim(-1.1 * top, (1.25 + 0.12 * (3 if separate else len(idx) + 2)) * top)
+        ax.legend(loc="upper right", fontsize=8, ncol=1 if separate or len(idx) == 1 else 2,
+                  framealpha=0.95)
+    axes[-1, 0].set_xlabel("time t [s]")
+    axes[-1, 0].set_xlim(t[0], t[-1])
+    fig.suptitle(title or f"equipment displacement{' (' + method + ')' if method else ''}",
+                 fontsize=11)
+    fig.tight_layout()
+    return fig
+
+
+# ---------------------------------------------------------------- peak vs detuning
+def peak_vs_detuning(
+    data: Any,
+    units: str = "in/lb",
+    title: str | None = None,
+    error_panel: bool = True,
+) -> Any:
+    """Fig. 3 style: peak |u| of the item against the detuning α, estimate and exact.
+
+    Parameters
+    ----------
+    data : dict or list of dict
+        ``beamequip.paper.fig3_data`` output(s) (keys alpha, estimate, exact, formula, gamma).
+    units : str
+        Unit of the peak (the paper's pulse is 1 lb: in/lb).
+    error_panel : bool
+        A lower panel with the relative error of the estimate [%].
+    """
+    datas = [data] if isinstance(data, dict) else list(data)
+    rows = 2 if error_panel else 1
+    fig, axes = _new(rows, 1, figsize=(7.5, 6.0 if error_panel else 4.5), sharex=True,
+                     gridspec_kw={"height_ratios": [3, 1.4]} if error_panel else None)
+    ax = axes[0, 0]
+    f, ulab = _scale(np.concatenate([np.asarray(d["exact"], dtype=float) for d in datas]), units)
+    for k, d in enumerate(datas):
+        c = _COLORS[k % len(_COLORS)]
+        a = np.asarray(d["alpha"], dtype=float)
+        est = np.asarray(d["estimate"], dtype=float) * f
+        ex = np.asarray(d["exact"], dtype=float) * f
+        lab = f" (γ = {d['gamma']:g})" if len(datas) > 1 else ""
+        ax.plot(a, ex, "o", color=c, ms=4, mfc="none", label=f"exact{lab}")
+        ax.plot(a, est, "-", color=c, lw=1.6, label=f"estimate (§4){lab}")
+        tuned = np.array([f == "tuned" for f in d["formula"]])
+        if len(datas) == 1 and tuned.any():
+            _shade(ax, a, tuned, "tuned formula (Eq. 4.1.5)")
+            if (~tuned).any():
+                _shade(ax, a, ~tuned, "SRSS (Eq. 4.1.1)", color="#f7efdc")
+        if error_panel:
+            err = 100.0 * (est / ex - 1.0)
+            axes[1, 0].plot(a, err, ".-", color=c, lw=1.0, ms=4)
+    ax.set_ylabel(f"peak |u| [{ulab}]")
+    top = max(float(np.nanmax(np.concatenate([np.asarray(d["exact"], dtype=float),
+                                              np.asarray(d["estimate"], dtype=float)])))
+              for d in datas) * f
+    ax.set_ylim(0.0, top * (1.25 + 0.1 * len(datas) + (0.04 if len(datas) == 1 else 0.0)))
+    ax.legend(fontsize=9, loc="upper right", framealpha=0.95)
+    if title is None:
+        d0 = datas[0]
+        g = f"γ = {d0['gamma']:g}, " if len(datas) == 1 else ""
+        title = f"peak item displacement vs detuning ({g}ξ = {d0['damping_ratio']:g})"
+    ax.set_title(title, fontsize=11)
+    last = axes[-1, 0]
+    if error_panel:
+        last.axhline(0.0, color="0.5", lw=0.8)
+        last.set_ylabel("estimate/exact − 1 [%]")
+    last.set_xlabel("detuning α = (ω − Ω₁)/Ω")
+    fig.tight_layout()
+    return fig
+
+
+def _shade(ax: Any, a: np.ndarray, mask: np.ndarray, label: str, color: str = "#e8f0f9") -> None:
+    """Shade the α ranges where mask holds (midpoints between grid points as edges)."""
+    edges = np.concatenate([[a[0]], 0.5 * (a[1:] + a[:-1]), [a[-1]]])
+    first = True
+    k = 0
+    while k < a.size:
+        if mask[k]:
+            j = k
+            while j + 1 < a.size and mask[j + 1]:
+                j += 1
+            ax.axvspan(edges[k], edges[j + 1], color=color, zorder=0,
+                       label=label if first else None)
+            first = False
+            k = j + 1
+        else:
+            k += 1
+
+
+# ---------------------------------------------------------------- response spectrum
+_SPECTRUM_UNITS = {"SD": "{L}", "SV": "{L}/s", "PSV": "{L}/s", "PSA": "{L}/s²"}
+_SPECTRUM_NAMES = {"SD": "S_D (peak displacement)", "SV": "S_V (peak velocity)",
+                   "PSV": "PSV = ω S_D", "PSA": "PSA = ω² S_D"}
+
+
+def response_spectrum(
+    spectrum: Any,
+    quantity: str = "SD",
+    labels: Sequence[str] | None = None,
+    units: str = "length",
+    hz: bool = False,
+    marks: dict[str, float] | None = None,
+    logy: bool = False,
+    title: str | None = None,
+) -> Any:
+    """A response spectrum (or several) against frequency.
+
+    Parameters
+    ----------
+    spectrum : ResponseSpectrum or sequence of them
+        From ``beamequip.response_spectrum``.
+    quantity : {"SD", "SV", "PSV", "PSA"}
+    units : str
+        Length unit of S_D. The spectrum is that of x'' + 2ξωx' + ω²x = p(t), a unit-mass
+        oscillator (S_D in m for p in N and the unit mass 1 kg; in for lb and 1 lb·s²/in).
+    hz : bool
+        Frequency axis in Hz instead of rad/s.
+    marks : dict, optional
+        Vertical lines at named frequencies [rad/s], e.g. {"Ω₁": 147.5}.
+    """
+    if quantity not in _SPECTRUM_UNITS:
+        raise ValueError(f"quantity must be one of {sorted(_SPECTRUM_UNITS)}, got {quantity!r}")
+    specs = [spectrum] if hasattr(spectrum, "omega") else list(spectrum)
+    fig, axes = _new(1, 1, figsize=(7.5, 4.5))
+    ax = axes[0, 0]
+    scale = 1.0 / (2 * math.pi) if hz else 1.0
+    f, ulab = (1.0, units) if logy else _scale(
+        np.concatenate([np.asarray(getattr(sp, quantity)) for sp in specs]), "")
+    for k, s in enumerate(specs):
+        w = np.asarray(s.omega) * scale
+        v = np.asarray(getattr(s, quantity)) * f
+        if labels is not None:
+            lab = labels[k]
+        else:
+            lab = f"ξ = {s.damping_ratio:g}{', residual (after the load)' if s.residual else ''}"
+        ax.plot(w, v, color=_COLORS[k % len(_COLORS)], lw=1.5, label=lab)
+    for name, om in (marks or {}).items():
+        ax.axvline(om * scale, color="0.4", ls=":", lw=1.0)
+        ax.annotate(name, (om * scale, 1.0), xycoords=("data", "axes fraction"),
+                    xytext=(3, -12), textcoords="offset points", fontsize=9, color="0.3")
+    unit = _SPECTRUM_UNITS[quantity].format(L=units)
+    if logy:
+        ax.set_yscale("log")
+    else:
+        ax.set_ylim(bottom=0.0)
+        unit = f"{ulab.strip()} {unit}".strip() if f != 1.0 else unit
+    ax.set_xlabel("frequency f [Hz]" if hz else "frequency ω [rad/s]")
+    ax.set_ylabel(f"{_SPECTRUM_NAMES[quantity]} [{unit}]")
+    ax.set_xlim(left=0.0)
+    ax.legend(fontsize=9)
+    ax.set_title(title or "response spectrum of the load (unit-mass oscillator)", fontsize=11)
+    fig.tight_layout()
+    return fig
+
+
+# ------------------------------------------------------------------ the paper's figures
+def fig2(data: dict[str, Any], claim: float = 0.04) -> Any:
+    """Fig. 2: ρ/θ against α; (a) γ = 0.01 for each ξ, (b) ξ = 0.01 for each γ.
+
+    ``data`` is ``beamequip.paper.fig2_data()``; the paper's claim ρ/θ < ``claim`` at
+    γ = ξ = 0.01 is drawn as a dotted line.
+    """
+    a = np.asarray(data["alpha"])
+    xi = np.asarray(data["xi"])
+    gam = np.asarray(data["gamma"])
+    r = np.asarray(data["rho_over_theta"])
+    fig, axes = _new(1, 2, figsize=(11.0, 4.3), sharey=True)
+    ig = int(np.argmin(np.abs(gam - 0.01)))
+    ix = int(np.argmin(np.abs(xi - 0.01)))
+    for k in range(xi.size):
+        axes[0, 0].plot(a, r[ig, k], color=_COLORS[k % len(_COLORS)], lw=1.4,
+                        label=f"ξ = {xi[k]:g}")
+    for k in range(gam.size):
+        axes[0, 1].plot(a, r[k, ix], color=_COLORS[k % len(_COLORS)], lw=1.4,
+                        label=f"γ = {gam[k]:g}")
+    for ax, sub in zip(axes[0], (f"(a) γ = {gam[ig]:g}", f"(b) ξ = {xi[ix]:g}")):
+        ax.axhline(claim, color="k", ls=":", lw=1.1, label=f"paper: ρ/θ < {claim:g} at γ = ξ = 0.01")
+        ax.set_xlabel("detuning α")
+        ax.set_title(sub, fontsize=11)
+        ax.set_xlim(a[0], a[-1])
+        ax.legend(fontsize=8, loc="upper right")
+    m = float(data["max_over_alpha"][ig, ix])
+    am = float(abs(data["argmax_alpha"][ig, ix]))
+    for ax in axes[0]:
+        ax.plot([-am, am], [m, m], "kx", ms=7)
+    axes[0, 0].annotate(f"max {m:.4f} at |α| = {am:.4g}", (am, m), xytext=(8, 6),
+                        textcoords="offset points", fontsize=8)
+    axes[0, 0].set_ylabel("ρ/θ (Eqs. 3.2.12–3.2.13)")
+    axes[0, 0].set_ylim(0.0, min(0.3, 1.15 * float(np.nanmax(np.where(np.isfinite(r), r, 0)))))
+    fig.tight_layout()
+    return fig
+
+
+def fig4(data: dict[str, Any], units: str = "in/lb") -> Any:
+    """Fig. 4: the damped beat of the tuned item, exact and closed form (§3.2).
+
+    ``data`` is ``beamequip.paper.fig4_data()``; the measured and predicted beat periods are
+    given in the legend.
+    """
+    t = np.asarray(data["t"])
+    ex = np.asarray(data["exact"])
+    cf = np.asarray(data["closed_form"])
+    fig, axes = _new(1, 1, figsize=(8.5, 4.6))
+    ax = axes[0, 0]
+    f, ulab = _scale(ex, units)
+    ex = ex * f
+    cf = cf * f
+    ax.plot(t, ex, color=_COLORS[0], lw=0.8, label="exact (state space)")
+    ax.plot(t, cf, color=_COLORS[1], lw=0.8, alpha=0.75, label="closed form (§3.2)")
+    tc, env = beat_envelope(t, ex, data.get("Omega"))
+    ax.plot(tc, env, "k--", lw=1.1, label="envelope of the exact history")
+    ax.plot(tc, -env, "k--", lw=1.1)
+    meas = data.get("beat_period_measured")
+    pred = data["beat_period_predicted"]
+    txt = (f"beat period: measured {meas:.4g} s, predicted 2π/(θΩ) = {pred:.4g} s"
+           if meas else f"beat period predicted 2π/(θΩ) = {pred:.4g} s")
+    ax.set_title(f"tuned item (α = 0, γ = 0.01, ξ = 0.05): {txt}", fontsize=10)
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel(f"u [{ulab}]")
+    ax.set_xlim(t[0], t[-1])
+    ax.axhline(0.0, color="0.75", lw=0.7, zorder=0)
+    ax.legend(fontsize=9, loc="upper right")
+    fig.tight_layout()
+    return fig
