@@ -40,10 +40,10 @@ import numpy as np
 
 from . import _validate as _v
 from .results import TimeHistory
+from .perturbation import TunedPair, perturbation_modes
 from .spectrum import response_spectrum
 
 __all__ = [
-    "TunedPairInfo",
     "ClosedFormHistory",
     "PeakEstimate",
     "tuned_pairs",
@@ -58,68 +58,13 @@ _SPECTRA = ("residual_psv", "residual_sv", "psv", "sv")
 
 
 # ---------------------------------------------------------------------- pairs
-@dataclass(frozen=True)
-class TunedPairInfo:
-    r"""A tuned (item k, beam mode l) pair with the §3 parameters.
-
-    ``item`` 0-based, ``mode`` 1-based; ``zeta`` is Eq. 3.1.9 with the signed
-    :math:`g_{kl} = \sqrt{m_k}\varphi_l(x_k)` in place of :math:`\gamma^{1/2}`,
-    so that the pair's first-order modes are (1, −ζ) (upper) and (ζ, 1) (lower)
-    in :math:`(\sqrt{m_k}u_k, U_l)` -- the convention of
-    ``perturbation.TunedPair``.
-    """
-
-    item: int
-    mode: int
-    Omega: float
-    alpha: float
-    gamma: float
-    zeta: float
-
-
-def _local_pairs(system: Any, tau: float) -> list[TunedPairInfo]:
-    r"""Tuned pairs by the §3.1 rule: item r and beam mode i are tuned when
-    :math:`|\alpha_{ri}| \le \tau\gamma_{ri}^{1/2}`.
-
-    Only a fallback for when ``perturbation.py`` (the project's one definition
-    of tuning) is not importable.
-    """
-    beam = system.beam
-    n = int(system.n_modes)
-    Om = np.asarray(beam.frequencies(n), dtype=np.float64)
-    out = []
-    for r, e in enumerate(system.equipment):
-        w = e.frequency
-        g = math.sqrt(e.mass) * np.asarray(beam.mode_shapes(n, e.x), dtype=np.float64)
-        for i in range(n):
-            if abs(math.sin((i + 1) * math.pi * e.x / beam.L)) <= 1e-8:
-                continue
-            Omega = 0.5 * (w + Om[i])
-            alpha = (w - Om[i]) / Omega
-            if abs(alpha) <= tau * abs(g[i]):
-                gamma = g[i] ** 2
-                zeta = (math.sqrt(alpha * alpha + gamma) - alpha) / g[i]
-                out.append(TunedPairInfo(r, i + 1, Omega, alpha, gamma, zeta))
-    return out
-
-
-def tuned_pairs(system: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD) -> list[TunedPairInfo]:
-    r"""The tuned (item, mode) pairs of ``system``.
-
-    Uses ``perturbation.perturbation_modes(system, tuning_threshold).tuned_pairs``
-    when that module is available (one definition for the project), else
-    :func:`_local_pairs` (same rule).
+def tuned_pairs(system: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD) -> list[TunedPair]:
+    r"""The tuned (item, mode) pairs of ``system``: those of the perturbation analysis,
+    ``perturbation_modes(system, tuning_threshold).tuned_pairs`` (the project's one
+    definition of tuning, §3.1).
     """
     tau = _v.positive("tuning_threshold", tuning_threshold)
-    try:
-        from .perturbation import perturbation_modes
-    except ImportError:  # pragma: no cover - until perturbation.py lands
-        return _local_pairs(system, tau)
-    res = perturbation_modes(system, tau)
-    return [
-        TunedPairInfo(int(p.item), int(p.mode), float(p.Omega), float(p.alpha), float(p.gamma), float(p.zeta))
-        for p in res.tuned_pairs
-    ]
+    return list(perturbation_modes(system, tau).tuned_pairs)
 
 
 def pair_parameters(gamma: float, alpha: float, xi: float) -> tuple[float, float]:
@@ -393,7 +338,7 @@ class ClosedFormHistory(TimeHistory):
     with ``method`` = "closed_form".
 
     Extra attributes: ``equipment_velocity`` (nt, m) = ``velocity[:, :m]`` and
-    ``tuned_pairs`` (list of :class:`TunedPairInfo`: the pairs the model used).
+    ``tuned_pairs`` (list of :class:`~beamequip.reference.perturbation.TunedPair`: the pairs the model used).
     """
 
     __slots__ = ("_pairs",)
