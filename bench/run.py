@@ -200,24 +200,24 @@ def bench_spectrum(q: bool) -> list[Result]:
     except ImportError:
         res[0].notes += " (eqsig not installed)"
     else:
-        res.append(bench_eqsig(t, p, w, c, lc))
+        res.append(bench_eqsig("same pulse", t, p, w, c, lc))
+        res.append(bench_eqsig("same noisy record", t, pn, w[:nw_n], cn, lcn))
     return res
 
 
-def bench_eqsig(t, p, w, core_s, lc) -> Result:
+def bench_eqsig(what, t, p, w, core_s, lc) -> Result:
+    """eqsig's Nigam–Jennings spectrum of the same samples (the 'reference' column is eqsig)."""
     import eqsig
 
     dt = t[1] - t[0]
     periods = 2 * np.pi / w
-    sig = eqsig.AccSignal(p, dt)
     e = median_time(lambda: eqsig.sdof.pseudo_response_spectra(p, dt, periods, xi=0.05), 1)
     sd_e = eqsig.sdof.pseudo_response_spectra(p, dt, periods, xi=0.05)[0]
     sd_c = core.response_spectrum(lc, w, 0.05).SD
     diff = float(np.max(np.abs(sd_e - sd_c) / sd_c))
-    del sig
-    return Result("eqsig.sdof.pseudo_response_spectra (same pulse)", "oscillator-sample",
+    return Result(f"eqsig pseudo_response_spectra ({what}, {w.size} w)", "oscillator-sample",
                   t.size * w.size, core_s, t.size * w.size, e,
-                  notes=f"largest relative SD difference {diff:.2e}")
+                  notes=f"ref column = eqsig; largest relative SD difference {diff:.2e}")
 
 
 CASES = {

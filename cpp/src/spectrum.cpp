@@ -33,8 +33,16 @@ struct Damped {
         return e * (a0 * c - (w2 * v0 + sigma * a0) / wd * s);
     }
     // Bound on |y| and |y'| over tau >= 0 (e^{-s tau} <= 1, |A cos + B sin| <= hypot(A, B)).
-    double value_bound() const { return std::hypot(y0, (v0 + sigma * y0) / wd); }
-    double rate_bound() const { return std::hypot(v0, (w2 * y0 + sigma * v0) / wd); }
+    // (sqrt of the sum of squares, not std::hypot: these values are far from overflow, and
+    // hypot's care costs more than the rest of a piece.)
+    double value_bound() const {
+        const double b = (v0 + sigma * y0) / wd;
+        return std::sqrt(y0 * y0 + b * b);
+    }
+    double rate_bound() const {
+        const double b = (w2 * y0 + sigma * v0) / wd;
+        return std::sqrt(v0 * v0 + b * b);
+    }
     // Zeros in (lo, hi) of e^{-s t}(a cos wd t + b sin wd t): wd t = atan2(b, a) + pi/2 + n pi;
     // f(t) is called for each in order, at most max_count times.
     template <class F>
