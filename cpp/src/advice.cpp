@@ -33,9 +33,9 @@ std::vector<std::string> perturbation_advice(const System& system, double tau) {
             // The tuning rule of perturbation_modes: tuned when |alpha| <= min(tau|g|, alpha_max).
             const double alpha = std::abs(w - Om[i]) / (0.5 * (w + Om[i]));
             const double edge = std::min(tau * std::abs(g), kAlphaMax);
-            const double closeness = edge / alpha;  // in [2/3, 1): detuned, near the threshold
-            if (alpha > edge && alpha <= 1.5 * edge && closeness > worst) {
-                worst = closeness;
+            // detuned but near the threshold: edge/alpha in [2/3, 1)
+            if (alpha > edge && alpha <= 1.5 * edge && edge / alpha > worst) {
+                worst = edge / alpha;
                 iworst = i + 1;
                 worst_alpha = alpha;
                 worst_edge = edge;

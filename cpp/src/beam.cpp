@@ -18,6 +18,14 @@ Beam::Beam(double EI, double rhoA, double L) : m_EI(EI), m_rhoA(rhoA), m_L(L) {
     require_positive("EI", EI);
     require_positive("rhoA", rhoA);
     require_positive("L", L);
+    // Every derived quantity must be a finite positive number too (no overflow to inf or
+    // underflow to 0 downstream).
+    const double w1 = frequency(1), amp = std::sqrt(2.0 / (rhoA * L));
+    if (!(std::isfinite(w1) && w1 > 0.0 && std::isfinite(amp) && amp > 0.0)) {
+        fail("EI", "such that Omega_1 = (pi/L)^2 sqrt(EI/rhoA) and sqrt(2/(rhoA L)) are positive "
+                   "and finite (got Omega_1 = " + format_value(w1) + ")",
+             EI);
+    }
 }
 
 double Beam::frequency(int i) const {

@@ -35,7 +35,11 @@ Equipment Equipment::tuned(const Beam& beam, int mode, double mass_ratio, double
 double Equipment::frequency() const { return std::sqrt(m_stiffness / m_mass); }
 
 double Equipment::damping_ratio() const {
-    return m_damping / (2.0 * std::sqrt(m_stiffness * m_mass));
+    // sqrt(k m), but sqrt(k) sqrt(m) where the product under- or overflows (tiny/huge items)
+    const double km = m_stiffness * m_mass;
+    const double root = km > 0.0 && std::isfinite(km) ? std::sqrt(km)
+                                                      : std::sqrt(m_stiffness) * std::sqrt(m_mass);
+    return m_damping / (2.0 * root);
 }
 
 }  // namespace beamequip

@@ -40,6 +40,12 @@ double ratio(double num, double den, int item, int mode) {
 }
 
 void check_pair(const TunedPair& p, int k, int m, int n) {
+    // the common case first, without forming the names of the messages
+    if (p.item >= 0 && p.item < m && p.mode >= 1 && p.mode <= n && std::isfinite(p.Omega) &&
+        p.Omega > 0.0 && std::isfinite(p.alpha) && std::isfinite(p.gamma) && p.gamma > 0.0 &&
+        std::isfinite(p.zeta)) {
+        return;
+    }
     const std::string base = idx("pairs", k);
     if (p.item < 0 || p.item >= m) {
         fail(base + ".item", "in [0, " + std::to_string(m) + ")", static_cast<double>(p.item));
@@ -73,7 +79,12 @@ void phi12(cd z, cd& p1, cd& p2) {
     }
 }
 
-GreenModel green_model(const System& system, double x_p, const std::vector<TunedPair>& pairs) {
+namespace {
+
+// green_model; with want_coefficients false the poles and coefficients are left empty (the
+// SRSS terms, pair_of_item and the tuned-pair models are the same, as are the checks).
+GreenModel green_core(const System& system, double x_p, const std::vector<TunedPair>& pairs,
+                      bool want_coefficients) {
     const Beam& beam = system.beam();
     require_in_beam("load.x", x_p, beam.L());
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
@@ -89,7 +100,9 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
             if (std::abs(phi_r(r, i)) <= kNodeTol * amp) phi_r(r, i) = 0.0;
         }
     }
-    Eigen::VectorXd sq(m), w(m), xi(m);
+    // per item: sqrt(m_r), omega_r, xi_r, then omega_r^2 and the zeroth-order eigenvalue
+    Eigen::MatrixXd item(m, 3);
+    auto sq = item.col(0), w = item.col(1), xi = item.col(2);
     for (int r = 0; r < m; ++r) {
         const Equipment& e = system.equipment()[r];
         sq[r] = std::sqrt(e.mass());
@@ -123,33 +136,48 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
         pair_of_mode[p.mode - 1] = k;
     }
     // zeroth-order eigenvalues; a unit vector of a pair has the degenerate value Omega^2
-    Eigen::VectorXd lam_item = w.cwiseProduct(w), lam_mode = Om.cwiseProduct(Om);
+    Eigen::VectorXd lam(N);
+    auto lam_item = lam.head(m), lam_mode = lam.tail(n);
+    lam_item = w.cwiseProduct(w);
+    lam_mode = Om.cwiseProduct(Om);
     for (const TunedPair& p : pairs) {
         lam_item[p.item] = p.Omega * p.Omega;
         lam_mode[p.mode - 1] = p.Omega * p.Omega;
     }
 
-    std::vector<cd> poles;
-    std::vector<Eigen::VectorXcd> coefs;
-    out.srss.assign(m, {});
+    // the poles in their order: detuned items, detuned beam modes with phi_l(x_p) != 0, then
+    // two per pair; the coefficients are written straight into their column
+    const int n_pairs = static_cast<int>(pairs.size());
+    Eigen::Index nP = 2 * n_pairs;
+    for (int r = 0; r < m; ++r) nP += out.pair_of_item[r] < 0;
+    for (int i = 0; i < n; ++i) nP += pair_of_mode[i] < 0 && phi_p[i] != 0.0;
+    if (want_coefficients) {
+        out.poles.resize(nP);
+        out.coefficients = Eigen::MatrixXcd::Zero(N, nP);
+    }
+    Eigen::Index col = 0;
+    out.srss.resize(m);
+    for (auto& v : out.srss) v.reserve(static_cast<std::size_t>(n + 2 + 2 * n_pairs));
 
     // --- detuned equipment modes (Eqs. 2.1.3-2.1.5, 2.2.1-2.2.2): the beam modes' first-order
     // components all feed ONE modal load D_r (the SRSS of Eq. 4.1.1 must square the sum)
+    Eigen::VectorXd comp(n);  // beam rows of psi_r: W_{m+i,r}/(omega_r^2 - lambda0_i)
     for (int r = 0; r < m; ++r) {
         if (out.pair_of_item[r] >= 0) continue;
-        Eigen::VectorXd comp(n);  // beam rows of psi_r: W_{m+i,r}/(omega_r^2 - lambda0_i)
         double D = 0.0;
         for (int i = 0; i < n; ++i) {
             comp[i] = ratio(Wrm(r, i), w[r] * w[r] - lam_mode[i], r, i + 1);
             D += comp[i] * phi_p[i];
         }
-        cd s, fac;
-        sdof_pole(w[r], xi[r], s, fac);
-        Eigen::VectorXcd c = Eigen::VectorXcd::Zero(N);
-        c[r] = D / sq[r] * fac;
-        for (int i = 0; i < n; ++i) c[m + i] = comp[i] * D * fac;
-        poles.push_back(s);
-        coefs.push_back(std::move(c));
+        if (want_coefficients) {
+            cd s, fac;
+            sdof_pole(w[r], xi[r], s, fac);
+            auto c = out.coefficients.col(col);
+            c[r] = D / sq[r] * fac;
+            for (int i = 0; i < n; ++i) c[m + i] = comp[i] * D * fac;
+            out.poles[col] = s;
+        }
+        ++col;
         out.srss[r].push_back({D / sq[r], w[r], xi[r]});
     }
 
@@ -157,26 +185,30 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
     for (int i = 0; i < n; ++i) {
         if (pair_of_mode[i] >= 0 || phi_p[i] == 0.0) continue;
         cd s, fac;
-        sdof_pole(Om[i], zb, s, fac);
-        Eigen::VectorXcd c = Eigen::VectorXcd::Zero(N);
+        if (want_coefficients) sdof_pole(Om[i], zb, s, fac);
         for (int r = 0; r < m; ++r) {
             const double row = ratio(Wrm(r, i), Om[i] * Om[i] - lam_item[r], r, i + 1) / sq[r];
-            c[r] = row * phi_p[i] * fac;
+            if (want_coefficients) out.coefficients(r, col) = row * phi_p[i] * fac;
             out.srss[r].push_back({row * phi_p[i], Om[i], zb});
         }
-        c[m + i] = phi_p[i] * fac;
-        poles.push_back(s);
-        coefs.push_back(std::move(c));
+        if (want_coefficients) {
+            out.coefficients(m + i, col) = phi_p[i] * fac;
+            out.poles[col] = s;
+        }
+        ++col;
     }
 
     // --- tuned pairs (Eqs. 3.2.3-3.2.9 by residues)
+    Eigen::VectorXd beam_comp(n);
+    Eigen::MatrixXd rows(N, 2);
+    out.tuned.reserve(pairs.size());
     for (const TunedPair& p : pairs) {
         const int k = p.item, l = p.mode - 1;
         const double z = p.zeta, R = std::sqrt(p.alpha * p.alpha + p.gamma), Omg = p.Omega;
         const double Nn = 1.0 + z * z, Om2 = Omg * Omg;
         // first-order components of v_+ = e_k - zeta e_{m+l}, v_- = zeta e_k + e_{m+l}
         // toward the outside unit vectors: beam modes i != l couple through W_{m+i,k}
-        Eigen::VectorXd beam_comp = Eigen::VectorXd::Zero(n);
+        beam_comp.setZero();
         double corr = 0.0;  // S of a_+ = -zeta phi_l + S, a_- = phi_l + zeta S
         for (int i = 0; i < n; ++i) {
             if (i == l) continue;
@@ -185,7 +217,7 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
         }
         const double a[2] = {-z * phi_p[l] + corr, phi_p[l] + z * corr};
         // real-space rows (N x 2) of (psi_+, psi_-)
-        Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(N, 2);
+        rows.setZero();
         rows(k, 0) = 1.0 / sq[k];
         rows(k, 1) = z / sq[k];
         for (int r = 0; r < m; ++r) {
@@ -215,14 +247,18 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
         cd sp[2];
         for (int j = 0; j < 2; ++j) {
             const cd wj = wr[j], wo = wr[1 - j];
-            // adj(Q(w_j)), Q = w I + G
-            const cd q00 = wj + G00, q11 = wj + G11;
-            const cd den = cd(0.0, 2.0) * Nn * Omg * (wj - wo);
-            const cd r0 = (q11 * a[0] - G01 * a[1]) / den;  // (adj Q a)/den, row +
-            const cd r1 = (-G01 * a[0] + q00 * a[1]) / den;  // row -
             sp[j] = cd(0.0, Omg) - cd(0.0, Omg) * wj / 2.0;
-            poles.push_back(sp[j]);
-            coefs.push_back(rows.col(0).cast<cd>() * r0 + rows.col(1).cast<cd>() * r1);
+            if (want_coefficients) {
+                // adj(Q(w_j)), Q = w I + G
+                const cd q00 = wj + G00, q11 = wj + G11;
+                const cd den = cd(0.0, 2.0) * Nn * Omg * (wj - wo);
+                const cd r0 = (q11 * a[0] - G01 * a[1]) / den;  // (adj Q a)/den, row +
+                const cd r1 = (-G01 * a[0] + q00 * a[1]) / den;  // row -
+                out.poles[col] = sp[j];
+                out.coefficients.col(col) =
+                    rows.col(0).cast<cd>() * r0 + rows.col(1).cast<cd>() * r1;
+            }
+            ++col;
         }
         TunedPairModel tm;
         tm.pair = p;
@@ -242,15 +278,18 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
             }
         }
     }
-
-    const Eigen::Index nP = static_cast<Eigen::Index>(poles.size());
-    out.poles.resize(nP);
-    out.coefficients.resize(N, nP);
-    for (Eigen::Index j = 0; j < nP; ++j) {
-        out.poles[j] = poles[j];
-        out.coefficients.col(j) = coefs[j];
-    }
     return out;
+}
+
+}  // namespace
+
+GreenModel green_model(const System& system, double x_p, const std::vector<TunedPair>& pairs) {
+    return green_core(system, x_p, pairs, true);
+}
+
+GreenModel green_model_terms(const System& system, double x_p,
+                             const std::vector<TunedPair>& pairs) {
+    return green_core(system, x_p, pairs, false);
 }
 
 std::vector<TunedPair> detect_tuned_pairs_simple(const System& system, double tau) {
@@ -284,7 +323,7 @@ std::vector<TunedPair> detect_tuned_pairs_simple(const System& system, double ta
 }
 
 std::vector<TunedPair> tuned_pairs(const System& system, double tuning_threshold) {
-    return perturbation_modes(system, tuning_threshold).tuned_pairs;
+    return perturbation_tuned_pairs(system, tuning_threshold);
 }
 
 TimeHistory closed_form_response(const System& system, const ImpactLoad& load,

@@ -106,6 +106,8 @@ double ImpactLoad::impulse(double a, double b) const {
 }
 
 std::pair<double, double> ImpactLoad::step_moments(double a, double b) const {
+    require_finite("a", a);
+    require_finite("b", b);
     if (!(b > a)) fail("b", "> a (" + format_value(a) + ")", b);
     double i0, i1;
     moments(a, b, i0, i1);

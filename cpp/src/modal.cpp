@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "beamequip/validate.hpp"
+
 namespace beamequip {
 
 namespace {
@@ -39,7 +41,16 @@ ModalResult exact_modes(const System& system) {
     const Eigen::VectorXd& lambda = solver.eigenvalues();
     if (!(lambda.minCoeff() > 0.0)) {
         throw std::runtime_error("exact_modes: K is not positive definite (smallest eigenvalue " +
-                                 std::to_string(lambda.minCoeff()) + ")");
+                                 format_value(lambda.minCoeff()) + ")");
+    }
+    // The solver fixes every eigenvalue to about eps * lambda_max: beyond a spread of 1e12 the
+    // lowest ones keep fewer than four correct digits, a plausible wrong answer. Refuse it.
+    const double spread = lambda.maxCoeff() / lambda.minCoeff();
+    if (spread > kMaxEigenvalueSpread) {
+        fail("K", "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= 1e12 (the lowest "
+                  "frequencies would lose their digits; an item much stiffer than the beam is "
+                  "better modelled as a mass on it)",
+             spread);
     }
     out.frequencies = lambda.cwiseSqrt();
     out.shapes = inv_sqrt_m.asDiagonal() * solver.eigenvectors();

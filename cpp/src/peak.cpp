@@ -16,53 +16,77 @@ double gamma_factor(double x) {
     return std::atan(x) / x;
 }
 
-void fill_terms(const std::vector<SrssTerm>& terms, const PreparedLoad& load, PeakEstimate& e,
-                double& srss) {
+// The spectrum choice of the tuned estimate: its name checked against peak_spectra() (the
+// message lists the names only on failure).
+void parse_spectrum(const std::string& spectrum, bool& residual, bool& pseudo) {
+    const auto& names = peak_spectra();
+    bool known = false;
+    for (const auto& s : names) known = known || s == spectrum;
+    if (!known) {
+        std::string listed;
+        for (const auto& s : names) listed += (listed.empty() ? "'" : ", '") + s + "'";
+        fail("spectrum", "one of " + listed, "'" + spectrum + "'");
+    }
+    residual = spectrum.rfind("residual", 0) == 0;
+    pseudo = spectrum.size() >= 3 && spectrum.compare(spectrum.size() - 3, 3, "psv") == 0;
+}
+
+// An oscillator PreparedLoad::peaks accepts (it throws for any other).
+bool valid_oscillator(double w, double xi) {
+    return std::isfinite(w) && w > 0.0 && std::isfinite(xi) && xi >= 0.0 && xi < 1.0;
+}
+
+// The SRSS of the terms, sqrt(sum_j (c_j S_D(omega_j, xi_j))^2); with e the terms and their
+// S_D are also stored. Without e a term with c_j = 0 adds exactly 0 and its S_D is not
+// computed (unless its oscillator is invalid: then peaks() raises its error as before).
+double srss_of(const std::vector<SrssTerm>& terms, const PreparedLoad& load, PeakEstimate* e) {
     const Eigen::Index nt = static_cast<Eigen::Index>(terms.size());
-    e.coefficients.resize(nt);
-    e.omegas.resize(nt);
-    e.damping_ratios.resize(nt);
-    e.SD.resize(nt);
+    if (e) {
+        e->coefficients.resize(nt);
+        e->omegas.resize(nt);
+        e->damping_ratios.resize(nt);
+        e->SD.resize(nt);
+    }
     double sum = 0.0;
     for (Eigen::Index j = 0; j < nt; ++j) {
         const SrssTerm& t = terms[j];
-        e.coefficients[j] = t.coefficient;
-        e.omegas[j] = t.omega;
-        e.damping_ratios[j] = t.damping_ratio;
-        e.SD[j] = load.peaks(t.omega, t.damping_ratio, false).displacement;
-        const double c = t.coefficient * e.SD[j];
+        if (!e && t.coefficient == 0.0 && valid_oscillator(t.omega, t.damping_ratio)) continue;
+        const double SD = load.peaks(t.omega, t.damping_ratio, false).displacement;
+        if (e) {
+            e->coefficients[j] = t.coefficient;
+            e->omegas[j] = t.omega;
+            e->damping_ratios[j] = t.damping_ratio;
+            e->SD[j] = SD;
+        }
+        const double c = t.coefficient * SD;
         sum += c * c;
     }
-    srss = std::sqrt(sum);
+    return std::sqrt(sum);
 }
 
-}  // namespace
-
-std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& load,
-                                        const std::vector<TunedPair>& pairs,
-                                        const std::string& spectrum) {
-    const auto& names = peak_spectra();
-    bool known = false;
-    std::string listed;
-    for (const auto& s : names) {
-        known = known || s == spectrum;
-        listed += (listed.empty() ? "'" : ", '") + s + "'";
-    }
-    if (!known) fail("spectrum", "one of " + listed, "'" + spectrum + "'");
-    const GreenModel g = green_model(system, load.x(), pairs);
-    const bool residual = spectrum.rfind("residual", 0) == 0;
-    const bool pseudo = spectrum.size() >= 3 && spectrum.compare(spectrum.size() - 3, 3, "psv") == 0;
+// The estimates of every item into est (m); with details, the full PeakEstimate of each.
+void estimate_all(const System& system, const ImpactLoad& load,
+                  const std::vector<TunedPair>& pairs, const std::string& spectrum,
+                  std::vector<PeakEstimate>* details, double* est) {
+    bool residual = false, pseudo = false;
+    parse_spectrum(spectrum, residual, pseudo);
+    const GreenModel g = green_model_terms(system, load.x(), pairs);
     const PreparedLoad prepared(load);
-    std::vector<PeakEstimate> out;
-    for (int r = 0; r < system.n_equipment(); ++r) {
-        PeakEstimate e;
-        e.item = r;
-        double srss = 0.0;
-        fill_terms(g.srss[r], prepared, e, srss);
+    const int m = system.n_equipment();
+    if (details) details->reserve(static_cast<std::size_t>(m));
+    for (int r = 0; r < m; ++r) {
+        PeakEstimate* e = nullptr;
+        if (details) {
+            details->emplace_back();
+            e = &details->back();
+            e->item = r;
+        }
+        const double srss = srss_of(g.srss[r], prepared, e);
         const int k = g.pair_of_item[r];
+        double estimate = 0.0;
         if (k < 0) {
-            e.formula = "srss";
-            e.estimate = srss;
+            estimate = srss;
+            if (e) e->formula = "srss";
         } else {
             const TunedPairModel& t = g.tuned[k];
             const double th = t.theta, xm = t.xi, Om = t.pair.Omega;
@@ -73,31 +97,43 @@ std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& 
             const double S = pseudo ? Om * sd : sv;
             // theta^2 + xi^2 > 0: theta = 0 needs alpha xi = 0 and xi^2 >= gamma > 0
             const double dom = t.amplitude * std::exp(-Gam) * S / (Om * std::sqrt(th * th + xm * xm));
-            e.formula = "tuned";
-            e.mode = t.pair.mode;
-            e.Omega = Om;
-            e.alpha = t.pair.alpha;
-            e.gamma = t.pair.gamma;
-            e.theta = th;
-            e.rho = t.rho;
-            e.xi = xm;
-            e.Gamma = Gam;
-            e.spectrum = spectrum;
-            e.spectrum_value = S;
-            e.dominant = dom;
-            e.non_dominant = srss;
-            e.estimate = std::hypot(dom, srss);
+            estimate = std::hypot(dom, srss);
+            if (e) {
+                e->formula = "tuned";
+                e->mode = t.pair.mode;
+                e->Omega = Om;
+                e->alpha = t.pair.alpha;
+                e->gamma = t.pair.gamma;
+                e->theta = th;
+                e->rho = t.rho;
+                e->xi = xm;
+                e->Gamma = Gam;
+                e->spectrum = spectrum;
+                e->spectrum_value = S;
+                e->dominant = dom;
+                e->non_dominant = srss;
+            }
         }
-        out.push_back(std::move(e));
+        if (e) e->estimate = estimate;
+        est[r] = estimate;
     }
+}
+
+}  // namespace
+
+std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& load,
+                                        const std::vector<TunedPair>& pairs,
+                                        const std::string& spectrum) {
+    std::vector<PeakEstimate> out;
+    Eigen::VectorXd est(system.n_equipment());
+    estimate_all(system, load, pairs, spectrum, &out, est.data());
     return out;
 }
 
 Eigen::VectorXd spectrum_peak(const System& system, const ImpactLoad& load,
                               const std::vector<TunedPair>& pairs, const std::string& spectrum) {
-    const std::vector<PeakEstimate> est = peak_estimate(system, load, pairs, spectrum);
-    Eigen::VectorXd out(static_cast<Eigen::Index>(est.size()));
-    for (std::size_t r = 0; r < est.size(); ++r) out[static_cast<Eigen::Index>(r)] = est[r].estimate;
+    Eigen::VectorXd out(system.n_equipment());
+    estimate_all(system, load, pairs, spectrum, nullptr, out.data());
     return out;
 }
 
@@ -108,10 +144,14 @@ double spectrum_peak_of_item(const System& system, const ImpactLoad& load, int i
         fail("item", "in [0, " + std::to_string(system.n_equipment()) + ")",
              static_cast<double>(item));
     }
-    const std::vector<PeakEstimate> est =
-        peak_estimate(system, load, tuned_pairs(system, tuning_threshold), spectrum);
-    formula = est[static_cast<std::size_t>(item)].formula;
-    return est[static_cast<std::size_t>(item)].estimate;
+    const std::vector<TunedPair> pairs = tuned_pairs(system, tuning_threshold);
+    Eigen::VectorXd est(system.n_equipment());
+    estimate_all(system, load, pairs, spectrum, nullptr, est.data());
+    // the formula of peak_estimate: "tuned" for an item of a pair
+    bool tuned = false;
+    for (const TunedPair& p : pairs) tuned = tuned || p.item == item;
+    formula = tuned ? "tuned" : "srss";
+    return est[item];
 }
 
 }  // namespace beamequip

@@ -39,29 +39,40 @@ void unite(std::vector<int>& parent, int a, int b) {
 }
 
 // The groups of a union-find forest, each ascending, ordered by their smallest member
-// (the reference's sorted(roots.values()) / dict in insertion order).
-std::vector<std::vector<int>> groups_of(std::vector<int>& parent) {
+// (the reference's sorted(roots.values()) / dict in insertion order), in flat form: group c
+// is members[start[c] .. start[c + 1]). The buffers are reused across calls.
+struct Groups {
+    std::vector<int> members, start, slot, root;
+    int count() const { return static_cast<int>(start.size()) - 1; }
+    const int* of(int c) const { return members.data() + start[c]; }
+    int size_of(int c) const { return start[c + 1] - start[c]; }
+};
+
+void groups_of(std::vector<int>& parent, Groups& out) {
     const int N = static_cast<int>(parent.size());
-    std::vector<int> slot(N, -1);
-    std::vector<std::vector<int>> out;
+    out.slot.assign(N, -1);  // slot[root]: the group index of a root
+    out.root.resize(N);
+    out.members.resize(N);
+    out.start.assign(N + 1, 0);  // group sizes, then their offsets
+    int nc = 0;
     for (int p = 0; p < N; ++p) {
         const int r = find_root(parent, p);
-        if (slot[r] < 0) {
-            slot[r] = static_cast<int>(out.size());
-            out.emplace_back();
-        }
-        out[slot[r]].push_back(p);
+        out.root[p] = r;
+        if (out.slot[r] < 0) out.slot[r] = nc++;
+        ++out.start[out.slot[r] + 1];
     }
-    return out;
+    out.start.resize(nc + 1);
+    for (int c = 0; c < nc; ++c) out.start[c + 1] += out.start[c];
+    // fill in ascending p, so each group is ascending; root[] becomes p's fill position
+    for (int p = 0; p < N; ++p) out.root[p] = out.slot[out.root[p]];
+    out.slot.assign(out.start.begin(), out.start.end() - 1);  // next free place per group
+    for (int p = 0; p < N; ++p) out.members[out.slot[out.root[p]]++] = p;
 }
 
-// van Vleck second-order term wa wb (1/da + 1/db)/2 (_vv). 0 when a numerator is 0 (no
-// coupling), and when a gap is exactly 0: that outside state is resonant with the cluster,
-// and the merge guard of perturbation_modes takes it in before the result is used.
-double van_vleck(double wa, double wb, double da, double db) {
-    if (wa == 0.0 || wb == 0.0 || da == 0.0 || db == 0.0) return 0.0;
-    return 0.5 * wa * wb * (1.0 / da + 1.0 / db);
-}
+// van Vleck second-order term wa wb (1/da + 1/db)/2 (_vv), written out where it is used with
+// the reciprocals formed once. 0 when a numerator is 0 (no coupling), and when a gap is
+// exactly 0: that outside state is resonant with the cluster, and the merge guard of
+// perturbation_modes takes it in before the result is used.
 
 // "[0, 1]": a list of ints as Python prints it.
 std::string int_list(const std::vector<int>& v) {
@@ -154,15 +165,43 @@ void check_truncation(const System& system, const Eigen::VectorXd& omegas, doubl
     }
 }
 
+// The inputs of the numerical core in the transformed space (Eq. 1.9): lam0 (N), and the
+// item-beam block of W (Eq. 1.12), Wg(r, i) = W[r, m+i] = W[m+i, r] = -omega_r^2 g_ri. W is
+// zero within the item block and within the beam block, so only this block is stored. V
+// (second order, nonzero in the beam block only) is formed entry by entry where a cluster
+// needs it (a sum over the items in their order: the matrix product of the reference to
+// round-off).
+struct Core {
+    int m = 0, n = 0, N = 0;
+    Eigen::VectorXd lam0;  // Eqs. 2.1.1-2.1.2
+    Eigen::MatrixXd Wg;    // (m, n)
+    const Eigen::MatrixXd* g = nullptr;
+
+    double W(int p, int q) const {
+        if (p < m) return q >= m ? Wg(p, q - m) : 0.0;
+        return q < m ? Wg(q, p - m) : 0.0;
+    }
+    // V[m+i, m+j] = sum_r omega_r^2 g_ri g_rj, 0 if p or q is an item
+    double V(int p, int q) const {
+        if (p < m || q < m) return 0.0;
+        const Eigen::MatrixXd& G = *g;
+        const int i = p - m, j = q - m;
+        double s = 0.0;
+        for (int r = 0; r < m; ++r) s += (lam0[r] * G(r, i)) * G(r, j);
+        return s;
+    }
+};
+
 // A cluster eigenvalue <= 0: the coupling is too large for the method (_check_positive).
 // The first-order block drops the O(gamma) terms that keep E (Eq. 1.9) positive definite; a
 // pair's block [[w^2, -w Om g], [-w Om g, W_l^2]] stays positive definite only while
 // Om^2 g^2 < W_l^2 (tuned: gamma < 1).
-void check_positive(const Eigen::VectorXd& mu, const std::vector<int>& Pa, int m,
-                    const Eigen::MatrixXd& g) {
+template <class Vec>
+void check_positive(const Vec& mu, const int* Pa, int k, int m, const Eigen::MatrixXd& g) {
     if ((mu.array() > 0.0).all()) return;
     std::vector<int> items, modes;
-    for (int p : Pa) {
+    for (int a = 0; a < k; ++a) {
+        const int p = Pa[a];
         if (p < m) {
             items.push_back(p);
         } else {
@@ -180,8 +219,9 @@ void check_positive(const Eigen::VectorXd& mu, const std::vector<int>& Pa, int m
 }
 
 // Symmetric eigen-decomposition, eigenvalues ascending (numpy.linalg.eigh).
-void eigh(const Eigen::MatrixXd& A, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(A);
+template <class Mat, class Vec>
+void eigh(const Mat& A, Vec& values, Mat& vectors) {
+    Eigen::SelfAdjointEigenSolver<Mat> solver(A);
     if (solver.info() != Eigen::Success) {
         throw std::runtime_error(
             "perturbation_modes: the symmetric eigen-solver of a cluster block did not converge");
@@ -190,105 +230,384 @@ void eigh(const Eigen::MatrixXd& A, Eigen::VectorXd& values, Eigen::MatrixXd& ve
     vectors = solver.eigenvectors();
 }
 
-// Eigenpairs of one cluster (_solve_cluster): its first-order block, split at second order
-// where needed. mu (k) and unit eigenvectors C (k, k) in the cluster's states Pa; Q are the
-// states outside. A single state gives (lam0_p, [1]) (Eqs. 2.1.1-2.1.2). Block eigenvalues
-// that first order leaves degenerate on the scale of the second-order coupling S
-// (|mu_a - mu_b| <= 2 tau |S_ab|) are grouped, and each group is re-diagonalized with
-// diag(mu) + S (degenerate perturbation theory at the next order).
-void solve_cluster(const std::vector<int>& Pa, const std::vector<int>& Q,
-                   const Eigen::VectorXd& lam0, const Eigen::MatrixXd& W,
-                   const Eigen::MatrixXd& V, double tau, int m, const Eigen::MatrixXd& g,
-                   Eigen::VectorXd& mu, Eigen::MatrixXd& C) {
-    const int k = static_cast<int>(Pa.size());
-    if (k == 1) {
-        mu = Eigen::VectorXd::Constant(1, lam0[Pa[0]]);
-        C = Eigen::MatrixXd::Ones(1, 1);
-        return;
-    }
+// Eigenpairs of one cluster of k >= 2 states (_solve_cluster): its first-order block, split
+// at second order where needed. mu (k) and unit eigenvectors C (k, k) in the cluster's states
+// Pa; Q (nq) are the states outside. (A single state gives (lam0_p, [1]), Eqs. 2.1.1-2.1.2:
+// perturbation_core handles it inline.) Block eigenvalues that first order leaves degenerate
+// on the scale of the second-order coupling S (|mu_a - mu_b| <= 2 tau |S_ab|) are grouped,
+// and each group is re-diagonalized with diag(mu) + S (degenerate perturbation theory at the
+// next order). K = 2 (the common tuned pair) uses fixed-size matrices, K = Eigen::Dynamic the
+// general block; both perform the same operations.
+template <int K>
+void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, double tau,
+                   Eigen::Matrix<double, K, 1>& mu, Eigen::Matrix<double, K, K>& C) {
+    using Mat = Eigen::Matrix<double, K, K>;
+    using Vec = Eigen::Matrix<double, K, 1>;
+    const int m = c.m;
+    const Eigen::VectorXd& lam0 = c.lam0;
     // First-order block: H_P plus the item-beam couplings -omega_r Omega_ri g_ri,
     // Omega_ri = (omega_r + Omega_i)/2 (the pair's Omega of §3.1). The exact reduction of
     // Eq. 1.7 couples with omega_r lambda^{1/2} g_ri and has no O(gamma) diagonal term; W's
     // -omega_r^2 g_ri is the same to first order (docs/derivation.md (Part II) §3).
-    Eigen::VectorXd sq(k);
+    Vec sq(k);
     for (int a = 0; a < k; ++a) sq[a] = std::sqrt(lam0[Pa[a]]);
-    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(k, k);
+    Mat B = Mat::Zero(k, k);
     for (int a = 0; a < k; ++a) B(a, a) = lam0[Pa[a]];
     for (int a = 0; a < k; ++a) {
         for (int b = 0; b < k; ++b) {
             if ((Pa[a] < m && m <= Pa[b]) || (Pa[b] < m && m <= Pa[a])) {
                 const double w_item = Pa[a] < m ? sq[a] : sq[b];
-                B(a, b) = W(Pa[a], Pa[b]) * 0.5 * (sq[a] + sq[b]) / w_item;
+                B(a, b) = c.W(Pa[a], Pa[b]) * 0.5 * (sq[a] + sq[b]) / w_item;
             }
         }
     }
     eigh(B, mu, C);
-    check_positive(mu, Pa, m, g);
+    check_positive(mu, Pa, k, m, *c.g);
     // second-order operator between block eigenvectors (van Vleck form)
-    const int nq = static_cast<int>(Q.size());
-    Eigen::MatrixXd WP(nq, k);  // W[Q, Pa]
-    for (int qi = 0; qi < nq; ++qi) {
-        for (int b = 0; b < k; ++b) WP(qi, b) = W(Q[qi], Pa[b]);
-    }
-    const Eigen::MatrixXd WQ = WP * C;  // (|Q|, k): coupling of outside state q to vector a
-    Eigen::MatrixXd VP(k, k);           // V[Pa, Pa]
+    Mat VP(k, k);  // V[Pa, Pa]
     for (int a = 0; a < k; ++a) {
-        for (int b = 0; b < k; ++b) VP(a, b) = V(Pa[a], Pa[b]);
+        for (int b = 0; b < k; ++b) VP(a, b) = c.V(Pa[a], Pa[b]);
     }
-    Eigen::MatrixXd S = C.transpose() * VP * C;
-    // S_ab += sum_q van_vleck(WQ_qa, WQ_qb, mu_a - lam0_q, mu_b - lam0_q), with the k |Q|
-    // reciprocals 1/(mu_a - lam0_q) formed once: the same operations as van_vleck()
-    Eigen::MatrixXd D(nq, k), Dinv(nq, k);
-    for (int a = 0; a < k; ++a) {
+    Mat S = C.transpose() * VP * C;
+    // S_ab += sum_q vv(WQ_qa, WQ_qb, mu_a - lam0_q, mu_b - lam0_q), WQ = W[Q, Pa] C (the
+    // coupling of outside state q to vector a), with the k reciprocals 1/(mu_a - lam0_q) of
+    // each q formed once: the operations of the van Vleck term; every S_ab sums over q in order
+    if constexpr (K == 2) {
         for (int qi = 0; qi < nq; ++qi) {
-            D(qi, a) = mu[a] - lam0[Q[qi]];
-            Dinv(qi, a) = D(qi, a) != 0.0 ? 1.0 / D(qi, a) : 0.0;
+            const int q = Q[qi];
+            const double w0 = c.W(q, Pa[0]), w1 = c.W(q, Pa[1]);
+            if (w0 == 0.0 && w1 == 0.0) continue;  // WQ row 0: every term is skipped
+            double wq[2], d[2], dinv[2];
+            for (int a = 0; a < 2; ++a) {
+                wq[a] = w0 * C(0, a) + w1 * C(1, a);  // (W[Q, Pa] C)_qa
+                d[a] = mu[a] - lam0[q];
+                dinv[a] = d[a] != 0.0 ? 1.0 / d[a] : 0.0;
+            }
+            for (int a = 0; a < 2; ++a) {
+                for (int b = 0; b < 2; ++b) {
+                    const double wa = wq[a], wb = wq[b];
+                    if (wa == 0.0 || wb == 0.0 || d[a] == 0.0 || d[b] == 0.0) continue;
+                    S(a, b) += 0.5 * wa * wb * (dinv[a] + dinv[b]);
+                }
+            }
         }
-    }
-    for (int a = 0; a < k; ++a) {
-        for (int b = 0; b < k; ++b) {
+    } else {
+        Eigen::MatrixXd WP(nq, k);  // W[Q, Pa]
+        for (int qi = 0; qi < nq; ++qi) {
+            for (int b = 0; b < k; ++b) WP(qi, b) = c.W(Q[qi], Pa[b]);
+        }
+        const Eigen::MatrixXd WQ = WP * C;  // (|Q|, k)
+        Eigen::MatrixXd D(nq, k), Dinv(nq, k);
+        for (int a = 0; a < k; ++a) {
             for (int qi = 0; qi < nq; ++qi) {
-                const double wa = WQ(qi, a), wb = WQ(qi, b);
-                if (wa == 0.0 || wb == 0.0 || D(qi, a) == 0.0 || D(qi, b) == 0.0) continue;
-                S(a, b) += 0.5 * wa * wb * (Dinv(qi, a) + Dinv(qi, b));
+                D(qi, a) = mu[a] - lam0[Q[qi]];
+                Dinv(qi, a) = D(qi, a) != 0.0 ? 1.0 / D(qi, a) : 0.0;
+            }
+        }
+        for (int a = 0; a < k; ++a) {
+            for (int b = 0; b < k; ++b) {
+                for (int qi = 0; qi < nq; ++qi) {
+                    const double wa = WQ(qi, a), wb = WQ(qi, b);
+                    if (wa == 0.0 || wb == 0.0 || D(qi, a) == 0.0 || D(qi, b) == 0.0) continue;
+                    S(a, b) += 0.5 * wa * wb * (Dinv(qi, a) + Dinv(qi, b));
+                }
             }
         }
     }
     S = (0.5 * (S + S.transpose())).eval();
-    std::vector<int> parent(k);
-    std::iota(parent.begin(), parent.end(), 0);
-    for (int a = 0; a < k; ++a) {
-        for (int b = a + 1; b < k; ++b) {
-            // Degenerate on the scale of the second-order coupling, or exactly degenerate (the
-            // eigen-solver's basis of an exactly degenerate pair may happen to diagonalize S,
-            // S_ab = 0, and the pair must still get its second-order split: without this the
-            // result depended on the order in which identical items were listed).
-            const double gap = std::abs(mu[a] - mu[b]);
-            const bool degenerate = gap <= 1e-12 * std::max(std::abs(mu[a]), std::abs(mu[b]));
-            if ((S(a, b) != 0.0 && gap <= 2.0 * tau * std::abs(S(a, b))) || degenerate) {
-                unite(parent, a, b);
+    // Degenerate on the scale of the second-order coupling, or exactly degenerate (the
+    // eigen-solver's basis of an exactly degenerate pair may happen to diagonalize S,
+    // S_ab = 0, and the pair must still get its second-order split: without this the
+    // result depended on the order in which identical items were listed).
+    auto joined = [&](int a, int b) {
+        const double gap = std::abs(mu[a] - mu[b]);
+        const bool degenerate = gap <= 1e-12 * std::max(std::abs(mu[a]), std::abs(mu[b]));
+        return (S(a, b) != 0.0 && gap <= 2.0 * tau * std::abs(S(a, b))) || degenerate;
+    };
+    if constexpr (K == 2) {
+        if (joined(0, 1)) {  // the one group {0, 1}
+            Mat A;  // diag(mu) + S
+            for (int a = 0; a < 2; ++a) {
+                for (int b = 0; b < 2; ++b) A(a, b) = S(a, b) + (a == b ? mu[a] : 0.0);
+            }
+            Vec nu;
+            Mat R;
+            eigh(A, nu, R);
+            const Mat CR = C * R;
+            C = CR;
+            mu = nu;
+        }
+    } else {
+        std::vector<int> parent(k);
+        std::iota(parent.begin(), parent.end(), 0);
+        for (int a = 0; a < k; ++a) {
+            for (int b = a + 1; b < k; ++b) {
+                if (joined(a, b)) unite(parent, a, b);
+            }
+        }
+        Groups groups;
+        groups_of(parent, groups);
+        for (int gi = 0; gi < groups.count(); ++gi) {
+            const int kg = groups.size_of(gi);
+            if (kg < 2) continue;
+            const int* G = groups.of(gi);
+            Eigen::MatrixXd A(kg, kg);  // diag(mu[G]) + S[G, G]
+            Eigen::MatrixXd CG(k, kg);  // C[:, G]
+            for (int a = 0; a < kg; ++a) {
+                for (int b = 0; b < kg; ++b) A(a, b) = S(G[a], G[b]) + (a == b ? mu[G[a]] : 0.0);
+                CG.col(a) = C.col(G[a]);
+            }
+            Eigen::VectorXd nu;
+            Eigen::MatrixXd R;
+            eigh(A, nu, R);
+            const Eigen::MatrixXd CR = CG * R;
+            for (int a = 0; a < kg; ++a) {
+                C.col(G[a]) = CR.col(a);
+                mu[G[a]] = nu[a];
             }
         }
     }
-    for (const std::vector<int>& G : groups_of(parent)) {
-        const int kg = static_cast<int>(G.size());
-        if (kg < 2) continue;
-        Eigen::MatrixXd A(kg, kg);  // diag(mu[G]) + S[G, G]
-        Eigen::MatrixXd CG(k, kg);  // C[:, G]
-        for (int a = 0; a < kg; ++a) {
-            for (int b = 0; b < kg; ++b) A(a, b) = S(G[a], G[b]) + (a == b ? mu[G[a]] : 0.0);
-            CG.col(a) = C.col(G[a]);
-        }
-        Eigen::VectorXd nu;
-        Eigen::MatrixXd R;
-        eigh(A, nu, R);
-        const Eigen::MatrixXd CR = CG * R;
-        for (int a = 0; a < kg; ++a) {
-            C.col(G[a]) = CR.col(a);
-            mu[G[a]] = nu[a];
+    check_positive(mu, Pa, k, m, *c.g);
+}
+
+// perturbation_modes; with want_shapes false only the tuned pairs are returned (the same
+// checks, errors and clusters are computed, the mode shapes are not assembled).
+ModalResult perturbation_core(const System& system, double tuning_threshold, bool want_shapes) {
+    if (!std::isfinite(tuning_threshold) || !(tuning_threshold > 0.0)) {
+        require_positive("tuning_threshold", tuning_threshold);
+    }
+    const double tau = tuning_threshold;
+    const Coupling cpl = coupling(system);
+    check_truncation(system, cpl.omegas, tau);
+
+    // ---- the numerical core (_perturbation_core)
+    const Eigen::VectorXd& omegas = cpl.omegas;
+    const Eigen::VectorXd& Omegas = cpl.Omegas;
+    const Eigen::MatrixXd& g = cpl.g;
+    Core core;
+    const int m = core.m = static_cast<int>(omegas.size());
+    const int n = core.n = static_cast<int>(Omegas.size());
+    const int N = core.N = m + n;
+    core.g = &g;
+    Eigen::VectorXd& lam0 = core.lam0;  // Eqs. 2.1.1-2.1.2
+    lam0.resize(N);
+    lam0.head(m) = omegas.cwiseProduct(omegas);
+    lam0.tail(n) = Omegas.cwiseProduct(Omegas);
+    const Eigen::VectorXd sqrt_lam0 = lam0.cwiseSqrt();  // for the guard below
+    // W of Eq. 1.12: W[r, m+i] = W[m+i, r] = -omega_r^2 g_ri
+    core.Wg.resize(m, n);
+    for (int r = 0; r < m; ++r) {
+        for (int i = 0; i < n; ++i) core.Wg(r, i) = -(omegas[r] * omegas[r]) * g(r, i);
+    }
+    const Eigen::MatrixXd& Wg = core.Wg;
+
+    std::vector<int> parent(N);
+    std::iota(parent.begin(), parent.end(), 0);
+
+    // (a) item r tuned to beam mode i: |alpha_ri| <= tau |g_ri| (§3.1)
+    std::vector<TunedPair> pairs;
+    std::vector<char> tuned(static_cast<std::size_t>(m) * n, 0);  // tuned[r * n + i]
+    for (int r = 0; r < m; ++r) {
+        for (int i = 0; i < n; ++i) {
+            if (g(r, i) == 0.0) continue;
+            const double Om = 0.5 * (omegas[r] + Omegas[i]);
+            const double alpha = (omegas[r] - Omegas[i]) / Om;
+            if (std::abs(alpha) <= std::min(tau * std::abs(g(r, i)), kAlphaMax)) {
+                tuned[static_cast<std::size_t>(r) * n + i] = 1;
+                pairs.push_back(tuned_pair(r, i + 1, omegas[r], Omegas[i], g(r, i)));
+                unite(parent, r, m + i);
+            }
         }
     }
-    check_positive(mu, Pa, m, g);
+
+    // (b) items tuned to each other: their coupling is second order (through the beam modes
+    // tuned to neither); van Vleck form, gaps bounded away from 0 by (a)
+    // the gaps lam0_r - lam0_{m+i} and their reciprocals, formed once (the van Vleck term above)
+    Eigen::MatrixXd gap, inv_gap;
+    if (m > 1) {
+        gap.resize(m, n);
+        inv_gap.resize(m, n);
+        for (int i = 0; i < n; ++i) {
+            for (int r = 0; r < m; ++r) {
+                gap(r, i) = lam0[r] - lam0[m + i];
+                inv_gap(r, i) = gap(r, i) != 0.0 ? 1.0 / gap(r, i) : 0.0;
+            }
+        }
+    }
+    for (int r = 0; r < m; ++r) {
+        for (int s = r + 1; s < m; ++s) {
+            double h = 0.0;
+            for (int i = 0; i < n; ++i) {
+                if (tuned[static_cast<std::size_t>(r) * n + i] ||
+                    tuned[static_cast<std::size_t>(s) * n + i]) {
+                    continue;
+                }
+                // the van Vleck term of Wg(r, i), Wg(s, i) over gap(r, i), gap(s, i)
+                const double wa = Wg(r, i), wb = Wg(s, i);
+                if (wa == 0.0 || wb == 0.0 || gap(r, i) == 0.0 || gap(s, i) == 0.0) continue;
+                h += 0.5 * wa * wb * (inv_gap(r, i) + inv_gap(s, i));
+            }
+            if (h != 0.0 && std::abs(lam0[r] - lam0[s]) <= 2.0 * tau * std::abs(h)) {
+                unite(parent, r, s);
+            }
+        }
+    }
+
+    // Solve every cluster. An outside state that rule (a), applied to a cluster mode instead
+    // of an unperturbed state, finds tuned to it (a near-resonance the pairwise rules cannot
+    // see) is merged in, and all is solved again; clusters only grow, so this ends (at worst
+    // with one block of all states).
+    Groups clusters;
+    Eigen::VectorXd lam;
+    Eigen::MatrixXd Psi;  // transformed space psi', column per mode
+    if (want_shapes) {
+        lam.resize(N);
+        Psi.resize(N, N);
+    }
+    std::vector<char> inP(N);
+    std::vector<int> Q;
+    Q.reserve(N);
+    Eigen::VectorXd num(N);
+    Eigen::Vector2d mu2;
+    Eigen::Matrix2d C2;
+    Eigen::VectorXd muX;
+    Eigen::MatrixXd CX;
+    bool merged = false;
+    int col = 0;
+    // guard: rule (a) between the outside state q and a cluster mode (eigenvalue mu_a,
+    // sqrt(mu_a) = sm, first-order numerator s != 0 of q), |alpha_qa| <= tau g_qa,
+    // g_qa = |s| / (the item's eigenvalue): lam_q if q is an item, mu_a if q is a beam mode.
+    // For a single state it is rule (a) itself, so it only ever adds states to real clusters.
+    auto guard = [&](int root, int q, double s, double sm, double mu_a) {
+        const double sqq = sqrt_lam0[q];
+        const double diff = std::abs(sqq - sm), mean = 0.5 * (sqq + sm);
+        // aq = diff / mean > kAlphaMax for certain (a margin far above round-off): skip the
+        // division, the decision is the same
+        if (diff > mean * kAlphaMax * (1.0 + 1e-12)) return;
+        const double lam_item = q < m ? lam0[q] : mu_a;
+        const double aq = diff / mean;
+        if (aq <= tau * std::abs(s) / lam_item && aq <= kAlphaMax) {
+            unite(parent, root, q);
+            merged = true;
+        }
+    };
+    // the guard and the first-order components (Eqs. 2.1.3-2.1.5) of a solved cluster's modes
+    auto finish = [&](const int* Pa, int k, const auto& mu, const auto& C) {
+        const int nq = static_cast<int>(Q.size());
+        for (int a = 0; a < k; ++a) {
+            const double sm = std::sqrt(mu[a]);
+            for (int qi = 0; qi < nq; ++qi) {
+                const int q = Q[qi];
+                double s = 0.0;  // first-order numerator (W[Q, Pa] C[:, a])_q
+                for (int b = 0; b < k; ++b) s += core.W(q, Pa[b]) * C(b, a);
+                num[qi] = s;
+                if (s != 0.0) guard(Pa[0], q, s, sm, mu[a]);
+            }
+            if (want_shapes) {
+                auto psi = Psi.col(col);
+                for (int b = 0; b < k; ++b) psi[Pa[b]] = C(b, a);
+                for (int qi = 0; qi < nq; ++qi) {
+                    // den = 0 with num != 0 is a resonance the guard has just merged
+                    const double den = mu[a] - lam0[Q[qi]];
+                    if (num[qi] != 0.0 && den != 0.0) psi[Q[qi]] = num[qi] / den;
+                }
+                lam[col] = mu[a];
+            }
+            ++col;
+        }
+    };
+    while (true) {
+        groups_of(parent, clusters);
+        if (want_shapes) {
+            lam.setZero();
+            Psi.setZero();
+        }
+        merged = false;
+        col = 0;
+        for (int c = 0; c < clusters.count(); ++c) {
+            const int* Pa = clusters.of(c);
+            const int k = clusters.size_of(c);
+            if (k == 1) {
+                // a single state p: mu = lam0_p, C = [1]; W couples it only to the other block
+                // (items to beam modes), every other numerator is 0
+                const int p = Pa[0];
+                const double mu = lam0[p], sm = std::sqrt(mu);
+                const int qlo = p < m ? m : 0, qhi = p < m ? N : m;
+                double* psi = want_shapes ? Psi.col(col).data() : nullptr;
+                if (psi) psi[p] = 1.0;
+                for (int q = qlo; q < qhi; ++q) {
+                    const double s = p < m ? Wg(p, q - m) : Wg(q, p - m);
+                    if (s == 0.0) continue;
+                    guard(p, q, s, sm, mu);
+                    const double den = mu - lam0[q];
+                    if (psi && den != 0.0) psi[q] = s / den;
+                }
+                if (want_shapes) lam[col] = mu;
+                ++col;
+                continue;
+            }
+            std::fill(inP.begin(), inP.end(), 0);
+            for (int a = 0; a < k; ++a) inP[Pa[a]] = 1;
+            Q.clear();
+            for (int p = 0; p < N; ++p) {
+                if (!inP[p]) Q.push_back(p);
+            }
+            const int nq = static_cast<int>(Q.size());
+            if (k == 2) {
+                solve_cluster<2>(Pa, k, Q.data(), nq, core, tau, mu2, C2);
+                finish(Pa, k, mu2, C2);
+            } else {
+                solve_cluster<Eigen::Dynamic>(Pa, k, Q.data(), nq, core, tau, muX, CX);
+                finish(Pa, k, muX, CX);
+            }
+        }
+        if (!merged) break;
+    }
+
+    ModalResult out;
+    out.method = "perturbation";
+    std::stable_sort(pairs.begin(), pairs.end(), [](const TunedPair& a, const TunedPair& b) {
+        return a.item != b.item ? a.item < b.item : a.mode < b.mode;
+    });
+    out.tuned_pairs = std::move(pairs);
+    if (!want_shapes) return out;
+
+    // ascending eigenvalues; ties keep the column order (a stable sort)
+    std::vector<int> order(N);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return lam[a] < lam[b]; });
+
+    out.frequencies.resize(N);
+    out.shapes.resize(N, N);
+    Eigen::VectorXd inv_sqrt_mass(m);
+    for (int r = 0; r < m; ++r) inv_sqrt_mass[r] = 1.0 / std::sqrt(cpl.masses[r]);
+    for (int j = 0; j < N; ++j) {
+        auto psi = out.shapes.col(j);
+        psi = Psi.col(order[j]);
+        // sign convention of ModalResult: largest |M^{1/2} phi| = |psi'| entry positive (the
+        // first one within 1e-12 relative)
+        const double big = psi.cwiseAbs().maxCoeff();
+        int pick = 0;
+        while (std::abs(psi[pick]) < big * (1.0 - 1e-12)) ++pick;
+        if (psi[pick] < 0.0) psi = -psi;
+        for (int r = 0; r < m; ++r) psi[r] *= inv_sqrt_mass[r];  // Eq. 1.8
+        out.frequencies[j] = std::sqrt(lam[order[j]]);
+    }
+
+    for (int c = 0; c < clusters.count(); ++c) {
+        if (clusters.size_of(c) < 2) continue;
+        const int* P = clusters.of(c);
+        Cluster cl;
+        for (int a = 0; a < clusters.size_of(c); ++a) {
+            if (P[a] < m) {
+                cl.items.push_back(P[a]);
+            } else {
+                cl.modes.push_back(P[a] - m + 1);
+            }
+        }
+        out.clusters.push_back(std::move(cl));
+    }
+    return out;
 }
 
 }  // namespace
@@ -313,179 +632,13 @@ TunedPair tuned_pair(int item, int mode, double omega, double Omega_l, double g)
     return p;
 }
 
+
 ModalResult perturbation_modes(const System& system, double tuning_threshold) {
-    require_positive("tuning_threshold", tuning_threshold);
-    const double tau = tuning_threshold;
-    const Coupling cpl = coupling(system);
-    check_truncation(system, cpl.omegas, tau);
+    return perturbation_core(system, tuning_threshold, true);
+}
 
-    // ---- the numerical core (_perturbation_core)
-    const Eigen::VectorXd& omegas = cpl.omegas;
-    const Eigen::VectorXd& Omegas = cpl.Omegas;
-    const Eigen::MatrixXd& g = cpl.g;
-    const int m = static_cast<int>(omegas.size());
-    const int n = static_cast<int>(Omegas.size());
-    const int N = m + n;
-    Eigen::VectorXd lam0(N);  // Eqs. 2.1.1-2.1.2
-    lam0.head(m) = omegas.cwiseProduct(omegas);
-    lam0.tail(n) = Omegas.cwiseProduct(Omegas);
-    const Eigen::VectorXd sqrt_lam0 = lam0.cwiseSqrt();  // for the guard below
-    // W of Eq. 1.12: W[r, m+i] = W[m+i, r] = -omega_r^2 g_ri
-    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(N, N);
-    for (int r = 0; r < m; ++r) {
-        for (int i = 0; i < n; ++i) {
-            W(r, m + i) = -(omegas[r] * omegas[r]) * g(r, i);
-            W(m + i, r) = W(r, m + i);
-        }
-    }
-    // V: second order, beam block of E (Eq. 1.9): sum_r omega_r^2 g_ri g_rj
-    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(N, N);
-    V.bottomRightCorner(n, n) =
-        (lam0.head(m).asDiagonal() * g).transpose() * g;
-
-    std::vector<int> parent(N);
-    std::iota(parent.begin(), parent.end(), 0);
-
-    // (a) item r tuned to beam mode i: |alpha_ri| <= tau |g_ri| (§3.1)
-    std::vector<TunedPair> pairs;
-    std::vector<char> tuned(static_cast<std::size_t>(m) * n, 0);  // tuned[r * n + i]
-    for (int r = 0; r < m; ++r) {
-        for (int i = 0; i < n; ++i) {
-            if (g(r, i) == 0.0) continue;
-            const double Om = 0.5 * (omegas[r] + Omegas[i]);
-            const double alpha = (omegas[r] - Omegas[i]) / Om;
-            if (std::abs(alpha) <= std::min(tau * std::abs(g(r, i)), kAlphaMax)) {
-                tuned[static_cast<std::size_t>(r) * n + i] = 1;
-                pairs.push_back(tuned_pair(r, i + 1, omegas[r], Omegas[i], g(r, i)));
-                unite(parent, r, m + i);
-            }
-        }
-    }
-
-    // (b) items tuned to each other: their coupling is second order (through the beam modes
-    // tuned to neither); van Vleck form, gaps bounded away from 0 by (a)
-    for (int r = 0; r < m; ++r) {
-        for (int s = r + 1; s < m; ++s) {
-            double h = 0.0;
-            for (int i = 0; i < n; ++i) {
-                if (tuned[static_cast<std::size_t>(r) * n + i] ||
-                    tuned[static_cast<std::size_t>(s) * n + i]) {
-                    continue;
-                }
-                h += van_vleck(W(r, m + i), W(m + i, s), lam0[r] - lam0[m + i],
-                               lam0[s] - lam0[m + i]);
-            }
-            if (h != 0.0 && std::abs(lam0[r] - lam0[s]) <= 2.0 * tau * std::abs(h)) {
-                unite(parent, r, s);
-            }
-        }
-    }
-
-    // Solve every cluster. An outside state that rule (a), applied to a cluster mode instead
-    // of an unperturbed state, finds tuned to it (a near-resonance the pairwise rules cannot
-    // see) is merged in, and all is solved again; clusters only grow, so this ends (at worst
-    // with one block of all states).
-    std::vector<std::vector<int>> clusters;
-    Eigen::VectorXd lam(N);
-    Eigen::MatrixXd Psi(N, N);  // transformed space psi', column per mode
-    std::vector<char> inP(N);
-    std::vector<int> Q;
-    Eigen::VectorXd num, mu;
-    Eigen::MatrixXd C;
-    while (true) {
-        clusters = groups_of(parent);
-        lam.setZero();
-        Psi.setZero();
-        bool merged = false;
-        int col = 0;
-        for (const std::vector<int>& Pa : clusters) {
-            std::fill(inP.begin(), inP.end(), 0);
-            for (int p : Pa) inP[p] = 1;
-            Q.clear();
-            for (int p = 0; p < N; ++p) {
-                if (!inP[p]) Q.push_back(p);
-            }
-            solve_cluster(Pa, Q, lam0, W, V, tau, m, g, mu, C);
-            const int k = static_cast<int>(Pa.size());
-            const int nq = static_cast<int>(Q.size());
-            num.resize(nq);
-            for (int a = 0; a < k; ++a) {
-                const double sm = std::sqrt(mu[a]);
-                for (int qi = 0; qi < nq; ++qi) {
-                    const int q = Q[qi];
-                    double s = 0.0;  // first-order numerator (W[Q, Pa] C[:, a])_q
-                    for (int b = 0; b < k; ++b) s += W(q, Pa[b]) * C(b, a);
-                    num[qi] = s;
-                    // guard: rule (a) between the outside state q and this cluster mode,
-                    // |alpha_qa| <= tau g_qa, g_qa = |num| / (the item's eigenvalue): lam_q if
-                    // q is an item, mu_a if q is a beam mode. For a single state it is rule
-                    // (a) itself, so it only ever adds states to real clusters.
-                    if (s == 0.0) continue;
-                    const double sqq = sqrt_lam0[q];
-                    const double diff = std::abs(sqq - sm), mean = 0.5 * (sqq + sm);
-                    // aq = diff / mean > kAlphaMax for certain (a margin far above round-off):
-                    // skip the division, the decision is the same
-                    if (diff > mean * kAlphaMax * (1.0 + 1e-12)) continue;
-                    const double lam_item = q < m ? lam0[q] : mu[a];
-                    const double aq = diff / mean;
-                    if (aq <= tau * std::abs(s) / lam_item && aq <= kAlphaMax) {
-                        unite(parent, Pa[0], q);
-                        merged = true;
-                    }
-                }
-                auto psi = Psi.col(col);
-                for (int b = 0; b < k; ++b) psi[Pa[b]] = C(b, a);
-                for (int qi = 0; qi < nq; ++qi) {
-                    // den = 0 with num != 0 is a resonance the guard has just merged
-                    const double den = mu[a] - lam0[Q[qi]];
-                    if (num[qi] != 0.0 && den != 0.0) psi[Q[qi]] = num[qi] / den;
-                }
-                lam[col] = mu[a];
-                ++col;
-            }
-        }
-        if (!merged) break;
-    }
-
-    // ascending eigenvalues; ties keep the column order (a stable sort)
-    std::vector<int> order(N);
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return lam[a] < lam[b]; });
-
-    ModalResult out;
-    out.method = "perturbation";
-    out.frequencies.resize(N);
-    out.shapes.resize(N, N);
-    for (int j = 0; j < N; ++j) {
-        Eigen::VectorXd psi = Psi.col(order[j]);
-        // sign convention of ModalResult: largest |M^{1/2} phi| = |psi'| entry positive (the
-        // first one within 1e-12 relative)
-        const double big = psi.cwiseAbs().maxCoeff();
-        int pick = 0;
-        while (std::abs(psi[pick]) < big * (1.0 - 1e-12)) ++pick;
-        if (psi[pick] < 0.0) psi = -psi;
-        for (int r = 0; r < m; ++r) psi[r] *= 1.0 / std::sqrt(cpl.masses[r]);  // Eq. 1.8
-        out.shapes.col(j) = psi;
-        out.frequencies[j] = std::sqrt(lam[order[j]]);
-    }
-
-    for (const std::vector<int>& P : clusters) {
-        if (P.size() < 2) continue;
-        Cluster c;
-        for (int p : P) {
-            if (p < m) {
-                c.items.push_back(p);
-            } else {
-                c.modes.push_back(p - m + 1);
-            }
-        }
-        out.clusters.push_back(std::move(c));
-    }
-    std::stable_sort(pairs.begin(), pairs.end(), [](const TunedPair& a, const TunedPair& b) {
-        return a.item != b.item ? a.item < b.item : a.mode < b.mode;
-    });
-    out.tuned_pairs = std::move(pairs);
-    return out;
+std::vector<TunedPair> perturbation_tuned_pairs(const System& system, double tuning_threshold) {
+    return perturbation_core(system, tuning_threshold, false).tuned_pairs;
 }
 
 }  // namespace beamequip

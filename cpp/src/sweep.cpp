@@ -55,6 +55,9 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
     for (const auto& s : o.methods) methods.push_back(parse_method(s));
     require_positive("dt", o.dt);
     require_non_negative("t_end", o.t_end);
+    if (o.t_end != 0.0 && o.t_end < o.dt) {
+        fail("t_end", "0 (the default window) or >= dt (" + format_value(o.dt) + ")", o.t_end);
+    }
     require_in_beam("load.x", load.x(), base.beam().L());
     // Every configuration's item must be constructible: check the whole grid up front so a
     // bad value is reported before threads start.

@@ -134,6 +134,8 @@ def sweep(
     beam = base_system.beam
     if mode is None:
         mode = _nearest_mode(base_system, e)
+    elif isinstance(mode, bool) or not isinstance(mode, (int, np.integer)) or mode < 1:
+        raise ValueError(f"mode must be an integer >= 1, got {mode!r}")
     s = math.sin(mode * math.pi * e.x / beam.L)
     gamma0 = 2.0 * e.mass / (beam.rhoA * beam.L) * s * s
     Om_l = float(beam.frequencies(mode)[mode - 1])

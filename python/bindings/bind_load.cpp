@@ -19,7 +19,14 @@ knot, linear in between (a nonzero first or last value is a jump). Build one wit
                     "interpolant on n_segments segments (error <= (π/n)²/8·amplitude).")
         .def_static("triangular", &ImpactLoad::triangular, "amplitude"_a, "duration"_a, "x"_a,
                     "Symmetric triangle: 0 at t = 0, amplitude at duration/2, 0 at duration.")
-        .def_static("sampled", &ImpactLoad::sampled, "t"_a, "p"_a, "x"_a,
+        .def_static(
+            "sampled",
+            [](const FloatArray& t, const FloatArray& p, double x) {
+                const Eigen::VectorXd tv = as_vector(t, "t");  // t first: named first
+                const Eigen::VectorXd pv = as_vector(p, "p");
+                return ImpactLoad::sampled(tv, pv, x);
+            },
+            "t"_a, "p"_a, "x"_a,
                     "Samples (t_k [s], p_k [force]), linear in between, zero after the last.")
         .def_property_readonly("x", &ImpactLoad::x, "Load position x_p [length].")
         .def_property_readonly("times", &ImpactLoad::times, "Knot times [s].")

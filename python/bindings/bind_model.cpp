@@ -29,7 +29,17 @@ so the beam's generalized mass is the identity and its stiffness diag(Ω_i²) (E
         .def_property_readonly("L", &Beam::L, "Span [length].")
         .def("frequencies", &Beam::frequencies, "n"_a,
              "Natural frequencies Ω_1..Ω_n [rad/s] of the bare beam, Ω_i = (iπ/L)² sqrt(EI/ρA).")
-        .def("mode_shape", py::vectorize(&Beam::mode_shape), "i"_a, "x"_a,
+        .def(
+            "mode_shape",
+            [](const Beam& b, int i, py::object x) -> py::object {
+                // i is a strict int (no float or bool truncation); x a float or an array
+                if (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) {
+                    return py::float_(b.mode_shape(i, x.cast<double>()));
+                }
+                return py::vectorize([&b, i](double xx) { return b.mode_shape(i, xx); })(
+                    x.cast<FloatArray>());
+            },
+            "i"_a.noconvert(), "x"_a,
              "Mass-normalized mode shape φ_i(x) = sqrt(2/(ρA L)) sin(iπx/L) [1/sqrt(mass)]; "
              "x is a float or an array of positions in [0, L].")
         .def("mode_shapes", &Beam::mode_shapes, "n"_a, "x"_a,

@@ -115,7 +115,7 @@ method : str
                 if (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) {
                     return py::cast(h.beam_displacement(x.cast<double>()));
                 }
-                const auto xs = x.cast<Eigen::VectorXd>();
+                const Eigen::VectorXd xs = as_vector(x.cast<FloatArray>(), "x");
                 Eigen::MatrixXd y(h.t.size(), xs.size());
                 for (Eigen::Index j = 0; j < xs.size(); ++j) y.col(j) = h.beam_displacement(xs[j]);
                 return py::cast(y);

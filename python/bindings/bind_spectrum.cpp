@@ -35,8 +35,15 @@ residual : bool
                    ", residual=" + (s.residual ? "True" : "False") + ")";
         });
 
-    m.def("response_spectrum", &beamequip::response_spectrum, "load"_a, "omega"_a,
-          "damping_ratio"_a, "residual"_a = false, py::call_guard<py::gil_scoped_release>(),
+    m.def(
+        "response_spectrum",
+        [](const beamequip::ImpactLoad& load, const FloatArray& omega, double damping_ratio,
+           bool residual) {
+            const Eigen::VectorXd w = as_vector(omega, "omega", true);
+            py::gil_scoped_release release;
+            return beamequip::response_spectrum(load, w, damping_ratio, residual);
+        },
+        "load"_a, "omega"_a, "damping_ratio"_a, "residual"_a = false,
           R"doc(
 Exact response spectrum of a piecewise-linear force history (§4).
 

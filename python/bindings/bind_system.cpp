@@ -264,8 +264,9 @@ NotImplementedError
 )doc")
         .def(
             "response",
-            [](const System& s, const ImpactLoad& load, const Eigen::VectorXd& t,
+            [](const System& s, const ImpactLoad& load, const FloatArray& t_array,
                const std::string& method, double tuning_threshold) {
+                const Eigen::VectorXd t = as_vector(t_array, "t");
                 return run_and_advise([&](std::vector<std::string>& advice) {
                     advice = beamequip::truncation_advice(s, load);
                     if (method == "exact") return beamequip::exact_response_at(s, load, t);

@@ -23,5 +23,11 @@ void bind_response(py::module_& m);
 /// Issue every message as a beamequip.AccuracyWarning (the GIL must be held).
 void warn_accuracy(const std::vector<std::string>& messages);
 
+/// A float array from Python as an Eigen vector: one-dimensional (a scalar too if
+/// `allow_scalar`), else ValueError "<name> must be a one-dimensional array, got shape (...)".
+/// Non-numeric input fails earlier, in pybind11's conversion, as TypeError.
+using FloatArray = py::array_t<double, py::array::forcecast>;
+Eigen::VectorXd as_vector(const FloatArray& a, const char* name, bool allow_scalar = false);
+
 /// "%.6g" as in every message of the project.
 std::string fmt(double v);

@@ -6,6 +6,26 @@
 
 std::string fmt(double v) { return beamequip::format_value(v); }
 
+Eigen::VectorXd as_vector(const FloatArray& a, const char* name, bool allow_scalar) {
+    if (a.ndim() == 1 || (allow_scalar && a.ndim() == 0)) {
+        const auto n = static_cast<Eigen::Index>(a.size());
+        Eigen::VectorXd v(n);
+        if (a.ndim() == 0) {
+            v[0] = *a.data();
+        } else {
+            for (Eigen::Index k = 0; k < n; ++k) v[k] = a.at(k);
+        }
+        return v;
+    }
+    std::string shape = "(";
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) {
+        shape += (d ? ", " : "") + std::to_string(a.shape(d));
+    }
+    shape += a.ndim() == 1 ? ",)" : ")";
+    throw std::invalid_argument(std::string(name) + " must be a one-dimensional array, got shape " +
+                                shape);
+}
+
 namespace {
 py::handle g_accuracy_warning;  // the AccuracyWarning type, owned by the module
 }

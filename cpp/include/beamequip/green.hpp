@@ -81,6 +81,12 @@ struct GreenModel {
 /// \throws NotImplementedError    an item or a mode in more than one pair
 GreenModel green_model(const System& system, double x_p, const std::vector<TunedPair>& pairs);
 
+/// green_model() without the closed-form poles and coefficients (`poles` and `coefficients`
+/// empty): the SRSS terms, pair_of_item and the tuned-pair models that peak_estimate() uses,
+/// the same values, with the same checks and errors.
+GreenModel green_model_terms(const System& system, double x_p,
+                             const std::vector<TunedPair>& pairs);
+
 /// The tuned pairs by the rule of §3.1 alone (a port of reference/response.py `_local_pairs`):
 /// item r and beam mode i (not at a node) are tuned when |alpha_ri| <= tau |g_ri|,
 /// g_ri = sqrt(m_r) phi_i(x_r), with Omega = (omega_r + Omega_i)/2, alpha = (omega_r - Omega_i)/Omega,

@@ -73,4 +73,9 @@ TunedPair tuned_pair(int item, int mode, double omega, double Omega_l, double g)
 ModalResult perturbation_modes(const System& system,
                                double tuning_threshold = kDefaultTuningThreshold);
 
+/// perturbation_modes(system, tuning_threshold).tuned_pairs, with the same checks and the same
+/// errors (the clusters are still formed, solved and guarded), without assembling the modes.
+std::vector<TunedPair> perturbation_tuned_pairs(const System& system,
+                                                double tuning_threshold = kDefaultTuningThreshold);
+
 }  // namespace beamequip

@@ -40,9 +40,8 @@ def perturbation_advice(system: Any, tau: float) -> list[str]:
                 gmax, imax = g * g, i + 1
             alpha = abs(w - Om[i]) / (0.5 * (w + Om[i]))
             edge = min(tau * abs(g), ALPHA_MAX)
-            closeness = edge / alpha
-            if edge < alpha <= 1.5 * edge and closeness > worst:
-                worst, iworst, worst_alpha, worst_edge = closeness, i + 1, alpha, edge
+            if edge < alpha <= 1.5 * edge and edge / alpha > worst:  # alpha > edge >= 0 here
+                worst, iworst, worst_alpha, worst_edge = edge / alpha, i + 1, alpha, edge
         if iworst:
             out.append(
                 f"equipment[{r}] is treated as detuned from beam mode {iworst} with |alpha| = "

@@ -40,6 +40,13 @@ class Beam:
         self._rhoA = _v.positive("rhoA", rhoA)
         self._L = _v.positive("L", L)
         self._amp = math.sqrt(2.0 / (self._rhoA * self._L))
+        k = math.pi / self._L
+        w1 = k * k * math.sqrt(self._EI / self._rhoA)
+        if not (math.isfinite(w1) and w1 > 0.0 and math.isfinite(self._amp) and self._amp > 0.0):
+            raise ValueError(
+                "EI must be such that Omega_1 = (pi/L)^2 sqrt(EI/rhoA) and sqrt(2/(rhoA L)) are "
+                f"positive and finite (got Omega_1 = {_v.fmt(w1)}), got {_v.fmt(self._EI)}"
+            )
         self._wave = math.sqrt(self._EI / self._rhoA)
 
     @property

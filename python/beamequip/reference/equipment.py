@@ -68,7 +68,9 @@ class Equipment:
     @property
     def damping_ratio(self) -> float:
         r"""Fixed-base damping ratio :math:`\xi_r = c_r / (2\sqrt{k_r m_r})` [-]."""
-        return self._c / (2.0 * math.sqrt(self._k * self._m))
+        km = self._k * self._m  # sqrt(k) sqrt(m) where the product under- or overflows
+        root = math.sqrt(km) if 0.0 < km < math.inf else math.sqrt(self._k) * math.sqrt(self._m)
+        return self._c / (2.0 * root)
 
     @staticmethod
     def tuned(

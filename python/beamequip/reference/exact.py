@@ -308,7 +308,7 @@ def exact_response(system: Any, load: Any, t: Any):
     load : ImpactLoad
         p(t) at ``load.x``.
     t : array_like
-        Output times [time], 1-D, finite, >= 0, strictly increasing.
+        Output times [time], 1-D, finite, >= 0, non-decreasing (may be empty).
 
     Returns
     -------
@@ -320,21 +320,25 @@ def exact_response(system: Any, load: Any, t: Any):
     """
     M, C, K, P = _check(system, load)
     ta = _v.finite_array("t", t)
-    if ta.ndim != 1 or ta.size < 1:
-        raise ValueError(f"t must be a non-empty one-dimensional array, got shape {ta.shape}")
-    if ta[0] < 0.0:
+    if ta.ndim != 1:
+        raise ValueError(f"t must be a one-dimensional array, got shape {ta.shape}")
+    if ta.size and ta[0] < 0.0:
         raise ValueError(f"t must be >= 0, got {_v.fmt(ta[0])}")
-    if ta.size > 1 and not (np.diff(ta) > 0.0).all():
-        k = int(np.flatnonzero(~(np.diff(ta) > 0.0))[0]) + 1
-        raise ValueError(f"t must be strictly increasing, got t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])}")
+    if ta.size > 1 and not (np.diff(ta) >= 0.0).all():
+        k = int(np.flatnonzero(~(np.diff(ta) >= 0.0))[0]) + 1
+        raise ValueError(f"t must be non-decreasing, got t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])}")
     prop = _Propagator(M, C, K, P)
     N = M.shape[0]
-    Z = np.zeros((ta.size, 2 * N))
+    # propagate to the distinct times (a repeated time is the same state)
+    tu, back = np.unique(ta, return_inverse=True)
+    Zu = np.zeros((tu.size, 2 * N))
 
     def emit(ii, zz):
-        Z[ii] = zz
+        Zu[ii] = zz
 
-    _march(prop, np.asarray(load.times, float), np.asarray(load.values, float), ta, emit)
+    if tu.size:
+        _march(prop, np.asarray(load.times, float), np.asarray(load.values, float), tu, emit)
+    Z = Zu[back.reshape(-1)]
     d = Z[:, :N]
     v = Z[:, N:]
     # p(t+) (right limit): at t_last the load has already dropped to zero; this

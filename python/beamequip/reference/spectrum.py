@@ -346,6 +346,8 @@ def response_spectrum(
     times = np.asarray(times, dtype=np.float64)
     values = np.asarray(values, dtype=np.float64)
     w = np.atleast_1d(_v.finite_array("omega", omega)).astype(np.float64)
+    if w.size == 0:
+        raise ValueError("omega must be a non-empty array, got an empty array")
     shape = w.shape
     w = w.reshape(-1)
     bad = ~(w > 0.0)

@@ -25,6 +25,10 @@ _PEAK_METHODS = ("newmark", "exact", "spectrum")
 _RESPONSE_METHODS = ("exact", "closed_form")
 
 
+MAX_EIGENVALUE_SPREAD = 1e12
+"""Largest λ_max/λ_min that exact modes accept (the core's kMaxEigenvalueSpread)."""
+
+
 class System:
     r"""A simply supported beam carrying m equipment items, in n beam modes.
 
@@ -235,7 +239,18 @@ class System:
             signs = np.where(V[pick, np.arange(V.shape[1])] < 0.0, -1.0, 1.0)
             V = V * signs[None, :]
             shapes = s[:, None] * V
-            freqs = np.sqrt(np.maximum(lam, 0.0))
+            if not lam[0] > 0.0:
+                raise RuntimeError(
+                    f"exact_modes: K is not positive definite (smallest eigenvalue {_v.fmt(lam[0])})"
+                )
+            spread = lam[-1] / lam[0]
+            if spread > MAX_EIGENVALUE_SPREAD:  # eps * 1e12: the lowest keep ~4 digits
+                raise ValueError(
+                    "K must be such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= 1e12 (the "
+                    "lowest frequencies would lose their digits; an item much stiffer than the "
+                    f"beam is better modelled as a mass on it), got {_v.fmt(spread)}"
+                )
+            freqs = np.sqrt(lam)
             self._modes = ModalResult(freqs, shapes, "exact", [])
         return self._modes
 
@@ -283,7 +298,9 @@ class System:
         if not te >= dtv:
             raise ValueError(f"t_end must be >= dt ({_v.fmt(dtv)}), got {_v.fmt(te)}")
         b = _v.positive("beta", beta)
-        g = _v.nonnegative("gamma", gamma)
+        g = _v.finite("gamma", gamma)
+        if g < 0.5:
+            raise ValueError(f"gamma must be >= 0.5 (unconditionally unstable below), got {_v.fmt(g)}")
         return dtv, te, b, g, n_steps_for(dtv, te), self.load_vector(xp)
 
     def newmark(
