@@ -241,6 +241,11 @@ def fmt_time(s: float | None) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    import warnings
+
+    # The m = 10, n = 50 case of issue 5 uses dt = 1e-4 for items up to mode 10, which the
+    # AccuracyWarning rightly calls coarse; the benchmark measures speed, not accuracy.
+    warnings.simplefilter("ignore", core.AccuracyWarning)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="finish in under a minute")
     ap.add_argument("--json", metavar="FILE", help="also write the results as JSON")
