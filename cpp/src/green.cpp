@@ -12,7 +12,6 @@ namespace beamequip {
 namespace {
 
 using cd = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
 // |sin(i pi x / L)| at or below this is a node: no coupling (the rule of Equipment::tuned and
 // of the perturbation analysis).
 constexpr double kNodeTol = 1e-8;
@@ -290,36 +289,6 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
 GreenModel green_model_terms(const System& system, double x_p,
                              const std::vector<TunedPair>& pairs) {
     return green_core(system, x_p, pairs, false);
-}
-
-std::vector<TunedPair> detect_tuned_pairs_simple(const System& system, double tau) {
-    require_positive("tuning_threshold", tau);
-    const Beam& beam = system.beam();
-    const int n = system.n_modes();
-    const Eigen::VectorXd& Om = system.beam_frequencies();
-    const Eigen::MatrixXd& phi_r = system.mode_shapes_at_items();
-    std::vector<TunedPair> out;
-    for (int r = 0; r < system.n_equipment(); ++r) {
-        const Equipment& e = system.equipment()[r];
-        const double w = e.frequency(), sq = std::sqrt(e.mass());
-        for (int i = 0; i < n; ++i) {
-            if (std::abs(std::sin((i + 1) * kPi * e.x() / beam.L())) <= kNodeTol) continue;
-            const double Omega = 0.5 * (w + Om[i]);
-            const double alpha = (w - Om[i]) / Omega;
-            const double g = sq * phi_r(r, i);
-            if (std::abs(alpha) <= tau * std::abs(g)) {
-                TunedPair p;
-                p.item = r;
-                p.mode = i + 1;
-                p.Omega = Omega;
-                p.alpha = alpha;
-                p.gamma = g * g;
-                p.zeta = (std::sqrt(alpha * alpha + p.gamma) - alpha) / g;  // Eq. 3.1.9, signed
-                out.push_back(p);
-            }
-        }
-    }
-    return out;
 }
 
 std::vector<TunedPair> tuned_pairs(const System& system, double tuning_threshold) {

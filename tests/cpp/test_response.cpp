@@ -155,21 +155,6 @@ TEST(PeakEstimate, ThetaZeroGivesFiniteEstimate) {
     EXPECT_GT(est[0].estimate, 0.0);
 }
 
-TEST(PeakEstimate, SimplePairRuleMatchesPerturbationPairs) {
-    for (double alpha : {-0.09, 0.0, 0.05}) {
-        const System s = paper_system(1e-3, alpha, 0.001);
-        const std::vector<TunedPair> a = detect_tuned_pairs_simple(s, 3.0), b = tuned_pairs(s, 3.0);
-        ASSERT_EQ(a.size(), b.size());
-        for (std::size_t k = 0; k < a.size(); ++k) {
-            EXPECT_EQ(a[k].item, b[k].item);
-            EXPECT_EQ(a[k].mode, b[k].mode);
-            EXPECT_NEAR(a[k].zeta, b[k].zeta, 1e-12 * std::abs(b[k].zeta));
-        }
-    }
-    // |alpha| = 0.1 > 3 gamma^{1/2} = 0.095: detuned
-    EXPECT_TRUE(detect_tuned_pairs_simple(paper_system(1e-3, 0.1, 0.0), 3.0).empty());
-}
-
 TEST(ClosedForm, BadInputThrows) {
     const System s = paper_system(1e-3, 0.0, 0.001);
     const ImpactLoad load = paper_pulse();
@@ -200,7 +185,6 @@ TEST(ClosedForm, BadInputThrows) {
         EXPECT_NE(std::string(e.what()).find("'foo'"), std::string::npos);
     }
     EXPECT_THROW(tuned_pairs(s, 0.0), std::invalid_argument);
-    EXPECT_THROW(detect_tuned_pairs_simple(s, -1.0), std::invalid_argument);
     std::string formula;
     EXPECT_THROW(spectrum_peak_of_item(s, load, 1, 3.0, "residual_psv", formula),
                  std::invalid_argument);

@@ -87,15 +87,6 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
 GreenModel green_model_terms(const System& system, double x_p,
                              const std::vector<TunedPair>& pairs);
 
-/// The tuned pairs by the rule of §3.1 alone (a port of reference/response.py `_local_pairs`):
-/// item r and beam mode i (not at a node) are tuned when |alpha_ri| <= tau |g_ri|,
-/// g_ri = sqrt(m_r) phi_i(x_r), with Omega = (omega_r + Omega_i)/2, alpha = (omega_r - Omega_i)/Omega,
-/// gamma = g^2, zeta = ((alpha^2 + gamma)^{1/2} - alpha)/g (Eq. 3.1.9, signed).
-/// Unlike perturbation_modes it has no cap on |alpha| (ALPHA_MAX = 0.343) and no check for an
-/// item tuned to a mode above n_modes. Sorted by item, then mode.
-/// \throws std::invalid_argument  tau not positive and finite
-std::vector<TunedPair> detect_tuned_pairs_simple(const System& system, double tau);
-
 /// The project's tuned pairs for the closed form and the peak estimates: those of the
 /// perturbation analysis, perturbation_modes(system, tau).tuned_pairs (the one definition of
 /// tuning; rule (a) of perturbation.hpp).
