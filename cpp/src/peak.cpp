@@ -47,7 +47,8 @@ double srss_of(const std::vector<SrssTerm>& terms, const PreparedLoad& load, Pea
         e->damping_ratios.resize(nt);
         e->SD.resize(nt);
     }
-    double sum = 0.0;
+    // sqrt(sum c^2) with a running scale (as a BLAS nrm2 does): no overflow for huge loads
+    double scale = 0.0, ssq = 1.0;
     for (Eigen::Index j = 0; j < nt; ++j) {
         const SrssTerm& t = terms[j];
         if (!e && t.coefficient == 0.0 && valid_oscillator(t.omega, t.damping_ratio)) continue;
@@ -58,10 +59,16 @@ double srss_of(const std::vector<SrssTerm>& terms, const PreparedLoad& load, Pea
             e->damping_ratios[j] = t.damping_ratio;
             e->SD[j] = SD;
         }
-        const double c = t.coefficient * SD;
-        sum += c * c;
+        const double c = std::abs(t.coefficient * SD);
+        if (c == 0.0) continue;
+        if (c > scale) {
+            ssq = 1.0 + ssq * (scale / c) * (scale / c);
+            scale = c;
+        } else {
+            ssq += (c / scale) * (c / scale);
+        }
     }
-    return std::sqrt(sum);
+    return scale * std::sqrt(ssq);
 }
 
 // The estimates of every item into est (m); with details, the full PeakEstimate of each.

@@ -32,17 +32,14 @@ struct Damped {
         const double e = std::exp(-sigma * t), c = std::cos(wd * t), s = std::sin(wd * t);
         return e * (a0 * c - (w2 * v0 + sigma * a0) / wd * s);
     }
-    // Bound on |y| and |y'| over tau >= 0 (e^{-s tau} <= 1, |A cos + B sin| <= hypot(A, B)).
-    // (sqrt of the sum of squares, not std::hypot: these values are far from overflow, and
-    // hypot's care costs more than the rest of a piece.)
-    double value_bound() const {
-        const double b = (v0 + sigma * y0) / wd;
-        return std::sqrt(y0 * y0 + b * b);
-    }
-    double rate_bound() const {
-        const double b = (w2 * y0 + sigma * v0) / wd;
-        return std::sqrt(v0 * v0 + b * b);
-    }
+    // Bound on |y| and |y'| over tau >= 0 (e^{-s tau} <= 1, |A cos + B sin| <= |A| + |B|).
+    // (|A| + |B| >= hypot(A, B): a valid bound, within sqrt(2) of the tight one, that neither
+    // overflows for huge loads nor costs what std::hypot's care does.)
+    double value_bound() const { return std::abs(y0) + std::abs((v0 + sigma * y0) / wd); }
+    double rate_bound() const { return std::abs(v0) + std::abs((w2 * y0 + sigma * v0) / wd); }
+    // The exact amplitudes of y and y' when sigma = 0 (undamped free vibration).
+    double value_amplitude() const { return std::hypot(y0, v0 / wd); }
+    double rate_amplitude() const { return std::hypot(v0, w2 * y0 / wd); }
     // Zeros in (lo, hi) of e^{-s t}(a cos wd t + b sin wd t): wd t = atan2(b, a) + pi/2 + n pi;
     // f(t) is called for each in order, at most max_count times.
     template <class F>
@@ -200,8 +197,8 @@ OscillatorPeaks peaks_on_pieces(const std::vector<double>& t, const std::vector<
     res.see(x, v);
     if (xi == 0.0) {
         // Undamped: every extremum reaches the residual amplitude.
-        res.x = std::max(res.x, f.value_bound());
-        if (velocity) res.v = std::max(res.v, f.rate_bound());
+        res.x = std::max(res.x, f.value_amplitude());
+        if (velocity) res.v = std::max(res.v, f.rate_amplitude());
     } else {
         // Extremum amplitudes decay by e^{-sigma pi / wd} from one to the next: the first
         // extremum after the end of the load is the largest.

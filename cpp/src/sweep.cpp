@@ -5,6 +5,7 @@
 #include <mutex>
 #include <thread>
 
+#include "beamequip/advice.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/newmark.hpp"
 #include "beamequip/propagator.hpp"
@@ -82,6 +83,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
 
     const std::size_t nA = grid.detuning.size(), nX = grid.position.size(),
                       nZ = grid.damping_ratio.size();
+    std::vector<std::vector<std::string>> advice(n);  // per configuration, merged below
     auto evaluate = [&](std::size_t c) {
         const std::size_t iz = c % nZ, ix = (c / nZ) % nX, ia = (c / (nZ * nX)) % nA,
                           ig = c / (nZ * nX * nA);
@@ -91,16 +93,25 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
                                          grid.damping_ratio[iz]);
         const System s(base.beam(), std::move(items), base.n_modes(), base.beam_damping_ratio());
         double t_end = o.t_end;
+        std::vector<std::string>& adv = advice[c];
+        auto add = [&adv](std::vector<std::string> more) {
+            for (auto& msg : more) {
+                if (std::find(adv.begin(), adv.end(), msg) == adv.end()) adv.push_back(std::move(msg));
+            }
+        };
+        add(truncation_advice(s, load));
         for (std::size_t j = 0; j < methods.size(); ++j) {
             double peak = 0.0;
             switch (methods[j]) {
                 case Method::spectrum:
                     peak = spectrum_peak_of_item(s, load, o.item, o.tuning_threshold, o.spectrum,
                                                  out.formula[c]);
+                    add(perturbation_advice(s, o.tuning_threshold));
                     break;
                 case Method::exact:
                     if (t_end == 0.0) t_end = default_t_end(s, load);
                     peak = exact_peak(s, load, o.dt, std::max(t_end, o.dt))[o.item];
+                    add(time_step_advice(s, o.dt));
                     break;
                 case Method::newmark: {
                     if (t_end == 0.0) t_end = default_t_end(s, load);
@@ -108,6 +119,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
                     no.dt = o.dt;
                     no.t_end = std::max(t_end, o.dt);
                     peak = newmark_peak(s, load, no)[o.item];
+                    add(time_step_advice(s, o.dt));
                     break;
                 }
             }
@@ -144,6 +156,13 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
         for (auto& t : pool) t.join();
     }
     if (error) std::rethrow_exception(error);
+    for (auto& per : advice) {
+        for (auto& msg : per) {
+            if (std::find(out.advice.begin(), out.advice.end(), msg) == out.advice.end()) {
+                out.advice.push_back(std::move(msg));
+            }
+        }
+    }
     return out;
 }
 

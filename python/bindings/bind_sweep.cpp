@@ -47,6 +47,17 @@ void bind_sweep(py::module_& m) {
                 result = job.get();  // rethrows an error of the sweep
             }
             if (!progress.is_none()) progress(done.load(), total);
+            // The advisories of the grid: the first few distinct ones, then a count.
+            constexpr std::size_t kShown = 5;
+            std::vector<std::string> shown(
+                result.advice.begin(),
+                result.advice.begin() + std::min(result.advice.size(), kShown));
+            if (result.advice.size() > kShown) {
+                shown.push_back(std::to_string(result.advice.size() - kShown) +
+                                " more accuracy advisories in this sweep (see the single-system "
+                                "entry points for each configuration)");
+            }
+            warn_accuracy(shown);
             py::dict out;
             out["methods"] = result.methods;
             out["peaks"] = result.peaks;

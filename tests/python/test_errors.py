@@ -512,10 +512,6 @@ def test_paper_default_sweep_issues_no_warning():
     assert _no_accuracy_warnings(lambda: _sweep(methods=("spectrum", "exact"), t_end=0.2)) == []
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: beamequip.sweep (python/bindings/bind_sweep.cpp, "
-                   "cpp/src/sweep.cpp) never issues an AccuracyWarning: a grid point with gamma = "
-                   "0.2 (beyond the tables) or a coarse dt is evaluated silently, where "
-                   "peak_estimate/peak_response warn")
 def test_sweep_warns_beyond_the_tables():
     with pytest.warns(AccuracyWarning, match="effective mass ratio"):
         _sweep(mass_ratio=[0.2], position=[L / 2])
@@ -608,10 +604,6 @@ def test_beam_frequencies_are_positive_and_finite(request, impl, EI_, rhoA_, L_)
 
 
 def test_spectrum_estimate_of_a_huge_load_does_not_overflow(request, impl):
-    _bug(request, impl, (CORE, REF),
-         "the spectrum estimate (SRSS of Eq. 4.1.1 and the tuned quadrature, cpp/src/peak.cpp, "
-         "python/beamequip/reference/response.py) sums squares unscaled: a load amplitude of 1e200 "
-         "gives inf where the exact peak is ~1e194")
     s = _sys(impl, n=6)
     est = s.peak_response(_rect(impl, amplitude=1e200), method="spectrum")
     unit = s.peak_response(_rect(impl), method="spectrum")

@@ -42,6 +42,9 @@ struct SweepResult {
     Eigen::MatrixXd peaks;              ///< (n_configurations, n_methods) [length]
     std::vector<std::string> formula;   ///< per configuration: "srss"/"tuned" (spectrum) or ""
     std::vector<Eigen::Index> shape;    ///< grid sizes (4 entries)
+    /// The accuracy advisories (advice.hpp) of the configurations, each distinct message once,
+    /// in grid order: the same rules as the single-system entry points, per method.
+    std::vector<std::string> advice;
 };
 
 /// Number of configurations of a grid.

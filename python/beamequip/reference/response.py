@@ -513,7 +513,10 @@ def _terms(load: Any, terms: list) -> tuple[dict, float]:
     xs = np.array([xj for _, _, xj in terms], dtype=np.float64)
     SD = np.array([float(response_spectrum(load, wj, xj).SD[0]) for _, wj, xj in terms],
                   dtype=np.float64)
-    srss = float(math.sqrt(np.sum((coef * SD) ** 2))) if terms else 0.0
+    x = np.abs(coef * SD)
+    big = float(x.max()) if terms else 0.0
+    # sqrt(sum x^2), scaled by the largest term: no overflow for huge loads
+    srss = big * float(math.sqrt(np.sum((x / big) ** 2))) if big > 0.0 else 0.0
     return dict(coefficients=coef, omegas=om, damping_ratios=xs, SD=SD), srss
 
 
