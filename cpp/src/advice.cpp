@@ -17,7 +17,7 @@ std::vector<std::string> perturbation_advice(const System& system, double tau) {
     std::vector<std::string> out;
     const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
     const Eigen::VectorXd& Om = system.beam_frequencies();
-    const double node = 1e-8 * std::sqrt(2.0 / (system.beam().rhoA() * system.beam().L()));
+    const double node = kNodeTolerance * std::sqrt(2.0 / (system.beam().rhoA() * system.beam().L()));
     for (int r = 0; r < system.n_equipment(); ++r) {
         const Equipment& e = system.equipment()[r];
         const double w = e.frequency();

@@ -24,7 +24,7 @@ Equipment Equipment::tuned(const Beam& beam, int mode, double mass_ratio, double
     require_non_negative("damping_ratio", damping_ratio);
     const double s = std::sin(mode * 3.14159265358979323846 * x / beam.L());
     // At a node the item does not couple to the mode: gamma = 0 for every mass.
-    if (std::abs(s) < 1e-8) {
+    if (std::abs(s) < kNodeTolerance) {
         fail("x", "away from the nodes of mode " + std::to_string(mode), x);
     }
     const double mass = mass_ratio * beam.rhoA() * beam.L() / (2.0 * s * s);

@@ -12,9 +12,6 @@ namespace beamequip {
 namespace {
 
 using cd = std::complex<double>;
-// |sin(i pi x / L)| at or below this is a node: no coupling (the rule of Equipment::tuned and
-// of the perturbation analysis).
-constexpr double kNodeTol = 1e-8;
 
 std::string idx(const char* name, int k) { return std::string(name) + "[" + std::to_string(k) + "]"; }
 
@@ -94,9 +91,9 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
     Eigen::VectorXd phi_p = beam.mode_shapes(n, x_p);
     Eigen::MatrixXd phi_r = system.mode_shapes_at_items();
     for (int i = 0; i < n; ++i) {
-        if (std::abs(phi_p[i]) <= kNodeTol * amp) phi_p[i] = 0.0;
+        if (std::abs(phi_p[i]) <= kNodeTolerance * amp) phi_p[i] = 0.0;
         for (int r = 0; r < m; ++r) {
-            if (std::abs(phi_r(r, i)) <= kNodeTol * amp) phi_r(r, i) = 0.0;
+            if (std::abs(phi_r(r, i)) <= kNodeTolerance * amp) phi_r(r, i) = 0.0;
         }
     }
     // per item: sqrt(m_r), omega_r, xi_r, then omega_r^2 and the zeroth-order eigenvalue

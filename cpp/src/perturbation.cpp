@@ -18,10 +18,6 @@ namespace beamequip {
 
 namespace {
 
-// |sin(i pi x / L)| at or below this counts as a node: no coupling (the rule of
-// Equipment::tuned, docs/api.md).
-constexpr double kNodeTol = 1e-8;
-
 // ------------------------------------------------------------------ union-find (_find, _union)
 int find_root(std::vector<int>& parent, int a) {
     while (parent[a] != a) {
@@ -107,7 +103,7 @@ Coupling coupling(const System& system) {
     c.g = Eigen::MatrixXd::Zero(m, n);
     for (int r = 0; r < m; ++r) {
         for (int i = 0; i < n; ++i) {
-            if (std::abs(phi(r, i)) <= kNodeTol * amp) continue;  // a node
+            if (std::abs(phi(r, i)) <= kNodeTolerance * amp) continue;  // a node
             c.g(r, i) = std::sqrt(items[r].mass()) * phi(r, i);
         }
     }
@@ -137,7 +133,7 @@ void check_truncation(const System& system, const Eigen::VectorXd& omegas, doubl
         const int hi = static_cast<int>(std::ceil(c)) + 2;  // exclusive
         for (int i = lo; i < hi; ++i) {
             const double phi = beam.mode_shape(i, e.x());
-            if (std::abs(phi) <= kNodeTol * amp) continue;
+            if (std::abs(phi) <= kNodeTolerance * amp) continue;
             const double Wi = W1 * i * i;
             const double w = omegas[static_cast<Eigen::Index>(r)];
             const double alpha = (w - Wi) / (0.5 * (w + Wi));
@@ -584,15 +580,10 @@ ModalResult perturbation_core(const System& system, double tuning_threshold, boo
     for (int j = 0; j < N; ++j) {
         auto psi = out.shapes.col(j);
         psi = Psi.col(order[j]);
-        // sign convention of ModalResult: largest |M^{1/2} phi| = |psi'| entry positive (the
-        // first one within 1e-12 relative)
-        const double big = psi.cwiseAbs().maxCoeff();
-        int pick = 0;
-        while (std::abs(psi[pick]) < big * (1.0 - 1e-12)) ++pick;
-        if (psi[pick] < 0.0) psi = -psi;
         for (int r = 0; r < m; ++r) psi[r] *= inv_sqrt_mass[r];  // Eq. 1.8
         out.frequencies[j] = std::sqrt(lam[order[j]]);
     }
+    normalize_signs(system.mass_diagonal(), out.shapes);  // the sign convention of ModalResult
 
     for (int c = 0; c < clusters.count(); ++c) {
         if (clusters.size_of(c) < 2) continue;

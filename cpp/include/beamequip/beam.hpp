@@ -6,6 +6,10 @@
 
 namespace beamequip {
 
+/// |sin(i pi x / L)| at or below this counts as a node of mode i: no coupling there (used by
+/// Equipment::tuned, the perturbation analysis, the closed form and the accuracy advice alike).
+constexpr double kNodeTolerance = 1e-8;
+
 /// Simply supported uniform Euler–Bernoulli beam with mass-normalized modes.
 ///
 /// Modes: phi_i(x) = sqrt(2/(rhoA L)) sin(i pi x / L), so that the generalized masses
