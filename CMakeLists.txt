@@ -35,6 +35,9 @@ add_library(beamequip_core STATIC
   cpp/src/perturbation.cpp
   cpp/src/green.cpp
   cpp/src/peak.cpp
+  cpp/src/poles.cpp
+  cpp/src/characteristic.cpp
+  cpp/src/envelope.cpp
   cpp/src/build_info.cpp)
 add_library(beamequip::core ALIAS beamequip_core)
 set_target_properties(beamequip_core PROPERTIES
@@ -71,7 +74,8 @@ if(BEAMEQUIP_BUILD_PYTHON)
     python/bindings/bind_results.cpp
     python/bindings/bind_spectrum.cpp
     python/bindings/bind_sweep.cpp
-    python/bindings/bind_response.cpp)
+    python/bindings/bind_response.cpp
+    python/bindings/bind_envelope.cpp)
   target_link_libraries(_core PRIVATE beamequip::core)
   install(TARGETS _core LIBRARY DESTINATION beamequip)
 endif()

@@ -59,14 +59,19 @@ ModalResult exact_modes(const System& system) {
 }
 
 double default_t_end(const System& system, const ImpactLoad& load) {
-    const Eigen::VectorXd w = exact_modes(system).frequencies;
+    return beat_window(exact_modes(system).frequencies, load.duration());
+}
+
+double beat_window(const Eigen::VectorXd& frequencies, double duration) {
+    Eigen::VectorXd w = frequencies;
+    std::sort(w.data(), w.data() + w.size());
     const double t1 = kTwoPi / w[0];
     double window = 10.0 * t1;
     for (Eigen::Index j = 1; j < w.size(); ++j) {
         const double gap = w[j] - w[j - 1];
         if (gap > 0.0) window = std::max(window, kTwoPi / gap);
     }
-    return load.duration() + std::min(window, 1000.0 * t1);
+    return duration + std::min(window, 1000.0 * t1);
 }
 
 }  // namespace beamequip

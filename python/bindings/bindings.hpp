@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@ void bind_system(py::module_& m);
 void bind_spectrum(py::module_& m);
 void bind_sweep(py::module_& m);
 void bind_response(py::module_& m);
+void bind_envelope(py::module_& m);
 
 /// Issue every message as a beamequip.AccuracyWarning (the GIL must be held).
 void warn_accuracy(const std::vector<std::string>& messages);

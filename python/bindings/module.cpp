@@ -48,6 +48,7 @@ PYBIND11_MODULE(_core, m) {
     bind_spectrum(m);
     bind_sweep(m);
     bind_response(m);  // before bind_system: System.peak_estimate returns PeakEstimate
+    bind_envelope(m);
     bind_system(m);
     m.def(
         "build_info",

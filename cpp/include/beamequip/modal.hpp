@@ -59,6 +59,10 @@ ModalResult exact_modes(const System& system);
 /// longest exact period and dw_min the smallest gap between consecutive exact frequencies.
 double default_t_end(const System& system, const ImpactLoad& load);
 
+/// The rule of default_t_end() for given natural frequencies [rad/s] (any order, all > 0):
+/// duration + max(10 T_1, 2 pi / dw_min), capped at duration + 1000 T_1 [s].
+double beat_window(const Eigen::VectorXd& frequencies, double duration);
+
 /// Apply the sign convention above to the columns of `shapes` in place.
 void normalize_signs(const Eigen::VectorXd& mass_diagonal, Eigen::MatrixXd& shapes);
 

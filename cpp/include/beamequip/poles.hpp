@@ -1,0 +1,80 @@
+#pragma once
+/// \file poles.hpp
+/// The pole–residue form of the item displacements for a load at one point (derivation:
+/// docs/derivation.md (Part IV) §1–2).
+///
+/// For zero initial conditions every item displacement is a finite sum over the poles s_j of
+/// the system (the roots of det(s² M̄ + s C̄ + K̄), Eq. 1.6):
+///
+///     u_r(t) = Σ_j w_j Re[ R_rj q_j(t) ],   q_j' = s_j q_j + p(t),  q_j(0) = 0,
+///
+/// with one pole of each complex-conjugate pair kept (w_j = 2) and real poles of over-damped
+/// modes once (w_j = 1). R_rj is the residue at s_j of the transfer function u_r(s)/p(s),
+/// which already contains the load's mode shapes at x_p. Everything is built from the
+/// structure's frequencies Ω_i, damping ratios and mode shapes at the attachment and load
+/// points only, so it carries over to any primary structure.
+///
+/// Three ways to obtain it:
+///  * exact_pole_model: the complex eigen-solution of the state matrix (O(N³));
+///  * first_order_pole_model: the first-order perturbation modes (§2.1, §3.1, any cluster),
+///    with each group of modes that damping or the first-order residue couples solved as one
+///    small damped Rayleigh–Ritz block (no eigen-solve of the whole system);
+///  * refine_poles: Newton's method on the reduced characteristic matrix (m items and the
+///    beam modes near the pole), which turns a first-order pole into the exact root and gives
+///    its exact residue, O(m² n) per pole.
+
+#include <Eigen/Core>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "beamequip/system.hpp"
+
+namespace beamequip {
+
+/// The pole–residue model of the m item displacements under a unit load at x_p.
+struct PoleModel {
+    Eigen::VectorXcd poles;      ///< s_j [rad/s]; Im s_j > 0, or real (over-damped)
+    Eigen::VectorXd weights;     ///< w_j: 2 for a complex pole (its conjugate implied), 1 if real
+    Eigen::MatrixXcd residues;   ///< (m, nP) R_rj [length / (force · time)]
+    /// Per pole: the unperturbed state its mode is mostly made of (0..m-1: item r,
+    /// m + i - 1: beam mode i), by the largest |M̄^{1/2} ψ| entry of its mode shape.
+    std::vector<int> states;
+    /// Per pole: the relative error |s_first − s|/|s| of the first-order pole that
+    /// refine_poles() corrected, or -1 where the pole was not refined (0 everywhere for the
+    /// exact model).
+    Eigen::VectorXd first_order_error;
+    /// Per pole: true where the pole and its residues are exact (exact model, or refined).
+    std::vector<bool> exact;
+    std::string method;          ///< "exact" or "perturbation"
+    double x_p = 0.0;            ///< the load position the residues are for [length]
+
+    Eigen::Index size() const { return poles.size(); }
+    /// Undamped-equivalent natural frequency |s_j| [rad/s].
+    double frequency(Eigen::Index j) const { return std::abs(poles[j]); }
+    /// Damping ratio −Re s_j / |s_j| [-].
+    double damping_ratio(Eigen::Index j) const { return -poles[j].real() / std::abs(poles[j]); }
+};
+
+/// Exact pole model from the complex eigen-solution of the state matrix in the undamped modal
+/// basis, A = [0 W; −W −Φᵀ C̄ Φ] (well scaled for beam frequencies that span decades).
+/// \throws std::invalid_argument  x_p outside the beam
+/// \throws std::runtime_error     the eigen-solver fails, or the state matrix is defective to
+///         working precision (rcond of its eigenvectors below 1e-12)
+PoleModel exact_pole_model(const System& system, double x_p);
+
+/// First-order pole model: the perturbation modes (perturbation_modes(system, tau), any
+/// cluster), grouped where their damping or stiffness coupling is not negligible against their
+/// frequency gap, each group solved as a damped Rayleigh–Ritz block (Φ_gᵀ M̄ Φ_g, Φ_gᵀ C̄ Φ_g,
+/// Φ_gᵀ K̄ Φ_g), the products formed with the structure of Eq. 1.6 (diagonal + rank m).
+/// \throws std::invalid_argument  as perturbation_modes; x_p outside the beam
+PoleModel first_order_pole_model(const System& system, double x_p, double tuning_threshold);
+
+/// Refine the poles `which` of a first-order model to the exact roots of the characteristic
+/// equation, with exact residues (first_order_error and exact updated). A pole whose Newton
+/// iteration does not converge, or converges onto a pole refined before it, is retried with
+/// that pole deflated; if it still fails it is left first-order and the function returns
+/// false.
+bool refine_poles(const System& system, PoleModel& model, const std::vector<Eigen::Index>& which);
+
+}  // namespace beamequip

@@ -1,0 +1,195 @@
+#include "characteristic.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace beamequip::detail {
+
+namespace {
+
+using cd = std::complex<double>;
+
+// 1/z without the C99 Annex G special cases of complex division (z finite, nonzero here)
+cd inv(cd z) { return std::conj(z) / std::norm(z); }
+
+}  // namespace
+
+bool SmallLU::factor(const Eigen::MatrixXcd& A) {
+    K = static_cast<int>(A.rows());
+    lu = A;
+    piv.resize(static_cast<std::size_t>(K));
+    for (int c = 0; c < K; ++c) {
+        int p = c;
+        double best = std::norm(lu(c, c));
+        for (int r = c + 1; r < K; ++r) {
+            const double v = std::norm(lu(r, c));
+            if (v > best) {
+                best = v;
+                p = r;
+            }
+        }
+        piv[static_cast<std::size_t>(c)] = p;
+        if (!(best > 0.0) || !std::isfinite(best)) return false;
+        if (p != c) lu.row(p).swap(lu.row(c));
+        const cd d = inv(lu(c, c));
+        for (int r = c + 1; r < K; ++r) {
+            const cd f = lu(r, c) * d;
+            lu(r, c) = f;
+            for (int q = c + 1; q < K; ++q) lu(r, q) -= f * lu(c, q);
+        }
+    }
+    return true;
+}
+
+void SmallLU::solve(cd* x) const {
+    for (int c = 0; c < K; ++c) {
+        const int p = piv[static_cast<std::size_t>(c)];
+        if (p != c) std::swap(x[c], x[p]);
+    }
+    for (int r = 1; r < K; ++r) {
+        for (int q = 0; q < r; ++q) x[r] -= lu(r, q) * x[q];
+    }
+    for (int r = K - 1; r >= 0; --r) {
+        for (int q = r + 1; q < K; ++q) x[r] -= lu(r, q) * x[q];
+        x[r] *= inv(lu(r, r));
+    }
+}
+
+Characteristic::Characteristic(const System& system, double x_p)
+    : m_m(system.n_equipment()), m_n(system.n_modes()) {
+    m_Om = system.beam_frequencies().array();
+    m_Om2 = m_Om.square();
+    m_zeta = Eigen::ArrayXd::Constant(m_n, system.beam_damping_ratio());
+    m_c1 = 2.0 * m_zeta * m_Om;
+    m_phi = system.mode_shapes_at_items();
+    m_phip = system.load_vector(x_p).tail(m_n).array();
+    m_mass = system.mass_diagonal().head(m_m).array();
+    m_k.resize(m_m);
+    m_c.resize(m_m);
+    for (int r = 0; r < m_m; ++r) {
+        m_k[r] = system.equipment()[static_cast<std::size_t>(r)].stiffness();
+        m_c[r] = system.equipment()[static_cast<std::size_t>(r)].damping();
+    }
+    m_kept.assign(static_cast<std::size_t>(m_n), 0);
+    for (Eigen::ArrayXd* a : {&m_wre, &m_wim, &m_pre, &m_pim, &m_re, &m_im, &m_d2}) a->resize(m_n);
+}
+
+const std::vector<int>& Characteristic::near(cd s) {
+    for (int i : m_L) m_kept[static_cast<std::size_t>(i)] = 0;
+    m_L.clear();
+    const double radius2 = 0.25 * std::norm(s);  // within half of |s|
+    for (int i = 0; i < m_n; ++i) {
+        const double z = m_zeta[i], Om = m_Om[i];
+        const cd si = z < 1.0 ? cd(-z * Om, Om * std::sqrt(1.0 - z * z)) : cd(-z * Om, 0.0);
+        if (std::norm(si - s) < radius2) {
+            m_L.push_back(i);
+            m_kept[static_cast<std::size_t>(i)] = 1;
+        }
+    }
+    return m_L;
+}
+
+void Characteristic::eval(cd s) {
+    const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
+    // 1/D_i and d(1/D_i)/ds = −D_i'/D_i² of every beam mode, in real arithmetic (vectorized,
+    // into preallocated scratch)
+    const cd s2 = s * s;
+    const double sre = s.real(), sim = s.imag();
+    m_re = s2.real() + m_c1 * sre + m_Om2;
+    m_im = s2.imag() + m_c1 * sim;
+    m_d2 = m_re.square() + m_im.square();
+    m_wre = m_re / m_d2;
+    m_wim = -m_im / m_d2;
+    // D' = 2s + c1; w² = 1/D²; d(1/D)/ds = −D' w²
+    m_re = m_wre.square() - m_wim.square();  // Re w²
+    m_im = 2.0 * m_wre * m_wim;             // Im w²
+    m_pre = -((2.0 * sre + m_c1) * m_re - 2.0 * sim * m_im);
+    m_pim = -((2.0 * sre + m_c1) * m_im + 2.0 * sim * m_re);
+    for (int i : m_L) m_wre[i] = m_wim[i] = m_pre[i] = m_pim[i] = 0.0;
+
+    if (m_A.rows() != K) {
+        m_A.resize(K, K);
+        m_Ap.resize(K, K);
+        m_b.resize(K);
+    }
+    m_A.setZero();
+    m_Ap.setZero();
+    for (int a = 0; a < nl; ++a) {
+        const int i = m_L[static_cast<std::size_t>(a)];
+        m_A(a, a) = -(s2 + m_c1[i] * s + m_Om2[i]);
+        m_Ap(a, a) = -(2.0 * s + m_c1[i]);
+        m_b[a] = -m_phip[i];
+        for (int r = 0; r < m; ++r) m_A(a, nl + r) = m_A(nl + r, a) = m_phi(r, i);
+    }
+    for (int r = 0; r < m; ++r) {
+        const auto pr = m_phi.row(r).transpose().array();
+        m_b[nl + r] = -cd((pr * m_phip * m_wre).sum(), (pr * m_phip * m_wim).sum());
+        for (int q = r; q < m; ++q) {
+            const auto pq = pr * m_phi.row(q).transpose().array();
+            const cd g((pq * m_wre).sum(), (pq * m_wim).sum());
+            const cd gp((pq * m_pre).sum(), (pq * m_pim).sum());
+            m_A(nl + r, nl + q) = m_A(nl + q, nl + r) = g;
+            m_Ap(nl + r, nl + q) = m_Ap(nl + q, nl + r) = gp;
+        }
+        const cd ik = inv(m_k[r] + m_c[r] * s), is2 = inv(s2) / m_mass[r];
+        m_A(nl + r, nl + r) += ik + is2;
+        m_Ap(nl + r, nl + r) += -m_c[r] * ik * ik - 2.0 * is2 * inv(s);
+    }
+}
+
+bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s) {
+    near(seed);
+    s = seed;
+    for (int it = 0; it < 50; ++it) {
+        eval(s);
+        m_last = s;
+        m_factored = m_lu.factor(m_A);
+        if (!m_factored) return true;  // A singular at s: s is a root
+        // (det A)'/det A = tr(A⁻¹ A'), column by column
+        const int K = static_cast<int>(m_A.rows());
+        cd g = 0.0;
+        m_v.resize(K);
+        for (int c = 0; c < K; ++c) {
+            for (int r = 0; r < K; ++r) m_v[r] = m_Ap(r, c);
+            m_lu.solve(m_v.data());
+            g += m_v[c];
+        }
+        for (const cd& d : deflate) g -= inv(s - d);
+        if (!std::isfinite(g.real()) || !std::isfinite(g.imag())) return true;
+        cd delta = -inv(g);
+        // a step longer than max_step would leave the seed's own root for a neighbour's
+        const double len = std::sqrt(std::norm(delta));
+        if (len > max_step) delta *= max_step / len;
+        s += delta;
+        // Newton converges quadratically: after a step of relative size 1e-10 the error is of
+        // the order of its square, far below the round-off of s
+        if (std::norm(delta) <= 1e-20 * std::norm(s)) return true;
+    }
+    return false;
+}
+
+void Characteristic::residues(Eigen::VectorXcd& R) {
+    const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
+    cd s = m_last;
+    // A was last factored within Newton's last step of the root, where it is nearly singular:
+    // inverse iteration from there gives the null vector (if it was exactly singular, step off)
+    if (!m_factored) {
+        s *= 1.0 + 1e-12;
+        eval(s);
+        m_factored = m_lu.factor(m_A);
+    }
+    m_v.resize(K);
+    for (int k = 0; k < K; ++k) m_v[k] = cd(1.0, 0.1 * (k + 1));
+    for (int it = 0; it < 2; ++it) {
+        m_lu.solve(m_v.data());
+        m_v /= m_v.norm();
+    }
+    eval(s);
+    const cd den = (m_v.transpose() * m_Ap * m_v).value();
+    const cd vb = (m_v.transpose() * m_b).value();
+    R.resize(m);
+    const cd f = vb * inv(s * s * den);
+    for (int r = 0; r < m; ++r) R[r] = -m_v[nl + r] * f / m_mass[r];
+}
+
+}  // namespace beamequip::detail

@@ -1,0 +1,84 @@
+#pragma once
+// Internal (not installed): the reduced characteristic matrix of Eq. 1.6, Newton's method on
+// its determinant, and exact residues at its roots. docs/derivation.md (Part IV) §2.
+//
+// With f_r = κ_r(s)(u_r − y(x_r)) the spring force of item r (κ = k + c s), u_r = −f_r/(m_r s²)
+// and the beam modes L near the pole kept as unknowns, Eq. 1.6 in the Laplace domain reads
+//
+//   [ −diag(D_l)   Φ_Lᵀ ] [U_L]     [ φ_L(x_p)   ]
+//   [  Φ_L         T(s) ] [ f ] = − [ G_p(s)     ] p,      D_i = s² + 2ζ_iΩ_i s + Ω_i²,
+//
+// T = diag(1/κ_r + 1/(m_r s²)) + G(s), G_{rq} = Σ_{i∉L} φ_i(x_r)φ_i(x_q)/D_i,
+// G_p,r = Σ_{i∉L} φ_i(x_r)φ_i(x_p)/D_i. The matrix A(s) is complex symmetric; its determinant
+// vanishes exactly at the poles of the system (keeping the beam modes near s explicit clears
+// their poles from G). Only Ω_i, ζ_i and φ_i at the item and load points enter.
+
+#include <Eigen/Core>
+#include <complex>
+#include <vector>
+
+#include "beamequip/system.hpp"
+
+namespace beamequip::detail {
+
+/// LU with partial pivoting of a small complex matrix, allocation-free once sized.
+struct SmallLU {
+    Eigen::MatrixXcd lu;
+    std::vector<int> piv;
+    int K = 0;
+    /// Factor A; false if a pivot is exactly zero (A singular) or not finite.
+    bool factor(const Eigen::MatrixXcd& A);
+    /// Solve A x = b in place (x holds b on entry).
+    void solve(std::complex<double>* x) const;
+};
+
+class Characteristic {
+public:
+    using cd = std::complex<double>;
+
+    /// The data of Eq. 1.6 for a load at x_p.
+    Characteristic(const System& system, double x_p);
+
+    /// The beam modes whose poles lie within half of |s| of s: kept explicit.
+    const std::vector<int>& near(cd s);
+
+    /// A(s), A'(s) and the right-hand side b(s) per unit p, for the modes L = near(seed).
+    void eval(cd s);
+
+    /// Newton's method on det A(s) from `seed`, with the roots `deflate` divided out and each
+    /// step at most `max_step` long. Returns false if it does not converge; on success `s` is
+    /// the root and residues() gives the residues there.
+    bool root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
+
+    /// The residues of the m item displacements at the root found by the last root() call:
+    /// R_r = −v_f[r] (vᵀ b)/(m_r s² vᵀ A' v), v the null vector of A(s) (into R, size m).
+    void residues(Eigen::VectorXcd& R);
+
+    int n_items() const { return m_m; }
+    const Eigen::MatrixXcd& matrix() const { return m_A; }
+    const Eigen::MatrixXcd& derivative() const { return m_Ap; }
+
+private:
+    int m_m = 0, m_n = 0;
+    Eigen::ArrayXd m_Om2, m_c1, m_zeta, m_Om, m_phip;  // per beam mode
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m_phi;  // (m, n) φ_i(x_r)
+    Eigen::ArrayXd m_mass, m_k, m_c;                   // per item
+    std::vector<int> m_L;
+    std::vector<char> m_kept;
+    // scratch, sized once per L
+    Eigen::ArrayXd m_wre, m_wim, m_pre, m_pim, m_re, m_im, m_d2;
+    Eigen::MatrixXcd m_A, m_Ap;
+    Eigen::VectorXcd m_b, m_v;
+    SmallLU m_lu;
+    cd m_last = 0.0;         // the last point A was factored at
+    bool m_factored = false;  // ... and whether it was regular there
+};
+
+}  // namespace beamequip::detail
+
+namespace beamequip {
+struct PoleModel;
+/// refine_poles() (poles.hpp) with a characteristic matrix prepared by the caller.
+bool refine_poles(detail::Characteristic& ch, PoleModel& model,
+                  const std::vector<Eigen::Index>& which);
+}  // namespace beamequip

@@ -1,0 +1,411 @@
+// The envelope estimate: the phased modal sum of the poles that matter, its maximum found on the
+// envelope scale. docs/derivation.md (Part IV) §3–5.
+#include "beamequip/envelope.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numeric>
+#include <optional>
+#include <stdexcept>
+
+#include "beamequip/green.hpp"  // phi12
+#include "beamequip/modal.hpp"  // beat_window
+#include "beamequip/validate.hpp"
+#include "characteristic.hpp"
+
+namespace beamequip {
+
+namespace {
+
+using cd = std::complex<double>;
+constexpr double kTwoPi = 6.28318530717958647692;
+
+// Samples per period of the fastest summed pole. At 8, a sampled local maximum is at least
+// cos(pi/8) = 0.92 of the true one for a single mode; every sampled local maximum above
+// kCandidate of the best sample is refined, which keeps a margin for sums of modes.
+constexpr double kSamplesPerPeriod = 8.0;
+constexpr double kCandidate = 0.9;
+constexpr std::size_t kMaxCandidates = 8;
+// A dominant pole carries at least this share of u(t*).
+constexpr double kDominantShare = 0.05;
+
+// The load as the recurrences use it: knots, ∫|p| and the total variation including the jumps
+// from and to zero at the ends (Part IV §4).
+struct Pulse {
+    const Eigen::VectorXd& t;
+    const Eigen::VectorXd& p;
+    double abs_impulse = 0.0, variation = 0.0;
+
+    explicit Pulse(const ImpactLoad& load) : t(load.times()), p(load.values()) {
+        const Eigen::Index n = t.size();
+        variation = std::abs(p[0]) + std::abs(p[n - 1]);
+        for (Eigen::Index k = 0; k + 1 < n; ++k) {
+            const double h = t[k + 1] - t[k], a = p[k], b = p[k + 1];
+            variation += std::abs(b - a);
+            // ∫|p| over a linear piece, exact also where p changes sign inside it
+            abs_impulse += a * b >= 0.0 ? 0.5 * h * (std::abs(a) + std::abs(b))
+                                        : 0.5 * h * (a * a + b * b) / (std::abs(a) + std::abs(b));
+        }
+    }
+    double duration() const { return t[t.size() - 1]; }
+    // A bound of max_t |q(t)| for the pole s (Part IV §4).
+    double modal_bound(cd s) const {
+        return std::min(abs_impulse, variation / std::sqrt(std::norm(s)));
+    }
+};
+
+// The summed poles of one item: weighted residues wR_j = w_j R_rj, so u = Re Σ wR_j q_j.
+struct Terms {
+    std::vector<cd> s, wR;
+    std::vector<Eigen::Index> index;  // pole index in the model
+};
+
+// Exact evaluation of u, u', u'' of the summed poles at time t, with the knot values qk of
+// every q_j (row k: knot k) for times inside the pulse.
+struct Evaluator {
+    const Terms& T;
+    const Pulse& P;
+    const std::vector<cd>& qk;  // (n_knots × K), knot-major
+    std::size_t K;
+
+    void at(double t, double& u, double& du, double& d2u, std::vector<cd>* parts = nullptr) const {
+        const Eigen::Index nk = P.t.size();
+        const double td = P.duration();
+        u = du = d2u = 0.0;
+        if (parts) parts->assign(K, 0.0);
+        if (t <= P.t[0]) return;
+        Eigen::Index k = 0;
+        double tau, p0, sl;
+        if (t >= td) {
+            k = nk - 1;
+            tau = t - td;
+            p0 = sl = 0.0;
+        } else {
+            k = std::upper_bound(P.t.data(), P.t.data() + nk, t) - P.t.data() - 1;
+            tau = t - P.t[k];
+            p0 = P.p[k];
+            sl = (P.p[k + 1] - P.p[k]) / (P.t[k + 1] - P.t[k]);
+        }
+        const double pt = p0 + sl * tau;
+        for (std::size_t j = 0; j < K; ++j) {
+            const cd s = T.s[j];
+            const cd z = s * tau;
+            cd q;
+            if (p0 == 0.0 && sl == 0.0) {
+                q = std::exp(z) * qk[static_cast<std::size_t>(k) * K + j];
+            } else {
+                cd f1, f2;
+                phi12(z, f1, f2);
+                q = std::exp(z) * qk[static_cast<std::size_t>(k) * K + j] + p0 * tau * f1 +
+                    sl * tau * tau * f2;
+            }
+            const cd dq = s * q + pt;       // q' = s q + p
+            const cd d2q = s * dq + sl;     // q'' = s q' + p'
+            const cd a = T.wR[j] * q;
+            u += a.real();
+            du += (T.wR[j] * dq).real();
+            d2u += (T.wR[j] * d2q).real();
+            if (parts) (*parts)[j] = a;
+        }
+    }
+};
+
+struct Peak {
+    double value = 0.0, time = 0.0;
+};
+
+// The maximum of |u| over [0, t_end] for the summed poles (Part IV §3).
+Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
+    const std::size_t K = T.s.size();
+    const Eigen::Index nk = P.t.size();
+    double wmax = 0.0;
+    for (const cd& s : T.s) wmax = std::max(wmax, std::norm(s));
+    wmax = std::sqrt(wmax);
+    const double h = kTwoPi / (kSamplesPerPeriod * wmax);
+    const double td = P.duration();
+
+    Peak best;
+    // local maxima of the sampled |u|: (value, time)
+    std::vector<std::pair<double, double>> cand;
+    double u1 = 0.0, u2 = 0.0, t1 = 0.0;  // the previous two samples |u|, time of the last
+    auto sample = [&](double t, double u) {
+        const double a = std::abs(u);
+        if (u1 >= u2 && u1 >= a && u1 > 0.0) cand.emplace_back(u1, t1);
+        if (a > best.value) best = {a, t};
+        u2 = u1;
+        u1 = a;
+        t1 = t;
+        if (cand.size() > 4 * kMaxCandidates) {
+            std::partial_sort(cand.begin(), cand.begin() + kMaxCandidates, cand.end(),
+                              [](auto& x, auto& y) { return x.first > y.first; });
+            cand.resize(kMaxCandidates);
+        }
+    };
+
+    // --- during the pulse: the exact recurrence, each piece in equal sub-steps <= h
+    qk.assign(static_cast<std::size_t>(nk) * K, 0.0);
+    std::vector<cd> q(K, 0.0), e(K), g1(K), g2(K);
+    double cached = -1.0;
+    bool done = false;
+    for (Eigen::Index k = 0; k + 1 < nk && !done; ++k) {
+        const double L = P.t[k + 1] - P.t[k], sl = (P.p[k + 1] - P.p[k]) / L;
+        const double stop = std::min(P.t[k + 1], t_end);
+        const int nsub = std::max(1, static_cast<int>(std::ceil(L / h - 1e-9)));
+        const double hh = L / nsub;
+        // equal pieces (a half sine, a sampled record) differ in round-off only: reuse the
+        // coefficients within 1e-12 relative, an error far below the estimate's
+        if (std::abs(hh - cached) > 1e-12 * hh) {
+            for (std::size_t j = 0; j < K; ++j) {
+                const cd z = T.s[j] * hh;
+                cd f1, f2;
+                phi12(z, f1, f2);
+                e[j] = std::exp(z);
+                g1[j] = hh * f1;
+                g2[j] = hh * hh * f2;
+            }
+            cached = hh;
+        }
+        for (int i = 0; i < nsub; ++i) {
+            const double pa = P.p[k] + sl * (i * hh), t = P.t[k] + (i + 1) * hh;
+            double u = 0.0;
+            for (std::size_t j = 0; j < K; ++j) {
+                q[j] = e[j] * q[j] + pa * g1[j] + sl * g2[j];
+                u += (T.wR[j] * q[j]).real();
+            }
+            if (t > stop + 1e-12 * stop) {
+                done = true;  // the window ends inside the pulse: the last sample is refined below
+                break;
+            }
+            sample(t, u);
+        }
+        for (std::size_t j = 0; j < K; ++j) qk[static_cast<std::size_t>(k + 1) * K + j] = q[j];
+    }
+    if (done) t_end = std::min(t_end, td);
+
+    // --- after the pulse: free phasors z_j = wR_j Q_j e^{s_j tau}
+    if (!done && t_end > td) {
+        std::vector<cd> z(K), E(K);
+        for (std::size_t j = 0; j < K; ++j) {
+            z[j] = T.wR[j] * q[j];
+            E[j] = std::exp(T.s[j] * h);
+        }
+        const long nsteps = static_cast<long>(std::ceil((t_end - td) / h - 1e-9));
+        for (long i = 1; i <= nsteps; ++i) {
+            double u = 0.0;
+            if (i < nsteps) {
+                for (std::size_t j = 0; j < K; ++j) {
+                    z[j] *= E[j];
+                    u += z[j].real();
+                }
+                sample(td + i * h, u);
+            } else {  // the last sample exactly at t_end
+                const double tau = t_end - td - (i - 1) * h;
+                for (std::size_t j = 0; j < K; ++j) u += (z[j] * std::exp(T.s[j] * tau)).real();
+                sample(t_end, u);
+            }
+            // |u(t')| <= Σ |z_j(t')| <= Σ |z_j(t)| for t' >= t (Re s_j <= 0): stop when even this
+            // envelope cannot reach the best sample
+            if (i % 8 == 0) {
+                double env = 0.0;
+                for (std::size_t j = 0; j < K; ++j) env += std::sqrt(std::norm(z[j]));
+                if (env < best.value) break;
+            }
+        }
+    }
+    // the sample at t_end is a candidate even when |u| still rises there
+    cand.emplace_back(u1, t1);
+
+    // --- refine the candidates near the top by Newton's method on u' = 0
+    const Evaluator ev{T, P, qk, K};
+    const double floor = kCandidate * best.value;
+    for (const auto& c : cand) {
+        if (c.first < floor) continue;
+        double t = c.second;
+        for (int it = 0; it < 3; ++it) {
+            double u, du, d2u;
+            ev.at(t, u, du, d2u);
+            if (std::abs(u) > best.value) best = {std::abs(u), t};
+            if (d2u == 0.0 || u * d2u >= 0.0) break;  // not near a maximum of |u|
+            double step = -du / d2u;
+            step = std::max(-h, std::min(h, step));
+            const double tn = std::max(0.0, std::min(t_end, t + step));
+            if (std::abs(tn - t) <= 1e-13 * std::max(1.0, t)) break;
+            t = tn;
+        }
+        double u, du, d2u;
+        ev.at(t, u, du, d2u);
+        if (std::abs(u) > best.value) best = {std::abs(u), t};
+    }
+    return best;
+}
+
+void check_options(const EnvelopeOptions& o) {
+    const auto& names = envelope_modes();
+    if (std::find(names.begin(), names.end(), o.modes) == names.end()) {
+        std::string listed;
+        for (const auto& s : names) listed += (listed.empty() ? "'" : ", '") + s + "'";
+        fail("modes", "one of " + listed, "'" + o.modes + "'");
+    }
+    require_non_negative("t_end", o.t_end);
+    require_positive("tuning_threshold", o.tuning_threshold);
+    if (!(o.tolerance > 0.0 && o.tolerance < 1.0)) fail("tolerance", "in (0, 1)", o.tolerance);
+}
+
+}  // namespace
+
+std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const ImpactLoad& load,
+                                                const EnvelopeOptions& options) {
+    check_options(options);
+    const double x_p = load.x();
+    (void)system.load_vector(x_p);  // the load position is checked before any fallback below
+    PoleModel model;
+    std::string fallback;
+    if (options.modes == "exact") {
+        model = exact_pole_model(system, x_p);
+    } else {
+        try {
+            model = first_order_pole_model(system, x_p, options.tuning_threshold);
+        } catch (const std::invalid_argument& err) {
+            // the perturbation analysis refuses the system (a coupling too strong for first
+            // order, an item tuned to a mode above n_modes): the exact model has no such limit
+            fallback = err.what();
+            model = exact_pole_model(system, x_p);
+        }
+    }
+    const Pulse P(load);
+    const Eigen::Index nP = model.size();
+    std::optional<detail::Characteristic> ch;
+    if (model.method != "exact") ch.emplace(system, x_p);
+    const int m = system.n_equipment();
+    std::vector<EnvelopeEstimate> out(static_cast<std::size_t>(m));
+    if (nP == 0) return out;
+
+    // the window: the rule of default_t_end on the model's frequencies
+    Eigen::VectorXd freq(nP);
+    for (Eigen::Index j = 0; j < nP; ++j) freq[j] = model.frequency(j);
+    // the frequencies that fix the window are refined first (the lowest and the closest pair)
+    if (ch && options.t_end == 0.0) {
+        std::vector<Eigen::Index> w{0};
+        Eigen::Index close = -1;
+        double gap = HUGE_VAL;
+        for (Eigen::Index j = 1; j < nP; ++j) {
+            if (freq[j] - freq[j - 1] < gap) {
+                gap = freq[j] - freq[j - 1];
+                close = j;
+            }
+        }
+        if (close > 0) {
+            w.push_back(close - 1);
+            w.push_back(close);
+        }
+        refine_poles(*ch, model, w);
+        for (Eigen::Index j = 0; j < nP; ++j) freq[j] = model.frequency(j);
+    }
+    const double t_end = options.t_end > 0.0 ? options.t_end : beat_window(freq, P.duration());
+
+    std::vector<cd> qk;
+    for (int r = 0; r < m; ++r) {
+        EnvelopeEstimate& e = out[static_cast<std::size_t>(r)];
+        e.item = r;
+        e.t_end = t_end;
+        e.modes = model.method;
+        e.fallback = fallback;
+        // rank the poles by what they can contribute
+        auto contribution = [&](Eigen::Index j) {
+            return model.weights[j] * std::sqrt(std::norm(model.residues(r, j))) *
+                   P.modal_bound(model.poles[j]);
+        };
+        std::vector<Eigen::Index> order(static_cast<std::size_t>(nP));
+        std::iota(order.begin(), order.end(), Eigen::Index{0});
+        std::vector<double> c(static_cast<std::size_t>(nP));
+        for (Eigen::Index j = 0; j < nP; ++j) c[static_cast<std::size_t>(j)] = contribution(j);
+        std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+            return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
+        });
+        double total = 0.0;
+        for (double v : c) total += v;
+        if (total == 0.0) continue;  // nothing reaches the item (zero load, or every node)
+
+        // the summed set: start with the poles carrying half the bound (at least 2), refine
+        // them, search; extend until the rest is below tolerance x estimate
+        std::size_t k = 0;
+        double rest = total, acc = 0.0;
+        while (k < order.size() && (acc < 0.5 * total || k < 2)) acc += c[order[k++]];
+        Peak pk;
+        Terms T;
+        for (;;) {
+            std::vector<Eigen::Index> summed(order.begin(), order.begin() + static_cast<long>(k));
+            if (ch) {
+                refine_poles(*ch, model, summed);
+                for (Eigen::Index j : summed) c[static_cast<std::size_t>(j)] = contribution(j);
+            }
+            T.s.clear();
+            T.wR.clear();
+            T.index = summed;
+            rest = 0.0;
+            for (std::size_t q = k; q < order.size(); ++q) rest += c[order[q]];
+            for (Eigen::Index j : summed) {
+                T.s.push_back(model.poles[j]);
+                T.wR.push_back(model.weights[j] * model.residues(r, j));
+            }
+            pk = search(T, P, t_end, qk);
+            if (rest <= options.tolerance * pk.value || k == order.size()) break;
+            // add poles until the rest is below the tolerance of this estimate
+            while (k < order.size() && rest > options.tolerance * pk.value) rest -= c[order[k++]];
+            rest = std::max(rest, 0.0);
+        }
+        e.estimate = pk.value;
+        e.time = pk.time;
+        e.during_pulse = pk.time < P.duration();
+        e.n_poles = static_cast<int>(k);
+        e.neglected = rest;
+        // the bound: first-order residues (not refined) counted twice
+        double bound = 0.0;
+        for (Eigen::Index j = 0; j < nP; ++j) {
+            bound += (model.exact[static_cast<std::size_t>(j)] ? 1.0 : 2.0) * c[static_cast<std::size_t>(j)];
+        }
+        e.bound = bound;
+        for (Eigen::Index j : T.index) {
+            if (!model.exact[static_cast<std::size_t>(j)]) e.refined = false;
+            e.first_order_error = std::max(e.first_order_error, model.first_order_error[j]);
+        }
+        // the dominant poles at the peak
+        const Evaluator ev{T, P, qk, T.s.size()};
+        double u, du, d2u;
+        std::vector<cd> parts;
+        ev.at(pk.time, u, du, d2u, &parts);
+        std::vector<std::size_t> idx(parts.size());
+        std::iota(idx.begin(), idx.end(), std::size_t{0});
+        std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+            return std::abs(parts[a].real()) > std::abs(parts[b].real());
+        });
+        std::vector<std::size_t> dom;
+        for (std::size_t q : idx) {
+            if (dom.empty() || std::abs(parts[q].real()) >= kDominantShare * std::abs(u)) dom.push_back(q);
+        }
+        const Eigen::Index nd = static_cast<Eigen::Index>(dom.size());
+        e.frequencies.resize(nd);
+        e.damping_ratios.resize(nd);
+        e.shares.resize(nd);
+        e.states.resize(dom.size());
+        for (Eigen::Index a = 0; a < nd; ++a) {
+            const Eigen::Index j = T.index[dom[static_cast<std::size_t>(a)]];
+            e.frequencies[a] = model.frequency(j);
+            e.damping_ratios[a] = model.damping_ratio(j);
+            e.shares[a] = u != 0.0 ? parts[dom[static_cast<std::size_t>(a)]].real() / u : 0.0;
+            e.states[static_cast<std::size_t>(a)] = model.states[static_cast<std::size_t>(j)];
+        }
+    }
+    return out;
+}
+
+Eigen::VectorXd envelope_peak(const System& system, const ImpactLoad& load,
+                              const EnvelopeOptions& options) {
+    const auto est = envelope_estimate(system, load, options);
+    Eigen::VectorXd out(static_cast<Eigen::Index>(est.size()));
+    for (std::size_t r = 0; r < est.size(); ++r) out[static_cast<Eigen::Index>(r)] = est[r].estimate;
+    return out;
+}
+
+}  // namespace beamequip

@@ -1,0 +1,418 @@
+// The pole–residue model of the item displacements: exact, first-order, refined.
+// docs/derivation.md (Part IV) §1–2 derives every formula used here.
+#include "beamequip/poles.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "beamequip/modal.hpp"
+#include "beamequip/perturbation.hpp"
+#include "beamequip/validate.hpp"
+#include "characteristic.hpp"
+
+namespace beamequip {
+
+namespace {
+
+using cd = std::complex<double>;
+
+// Poles that differ by less than this relative amount are the same root (a refinement that
+// lands on an already refined pole has converged to the wrong root).
+constexpr double kSameRoot = 1e-9;
+
+// Two modes of the first-order model form one Ritz group when their coupling, relative to
+// their eigenvalue gap, exceeds this: |K_ab − λ̄ M_ab| + ω̄ |C_ab| > kGroupCoupling |λ_a − λ_b|.
+// Below it the coupling moves each pole by less than about kGroupCoupling² of the gap
+// (second order), which refine_poles removes where it matters.
+constexpr double kGroupCoupling = 0.1;
+
+// An item is at resonance with a pole s when |m s² + κ(s)| < kResonant |κ(s)| (the pole's
+// frequency within about 15% of the item's): its mode-shape row then comes from the cluster.
+constexpr double kResonant = 0.3;
+
+// The unperturbed state a (complex) mode shape is mostly made of: argmax |M̄^{1/2} ψ|.
+template <class Vec>
+int dominant_state(const Eigen::VectorXd& sqrt_mass, const Vec& psi) {
+    Eigen::Index k = 0;
+    (sqrt_mass.array() * psi.array().abs()).maxCoeff(&k);
+    return static_cast<int>(k);
+}
+
+// Sort the poles by frequency (Im s, then Re s) and drop nothing.
+void sort_model(PoleModel& pm) {
+    const Eigen::Index nP = pm.poles.size();
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(nP));
+    std::iota(order.begin(), order.end(), Eigen::Index{0});
+    auto less = [&](Eigen::Index a, Eigen::Index b) {
+        const double fa = std::norm(pm.poles[a]), fb = std::norm(pm.poles[b]);
+        return fa < fb || (fa == fb && pm.poles[a].imag() < pm.poles[b].imag());
+    };
+    if (std::is_sorted(order.begin(), order.end(), less)) return;
+    std::stable_sort(order.begin(), order.end(), less);
+    PoleModel out;
+    out.method = pm.method;
+    out.x_p = pm.x_p;
+    out.poles.resize(nP);
+    out.weights.resize(nP);
+    out.residues.resize(pm.residues.rows(), nP);
+    out.first_order_error.resize(nP);
+    out.states.resize(static_cast<std::size_t>(nP));
+    out.exact.resize(static_cast<std::size_t>(nP));
+    for (Eigen::Index j = 0; j < nP; ++j) {
+        const Eigen::Index o = order[static_cast<std::size_t>(j)];
+        out.poles[j] = pm.poles[o];
+        out.weights[j] = pm.weights[o];
+        out.residues.col(j) = pm.residues.col(o);
+        out.first_order_error[j] = pm.first_order_error[o];
+        out.states[static_cast<std::size_t>(j)] = pm.states[static_cast<std::size_t>(o)];
+        out.exact[static_cast<std::size_t>(j)] = pm.exact[static_cast<std::size_t>(o)];
+    }
+    pm = std::move(out);
+}
+
+// Append the poles of the damped block M ÿ + C ẏ + K y = b p (k generalized coordinates y,
+// physical shape F y): complex ones with weight 2 (Im > 0 kept), real ones with weight 1, each
+// with its physical mode shape ψ = F y (N) and modal load factor β (u = Σ w Re[ψ β q]).
+struct PoleList {
+    std::vector<cd> poles;
+    std::vector<double> weights;
+    std::vector<Eigen::VectorXcd> shapes;
+    std::vector<cd> betas;
+};
+
+void block_poles(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const Eigen::MatrixXd& K,
+                 const Eigen::VectorXd& b, const Eigen::MatrixXd& F, PoleList& out) {
+    const Eigen::Index k = M.rows();
+    if (k == 1) {
+        // closed form of M s² + C s + K = 0
+        const double Mm = M(0, 0), Cc = C(0, 0), Kk = K(0, 0);
+        const double disc = Cc * Cc - 4.0 * Mm * Kk;
+        if (disc < 0.0) {
+            const cd s(-Cc / (2.0 * Mm), std::sqrt(-disc) / (2.0 * Mm));
+            out.poles.push_back(s);
+            out.weights.push_back(2.0);
+            out.shapes.push_back(F.col(0).cast<cd>());
+            out.betas.push_back(b[0] / (Mm * cd(0.0, 2.0 * s.imag())));
+        } else {
+            const double q = std::sqrt(disc);
+            const double s1 = (-Cc + q) / (2.0 * Mm), s2 = (-Cc - q) / (2.0 * Mm);
+            for (double sj : {s1, s2}) {
+                const double so = sj == s1 ? s2 : s1;
+                out.poles.emplace_back(sj, 0.0);
+                out.weights.push_back(1.0);
+                out.shapes.push_back(F.col(0).cast<cd>());
+                out.betas.emplace_back(b[0] / (Mm * (sj - so)), 0.0);
+            }
+        }
+        return;
+    }
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * k, 2 * k);
+    const Eigen::LLT<Eigen::MatrixXd> Ml(M);
+    A.topRightCorner(k, k).setIdentity();
+    A.bottomLeftCorner(k, k) = -Ml.solve(K);
+    A.bottomRightCorner(k, k) = -Ml.solve(C);
+    Eigen::VectorXd B = Eigen::VectorXd::Zero(2 * k);
+    B.tail(k) = Ml.solve(b);
+    Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+    if (es.info() != Eigen::Success) {
+        throw std::runtime_error("first-order pole model: the eigen-solver of a Ritz block failed");
+    }
+    const Eigen::MatrixXcd V = es.eigenvectors();
+    const Eigen::VectorXcd lam = es.eigenvalues();
+    const Eigen::VectorXcd beta = V.partialPivLu().solve(B.cast<cd>());
+    for (Eigen::Index j = 0; j < 2 * k; ++j) {
+        const bool real = lam[j].imag() == 0.0;
+        if (!(lam[j].imag() > 0.0) && !real) continue;
+        out.poles.push_back(real ? cd(lam[j].real(), 0.0) : lam[j]);
+        out.weights.push_back(real ? 1.0 : 2.0);
+        out.shapes.push_back(F.cast<cd>() * V.col(j).head(k));
+        out.betas.push_back(beta[j]);
+    }
+}
+
+// The model from a list of poles, with item residues R_rj = u_r(ψ_j) β_j, where the item rows
+// u_r(ψ_j) are given by `item_rows` (m × nP).
+PoleModel from_list(const PoleList& list, const Eigen::MatrixXcd& item_rows,
+                    const Eigen::VectorXd& sqrt_mass, const char* method, double x_p) {
+    PoleModel pm;
+    pm.method = method;
+    pm.x_p = x_p;
+    const Eigen::Index nP = static_cast<Eigen::Index>(list.poles.size());
+    pm.poles.resize(nP);
+    pm.weights.resize(nP);
+    pm.residues.resize(item_rows.rows(), nP);
+    pm.first_order_error = Eigen::VectorXd::Constant(nP, -1.0);
+    pm.states.resize(static_cast<std::size_t>(nP));
+    pm.exact.assign(static_cast<std::size_t>(nP), false);
+    for (Eigen::Index j = 0; j < nP; ++j) {
+        const std::size_t q = static_cast<std::size_t>(j);
+        pm.poles[j] = list.poles[q];
+        pm.weights[j] = list.weights[q];
+        pm.residues.col(j) = item_rows.col(j) * list.betas[q];
+        pm.states[q] = dominant_state(sqrt_mass, list.shapes[q]);
+    }
+    return pm;
+}
+
+}  // namespace
+
+PoleModel exact_pole_model(const System& system, double x_p) {
+    const int m = system.n_equipment(), N = system.n_dof();
+    const Eigen::VectorXd P = system.load_vector(x_p);
+    // As in the exact propagator: undamped modes first, then the state (W η, η').
+    const ModalResult modes = exact_modes(system);
+    const Eigen::MatrixXd& Phi = modes.shapes;
+    const Eigen::VectorXd& W = modes.frequencies;
+    Eigen::MatrixXd As = Eigen::MatrixXd::Zero(2 * N, 2 * N);
+    As.topRightCorner(N, N) = W.asDiagonal();
+    As.bottomLeftCorner(N, N) = -Eigen::MatrixXd(W.asDiagonal());
+    As.bottomRightCorner(N, N) = -(Phi.transpose() * system.C() * Phi);
+    Eigen::VectorXd Bs = Eigen::VectorXd::Zero(2 * N);
+    Bs.tail(N) = Phi.transpose() * P;
+    Eigen::EigenSolver<Eigen::MatrixXd> es(As);
+    if (es.info() != Eigen::Success) {
+        throw std::runtime_error("exact_pole_model: the eigen-solver did not converge");
+    }
+    const Eigen::MatrixXcd V = es.eigenvectors();
+    const Eigen::VectorXcd lam = es.eigenvalues();
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V);
+    if (!(lu.rcond() > 1e-12)) {
+        throw std::runtime_error("exact_pole_model: the state matrix is defective to working "
+                                 "precision (rcond of its eigenvectors " +
+                                 format_value(lu.rcond()) + ")");
+    }
+    const Eigen::VectorXcd b = lu.solve(Bs.cast<cd>());
+    const Eigen::MatrixXcd shape = (Phi * W.cwiseInverse().asDiagonal()).cast<cd>() *
+                                   V.topRows(N);  // u = Φ W⁻¹ (W η)
+    const Eigen::VectorXd sqrt_mass = system.mass_diagonal().cwiseSqrt();
+    PoleList list;
+    for (Eigen::Index j = 0; j < 2 * N; ++j) {
+        const bool real = lam[j].imag() == 0.0;
+        if (!(lam[j].imag() > 0.0) && !real) continue;
+        list.poles.push_back(real ? cd(lam[j].real(), 0.0) : lam[j]);
+        list.weights.push_back(real ? 1.0 : 2.0);
+        list.shapes.push_back(shape.col(j));
+        list.betas.push_back(b[j]);
+    }
+    Eigen::MatrixXcd rows(m, static_cast<Eigen::Index>(list.shapes.size()));
+    for (Eigen::Index j = 0; j < rows.cols(); ++j) rows.col(j) = list.shapes[static_cast<std::size_t>(j)].head(m);
+    PoleModel pm = from_list(list, rows, sqrt_mass, "exact", x_p);
+    pm.first_order_error.setZero();
+    pm.exact.assign(pm.exact.size(), true);
+    sort_model(pm);
+    return pm;
+}
+
+PoleModel first_order_pole_model(const System& system, double x_p, double tuning_threshold) {
+    const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
+    const Eigen::VectorXd phip = system.load_vector(x_p).tail(n);
+    const ModalResult pm = perturbation_modes(system, tuning_threshold);
+    const Eigen::MatrixXd& F = pm.shapes;
+    const auto Fi = F.topRows(m);
+    const auto Fb = F.bottomRows(n);
+    const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
+    const Eigen::MatrixXd Y = phi * Fb;  // y(x_r) of every mode (m, N)
+    const Eigen::ArrayXd mass = system.mass_diagonal().head(m).array();
+    Eigen::ArrayXd k(m), c(m);
+    for (int r = 0; r < m; ++r) {
+        k[r] = system.equipment()[static_cast<std::size_t>(r)].stiffness();
+        c[r] = system.equipment()[static_cast<std::size_t>(r)].damping();
+    }
+    const Eigen::ArrayXd Om = system.beam_frequencies().array();
+    const Eigen::ArrayXd beamK = Om.square();
+    const Eigen::ArrayXd beamC = 2.0 * system.beam_damping_ratio() * Om;
+    const Eigen::MatrixXd Wt = Fi - Y;  // w_rᵀ ψ = ψ_r − y(x_r)
+    // Structured products of Eq. 1.6 (M̄ = diag(m, 1), K̄ = diag(0, Ω²) + Σ k_r w_r w_rᵀ,
+    // C̄ = diag(0, 2ζΩ) + Σ c_r w_r w_rᵀ) of the `cols` mode pairs (a + j, b + j).
+    auto products = [&](Eigen::Index a, Eigen::Index b, Eigen::Index cols, Eigen::ArrayXd& Mab,
+                        Eigen::ArrayXd& Cab, Eigen::ArrayXd& Kab) {
+        Mab.resize(cols);
+        Cab.resize(cols);
+        Kab.resize(cols);
+        for (Eigen::Index j = 0; j < cols; ++j) {
+            const double* fa = Fb.col(a + j).data();
+            const double* fb = Fb.col(b + j).data();
+            double mm = 0.0, kk = 0.0, cc = 0.0;
+            for (int i = 0; i < n; ++i) {
+                const double f = fa[i] * fb[i];
+                mm += f;
+                kk += beamK[i] * f;
+                cc += beamC[i] * f;
+            }
+            for (int r = 0; r < m; ++r) {
+                const double w = Wt(r, a + j) * Wt(r, b + j);
+                mm += mass[r] * Fi(r, a + j) * Fi(r, b + j);
+                kk += k[r] * w;
+                cc += c[r] * w;
+            }
+            Mab[j] = mm;
+            Kab[j] = kk;
+            Cab[j] = cc;
+        }
+    };
+    auto prod = [&](int a, int b, double& Mab, double& Cab, double& Kab) {
+        Eigen::ArrayXd M1, C1, K1;
+        products(a, b, 1, M1, C1, K1);
+        Mab = M1[0];
+        Cab = C1[0];
+        Kab = K1[0];
+    };
+    // Rayleigh quotients; then groups of consecutive modes (in the perturbation's ascending
+    // order) whose coupling is not negligible against their eigenvalue gap
+    Eigen::ArrayXd Md, Cd, Kd, Mo, Co, Ko;
+    products(0, 0, N, Md, Cd, Kd);
+    const Eigen::ArrayXd lam = Kd / Md;
+    std::vector<int> order(static_cast<std::size_t>(N));
+    std::iota(order.begin(), order.end(), 0);
+    std::vector<int> start{0};  // group g is order[start[g] .. start[g + 1])
+    if (N > 1) {
+        products(0, 1, N - 1, Mo, Co, Ko);
+        for (int q = 1; q < N; ++q) {
+            const double lbar = 0.5 * (lam[q - 1] + lam[q]);
+            const double coupling = std::abs(Ko[q - 1] - lbar * Mo[q - 1]) + std::sqrt(lbar) * std::abs(Co[q - 1]);
+            if (!(coupling > kGroupCoupling * std::abs(lam[q] - lam[q - 1]))) start.push_back(q);
+        }
+    }
+    start.push_back(N);
+
+    const Eigen::VectorXd sqrt_mass = system.mass_diagonal().cwiseSqrt();
+    PoleModel out;
+    out.method = "perturbation";
+    out.x_p = x_p;
+    std::vector<cd> poles;
+    std::vector<double> weights;
+    std::vector<int> states;
+    std::vector<Eigen::Index> cols;  // residue columns, filled below
+    poles.reserve(static_cast<std::size_t>(N));
+    Eigen::MatrixXcd R(m, N);
+    auto push = [&](cd s, double w, int state) {
+        const Eigen::Index j = static_cast<Eigen::Index>(poles.size());
+        if (j >= R.cols()) R.conservativeResize(Eigen::NoChange, 2 * R.cols());
+        poles.push_back(s);
+        weights.push_back(w);
+        states.push_back(state);
+        return j;
+    };
+    // Item rows of a mode with beam rows ψ_b at the pole s. An item r away from resonance
+    // follows the beam: its own equation gives u_r = κ_r y(x_r)/(m_r s² + κ_r), κ = k + c s,
+    // exact for the given beam rows. This carries the response of one item through another
+    // item's mode (zero at first order, where items couple only through the beam) to the next
+    // order. At its own resonance (|m_r s² + κ_r| < kResonant |κ_r|) an item keeps the row of
+    // its cluster.
+    auto item_row = [&](int r, cd s, cd psi_r, cd y_r) {
+        const cd kap = k[r] + c[r] * s, den = mass[r] * s * s + kap;
+        return std::abs(den) >= kResonant * std::abs(kap) ? kap * y_r / den : psi_r;
+    };
+    for (std::size_t g = 0; g + 1 < start.size(); ++g) {
+        const int k0 = start[g], kg = start[g + 1] - k0;
+        if (kg == 1) {
+            // a single mode: the closed form of M s² + C s + K = 0
+            const int j = order[static_cast<std::size_t>(k0)];
+            const double bj = Fb.col(j).dot(phip);
+            const double disc = Cd[j] * Cd[j] - 4.0 * Md[j] * Kd[j];
+            const int state = dominant_state(sqrt_mass, F.col(j));
+            auto fill = [&](Eigen::Index col, cd s, cd beta) {
+                for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, Fi(r, j), Y(r, j)) * beta;
+            };
+            if (disc < 0.0) {
+                const cd s(-Cd[j] / (2.0 * Md[j]), std::sqrt(-disc) / (2.0 * Md[j]));
+                fill(push(s, 2.0, state), s, bj / (Md[j] * cd(0.0, 2.0 * s.imag())));
+            } else {
+                const double q = std::sqrt(disc);
+                const double s1 = (-Cd[j] + q) / (2.0 * Md[j]), s2 = (-Cd[j] - q) / (2.0 * Md[j]);
+                fill(push(s1, 1.0, state), s1, bj / (Md[j] * (s1 - s2)));
+                fill(push(s2, 1.0, state), s2, bj / (Md[j] * (s2 - s1)));
+            }
+            continue;
+        }
+        // a group: the damped Rayleigh–Ritz block (Φ_gᵀ M̄ Φ_g, Φ_gᵀ C̄ Φ_g, Φ_gᵀ K̄ Φ_g)
+        Eigen::MatrixXd Mg(kg, kg), Cg(kg, kg), Kg(kg, kg), Fg(N, kg);
+        Eigen::VectorXd bg(kg);
+        for (int a = 0; a < kg; ++a) {
+            const int ja = order[static_cast<std::size_t>(k0 + a)];
+            Fg.col(a) = F.col(ja);
+            bg[a] = Fb.col(ja).dot(phip);
+            for (int b = a; b < kg; ++b) {
+                prod(ja, order[static_cast<std::size_t>(k0 + b)], Mg(a, b), Cg(a, b), Kg(a, b));
+                Mg(b, a) = Mg(a, b);
+                Cg(b, a) = Cg(a, b);
+                Kg(b, a) = Kg(a, b);
+            }
+        }
+        PoleList list;
+        block_poles(Mg, Cg, Kg, bg, Fg, list);
+        for (std::size_t q = 0; q < list.poles.size(); ++q) {
+            const Eigen::VectorXcd& psi = list.shapes[q];
+            const cd s = list.poles[q];
+            const Eigen::Index col = push(s, list.weights[q], dominant_state(sqrt_mass, psi));
+            const Eigen::VectorXcd y = phi.cast<cd>() * psi.tail(n);
+            for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, psi[r], y[r]) * list.betas[q];
+        }
+    }
+    const Eigen::Index nP = static_cast<Eigen::Index>(poles.size());
+    out.poles = Eigen::Map<const Eigen::VectorXcd>(poles.data(), nP);
+    out.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), nP);
+    out.residues = R.leftCols(nP);
+    out.states = states;
+    out.first_order_error = Eigen::VectorXd::Constant(nP, -1.0);
+    out.exact.assign(static_cast<std::size_t>(nP), false);
+    sort_model(out);
+    return out;
+}
+
+bool refine_poles(detail::Characteristic& ch, PoleModel& model,
+                  const std::vector<Eigen::Index>& which) {
+    bool all = true;
+    Eigen::VectorXcd R;
+    std::vector<cd> deflate;
+    const Eigen::Index nP = model.size();
+    for (Eigen::Index j : which) {
+        if (model.exact[static_cast<std::size_t>(j)]) continue;
+        const cd seed = model.poles[j];
+        // The root belongs to this seed when it is nearer to it than half the distance to
+        // any other pole of the model (their roots lie near their own seeds); Newton's steps
+        // are kept within that radius.
+        double gap = HUGE_VAL;
+        for (Eigen::Index q = 0; q < nP; ++q) {
+            if (q != j) gap = std::min(gap, std::abs(model.poles[q] - seed));
+        }
+        const double radius = std::min(0.5 * gap, 0.5 * std::abs(seed));
+        deflate.clear();
+        cd s;
+        bool ok = false;
+        for (int attempt = 0; attempt < 3 && !ok; ++attempt) {
+            if (!ch.root(seed, deflate, radius, s)) break;
+            ok = std::abs(s - seed) < radius;
+            for (Eigen::Index q = 0; q < nP && ok; ++q) {
+                if (q == j || !model.exact[static_cast<std::size_t>(q)]) continue;
+                if (std::abs(model.poles[q] - s) <= kSameRoot * std::abs(s)) ok = false;
+            }
+            if (!ok) deflate.push_back(s);  // another pole's root: divide it out and retry
+        }
+        if (!ok) {
+            all = false;
+            continue;
+        }
+        ch.residues(R);
+        if (model.weights[j] == 1.0) {  // a real pole stays real
+            s = cd(s.real(), 0.0);
+            R = R.real().cast<cd>();
+        }
+        model.residues.col(j) = R;
+        model.first_order_error[j] = std::abs(s - seed) / std::abs(s);
+        model.poles[j] = s;
+        model.exact[static_cast<std::size_t>(j)] = true;
+    }
+    return all;
+}
+
+bool refine_poles(const System& system, PoleModel& model, const std::vector<Eigen::Index>& which) {
+    detail::Characteristic ch(system, model.x_p);
+    return refine_poles(ch, model, which);
+}
+
+}  // namespace beamequip
