@@ -1,0 +1,205 @@
+r"""The envelope estimate of each item's peak (the twin of ``envelope.hpp``).
+
+The same estimate as the core's — the phased sum of the poles that matter, the same rule for
+which poles are summed — reached by independent routes where that is possible: the summed
+poles are made exact by the dense eigen-solution (:func:`~.poles.refine`) instead of Newton's
+method, and the maximum of the sum is found by a dense scan (32 samples per period of the
+fastest summed pole, every local maximum near the top refined by golden-section search on the
+exact sum) instead of the core's sparse scan with Newton refinement and envelope cut-off.
+``docs/derivation.md (Part IV)``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from . import _validate as _v
+from .poles import PoleModel, exact_pole_model, first_order_pole_model, refine
+from .response import _convolve
+
+__all__ = ["EnvelopeEstimate", "envelope_estimate", "envelope_peak", "beat_window",
+           "ENVELOPE_MODES"]
+
+ENVELOPE_MODES = ("perturbation", "exact")
+DOMINANT_SHARE = 0.05
+_SCAN = 32  # samples per period of the fastest summed pole
+
+
+class EnvelopeEstimate:
+    """The envelope estimate of one item's peak; the attributes of the core's record."""
+
+    __slots__ = ("item", "estimate", "bound", "time", "during_pulse", "t_end", "neglected",
+                 "n_poles", "frequencies", "damping_ratios", "shares", "states", "modes",
+                 "fallback", "first_order_error", "refined")
+
+    def __init__(self, item: int) -> None:
+        self.item = item
+        self.estimate = 0.0
+        self.bound = 0.0
+        self.time = 0.0
+        self.during_pulse = False
+        self.t_end = 0.0
+        self.neglected = 0.0
+        self.n_poles = 0
+        self.frequencies = np.zeros(0)
+        self.damping_ratios = np.zeros(0)
+        self.shares = np.zeros(0)
+        self.states: list[int] = []
+        self.modes = ""
+        self.fallback = ""
+        self.first_order_error = 0.0
+        self.refined = True
+
+    def __repr__(self) -> str:
+        return (f"EnvelopeEstimate(item={self.item}, estimate={_v.fmt(self.estimate)}, "
+                f"bound={_v.fmt(self.bound)}, time={_v.fmt(self.time)}, n_poles={self.n_poles})")
+
+
+def beat_window(frequencies: Any, duration: float) -> float:
+    """The rule of ``default_t_end``: duration + max(10 T_1, 2π/Δω_min), ≤ duration + 1000 T_1."""
+    w = np.sort(np.asarray(frequencies, dtype=float))
+    T1 = 2.0 * math.pi / w[0]
+    gaps = np.diff(w)
+    gaps = gaps[gaps > 0.0]
+    window = 10.0 * T1
+    if gaps.size:
+        window = max(window, 2.0 * math.pi / float(gaps.min()))
+    return duration + min(window, 1000.0 * T1)
+
+
+def _pulse(load: Any) -> tuple[np.ndarray, np.ndarray, float, float]:
+    t = np.asarray(load.times, dtype=float)
+    p = np.asarray(load.values, dtype=float)
+    a, b, h = p[:-1], p[1:], np.diff(t)
+    same = a * b >= 0.0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cross = 0.5 * h * (a * a + b * b) / (np.abs(a) + np.abs(b))
+    abs_impulse = float(np.sum(np.where(same, 0.5 * h * (np.abs(a) + np.abs(b)), cross)))
+    variation = float(abs(p[0]) + abs(p[-1]) + np.sum(np.abs(np.diff(p))))
+    return t, p, abs_impulse, variation
+
+
+def _sum(s: np.ndarray, wR: np.ndarray, t: np.ndarray, p: np.ndarray, times: np.ndarray
+         ) -> np.ndarray:
+    """u = Re Σ wR_j q_j at the given times (exact)."""
+    return (_convolve(s, t, p, times) @ wR).real
+
+
+def _scan(s: np.ndarray, wR: np.ndarray, t: np.ndarray, p: np.ndarray, t_end: float
+          ) -> tuple[float, float]:
+    h = 2.0 * math.pi / (_SCAN * float(np.max(np.abs(s))))
+    grid = np.arange(0.0, t_end, h)
+    grid = np.append(grid, [t_end])
+    u = np.abs(_sum(s, wR, t, p, grid))
+    best = int(np.argmax(u))
+    top = u[best]
+    # every local maximum within 2% of the top (cos(π/32) = 0.995 covers the sampling)
+    lm = np.flatnonzero((u >= 0.98 * top) & (u >= np.roll(u, 1)) & (u >= np.roll(u, -1)))
+    value, when = float(top), float(grid[best])
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    for i in lm:
+        a, b = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, grid.size - 1)])
+        f = lambda x: float(abs(_sum(s, wR, t, p, np.array([x]))[0]))  # noqa: E731
+        x1, x2 = b - g * (b - a), a + g * (b - a)
+        f1, f2 = f(x1), f(x2)
+        for _ in range(40):
+            if f1 > f2:
+                b, x2, f2 = x2, x1, f1
+                x1 = b - g * (b - a)
+                f1 = f(x1)
+            else:
+                a, x1, f1 = x1, x2, f2
+                x2 = a + g * (b - a)
+                f2 = f(x2)
+        for x, fx in ((x1, f1), (x2, f2)):
+            if fx > value:
+                value, when = fx, x
+    return value, when
+
+
+def envelope_estimate(system: Any, load: Any, modes: str = "perturbation", t_end: Any = None,
+                      tuning_threshold: float = 3.0, tolerance: float = 0.01
+                      ) -> list[EnvelopeEstimate]:
+    """Envelope estimate of every item (the API of the core's ``envelope_estimate``)."""
+    _v.choice("modes", modes, ENVELOPE_MODES)
+    te = 0.0 if t_end is None else _v.nonnegative("t_end", t_end)
+    tau = _v.positive("tuning_threshold", tuning_threshold)
+    tol = _v.finite("tolerance", tolerance)
+    if not 0.0 < tol < 1.0:
+        raise ValueError(f"tolerance must be in (0, 1), got {_v.fmt(tol)}")
+    xp = load.x
+    system.load_vector(xp)  # checks the position before any fallback
+    exact = exact_pole_model(system, xp)
+    fallback = ""
+    model: PoleModel
+    if modes == "exact":
+        model = exact
+    else:
+        try:
+            model = first_order_pole_model(system, xp, tau)
+        except ValueError as err:  # the perturbation analysis refuses the system
+            fallback, model = str(err), exact
+    t, p, abs_impulse, variation = _pulse(load)
+    duration = float(t[-1])
+    nP = len(model)
+    m = system.n_equipment
+    out = [EnvelopeEstimate(r) for r in range(m)]
+    if nP == 0:
+        return out
+    if model.method != "exact" and te == 0.0:
+        f = np.abs(model.poles)
+        close = int(np.argmin(np.diff(f))) + 1 if nP > 1 else 0
+        refine(model, sorted({0, close - 1, close} if nP > 1 else {0}), exact)
+    window = te if te > 0.0 else beat_window(np.abs(model.poles), duration)
+    bound_q = np.minimum(abs_impulse, variation / np.abs(model.poles))
+    for r in range(m):
+        e = out[r]
+        e.t_end, e.modes, e.fallback = window, model.method, fallback
+        c = model.weights * np.abs(model.residues[r]) * bound_q
+        total = float(c.sum())
+        if total == 0.0:
+            continue
+        order = list(np.argsort(-c, kind="stable"))
+        k, acc = 0, 0.0
+        while k < nP and (acc < 0.5 * total or k < 2):
+            acc += c[order[k]]
+            k += 1
+        while True:
+            summed = order[:k]
+            if model.method != "exact":
+                refine(model, summed, exact)
+                c = model.weights * np.abs(model.residues[r]) * bound_q
+            rest = float(sum(c[j] for j in order[k:]))
+            s = model.poles[summed]
+            wR = model.weights[summed] * model.residues[r, summed]
+            value, when = _scan(s, wR, t, p, window)
+            if rest <= tol * value or k == nP:
+                break
+            while k < nP and rest > tol * value:
+                rest -= c[order[k]]
+                k += 1
+            rest = max(rest, 0.0)
+        e.estimate, e.time = value, when
+        e.during_pulse = when < duration
+        e.n_poles, e.neglected = k, rest
+        e.bound = float(sum((1.0 if model.exact[j] else 2.0) * c[j] for j in range(nP)))
+        e.refined = all(model.exact[j] for j in summed)
+        e.first_order_error = max([0.0] + [float(model.first_order_error[j]) for j in summed])
+        parts = (_convolve(s, t, p, np.array([when]))[0] * wR).real
+        u = float(parts.sum())
+        rank = np.argsort(-np.abs(parts), kind="stable")
+        dom = [int(q) for q in rank if q == rank[0] or abs(parts[q]) >= DOMINANT_SHARE * abs(u)]
+        idx = [summed[q] for q in dom]
+        e.frequencies = np.array([model.frequency(j) for j in idx])
+        e.damping_ratios = np.array([model.damping_ratio(j) for j in idx])
+        e.shares = np.array([parts[q] / u if u != 0.0 else 0.0 for q in dom])
+        e.states = [model.states[j] for j in idx]
+    return out
+
+
+def envelope_peak(system: Any, load: Any, **kw: Any) -> np.ndarray:
+    """The estimates of :func:`envelope_estimate` as an array (m,) [length]."""
+    return np.array([e.estimate for e in envelope_estimate(system, load, **kw)], dtype=float)

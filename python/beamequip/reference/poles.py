@@ -1,0 +1,219 @@
+r"""The pole–residue form of the item displacements (the twin of ``poles.hpp``).
+
+For zero initial conditions every item displacement is a finite sum over the poles
+:math:`s_j` of Eq. 1.6,
+
+.. math::  u_r(t) = \sum_j w_j \,\mathrm{Re}[R_{rj}\, q_j(t)], \qquad
+           q_j' = s_j q_j + p(t),\ q_j(0) = 0,
+
+one pole of each conjugate pair kept (:math:`w_j = 2`), real poles once (:math:`w_j = 1`);
+:math:`R_{rj}` is the residue of :math:`u_r(s)/p(s)` at :math:`s_j`
+(``docs/derivation.md (Part IV)`` §1).
+
+* :func:`exact_pole_model` — the complex eigen-solution of the state matrix in the undamped
+  modal basis (``numpy.linalg.eig``): the same construction as the core's, written
+  independently.
+* :func:`first_order_pole_model` — a port of the core's first-order model: the perturbation
+  modes, grouped where damping or stiffness couples them, each group a damped Rayleigh–Ritz
+  block; item rows away from resonance by the item's own equation.
+* :func:`refine` — the twin's counterpart of the core's Newton refinement, by an independent
+  route: each first-order pole is replaced by the nearest exact eigenvalue of the state matrix
+  (and its exact residues), so the tests check the core's Newton iteration against a dense
+  eigen-solution.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+from . import _validate as _v
+from .perturbation import perturbation_modes
+
+__all__ = ["PoleModel", "exact_pole_model", "first_order_pole_model", "refine"]
+
+GROUP_COUPLING = 0.1
+"""Two modes form one Ritz group when |K_ab − λ̄ M_ab| + ω̄ |C_ab| > 0.1 |λ_a − λ_b|."""
+RESONANT = 0.3
+"""An item is at resonance with a pole s when |m s² + κ(s)| < 0.3 |κ(s)|."""
+
+
+class PoleModel:
+    """Poles, weights and item residues of a system for a unit load at ``x_p``.
+
+    Attributes match the core's ``PoleModel``: ``poles`` (nP,) complex, ``weights`` (nP,),
+    ``residues`` (m, nP) complex, ``states`` (list of int), ``first_order_error`` (nP,),
+    ``exact`` (list of bool), ``method``, ``x_p``.
+    """
+
+    def __init__(self, poles: Any, weights: Any, residues: Any, states: Sequence[int],
+                 method: str, x_p: float, shapes: Any = None) -> None:
+        order = np.lexsort((np.imag(poles), np.abs(poles)))
+        self.poles = np.asarray(poles, dtype=complex)[order]
+        self.weights = np.asarray(weights, dtype=float)[order]
+        self.residues = np.asarray(residues, dtype=complex).reshape(-1, len(order))[:, order]
+        self.states = [int(states[k]) for k in order]
+        self.method = method
+        self.x_p = float(x_p)
+        exact = method == "exact"
+        self.first_order_error = np.zeros(order.size) if exact else np.full(order.size, -1.0)
+        self.exact = [exact] * order.size
+        self._shapes = None if shapes is None else np.asarray(shapes)[:, order]
+
+    def __len__(self) -> int:
+        return int(self.poles.size)
+
+    def frequency(self, j: int) -> float:
+        """|s_j| [rad/s]."""
+        return float(abs(self.poles[j]))
+
+    def damping_ratio(self, j: int) -> float:
+        """−Re s_j/|s_j|."""
+        return float(-self.poles[j].real / abs(self.poles[j]))
+
+    def __repr__(self) -> str:
+        return f"PoleModel(method={self.method!r}, n_poles={len(self)}, x_p={_v.fmt(self.x_p)})"
+
+
+def _dominant(system: Any, psi: np.ndarray) -> int:
+    sq = np.sqrt(np.diag(system.M))
+    return int(np.argmax(sq * np.abs(psi)))
+
+
+def exact_pole_model(system: Any, x_p: float) -> PoleModel:
+    """Exact poles and residues from the complex eigen-solution of the modal state matrix."""
+    P = system.load_vector(x_p)
+    modes = system.modes()
+    Phi, W = modes.shapes, modes.frequencies
+    N, m = system.n_dof, system.n_equipment
+    A = np.zeros((2 * N, 2 * N))
+    A[:N, N:] = np.diag(W)
+    A[N:, :N] = -np.diag(W)
+    A[N:, N:] = -(Phi.T @ system.C @ Phi)
+    B = np.concatenate([np.zeros(N), Phi.T @ P])
+    lam, V = np.linalg.eig(A)
+    b = np.linalg.solve(V, B)
+    shape = (Phi / W[None, :]) @ V[:N, :]  # u = Φ W⁻¹ (W η)
+    keep = (lam.imag > 0.0) | (lam.imag == 0.0)
+    lam, shape, b = lam[keep], shape[:, keep], b[keep]
+    weights = np.where(lam.imag > 0.0, 2.0, 1.0)
+    real = lam.imag == 0.0
+    residues = shape[:m, :] * b[None, :]
+    residues[:, real] = residues[:, real].real
+    states = [_dominant(system, shape[:, j]) for j in range(lam.size)]
+    return PoleModel(lam, weights, residues, states, "exact", x_p, shapes=shape)
+
+
+def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float) -> PoleModel:
+    """The first-order model (a port of the core's ``first_order_pole_model``)."""
+    m, n = system.n_equipment, system.n_modes
+    N = m + n
+    phip = system.load_vector(x_p)[m:]
+    F = perturbation_modes(system, tuning_threshold=tuning_threshold).shapes
+    Fi, Fb = F[:m], F[m:]
+    items = system.equipment
+    mass = np.array([e.mass for e in items], dtype=float)
+    k = np.array([e.stiffness for e in items], dtype=float)
+    c = np.array([e.damping for e in items], dtype=float)
+    phi = np.array([system.beam.mode_shapes(n, e.x) for e in items]).reshape(m, n)
+    Om = system.beam.frequencies(n)
+    beamK, beamC = Om**2, 2.0 * system.beam_damping_ratio * Om
+    Y = phi @ Fb
+    Wt = Fi - Y
+
+    def products(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        ff = Fb[:, a] * Fb[:, b]
+        ww = Wt[:, a] * Wt[:, b]
+        Mab = (mass[:, None] * Fi[:, a] * Fi[:, b]).sum(0) + ff.sum(0)
+        Kab = (beamK[:, None] * ff).sum(0) + (k[:, None] * ww).sum(0)
+        Cab = (beamC[:, None] * ff).sum(0) + (c[:, None] * ww).sum(0)
+        return Mab, Cab, Kab
+
+    idx = np.arange(N)
+    Md, Cd, Kd = products(idx, idx)
+    lam = Kd / Md
+    starts = [0]
+    if N > 1:
+        Mo, Co, Ko = products(idx[:-1], idx[1:])
+        lbar = 0.5 * (lam[:-1] + lam[1:])
+        coupling = np.abs(Ko - lbar * Mo) + np.sqrt(lbar) * np.abs(Co)
+        for q in range(1, N):
+            if not coupling[q - 1] > GROUP_COUPLING * abs(lam[q] - lam[q - 1]):
+                starts.append(q)
+    starts.append(N)
+
+    def item_rows(s: complex, psi: np.ndarray) -> np.ndarray:
+        kap = k + c * s
+        den = mass * s * s + kap
+        y = phi @ psi[m:]
+        return np.where(np.abs(den) >= RESONANT * np.abs(kap), kap * y / den, psi[:m])
+
+    poles: list[complex] = []
+    weights: list[float] = []
+    residues: list[np.ndarray] = []
+    states: list[int] = []
+    for g0, g1 in zip(starts[:-1], starts[1:]):
+        g = np.arange(g0, g1)
+        Mg = np.empty((g.size, g.size))
+        Cg = np.empty_like(Mg)
+        Kg = np.empty_like(Mg)
+        for a in range(g.size):
+            Mg[a], Cg[a], Kg[a] = products(np.full(g.size, g[a]), g)
+        bg = Fb[:, g].T @ phip
+        kk = g.size
+        A = np.zeros((2 * kk, 2 * kk))
+        A[:kk, kk:] = np.eye(kk)
+        A[kk:, :kk] = -np.linalg.solve(Mg, Kg)
+        A[kk:, kk:] = -np.linalg.solve(Mg, Cg)
+        B = np.concatenate([np.zeros(kk), np.linalg.solve(Mg, bg)])
+        ev, V = np.linalg.eig(A)
+        beta = np.linalg.solve(V, B)
+        for j in range(ev.size):
+            if ev[j].imag < 0.0:
+                continue
+            s = complex(ev[j].real, 0.0) if ev[j].imag == 0.0 else complex(ev[j])
+            psi = F[:, g] @ V[:kk, j]
+            poles.append(s)
+            weights.append(2.0 if s.imag > 0.0 else 1.0)
+            residues.append(item_rows(s, psi) * beta[j])
+            states.append(_dominant(system, psi))
+    R = np.array(residues, dtype=complex).T.reshape(m, len(poles))
+    return PoleModel(np.array(poles), np.array(weights), R, states, "perturbation", x_p)
+
+
+SAME_ROOT = 1e-9
+"""Relative distance below which two poles are the same root."""
+
+
+def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
+    """Replace the first-order poles ``which`` by the exact ones they approximate.
+
+    A pole takes the nearest exact eigenvalue not taken by a pole refined before, when that
+    is nearer to it than half the distance to any other pole of the model (the rule of the
+    core's refinement). Returns False if some pole found none.
+    """
+    ok = True
+    taken = [j for j in range(len(model)) if model.exact[j] and model.method != "exact"]
+    used = {int(np.argmin(np.abs(exact.poles - model.poles[j]))) for j in taken}
+    for j in which:
+        if model.exact[j]:
+            continue
+        seed = model.poles[j]
+        others = np.delete(model.poles, j)
+        gap = float(np.min(np.abs(others - seed))) if others.size else math.inf
+        radius = min(0.5 * gap, 0.5 * abs(seed))
+        d = np.abs(exact.poles - seed)
+        d[list(used)] = np.inf
+        q = int(np.argmin(d))
+        if not d[q] < radius:
+            ok = False
+            continue
+        used.add(q)
+        s = exact.poles[q]
+        model.first_order_error[j] = abs(s - seed) / abs(s)
+        model.poles[j] = s
+        model.residues[:, j] = exact.residues[:, q]
+        model.exact[j] = True
+    return ok
