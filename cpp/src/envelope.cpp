@@ -6,7 +6,6 @@
 #include <cmath>
 #include <complex>
 #include <numeric>
-#include <optional>
 #include <stdexcept>
 
 #include "beamequip/green.hpp"  // phi12
@@ -254,60 +253,60 @@ void check_options(const EnvelopeOptions& o) {
 
 }  // namespace
 
-std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const ImpactLoad& load,
-                                                const EnvelopeOptions& options) {
-    check_options(options);
-    const double x_p = load.x();
-    (void)system.load_vector(x_p);  // the load position is checked before any fallback below
-    PoleModel model;
-    std::string fallback;
-    if (options.modes == "exact") {
-        model = exact_pole_model(system, x_p);
-    } else {
-        try {
-            model = first_order_pole_model(system, x_p, options.tuning_threshold);
-        } catch (const std::invalid_argument& err) {
-            // the perturbation analysis refuses the system (a coupling too strong for first
-            // order, an item tuned to a mode above n_modes): the exact model has no such limit
-            fallback = err.what();
-            model = exact_pole_model(system, x_p);
-        }
-    }
-    const Pulse P(load);
-    const Eigen::Index nP = model.size();
-    std::optional<detail::Characteristic> ch;
-    if (model.method != "exact") ch.emplace(system, x_p);
-    const int m = system.n_equipment();
-    std::vector<EnvelopeEstimate> out(static_cast<std::size_t>(m));
-    if (nP == 0) return out;
+namespace {
 
-    // the window: the rule of default_t_end on the model's frequencies
+// The estimates with a given model; false if a pole that matters could not be refined (the
+// caller then takes the exact model).
+bool estimate_with(const System& system, PoleModel& model, detail::Characteristic* ch,
+                   const Pulse& P, const EnvelopeOptions& options, const std::string& fallback,
+                   std::vector<EnvelopeEstimate>& out) {
+    const Eigen::Index nP = model.size();
+    const int m = system.n_equipment();
+    out.assign(static_cast<std::size_t>(m), EnvelopeEstimate{});
+    for (int r = 0; r < m; ++r) out[static_cast<std::size_t>(r)].item = r;
+    if (nP == 0) return true;
+
+    // The window: the rule of default_t_end on the model's frequencies, after refining the
+    // poles that fix it (the lowest, and the closest pair) until they are exact.
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(nP));
     Eigen::VectorXd freq(nP);
-    for (Eigen::Index j = 0; j < nP; ++j) freq[j] = model.frequency(j);
-    // the frequencies that fix the window are refined first (the lowest and the closest pair)
-    if (ch && options.t_end == 0.0) {
-        std::vector<Eigen::Index> w{0};
-        Eigen::Index close = -1;
-        double gap = HUGE_VAL;
-        for (Eigen::Index j = 1; j < nP; ++j) {
-            if (freq[j] - freq[j - 1] < gap) {
-                gap = freq[j] - freq[j - 1];
-                close = j;
-            }
-        }
-        if (close > 0) {
-            w.push_back(close - 1);
-            w.push_back(close);
-        }
-        refine_poles(*ch, model, w);
+    auto sorted_by_frequency = [&] {
         for (Eigen::Index j = 0; j < nP; ++j) freq[j] = model.frequency(j);
+        std::iota(order.begin(), order.end(), Eigen::Index{0});
+        std::stable_sort(order.begin(), order.end(),
+                         [&](Eigen::Index a, Eigen::Index b) { return freq[a] < freq[b]; });
+    };
+    sorted_by_frequency();
+    if (ch && options.t_end == 0.0) {
+        for (Eigen::Index guard = 0; guard <= nP; ++guard) {
+            std::vector<Eigen::Index> w;
+            if (!model.exact[static_cast<std::size_t>(order[0])]) w.push_back(order[0]);
+            double gap = HUGE_VAL;
+            Eigen::Index close = -1;
+            for (std::size_t q = 1; q < order.size(); ++q) {
+                const double g = freq[order[q]] - freq[order[q - 1]];
+                if (g > 0.0 && g < gap) {
+                    gap = g;
+                    close = static_cast<Eigen::Index>(q);
+                }
+            }
+            if (close > 0) {
+                for (Eigen::Index j : {order[static_cast<std::size_t>(close) - 1],
+                                       order[static_cast<std::size_t>(close)]}) {
+                    if (!model.exact[static_cast<std::size_t>(j)]) w.push_back(j);
+                }
+            }
+            if (w.empty()) break;
+            if (!refine_poles(*ch, model, w)) return false;
+            sorted_by_frequency();
+        }
     }
     const double t_end = options.t_end > 0.0 ? options.t_end : beat_window(freq, P.duration());
 
     std::vector<cd> qk;
+    std::vector<double> c(static_cast<std::size_t>(nP));
     for (int r = 0; r < m; ++r) {
         EnvelopeEstimate& e = out[static_cast<std::size_t>(r)];
-        e.item = r;
         e.t_end = t_end;
         e.modes = model.method;
         e.fallback = fallback;
@@ -316,9 +315,7 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             return model.weights[j] * std::sqrt(std::norm(model.residues(r, j))) *
                    P.modal_bound(model.poles[j]);
         };
-        std::vector<Eigen::Index> order(static_cast<std::size_t>(nP));
         std::iota(order.begin(), order.end(), Eigen::Index{0});
-        std::vector<double> c(static_cast<std::size_t>(nP));
         for (Eigen::Index j = 0; j < nP; ++j) c[static_cast<std::size_t>(j)] = contribution(j);
         std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
             return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
@@ -331,20 +328,20 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
         // them, search; extend until the rest is below tolerance x estimate
         std::size_t k = 0;
         double rest = total, acc = 0.0;
-        while (k < order.size() && (acc < 0.5 * total || k < 2)) acc += c[order[k++]];
+        while (k < order.size() && (acc < 0.5 * total || k < 2)) acc += c[static_cast<std::size_t>(order[k++])];
         Peak pk;
         Terms T;
         for (;;) {
             std::vector<Eigen::Index> summed(order.begin(), order.begin() + static_cast<long>(k));
             if (ch) {
-                refine_poles(*ch, model, summed);
+                if (!refine_poles(*ch, model, summed)) return false;
                 for (Eigen::Index j : summed) c[static_cast<std::size_t>(j)] = contribution(j);
             }
             T.s.clear();
             T.wR.clear();
             T.index = summed;
             rest = 0.0;
-            for (std::size_t q = k; q < order.size(); ++q) rest += c[order[q]];
+            for (std::size_t q = k; q < order.size(); ++q) rest += c[static_cast<std::size_t>(order[q])];
             for (Eigen::Index j : summed) {
                 T.s.push_back(model.poles[j]);
                 T.wR.push_back(model.weights[j] * model.residues(r, j));
@@ -352,7 +349,9 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             pk = search(T, P, t_end, qk);
             if (rest <= options.tolerance * pk.value || k == order.size()) break;
             // add poles until the rest is below the tolerance of this estimate
-            while (k < order.size() && rest > options.tolerance * pk.value) rest -= c[order[k++]];
+            while (k < order.size() && rest > options.tolerance * pk.value) {
+                rest -= c[static_cast<std::size_t>(order[k++])];
+            }
             rest = std::max(rest, 0.0);
         }
         e.estimate = pk.value;
@@ -397,6 +396,39 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             e.states[static_cast<std::size_t>(a)] = model.states[static_cast<std::size_t>(j)];
         }
     }
+    return true;
+}
+
+}  // namespace
+
+std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const ImpactLoad& load,
+                                                const EnvelopeOptions& options) {
+    check_options(options);
+    const double x_p = load.x();
+    (void)system.load_vector(x_p);  // the load position is checked before any fallback below
+    const Pulse P(load);
+    std::vector<EnvelopeEstimate> out;
+    if (options.modes != "exact") {
+        std::string fallback;
+        try {
+            PoleModel model = first_order_pole_model(system, x_p, options.tuning_threshold);
+            detail::Characteristic ch(system, x_p);
+            if (estimate_with(system, model, &ch, P, options, "", out)) return out;
+            // a first-order pole that matters was too far from its exact root to be refined
+            // (a strongly coupled cluster)
+            fallback = "a first-order pole that carries the peak is too far off its exact root "
+                       "to be refined";
+        } catch (const std::invalid_argument& err) {
+            // the perturbation analysis refuses the system (a coupling too strong for first
+            // order, an item tuned to a mode above n_modes): the exact model has no such limit
+            fallback = err.what();
+        }
+        PoleModel exact = exact_pole_model(system, x_p);
+        estimate_with(system, exact, nullptr, P, options, fallback, out);
+        return out;
+    }
+    PoleModel exact = exact_pole_model(system, x_p);
+    estimate_with(system, exact, nullptr, P, options, "", out);
     return out;
 }
 

@@ -133,32 +133,64 @@ def envelope_estimate(system: Any, load: Any, modes: str = "perturbation", t_end
     xp = load.x
     system.load_vector(xp)  # checks the position before any fallback
     exact = exact_pole_model(system, xp)
-    fallback = ""
-    model: PoleModel
+    pulse = _pulse(load)
     if modes == "exact":
-        model = exact
+        out = _estimate_with(system, exact, None, pulse, te, tol, "")
+        assert out is not None
+        return out
+    try:
+        first = first_order_pole_model(system, xp, tau)
+    except ValueError as err:  # the perturbation analysis refuses the system
+        fallback = str(err)
     else:
-        try:
-            model = first_order_pole_model(system, xp, tau)
-        except ValueError as err:  # the perturbation analysis refuses the system
-            fallback, model = str(err), exact
-    t, p, abs_impulse, variation = _pulse(load)
+        out = _estimate_with(system, first, exact, pulse, te, tol, "")
+        if out is not None:
+            return out
+        fallback = ("a first-order pole that carries the peak is too far off its exact root "
+                    "to be refined")
+    out = _estimate_with(system, exact, None, pulse, te, tol, fallback)
+    assert out is not None
+    return out
+
+
+def _estimate_with(system: Any, model: PoleModel, exact: PoleModel | None,
+                   pulse: tuple[np.ndarray, np.ndarray, float, float], te: float, tol: float,
+                   fallback: str) -> list[EnvelopeEstimate] | None:
+    """The estimates with ``model`` (refined from ``exact`` where it matters); None if a pole
+    that matters could not be refined."""
+    t, p, abs_impulse, variation = pulse
     duration = float(t[-1])
     nP = len(model)
     m = system.n_equipment
     out = [EnvelopeEstimate(r) for r in range(m)]
     if nP == 0:
         return out
-    if model.method != "exact" and te == 0.0:
-        f = np.abs(model.poles)
-        close = int(np.argmin(np.diff(f))) + 1 if nP > 1 else 0
-        refine(model, sorted({0, close - 1, close} if nP > 1 else {0}), exact)
+    if exact is not None and te == 0.0:
+        # refine the poles that fix the window (the lowest, the closest pair) until exact
+        for _ in range(nP + 1):
+            f = np.abs(model.poles)
+            order = np.argsort(f, kind="stable")
+            w = [] if model.exact[order[0]] else [int(order[0])]
+            gaps = np.diff(f[order])
+            pos = np.flatnonzero(gaps > 0.0)
+            if pos.size:
+                q = int(pos[np.argmin(gaps[pos])]) + 1
+                w += [int(j) for j in (order[q - 1], order[q]) if not model.exact[j]]
+            if not w:
+                break
+            if not refine(model, w, exact):
+                return None
     window = te if te > 0.0 else beat_window(np.abs(model.poles), duration)
-    bound_q = np.minimum(abs_impulse, variation / np.abs(model.poles))
+
+    def contributions(r: int) -> np.ndarray:
+        """w_j |R_rj| max|q_j|: the bound of what each pole can add (Part IV §4)."""
+        bound_q = np.minimum(abs_impulse, variation / np.abs(model.poles))
+        return model.weights * np.abs(model.residues[r]) * bound_q
+
     for r in range(m):
         e = out[r]
         e.t_end, e.modes, e.fallback = window, model.method, fallback
-        c = model.weights * np.abs(model.residues[r]) * bound_q
+        c = contributions(r)
         total = float(c.sum())
         if total == 0.0:
             continue
@@ -169,9 +201,10 @@ def envelope_estimate(system: Any, load: Any, modes: str = "perturbation", t_end
             k += 1
         while True:
             summed = order[:k]
-            if model.method != "exact":
-                refine(model, summed, exact)
-                c = model.weights * np.abs(model.residues[r]) * bound_q
+            if exact is not None:
+                if not refine(model, summed, exact):
+                    return None
+                c = contributions(r)
             rest = float(sum(c[j] for j in order[k:]))
             s = model.poles[summed]
             wR = model.weights[summed] * model.residues[r, summed]

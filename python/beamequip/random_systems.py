@@ -1,0 +1,122 @@
+"""Seeded random *realistic* systems, for validating estimates against exact peaks.
+
+Each system is one to three items on one of two beams, hit by a rectangular, half-sine or
+triangular pulse:
+
+* beams: the paper's beam (§5.2, lb–in–s, 20 modes) and a W310×39 steel floor beam of 6 m
+  (SI, 30 modes, the one of ``examples/steel_floor_si.toml``); beam modal damping 0 (three
+  systems in ten) or uniform in [0, 3 %];
+* items: tuned to beam mode 1, 2 or 3 (mass ratio γ log-uniform in [0.001, 0.3], detuning
+  uniform in ±0.05), detuned (frequency log-uniform in [0.3, 12] Ω₁, mass log-uniform in
+  [0.001, 0.05] of the beam's), or — for the second and third item of a system, one system in
+  four — a copy of the previous item's frequency within ±2 % at another position (two items on
+  one beam mode, or items tuned to each other); damping ratio log-uniform in [0.1 %, 5 %];
+  each item at least 0.3 of its mode's peak amplitude away from a node;
+* loads: duration log-uniform in [0.05, 3] T₁, position uniform in [0.05, 0.95] L.
+
+``exact_peaks`` gives the reference: the exact state-space solution sampled at
+dt = min(1e-4 s, T/200) for the shortest period T among the items and the fundamental, which
+puts the sampling error of a peak below 1 − cos(π/200) = 1.2e-4.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = ["Case", "realistic_systems", "exact_peaks", "reference_dt"]
+
+PAPER_BEAM = {"EI": 1.728e10, "rhoA": 0.3729, "L": 120.0, "n_modes": 20}
+FLOOR_BEAM = {"EI": 1.698e7, "rhoA": 159.0, "L": 6.0, "n_modes": 30}
+KINDS = ("rectangular", "half_sine", "triangular")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One random system: the system, the load, and what each item is."""
+
+    system: Any
+    load: Any
+    items: tuple[str, ...]  # "tuned<l>", "detuned" or "cluster" per item
+    description: str
+
+
+def _log_uniform(rng: np.random.Generator, lo: float, hi: float) -> float:
+    return math.exp(rng.uniform(math.log(lo), math.log(hi)))
+
+
+def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]:
+    """``count`` random realistic systems (see the module's text), the same for the same seed.
+
+    Parameters
+    ----------
+    count : int
+        Number of systems, >= 1.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+    impl : module, optional
+        ``beamequip`` (default) or ``beamequip.reference``: whose classes to build.
+    """
+    if impl is None:
+        import beamequip as impl
+    if int(count) != count or count < 1:
+        raise ValueError(f"count must be an integer >= 1, got {count!r}")
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(int(count)):
+        spec = PAPER_BEAM if rng.random() < 0.5 else FLOOR_BEAM
+        beam = impl.Beam(spec["EI"], spec["rhoA"], spec["L"])
+        L = spec["L"]
+        Om = beam.frequencies(3)
+        zb = 0.0 if rng.random() < 0.3 else rng.uniform(0.0, 0.03)
+        m = int(rng.integers(1, 4))
+        cluster = rng.random() < 0.25
+        items, kinds = [], []
+        for r in range(m):
+            xi = _log_uniform(rng, 0.001, 0.05)
+            while True:
+                x = rng.uniform(0.05, 0.95) * L
+                mode = int(rng.integers(1, 4))
+                if abs(math.sin(mode * math.pi * x / L)) > 0.3:
+                    break
+            if cluster and r > 0 and rng.random() < 0.7:
+                prev = items[-1]
+                w = prev.frequency * (1.0 + rng.uniform(-0.02, 0.02))
+                mass = prev.mass * math.exp(rng.uniform(-1.0, 1.0))
+                items.append(impl.Equipment(mass, mass * w * w, 2.0 * xi * mass * w, x))
+                kinds.append("cluster")
+            elif rng.random() < 0.5:
+                gamma = _log_uniform(rng, 1e-3, 0.3)
+                alpha = rng.uniform(-0.05, 0.05)
+                items.append(impl.Equipment.tuned(beam, mode, gamma, x, alpha, xi))
+                kinds.append(f"tuned{mode}")
+            else:
+                w = Om[0] * _log_uniform(rng, 0.3, 12.0)
+                mass = spec["rhoA"] * L * _log_uniform(rng, 1e-3, 0.05)
+                items.append(impl.Equipment(mass, mass * w * w, 2.0 * xi * mass * w, x))
+                kinds.append("detuned")
+        system = impl.System(beam, items, spec["n_modes"], zb)
+        T1 = 2.0 * math.pi / Om[0]
+        td = T1 * _log_uniform(rng, 0.05, 3.0)
+        kind = KINDS[int(rng.integers(0, 3))]
+        load = getattr(impl.ImpactLoad, kind)(1.0, td, rng.uniform(0.05, 0.95) * L)
+        beam_name = "paper beam" if spec is PAPER_BEAM else "floor beam"
+        desc = (f"{beam_name}, zeta_b={zb:.3f}, items {'/'.join(kinds)}, {kind} "
+                f"t_d/T1={td / T1:.2f}")
+        out.append(Case(system, load, tuple(kinds), desc))
+    return out
+
+
+def reference_dt(system: Any) -> float:
+    """min(1e-4 s, T/200), T the shortest period among the items and the fundamental [s]."""
+    w = max([e.frequency for e in system.equipment] + [float(system.beam.frequencies(1)[0])])
+    return min(1e-4, 2.0 * math.pi / w / 200.0)
+
+
+def exact_peaks(case: Case) -> np.ndarray:
+    """Exact peak |u_r| of every item over the default window (exact state space) [length]."""
+    return np.asarray(case.system.peak_response(case.load, method="exact",
+                                                dt=reference_dt(case.system)))

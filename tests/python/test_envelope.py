@@ -1,0 +1,245 @@
+"""The envelope estimate (docs/derivation.md (Part IV)) against exact peaks.
+
+The estimate is the maximum of the phased sum of the summed poles. What separates it from the
+exact peak of the same truncated system is:
+  * the poles left out: their bound is at most `tolerance` (1 %) of the estimate when computed
+    with their first-order residues, and the bound counts first-order residues twice, so the
+    neglected part is within 2 x tolerance = 2 % of the estimate;
+  * the reference's sampling: exact peaks sampled at dt <= T/200 are at most
+    1 - cos(pi/200) = 1.2e-4 below the continuous maximum that the estimate finds.
+Hence ERR = 2 % below. Everything else (poles, residues, the search) is exact to round-off or
+to Newton's convergence.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import beamequip as be
+import beamequip._core as core
+from beamequip import random_systems as rsys
+import beamequip.reference as ref
+from beamequip.reference import envelope as renv
+
+TOLERANCE = 0.01
+ERR = 2 * TOLERANCE + 1.2e-4  # see the module docstring
+
+BEAM = be.Beam(1.728e10, 0.3729, 120.0)  # the paper's beam (§5.2)
+PULSE = be.ImpactLoad.rectangular(1.0, 0.05, 90.0)
+
+
+def estimate(system, load, **kw):
+    return core.envelope_estimate(system, load, **kw)
+
+
+def exact(system, load, **kw):
+    return np.asarray(system.peak_response(load, method="exact", dt=rsys.reference_dt(system), **kw))
+
+
+def to_reference(system, load):
+    b = system.beam
+    items = [ref.Equipment(e.mass, e.stiffness, e.damping, e.x) for e in system.equipment]
+    rs = ref.System(ref.Beam(b.EI, b.rhoA, b.L), items, system.n_modes, system.beam_damping_ratio)
+    rl = ref.ImpactLoad.sampled(np.asarray(load.times), np.asarray(load.values), load.x)
+    return rs, rl
+
+
+# ---------------------------------------------------------------- random realistic systems
+CASES = rsys.realistic_systems(60, seed=20261215)
+
+
+@pytest.fixture(scope="module")
+def random_results():
+    rows = []
+    for case in CASES:
+        ex = rsys.exact_peaks(case)
+        for r, e in enumerate(estimate(case.system, case.load)):
+            rows.append((case, r, e, ex[r]))
+    return rows
+
+
+def test_random_systems_within_error_of_exact(random_results):
+    errs = np.array([e.estimate / ex - 1.0 for _, _, e, ex in random_results])
+    bad = [(c.description, r, e.estimate / ex - 1.0) for c, r, e, ex in random_results
+           if abs(e.estimate / ex - 1.0) > ERR]
+    assert not bad, bad
+    assert len(errs) > 100  # 1-3 items per system
+    assert abs(np.median(errs)) < 1e-3  # no bias: the estimate is the exact sum's maximum
+
+
+def test_random_systems_bound_is_above_exact(random_results):
+    low = [(c.description, r, e.bound / ex) for c, r, e, ex in random_results if e.bound < ex]
+    assert not low, low
+
+
+def test_random_systems_cover_what_they_claim():
+    kinds = {k for c in CASES for k in c.items}
+    assert {"detuned", "cluster", "tuned1", "tuned2", "tuned3"} <= kinds
+    loads = {c.load.kind for c in CASES}
+    assert loads == {"rectangular", "half_sine", "triangular"}
+
+
+def test_random_systems_are_reproducible():
+    a = rsys.realistic_systems(3, seed=7)
+    b = rsys.realistic_systems(3, seed=7)
+    assert [c.description for c in a] == [c.description for c in b]
+    assert a[0].system.equipment[0].mass == b[0].system.equipment[0].mass
+
+
+def test_peak_time_is_where_the_exact_response_peaks():
+    """|u(time)| of the exact history equals the estimate (the time is not a guess)."""
+    for case in CASES[:12]:
+        for r, e in enumerate(estimate(case.system, case.load)):
+            h = case.system.response(case.load, np.array([e.time]), method="exact")
+            u = abs(h.equipment_displacement[0, r])
+            assert u == pytest.approx(e.estimate, rel=ERR), case.description
+
+
+# ---------------------------------------------------------------- Fig. 3 sweeps
+@pytest.mark.parametrize("gamma", [0.001, 0.01, 0.1])
+def test_fig3_sweep_within_error(gamma):
+    for alpha in np.linspace(-0.3, 0.3, 61):
+        s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, gamma, 30.0, alpha, 0.001)], 20)
+        ex = exact(s, PULSE)[0]
+        e = estimate(s, PULSE)[0]
+        assert e.estimate == pytest.approx(ex, rel=ERR), alpha
+        assert e.bound >= ex
+
+
+# ---------------------------------------------------------------- clusters
+def _items_on_one_mode(n_items, same_frequency=True):
+    items = []
+    for k, x in enumerate((20.0, 30.0, 45.0)[:n_items]):
+        det = 0.0 if same_frequency else 0.01 * k
+        items.append(be.Equipment.tuned(BEAM, 1, 0.005 * (k + 1), x, det, 0.002))
+    return items
+
+
+@pytest.mark.parametrize("n_items", [2, 3])
+def test_several_items_on_one_mode(n_items):
+    s = be.System(BEAM, _items_on_one_mode(n_items), 20)
+    ex = exact(s, PULSE)
+    for r, e in enumerate(estimate(s, PULSE)):
+        assert e.estimate == pytest.approx(ex[r], rel=ERR)
+        assert e.bound >= ex[r]
+        assert e.refined
+
+
+def test_items_tuned_to_each_other():
+    """Two items of equal frequency between beam modes 1 and 2: coupled through the beam only."""
+    w = 2.0 * BEAM.frequencies(1)[0]
+    items = [be.Equipment(0.05, 0.05 * w * w, 2 * 0.001 * 0.05 * w, x) for x in (30.0, 100.0)]
+    s = be.System(BEAM, items, 20)
+    ex = exact(s, PULSE)
+    for r, e in enumerate(estimate(s, PULSE)):
+        assert e.estimate == pytest.approx(ex[r], rel=ERR)
+
+
+def test_long_pulse_peak_during_the_pulse():
+    """A slow load: the peak is the quasi-static response during the pulse."""
+    T1 = 2 * math.pi / BEAM.frequencies(1)[0]
+    load = be.ImpactLoad.half_sine(1.0, 3 * T1, 90.0)
+    w = 8.0 * BEAM.frequencies(1)[0]
+    s = be.System(BEAM, [be.Equipment(0.02, 0.02 * w * w, 2 * 0.02 * 0.02 * w, 60.0)], 20)
+    e = estimate(s, load)[0]
+    assert e.during_pulse
+    assert e.estimate == pytest.approx(exact(s, load)[0], rel=ERR)
+
+
+def test_strong_coupling_refined_or_falls_back_to_exact_modes():
+    # gamma = 0.8: the pair splits by ~90 %; the refinement makes its poles exact
+    s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.8, 60.0, 0.0, 0.01)], 10)
+    e = estimate(s, PULSE)[0]
+    assert e.modes == "perturbation" and e.refined and e.first_order_error > 0.0
+    assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
+    # gamma = 1.5: the perturbation analysis refuses the system, the exact model takes over
+    s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 1.5, 60.0, 0.0, 0.01)], 10)
+    e = estimate(s, PULSE)[0]
+    assert e.modes == "exact" and "gamma" in e.fallback
+    assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
+
+
+def test_modes_exact_and_perturbation_agree():
+    """The summed poles of the default are refined to the exact roots: the same estimate."""
+    for case in CASES[:15]:
+        a = estimate(case.system, case.load)
+        b = estimate(case.system, case.load, modes="exact")
+        for x, y in zip(a, b):
+            assert x.estimate == pytest.approx(y.estimate, rel=1e-7), case.description
+            assert y.first_order_error == 0.0 and y.modes == "exact"
+
+
+def test_dominant_modes_of_a_tuned_pair():
+    """A tuned pair beats: its two modes carry the peak, each about half of it."""
+    s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.01, 30.0, 0.0, 0.001)], 20)
+    e = estimate(s, PULSE)[0]
+    assert len(e.frequencies) >= 2
+    w1 = BEAM.frequencies(1)[0]
+    assert np.all(np.abs(e.frequencies[:2] / w1 - 1) < 0.1)  # both near Ω_1
+    assert np.all(e.shares[:2] > 0.3)
+    assert not e.during_pulse and e.time > PULSE.duration
+
+
+# ---------------------------------------------------------------- the twin
+@pytest.mark.parametrize("modes", ["perturbation", "exact"])
+def test_core_and_twin_agree(modes):
+    for case in CASES[:8]:
+        rs, rl = to_reference(case.system, case.load)
+        ec = estimate(case.system, case.load, modes=modes)
+        er = renv.envelope_estimate(rs, rl, modes=modes)
+        for a, b in zip(ec, er):
+            # the same poles (refined by Newton in the core, by the dense eigen-solution in the
+            # twin: both exact to ~1e-12) and the same maximum (sparse scan + Newton against a
+            # dense scan + golden section, both converged to ~1e-9)
+            assert a.estimate == pytest.approx(b.estimate, rel=1e-6), case.description
+            assert a.n_poles == b.n_poles
+            assert a.time == pytest.approx(b.time, rel=1e-5, abs=1e-9)
+            # the bound sums every pole: exact ones (both ~1e-12) and first-order ones (the same
+            # formulas in both, ~1e-15)
+            assert a.bound == pytest.approx(b.bound, rel=1e-8)
+
+
+# ---------------------------------------------------------------- errors and edge cases
+@pytest.mark.parametrize("kw, name", [
+    (dict(modes="foo"), "modes"),
+    (dict(tolerance=0.0), "tolerance"),
+    (dict(tolerance=1.0), "tolerance"),
+    (dict(t_end=-1.0), "t_end"),
+    (dict(tuning_threshold=0.0), "tuning_threshold"),
+])
+def test_bad_options_name_the_parameter(kw, name):
+    s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.01, 30.0)], 10)
+    with pytest.raises(ValueError, match=name):
+        estimate(s, PULSE, **kw)
+    rs, rl = to_reference(s, PULSE)
+    with pytest.raises(ValueError, match=name):
+        renv.envelope_estimate(rs, rl, **kw)
+
+
+def test_load_outside_the_beam():
+    s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.01, 30.0)], 10)
+    with pytest.raises(ValueError, match="x_p"):
+        estimate(s, be.ImpactLoad.rectangular(1.0, 0.05, 130.0))
+
+
+def test_zero_load_gives_zero_not_nan():
+    s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.01, 30.0)], 10)
+    e = estimate(s, be.ImpactLoad.rectangular(0.0, 0.05, 90.0))[0]
+    assert e.estimate == 0.0 and e.bound == 0.0
+
+
+def test_load_at_a_node_of_every_coupled_mode():
+    """Item and load at midspan: only odd modes respond; the even ones are skipped."""
+    s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.01, 60.0, 0.0, 0.01)], 10)
+    load = be.ImpactLoad.rectangular(1.0, 0.05, 60.0)
+    assert estimate(s, load)[0].estimate == pytest.approx(exact(s, load)[0], rel=ERR)
+
+
+def test_explicit_window():
+    s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.01, 30.0, 0.0, 0.001)], 20)
+    e = estimate(s, PULSE, t_end=0.1)[0]
+    assert e.t_end == 0.1 and e.time <= 0.1
+    assert e.estimate == pytest.approx(exact(s, PULSE, t_end=0.1)[0], rel=ERR)
