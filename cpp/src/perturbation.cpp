@@ -315,10 +315,12 @@ void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, do
     // eigen-solver's basis of an exactly degenerate pair may happen to diagonalize S,
     // S_ab = 0, and the pair must still get its second-order split: without this the
     // result depended on the order in which identical items were listed).
+    auto degenerate = [&](int a, int b) {
+        return std::abs(mu[a] - mu[b]) <= 1e-12 * std::max(std::abs(mu[a]), std::abs(mu[b]));
+    };
     auto joined = [&](int a, int b) {
         const double gap = std::abs(mu[a] - mu[b]);
-        const bool degenerate = gap <= 1e-12 * std::max(std::abs(mu[a]), std::abs(mu[b]));
-        return (S(a, b) != 0.0 && gap <= 2.0 * tau * std::abs(S(a, b))) || degenerate;
+        return (S(a, b) != 0.0 && gap <= 2.0 * tau * std::abs(S(a, b))) || degenerate(a, b);
     };
     if constexpr (K == 2) {
         if (joined(0, 1)) {  // the one group {0, 1}
@@ -334,11 +336,34 @@ void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, do
             mu = nu;
         }
     } else {
+        // Exactly degenerate eigenvalues first form classes (their eigen-solver basis is
+        // arbitrary, so nothing may depend on it); two classes join when their gap is within
+        // 2 tau times ||S_{G1,G2}||_F, which no rotation inside a class changes (for single
+        // states: |S_ab|, the rule of `joined`). Without the classes the grouping, and the
+        // frequencies, depended on the order in which identical items were listed.
         std::vector<int> parent(k);
         std::iota(parent.begin(), parent.end(), 0);
         for (int a = 0; a < k; ++a) {
             for (int b = a + 1; b < k; ++b) {
-                if (joined(a, b)) unite(parent, a, b);
+                if (degenerate(a, b)) unite(parent, a, b);
+            }
+        }
+        Groups classes;
+        groups_of(parent, classes);
+        for (int ci = 0; ci < classes.count(); ++ci) {
+            for (int cj = ci + 1; cj < classes.count(); ++cj) {
+                double gap = HUGE_VAL, ss = 0.0;
+                for (int x = 0; x < classes.size_of(ci); ++x) {
+                    for (int y = 0; y < classes.size_of(cj); ++y) {
+                        const int a = classes.of(ci)[x], b = classes.of(cj)[y];
+                        gap = std::min(gap, std::abs(mu[a] - mu[b]));
+                        ss += S(a, b) * S(a, b);
+                    }
+                }
+                const double coupling = std::sqrt(ss);
+                if (coupling != 0.0 && gap <= 2.0 * tau * coupling) {
+                    unite(parent, classes.of(ci)[0], classes.of(cj)[0]);
+                }
             }
         }
         Groups groups;

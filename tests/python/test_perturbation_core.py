@@ -336,3 +336,22 @@ def test_error_bad_method(core):
     with pytest.raises(ValueError) as c:
         cs.modes(method="foo")
     assert str(c.value) == str(r.value) == "method must be one of 'exact', 'perturbation', got 'foo'"
+
+
+@pytest.mark.parametrize("impl", ["core", "reference"])
+def test_degenerate_block_does_not_depend_on_the_item_order(impl):
+    """Three items tuned to mode 4, two of them identical: the first-order block has an exactly
+    degenerate pair whose eigen-solver basis depends on the item order. The second-order
+    grouping must not (it once did: 743.68 or 727.43 rad/s by the order, a 2 % difference)."""
+    import beamequip as be
+
+    mod = be if impl == "core" else ref
+    L, rhoA, w1 = 50.0, 1.0, 50.0
+    beam = mod.Beam((w1 * (L / math.pi) ** 2) ** 2 * rhoA, rhoA, L)
+    items = [mod.Equipment.tuned(beam, 4, 0.01, x, 0.0, 0.0) for x in (L / 8, 0.5625 * L, 0.5625 * L)]
+    freqs = [mod.System(beam, [items[i] for i in perm], 4).modes(method="perturbation").frequencies
+             for perm in ([0, 1, 2], [1, 0, 2], [2, 1, 0], [1, 2, 0])]
+    for f in freqs[1:]:
+        np.testing.assert_allclose(f, freqs[0], rtol=1e-12)
+    exact = mod.System(beam, items, 4).modes().frequencies
+    np.testing.assert_allclose(freqs[0], exact, rtol=0.02)  # first order at gamma = 0.01 x 3

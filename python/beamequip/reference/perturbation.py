@@ -392,16 +392,26 @@ def _solve_cluster(
             for qi in range(Q.size):
                 S[a, b] += _vv(WQ[qi, a], WQ[qi, b], mu[a] - lam0[Q[qi]], mu[b] - lam0[Q[qi]])
     S = 0.5 * (S + S.T)
+    # Exactly degenerate eigenvalues first form classes (their eigen-solver basis is
+    # arbitrary, so nothing may depend on it); two classes join when their gap is within
+    # 2 tau times the norm of S between them, ||S_{G1,G2}||_F, which no rotation inside a
+    # class changes (for single states: |S_ab|). Without the classes the grouping, and the
+    # frequencies, depended on the order in which identical items were listed.
     parent = list(range(k))
     for a in range(k):
         for b in range(a + 1, k):
-            # degenerate on the scale of the second-order coupling, or exactly degenerate (an
-            # eigenbasis of an exactly degenerate pair may diagonalize S, S_ab = 0: the pair
-            # still needs its second-order split, else the result depends on the item order)
-            gap = abs(mu[a] - mu[b])
-            degenerate = gap <= 1e-12 * max(abs(mu[a]), abs(mu[b]))
-            if (S[a, b] != 0.0 and gap <= 2.0 * tau * abs(S[a, b])) or degenerate:
+            if abs(mu[a] - mu[b]) <= 1e-12 * max(abs(mu[a]), abs(mu[b])):
                 _union(parent, a, b)
+    classes: dict[int, list[int]] = {}
+    for a in range(k):
+        classes.setdefault(_find(parent, a), []).append(a)
+    cls = list(classes.values())
+    for i in range(len(cls)):
+        for j in range(i + 1, len(cls)):
+            gap = min(abs(mu[a] - mu[b]) for a in cls[i] for b in cls[j])
+            coupling = math.sqrt(sum(S[a, b] ** 2 for a in cls[i] for b in cls[j]))
+            if coupling != 0.0 and gap <= 2.0 * tau * coupling:
+                _union(parent, cls[i][0], cls[j][0])
     groups: dict[int, list[int]] = {}
     for a in range(k):
         groups.setdefault(_find(parent, a), []).append(a)
