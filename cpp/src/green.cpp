@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "beamequip/poles.hpp"
 #include "beamequip/validate.hpp"
 
 namespace beamequip {
@@ -79,13 +80,26 @@ namespace {
 
 // green_model; with want_coefficients false the poles and coefficients are left empty (the
 // SRSS terms, pair_of_item and the tuned-pair models are the same, as are the checks).
+// The inputs both first-order models need: the load on the beam, every mode under-damped.
+void check_closed_form(const System& system, double x_p) {
+    require_in_beam("load.x", x_p, system.beam().L());
+    const double zb = system.beam_damping_ratio();
+    if (zb >= 1.0) fail("beam_damping_ratio", "< 1 for the closed form (under-damped)", zb);
+    for (int r = 0; r < system.n_equipment(); ++r) {
+        const double xi = system.equipment()[static_cast<std::size_t>(r)].damping_ratio();
+        if (xi >= 1.0) {
+            fail(idx("equipment", r) + ".damping_ratio", "< 1 for the closed form (under-damped)",
+                 xi);
+        }
+    }
+}
+
 GreenModel green_core(const System& system, double x_p, const std::vector<TunedPair>& pairs,
                       bool want_coefficients) {
     const Beam& beam = system.beam();
-    require_in_beam("load.x", x_p, beam.L());
+    check_closed_form(system, x_p);
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
     const double zb = system.beam_damping_ratio();
-    if (zb >= 1.0) fail("beam_damping_ratio", "< 1 for the closed form (under-damped)", zb);
     const double amp = std::sqrt(2.0 / (beam.rhoA() * beam.L()));
     const Eigen::VectorXd& Om = system.beam_frequencies();
     Eigen::VectorXd phi_p = beam.mode_shapes(n, x_p);
@@ -104,10 +118,6 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
         sq[r] = std::sqrt(e.mass());
         w[r] = e.frequency();
         xi[r] = e.damping_ratio();
-        if (xi[r] >= 1.0) {
-            fail(idx("equipment", r) + ".damping_ratio", "< 1 for the closed form (under-damped)",
-                 xi[r]);
-        }
     }
     // W_{r, m+i} = -omega_r^2 g_ri, g_ri = sqrt(m_r) phi_i(x_r) (Eq. 1.12)
     Eigen::MatrixXd Wrm(m, n);
@@ -123,10 +133,11 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
         const TunedPair& p = pairs[k];
         check_pair(p, k, m, n);
         if (out.pair_of_item[p.item] >= 0 || pair_of_mode[p.mode - 1] >= 0) {
-            throw NotImplementedError(
-                "closed form / peak estimate support disjoint tuned pairs only (item " +
-                std::to_string(p.item) + " / beam mode " + std::to_string(p.mode) +
-                " is in more than one pair)");
+            fail("pairs",
+                 "disjoint for the paper's model (one item per beam mode and one mode per item; "
+                 "closed_form_model covers every cluster)",
+                 "equipment[" + std::to_string(p.item) + "] / beam mode " +
+                     std::to_string(p.mode) + " in more than one pair");
         }
         out.pair_of_item[p.item] = k;
         pair_of_mode[p.mode - 1] = k;
@@ -292,14 +303,53 @@ std::vector<TunedPair> tuned_pairs(const System& system, double tuning_threshold
     return perturbation_tuned_pairs(system, tuning_threshold);
 }
 
+bool paper_model_applies(const std::vector<Cluster>& clusters) {
+    for (const Cluster& c : clusters) {
+        if (c.items.size() != 1 || c.modes.size() != 1) return false;
+    }
+    return true;
+}
+
+GreenModel closed_form_model(const System& system, double x_p, double tuning_threshold,
+                             bool want_coefficients) {
+    const ModalResult structure = perturbation_structure(system, tuning_threshold);
+    if (paper_model_applies(structure.clusters)) {
+        return green_core(system, x_p, structure.tuned_pairs, want_coefficients);
+    }
+    // The general first-order model: the perturbation modes of every cluster as damped
+    // Rayleigh-Ritz groups (poles.hpp), each pole a term of the modal sum and, for the
+    // estimate, an oscillator of the SRSS with the coefficient 2 omega_d |R_rj|.
+    check_closed_form(system, x_p);
+    const PoleModel pm = first_order_pole_model(system, x_p, tuning_threshold, want_coefficients);
+    const int m = system.n_equipment();
+    GreenModel out;
+    out.paper = false;
+    out.pair_of_item.assign(static_cast<std::size_t>(m), -1);
+    out.srss.resize(static_cast<std::size_t>(m));
+    for (Eigen::Index j = 0; j < pm.size(); ++j) {
+        const double wd = pm.poles[j].imag();
+        if (!(wd > 0.0)) continue;  // a real pole has no oscillator of the spectrum
+        for (int r = 0; r < m; ++r) {
+            out.srss[static_cast<std::size_t>(r)].push_back(
+                {2.0 * wd * std::abs(pm.residues(r, j)), pm.frequency(j), pm.damping_ratio(j)});
+        }
+    }
+    if (want_coefficients) {
+        // Y = sum_j w_j Re[R_j q_j] = sum_j 2 Re[(w_j / 2) R_j q_j]
+        out.poles = pm.poles;
+        out.coefficients = pm.all_residues * (0.5 * pm.weights).asDiagonal();
+    }
+    return out;
+}
+
 TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
-                                 const Eigen::VectorXd& t, const std::vector<TunedPair>& pairs) {
+                                 const Eigen::VectorXd& t, double tuning_threshold) {
     for (Eigen::Index k = 0; k < t.size(); ++k) {
         const std::string name = idx("t", static_cast<int>(k));
         require_finite(name, t[k]);
         if (t[k] < 0.0) fail(name, ">= 0", t[k]);
     }
-    const GreenModel g = green_model(system, load.x(), pairs);
+    const GreenModel g = closed_form_model(system, load.x(), tuning_threshold, true);
     const Eigen::Index nt = t.size(), nP = g.poles.size();
     TimeHistory h(system, nt, "closed_form");
     h.t = t;

@@ -72,12 +72,14 @@ double srss_of(const std::vector<SrssTerm>& terms, const PreparedLoad& load, Pea
 }
 
 // The estimates of every item into est (m); with details, the full PeakEstimate of each.
-void estimate_all(const System& system, const ImpactLoad& load,
-                  const std::vector<TunedPair>& pairs, const std::string& spectrum,
-                  std::vector<PeakEstimate>* details, double* est) {
+// Returns the model's `paper` flag (false: the general first-order model, "modal_srss").
+bool estimate_all(const System& system, const ImpactLoad& load, double tuning_threshold,
+                  const std::string& spectrum, std::vector<PeakEstimate>* details, double* est,
+                  std::vector<int>* pair_of_item = nullptr) {
     bool residual = false, pseudo = false;
     parse_spectrum(spectrum, residual, pseudo);
-    const GreenModel g = green_model_terms(system, load.x(), pairs);
+    const GreenModel g = closed_form_model(system, load.x(), tuning_threshold, false);
+    if (pair_of_item) *pair_of_item = g.pair_of_item;
     const PreparedLoad prepared(load);
     const int m = system.n_equipment();
     if (details) details->reserve(static_cast<std::size_t>(m));
@@ -93,7 +95,7 @@ void estimate_all(const System& system, const ImpactLoad& load,
         double estimate = 0.0;
         if (k < 0) {
             estimate = srss;
-            if (e) e->formula = "srss";
+            if (e) e->formula = g.paper ? "srss" : "modal_srss";
         } else {
             const TunedPairModel& t = g.tuned[k];
             const double th = t.theta, xm = t.xi, Om = t.pair.Omega;
@@ -124,23 +126,23 @@ void estimate_all(const System& system, const ImpactLoad& load,
         if (e) e->estimate = estimate;
         est[r] = estimate;
     }
+    return g.paper;
 }
 
 }  // namespace
 
 std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& load,
-                                        const std::vector<TunedPair>& pairs,
-                                        const std::string& spectrum) {
+                                        double tuning_threshold, const std::string& spectrum) {
     std::vector<PeakEstimate> out;
     Eigen::VectorXd est(system.n_equipment());
-    estimate_all(system, load, pairs, spectrum, &out, est.data());
+    estimate_all(system, load, tuning_threshold, spectrum, &out, est.data());
     return out;
 }
 
 Eigen::VectorXd spectrum_peak(const System& system, const ImpactLoad& load,
-                              const std::vector<TunedPair>& pairs, const std::string& spectrum) {
+                              double tuning_threshold, const std::string& spectrum) {
     Eigen::VectorXd out(system.n_equipment());
-    estimate_all(system, load, pairs, spectrum, nullptr, out.data());
+    estimate_all(system, load, tuning_threshold, spectrum, nullptr, out.data());
     return out;
 }
 
@@ -151,13 +153,12 @@ double spectrum_peak_of_item(const System& system, const ImpactLoad& load, int i
         fail("item", "in [0, " + std::to_string(system.n_equipment()) + ")",
              static_cast<double>(item));
     }
-    const std::vector<TunedPair> pairs = tuned_pairs(system, tuning_threshold);
     Eigen::VectorXd est(system.n_equipment());
-    estimate_all(system, load, pairs, spectrum, nullptr, est.data());
-    // the formula of peak_estimate: "tuned" for an item of a pair
-    bool tuned = false;
-    for (const TunedPair& p : pairs) tuned = tuned || p.item == item;
-    formula = tuned ? "tuned" : "srss";
+    std::vector<int> pair_of_item;
+    const bool paper =
+        estimate_all(system, load, tuning_threshold, spectrum, nullptr, est.data(), &pair_of_item);
+    // the formula of peak_estimate
+    formula = pair_of_item[static_cast<std::size_t>(item)] >= 0 ? "tuned" : paper ? "srss" : "modal_srss";
     return est[item];
 }
 

@@ -591,6 +591,19 @@ ModalResult perturbation_core(const System& system, double tuning_threshold, boo
         return a.item != b.item ? a.item < b.item : a.mode < b.mode;
     });
     out.tuned_pairs = std::move(pairs);
+    for (int c = 0; c < clusters.count(); ++c) {
+        if (clusters.size_of(c) < 2) continue;
+        const int* P = clusters.of(c);
+        Cluster cl;
+        for (int a = 0; a < clusters.size_of(c); ++a) {
+            if (P[a] < m) {
+                cl.items.push_back(P[a]);
+            } else {
+                cl.modes.push_back(P[a] - m + 1);
+            }
+        }
+        out.clusters.push_back(std::move(cl));
+    }
     if (!want_shapes) return out;
 
     // ascending eigenvalues; ties keep the column order (a stable sort)
@@ -610,19 +623,6 @@ ModalResult perturbation_core(const System& system, double tuning_threshold, boo
     }
     normalize_signs(system.mass_diagonal(), out.shapes);  // the sign convention of ModalResult
 
-    for (int c = 0; c < clusters.count(); ++c) {
-        if (clusters.size_of(c) < 2) continue;
-        const int* P = clusters.of(c);
-        Cluster cl;
-        for (int a = 0; a < clusters.size_of(c); ++a) {
-            if (P[a] < m) {
-                cl.items.push_back(P[a]);
-            } else {
-                cl.modes.push_back(P[a] - m + 1);
-            }
-        }
-        out.clusters.push_back(std::move(cl));
-    }
     return out;
 }
 
@@ -655,6 +655,10 @@ ModalResult perturbation_modes(const System& system, double tuning_threshold) {
 
 std::vector<TunedPair> perturbation_tuned_pairs(const System& system, double tuning_threshold) {
     return perturbation_core(system, tuning_threshold, false).tuned_pairs;
+}
+
+ModalResult perturbation_structure(const System& system, double tuning_threshold) {
+    return perturbation_core(system, tuning_threshold, false);
 }
 
 }  // namespace beamequip

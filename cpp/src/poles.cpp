@@ -59,6 +59,7 @@ void sort_model(PoleModel& pm) {
     out.poles.resize(nP);
     out.weights.resize(nP);
     out.residues.resize(pm.residues.rows(), nP);
+    out.all_residues.resize(pm.all_residues.rows(), pm.all_residues.size() ? nP : 0);
     out.first_order_error.resize(nP);
     out.states.resize(static_cast<std::size_t>(nP));
     out.exact.resize(static_cast<std::size_t>(nP));
@@ -67,6 +68,7 @@ void sort_model(PoleModel& pm) {
         out.poles[j] = pm.poles[o];
         out.weights[j] = pm.weights[o];
         out.residues.col(j) = pm.residues.col(o);
+        if (pm.all_residues.size()) out.all_residues.col(j) = pm.all_residues.col(o);
         out.first_order_error[j] = pm.first_order_error[o];
         out.states[static_cast<std::size_t>(j)] = pm.states[static_cast<std::size_t>(o)];
         out.exact[static_cast<std::size_t>(j)] = pm.exact[static_cast<std::size_t>(o)];
@@ -110,10 +112,13 @@ void block_poles(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const Eigen
         }
         return;
     }
+    // the state (w̄ y, ẏ), w̄² the mean of the block's eigenvalues: both halves of the state
+    // matrix of one size, so that the eigen-solver keeps its digits at high frequencies
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * k, 2 * k);
     const Eigen::LLT<Eigen::MatrixXd> Ml(M);
-    A.topRightCorner(k, k).setIdentity();
-    A.bottomLeftCorner(k, k) = -Ml.solve(K);
+    const double wbar = std::sqrt(std::max((K.diagonal().array() / M.diagonal().array()).mean(), 1e-300));
+    A.topRightCorner(k, k) = wbar * Eigen::MatrixXd::Identity(k, k);
+    A.bottomLeftCorner(k, k) = -Ml.solve(K) / wbar;
     A.bottomRightCorner(k, k) = -Ml.solve(C);
     Eigen::VectorXd B = Eigen::VectorXd::Zero(2 * k);
     B.tail(k) = Ml.solve(b);
@@ -129,7 +134,7 @@ void block_poles(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const Eigen
         if (!(lam[j].imag() > 0.0) && !real) continue;
         out.poles.push_back(real ? cd(lam[j].real(), 0.0) : lam[j]);
         out.weights.push_back(real ? 1.0 : 2.0);
-        out.shapes.push_back(F.cast<cd>() * V.col(j).head(k));
+        out.shapes.push_back(F.cast<cd>() * (V.col(j).head(k) / wbar));
         out.betas.push_back(beta[j]);
     }
 }
@@ -207,7 +212,8 @@ PoleModel exact_pole_model(const System& system, double x_p) {
     return pm;
 }
 
-PoleModel first_order_pole_model(const System& system, double x_p, double tuning_threshold) {
+PoleModel first_order_pole_model(const System& system, double x_p, double tuning_threshold,
+                                 bool all_rows) {
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
     const Eigen::VectorXd phip = system.load_vector(x_p).tail(n);
     const ModalResult pm = perturbation_modes(system, tuning_threshold);
@@ -288,7 +294,7 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
     std::vector<int> states;
     std::vector<Eigen::Index> cols;  // residue columns, filled below
     poles.reserve(static_cast<std::size_t>(N));
-    Eigen::MatrixXcd R(m, N);
+    Eigen::MatrixXcd R(all_rows ? N : m, N);  // residues (item rows, and beam rows if asked)
     auto push = [&](cd s, double w, int state) {
         const Eigen::Index j = static_cast<Eigen::Index>(poles.size());
         if (j >= R.cols()) R.conservativeResize(Eigen::NoChange, 2 * R.cols());
@@ -317,6 +323,7 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
             const int state = dominant_state(sqrt_mass, F.col(j));
             auto fill = [&](Eigen::Index col, cd s, cd beta) {
                 for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, Fi(r, j), Y(r, j)) * beta;
+                if (all_rows) R.col(col).tail(n) = Fb.col(j).cast<cd>() * beta;
             };
             if (disc < 0.0) {
                 const cd s(-Cd[j] / (2.0 * Md[j]), std::sqrt(-disc) / (2.0 * Md[j]));
@@ -351,12 +358,14 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
             const Eigen::Index col = push(s, list.weights[q], dominant_state(sqrt_mass, psi));
             const Eigen::VectorXcd y = phi.cast<cd>() * psi.tail(n);
             for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, psi[r], y[r]) * list.betas[q];
+            if (all_rows) R.col(col).tail(n) = psi.tail(n) * list.betas[q];
         }
     }
     const Eigen::Index nP = static_cast<Eigen::Index>(poles.size());
     out.poles = Eigen::Map<const Eigen::VectorXcd>(poles.data(), nP);
     out.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), nP);
-    out.residues = R.leftCols(nP);
+    out.residues = R.topLeftCorner(m, nP);
+    if (all_rows) out.all_residues = R.leftCols(nP);
     out.states = states;
     out.first_order_error = Eigen::VectorXd::Constant(nP, -1.0);
     out.exact.assign(static_cast<std::size_t>(nP), false);

@@ -187,8 +187,7 @@ TimeHistory
                         return r;
                     }
                     if (method == "spectrum") {
-                        auto r = beamequip::spectrum_peak(
-                            s, load, beamequip::tuned_pairs(s, tuning_threshold));
+                        auto r = beamequip::spectrum_peak(s, load, tuning_threshold);
                         advice = beamequip::perturbation_advice(s, tuning_threshold);
                         append(advice, beamequip::truncation_advice(s, load));
                         return r;
@@ -225,8 +224,7 @@ ndarray (m,)
             [](const System& s, const ImpactLoad& load, double tuning_threshold,
                const std::string& spectrum) {
                 return run_and_advise([&](std::vector<std::string>& advice) {
-                    auto r = beamequip::peak_estimate(
-                        s, load, beamequip::tuned_pairs(s, tuning_threshold), spectrum);
+                    auto r = beamequip::peak_estimate(s, load, tuning_threshold, spectrum);
                     advice = beamequip::perturbation_advice(s, tuning_threshold);
                     append(advice, beamequip::truncation_advice(s, load));
                     return r;
@@ -255,12 +253,9 @@ spectrum : {'residual_psv', 'residual_sv', 'psv', 'sv'}
 Returns
 -------
 list of PeakEstimate
-    One per item, in item order.
-
-Raises
-------
-NotImplementedError
-    An item or a beam mode in more than one tuned pair.
+    One per item, in item order. Systems with a cluster beyond one item tuned to one beam
+    mode (two items on one mode, items tuned to each other), for which the paper gives no
+    formula, get 'modal_srss': the SRSS over the poles of the general first-order model.
 )doc")
         .def(
             "response",
@@ -272,8 +267,7 @@ NotImplementedError
                     if (method == "exact") return beamequip::exact_response_at(s, load, t);
                     if (method == "closed_form") {
                         append(advice, beamequip::perturbation_advice(s, tuning_threshold));
-                        return beamequip::closed_form_response(
-                            s, load, t, beamequip::tuned_pairs(s, tuning_threshold));
+                        return beamequip::closed_form_response(s, load, t, tuning_threshold);
                     }
                     bad_method(method, {"exact", "closed_form"});
                 });
@@ -300,11 +294,9 @@ tuning_threshold : float, default 3
 Returns
 -------
 TimeHistory
-
-Raises
-------
-NotImplementedError
-    'closed_form' with an item or a beam mode in more than one tuned pair.
+    For 'closed_form': the paper's Green's functions where every cluster of the perturbation
+    analysis is one item tuned to one beam mode, else the general first-order model (every
+    perturbation mode, clusters as damped Rayleigh–Ritz groups).
 )doc")
         .def("__repr__", [](const System& s) {
             return "System(beam=" + py::repr(py::cast(s.beam())).cast<std::string>() +

@@ -52,7 +52,7 @@ TEST(ClosedForm, DetunedItemConvergesToExactAtOrderGamma) {
         const std::vector<TunedPair> pairs = tuned_pairs(s);
         EXPECT_TRUE(pairs.empty());
         const TimeHistory ex = exact_response_at(s, load, t);
-        const TimeHistory cf = closed_form_response(s, load, t, pairs);
+        const TimeHistory cf = closed_form_response(s, load, t);
         EXPECT_EQ(cf.method, "closed_form");
         ASSERT_EQ(cf.displacement.cols(), s.n_dof());
         for (int row = 0; row < 3; ++row) {
@@ -81,7 +81,7 @@ TEST(ClosedForm, BareBeamIsExact) {
                                                 50.0);
     const Eigen::VectorXd t = offset_grid(1e-4, 3000);
     const TimeHistory ex = exact_response_at(s, load, t);
-    const TimeHistory cf = closed_form_response(s, load, t, {});
+    const TimeHistory cf = closed_form_response(s, load, t);
     for (int j = 0; j < s.n_dof(); ++j) {
         EXPECT_LT(col_error(cf.displacement, ex.displacement, j), 1e-9) << j;
         EXPECT_LT(col_error(cf.velocity, ex.velocity, j), 1e-9) << j;
@@ -102,7 +102,7 @@ TEST(ClosedForm, TunedPairWithinOrderSqrtGamma) {
     const int n = 12000;
     const Eigen::VectorXd t = offset_grid(kPi / lambda / n, n);
     const TimeHistory ex = exact_response_at(s, paper_pulse(), t);
-    const TimeHistory cf = closed_form_response(s, paper_pulse(), t, pairs);
+    const TimeHistory cf = closed_form_response(s, paper_pulse(), t);
     EXPECT_LT(col_error(cf.displacement, ex.displacement, 0), 0.02);
     EXPECT_LT(col_error(cf.displacement, ex.displacement, 1), 0.02);  // the tuned beam mode
 }
@@ -113,14 +113,14 @@ TEST(PeakEstimate, TunedEstimateWithin5PercentOfExactPeak) {
     const ImpactLoad load = paper_pulse();
     for (double alpha : {-0.02, 0.0, 0.02}) {
         const System s = paper_system(1e-3, alpha, 0.001);
-        const std::vector<PeakEstimate> est = peak_estimate(s, load, tuned_pairs(s));
+        const std::vector<PeakEstimate> est = peak_estimate(s, load);
         ASSERT_EQ(est.size(), 1u);
         EXPECT_EQ(est[0].formula, "tuned");
         EXPECT_EQ(est[0].mode, 1);
         EXPECT_GT(est[0].dominant, 10.0 * est[0].non_dominant);
         const double exact = exact_peak(s, load, 1e-4, default_t_end(s, load))[0];
         EXPECT_NEAR(est[0].estimate / exact, 1.0, 0.05) << "alpha " << alpha;
-        EXPECT_DOUBLE_EQ(spectrum_peak(s, load, tuned_pairs(s))[0], est[0].estimate);
+        EXPECT_DOUBLE_EQ(spectrum_peak(s, load)[0], est[0].estimate);
     }
 }
 
@@ -131,7 +131,7 @@ TEST(PeakEstimate, SrssAddsBeamContributionsBeforeSquaring) {
     const double wr = 0.1 * kBeam.frequency(1), m = 1e-3 * 0.3729 * 120.0 / 2.0;
     const System s(kBeam, {Equipment(m, m * wr * wr, 2.0 * 0.001 * m * wr, kXe)}, 10);
     const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.6, kXp);
-    const std::vector<PeakEstimate> est = peak_estimate(s, load, tuned_pairs(s));
+    const std::vector<PeakEstimate> est = peak_estimate(s, load);
     EXPECT_EQ(est[0].formula, "srss");
     const double exact = exact_peak(s, load, 2e-4, 6.0)[0];
     EXPECT_NEAR(est[0].estimate / exact, 1.0, 0.02);
@@ -147,7 +147,7 @@ TEST(PeakEstimate, SrssAddsBeamContributionsBeforeSquaring) {
 TEST(PeakEstimate, ThetaZeroGivesFiniteEstimate) {
     // alpha = 0, xi^2 > gamma: theta = 0 and Gamma -> 1 (arctan(x)/x at x = 0), not 0/0.
     const System s = paper_system(1e-4, 0.0, 0.05);
-    const std::vector<PeakEstimate> est = peak_estimate(s, paper_pulse(), tuned_pairs(s));
+    const std::vector<PeakEstimate> est = peak_estimate(s, paper_pulse());
     EXPECT_EQ(est[0].formula, "tuned");
     EXPECT_LT(est[0].theta, 1e-6);
     EXPECT_NEAR(est[0].Gamma, 1.0, 1e-9);
@@ -162,23 +162,24 @@ TEST(ClosedForm, BadInputThrows) {
     const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(5, 0.0, 0.1);
     Eigen::VectorXd bad_t = t;
     bad_t[2] = -0.5;
-    EXPECT_THROW(closed_form_response(s, load, bad_t, pairs), std::invalid_argument);
+    EXPECT_THROW(closed_form_response(s, load, bad_t), std::invalid_argument);
     bad_t[2] = std::nan("");
-    EXPECT_THROW(closed_form_response(s, load, bad_t, pairs), std::invalid_argument);
-    EXPECT_THROW(closed_form_response(s, ImpactLoad::rectangular(1.0, 0.05, 130.0), t, pairs),
+    EXPECT_THROW(closed_form_response(s, load, bad_t), std::invalid_argument);
+    EXPECT_THROW(closed_form_response(s, ImpactLoad::rectangular(1.0, 0.05, 130.0), t),
                  std::invalid_argument);
+    // the paper's model checks the pairs it is given
     TunedPair p = pairs[0];
     p.item = 1;  // only one item
-    EXPECT_THROW(closed_form_response(s, load, t, {p}), std::invalid_argument);
+    EXPECT_THROW(green_model(s, kXp, {p}), std::invalid_argument);
     p = pairs[0];
     p.mode = 11;  // 10 modes
-    EXPECT_THROW(peak_estimate(s, load, {p}), std::invalid_argument);
+    EXPECT_THROW(green_model(s, kXp, {p}), std::invalid_argument);
     p = pairs[0];
     p.gamma = 0.0;
-    EXPECT_THROW(peak_estimate(s, load, {p}), std::invalid_argument);
-    EXPECT_THROW(peak_estimate(s, load, {pairs[0], pairs[0]}), NotImplementedError);
+    EXPECT_THROW(green_model(s, kXp, {p}), std::invalid_argument);
+    EXPECT_THROW(green_model(s, kXp, {pairs[0], pairs[0]}), std::invalid_argument);  // not disjoint
     try {
-        peak_estimate(s, load, pairs, "foo");
+        peak_estimate(s, load, 3.0, "foo");
         FAIL() << "no throw";
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("spectrum must be one of"), std::string::npos);
@@ -191,5 +192,5 @@ TEST(ClosedForm, BadInputThrows) {
     // over-damped item: no under-damped closed form
     const double m = 0.01, k = m * 150.0 * 150.0;
     const System od(kBeam, {Equipment(m, k, 2.5 * std::sqrt(k * m), kXe)}, 4);
-    EXPECT_THROW(closed_form_response(od, load, t, tuned_pairs(od)), std::invalid_argument);
+    EXPECT_THROW(closed_form_response(od, load, t), std::invalid_argument);
 }

@@ -402,9 +402,10 @@ def test_plot_without_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None:
         plot.pyplot()
 
 
-def test_peak_without_an_estimate_still_prints_the_exact_peaks(
+def test_peak_of_a_cluster_prints_the_modal_srss_estimate(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    # two items tuned to mode 1: one cluster, which the estimate of §4 does not cover
+    # two items tuned to mode 1: one cluster, for which the paper has no formula (§4): the
+    # SRSS over the general first-order model's poles, beside the exact peaks
     text = _paper_text().replace("[load]", "[[equipment]]\nmode = 1\nmass_ratio = 0.01\n"
                                            "x = 90.0\ndetuning = 0.01\n\n[load]")
     path = tmp_path / "cluster.toml"
@@ -414,10 +415,10 @@ def test_peak_without_an_estimate_still_prints_the_exact_peaks(
     s, load, _ = io.load_system(path)
     for v in s.peak_response(load, method="exact"):
         assert f"{v:.5e}" in out
-    assert "no estimate:" in out
+    assert "modal_srss" in out
     rc, out, err = main(capsys, "sweep", str(path), "--item", "2", "--detuning", "0,0.05",
                         "--no-progress")
-    assert rc == 2 and "--methods exact" in err
+    assert rc == 0, err
 
 
 def test_accuracy_warnings_are_one_line_each(tmp_path: Path,

@@ -572,9 +572,6 @@ def test_extreme_but_valid_inputs_never_give_nan(impl, case):
                 out = call(s, p)
             except ValueError:
                 continue  # a clear refusal (n_modes too small, gamma too large, over-damped ...)
-            except NotImplementedError as exc:  # documented: non-disjoint tuned pairs
-                assert "disjoint" in str(exc)
-                continue
         for a in out if isinstance(out, tuple) else (out,):
             assert np.all(np.isfinite(np.asarray(a, dtype=float))), f"{name}: {a}"
 

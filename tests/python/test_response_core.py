@@ -164,8 +164,8 @@ def test_closed_form_core_vs_reference(case):
 
 def test_closed_form_core_vs_reference_random_systems():
     """Random small-gamma systems (gamma <= 0.01, so that tau gamma^1/2 < ALPHA_MAX): several
-    items, beam damping, sampled loads. Cases the closed form does not cover (an item or a mode
-    in two pairs) must fail the same way in both."""
+    items, beam damping, sampled loads; clusters beyond one pair take the general model.
+    Refusals (a ValueError) must be the same in both."""
     rng = np.random.default_rng(11)
     checked = 0
     for _ in range(12):
@@ -193,7 +193,7 @@ def test_closed_form_core_vs_reference_random_systems():
         t = np.linspace(0.0, 0.3, 301)
         try:
             hr = sr.response(lr, t, method="closed_form")
-        except (NotImplementedError, ValueError) as exc:
+        except ValueError as exc:
             with pytest.raises(type(exc)):
                 sc.response(lc, t, method="closed_form")
             continue
@@ -224,17 +224,37 @@ def test_closed_form_validation_parity():
         od = mod.System(beam, [mod.Equipment(0.01, 225.0, 3.75, X_E)], 4)  # xi = c/(2 sqrt(k m)) = 1.25
         with pytest.raises(ValueError, match=r"equipment\[0\]\.damping_ratio.*1\.25"):
             od.response(load, np.array([0.0, 0.1]), method="closed_form")
-        # an item (or a mode) in two tuned pairs: two items tuned to mode 1
+
+
+
+def test_closed_form_covers_every_cluster():
+    """Two items tuned to mode 1 (a mode in two tuned pairs): the general first-order model,
+    no NotImplementedError. First order in gamma = 2e-3 (two items of 1e-3): its poles are off
+    by O(gamma) and its residues by O(gamma^{1/2}) = 4.5 %; over 0.3 s (13 periods, a quarter
+    of the beat) the history stays within 5 % of the exact one (measured 1.2 %). The core and
+    the twin build the same model (1e-10)."""
+    t = np.linspace(0.0, 0.3, 601)
+    out = {}
+    for mod in (core, ref):
         beam = mod.Beam(EI, RHOA, LEN)
         two = mod.System(
             beam,
-            [mod.Equipment.tuned(beam, 1, 1e-3, X_E), mod.Equipment.tuned(beam, 1, 1e-3, 40.0, 0.01)],
+            [mod.Equipment.tuned(beam, 1, 1e-3, X_E, 0.0, 0.002),
+             mod.Equipment.tuned(beam, 1, 1e-3, 40.0, 0.01, 0.002)],
             6,
         )
-        with pytest.raises(NotImplementedError, match="disjoint"):
-            two.response(load, np.array([0.0, 0.1]), method="closed_form")
-        with pytest.raises(NotImplementedError, match="disjoint"):
-            two.peak_estimate(load)
+        load = pulse(mod)
+        cf = two.response(load, t, method="closed_form")
+        ex = two.response(load, t, method="exact")
+        for r in range(2):
+            err = np.max(np.abs(cf.equipment_displacement[:, r] - ex.equipment_displacement[:, r]))
+            assert err <= 0.05 * np.max(np.abs(ex.equipment_displacement[:, r]))
+        est = two.peak_estimate(load)
+        assert [e.formula for e in est] == ["modal_srss", "modal_srss"]
+        assert all(np.isfinite(e.estimate) and e.estimate > 0.0 for e in est)
+        out[mod] = (cf.displacement, [e.estimate for e in est])
+    col_close(out[core][0], out[ref][0], 1e-10)
+    np.testing.assert_allclose(out[core][1], out[ref][1], rtol=1e-10)
 
 
 # ============================================================== peak estimates

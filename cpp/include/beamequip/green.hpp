@@ -34,13 +34,6 @@
 
 namespace beamequip {
 
-/// Thrown for inputs the closed form does not cover (an item or a beam mode in more than one
-/// tuned pair); the Python binding maps it to NotImplementedError.
-class NotImplementedError : public std::logic_error {
-public:
-    using std::logic_error::logic_error;
-};
-
 /// One single-degree-of-freedom contribution coefficient * (h_{omega, xi} * p)(t) to an item's
 /// displacement: a term of the SRSS estimate (Eq. 4.1.1 as re-derived from Eq. 2.2.4).
 struct SrssTerm {
@@ -67,6 +60,9 @@ struct GreenModel {
     std::vector<std::vector<SrssTerm>> srss;  ///< per item: its SRSS terms (Eq. 4.1.1); for a
                                               ///< tuned item the non-dominant terms (§5.2a)
     std::vector<TunedPairModel> tuned;        ///< per pair, in the order of `pairs`
+    /// true: the paper's model (every cluster one item tuned to one beam mode); false: the
+    /// general first-order model of closed_form_model (no pairs, one SRSS term per pole).
+    bool paper = true;
 };
 
 /// Build the first-order model (Eqs. 2.1.3–2.1.5, 3.2.3–3.2.9) for a load at x_p.
@@ -77,8 +73,8 @@ struct GreenModel {
 /// \throws std::invalid_argument  x_p outside [0, L]; a pair with item outside [0, m), mode
 ///         outside [1, n], non-finite or non-positive Omega/gamma, non-finite alpha/zeta; an
 ///         over-damped item or beam (damping ratio >= 1); an item resonant with a beam mode
-///         (omega_r = Omega_i, coupled) that is not in `pairs`
-/// \throws NotImplementedError    an item or a mode in more than one pair
+///         (omega_r = Omega_i, coupled) that is not in `pairs`; an item or a mode in more
+///         than one pair (closed_form_model covers that)
 GreenModel green_model(const System& system, double x_p, const std::vector<TunedPair>& pairs);
 
 /// green_model() without the closed-form poles and coefficients (`poles` and `coefficients`
@@ -95,15 +91,31 @@ GreenModel green_model_terms(const System& system, double x_p,
 std::vector<TunedPair> tuned_pairs(const System& system,
                                    double tuning_threshold = kDefaultTuningThreshold);
 
+/// true if every cluster is one item tuned to one beam mode: the paper's model applies.
+bool paper_model_applies(const std::vector<Cluster>& clusters);
+
+/// The first-order model of the closed form and of the §4 estimate, for any system: the
+/// paper's (green_model with the tuned pairs of the perturbation analysis) where every
+/// cluster of the perturbation analysis is one item tuned to one beam mode; otherwise the
+/// general first-order model: every pole of first_order_pole_model (the perturbation modes,
+/// any cluster, as damped Rayleigh–Ritz groups), `paper` false, no pairs, and per item one
+/// SRSS term per pole with the coefficient 2 omega_d |R_rj| (docs/derivation.md (Part IV) §6).
+/// \throws std::invalid_argument  as perturbation_modes and green_model
+GreenModel closed_form_model(const System& system, double x_p,
+                             double tuning_threshold = kDefaultTuningThreshold,
+                             bool want_coefficients = true);
+
 /// Closed-form history of all N unknowns at the times t (any order, each finite and >= 0):
 /// displacement Y = sum_j 2 Re[c_j q_j], velocity Y' = sum_j 2 Re[c_j s_j q_j] (every Green's
 /// function starts at 0), acceleration Y'' = sum_j 2 Re[c_j s_j^2 q_j] + p(t+) sum_j 2 Re[c_j s_j]
 /// (from q' = s q + p, with the right limit p(t+), 0 at and after the last knot, as the exact
-/// history of docs/api.md). Detuned items: Eq. 2.2.4; a tuned pair: Eqs. 3.2.9/3.2.13–3.2.14.
-/// method = "closed_form".
-/// \throws std::invalid_argument  a bad t or a bad input of green_model
+/// history of docs/api.md), from closed_form_model(system, load.x(), tuning_threshold).
+/// Detuned items: Eq. 2.2.4; a tuned pair: Eqs. 3.2.9/3.2.13–3.2.14; other clusters: the
+/// general first-order model. method = "closed_form".
+/// \throws std::invalid_argument  a bad t or a bad input of closed_form_model
 TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
-                                 const Eigen::VectorXd& t, const std::vector<TunedPair>& pairs);
+                                 const Eigen::VectorXd& t,
+                                 double tuning_threshold = kDefaultTuningThreshold);
 
 /// phi_1(z) = (e^z - 1)/z and phi_2(z) = (e^z - 1 - z)/z^2 (Taylor series for |z| < 1).
 void phi12(std::complex<double> z, std::complex<double>& p1, std::complex<double>& p2);

@@ -30,7 +30,10 @@ namespace beamequip {
 struct PeakEstimate {
     int item = 0;               ///< equipment index r (0-based)
     double estimate = 0.0;      ///< estimated max_t |u_r(t)| [length]
-    std::string formula;        ///< "srss" (Eq. 4.1.1) or "tuned" (Eqs. 4.1.5/4.1.7)
+    /// "srss" (Eq. 4.1.1), "tuned" (Eqs. 4.1.5/4.1.7), or "modal_srss": the SRSS over the poles
+    /// of the general first-order model, for systems with a cluster beyond one item tuned to one
+    /// mode, where the paper gives no formula (docs/derivation.md (Part IV) §6)
+    std::string formula;
     // --- the tuned formula (all 0 / "" for "srss")
     int mode = 0;               ///< tuned beam mode l (1-based), 0 if none
     double Omega = 0.0;         ///< the pair's mean frequency [rad/s]
@@ -57,25 +60,24 @@ inline const std::vector<std::string>& peak_spectra() {
     return names;
 }
 
-/// Peak estimate of every item (§4), in item order.
-/// \param pairs     the tuned pairs (see tuned_pairs() in green.hpp); disjoint pairs only
+/// Peak estimate of every item (§4), in item order, on closed_form_model(system, x_p, tau).
+/// \param tuning_threshold  tau of the perturbation analysis
 /// \param spectrum  S of the tuned estimate: "residual_psv" (default: Omega S_D of the free
 ///                  vibration after the load, which the derivation gives), "residual_sv"
 ///                  (its relative velocity), "psv", "sv" (whole-history values)
-/// \throws std::invalid_argument  a bad spectrum name, or a bad input of green_model
-/// \throws NotImplementedError    non-disjoint pairs
+/// \throws std::invalid_argument  a bad spectrum name, or a bad input of closed_form_model
 std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& load,
-                                        const std::vector<TunedPair>& pairs,
+                                        double tuning_threshold = kDefaultTuningThreshold,
                                         const std::string& spectrum = "residual_psv");
 
 /// The estimates of peak_estimate() as a vector (m,) [length]: the form of
 /// System.peak_response(load, method="spectrum").
 Eigen::VectorXd spectrum_peak(const System& system, const ImpactLoad& load,
-                              const std::vector<TunedPair>& pairs,
+                              double tuning_threshold = kDefaultTuningThreshold,
                               const std::string& spectrum = "residual_psv");
 
-/// The estimate of one item with the project's tuned pairs (tuned_pairs(system, tau)); the
-/// formula used ("srss"/"tuned") is returned through `formula`. Used by sweep().
+/// The estimate of one item; the formula used ("srss", "tuned", "modal_srss") is returned
+/// through `formula`. Used by sweep().
 /// \throws std::invalid_argument  item outside [0, m), and as peak_estimate()
 double spectrum_peak_of_item(const System& system, const ImpactLoad& load, int item,
                              double tuning_threshold, const std::string& spectrum,

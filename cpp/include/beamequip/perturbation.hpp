@@ -78,4 +78,9 @@ ModalResult perturbation_modes(const System& system,
 std::vector<TunedPair> perturbation_tuned_pairs(const System& system,
                                                 double tuning_threshold = kDefaultTuningThreshold);
 
+/// perturbation_modes(system, tuning_threshold) without the modes (frequencies and shapes
+/// empty): its tuned_pairs and clusters, with the same checks and errors.
+ModalResult perturbation_structure(const System& system,
+                                   double tuning_threshold = kDefaultTuningThreshold);
+
 }  // namespace beamequip

@@ -48,6 +48,9 @@ struct PoleModel {
     std::vector<bool> exact;
     std::string method;          ///< "exact" or "perturbation"
     double x_p = 0.0;            ///< the load position the residues are for [length]
+    /// (N, nP) residues of all N unknowns Y = (u, U), items first (rows 0..m-1 equal
+    /// `residues`); filled only where asked for (first_order_pole_model with all_rows).
+    Eigen::MatrixXcd all_residues;
 
     Eigen::Index size() const { return poles.size(); }
     /// Undamped-equivalent natural frequency |s_j| [rad/s].
@@ -68,7 +71,10 @@ PoleModel exact_pole_model(const System& system, double x_p);
 /// frequency gap, each group solved as a damped Rayleigh–Ritz block (Φ_gᵀ M̄ Φ_g, Φ_gᵀ C̄ Φ_g,
 /// Φ_gᵀ K̄ Φ_g), the products formed with the structure of Eq. 1.6 (diagonal + rank m).
 /// \throws std::invalid_argument  as perturbation_modes; x_p outside the beam
-PoleModel first_order_pole_model(const System& system, double x_p, double tuning_threshold);
+/// With `all_rows` also the residues of the beam-modal unknowns (all_residues): the first-order
+/// closed form of every unknown.
+PoleModel first_order_pole_model(const System& system, double x_p, double tuning_threshold,
+                                 bool all_rows = false);
 
 /// Refine the poles `which` of a first-order model to the exact roots of the characteristic
 /// equation, with exact residues (first_order_error and exact updated). A pole whose Newton

@@ -49,7 +49,7 @@ class PoleModel:
     """
 
     def __init__(self, poles: Any, weights: Any, residues: Any, states: Sequence[int],
-                 method: str, x_p: float, shapes: Any = None) -> None:
+                 method: str, x_p: float, shapes: Any = None, all_residues: Any = None) -> None:
         order = np.lexsort((np.imag(poles), np.abs(poles)))
         self.poles = np.asarray(poles, dtype=complex)[order]
         self.weights = np.asarray(weights, dtype=float)[order]
@@ -61,6 +61,9 @@ class PoleModel:
         self.first_order_error = np.zeros(order.size) if exact else np.full(order.size, -1.0)
         self.exact = [exact] * order.size
         self._shapes = None if shapes is None else np.asarray(shapes)[:, order]
+        # (N, nP) residues of every unknown, items first (first_order_pole_model(all_rows=True))
+        self.all_residues = (None if all_residues is None
+                             else np.asarray(all_residues, dtype=complex)[:, order])
 
     def __len__(self) -> int:
         return int(self.poles.size)
@@ -106,8 +109,10 @@ def exact_pole_model(system: Any, x_p: float) -> PoleModel:
     return PoleModel(lam, weights, residues, states, "exact", x_p, shapes=shape)
 
 
-def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float) -> PoleModel:
-    """The first-order model (a port of the core's ``first_order_pole_model``)."""
+def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float,
+                           all_rows: bool = False) -> PoleModel:
+    """The first-order model (a port of the core's ``first_order_pole_model``); with
+    ``all_rows`` also the residues of the beam-modal unknowns (``all_residues``)."""
     m, n = system.n_equipment, system.n_modes
     N = m + n
     phip = system.load_vector(x_p)[m:]
@@ -153,6 +158,7 @@ def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float) -> 
     poles: list[complex] = []
     weights: list[float] = []
     residues: list[np.ndarray] = []
+    beam_rows: list[np.ndarray] = []
     states: list[int] = []
     for g0, g1 in zip(starts[:-1], starts[1:]):
         g = np.arange(g0, g1)
@@ -163,9 +169,32 @@ def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float) -> 
             Mg[a], Cg[a], Kg[a] = products(np.full(g.size, g[a]), g)
         bg = Fb[:, g].T @ phip
         kk = g.size
+        if kk == 1:
+            # a single mode: the roots of M s² + C s + K = 0 in closed form (as the core)
+            Mj, Cj, Kj = float(Mg[0, 0]), float(Cg[0, 0]), float(Kg[0, 0])
+            disc = Cj * Cj - 4.0 * Mj * Kj
+            psi = F[:, g[0]].astype(complex)
+            roots: list[tuple[complex, float, complex]] = []
+            if disc < 0.0:
+                s1 = complex(-Cj / (2.0 * Mj), math.sqrt(-disc) / (2.0 * Mj))
+                roots.append((s1, 2.0, bg[0] / (Mj * 2j * s1.imag)))
+            else:
+                q = math.sqrt(disc)
+                r1, r2 = (-Cj + q) / (2.0 * Mj), (-Cj - q) / (2.0 * Mj)
+                roots += [(complex(r1), 1.0, complex(bg[0] / (Mj * (r1 - r2)))),
+                          (complex(r2), 1.0, complex(bg[0] / (Mj * (r2 - r1))))]
+            for s1, wgt, beta1 in roots:
+                poles.append(s1)
+                weights.append(wgt)
+                residues.append(item_rows(s1, psi) * beta1)
+                beam_rows.append(psi[m:] * beta1)
+                states.append(_dominant(system, psi))
+            continue
+        # the state (w̄ y, ẏ), w̄² the mean eigenvalue of the block: a balanced state matrix
+        wbar = math.sqrt(max(float(np.mean(np.diag(Kg) / np.diag(Mg))), 1e-300))
         A = np.zeros((2 * kk, 2 * kk))
-        A[:kk, kk:] = np.eye(kk)
-        A[kk:, :kk] = -np.linalg.solve(Mg, Kg)
+        A[:kk, kk:] = wbar * np.eye(kk)
+        A[kk:, :kk] = -np.linalg.solve(Mg, Kg) / wbar
         A[kk:, kk:] = -np.linalg.solve(Mg, Cg)
         B = np.concatenate([np.zeros(kk), np.linalg.solve(Mg, bg)])
         ev, V = np.linalg.eig(A)
@@ -174,13 +203,18 @@ def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float) -> 
             if ev[j].imag < 0.0:
                 continue
             s = complex(ev[j].real, 0.0) if ev[j].imag == 0.0 else complex(ev[j])
-            psi = F[:, g] @ V[:kk, j]
+            psi = F[:, g] @ V[:kk, j] / wbar
             poles.append(s)
             weights.append(2.0 if s.imag > 0.0 else 1.0)
             residues.append(item_rows(s, psi) * beta[j])
+            beam_rows.append(psi[m:] * beta[j])
             states.append(_dominant(system, psi))
     R = np.array(residues, dtype=complex).T.reshape(m, len(poles))
-    return PoleModel(np.array(poles), np.array(weights), R, states, "perturbation", x_p)
+    full = None
+    if all_rows:
+        full = np.vstack([R, np.array(beam_rows, dtype=complex).T.reshape(n, len(poles))])
+    return PoleModel(np.array(poles), np.array(weights), R, states, "perturbation", x_p,
+                     all_residues=full)
 
 
 SAME_ROOT = 1e-9

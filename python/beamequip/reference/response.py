@@ -41,6 +41,7 @@ import numpy as np
 from . import _validate as _v
 from .results import TimeHistory
 from .perturbation import TunedPair, perturbation_modes
+from .poles import first_order_pole_model
 from .spectrum import response_spectrum
 
 __all__ = [
@@ -92,6 +93,8 @@ class _Model:
     srss: list
     # per pair: dict of the tuned-estimate ingredients
     tuned: dict
+    # the paper's model (every cluster one item tuned to one mode), or the general one
+    paper: bool = True
 
 
 def _sdof_pole(w: float, xi: float) -> tuple[complex, complex]:
@@ -152,15 +155,13 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
         )
     sq = np.sqrt(mass)
     g = sq[:, None] * phi_r  # signed sqrt of the effective mass ratios
-    pairs = tuned_pairs(system, tau)
+    structure = perturbation_modes(system, tuning_threshold=tau)
+    if not all(len(c.items) == 1 and len(c.modes) == 1 for c in structure.clusters):
+        return _general(system, xp, tau)
+    pairs = list(structure.tuned_pairs)
     item_pair = {}
     mode_pair = {}
     for p in pairs:
-        if p.item in item_pair or (p.mode - 1) in mode_pair:
-            raise NotImplementedError(
-                "closed form / peak estimate support disjoint tuned pairs only "
-                f"(item {p.item} / beam mode {p.mode} is in more than one pair)"
-            )
         item_pair[p.item] = p
         mode_pair[p.mode - 1] = p
     lam_item = np.where([r in item_pair for r in range(m)], 0.0, w * w)
@@ -273,6 +274,24 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
     return _Model(np.array(poles, dtype=complex), np.array(coefs, dtype=complex).T.reshape(n_dof, -1)
                   if coefs else np.zeros((n_dof, 0), complex), pairs, srss, tuned)
 
+
+
+def _general(system: Any, xp: float, tau: float) -> _Model:
+    """The general first-order model (every cluster; the core's ``closed_form_model``): the
+    poles of the first-order pole model, one SRSS term per pole with the coefficient
+    2 ω_d |R_rj| (``docs/derivation.md (Part IV)`` §6)."""
+    pm = first_order_pole_model(system, xp, tau, all_rows=True)
+    m = int(system.n_equipment)
+    srss: list[list[tuple[float, float, float]]] = [[] for _ in range(m)]
+    for j in range(len(pm)):
+        wd = float(pm.poles[j].imag)
+        if not wd > 0.0:
+            continue  # a real pole has no oscillator of the spectrum
+        for r in range(m):
+            srss[r].append((2.0 * wd * float(abs(pm.residues[r, j])), pm.frequency(j),
+                            pm.damping_ratio(j)))
+    coefs = pm.all_residues * (0.5 * pm.weights)[None, :]  # Y = sum 2 Re[(w/2) R q]
+    return _Model(pm.poles.copy(), coefs, [], srss, {}, paper=False)
 
 
 # ---------------------------------------------------------------------- convolution
@@ -582,7 +601,7 @@ def peak_estimate(
                                     spectrum=spectrum, spectrum_value=S, dominant=dom,
                                     non_dominant=srss, **arrays))
         else:
-            out.append(PeakEstimate(r, srss, "srss", **arrays))
+            out.append(PeakEstimate(r, srss, "srss" if model.paper else "modal_srss", **arrays))
     return out
 
 
