@@ -1,5 +1,16 @@
 cmake_minimum_required(VERSION 3.18)
-project(beamequip VERSION 0.1.0 LANGUAGES CXX)
+# The version has one source, pyproject.toml: scikit-build-core passes it as
+# SKBUILD_PROJECT_VERSION; a plain CMake build reads it from the file.
+if(DEFINED SKBUILD_PROJECT_VERSION)
+  set(BEAMEQUIP_VERSION_STRING "${SKBUILD_PROJECT_VERSION}")
+else()
+  file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml" _beamequip_version_line
+       REGEX "^version = \"[^\"]+\"" LIMIT_COUNT 1)
+  string(REGEX REPLACE "^version = \"([^\"]+)\".*" "\\1" BEAMEQUIP_VERSION_STRING
+         "${_beamequip_version_line}")
+endif()
+string(REGEX MATCH "^[0-9]+(\\.[0-9]+)*" _beamequip_version_numeric "${BEAMEQUIP_VERSION_STRING}")
+project(beamequip VERSION ${_beamequip_version_numeric} LANGUAGES CXX)
 
 option(BEAMEQUIP_BUILD_PYTHON "Build the pybind11 extension beamequip._core" OFF)
 option(BEAMEQUIP_BUILD_TESTS "Build the GoogleTest suite (ctest)" OFF)
@@ -32,6 +43,7 @@ add_library(beamequip_core STATIC
   cpp/src/spectrum.cpp
   cpp/src/sweep.cpp
   cpp/src/advice.cpp
+  cpp/src/analysis.cpp
   cpp/src/perturbation.cpp
   cpp/src/green.cpp
   cpp/src/peak.cpp
@@ -42,10 +54,13 @@ set_target_properties(beamequip_core PROPERTIES
 target_include_directories(beamequip_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Headers shared by the core's sources only (validate.hpp): neither installed nor visible to
+# the bindings, the tests or a user of beamequip::core.
+target_include_directories(beamequip_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/internal)
 target_link_libraries(beamequip_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_features(beamequip_core PUBLIC cxx_std_17)
 set_source_files_properties(cpp/src/build_info.cpp PROPERTIES COMPILE_DEFINITIONS
-  "BEAMEQUIP_VERSION=\"${PROJECT_VERSION}\";BEAMEQUIP_EIGEN_SOURCE=\"${BEAMEQUIP_EIGEN_SOURCE}\";BEAMEQUIP_EIGEN_DIR=\"${Eigen3_DIR}\";BEAMEQUIP_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+  "BEAMEQUIP_VERSION=\"${BEAMEQUIP_VERSION_STRING}\";BEAMEQUIP_EIGEN_SOURCE=\"${BEAMEQUIP_EIGEN_SOURCE}\";BEAMEQUIP_EIGEN_DIR=\"${Eigen3_DIR}\";BEAMEQUIP_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(beamequip_core PRIVATE -Wall -Wextra -Wpedantic)

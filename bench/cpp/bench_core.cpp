@@ -55,14 +55,14 @@ BENCHMARK(BM_PerturbationModes)->Args({1, 20})->Args({10, 50});
 
 void BM_TunedPairs(benchmark::State& st) {
     const System s = make_system(1, 20);
-    for (auto _ : st) benchmark::DoNotOptimize(tuned_pairs(s, 3.0).data());
+    for (auto _ : st) benchmark::DoNotOptimize(perturbation_tuned_pairs(s, 3.0).data());
 }
 BENCHMARK(BM_TunedPairs);
 
 void BM_SpectrumPeak(benchmark::State& st) {
     const System s = make_system(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
     for (auto _ : st) {
-        benchmark::DoNotOptimize(spectrum_peak(s, pulse(), tuned_pairs(s, 3.0)).data());
+        benchmark::DoNotOptimize(spectrum_peak(s, pulse(), perturbation_tuned_pairs(s, 3.0)).data());
     }
 }
 BENCHMARK(BM_SpectrumPeak)->Args({1, 20})->Args({10, 50});

@@ -8,32 +8,27 @@
 
 namespace beamequip {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-std::string item_name(int r) { return "equipment[" + std::to_string(r) + "]"; }
-}  // namespace
-
-std::vector<std::string> perturbation_advice(const System& system, double tau) {
-    std::vector<std::string> out;
+std::vector<Advice> perturbation_advice(const System& system, double tau) {
+    std::vector<Advice> out;
+    const Beam& beam = system.beam();
     const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
     const Eigen::VectorXd& Om = system.beam_frequencies();
-    const double node = kNodeTolerance * std::sqrt(2.0 / (system.beam().rhoA() * system.beam().L()));
     for (int r = 0; r < system.n_equipment(); ++r) {
         const Equipment& e = system.equipment()[r];
         const double w = e.frequency();
         double gmax = 0.0, worst = 0.0, worst_alpha = 0.0, worst_edge = 0.0;
         int imax = 0, iworst = 0;
         for (int i = 0; i < system.n_modes(); ++i) {
-            if (std::abs(phi(r, i)) <= node) continue;
+            if (beam.is_node_value(i + 1, phi(r, i))) continue;
             const double g = std::sqrt(e.mass()) * phi(r, i);
             if (g * g > gmax) {
                 gmax = g * g;
                 imax = i + 1;
             }
-            // The tuning rule of perturbation_modes: tuned when |alpha| <= min(tau|g|, alpha_max).
-            const double alpha = std::abs(w - Om[i]) / (0.5 * (w + Om[i]));
-            const double edge = std::min(tau * std::abs(g), kAlphaMax);
-            // detuned but near the threshold: edge/alpha in [2/3, 1)
+            // the tuning rule of perturbation_modes; detuned but near the threshold:
+            // edge/alpha in [2/3, 1)
+            const double alpha = std::abs(detuning(w, Om[i]));
+            const double edge = tuning_edge(tau, g);
             if (alpha > edge && alpha <= 1.5 * edge && edge / alpha > worst) {
                 worst = edge / alpha;
                 iworst = i + 1;
@@ -42,49 +37,48 @@ std::vector<std::string> perturbation_advice(const System& system, double tau) {
             }
         }
         if (iworst > 0) {
-            out.push_back(item_name(r) + " is treated as detuned from beam mode " +
-                          std::to_string(iworst) + " with |alpha| = " + format_value(worst_alpha) +
-                          ", within 1.5x of the tuning threshold min(tau*gamma^(1/2), 0.343) = " +
-                          format_value(worst_edge) +
-                          ": the detuned formulas are least accurate there; compare with "
-                          "method='exact'");
+            out.push_back({"tuning_threshold", r,
+                           item_name(r) + " is treated as detuned from beam mode " +
+                               std::to_string(iworst) + " with |alpha| = " +
+                               format_value(worst_alpha) +
+                               ", within 1.5x of the tuning threshold min(tau*gamma^(1/2), "
+                               "0.343) = " +
+                               format_value(worst_edge) +
+                               ": the detuned formulas are least accurate there; compare with "
+                               "method='exact'"});
         }
         if (gmax > kValidatedMassRatio) {
-            out.push_back(item_name(r) + " has the effective mass ratio gamma = " +
-                          format_value(gmax) + " against beam mode " + std::to_string(imax) +
-                          ", beyond " + format_value(kValidatedMassRatio) +
-                          ", the largest the validation tables cover (Tables 1-2: tuned "
-                          "frequency errors up to 3.2% for mode 1, 7.4% for mode 3 at 0.1); "
-                          "compare with method='exact'");
+            out.push_back({"mass_ratio", r,
+                           item_name(r) + " has the effective mass ratio gamma = " +
+                               format_value(gmax) + " against beam mode " + std::to_string(imax) +
+                               ", beyond " + format_value(kValidatedMassRatio) +
+                               ", the largest the validation tables cover (Tables 1-2: tuned "
+                               "frequency errors up to 3.2% for mode 1, 7.4% for mode 3 at "
+                               "0.1); compare with method='exact'"});
         }
     }
     return out;
 }
 
-std::vector<std::string> time_step_advice(const System& system, double dt) {
-    std::vector<std::string> out;
+std::vector<Advice> time_step_advice(const System& system, double dt) {
+    std::vector<Advice> out;
     double w_items = system.beam_frequencies()[0];
     for (const auto& e : system.equipment()) w_items = std::max(w_items, e.frequency());
     const double limit = 2.0 * kPi / (kStepsPerPeriod * dt);  // highest resolved frequency
     const double needed = 3.0 * w_items;
     if (needed > limit) {
-        out.push_back("dt = " + format_value(dt) + " s gives fewer than " +
-                      format_value(kStepsPerPeriod) + " steps per period to modes up to " +
-                      format_value(needed) +
-                      " rad/s (3x the highest item or fundamental frequency): use dt <= " +
-                      format_value(2.0 * kPi / (kStepsPerPeriod * needed)) +
-                      " s for period errors below 0.8%");
+        out.push_back({"time_step", -1,
+                       "dt = " + format_value(dt) + " s gives fewer than " +
+                           format_value(kStepsPerPeriod) + " steps per period to modes up to " +
+                           format_value(needed) +
+                           " rad/s (3x the highest item or fundamental frequency): use dt <= " +
+                           format_value(2.0 * kPi / (kStepsPerPeriod * needed)) +
+                           " s for period errors below 0.8%"});
     }
     return out;
 }
 
-std::vector<std::string> truncation_advice(const System& system, const ImpactLoad& load) {
-    std::vector<std::string> out;
-    double w_items = 0.0;
-    for (const auto& e : system.equipment()) w_items = std::max(w_items, e.frequency());
-    // The load's rise time max|p| / max|dp/dt| over its sloped pieces (its fastest change; a
-    // jump is left to the quasi-static response of the retained modes), or its length when it
-    // has no sloped piece (a rectangular pulse).
+double rise_time(const ImpactLoad& load) {
     const Eigen::VectorXd& t = load.times();
     const Eigen::VectorXd& p = load.values();
     double slope = 0.0;
@@ -92,18 +86,61 @@ std::vector<std::string> truncation_advice(const System& system, const ImpactLoa
         slope = std::max(slope, std::abs(p[k] - p[k - 1]) / (t[k] - t[k - 1]));
     }
     const double pmax = p.cwiseAbs().maxCoeff();
-    const double t_min = slope > 0.0 && pmax > 0.0 ? pmax / slope : t[t.size() - 1] - t[0];
-    const double needed = std::max(3.0 * w_items, 6.0 * kPi / t_min);
+    return slope > 0.0 && pmax > 0.0 ? pmax / slope : t[t.size() - 1] - t[0];
+}
+
+double truncation_frequency(const std::vector<Equipment>& equipment, const ImpactLoad* load) {
+    double w_items = 0.0;
+    for (const auto& e : equipment) w_items = std::max(w_items, e.frequency());
+    double needed = kTruncationFactor * w_items;
+    if (load) needed = std::max(needed, kTruncationFactor * 2.0 * kPi / rise_time(*load));
+    return needed;
+}
+
+namespace {
+// The smallest n >= start with Omega_n >= needed, searched upwards from a closed-form start
+// two below the answer (Omega_n = n^2 Omega_1 up to rounding), at most 100000.
+int modes_reaching(const Beam& beam, double needed, int start) {
+    int n = std::max(start, 1);
+    const double guess = std::ceil(std::sqrt(needed / beam.frequency(1))) - 2.0;
+    if (guess > n) n = static_cast<int>(std::min(guess, 1e5));
+    while (n < 100000 && beam.frequency(n) < needed) ++n;
+    return n;
+}
+}  // namespace
+
+int required_n_modes(const Beam& beam, const std::vector<Equipment>& equipment,
+                     const ImpactLoad* load) {
+    return modes_reaching(beam, truncation_frequency(equipment, load), 1);
+}
+
+double truncation_tail(int n) {
+    if (n < 1) fail("n", ">= 1", static_cast<double>(n));
+    // sum_{i>n} i^-4: 1000 terms summed from the small end, then the rest by its
+    // Euler-Maclaurin series 1/(3N^3) + 1/(2N^4) + 2/(3N^5) (next term ~ N^-7 < 1e-21).
+    const double N = n + 1001.0;
+    double tail = 1.0 / (3.0 * N * N * N) + 1.0 / (2.0 * N * N * N * N) +
+                  2.0 / (3.0 * N * N * N * N * N);
+    for (int i = n + 1000; i > n; --i) {
+        const double x = 1.0 / i;
+        tail += x * x * x * x;
+    }
+    return tail / (kPi * kPi * kPi * kPi / 90.0);  // zeta(4) = pi^4 / 90
+}
+
+std::vector<Advice> truncation_advice(const System& system, const ImpactLoad& load) {
+    std::vector<Advice> out;
+    const double needed = truncation_frequency(system.equipment(), &load);
     const double top = system.beam_frequencies()[system.n_modes() - 1];
     if (top < needed) {
-        int n = system.n_modes();
-        while (system.beam().frequency(n) < needed && n < 100000) ++n;
-        out.push_back("n_modes = " + std::to_string(system.n_modes()) +
-                      " retains beam modes up to " + format_value(top) +
-                      " rad/s, below " + format_value(needed) +
-                      " rad/s = max(3x the highest item frequency, 3x 2pi/" +
-                      format_value(t_min) + " s, the load's rise time): use n_modes >= " +
-                      std::to_string(n));
+        const int n = modes_reaching(system.beam(), needed, system.n_modes());
+        out.push_back({"truncation", -1,
+                       "n_modes = " + std::to_string(system.n_modes()) +
+                           " retains beam modes up to " + format_value(top) + " rad/s, below " +
+                           format_value(needed) +
+                           " rad/s = max(3x the highest item frequency, 3x 2pi/" +
+                           format_value(rise_time(load)) +
+                           " s, the load's rise time): use n_modes >= " + std::to_string(n)});
     }
     return out;
 }

@@ -7,20 +7,19 @@
 namespace beamequip {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-
 void require_mode(const char* name, int i) {
     if (i < 1) fail(name, ">= 1", static_cast<double>(i));
 }
 }  // namespace
 
-Beam::Beam(double EI, double rhoA, double L) : m_EI(EI), m_rhoA(rhoA), m_L(L) {
+Beam::Beam(double EI, double rhoA, double L) : m_EI(EI), m_rhoA(rhoA), m_L(L), m_amp(0.0) {
     require_positive("EI", EI);
     require_positive("rhoA", rhoA);
     require_positive("L", L);
     // Every derived quantity must be a finite positive number too (no overflow to inf or
     // underflow to 0 downstream).
     const double w1 = frequency(1), amp = std::sqrt(2.0 / (rhoA * L));
+    m_amp = amp;
     if (!(std::isfinite(w1) && w1 > 0.0 && std::isfinite(amp) && amp > 0.0)) {
         fail("EI", "such that Omega_1 = (pi/L)^2 sqrt(EI/rhoA) and sqrt(2/(rhoA L)) are positive "
                    "and finite (got Omega_1 = " + format_value(w1) + ")",
@@ -44,15 +43,14 @@ Eigen::VectorXd Beam::frequencies(int n) const {
 double Beam::mode_shape(int i, double x) const {
     require_mode("i", i);
     require_in_beam("x", x, m_L);
-    return std::sqrt(2.0 / (m_rhoA * m_L)) * std::sin(i * kPi * x / m_L);
+    return m_amp * std::sin(i * kPi * x / m_L);
 }
 
 Eigen::VectorXd Beam::mode_shapes(int n, double x) const {
     require_mode("n", n);
     require_in_beam("x", x, m_L);
     Eigen::VectorXd phi(n);
-    const double a = std::sqrt(2.0 / (m_rhoA * m_L));
-    for (int i = 0; i < n; ++i) phi[i] = a * std::sin((i + 1) * kPi * x / m_L);
+    for (int i = 0; i < n; ++i) phi[i] = m_amp * std::sin((i + 1) * kPi * x / m_L);
     return phi;
 }
 

@@ -22,13 +22,18 @@ Equipment Equipment::tuned(const Beam& beam, int mode, double mass_ratio, double
     require_finite("detuning", detuning);
     if (std::abs(detuning) >= 2.0) fail("detuning", "in (-2, 2)", detuning);
     require_non_negative("damping_ratio", damping_ratio);
-    const double s = std::sin(mode * 3.14159265358979323846 * x / beam.L());
     // At a node the item does not couple to the mode: gamma = 0 for every mass.
-    if (std::abs(s) < kNodeTolerance) {
-        fail("x", "away from the nodes of mode " + std::to_string(mode), x);
-    }
+    if (beam.is_node(mode, x)) fail("x", "away from the nodes of mode " + std::to_string(mode), x);
+    const double s = std::sin(mode * kPi * x / beam.L());
     const double mass = mass_ratio * beam.rhoA() * beam.L() / (2.0 * s * s);
     const double omega = beam.frequency(mode) * (2.0 + detuning) / (2.0 - detuning);
+    return Equipment(mass, mass * omega * omega, 2.0 * damping_ratio * mass * omega, x);
+}
+
+Equipment Equipment::from_frequency(double mass, double omega, double damping_ratio, double x) {
+    require_positive("mass", mass);
+    require_positive("omega", omega);
+    require_non_negative("damping_ratio", damping_ratio);
     return Equipment(mass, mass * omega * omega, 2.0 * damping_ratio * mass * omega, x);
 }
 

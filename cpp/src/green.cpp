@@ -27,10 +27,11 @@ void sdof_pole(double w, double xi, cd& s, cd& fac) {
 double ratio(double num, double den, int item, int mode) {
     if (num == 0.0) return 0.0;
     if (den == 0.0) {
-        fail("pairs",
-             "to contain every resonant (item, mode) pair (equipment[" + std::to_string(item) +
-                 "] and beam mode " + std::to_string(mode) + " have equal frequencies)",
-             "no such pair");
+        throw InvalidArgument("pairs",
+                              "to contain every resonant (item, mode) pair (" + item_name(item) +
+                                  " and beam mode " + std::to_string(mode) +
+                                  " have equal frequencies)",
+                              "no such pair", std::nullopt, item);
     }
     return num / den;
 }
@@ -86,14 +87,13 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
     const double zb = system.beam_damping_ratio();
     if (zb >= 1.0) fail("beam_damping_ratio", "< 1 for the closed form (under-damped)", zb);
-    const double amp = std::sqrt(2.0 / (beam.rhoA() * beam.L()));
     const Eigen::VectorXd& Om = system.beam_frequencies();
     Eigen::VectorXd phi_p = beam.mode_shapes(n, x_p);
     Eigen::MatrixXd phi_r = system.mode_shapes_at_items();
     for (int i = 0; i < n; ++i) {
-        if (std::abs(phi_p[i]) <= kNodeTolerance * amp) phi_p[i] = 0.0;
+        if (beam.is_node_value(i + 1, phi_p[i])) phi_p[i] = 0.0;
         for (int r = 0; r < m; ++r) {
-            if (std::abs(phi_r(r, i)) <= kNodeTolerance * amp) phi_r(r, i) = 0.0;
+            if (beam.is_node_value(i + 1, phi_r(r, i))) phi_r(r, i) = 0.0;
         }
     }
     // per item: sqrt(m_r), omega_r, xi_r, then omega_r^2 and the zeroth-order eigenvalue
@@ -105,8 +105,8 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
         w[r] = e.frequency();
         xi[r] = e.damping_ratio();
         if (xi[r] >= 1.0) {
-            fail(idx("equipment", r) + ".damping_ratio", "< 1 for the closed form (under-damped)",
-                 xi[r]);
+            fail_item(r, item_name(r) + ".damping_ratio", "< 1 for the closed form (under-damped)",
+                      xi[r]);
         }
     }
     // W_{r, m+i} = -omega_r^2 g_ri, g_ri = sqrt(m_r) phi_i(x_r) (Eq. 1.12)
@@ -124,8 +124,8 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
         check_pair(p, k, m, n);
         if (out.pair_of_item[p.item] >= 0 || pair_of_mode[p.mode - 1] >= 0) {
             throw NotImplementedError(
-                "closed form / peak estimate support disjoint tuned pairs only (item " +
-                std::to_string(p.item) + " / beam mode " + std::to_string(p.mode) +
+                "closed form / peak estimate support disjoint tuned pairs only (" +
+                item_name(p.item) + " / beam mode " + std::to_string(p.mode) +
                 " is in more than one pair)");
         }
         out.pair_of_item[p.item] = k;
@@ -286,10 +286,6 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
 GreenModel green_model_terms(const System& system, double x_p,
                              const std::vector<TunedPair>& pairs) {
     return green_core(system, x_p, pairs, false);
-}
-
-std::vector<TunedPair> tuned_pairs(const System& system, double tuning_threshold) {
-    return perturbation_tuned_pairs(system, tuning_threshold);
 }
 
 TimeHistory closed_form_response(const System& system, const ImpactLoad& load,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "beamequip/constants.hpp"
 #include "beamequip/validate.hpp"
 
 namespace beamequip {
@@ -44,7 +45,7 @@ ImpactLoad ImpactLoad::half_sine(double amplitude, double duration, double x, in
     Eigen::VectorXd t(n_segments + 1), p(n_segments + 1);
     for (int k = 0; k <= n_segments; ++k) {
         t[k] = duration * k / n_segments;
-        p[k] = amplitude * std::sin(3.14159265358979323846 * k / n_segments);
+        p[k] = amplitude * std::sin(kPi * k / n_segments);
     }
     p[n_segments] = 0.0;  // sin(pi) is 1e-16, not 0: keep the end exact
     return ImpactLoad(t, p, x, "half_sine");

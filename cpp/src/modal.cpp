@@ -10,8 +10,50 @@
 namespace beamequip {
 
 namespace {
-constexpr double kTwoPi = 6.28318530717958647692;
+constexpr double kTwoPi = 2.0 * kPi;
+
+// Why the eigenvalue spread is too large, in the user's terms: the highest frequency is an
+// item's (far stiffer than the beam) or the last retained beam mode's (too many modes), and
+// the units look inconsistent when the beam's fundamental period is beyond any structure's
+// (over 100 s, or under 10 microseconds).
+std::string spread_cause(const System& system) {
+    const Beam& beam = system.beam();
+    const double W1 = beam.frequency(1), Wn = system.beam_frequencies()[system.n_modes() - 1];
+    double w_item = 0.0;
+    int r_item = -1;
+    for (int r = 0; r < system.n_equipment(); ++r) {
+        const double w = system.equipment()[r].frequency();
+        if (w > w_item) {
+            w_item = w;
+            r_item = r;
+        }
+    }
+    std::string cause;
+    const bool item_on_top = r_item >= 0 && w_item >= Wn;
+    if (item_on_top) {
+        cause = item_name(r_item) + " has the fixed-base frequency " + format_value(w_item) +
+                " rad/s, " + format_value(w_item / W1) + " times the beam's fundamental " +
+                format_value(W1) + " rad/s";
+    } else {
+        cause = "the " + std::to_string(system.n_modes()) +
+                " beam modes retained span Omega_n/Omega_1 = n^2 = " +
+                format_value(Wn / W1);
+    }
+    const double period = kTwoPi / W1;
+    if (period > 100.0 || period < 1e-5) {
+        cause += "; the units look inconsistent: the beam's fundamental period is " +
+                 format_value(period) +
+                 " s (EI, rhoA and L must be in one consistent system, e.g. N*m^2, kg/m and m, "
+                 "or lb*in^2, lb*s^2/in^2 and in)";
+    } else if (item_on_top) {
+        cause += ": an item that much stiffer than the beam is better modelled as a rigid mass "
+                 "on it";
+    } else {
+        cause += ": retain fewer beam modes";
+    }
+    return cause;
 }
+}  // namespace
 
 Eigen::VectorXd ModalResult::periods() const {
     return frequencies.unaryExpr([](double w) { return kTwoPi / w; });
@@ -47,10 +89,12 @@ ModalResult exact_modes(const System& system) {
     // lowest ones keep fewer than four correct digits, a plausible wrong answer. Refuse it.
     const double spread = lambda.maxCoeff() / lambda.minCoeff();
     if (spread > kMaxEigenvalueSpread) {
-        fail("K", "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= 1e12 (the lowest "
-                  "frequencies would lose their digits; an item much stiffer than the beam is "
-                  "better modelled as a mass on it)",
-             spread);
+        throw InvalidArgument("K",
+                              "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= " +
+                                  format_value(kMaxEigenvalueSpread) +
+                                  " (beyond it the lowest frequencies lose their digits; " +
+                                  spread_cause(system) + ")",
+                              format_beyond(spread, kMaxEigenvalueSpread), spread);
     }
     out.frequencies = lambda.cwiseSqrt();
     out.shapes = inv_sqrt_m.asDiagonal() * solver.eigenvectors();

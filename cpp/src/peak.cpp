@@ -144,21 +144,4 @@ Eigen::VectorXd spectrum_peak(const System& system, const ImpactLoad& load,
     return out;
 }
 
-double spectrum_peak_of_item(const System& system, const ImpactLoad& load, int item,
-                             double tuning_threshold, const std::string& spectrum,
-                             std::string& formula) {
-    if (item < 0 || item >= system.n_equipment()) {
-        fail("item", "in [0, " + std::to_string(system.n_equipment()) + ")",
-             static_cast<double>(item));
-    }
-    const std::vector<TunedPair> pairs = tuned_pairs(system, tuning_threshold);
-    Eigen::VectorXd est(system.n_equipment());
-    estimate_all(system, load, pairs, spectrum, nullptr, est.data());
-    // the formula of peak_estimate: "tuned" for an item of a pair
-    bool tuned = false;
-    for (const TunedPair& p : pairs) tuned = tuned || p.item == item;
-    formula = tuned ? "tuned" : "srss";
-    return est[item];
-}
-
 }  // namespace beamequip

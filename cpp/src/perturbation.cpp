@@ -1,7 +1,9 @@
 // First-order matrix-perturbation modal properties (§2.1, §3.1, clusters).
 //
-// A line-by-line port of python/beamequip/reference/perturbation.py; the comments name the
-// reference function each piece comes from. docs/derivation.md (Part II) has the derivation.
+// Three steps: forming the clusters (rules (a) and (b) of perturbation.hpp), solving them (each
+// cluster's block, the guard (c) that merges what a solved mode finds tuned to it), assembling
+// the modes. The NumPy twin python/beamequip/reference/perturbation.py has the same steps; the
+// comments name its function for each piece. docs/derivation.md (Part II) has the derivation.
 #include "beamequip/perturbation.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -65,10 +67,36 @@ void groups_of(std::vector<int>& parent, Groups& out) {
     for (int p = 0; p < N; ++p) out.members[out.slot[out.root[p]]++] = p;
 }
 
-// van Vleck second-order term wa wb (1/da + 1/db)/2 (_vv), written out where it is used with
-// the reciprocals formed once. 0 when a numerator is 0 (no coupling), and when a gap is
-// exactly 0: that outside state is resonant with the cluster, and the merge guard of
-// perturbation_modes takes it in before the result is used.
+// The van Vleck second-order coupling of k states through nq outside states (_van_vleck),
+//     S(a, b) += sum_q w(q, a) w(q, b) (1/d(q, a) + 1/d(q, b)) / 2,
+// w(q, a) the first-order coupling of outside state q to state a and d(q, a) their gap. A term
+// is 0 when a coupling is 0 (no coupling) or a gap is exactly 0 (that outside state is resonant
+// with the cluster: the merge guard takes it in before the result is used). Each S(a, b) sums
+// over q in order, with the reciprocals of a row formed once. The one loop of rule (b) and of
+// solve_cluster.
+template <class Couplings, class Gaps, class Mat>
+void add_van_vleck(int nq, int k, const Couplings& w, const Gaps& d, Mat& S) {
+    using Vec = Eigen::Matrix<double, Mat::RowsAtCompileTime, 1>;
+    Vec wq(k), dq(k), iq(k);
+    for (int q = 0; q < nq; ++q) {
+        bool coupled = false;
+        for (int a = 0; a < k; ++a) {
+            wq[a] = w(q, a);
+            coupled = coupled || wq[a] != 0.0;
+        }
+        if (!coupled) continue;  // every term of this row is 0
+        for (int a = 0; a < k; ++a) {
+            dq[a] = d(q, a);
+            iq[a] = dq[a] != 0.0 ? 1.0 / dq[a] : 0.0;
+        }
+        for (int a = 0; a < k; ++a) {
+            for (int b = 0; b < k; ++b) {
+                if (wq[a] == 0.0 || wq[b] == 0.0 || dq[a] == 0.0 || dq[b] == 0.0) continue;
+                S(a, b) += 0.5 * wq[a] * wq[b] * (iq[a] + iq[b]);
+            }
+        }
+    }
+}
 
 // "[0, 1]": a list of ints as Python prints it.
 std::string int_list(const std::vector<int>& v) {
@@ -98,12 +126,11 @@ Coupling coupling(const System& system) {
         c.omegas[r] = std::sqrt(items[r].stiffness() / items[r].mass());
     }
     c.Omegas = system.beam_frequencies();
-    const double amp = std::sqrt(2.0 / (beam.rhoA() * beam.L()));
     const Eigen::MatrixXd& phi = system.mode_shapes_at_items();  // phi_i(x_r)
     c.g = Eigen::MatrixXd::Zero(m, n);
     for (int r = 0; r < m; ++r) {
         for (int i = 0; i < n; ++i) {
-            if (std::abs(phi(r, i)) <= kNodeTolerance * amp) continue;  // a node
+            if (beam.is_node_value(i + 1, phi(r, i))) continue;  // no coupling at a node
             c.g(r, i) = std::sqrt(items[r].mass()) * phi(r, i);
         }
     }
@@ -119,11 +146,11 @@ void check_truncation(const System& system, const Eigen::VectorXd& omegas, doubl
     const auto& items = system.equipment();
     if (items.empty()) return;
     const double W1 = beam.frequency(1);
-    const double amp = std::sqrt(2.0 / (beam.rhoA() * beam.L()));
     for (std::size_t r = 0; r < items.size(); ++r) {
         const Equipment& e = items[r];
+        const double w = omegas[static_cast<Eigen::Index>(r)];
         // Omega_i = i^2 Omega_1: the modes nearest to omega_r are around sqrt(omega_r/Omega_1)
-        const double c = std::sqrt(omegas[static_cast<Eigen::Index>(r)] / W1);
+        const double c = std::sqrt(w / W1);
         struct Found {
             int mode;
             double alpha, gamma;
@@ -133,14 +160,10 @@ void check_truncation(const System& system, const Eigen::VectorXd& omegas, doubl
         const int hi = static_cast<int>(std::ceil(c)) + 2;  // exclusive
         for (int i = lo; i < hi; ++i) {
             const double phi = beam.mode_shape(i, e.x());
-            if (std::abs(phi) <= kNodeTolerance * amp) continue;
-            const double Wi = W1 * i * i;
-            const double w = omegas[static_cast<Eigen::Index>(r)];
-            const double alpha = (w - Wi) / (0.5 * (w + Wi));
+            if (beam.is_node_value(i, phi)) continue;
+            const double alpha = detuning(w, W1 * i * i);
             const double gri = std::sqrt(e.mass()) * phi;
-            if (std::abs(alpha) <= std::min(tau * std::abs(gri), kAlphaMax)) {  // rule (a)
-                found.push_back({i, alpha, gri * gri});
-            }
+            if (is_tuned(alpha, gri, tau)) found.push_back({i, alpha, gri * gri});
         }
         if (!found.empty()) {
             std::size_t best = 0;  // smallest |alpha|, the first one on ties
@@ -151,12 +174,14 @@ void check_truncation(const System& system, const Eigen::VectorXd& omegas, doubl
                 need = std::max(need, found[j].mode);
                 modes.push_back(found[j].mode);
             }
-            throw std::invalid_argument(
-                "n_modes must be >= " + std::to_string(need) + " to include beam mode(s) " +
-                int_list(modes) + ", to which equipment[" + std::to_string(r) +
-                "] is tuned (mode " + std::to_string(found[best].mode) +
-                ": alpha = " + format_value(found[best].alpha) +
-                ", gamma = " + format_value(found[best].gamma) + "), got " + std::to_string(n));
+            const int item = static_cast<int>(r);
+            throw InvalidArgument("n_modes",
+                                  ">= " + std::to_string(need) + " to include beam mode(s) " +
+                                      int_list(modes) + ", to which " + item_name(item) +
+                                      " is tuned (mode " + std::to_string(found[best].mode) +
+                                      ": alpha = " + format_value(found[best].alpha) +
+                                      ", gamma = " + format_value(found[best].gamma) + ")",
+                                  std::to_string(n), static_cast<double>(n), item);
         }
     }
 }
@@ -170,6 +195,7 @@ void check_truncation(const System& system, const Eigen::VectorXd& omegas, doubl
 struct Core {
     int m = 0, n = 0, N = 0;
     Eigen::VectorXd lam0;  // Eqs. 2.1.1-2.1.2
+    Eigen::VectorXd sqrt_lam0;
     Eigen::MatrixXd Wg;    // (m, n)
     const Eigen::MatrixXd* g = nullptr;
 
@@ -187,6 +213,24 @@ struct Core {
         return s;
     }
 };
+
+Core make_core(const Coupling& cpl) {
+    Core core;
+    const int m = core.m = static_cast<int>(cpl.omegas.size());
+    const int n = core.n = static_cast<int>(cpl.Omegas.size());
+    core.N = m + n;
+    core.g = &cpl.g;
+    core.lam0.resize(core.N);  // Eqs. 2.1.1-2.1.2
+    core.lam0.head(m) = cpl.omegas.cwiseProduct(cpl.omegas);
+    core.lam0.tail(n) = cpl.Omegas.cwiseProduct(cpl.Omegas);
+    core.sqrt_lam0 = core.lam0.cwiseSqrt();
+    // W of Eq. 1.12: W[r, m+i] = W[m+i, r] = -omega_r^2 g_ri
+    core.Wg.resize(m, n);
+    for (int r = 0; r < m; ++r) {
+        for (int i = 0; i < n; ++i) core.Wg(r, i) = -(cpl.omegas[r] * cpl.omegas[r]) * cpl.g(r, i);
+    }
+    return core;
+}
 
 // A cluster eigenvalue <= 0: the coupling is too large for the method (_check_positive).
 // The first-order block drops the O(gamma) terms that keep E (Eq. 1.9) positive definite; a
@@ -208,10 +252,12 @@ void check_positive(const Vec& mu, const int* Pa, int k, int m, const Eigen::Mat
     for (int r : items) {
         for (int i : modes) gam = std::max(gam, g(r, i - 1) * g(r, i - 1));
     }
-    throw std::invalid_argument(
-        "gamma must be small for method='perturbation' (the first-order block of equipment " +
-        int_list(items) + " and beam modes " + int_list(modes) + " has the eigenvalue " +
-        format_value(mu.minCoeff()) + " <= 0; use method='exact'), got " + format_value(gam));
+    throw InvalidArgument("gamma",
+                          "small for method='perturbation' (the first-order block of equipment " +
+                              int_list(items) + " and beam modes " + int_list(modes) +
+                              " has the eigenvalue " + format_value(mu.minCoeff()) +
+                              " <= 0; use method='exact')",
+                          format_value(gam), gam, items.empty() ? -1 : items.front());
 }
 
 // Symmetric eigen-decomposition, eigenvalues ascending (numpy.linalg.eigh).
@@ -229,7 +275,7 @@ void eigh(const Mat& A, Vec& values, Mat& vectors) {
 // Eigenpairs of one cluster of k >= 2 states (_solve_cluster): its first-order block, split
 // at second order where needed. mu (k) and unit eigenvectors C (k, k) in the cluster's states
 // Pa; Q (nq) are the states outside. (A single state gives (lam0_p, [1]), Eqs. 2.1.1-2.1.2:
-// perturbation_core handles it inline.) Block eigenvalues that first order leaves degenerate
+// solve_clusters handles it inline.) Block eigenvalues that first order leaves degenerate
 // on the scale of the second-order coupling S (|mu_a - mu_b| <= 2 tau |S_ab|) are grouped,
 // and each group is re-diagonalized with diag(mu) + S (degenerate perturbation theory at the
 // next order). K = 2 (the common tuned pair) uses fixed-size matrices, K = Eigen::Dynamic the
@@ -246,7 +292,7 @@ void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, do
     // Eq. 1.7 couples with omega_r lambda^{1/2} g_ri and has no O(gamma) diagonal term; W's
     // -omega_r^2 g_ri is the same to first order (docs/derivation.md (Part II) §3).
     Vec sq(k);
-    for (int a = 0; a < k; ++a) sq[a] = std::sqrt(lam0[Pa[a]]);
+    for (int a = 0; a < k; ++a) sq[a] = c.sqrt_lam0[Pa[a]];
     Mat B = Mat::Zero(k, k);
     for (int a = 0; a < k; ++a) B(a, a) = lam0[Pa[a]];
     for (int a = 0; a < k; ++a) {
@@ -259,56 +305,26 @@ void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, do
     }
     eigh(B, mu, C);
     check_positive(mu, Pa, k, m, *c.g);
-    // second-order operator between block eigenvectors (van Vleck form)
+    // second-order operator between block eigenvectors: C^T V_P C plus the van Vleck coupling
+    // through the outside states, WQ = W[Q, Pa] C (the coupling of outside state q to vector a)
     Mat VP(k, k);  // V[Pa, Pa]
     for (int a = 0; a < k; ++a) {
         for (int b = 0; b < k; ++b) VP(a, b) = c.V(Pa[a], Pa[b]);
     }
     Mat S = C.transpose() * VP * C;
-    // S_ab += sum_q vv(WQ_qa, WQ_qb, mu_a - lam0_q, mu_b - lam0_q), WQ = W[Q, Pa] C (the
-    // coupling of outside state q to vector a), with the k reciprocals 1/(mu_a - lam0_q) of
-    // each q formed once: the operations of the van Vleck term; every S_ab sums over q in order
+    const auto gap = [&](int qi, int a) { return mu[a] - lam0[Q[qi]]; };
     if constexpr (K == 2) {
-        for (int qi = 0; qi < nq; ++qi) {
-            const int q = Q[qi];
-            const double w0 = c.W(q, Pa[0]), w1 = c.W(q, Pa[1]);
-            if (w0 == 0.0 && w1 == 0.0) continue;  // WQ row 0: every term is skipped
-            double wq[2], d[2], dinv[2];
-            for (int a = 0; a < 2; ++a) {
-                wq[a] = w0 * C(0, a) + w1 * C(1, a);  // (W[Q, Pa] C)_qa
-                d[a] = mu[a] - lam0[q];
-                dinv[a] = d[a] != 0.0 ? 1.0 / d[a] : 0.0;
-            }
-            for (int a = 0; a < 2; ++a) {
-                for (int b = 0; b < 2; ++b) {
-                    const double wa = wq[a], wb = wq[b];
-                    if (wa == 0.0 || wb == 0.0 || d[a] == 0.0 || d[b] == 0.0) continue;
-                    S(a, b) += 0.5 * wa * wb * (dinv[a] + dinv[b]);
-                }
-            }
-        }
+        const auto coupling = [&](int qi, int a) {
+            return c.W(Q[qi], Pa[0]) * C(0, a) + c.W(Q[qi], Pa[1]) * C(1, a);
+        };
+        add_van_vleck(nq, k, coupling, gap, S);
     } else {
         Eigen::MatrixXd WP(nq, k);  // W[Q, Pa]
         for (int qi = 0; qi < nq; ++qi) {
             for (int b = 0; b < k; ++b) WP(qi, b) = c.W(Q[qi], Pa[b]);
         }
         const Eigen::MatrixXd WQ = WP * C;  // (|Q|, k)
-        Eigen::MatrixXd D(nq, k), Dinv(nq, k);
-        for (int a = 0; a < k; ++a) {
-            for (int qi = 0; qi < nq; ++qi) {
-                D(qi, a) = mu[a] - lam0[Q[qi]];
-                Dinv(qi, a) = D(qi, a) != 0.0 ? 1.0 / D(qi, a) : 0.0;
-            }
-        }
-        for (int a = 0; a < k; ++a) {
-            for (int b = 0; b < k; ++b) {
-                for (int qi = 0; qi < nq; ++qi) {
-                    const double wa = WQ(qi, a), wb = WQ(qi, b);
-                    if (wa == 0.0 || wb == 0.0 || D(qi, a) == 0.0 || D(qi, b) == 0.0) continue;
-                    S(a, b) += 0.5 * wa * wb * (Dinv(qi, a) + Dinv(qi, b));
-                }
-            }
-        }
+        add_van_vleck(nq, k, [&](int qi, int a) { return WQ(qi, a); }, gap, S);
     }
     S = (0.5 * (S + S.transpose())).eval();
     // Degenerate on the scale of the second-order coupling, or exactly degenerate (the
@@ -316,9 +332,9 @@ void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, do
     // S_ab = 0, and the pair must still get its second-order split: without this the
     // result depended on the order in which identical items were listed).
     auto joined = [&](int a, int b) {
-        const double gap = std::abs(mu[a] - mu[b]);
-        const bool degenerate = gap <= 1e-12 * std::max(std::abs(mu[a]), std::abs(mu[b]));
-        return (S(a, b) != 0.0 && gap <= 2.0 * tau * std::abs(S(a, b))) || degenerate;
+        const double gap_ab = std::abs(mu[a] - mu[b]);
+        const bool degenerate = gap_ab <= 1e-12 * std::max(std::abs(mu[a]), std::abs(mu[b]));
+        return (S(a, b) != 0.0 && gap_ab <= 2.0 * tau * std::abs(S(a, b))) || degenerate;
     };
     if constexpr (K == 2) {
         if (joined(0, 1)) {  // the one group {0, 1}
@@ -366,49 +382,25 @@ void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, do
     check_positive(mu, Pa, k, m, *c.g);
 }
 
-// perturbation_modes; with want_shapes false only the tuned pairs are returned (the same
-// checks, errors and clusters are computed, the mode shapes are not assembled).
-ModalResult perturbation_core(const System& system, double tuning_threshold, bool want_shapes) {
-    if (!std::isfinite(tuning_threshold) || !(tuning_threshold > 0.0)) {
-        require_positive("tuning_threshold", tuning_threshold);
-    }
-    const double tau = tuning_threshold;
-    const Coupling cpl = coupling(system);
-    check_truncation(system, cpl.omegas, tau);
-
-    // ---- the numerical core (_perturbation_core)
+// ------------------------------------------------------------ step 1: forming the clusters
+// Rules (a) and (b) of perturbation.hpp as unions in `parent` (_form_clusters); the rule-(a)
+// pairs in the order found (by item, then mode).
+std::vector<TunedPair> form_clusters(const Core& core, const Coupling& cpl, double tau,
+                                     std::vector<int>& parent) {
+    const int m = core.m, n = core.n;
     const Eigen::VectorXd& omegas = cpl.omegas;
     const Eigen::VectorXd& Omegas = cpl.Omegas;
     const Eigen::MatrixXd& g = cpl.g;
-    Core core;
-    const int m = core.m = static_cast<int>(omegas.size());
-    const int n = core.n = static_cast<int>(Omegas.size());
-    const int N = core.N = m + n;
-    core.g = &g;
-    Eigen::VectorXd& lam0 = core.lam0;  // Eqs. 2.1.1-2.1.2
-    lam0.resize(N);
-    lam0.head(m) = omegas.cwiseProduct(omegas);
-    lam0.tail(n) = Omegas.cwiseProduct(Omegas);
-    const Eigen::VectorXd sqrt_lam0 = lam0.cwiseSqrt();  // for the guard below
-    // W of Eq. 1.12: W[r, m+i] = W[m+i, r] = -omega_r^2 g_ri
-    core.Wg.resize(m, n);
-    for (int r = 0; r < m; ++r) {
-        for (int i = 0; i < n; ++i) core.Wg(r, i) = -(omegas[r] * omegas[r]) * g(r, i);
-    }
-    const Eigen::MatrixXd& Wg = core.Wg;
-
-    std::vector<int> parent(N);
+    parent.resize(core.N);
     std::iota(parent.begin(), parent.end(), 0);
 
-    // (a) item r tuned to beam mode i: |alpha_ri| <= tau |g_ri| (§3.1)
+    // (a) item r tuned to beam mode i (§3.1)
     std::vector<TunedPair> pairs;
     std::vector<char> tuned(static_cast<std::size_t>(m) * n, 0);  // tuned[r * n + i]
     for (int r = 0; r < m; ++r) {
         for (int i = 0; i < n; ++i) {
             if (g(r, i) == 0.0) continue;
-            const double Om = 0.5 * (omegas[r] + Omegas[i]);
-            const double alpha = (omegas[r] - Omegas[i]) / Om;
-            if (std::abs(alpha) <= std::min(tau * std::abs(g(r, i)), kAlphaMax)) {
+            if (is_tuned(detuning(omegas[r], Omegas[i]), g(r, i), tau)) {
                 tuned[static_cast<std::size_t>(r) * n + i] = 1;
                 pairs.push_back(tuned_pair(r, i + 1, omegas[r], Omegas[i], g(r, i)));
                 unite(parent, r, m + i);
@@ -416,46 +408,52 @@ ModalResult perturbation_core(const System& system, double tuning_threshold, boo
         }
     }
 
-    // (b) items tuned to each other: their coupling is second order (through the beam modes
-    // tuned to neither); van Vleck form, gaps bounded away from 0 by (a)
-    // the gaps lam0_r - lam0_{m+i} and their reciprocals, formed once (the van Vleck term above)
-    Eigen::MatrixXd gap, inv_gap;
-    if (m > 1) {
-        gap.resize(m, n);
-        inv_gap.resize(m, n);
-        for (int i = 0; i < n; ++i) {
-            for (int r = 0; r < m; ++r) {
-                gap(r, i) = lam0[r] - lam0[m + i];
-                inv_gap(r, i) = gap(r, i) != 0.0 ? 1.0 / gap(r, i) : 0.0;
-            }
-        }
-    }
+    // (b) items tuned to each other: their coupling is second order, the van Vleck coupling
+    // through the beam modes tuned to neither (gaps bounded away from 0 by (a))
     for (int r = 0; r < m; ++r) {
         for (int s = r + 1; s < m; ++s) {
-            double h = 0.0;
-            for (int i = 0; i < n; ++i) {
-                if (tuned[static_cast<std::size_t>(r) * n + i] ||
-                    tuned[static_cast<std::size_t>(s) * n + i]) {
-                    continue;
-                }
-                // the van Vleck term of Wg(r, i), Wg(s, i) over gap(r, i), gap(s, i)
-                const double wa = Wg(r, i), wb = Wg(s, i);
-                if (wa == 0.0 || wb == 0.0 || gap(r, i) == 0.0 || gap(s, i) == 0.0) continue;
-                h += 0.5 * wa * wb * (inv_gap(r, i) + inv_gap(s, i));
-            }
-            if (h != 0.0 && std::abs(lam0[r] - lam0[s]) <= 2.0 * tau * std::abs(h)) {
+            const int rs[2] = {r, s};
+            const auto coupling = [&](int i, int a) {
+                const int item = rs[a];
+                const bool skip = tuned[static_cast<std::size_t>(r) * n + i] ||
+                                  tuned[static_cast<std::size_t>(s) * n + i];
+                return skip ? 0.0 : core.Wg(item, i);
+            };
+            const auto gap = [&](int i, int a) { return core.lam0[rs[a]] - core.lam0[m + i]; };
+            Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+            add_van_vleck(n, 2, coupling, gap, S);
+            const double h = S(0, 1);
+            if (h != 0.0 && std::abs(core.lam0[r] - core.lam0[s]) <= 2.0 * tau * std::abs(h)) {
                 unite(parent, r, s);
             }
         }
     }
+    return pairs;
+}
 
-    // Solve every cluster. An outside state that rule (a), applied to a cluster mode instead
-    // of an unperturbed state, finds tuned to it (a near-resonance the pairwise rules cannot
-    // see) is merged in, and all is solved again; clusters only grow, so this ends (at worst
-    // with one block of all states).
-    Groups clusters;
+// ------------------------------------------------------------ step 2: solving the clusters
+// Every mode in the transformed space psi' (column per mode, in cluster order) and its
+// eigenvalue; the clusters as finally merged.
+struct SolvedModes {
     Eigen::VectorXd lam;
-    Eigen::MatrixXd Psi;  // transformed space psi', column per mode
+    Eigen::MatrixXd Psi;
+    Groups clusters;
+};
+
+// Solve every cluster (_solve_clusters). An outside state that rule (a), applied to a cluster
+// mode instead of an unperturbed state, finds tuned to it (a near-resonance the pairwise rules
+// cannot see) is merged in, and all is solved again; clusters only grow, so this ends (at
+// worst with one block of all states). With want_shapes false only the clusters are formed
+// (the same checks and errors), no mode is stored.
+void solve_clusters(const Core& core, double tau, std::vector<int>& parent, bool want_shapes,
+                    SolvedModes& out) {
+    const int m = core.m, N = core.N;
+    const Eigen::VectorXd& lam0 = core.lam0;
+    const Eigen::VectorXd& sqrt_lam0 = core.sqrt_lam0;
+    const Eigen::MatrixXd& Wg = core.Wg;
+    Groups& clusters = out.clusters;
+    Eigen::VectorXd& lam = out.lam;
+    Eigen::MatrixXd& Psi = out.Psi;
     if (want_shapes) {
         lam.resize(N);
         Psi.resize(N, N);
@@ -470,19 +468,18 @@ ModalResult perturbation_core(const System& system, double tuning_threshold, boo
     Eigen::MatrixXd CX;
     bool merged = false;
     int col = 0;
-    // guard: rule (a) between the outside state q and a cluster mode (eigenvalue mu_a,
-    // sqrt(mu_a) = sm, first-order numerator s != 0 of q), |alpha_qa| <= tau g_qa,
-    // g_qa = |s| / (the item's eigenvalue): lam_q if q is an item, mu_a if q is a beam mode.
+    // guard (c): rule (a) between the outside state q and a cluster mode (eigenvalue mu_a,
+    // sqrt(mu_a) = sm, first-order numerator s != 0 of q), with the coupling
+    // g_qa = s / (the item's eigenvalue): lam_q if q is an item, mu_a if q is a beam mode.
     // For a single state it is rule (a) itself, so it only ever adds states to real clusters.
     auto guard = [&](int root, int q, double s, double sm, double mu_a) {
         const double sqq = sqrt_lam0[q];
         const double diff = std::abs(sqq - sm), mean = 0.5 * (sqq + sm);
-        // aq = diff / mean > kAlphaMax for certain (a margin far above round-off): skip the
-        // division, the decision is the same
+        // the detuning diff / mean > kAlphaMax for certain (a margin far above round-off):
+        // skip the division, the decision is the same
         if (diff > mean * kAlphaMax * (1.0 + 1e-12)) return;
         const double lam_item = q < m ? lam0[q] : mu_a;
-        const double aq = diff / mean;
-        if (aq <= tau * std::abs(s) / lam_item && aq <= kAlphaMax) {
+        if (is_tuned(diff / mean, s / lam_item, tau)) {
             unite(parent, root, q);
             merged = true;
         }
@@ -559,32 +556,33 @@ ModalResult perturbation_core(const System& system, double tuning_threshold, boo
         }
         if (!merged) break;
     }
+}
 
-    ModalResult out;
-    out.method = "perturbation";
-    std::stable_sort(pairs.begin(), pairs.end(), [](const TunedPair& a, const TunedPair& b) {
-        return a.item != b.item ? a.item < b.item : a.mode < b.mode;
-    });
-    out.tuned_pairs = std::move(pairs);
-    if (!want_shapes) return out;
-
+// ------------------------------------------------------------ step 3: assembling the modes
+// Frequencies ascending, shapes back in Y = (u, U) with the sign convention of ModalResult,
+// the clusters of more than one state (_assemble_modes).
+void assemble_modes(const System& system, const Coupling& cpl, const SolvedModes& solved,
+                    ModalResult& out) {
+    const int m = static_cast<int>(cpl.omegas.size());
+    const int N = static_cast<int>(solved.lam.size());
     // ascending eigenvalues; ties keep the column order (a stable sort)
     std::vector<int> order(N);
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return lam[a] < lam[b]; });
-
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return solved.lam[a] < solved.lam[b]; });
     out.frequencies.resize(N);
     out.shapes.resize(N, N);
     Eigen::VectorXd inv_sqrt_mass(m);
     for (int r = 0; r < m; ++r) inv_sqrt_mass[r] = 1.0 / std::sqrt(cpl.masses[r]);
     for (int j = 0; j < N; ++j) {
         auto psi = out.shapes.col(j);
-        psi = Psi.col(order[j]);
+        psi = solved.Psi.col(order[j]);
         for (int r = 0; r < m; ++r) psi[r] *= inv_sqrt_mass[r];  // Eq. 1.8
-        out.frequencies[j] = std::sqrt(lam[order[j]]);
+        out.frequencies[j] = std::sqrt(solved.lam[order[j]]);
     }
     normalize_signs(system.mass_diagonal(), out.shapes);  // the sign convention of ModalResult
 
+    const Groups& clusters = solved.clusters;
     for (int c = 0; c < clusters.count(); ++c) {
         if (clusters.size_of(c) < 2) continue;
         const int* P = clusters.of(c);
@@ -598,6 +596,28 @@ ModalResult perturbation_core(const System& system, double tuning_threshold, boo
         }
         out.clusters.push_back(std::move(cl));
     }
+}
+
+// perturbation_modes; with want_shapes false only the tuned pairs are returned (the same
+// checks, errors and clusters are computed, the mode shapes are not assembled).
+ModalResult perturbation_core(const System& system, double tuning_threshold, bool want_shapes) {
+    require_positive("tuning_threshold", tuning_threshold);
+    const double tau = tuning_threshold;
+    const Coupling cpl = coupling(system);
+    check_truncation(system, cpl.omegas, tau);
+    const Core core = make_core(cpl);
+    std::vector<int> parent;
+    std::vector<TunedPair> pairs = form_clusters(core, cpl, tau, parent);
+    SolvedModes solved;
+    solve_clusters(core, tau, parent, want_shapes, solved);
+
+    ModalResult out;
+    out.method = "perturbation";
+    std::stable_sort(pairs.begin(), pairs.end(), [](const TunedPair& a, const TunedPair& b) {
+        return a.item != b.item ? a.item < b.item : a.mode < b.mode;
+    });
+    out.tuned_pairs = std::move(pairs);
+    if (want_shapes) assemble_modes(system, cpl, solved, out);
     return out;
 }
 
@@ -608,10 +628,10 @@ TunedPair tuned_pair(int item, int mode, double omega, double Omega_l, double g)
     require_positive("Omega_l", Omega_l);
     require_finite("g", g);
     if (g == 0.0) {
-        fail("g",
-             "nonzero (equipment[" + std::to_string(item) + "] at a node of beam mode " +
-                 std::to_string(mode) + " has gamma = 0 and zeta undefined)",
-             g);
+        throw InvalidArgument("g",
+                              "nonzero (" + item_name(item) + " at a node of beam mode " +
+                                  std::to_string(mode) + " has gamma = 0 and zeta undefined)",
+                              format_value(g), g, item);
     }
     TunedPair p;
     p.item = item;
@@ -622,7 +642,6 @@ TunedPair tuned_pair(int item, int mode, double omega, double Omega_l, double g)
     p.zeta = (std::sqrt(p.alpha * p.alpha + p.gamma) - p.alpha) / g;  // Eq. 3.1.9
     return p;
 }
-
 
 ModalResult perturbation_modes(const System& system, double tuning_threshold) {
     return perturbation_core(system, tuning_threshold, true);

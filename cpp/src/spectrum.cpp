@@ -6,13 +6,12 @@
 #include <vector>
 #include <string>
 
+#include "beamequip/constants.hpp"
 #include "beamequip/validate.hpp"
 
 namespace beamequip {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Free (homogeneous) motion y(tau) = e^{-s tau} (A cos wd tau + B sin wd tau) written from its
 // initial value and rate; gives y, y', y'' in closed form.

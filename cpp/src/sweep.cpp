@@ -5,24 +5,21 @@
 #include <mutex>
 #include <thread>
 
-#include "beamequip/advice.hpp"
+#include "beamequip/analysis.hpp"
 #include "beamequip/modal.hpp"
-#include "beamequip/newmark.hpp"
-#include "beamequip/propagator.hpp"
 #include "beamequip/validate.hpp"
 
 namespace beamequip {
 
 namespace {
 
-enum class Method { spectrum, exact, newmark };
-
-Method parse_method(const std::string& s) {
-    if (s == "spectrum") return Method::spectrum;
-    if (s == "exact") return Method::exact;
-    if (s == "newmark") return Method::newmark;
-    throw std::invalid_argument("methods must contain only 'spectrum', 'exact', 'newmark', got '" +
-                                s + "'");
+// A method of analysis::peak_response (the same names, the same rules).
+void check_method(const std::string& s) {
+    const auto& valid = peak_methods();
+    if (std::find(valid.begin(), valid.end(), s) != valid.end()) return;
+    std::string listed;
+    for (const auto& v : valid) listed += (listed.empty() ? "'" : ", '") + v + "'";
+    fail("methods", "a list of " + listed, "'" + s + "'");
 }
 
 void require_list(const char* name, const std::vector<double>& v) {
@@ -34,11 +31,6 @@ void require_list(const char* name, const std::vector<double>& v) {
 std::size_t sweep_size(const SweepGrid& g) {
     return g.mass_ratio.size() * g.detuning.size() * g.position.size() * g.damping_ratio.size();
 }
-
-// Defined in peak.cpp: the spectrum estimate of one item (formula returned through `formula`).
-double spectrum_peak_of_item(const System& system, const ImpactLoad& load, int item,
-                             double tuning_threshold, const std::string& spectrum,
-                             std::string& formula);
 
 SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& grid,
                   const SweepOptions& o) {
@@ -52,8 +44,8 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
     }
     if (o.mode < 1) fail("mode", ">= 1", static_cast<double>(o.mode));
     if (o.methods.empty()) fail("methods", "a non-empty list", "an empty list");
-    std::vector<Method> methods;
-    for (const auto& s : o.methods) methods.push_back(parse_method(s));
+    for (const auto& s : o.methods) check_method(s);
+    const auto& estimates = estimate_methods();
     require_positive("dt", o.dt);
     require_non_negative("t_end", o.t_end);
     if (o.t_end != 0.0 && o.t_end < o.dt) {
@@ -74,7 +66,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
     SweepResult out;
     out.methods = o.methods;
     out.peaks = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n),
-                                      static_cast<Eigen::Index>(methods.size()));
+                                      static_cast<Eigen::Index>(o.methods.size()));
     out.formula.assign(n, "");
     out.shape = {static_cast<Eigen::Index>(grid.mass_ratio.size()),
                  static_cast<Eigen::Index>(grid.detuning.size()),
@@ -83,7 +75,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
 
     const std::size_t nA = grid.detuning.size(), nX = grid.position.size(),
                       nZ = grid.damping_ratio.size();
-    std::vector<std::vector<std::string>> advice(n);  // per configuration, merged below
+    std::vector<std::vector<Advice>> advice(n);  // per configuration, merged below
     auto evaluate = [&](std::size_t c) {
         const std::size_t iz = c % nZ, ix = (c / nZ) % nX, ia = (c / (nZ * nX)) % nA,
                           ig = c / (nZ * nX * nA);
@@ -92,38 +84,29 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
                                          grid.position[ix], grid.detuning[ia],
                                          grid.damping_ratio[iz]);
         const System s(base.beam(), std::move(items), base.n_modes(), base.beam_damping_ratio());
-        double t_end = o.t_end;
-        std::vector<std::string>& adv = advice[c];
-        auto add = [&adv](std::vector<std::string> more) {
-            for (auto& msg : more) {
-                if (std::find(adv.begin(), adv.end(), msg) == adv.end()) adv.push_back(std::move(msg));
+        AnalysisOptions ao;
+        ao.dt = o.dt;
+        ao.tuning_threshold = o.tuning_threshold;
+        ao.spectrum = o.spectrum;
+        std::vector<Advice>& adv = advice[c];
+        for (std::size_t j = 0; j < o.methods.size(); ++j) {
+            const std::string& method = o.methods[j];
+            const bool estimate =
+                std::find(estimates.begin(), estimates.end(), method) != estimates.end();
+            if (!estimate && !ao.t_end) {
+                // one window per configuration for every time-integration method
+                ao.t_end = std::max(o.t_end == 0.0 ? default_t_end(s, load) : o.t_end, o.dt);
             }
-        };
-        add(truncation_advice(s, load));
-        for (std::size_t j = 0; j < methods.size(); ++j) {
-            double peak = 0.0;
-            switch (methods[j]) {
-                case Method::spectrum:
-                    peak = spectrum_peak_of_item(s, load, o.item, o.tuning_threshold, o.spectrum,
-                                                 out.formula[c]);
-                    add(perturbation_advice(s, o.tuning_threshold));
-                    break;
-                case Method::exact:
-                    if (t_end == 0.0) t_end = default_t_end(s, load);
-                    peak = exact_peak(s, load, o.dt, std::max(t_end, o.dt))[o.item];
-                    add(time_step_advice(s, o.dt));
-                    break;
-                case Method::newmark: {
-                    if (t_end == 0.0) t_end = default_t_end(s, load);
-                    NewmarkOptions no;
-                    no.dt = o.dt;
-                    no.t_end = std::max(t_end, o.dt);
-                    peak = newmark_peak(s, load, no)[o.item];
-                    add(time_step_advice(s, o.dt));
-                    break;
-                }
+            Advised<PeakResponse> r = peak_response(s, load, method, ao);
+            out.peaks(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(j)) =
+                r.result.peaks[o.item];
+            if (estimate && out.formula[c].empty()) out.formula[c] = r.result.formula[o.item];
+            for (auto& a : r.advice) {
+                const bool seen = std::any_of(adv.begin(), adv.end(), [&](const Advice& b) {
+                    return b.message == a.message;
+                });
+                if (!seen) adv.push_back(std::move(a));
             }
-            out.peaks(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(j)) = peak;
         }
         if (o.progress) o.progress->fetch_add(1, std::memory_order_relaxed);
     };
@@ -157,10 +140,10 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
     }
     if (error) std::rethrow_exception(error);
     for (auto& per : advice) {
-        for (auto& msg : per) {
-            if (std::find(out.advice.begin(), out.advice.end(), msg) == out.advice.end()) {
-                out.advice.push_back(std::move(msg));
-            }
+        for (auto& a : per) {
+            const bool seen = std::any_of(out.advice.begin(), out.advice.end(),
+                                          [&](const Advice& b) { return b.message == a.message; });
+            if (!seen) out.advice.push_back(std::move(a));
         }
     }
     return out;

@@ -16,7 +16,10 @@ System::System(Beam beam, std::vector<Equipment> equipment, int n_modes,
     require_non_negative("beam_damping_ratio", beam_damping_ratio);
     const int m = n_equipment();
     for (int r = 0; r < m; ++r) {
-        require_in_beam("equipment[" + std::to_string(r) + "].x", m_equipment[r].x(), m_beam.L());
+        const double x = m_equipment[r].x(), L = m_beam.L();
+        if (!(x >= 0.0 && x <= L)) {
+            fail_item(r, item_name(r) + ".x", "in [0, L] = [0, " + format_value(L) + "]", x);
+        }
     }
     const int N = m + m_n;
     m_Omega = m_beam.frequencies(m_n);

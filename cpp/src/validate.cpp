@@ -1,21 +1,50 @@
 #include "beamequip/validate.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace beamequip {
 
-std::string format_value(double v) {
+namespace {
+std::string format_precision(double v, int digits) {
     char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.6g", v);
+    std::snprintf(buf, sizeof(buf), "%.*g", digits, v);
     return buf;
 }
+}  // namespace
+
+std::string format_value(double v) { return format_precision(v, 6); }
+
+std::string format_beyond(double value, double limit) {
+    std::string s = format_value(value);
+    for (int digits = 7; digits <= 17 && s == format_value(limit); ++digits) {
+        s = format_precision(value, digits);
+        if (s != format_precision(limit, digits)) break;
+    }
+    return s;
+}
+
+std::string item_name(int r) { return "equipment[" + std::to_string(r) + "]"; }
+
+InvalidArgument::InvalidArgument(std::string parameter, std::string requirement,
+                                 std::string value, std::optional<double> number, int item)
+    : std::invalid_argument(parameter + " must be " + requirement + ", got " + value),
+      m_parameter(std::move(parameter)),
+      m_requirement(std::move(requirement)),
+      m_value(std::move(value)),
+      m_number(number),
+      m_item(item) {}
 
 void fail(const std::string& name, const std::string& requirement, const std::string& value) {
-    throw std::invalid_argument(name + " must be " + requirement + ", got " + value);
+    throw InvalidArgument(name, requirement, value);
 }
 
 void fail(const std::string& name, const std::string& requirement, double value) {
-    fail(name, requirement, format_value(value));
+    throw InvalidArgument(name, requirement, format_value(value), value);
+}
+
+void fail_item(int item, const std::string& name, const std::string& requirement, double value) {
+    throw InvalidArgument(name, requirement, format_value(value), value, item);
 }
 
 void require_finite(const std::string& name, double v) {

@@ -13,8 +13,13 @@ knot, linear in between (a nonzero first or last value is a jump). Build one wit
 )doc")
         .def_static("rectangular", &ImpactLoad::rectangular, "amplitude"_a, "duration"_a, "x"_a,
                     "p(t) = amplitude [force] for 0 <= t <= duration [s], else 0; at x [length].")
-        .def_static("half_sine", &ImpactLoad::half_sine, "amplitude"_a, "duration"_a, "x"_a,
-                    "n_segments"_a = 256,
+        .def_static(
+            "half_sine",
+            [](double amplitude, double duration, double x, py::handle n_segments) {
+                return ImpactLoad::half_sine(amplitude, duration, x,
+                                             as_count(n_segments, "n_segments", 1));
+            },
+            "amplitude"_a, "duration"_a, "x"_a, "n_segments"_a = 256,
                     "amplitude·sin(πt/duration) on [0, duration], as its piecewise-linear "
                     "interpolant on n_segments segments (error <= (π/n)²/8·amplitude).")
         .def_static("triangular", &ImpactLoad::triangular, "amplitude"_a, "duration"_a, "x"_a,

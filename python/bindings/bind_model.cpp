@@ -1,5 +1,7 @@
 #include "beamequip/beam.hpp"
 #include "beamequip/equipment.hpp"
+#include <optional>
+
 #include "bindings.hpp"
 
 using beamequip::Beam;
@@ -27,23 +29,33 @@ so the beam's generalized mass is the identity and its stiffness diag(Ω_i²) (E
         .def_property_readonly("EI", &Beam::EI, "Bending stiffness [force·length²].")
         .def_property_readonly("rhoA", &Beam::rhoA, "Mass per unit length [mass/length].")
         .def_property_readonly("L", &Beam::L, "Span [length].")
-        .def("frequencies", &Beam::frequencies, "n"_a,
-             "Natural frequencies Ω_1..Ω_n [rad/s] of the bare beam, Ω_i = (iπ/L)² sqrt(EI/ρA).")
+        .def(
+            "frequencies",
+            [](const Beam& b, py::handle n) { return b.frequencies(as_count(n, "n", 1)); }, "n"_a,
+            "Natural frequencies Ω_1..Ω_n [rad/s] of the bare beam, Ω_i = (iπ/L)² sqrt(EI/ρA).")
         .def(
             "mode_shape",
-            [](const Beam& b, int i, py::object x) -> py::object {
-                // i is a strict int (no float or bool truncation); x a float or an array
+            [](const Beam& b, py::handle i_, py::object x) -> py::object {
+                // i an integer (20.0 accepted, 1.9 and True refused); x a float or an array
+                const int i = as_count(i_, "i", 1);
                 if (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) {
                     return py::float_(b.mode_shape(i, x.cast<double>()));
                 }
                 return py::vectorize([&b, i](double xx) { return b.mode_shape(i, xx); })(
                     x.cast<FloatArray>());
             },
-            "i"_a.noconvert(), "x"_a,
-             "Mass-normalized mode shape φ_i(x) = sqrt(2/(ρA L)) sin(iπx/L) [1/sqrt(mass)]; "
-             "x is a float or an array of positions in [0, L].")
-        .def("mode_shapes", &Beam::mode_shapes, "n"_a, "x"_a,
-             "(φ_1(x), ..., φ_n(x)) at one position x in [0, L].")
+            "i"_a, "x"_a,
+            "Mass-normalized mode shape φ_i(x) = sqrt(2/(ρA L)) sin(iπx/L) [1/sqrt(mass)]; "
+            "x is a float or an array of positions in [0, L].")
+        .def(
+            "mode_shapes",
+            [](const Beam& b, py::handle n, double x) { return b.mode_shapes(as_count(n, "n", 1), x); },
+            "n"_a, "x"_a, "(φ_1(x), ..., φ_n(x)) at one position x in [0, L].")
+        .def("is_node", [](const Beam& b, py::handle i, double x) {
+                return b.is_node(as_count(i, "i", 1), x);
+            }, "i"_a, "x"_a,
+             "True when x is a node of mode i: |sin(iπx/L)| <= NODE_TOLERANCE (1e-8), where an "
+             "item does not couple to the mode (the project's one node test).")
         .def("__repr__", [](const Beam& b) {
             return "Beam(EI=" + fmt(b.EI()) + ", rhoA=" + fmt(b.rhoA()) + ", L=" + fmt(b.L()) + ")";
         });
@@ -64,8 +76,15 @@ x : float
 )doc")
         .def(py::init<double, double, double, double>(), "mass"_a, "stiffness"_a, "damping"_a,
              "x"_a)
-        .def_static("tuned", &Equipment::tuned, "beam"_a, "mode"_a, "mass_ratio"_a, "x"_a,
-                    "detuning"_a = 0.0, "damping_ratio"_a = 0.0, R"doc(
+        .def_static(
+            "tuned",
+            [](const Beam& beam, py::handle mode, double mass_ratio, double x, double detuning,
+               double damping_ratio) {
+                return Equipment::tuned(beam, as_count(mode, "mode", 1), mass_ratio, x, detuning,
+                                        damping_ratio);
+            },
+            "beam"_a, "mode"_a, "mass_ratio"_a, "x"_a, "detuning"_a = 0.0, "damping_ratio"_a = 0.0,
+            R"doc(
 An item tuned (or detuned) to beam mode ``mode``, in the paper's parameters.
 
 Parameters
@@ -81,6 +100,45 @@ detuning : float
     α = (ω − Ω_l)/Ω with Ω = (ω + Ω_l)/2 (Eq. 3.1.4), |α| < 2.
 damping_ratio : float
     ξ = c/(2 m ω), >= 0.
+)doc")
+        .def_static(
+            "from_frequency",
+            [](double mass, std::optional<double> frequency, std::optional<double> omega,
+               double damping_ratio, double x) {
+                if (frequency.has_value() == omega.has_value()) {
+                    throw beamequip::InvalidArgument(
+                        frequency ? "omega" : "frequency",
+                        "given alone (frequency in Hz or omega in rad/s, one of the two)",
+                        frequency ? "both" : "neither");
+                }
+                if (frequency && !(std::isfinite(*frequency) && *frequency > 0.0)) {
+                    throw beamequip::InvalidArgument("frequency", "positive and finite",
+                                                     fmt(*frequency), *frequency);
+                }
+                const double w = frequency ? 2.0 * beamequip::kPi * *frequency : *omega;
+                return Equipment::from_frequency(mass, w, damping_ratio, x);
+            },
+            py::kw_only(), "mass"_a, "frequency"_a = py::none(), "omega"_a = py::none(),
+            "damping_ratio"_a = 0.0, "x"_a, R"doc(
+An item given by its mass, fixed-base natural frequency and damping ratio.
+
+Parameters
+----------
+mass : float
+    m [mass], > 0.
+frequency : float, optional
+    Natural frequency f [Hz] (as the TOML input has it), > 0; ω = 2πf.
+omega : float, optional
+    Natural frequency ω [rad/s], > 0 (give ``frequency`` or ``omega``, not both).
+damping_ratio : float, default 0
+    ξ = c/(2 m ω), >= 0.
+x : float
+    Attachment point [length].
+
+Returns
+-------
+Equipment
+    k = m ω², c = 2 ξ m ω.
 )doc")
         .def_property_readonly("mass", &Equipment::mass, "m_r [mass].")
         .def_property_readonly("stiffness", &Equipment::stiffness, "k_r [force/length].")

@@ -1,4 +1,3 @@
-#include "beamequip/green.hpp"
 #include "beamequip/peak.hpp"
 #include "bindings.hpp"
 
@@ -30,15 +29,6 @@ py::dict details(const PeakEstimate& e) {
 }  // namespace
 
 void bind_response(py::module_& m) {
-    // An item or a beam mode in more than one tuned pair: the closed form does not cover it.
-    py::register_exception_translator([](std::exception_ptr p) {
-        try {
-            if (p) std::rethrow_exception(p);
-        } catch (const beamequip::NotImplementedError& e) {
-            PyErr_SetString(PyExc_NotImplementedError, e.what());
-        }
-    });
-
     py::class_<PeakEstimate>(m, "PeakEstimate", R"doc(
 Estimated peak displacement of one item from the response spectrum of the load (§4).
 

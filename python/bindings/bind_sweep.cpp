@@ -49,15 +49,16 @@ void bind_sweep(py::module_& m) {
             if (!progress.is_none()) progress(done.load(), total);
             // The advisories of the grid: the first few distinct ones, then a count.
             constexpr std::size_t kShown = 5;
-            std::vector<std::string> shown(
+            std::vector<beamequip::Advice> shown(
                 result.advice.begin(),
                 result.advice.begin() + std::min(result.advice.size(), kShown));
             if (result.advice.size() > kShown) {
-                shown.push_back(std::to_string(result.advice.size() - kShown) +
-                                " more accuracy advisories in this sweep (see the single-system "
-                                "entry points for each configuration)");
+                shown.push_back({"sweep", -1,
+                                 std::to_string(result.advice.size() - kShown) +
+                                     " more accuracy advisories in this sweep (see the "
+                                     "single-system entry points for each configuration)"});
             }
-            warn_accuracy(shown);
+            bindings::warn_accuracy(shown);
             py::dict out;
             out["methods"] = result.methods;
             out["peaks"] = result.peaks;
@@ -67,7 +68,7 @@ void bind_sweep(py::module_& m) {
         },
         "base"_a, "load"_a, "mass_ratio"_a, "detuning"_a, "position"_a, "damping_ratio"_a,
         "item"_a = 0, "mode"_a = 1, "methods"_a = std::vector<std::string>{"spectrum", "exact"},
-        "threads"_a = 0, "dt"_a = 1e-4, "t_end"_a = 0.0, "tuning_threshold"_a = 3.0,
+        "threads"_a = 0, "dt"_a = 1e-4, "t_end"_a = 0.0, "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
         "spectrum"_a = "residual_psv", "progress"_a = py::none(),
         "Low-level grid sweep in the core (see beamequip.sweep for the documented facade).");
 }

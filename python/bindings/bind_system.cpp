@@ -1,58 +1,58 @@
 #include <optional>
 
 #include "beamequip/advice.hpp"
-#include "beamequip/green.hpp"
+#include "beamequip/analysis.hpp"
 #include "beamequip/modal.hpp"
-#include "beamequip/newmark.hpp"
-#include "beamequip/peak.hpp"
-#include "beamequip/perturbation.hpp"
-#include "beamequip/propagator.hpp"
 #include "beamequip/system.hpp"
-#include "beamequip/validate.hpp"
 #include "bindings.hpp"
 
+using beamequip::AnalysisOptions;
 using beamequip::ImpactLoad;
-using beamequip::NewmarkOptions;
 using beamequip::System;
+using bindings::advised;
 
 namespace {
 
-std::string choices(std::initializer_list<const char*> names) {
-    std::string s;
-    for (const char* n : names) s += (s.empty() ? "'" : ", '") + std::string(n) + "'";
-    return s;
+// The equipment argument: a list (or any iterable) of Equipment, with one-line errors (a single
+// Equipment passed without a list is the common slip).
+std::vector<beamequip::Equipment> as_items(py::handle equipment) {
+    if (py::isinstance<beamequip::Equipment>(equipment)) {
+        throw py::type_error(
+            "equipment must be a list of Equipment, got a single Equipment (write [item])");
+    }
+    if (!py::isinstance<py::iterable>(equipment) || py::isinstance<py::str>(equipment)) {
+        throw py::type_error("equipment must be a list of Equipment, got " +
+                             std::string(py::str(py::type::of(equipment).attr("__name__"))));
+    }
+    std::vector<beamequip::Equipment> items;
+    int r = 0;
+    for (py::handle e : equipment) {
+        if (!py::isinstance<beamequip::Equipment>(e)) {
+            throw py::type_error(beamequip::item_name(r) + " must be an Equipment, got " +
+                                 std::string(py::str(py::type::of(e).attr("__name__"))));
+        }
+        items.push_back(e.cast<beamequip::Equipment>());
+        ++r;
+    }
+    return items;
 }
 
-[[noreturn]] void bad_method(const std::string& method, std::initializer_list<const char*> valid) {
-    throw std::invalid_argument("method must be one of " + choices(valid) + ", got '" + method +
-                                "'");
+System make_system(const beamequip::Beam& beam, py::handle equipment, py::handle n_modes,
+                   double beam_damping_ratio, const ImpactLoad* load) {
+    std::vector<beamequip::Equipment> items = as_items(equipment);
+    const int n = n_modes.is_none() ? beamequip::required_n_modes(beam, items, load)
+                                    : as_count(n_modes, "n_modes", 1);
+    return System(beam, std::move(items), n, beam_damping_ratio);
 }
 
-NewmarkOptions options(const System& s, const ImpactLoad& load, double dt,
-                       std::optional<double> t_end, double beta, double gamma) {
-    NewmarkOptions o;
+AnalysisOptions analysis_options(double dt, std::optional<double> t_end, double tau,
+                                 std::string spectrum = "residual_psv") {
+    AnalysisOptions o;
     o.dt = dt;
-    o.beta = beta;
-    o.gamma = gamma;
-    o.t_end = t_end ? *t_end : beamequip::default_t_end(s, load);
+    o.t_end = t_end;
+    o.tuning_threshold = tau;
+    o.spectrum = std::move(spectrum);
     return o;
-}
-
-// Run f without the GIL; the advisories it collects are issued as AccuracyWarning afterwards
-// (warnings need the GIL).
-template <class F>
-auto run_and_advise(F&& f) {
-    std::vector<std::string> advice;
-    auto result = [&] {
-        py::gil_scoped_release release;
-        return f(advice);
-    }();
-    warn_accuracy(advice);
-    return result;
-}
-
-void append(std::vector<std::string>& to, std::vector<std::string> from) {
-    to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
 }
 
 }  // namespace
@@ -66,18 +66,29 @@ Parameters
 beam : Beam
 equipment : list of Equipment
     Items (may be empty); each x_r in [0, L].
-n_modes : int
-    Number n of beam modes retained, >= 1.
+n_modes : int, optional
+    Number n of beam modes retained, >= 1 (an integral float such as 20.0 is accepted).
+    Default (None): the truncation rule of the accuracy advice (W4, docs/errors.md), the
+    smallest n with Ω_n >= 3·max(ω_r) and, when ``load`` is given, Ω_n >= 3·2π/t_rise of the
+    load (``required_n_modes``). The omitted modes then respond quasi-statically; their share
+    of a static deflection is at most ``truncation_tail(n)`` (1.8% for n = 2, 0.18% for
+    n = 5, 0.0036% for n = 20).
 beam_damping_ratio : float, default 0
     Modal damping ratio of every beam mode (the paper's beam is undamped).
+load : ImpactLoad, optional
+    Only read when n_modes is None: the load whose rise time the modes must resolve.
 
 Notes
 -----
 Unknowns Y = (u_1..u_m, U_1..U_n): u_r is the displacement of item r relative to the fixed
 supports, U_i the modal coordinate of beam mode i. A System never changes after construction.
 )doc")
-        .def(py::init<beamequip::Beam, std::vector<beamequip::Equipment>, int, double>(), "beam"_a,
-             "equipment"_a, "n_modes"_a, "beam_damping_ratio"_a = 0.0)
+        .def(py::init([](const beamequip::Beam& beam, py::handle equipment, py::handle n_modes,
+                         double beam_damping_ratio, const ImpactLoad* load) {
+                 return make_system(beam, equipment, n_modes, beam_damping_ratio, load);
+             }),
+             "beam"_a, "equipment"_a, "n_modes"_a = py::none(), "beam_damping_ratio"_a = 0.0,
+             py::kw_only(), "load"_a = py::none())
         .def_property_readonly("beam", &System::beam)
         .def_property_readonly("equipment", &System::equipment, "The items (a copy).")
         .def_property_readonly("n_modes", &System::n_modes)
@@ -92,15 +103,7 @@ supports, U_i the modal coordinate of beam mode i. A System never changes after 
         .def(
             "modes",
             [](const System& s, const std::string& method, double tuning_threshold) {
-                return run_and_advise([&](std::vector<std::string>& advice) {
-                    if (method == "exact") return beamequip::exact_modes(s);
-                    if (method == "perturbation") {
-                        auto r = beamequip::perturbation_modes(s, tuning_threshold);
-                        advice = beamequip::perturbation_advice(s, tuning_threshold);
-                        return r;
-                    }
-                    bad_method(method, {"exact", "perturbation"});
-                });
+                return advised([&] { return beamequip::modes(s, method, tuning_threshold); });
             },
             "method"_a = "exact", "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
             R"doc(
@@ -143,12 +146,12 @@ ValueError
             "newmark",
             [](const System& s, const ImpactLoad& load, double dt, double t_end, double beta,
                double gamma) {
-                return run_and_advise([&](std::vector<std::string>& advice) {
-                    auto h = beamequip::newmark(s, load, options(s, load, dt, t_end, beta, gamma));
-                    advice = beamequip::time_step_advice(s, dt);
-                    append(advice, beamequip::truncation_advice(s, load));
-                    return h;
-                });
+                beamequip::NewmarkOptions o;
+                o.dt = dt;
+                o.t_end = t_end;
+                o.beta = beta;
+                o.gamma = gamma;
+                return advised([&] { return beamequip::newmark_response(s, load, o); });
             },
             "load"_a, "dt"_a, "t_end"_a, "beta"_a = 0.25, "gamma"_a = 0.5, R"doc(
 Time history of Eq. 1.6 by implicit Newmark with a constant step, from rest.
@@ -177,24 +180,8 @@ TimeHistory
             "peak_response",
             [](const System& s, const ImpactLoad& load, const std::string& method, double dt,
                std::optional<double> t_end, double tuning_threshold) {
-                return run_and_advise([&](std::vector<std::string>& advice) {
-                    if (method == "newmark" || method == "exact") {
-                        const auto o = options(s, load, dt, t_end, 0.25, 0.5);
-                        auto r = method == "newmark" ? beamequip::newmark_peak(s, load, o)
-                                                     : beamequip::exact_peak(s, load, o.dt, o.t_end);
-                        advice = beamequip::time_step_advice(s, dt);
-                        append(advice, beamequip::truncation_advice(s, load));
-                        return r;
-                    }
-                    if (method == "spectrum") {
-                        auto r = beamequip::spectrum_peak(
-                            s, load, beamequip::tuned_pairs(s, tuning_threshold));
-                        advice = beamequip::perturbation_advice(s, tuning_threshold);
-                        append(advice, beamequip::truncation_advice(s, load));
-                        return r;
-                    }
-                    bad_method(method, {"newmark", "exact", "spectrum"});
-                });
+                const AnalysisOptions o = analysis_options(dt, t_end, tuning_threshold);
+                return advised([&] { return beamequip::peak_response(s, load, method, o); }).peaks;
             },
             "load"_a, "method"_a = "newmark", "dt"_a = 1e-4, "t_end"_a = py::none(),
             "tuning_threshold"_a = beamequip::kDefaultTuningThreshold, R"doc(
@@ -223,17 +210,13 @@ ndarray (m,)
         .def(
             "peak_estimate",
             [](const System& s, const ImpactLoad& load, double tuning_threshold,
-               const std::string& spectrum) {
-                return run_and_advise([&](std::vector<std::string>& advice) {
-                    auto r = beamequip::peak_estimate(
-                        s, load, beamequip::tuned_pairs(s, tuning_threshold), spectrum);
-                    advice = beamequip::perturbation_advice(s, tuning_threshold);
-                    append(advice, beamequip::truncation_advice(s, load));
-                    return r;
-                });
+               const std::string& spectrum, const std::string& method) {
+                const AnalysisOptions o = analysis_options(1e-4, std::nullopt, tuning_threshold,
+                                                           spectrum);
+                return advised([&] { return beamequip::peak_estimate(s, load, method, o); });
             },
             "load"_a, "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
-            "spectrum"_a = "residual_psv", R"doc(
+            "spectrum"_a = "residual_psv", "method"_a = "spectrum", R"doc(
 Peak displacement of every item estimated from the response spectrum of the load (§4).
 
 Detuned items: Eq. 4.1.1, re-derived from Eq. 2.2.4 (SRSS; the beam modes' contributions to
@@ -251,6 +234,8 @@ spectrum : {'residual_psv', 'residual_sv', 'psv', 'sv'}
     S of the tuned estimate at (Ω, ξ/2). 'residual_psv' (default): the pseudo-velocity
     ΩS_D of the free vibration after the load, which the derivation gives; 'residual_sv':
     its relative velocity; 'psv', 'sv': whole-history values (for comparison).
+method : {'spectrum'}
+    The estimate: 'spectrum', the response-spectrum estimate of §4 described above.
 
 Returns
 -------
@@ -267,16 +252,8 @@ NotImplementedError
             [](const System& s, const ImpactLoad& load, const FloatArray& t_array,
                const std::string& method, double tuning_threshold) {
                 const Eigen::VectorXd t = as_vector(t_array, "t");
-                return run_and_advise([&](std::vector<std::string>& advice) {
-                    advice = beamequip::truncation_advice(s, load);
-                    if (method == "exact") return beamequip::exact_response_at(s, load, t);
-                    if (method == "closed_form") {
-                        append(advice, beamequip::perturbation_advice(s, tuning_threshold));
-                        return beamequip::closed_form_response(
-                            s, load, t, beamequip::tuned_pairs(s, tuning_threshold));
-                    }
-                    bad_method(method, {"exact", "closed_form"});
-                });
+                return advised(
+                    [&] { return beamequip::response(s, load, t, method, tuning_threshold); });
             },
             "load"_a, "t"_a, "method"_a = "exact",
             "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
@@ -311,4 +288,24 @@ NotImplementedError
                    ", n_equipment=" + std::to_string(s.n_equipment()) +
                    ", n_modes=" + std::to_string(s.n_modes()) + ")";
         });
+
+    m.def(
+        "required_n_modes",
+        [](const beamequip::Beam& beam, py::handle equipment, const ImpactLoad* load) {
+            return beamequip::required_n_modes(beam, as_items(equipment), load);
+        },
+        "beam"_a, "equipment"_a, "load"_a = py::none(), R"doc(
+The automatic n_modes of ``System(n_modes=None)``: the smallest n >= 1 with
+Ω_n >= 3·max_r ω_r and, with a load, Ω_n >= 3·2π/t_rise (t_rise = max|p|/max|dp/dt| over the
+load's sloped pieces, or its length) -- the truncation rule W4 of docs/errors.md.
+)doc");
+    m.def("truncation_tail", &beamequip::truncation_tail, "n"_a, R"doc(
+The largest share of a static beam deflection carried by the modes above n,
+Σ_{i>n} i⁻⁴ / Σ_{i≥1} i⁻⁴ (1.8% for n = 2, 0.18% for n = 5, 0.0036% for n = 20): what
+retaining n modes leaves out once the omitted modes respond quasi-statically.
+)doc");
+    m.attr("MODE_METHODS") = py::tuple(py::cast(beamequip::mode_methods()));
+    m.attr("PEAK_METHODS") = py::tuple(py::cast(beamequip::peak_methods()));
+    m.attr("ESTIMATE_METHODS") = py::tuple(py::cast(beamequip::estimate_methods()));
+    m.attr("RESPONSE_METHODS") = py::tuple(py::cast(beamequip::response_methods()));
 }

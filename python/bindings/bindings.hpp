@@ -1,13 +1,18 @@
 #pragma once
-// Shared declarations of the pybind11 bindings: one bind_<area>() per file.
+// Shared scaffolding of the pybind11 bindings: one bind_<area>() per file, registered from
+// module.cpp, and the helpers every area uses (arrays in, counts in, advice out).
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <sstream>
+#include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "beamequip/advice.hpp"
+#include "beamequip/errors.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -20,14 +25,103 @@ void bind_spectrum(py::module_& m);
 void bind_sweep(py::module_& m);
 void bind_response(py::module_& m);
 
-/// Issue every message as a beamequip.AccuracyWarning (the GIL must be held).
-void warn_accuracy(const std::vector<std::string>& messages);
+namespace bindings {
 
-/// A float array from Python as an Eigen vector: one-dimensional (a scalar too if
-/// `allow_scalar`), else ValueError "<name> must be a one-dimensional array, got shape (...)".
-/// Non-numeric input fails earlier, in pybind11's conversion, as TypeError.
-using FloatArray = py::array_t<double, py::array::forcecast>;
-Eigen::VectorXd as_vector(const FloatArray& a, const char* name, bool allow_scalar = false);
+/// The Python classes of the project's diagnostics (pure Python, beamequip._warnings and
+/// beamequip._errors, shared with the NumPy twin); set once by module.cpp, kept alive by the
+/// module's attributes.
+inline py::handle accuracy_warning;
+inline py::handle invalid_argument_error;
 
 /// "%.6g" as in every message of the project.
-std::string fmt(double v);
+inline std::string fmt(double v) { return beamequip::format_value(v); }
+
+/// Throw beamequip::InvalidArgument for a non-numeric value ("shape (2, 2)", "'foo'").
+[[noreturn]] inline void fail(const std::string& name, const std::string& requirement,
+                              const std::string& shown) {
+    throw beamequip::InvalidArgument(name, requirement, shown);
+}
+
+/// A float array from Python as an Eigen vector: one-dimensional (a scalar too if
+/// `allow_scalar`), else InvalidArgument "<name> must be a one-dimensional array, got shape
+/// (...)". Non-numeric input fails earlier, in pybind11's conversion, as TypeError.
+using FloatArray = py::array_t<double, py::array::forcecast>;
+inline Eigen::VectorXd as_vector(const FloatArray& a, const char* name, bool allow_scalar = false) {
+    if (a.ndim() == 1 || (allow_scalar && a.ndim() == 0)) {
+        const auto n = static_cast<Eigen::Index>(a.size());
+        Eigen::VectorXd v(n);
+        if (a.ndim() == 0) {
+            v[0] = *a.data();
+        } else {
+            for (Eigen::Index k = 0; k < n; ++k) v[k] = a.at(k);
+        }
+        return v;
+    }
+    std::string shape = "(";
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) {
+        shape += (d ? ", " : "") + std::to_string(a.shape(d));
+    }
+    shape += a.ndim() == 1 ? ",)" : ")";
+    fail(name, "a one-dimensional array", "shape " + shape);
+}
+
+/// A count from Python (n_modes, n, i, mode, n_segments): an int, or a float with an integral
+/// value (20.0); else a one-line error naming the parameter, as the NumPy twin gives it:
+/// InvalidArgument "<name> must be an integer >= <minimum>, got 1.5", TypeError for a bool or
+/// a non-number, InvalidArgument "<name> must be >= <minimum>, got 0" below the minimum.
+inline int as_count(py::handle v, const char* name, int minimum) {
+    if (py::isinstance<py::bool_>(v)) {
+        throw py::type_error(std::string(name) + " must be an integer, got " +
+                             py::repr(v).cast<std::string>());
+    }
+    long long n = 0;
+    if (py::isinstance<py::int_>(v) || py::hasattr(v, "__index__")) {
+        n = py::int_(py::reinterpret_borrow<py::object>(v)).cast<long long>();
+    } else if (py::isinstance<py::float_>(v) || py::hasattr(v, "__float__")) {
+        const double x = py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
+        if (!(std::isfinite(x) && x == std::floor(x) && std::abs(x) < 1e9)) {
+            throw beamequip::InvalidArgument(
+                name, "an integer >= " + std::to_string(minimum), fmt(x), x);
+        }
+        n = static_cast<long long>(x);
+    } else {
+        throw py::type_error(std::string(name) + " must be an integer, got " +
+                             std::string(py::str(py::type::of(v).attr("__name__"))));
+    }
+    if (n < minimum || n > 1000000000LL) {
+        throw beamequip::InvalidArgument(name, ">= " + std::to_string(minimum),
+                                         std::to_string(n), static_cast<double>(n));
+    }
+    return static_cast<int>(n);
+}
+
+/// Issue every advisory as a beamequip.AccuracyWarning carrying .rule and .item, attributed to
+/// the Python code that called the core (the GIL must be held).
+inline void warn_accuracy(const std::vector<beamequip::Advice>& advice) {
+    if (advice.empty()) return;
+    py::object warn = py::module_::import("warnings").attr("warn");
+    for (const auto& a : advice) {
+        py::object item = a.item >= 0 ? py::object(py::int_(a.item)) : py::object(py::none());
+        py::object w = accuracy_warning(a.message, "rule"_a = a.rule, "item"_a = item);
+        warn(w, "stacklevel"_a = 1);
+    }
+}
+
+/// Run f without the GIL; its advice is issued as AccuracyWarning afterwards (warnings need
+/// the GIL) and its result returned: the whole of a binding of an analysis-layer function.
+template <class F>
+auto advised(F&& f) {
+    auto r = [&] {
+        py::gil_scoped_release release;
+        return f();
+    }();
+    warn_accuracy(r.advice);
+    return std::move(r.result);
+}
+
+}  // namespace bindings
+
+using bindings::as_count;
+using bindings::as_vector;
+using bindings::FloatArray;
+using bindings::fmt;

@@ -1,47 +1,52 @@
+#include <exception>
+
 #include "beamequip/build_info.hpp"
-#include "beamequip/validate.hpp"
+#include "beamequip/constants.hpp"
 #include "bindings.hpp"
 
-#include <pybind11/warnings.h>
-
-std::string fmt(double v) { return beamequip::format_value(v); }
-
-Eigen::VectorXd as_vector(const FloatArray& a, const char* name, bool allow_scalar) {
-    if (a.ndim() == 1 || (allow_scalar && a.ndim() == 0)) {
-        const auto n = static_cast<Eigen::Index>(a.size());
-        Eigen::VectorXd v(n);
-        if (a.ndim() == 0) {
-            v[0] = *a.data();
-        } else {
-            for (Eigen::Index k = 0; k < n; ++k) v[k] = a.at(k);
-        }
-        return v;
-    }
-    std::string shape = "(";
-    for (py::ssize_t d = 0; d < a.ndim(); ++d) {
-        shape += (d ? ", " : "") + std::to_string(a.shape(d));
-    }
-    shape += a.ndim() == 1 ? ",)" : ")";
-    throw std::invalid_argument(std::string(name) + " must be a one-dimensional array, got shape " +
-                                shape);
-}
-
 namespace {
-py::handle g_accuracy_warning;  // the AccuracyWarning type, owned by the module
+
+// beamequip::InvalidArgument -> beamequip.InvalidArgumentError(parameter, requirement, value,
+// shown=..., item=...), a ValueError with those attributes; NotImplementedError likewise.
+void translate(std::exception_ptr p) {
+    try {
+        if (p) std::rethrow_exception(p);
+    } catch (const beamequip::InvalidArgument& e) {
+        py::object value = e.number() ? py::object(py::float_(*e.number()))
+                                      : py::object(py::str(e.value()));
+        py::object item = e.item() >= 0 ? py::object(py::int_(e.item())) : py::object(py::none());
+        py::object err = bindings::invalid_argument_error(e.parameter(), e.requirement(), value,
+                                                          "shown"_a = e.value(), "item"_a = item);
+        PyErr_SetObject(bindings::invalid_argument_error.ptr(), err.ptr());
+    } catch (const beamequip::NotImplementedError& e) {
+        PyErr_SetString(PyExc_NotImplementedError, e.what());
+    }
 }
 
-void warn_accuracy(const std::vector<std::string>& messages) {
-    for (const auto& msg : messages) py::warnings::warn(msg.c_str(), g_accuracy_warning, 2);
-}
+}  // namespace
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "beamequip._core: the C++/Eigen core of beamequip (see beamequip for the API).";
-    // Results that are computed right but may mislead (docs/errors.md lists the rules).
-    // The category lives in pure Python (beamequip._warnings) so that the NumPy twin raises the
-    // very same class; the module keeps it alive.
-    py::object category = py::module_::import("beamequip._warnings").attr("AccuracyWarning");
-    m.attr("AccuracyWarning") = category;
-    g_accuracy_warning = category;
+    // The diagnostics classes live in pure Python (beamequip._warnings, beamequip._errors) so
+    // that the NumPy twin raises the very same classes; the module keeps them alive.
+    py::object warning = py::module_::import("beamequip._warnings").attr("AccuracyWarning");
+    py::object error = py::module_::import("beamequip._errors").attr("InvalidArgumentError");
+    m.attr("AccuracyWarning") = warning;
+    m.attr("InvalidArgumentError") = error;
+    bindings::accuracy_warning = warning;
+    bindings::invalid_argument_error = error;
+    py::register_exception_translator(&translate);
+
+    // The constants of the core's rules (constants.hpp), one source for the facade.
+    m.attr("PI") = beamequip::kPi;
+    m.attr("NODE_TOLERANCE") = beamequip::kNodeTolerance;
+    m.attr("DEFAULT_TUNING_THRESHOLD") = beamequip::kDefaultTuningThreshold;
+    m.attr("ALPHA_MAX") = beamequip::kAlphaMax;
+    m.attr("VALIDATED_MASS_RATIO") = beamequip::kValidatedMassRatio;
+    m.attr("STEPS_PER_PERIOD") = beamequip::kStepsPerPeriod;
+    m.attr("MAX_EIGENVALUE_SPREAD") = beamequip::kMaxEigenvalueSpread;
+    m.attr("TRUNCATION_FACTOR") = beamequip::kTruncationFactor;
+
     bind_model(m);
     bind_load(m);
     bind_results(m);

@@ -9,16 +9,16 @@
 #include "beamequip/load.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/system.hpp"
+#include "paper.hpp"
 
 using namespace beamequip;
 
 namespace {
-const double kPi = 3.14159265358979323846;
-Beam paper_beam() { return Beam(1.728e10, 0.3729, 120.0); }
+Beam paper_beam() { return paper::beam(); }
 }  // namespace
 
 TEST(Beam, PaperFundamentalFrequency) {
-    // §5.2: T_1 = 0.0426 s; NOTES.md: Omega_1 = 147.54 rad/s.
+    // §5.2: T_1 = 0.0426 s, Omega_1 = 147.54 rad/s (docs/derivation.md (Part I) §7).
     const Beam b = paper_beam();
     EXPECT_NEAR(b.frequency(1), 147.54, 0.01);
     EXPECT_NEAR(2 * kPi / b.frequency(1), 0.04259, 1e-5);
@@ -74,7 +74,7 @@ TEST(Equipment, TunedDefinitions) {
 }
 
 TEST(Load, EvaluateAndMoments) {
-    const ImpactLoad r = ImpactLoad::rectangular(3.0, 0.05, 90.0);
+    const ImpactLoad r = paper::pulse(3.0);
     EXPECT_EQ(r.evaluate(-1e-9), 0.0);
     EXPECT_EQ(r.evaluate(0.0), 3.0);
     EXPECT_EQ(r.evaluate(0.05), 3.0);

@@ -4,15 +4,15 @@
 #include <cmath>
 
 #include "beamequip/newmark.hpp"
+#include "paper.hpp"
 
 using namespace beamequip;
 
 namespace {
-const double kPi = 3.14159265358979323846;
 
 // Bare beam with one mode: U'' + W^2 U = phi_1(x_p) p(t), an SDOF oscillator.
 struct OneMode {
-    Beam beam{1.728e10, 0.3729, 120.0};
+    Beam beam = paper::beam();
     System system{beam, {}, 1};
     double W = beam.frequency(1);
     double phi_p = beam.mode_shape(1, 90.0);
@@ -29,7 +29,7 @@ double exact_rect(double W, double F, double td, double t) {
 TEST(Newmark, OneModePeakIsTwiceStatic) {
     // A rectangular pulse longer than T_1/2 drives the undamped mode to twice its static value.
     OneMode c;
-    const ImpactLoad load = ImpactLoad::rectangular(1000.0, 0.05, 90.0);
+    const ImpactLoad load = paper::pulse(1000.0);
     NewmarkOptions o;
     o.dt = 1e-5;
     o.t_end = 0.1;
@@ -65,7 +65,7 @@ TEST(Newmark, SecondOrderConvergence) {
 TEST(Newmark, EnergyConservedInFreeVibration) {
     // Average acceleration conserves the discrete energy of an undamped linear system exactly
     // once the load is zero: drift only by round-off.
-    const Beam beam(1.728e10, 0.3729, 120.0);
+    const Beam beam = paper::beam();
     const Equipment e(0.5, 9000.0, 0.0, 30.0);
     const System s(beam, {e}, 8);
     const ImpactLoad load = ImpactLoad::rectangular(1000.0, 0.01, 90.0);
@@ -83,9 +83,9 @@ TEST(Newmark, EnergyConservedInFreeVibration) {
 }
 
 TEST(Newmark, PeakMatchesHistory) {
-    const Beam beam(1.728e10, 0.3729, 120.0);
-    const System s(beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.001)}, 5);
-    const ImpactLoad load = ImpactLoad::rectangular(1000.0, 0.05, 90.0);
+    const Beam beam = paper::beam();
+    const System s(beam, {paper::item()}, 5);
+    const ImpactLoad load = paper::pulse(1000.0);
     NewmarkOptions o;
     o.dt = 1e-4;
     o.t_end = 0.6;
@@ -96,7 +96,7 @@ TEST(Newmark, PeakMatchesHistory) {
 
 TEST(Newmark, RejectsBadOptions) {
     OneMode c;
-    const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
+    const ImpactLoad load = paper::pulse();
     NewmarkOptions o;
     o.dt = 0.0;
     EXPECT_THROW(newmark_peak(c.system, load, o), std::invalid_argument);

@@ -7,6 +7,7 @@
 
 #include "beamequip/newmark.hpp"
 #include "beamequip/propagator.hpp"
+#include "paper.hpp"
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define BEAMEQUIP_COUNT_MALLOC 1
@@ -43,9 +44,8 @@ TEST(NoAllocation, NewmarkAndExactStepLoops) {
 #ifndef BEAMEQUIP_COUNT_MALLOC
     GTEST_SKIP() << "malloc cannot be counted in this build";
 #endif
-    const Beam beam(1.728e10, 0.3729, 120.0);
-    const System s(beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.001)}, 20);
-    const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
+    const System s = paper::system(0.01, 0.0, paper::kDampingRatio, 20);
+    const ImpactLoad load = paper::pulse();
     NewmarkOptions o;
     o.dt = 1e-4;
     o.t_end = 0.2;

@@ -12,12 +12,13 @@
 #include "beamequip/modal.hpp"
 #include "beamequip/perturbation.hpp"
 #include "beamequip/system.hpp"
+#include "paper.hpp"
 
 using namespace beamequip;
 
 namespace {
-const double kL = 120.0;
-Beam paper_beam() { return Beam(1.728e10, 0.3729, kL); }
+using paper::kL;
+Beam paper_beam() { return paper::beam(); }
 
 // The message of the std::invalid_argument thrown by f ("" if none).
 template <class F>

@@ -8,20 +8,22 @@
 #include "beamequip/green.hpp"
 #include "beamequip/peak.hpp"
 #include "beamequip/propagator.hpp"
+#include "paper.hpp"
 
 using namespace beamequip;
 
 namespace {
 
-const double kPi = 3.14159265358979323846;
-const Beam kBeam(1.728e10, 0.3729, 120.0);  // the paper's beam (§5.2)
-const double kXe = 30.0, kXp = 90.0;        // item at L/4, load at 3L/4
+using paper::kPi;
+using paper::kXe;
+using paper::kXp;
+const Beam kBeam = paper::beam();
 
 System paper_system(double gamma, double alpha, double xi, int n_modes = 10) {
-    return System(kBeam, {Equipment::tuned(kBeam, 1, gamma, kXe, alpha, xi)}, n_modes);
+    return paper::system(gamma, alpha, xi, n_modes);
 }
 
-ImpactLoad paper_pulse() { return ImpactLoad::rectangular(1.0, 0.05, kXp); }
+ImpactLoad paper_pulse() { return paper::pulse(); }
 
 // Grid (k + 1/2) dt: avoids the load's knots, where the exact history's acceleration takes
 // p(t_last) and the closed form p(t_last+) = 0.
@@ -49,7 +51,7 @@ TEST(ClosedForm, DetunedItemConvergesToExactAtOrderGamma) {
     const double gammas[2] = {1e-3, 1e-4};
     for (int g = 0; g < 2; ++g) {
         const System s = paper_system(gammas[g], 0.4, 0.0);
-        const std::vector<TunedPair> pairs = tuned_pairs(s);
+        const std::vector<TunedPair> pairs = perturbation_tuned_pairs(s);
         EXPECT_TRUE(pairs.empty());
         const TimeHistory ex = exact_response_at(s, load, t);
         const TimeHistory cf = closed_form_response(s, load, t, pairs);
@@ -94,7 +96,7 @@ TEST(ClosedForm, TunedPairWithinOrderSqrtGamma) {
     // relative O(gamma^{1/2}) = 1% on the dominant term (measured 1.1%).
     const double gamma = 1e-4;
     const System s = paper_system(gamma, 0.0, 0.001);
-    const std::vector<TunedPair> pairs = tuned_pairs(s);
+    const std::vector<TunedPair> pairs = perturbation_tuned_pairs(s);
     ASSERT_EQ(pairs.size(), 1u);
     EXPECT_EQ(pairs[0].item, 0);
     EXPECT_EQ(pairs[0].mode, 1);
@@ -113,14 +115,14 @@ TEST(PeakEstimate, TunedEstimateWithin5PercentOfExactPeak) {
     const ImpactLoad load = paper_pulse();
     for (double alpha : {-0.02, 0.0, 0.02}) {
         const System s = paper_system(1e-3, alpha, 0.001);
-        const std::vector<PeakEstimate> est = peak_estimate(s, load, tuned_pairs(s));
+        const std::vector<PeakEstimate> est = peak_estimate(s, load, perturbation_tuned_pairs(s));
         ASSERT_EQ(est.size(), 1u);
         EXPECT_EQ(est[0].formula, "tuned");
         EXPECT_EQ(est[0].mode, 1);
         EXPECT_GT(est[0].dominant, 10.0 * est[0].non_dominant);
         const double exact = exact_peak(s, load, 1e-4, default_t_end(s, load))[0];
         EXPECT_NEAR(est[0].estimate / exact, 1.0, 0.05) << "alpha " << alpha;
-        EXPECT_DOUBLE_EQ(spectrum_peak(s, load, tuned_pairs(s))[0], est[0].estimate);
+        EXPECT_DOUBLE_EQ(spectrum_peak(s, load, perturbation_tuned_pairs(s))[0], est[0].estimate);
     }
 }
 
@@ -131,7 +133,7 @@ TEST(PeakEstimate, SrssAddsBeamContributionsBeforeSquaring) {
     const double wr = 0.1 * kBeam.frequency(1), m = 1e-3 * 0.3729 * 120.0 / 2.0;
     const System s(kBeam, {Equipment(m, m * wr * wr, 2.0 * 0.001 * m * wr, kXe)}, 10);
     const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.6, kXp);
-    const std::vector<PeakEstimate> est = peak_estimate(s, load, tuned_pairs(s));
+    const std::vector<PeakEstimate> est = peak_estimate(s, load, perturbation_tuned_pairs(s));
     EXPECT_EQ(est[0].formula, "srss");
     const double exact = exact_peak(s, load, 2e-4, 6.0)[0];
     EXPECT_NEAR(est[0].estimate / exact, 1.0, 0.02);
@@ -147,7 +149,7 @@ TEST(PeakEstimate, SrssAddsBeamContributionsBeforeSquaring) {
 TEST(PeakEstimate, ThetaZeroGivesFiniteEstimate) {
     // alpha = 0, xi^2 > gamma: theta = 0 and Gamma -> 1 (arctan(x)/x at x = 0), not 0/0.
     const System s = paper_system(1e-4, 0.0, 0.05);
-    const std::vector<PeakEstimate> est = peak_estimate(s, paper_pulse(), tuned_pairs(s));
+    const std::vector<PeakEstimate> est = peak_estimate(s, paper_pulse(), perturbation_tuned_pairs(s));
     EXPECT_EQ(est[0].formula, "tuned");
     EXPECT_LT(est[0].theta, 1e-6);
     EXPECT_NEAR(est[0].Gamma, 1.0, 1e-9);
@@ -158,7 +160,7 @@ TEST(PeakEstimate, ThetaZeroGivesFiniteEstimate) {
 TEST(ClosedForm, BadInputThrows) {
     const System s = paper_system(1e-3, 0.0, 0.001);
     const ImpactLoad load = paper_pulse();
-    const std::vector<TunedPair> pairs = tuned_pairs(s);
+    const std::vector<TunedPair> pairs = perturbation_tuned_pairs(s);
     const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(5, 0.0, 0.1);
     Eigen::VectorXd bad_t = t;
     bad_t[2] = -0.5;
@@ -184,12 +186,9 @@ TEST(ClosedForm, BadInputThrows) {
         EXPECT_NE(std::string(e.what()).find("spectrum must be one of"), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("'foo'"), std::string::npos);
     }
-    EXPECT_THROW(tuned_pairs(s, 0.0), std::invalid_argument);
-    std::string formula;
-    EXPECT_THROW(spectrum_peak_of_item(s, load, 1, 3.0, "residual_psv", formula),
-                 std::invalid_argument);
+    EXPECT_THROW(perturbation_tuned_pairs(s, 0.0), std::invalid_argument);
     // over-damped item: no under-damped closed form
     const double m = 0.01, k = m * 150.0 * 150.0;
     const System od(kBeam, {Equipment(m, k, 2.5 * std::sqrt(k * m), kXe)}, 4);
-    EXPECT_THROW(closed_form_response(od, load, t, tuned_pairs(od)), std::invalid_argument);
+    EXPECT_THROW(closed_form_response(od, load, t, perturbation_tuned_pairs(od)), std::invalid_argument);
 }

@@ -6,16 +6,18 @@
 #include "beamequip/modal.hpp"
 #include "beamequip/newmark.hpp"
 #include "beamequip/peak.hpp"
+#include "beamequip/perturbation.hpp"
 #include "beamequip/propagator.hpp"
 #include "beamequip/sweep.hpp"
+#include "paper.hpp"
 
 using namespace beamequip;
 
 namespace {
 struct Paper {
-    Beam beam{1.728e10, 0.3729, 120.0};
-    ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
-    System base{beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.001)}, 8};
+    Beam beam = paper::beam();
+    ImpactLoad load = paper::pulse();
+    System base = paper::system(0.01, 0.0, paper::kDampingRatio, 8);
 };
 }  // namespace
 
@@ -55,9 +57,9 @@ TEST(Sweep, EqualsOneOffComputation) {
     o.t_end = 0.4;
     const SweepResult r = sweep(p.base, p.load, grid, o);
     const System s(p.beam, {Equipment::tuned(p.beam, 1, 0.01, 40.0, 0.1, 0.02)}, 8);
-    std::string formula;
-    EXPECT_DOUBLE_EQ(r.peaks(0, 0), spectrum_peak_of_item(s, p.load, 0, 3.0, "residual_psv", formula));
-    EXPECT_EQ(r.formula[0], formula);
+    const PeakEstimate est = peak_estimate(s, p.load, perturbation_tuned_pairs(s, 3.0))[0];
+    EXPECT_DOUBLE_EQ(r.peaks(0, 0), est.estimate);
+    EXPECT_EQ(r.formula[0], est.formula);
     EXPECT_DOUBLE_EQ(r.peaks(0, 1), exact_peak(s, p.load, 1e-4, 0.4)[0]);
     NewmarkOptions no;
     no.t_end = 0.4;

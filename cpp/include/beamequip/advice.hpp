@@ -1,40 +1,63 @@
 #pragma once
 /// \file advice.hpp
-/// Accuracy advisories: inputs the core computes correctly but whose numbers may mislead. The
-/// Python bindings turn each message into a beamequip.AccuracyWarning; a C++ caller reads them.
+/// Accuracy advisories: inputs the core computes correctly but whose numbers may mislead
+/// (docs/errors.md, rules W1-W4). The analysis layer (analysis.hpp) returns them beside every
+/// result; the Python bindings turn each into a beamequip.AccuracyWarning.
 
 #include <string>
 #include <vector>
 
+#include "beamequip/beam.hpp"
+#include "beamequip/equipment.hpp"
 #include "beamequip/load.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/system.hpp"
 
 namespace beamequip {
 
-/// Largest effective mass ratio the validation tables cover (Tables 1-2: gamma <= 0.1, where
-/// the tuned frequency errors reach 3.2% (mode 1) and 7.4% (mode 3)).
-constexpr double kValidatedMassRatio = 0.1;
+/// One advisory.
+struct Advice {
+    /// The rule: "mass_ratio" (W1), "tuning_threshold" (W2), "time_step" (W3), "truncation" (W4).
+    std::string rule;
+    /// The equipment index (0-based) the advice is about, -1 if it is about the whole system.
+    int item = -1;
+    /// The whole sentence, e.g. "equipment[0] has the effective mass ratio gamma = 0.11 ...".
+    std::string message;
+};
 
-/// Steps per period below which a mode counts as under-resolved: 20 steps keep Newmark's period
-/// error (omega dt)^2/12 below 0.8% and the sampling loss of a peak, 1 - cos(pi/20), at 1.2%.
-constexpr double kStepsPerPeriod = 20.0;
+/// Perturbation results (method "perturbation" and the estimates built on it):
+///  - W1: any item-mode coupling gamma_ri > kValidatedMassRatio (beyond the validation tables);
+///  - W2: an item treated as detuned from a mode with a < |alpha| <= 1.5 a, a = tuning_edge(tau,
+///    g) the tuning threshold, where the detuned formulas are least accurate (one message per
+///    item, for the mode nearest to its threshold).
+std::vector<Advice> perturbation_advice(const System& system, double tuning_threshold);
 
-/// Perturbation results (method "perturbation" and the spectrum estimates built on it):
-///  - any item-mode coupling gamma_ri > kValidatedMassRatio (beyond the validation tables);
-///  - an item treated as detuned from a mode with a < |alpha| <= 1.5 a, a = min(tau |g|,
-///    kAlphaMax) the tuning threshold, where the detuned formulas are least accurate (one
-///    message per item, for the mode nearest to its threshold).
-std::vector<std::string> perturbation_advice(const System& system, double tuning_threshold);
+/// W3: a time grid of step dt for Newmark or the sampled exact peak: every exact mode up to 3x
+/// the highest of (item frequencies, Omega_1) needs kStepsPerPeriod steps per period.
+std::vector<Advice> time_step_advice(const System& system, double dt);
 
-/// A time grid of step dt for Newmark or the sampled exact peak: every exact mode up to 3x the
-/// highest of (item frequencies, Omega_1) needs kStepsPerPeriod steps per period.
-std::vector<std::string> time_step_advice(const System& system, double dt);
+/// The load's rise time [s]: max|p| / max|dp/dt| over its sloped pieces (its fastest change; a
+/// jump is left to the quasi-static response of the retained modes), or its length when no
+/// piece is sloped (a rectangular pulse).
+double rise_time(const ImpactLoad& load);
 
-/// Beam-mode truncation: the highest retained beam frequency Omega_n should reach
-/// max(3 x the highest item frequency, 3 x 2 pi / t_rise), t_rise = max|p| / max|dp/dt| over
-/// the load's sloped pieces (its length if none is sloped): the modes the items and the load's
-/// fastest change excite.
-std::vector<std::string> truncation_advice(const System& system, const ImpactLoad& load);
+/// The beam frequency the retained modes should reach [rad/s]: kTruncationFactor times the
+/// highest item frequency and times 2 pi / rise_time(load) (the modes the items and the load's
+/// fastest change excite; the load term is left out when `load` is null).
+double truncation_frequency(const std::vector<Equipment>& equipment, const ImpactLoad* load);
+
+/// The truncation rule: the smallest n >= 1 with Omega_n >= truncation_frequency(equipment,
+/// load). The omitted modes then respond quasi-statically; their static share is at most
+/// truncation_tail(n). This is the automatic n_modes of System(n_modes=None) in Python.
+int required_n_modes(const Beam& beam, const std::vector<Equipment>& equipment,
+                     const ImpactLoad* load);
+
+/// The largest share of a static beam deflection the modes above n carry:
+/// sum_{i>n} i^-4 / sum_{i>=1} i^-4 (mode i's static flexibility is phi_i^2/Omega_i^2 ~ i^-4):
+/// 1.8% for n = 2, 0.18% for n = 5, 0.0036% for n = 20 [-].
+double truncation_tail(int n);
+
+/// W4: beam-mode truncation: Omega_n below truncation_frequency(items, &load).
+std::vector<Advice> truncation_advice(const System& system, const ImpactLoad& load);
 
 }  // namespace beamequip

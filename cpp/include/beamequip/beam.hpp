@@ -3,12 +3,11 @@
 /// The primary structure: a simply supported uniform Euler–Bernoulli beam (paper §1).
 
 #include <Eigen/Core>
+#include <cmath>
+
+#include "beamequip/constants.hpp"
 
 namespace beamequip {
-
-/// |sin(i pi x / L)| at or below this counts as a node of mode i: no coupling there (used by
-/// Equipment::tuned, the perturbation analysis, the closed form and the accuracy advice alike).
-constexpr double kNodeTolerance = 1e-8;
 
 /// Simply supported uniform Euler–Bernoulli beam with mass-normalized modes.
 ///
@@ -19,7 +18,7 @@ public:
     /// \param EI    bending stiffness [force * length^2], > 0
     /// \param rhoA  mass per unit length [mass / length], > 0
     /// \param L     span [length], > 0
-    /// \throws std::invalid_argument on a non-positive or non-finite value
+    /// \throws InvalidArgument on a non-positive or non-finite value
     Beam(double EI, double rhoA, double L);
 
     double EI() const { return m_EI; }
@@ -34,9 +33,22 @@ public:
     double mode_shape(int i, double x) const;
     /// (phi_1(x), ..., phi_n(x)) at one point x in [0, L].
     Eigen::VectorXd mode_shapes(int n, double x) const;
+    /// Largest |phi_i(x)| over the span, the scale of mode i: sqrt(2/(rhoA L)) for every i
+    /// [1/sqrt(mass)].
+    double mode_amplitude(int /*i*/) const { return m_amp; }
+
+    /// The node test, the project's one rule: a value phi = phi_i(x) of mode i counts as a node
+    /// (no coupling) when |phi| <= kNodeTolerance * mode_amplitude(i), i.e.
+    /// |sin(i pi x / L)| <= 1e-8. Stated on the mode's value and scale so that it carries over
+    /// to any structure's modes (issue 11).
+    bool is_node_value(int i, double phi) const {
+        return std::abs(phi) <= kNodeTolerance * mode_amplitude(i);
+    }
+    /// x in [0, L] is a node of mode i >= 1 (is_node_value of phi_i(x)).
+    bool is_node(int i, double x) const { return is_node_value(i, mode_shape(i, x)); }
 
 private:
-    double m_EI, m_rhoA, m_L;
+    double m_EI, m_rhoA, m_L, m_amp;
 };
 
 }  // namespace beamequip

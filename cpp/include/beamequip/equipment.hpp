@@ -16,13 +16,19 @@ public:
     Equipment(double mass, double stiffness, double damping, double x);
 
     /// Item tuned (or detuned by `detuning`) to beam mode `mode`, with the paper's definitions:
-    /// mass ratio gamma = 2 m / (rhoA L) sin^2(l pi x / L) (Eq. 1.9, squared as in NOTES.md),
-    /// detuning alpha = (omega - Omega_l) / Omega with Omega = (omega + Omega_l) / 2 (Eq. 3.1.4),
-    /// so omega = Omega_l (2 + alpha) / (2 - alpha); k = m omega^2, c = 2 xi m omega.
-    /// \throws std::invalid_argument for mode < 1, mass_ratio <= 0, x outside [0, L] or at a
-    ///         node of the mode, |detuning| >= 2, damping_ratio < 0, or non-finite values.
+    /// mass ratio gamma = 2 m / (rhoA L) sin^2(l pi x / L) (Eq. 1.9 with the square restored,
+    /// docs/derivation.md (Part I) §2), detuning alpha = (omega - Omega_l) / Omega with
+    /// Omega = (omega + Omega_l) / 2 (Eq. 3.1.4), so omega = Omega_l (2 + alpha) / (2 - alpha);
+    /// k = m omega^2, c = 2 xi m omega.
+    /// \throws InvalidArgument for mode < 1, mass_ratio <= 0, x outside [0, L] or at a node of
+    ///         the mode (Beam::is_node), |detuning| >= 2, damping_ratio < 0, or non-finite values.
     static Equipment tuned(const Beam& beam, int mode, double mass_ratio, double x,
                            double detuning = 0.0, double damping_ratio = 0.0);
+
+    /// Item of mass m with the fixed-base frequency omega [rad/s] and damping ratio xi:
+    /// k = m omega^2, c = 2 xi m omega.
+    /// \throws InvalidArgument for mass <= 0, omega <= 0, damping_ratio < 0, non-finite values.
+    static Equipment from_frequency(double mass, double omega, double damping_ratio, double x);
 
     double mass() const { return m_mass; }
     double stiffness() const { return m_stiffness; }

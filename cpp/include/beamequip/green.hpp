@@ -26,20 +26,14 @@
 #include <string>
 #include <vector>
 
+#include "beamequip/errors.hpp"  // NotImplementedError
 #include "beamequip/history.hpp"
 #include "beamequip/load.hpp"
 #include "beamequip/modal.hpp"
-#include "beamequip/perturbation.hpp"  // perturbation_modes, kDefaultTuningThreshold
+#include "beamequip/perturbation.hpp"  // perturbation_tuned_pairs
 #include "beamequip/system.hpp"
 
 namespace beamequip {
-
-/// Thrown for inputs the closed form does not cover (an item or a beam mode in more than one
-/// tuned pair); the Python binding maps it to NotImplementedError.
-class NotImplementedError : public std::logic_error {
-public:
-    using std::logic_error::logic_error;
-};
 
 /// One single-degree-of-freedom contribution coefficient * (h_{omega, xi} * p)(t) to an item's
 /// displacement: a term of the SRSS estimate (Eq. 4.1.1 as re-derived from Eq. 2.2.4).
@@ -70,11 +64,11 @@ struct GreenModel {
 };
 
 /// Build the first-order model (Eqs. 2.1.3–2.1.5, 3.2.3–3.2.9) for a load at x_p.
-/// Couplings at a node (|sin(i pi x / L)| <= 1e-8, the rule of Equipment::tuned) are exactly 0.
-/// \param pairs  the tuned pairs (from the perturbation analysis, see tuned_pairs()); only
+/// Couplings at a node (Beam::is_node_value) are exactly 0.
+/// \param pairs  the tuned pairs (of the perturbation analysis: perturbation_tuned_pairs()); only
 ///               disjoint pairs are supported (one item per mode and one mode per item).
 ///               Omega, alpha, gamma and zeta of each pair are used as given.
-/// \throws std::invalid_argument  x_p outside [0, L]; a pair with item outside [0, m), mode
+/// \throws InvalidArgument  x_p outside [0, L]; a pair with item outside [0, m), mode
 ///         outside [1, n], non-finite or non-positive Omega/gamma, non-finite alpha/zeta; an
 ///         over-damped item or beam (damping ratio >= 1); an item resonant with a beam mode
 ///         (omega_r = Omega_i, coupled) that is not in `pairs`
@@ -87,21 +81,13 @@ GreenModel green_model(const System& system, double x_p, const std::vector<Tuned
 GreenModel green_model_terms(const System& system, double x_p,
                              const std::vector<TunedPair>& pairs);
 
-/// The project's tuned pairs for the closed form and the peak estimates: those of the
-/// perturbation analysis, perturbation_modes(system, tau).tuned_pairs (the one definition of
-/// tuning; rule (a) of perturbation.hpp).
-/// \throws std::invalid_argument  as perturbation_modes: tau not positive and finite, an item
-///         tuned to a beam mode above n_modes, a coupling too large for the method
-std::vector<TunedPair> tuned_pairs(const System& system,
-                                   double tuning_threshold = kDefaultTuningThreshold);
-
 /// Closed-form history of all N unknowns at the times t (any order, each finite and >= 0):
 /// displacement Y = sum_j 2 Re[c_j q_j], velocity Y' = sum_j 2 Re[c_j s_j q_j] (every Green's
 /// function starts at 0), acceleration Y'' = sum_j 2 Re[c_j s_j^2 q_j] + p(t+) sum_j 2 Re[c_j s_j]
 /// (from q' = s q + p, with the right limit p(t+), 0 at and after the last knot, as the exact
 /// history of docs/api.md). Detuned items: Eq. 2.2.4; a tuned pair: Eqs. 3.2.9/3.2.13–3.2.14.
 /// method = "closed_form".
-/// \throws std::invalid_argument  a bad t or a bad input of green_model
+/// \throws InvalidArgument  a bad t or a bad input of green_model
 TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
                                  const Eigen::VectorXd& t, const std::vector<TunedPair>& pairs);
 

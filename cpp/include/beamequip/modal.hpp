@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "beamequip/constants.hpp"
 #include "beamequip/load.hpp"
 #include "beamequip/system.hpp"
 
@@ -42,16 +43,12 @@ struct ModalResult {
     Eigen::VectorXd periods() const;
 };
 
-/// Largest eigenvalue spread lambda_max/lambda_min exact_modes() accepts: eps * 1e12 = 2e-4,
-/// so the lowest eigenvalue keeps about four correct digits.
-constexpr double kMaxEigenvalueSpread = 1e12;
-
 /// Exact modes: the generalized symmetric-definite eigenproblem K psi = lambda M psi (Eq. 1.7),
 /// solved as the standard problem for M^{-1/2} K M^{-1/2} (M̄ is diagonal).
 /// Sign convention: in each column the entry of largest |M^{1/2} psi| is positive (the first
 /// such entry when several agree to 1e-12 relative).
 /// \throws std::runtime_error if the eigen-solver does not converge or K is not positive
-///         definite; std::invalid_argument if the eigenvalue spread exceeds kMaxEigenvalueSpread.
+///         definite; InvalidArgument if the eigenvalue spread exceeds kMaxEigenvalueSpread.
 ModalResult exact_modes(const System& system);
 
 /// Time window [s] that contains the beat maximum of a tuned pair after the load:

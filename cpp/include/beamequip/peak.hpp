@@ -58,11 +58,11 @@ inline const std::vector<std::string>& peak_spectra() {
 }
 
 /// Peak estimate of every item (§4), in item order.
-/// \param pairs     the tuned pairs (see tuned_pairs() in green.hpp); disjoint pairs only
+/// \param pairs     the tuned pairs (perturbation_tuned_pairs()); disjoint pairs only
 /// \param spectrum  S of the tuned estimate: "residual_psv" (default: Omega S_D of the free
 ///                  vibration after the load, which the derivation gives), "residual_sv"
 ///                  (its relative velocity), "psv", "sv" (whole-history values)
-/// \throws std::invalid_argument  a bad spectrum name, or a bad input of green_model
+/// \throws InvalidArgument  a bad spectrum name, or a bad input of green_model
 /// \throws NotImplementedError    non-disjoint pairs
 std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& load,
                                         const std::vector<TunedPair>& pairs,
@@ -73,12 +73,5 @@ std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& 
 Eigen::VectorXd spectrum_peak(const System& system, const ImpactLoad& load,
                               const std::vector<TunedPair>& pairs,
                               const std::string& spectrum = "residual_psv");
-
-/// The estimate of one item with the project's tuned pairs (tuned_pairs(system, tau)); the
-/// formula used ("srss"/"tuned") is returned through `formula`. Used by sweep().
-/// \throws std::invalid_argument  item outside [0, m), and as peak_estimate()
-double spectrum_peak_of_item(const System& system, const ImpactLoad& load, int item,
-                             double tuning_threshold, const std::string& spectrum,
-                             std::string& formula);
 
 }  // namespace beamequip

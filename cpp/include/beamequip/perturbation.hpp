@@ -24,26 +24,33 @@
 /// non-degenerate case of Eqs. 2.1.1-2.1.5. Every mode then gets its first-order components
 /// on the states outside its cluster (Eqs. 2.1.3-2.1.5, 3.1.5-3.1.7).
 ///
-/// This is a line-by-line port of python/beamequip/reference/perturbation.py
-/// (_perturbation_core, _solve_cluster, _check_positive, _coupling, _check_truncation).
+/// The NumPy twin python/beamequip/reference/perturbation.py follows the same steps (forming
+/// the clusters, solving them, assembling the modes) function by function.
 
+#include "beamequip/constants.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/system.hpp"
 
 namespace beamequip {
 
-/// Default tuning threshold tau: item r and beam mode i are tuned when
-/// |alpha_ri| <= tau gamma_ri^{1/2} (§3.1). At the switch the detuned formulas miss the pair's
-/// own level shift, a relative frequency error of about gamma^{1/2}/(4 tau) (within the
-/// paper's "about 3%" for gamma <= 0.1 needs tau >= 2.64); the switch's mode-shape error is
-/// about 1/(64 tau^6) = 2e-5 at tau = 3 (docs/derivation.md (Part II) §5).
-constexpr double kDefaultTuningThreshold = 3.0;
+/// Detuning of an item of fixed-base frequency omega from a beam mode of frequency Omega_l
+/// (Eq. 3.1.4): alpha = (omega - Omega_l) / Omega, Omega = (omega + Omega_l) / 2 [-].
+inline double detuning(double omega, double Omega_l) {
+    return (omega - Omega_l) / (0.5 * (omega + Omega_l));
+}
 
-/// Largest |alpha| ever treated as tuned: 6 - 4 sqrt(2) = 0.343, i.e. omega/Omega_l within
-/// (1/sqrt(2), sqrt(2)) (docs/derivation.md (Part II) §4). The literal is sqrt(2) rounded to
-/// the nearest double, so the value equals 6.0 - 4.0 * std::sqrt(2.0) bit for bit (and the
-/// reference's ALPHA_MAX).
-constexpr double kAlphaMax = 6.0 - 4.0 * 1.41421356237309504880;
+/// The tuning rule (a), the project's one definition of a tuned pair: an item and a beam mode
+/// with detuning alpha and signed coupling g (g^2 = gamma) are tuned when
+/// |alpha| <= tuning_edge(tau, g) = min(tau |g|, kAlphaMax). Used by the perturbation analysis
+/// (pairs, the merge guard, the truncation check) and the accuracy advice (W2).
+inline double tuning_edge(double tau, double g) {
+    const double edge = tau * (g < 0.0 ? -g : g);
+    return edge < kAlphaMax ? edge : kAlphaMax;
+}
+/// See tuning_edge().
+inline bool is_tuned(double alpha, double g, double tau) {
+    return (alpha < 0.0 ? -alpha : alpha) <= tuning_edge(tau, g);
+}
 
 /// The §3.1 parameters of item `item` (fixed-base frequency omega [rad/s], signed coupling g
 /// [-]) against beam mode `mode` (frequency Omega_l [rad/s]):
@@ -53,7 +60,7 @@ constexpr double kAlphaMax = 6.0 - 4.0 * 1.41421356237309504880;
 /// (lower) in (sqrt(m_k) u_k, U_l).
 /// \param item  equipment index (0-based), only stored
 /// \param mode  beam mode number (1-based), only stored
-/// \throws std::invalid_argument if omega or Omega_l is not positive and finite, g is not
+/// \throws InvalidArgument if omega or Omega_l is not positive and finite, g is not
 ///         finite, or g = 0 (the item sits at a node of the mode: gamma = 0, zeta undefined).
 TunedPair tuned_pair(int item, int mode, double omega, double Omega_l, double g);
 
@@ -67,7 +74,7 @@ TunedPair tuned_pair(int item, int mode, double omega, double Omega_l, double g)
 ///         first order (Phi^T M Phi = I + O(gamma)), with the sign convention of exact_modes;
 ///         method = "perturbation"; tuned_pairs (every rule-(a) pair, by item then mode);
 ///         clusters (every block of more than one state, in the order of their first state).
-/// \throws std::invalid_argument if tuning_threshold is not positive and finite; if an item
+/// \throws InvalidArgument if tuning_threshold is not positive and finite; if an item
 ///         is tuned (rule (a)) to a beam mode above n_modes ("n_modes must be >= l ...");
 ///         if a block eigenvalue is not positive (gamma too large for the method).
 ModalResult perturbation_modes(const System& system,

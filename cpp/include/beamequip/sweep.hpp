@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "beamequip/advice.hpp"
+#include "beamequip/constants.hpp"
 #include "beamequip/load.hpp"
 #include "beamequip/system.hpp"
 
@@ -26,11 +28,12 @@ struct SweepGrid {
 struct SweepOptions {
     int item = 0;                    ///< index of the swept item in the base system
     int mode = 1;                    ///< beam mode the item is tuned to
-    std::vector<std::string> methods{"spectrum", "exact"};  ///< any of spectrum, exact, newmark
+    /// any of peak_methods() (analysis.hpp): newmark, exact, spectrum
+    std::vector<std::string> methods{"spectrum", "exact"};
     int threads = 0;                 ///< pool size; 0: all hardware threads
     double dt = 1e-4;                ///< step / sampling interval of exact and newmark [s]
     double t_end = 0.0;              ///< window [s]; 0: default_t_end of each configuration
-    double tuning_threshold = 3.0;   ///< tau of the tuned-pair rule (spectrum)
+    double tuning_threshold = kDefaultTuningThreshold;  ///< tau of the tuned-pair rule
     std::string spectrum = "residual_psv";  ///< spectrum value of the tuned estimate
     std::atomic<std::size_t>* progress = nullptr;  ///< incremented once per configuration
 };
@@ -40,20 +43,23 @@ struct SweepOptions {
 struct SweepResult {
     std::vector<std::string> methods;
     Eigen::MatrixXd peaks;              ///< (n_configurations, n_methods) [length]
-    std::vector<std::string> formula;   ///< per configuration: "srss"/"tuned" (spectrum) or ""
+    /// per configuration: the formula of the first estimate method ("srss"/"tuned" for
+    /// spectrum), "" without one
+    std::vector<std::string> formula;
     std::vector<Eigen::Index> shape;    ///< grid sizes (4 entries)
-    /// The accuracy advisories (advice.hpp) of the configurations, each distinct message once,
-    /// in grid order: the same rules as the single-system entry points, per method.
-    std::vector<std::string> advice;
+    /// The accuracy advisories of the configurations, each distinct message once, in grid
+    /// order: those analysis::peak_response gives each configuration, per method.
+    std::vector<Advice> advice;
 };
 
 /// Number of configurations of a grid.
 std::size_t sweep_size(const SweepGrid& grid);
 
 /// Evaluate the grid. Each configuration is an independent System built from `base` with item
-/// `options.item` replaced by Equipment::tuned(beam, mode, gamma, x, alpha, xi); nothing is
-/// shared between threads but the read-only inputs.
-/// \throws std::invalid_argument on a bad grid or option (before any work starts).
+/// `options.item` replaced by Equipment::tuned(beam, mode, gamma, x, alpha, xi), evaluated by
+/// peak_response() (analysis.hpp) for every method; nothing is shared between threads but the
+/// read-only inputs.
+/// \throws InvalidArgument on a bad grid or option (before any work starts).
 SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& grid,
                   const SweepOptions& options);
 

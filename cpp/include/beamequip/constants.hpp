@@ -1,0 +1,46 @@
+#pragma once
+/// \file constants.hpp
+/// Every number the core's rules are built on, each defined once. The Python bindings expose
+/// them as beamequip._core attributes (DEFAULT_TUNING_THRESHOLD, ...); the NumPy twin has the
+/// same values in beamequip/reference/_constants.py (tests hold the two equal).
+
+namespace beamequip {
+
+/// pi, to the precision of a double.
+constexpr double kPi = 3.14159265358979323846;
+
+/// |sin(i pi x / L)| at or below this counts as a node of mode i: no coupling there. The one
+/// rule is Beam::is_node; every test of a node goes through it.
+constexpr double kNodeTolerance = 1e-8;
+
+/// Default tuning threshold tau: item r and beam mode i are tuned when
+/// |alpha_ri| <= tau gamma_ri^{1/2} (§3.1). At the switch the detuned formulas miss the pair's
+/// own level shift, a relative frequency error of about gamma^{1/2}/(4 tau) (within the
+/// paper's "about 3%" for gamma <= 0.1 needs tau >= 2.64); the switch's mode-shape error is
+/// about 1/(64 tau^6) = 2e-5 at tau = 3 (docs/derivation.md (Part II) §5).
+constexpr double kDefaultTuningThreshold = 3.0;
+
+/// Largest |alpha| ever treated as tuned: 6 - 4 sqrt(2) = 0.343, i.e. omega/Omega_l within
+/// (1/sqrt(2), sqrt(2)) (docs/derivation.md (Part II) §4). The literal is sqrt(2) rounded to
+/// the nearest double, so the value equals 6.0 - 4.0 * std::sqrt(2.0) bit for bit (and the
+/// twin's ALPHA_MAX).
+constexpr double kAlphaMax = 6.0 - 4.0 * 1.41421356237309504880;
+
+/// Largest effective mass ratio the validation tables cover (Tables 1-2: gamma <= 0.1, where
+/// the tuned frequency errors reach 3.2% (mode 1) and 7.4% (mode 3)).
+constexpr double kValidatedMassRatio = 0.1;
+
+/// Steps per period below which a mode counts as under-resolved: 20 steps keep Newmark's period
+/// error (omega dt)^2/12 below 0.8% and the sampling loss of a peak, 1 - cos(pi/20), at 1.2%.
+constexpr double kStepsPerPeriod = 20.0;
+
+/// Largest eigenvalue spread lambda_max/lambda_min exact_modes() accepts: eps * 1e12 = 2e-4,
+/// so the lowest eigenvalue keeps about four correct digits.
+constexpr double kMaxEigenvalueSpread = 1e12;
+
+/// The beam modes worth retaining reach this multiple of the highest item frequency and of
+/// 2 pi / t_rise of the load (the truncation rule of advice.hpp and of required_n_modes): the
+/// omitted modes then respond quasi-statically to the items and the load.
+constexpr double kTruncationFactor = 3.0;
+
+}  // namespace beamequip

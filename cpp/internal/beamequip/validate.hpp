@@ -1,0 +1,34 @@
+#pragma once
+/// \file validate.hpp
+/// Input checks at the boundary of the core (internal: not installed). Every failure throws
+/// InvalidArgument (errors.hpp) with the message "<name> must be <requirement>, got <value>".
+
+#include <string>
+
+#include "beamequip/errors.hpp"
+
+namespace beamequip {
+
+/// Throw InvalidArgument("<name> must be <requirement>, got <value>") for a numeric value.
+[[noreturn]] void fail(const std::string& name, const std::string& requirement, double value);
+/// The same for a value that is not a number (shown as given: "'foo'", "an empty list").
+[[noreturn]] void fail(const std::string& name, const std::string& requirement,
+                       const std::string& value);
+/// The same for a parameter of equipment item `item` (InvalidArgument::item() = item).
+[[noreturn]] void fail_item(int item, const std::string& name, const std::string& requirement,
+                            double value);
+
+/// Require a finite value.
+void require_finite(const std::string& name, double v);
+/// Require a finite value > 0.
+void require_positive(const std::string& name, double v);
+/// Require a finite value >= 0.
+void require_non_negative(const std::string& name, double v);
+/// Require a finite value in the closed interval [0, length].
+void require_in_beam(const std::string& name, double x, double length);
+
+/// value formatted so that it reads differently from `limit` (more digits than %.6g when the
+/// two would print alike): "1.0000004e+12" beside a limit of 1e12, not "1e+12".
+std::string format_beyond(double value, double limit);
+
+}  // namespace beamequip
