@@ -1,54 +1,90 @@
 """beamequip: equipment on a simply supported beam hit by an impact force.
 
 Modal properties of the combined equipment–beam system (exact and by matrix perturbation),
-time histories (Newmark, exact) and peak equipment response, after
+time histories (Newmark, exact, closed form) and peak equipment response, after
 *Modal properties and equipment response of an equipment–continuous structure system*.
 
-The classes are those of the C++ core ``beamequip._core``; ``beamequip.reference`` is a
-pure-NumPy twin with the same names, used by the tests and the benchmarks.
-Units are the user's, consistent; frequencies are angular [rad/s].
+The classes are those of the C++ core ``beamequip._core``, loaded on first use: importing
+``beamequip.reference``, the pure-NumPy twin with the same names (used by the tests and the
+benchmarks), does not load the core. Units are the user's, consistent; frequencies are
+angular [rad/s].
 """
 
 from __future__ import annotations
 
-from typing import Any
+import importlib
+from importlib import metadata as _metadata
+from typing import TYPE_CHECKING, Any
 
+from ._errors import InvalidArgumentError
 from ._warnings import AccuracyWarning
-from ._core import (
-    Beam,
-    Cluster,
-    Equipment,
-    ImpactLoad,
-    ModalResult,
-    PeakEstimate,
-    ResponseSpectrum,
-    System,
-    TimeHistory,
-    TunedPair,
-    response_spectrum,
-)
-from ._core import build_info as _build_info
-from ._sweep import SweepResult, sweep
 
-__version__ = "0.1.0"
+if TYPE_CHECKING:  # the names the core provides, for type checkers
+    from ._core import (
+        ALPHA_MAX,
+        DEFAULT_TUNING_THRESHOLD,
+        ESTIMATE_METHODS,
+        MAX_EIGENVALUE_SPREAD,
+        MODE_METHODS,
+        NODE_TOLERANCE,
+        PEAK_METHODS,
+        RESPONSE_METHODS,
+        STEPS_PER_PERIOD,
+        VALIDATED_MASS_RATIO,
+        Beam,
+        Cluster,
+        Equipment,
+        ImpactLoad,
+        ModalResult,
+        PeakEstimate,
+        ResponseSpectrum,
+        System,
+        TimeHistory,
+        TunedPair,
+        required_n_modes,
+        response_spectrum,
+        truncation_tail,
+    )
+    from ._sweep import SweepResult, sweep
 
-__all__ = [
-    "AccuracyWarning",
-    "Beam",
-    "Cluster",
-    "Equipment",
-    "ImpactLoad",
-    "ModalResult",
-    "PeakEstimate",
-    "ResponseSpectrum",
-    "SweepResult",
-    "System",
-    "TimeHistory",
-    "TunedPair",
-    "build_info",
-    "response_spectrum",
-    "sweep",
-]
+
+def _version() -> str:
+    """The version of pyproject.toml, as installed (the core's build_info has the same)."""
+    try:
+        return _metadata.version("beamequip")
+    except _metadata.PackageNotFoundError:  # a source tree on sys.path, not installed
+        return "0+unknown"
+
+
+__version__ = _version()
+
+_CORE_NAMES = frozenset({
+    "ALPHA_MAX", "DEFAULT_TUNING_THRESHOLD", "ESTIMATE_METHODS", "MAX_EIGENVALUE_SPREAD",
+    "MODE_METHODS", "NODE_TOLERANCE", "PEAK_METHODS", "RESPONSE_METHODS", "STEPS_PER_PERIOD",
+    "VALIDATED_MASS_RATIO", "Beam", "Cluster", "Equipment", "ImpactLoad", "ModalResult",
+    "PeakEstimate", "ResponseSpectrum", "System", "TimeHistory", "TunedPair", "required_n_modes",
+    "response_spectrum", "truncation_tail",
+})
+_SWEEP_NAMES = frozenset({"SweepResult", "sweep"})
+
+__all__ = sorted(_CORE_NAMES | _SWEEP_NAMES | {"AccuracyWarning", "InvalidArgumentError",
+                                               "build_info"})
+
+
+def __getattr__(name: str) -> Any:
+    """The core's names, imported from ``beamequip._core`` when first asked for."""
+    if name in _CORE_NAMES:
+        value = getattr(importlib.import_module("._core", __name__), name)
+    elif name in _SWEEP_NAMES:
+        value = getattr(importlib.import_module("._sweep", __name__), name)
+    else:
+        raise AttributeError(f"module 'beamequip' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
 
 
 def build_info() -> dict[str, Any]:
@@ -61,4 +97,6 @@ def build_info() -> dict[str, Any]:
         found by CMake; 'cmeel': the cmeel-eigen wheel of the build environment),
         ``eigen_dir``, ``compiler``, ``build_type``.
     """
+    from ._core import build_info as _build_info
+
     return dict(_build_info())

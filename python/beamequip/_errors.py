@@ -27,7 +27,8 @@ class InvalidArgumentError(ValueError):
     requirement : str
         What it must be (``"positive and finite"``).
     value : float or str
-        The bad value: a float when it is a number, else its description (``"an empty list"``).
+        The bad value: a float when it is a number, else as the message shows it
+        (``"'foo'"``, ``"an empty list"``, ``"shape (2, 2)"``).
     shown : str
         The bad value as the message shows it (``%.6g`` for numbers).
     item : int or None
@@ -39,7 +40,9 @@ class InvalidArgumentError(ValueError):
         self.parameter = parameter
         self.requirement = requirement
         self.value = value
-        self.shown = format_value(value) if shown is None else shown
+        if shown is None:
+            shown = value if isinstance(value, str) else format_value(value)
+        self.shown = shown
         self.item = item
         super().__init__(f"{parameter} must be {requirement}, got {self.shown}")
 

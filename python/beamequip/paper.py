@@ -122,17 +122,17 @@ def table1(impl: ModuleType | None = None, **kw: Any) -> list[dict[str, Any]]:
     ``relative_error``, ``shape_error`` (e_jᵀ M̄ e_j, e_j = exact − perturbation shape, both
     mass-normalized, signs aligned), and the paper's own formulas for comparison
     (``paper_frequency``, ``paper_relative_error``, ``paper_shape_error``).
-    Keywords go to :func:`beamequip.reference._tables.table` (``n_modes``, ``n_show``,
+    Keywords go to :func:`beamequip._tables.table` (``n_modes``, ``n_show``,
     ``tuning_threshold``, ``positions``, ``mass_ratios``).
     """
-    from .reference import _tables
+    from . import _tables
 
     return _tables.table(1, impl=_impl(impl), **kw)
 
 
 def table2(impl: ModuleType | None = None, **kw: Any) -> list[dict[str, Any]]:
     """Table 2 regenerated: as :func:`table1` with the item tuned to beam mode 3."""
-    from .reference import _tables
+    from . import _tables
 
     return _tables.table(3, impl=_impl(impl), **kw)
 
@@ -145,7 +145,7 @@ def fig2_data(**kw: Any) -> dict[str, Any]:
     |α| < 0.05 or |α| > 0.2: the maximum is 0.050 at |α| = 0.0995
     (``docs/derivation.md (Part II)``).
     """
-    from .reference import _tables
+    from . import _tables
 
     return _tables.fig2_data(**kw)
 

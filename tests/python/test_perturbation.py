@@ -13,7 +13,7 @@ The orders asserted come from ``docs/derivation.md (Part II)``:
 * tuned pairs: the in-pair composition is off by O(γ^1/2), e^T M e = O(γ).
 
 ``impl`` (tests/python/conftest.py) runs a test on the NumPy reference and on the
-C++ core; the core is skipped while it does not accept method="perturbation".
+C++ core.
 """
 
 from __future__ import annotations
@@ -27,22 +27,6 @@ EI, RHOA, L = 1.728e10, 0.3729, 120.0  # the paper's beam (§5.2)
 
 
 # ----------------------------------------------------------------- helpers
-@pytest.fixture
-def pimpl(impl):
-    """``impl`` if it implements method="perturbation", else skip."""
-    b = impl.Beam(EI, RHOA, L)
-    s = impl.System(b, [impl.Equipment.tuned(b, 1, 0.01, L / 4)], 3)
-    try:
-        s.modes(method="perturbation")
-    except ValueError as exc:
-        if "method" in str(exc):
-            pytest.skip(f"{impl.__name__}: no method='perturbation' yet ({exc})")
-        raise
-    except NotImplementedError as exc:
-        pytest.skip(f"{impl.__name__}: {exc}")
-    return impl
-
-
 def beam(impl):
     return impl.Beam(EI, RHOA, L)
 
@@ -100,10 +84,10 @@ def detuned_items(impl, b, scale):
 
 
 # ----------------------------------------------------------------- result form
-def test_result_form_and_sign_convention(pimpl):
-    b = beam(pimpl)
-    items = [pimpl.Equipment.tuned(b, 1, 0.01, L / 4), pimpl.Equipment.tuned(b, 3, 0.01, 0.4 * L)]
-    s = pimpl.System(b, items, 8)
+def test_result_form_and_sign_convention(impl):
+    b = beam(impl)
+    items = [impl.Equipment.tuned(b, 1, 0.01, L / 4), impl.Equipment.tuned(b, 3, 0.01, 0.4 * L)]
+    s = impl.System(b, items, 8)
     pt = s.modes(method="perturbation")
     f = np.asarray(pt.frequencies)
     S = np.asarray(pt.shapes)
@@ -122,13 +106,13 @@ def test_result_form_and_sign_convention(pimpl):
     assert [(p.item, p.mode) for p in pt.tuned_pairs] == [(0, 1), (1, 3)]
 
 
-def test_tuned_pair_parameters_signed_zeta(pimpl):
+def test_tuned_pair_parameters_signed_zeta(impl):
     """Ω, α, γ and ζ of Eq. 3.1.9; ζ carries the sign of φ_l(x_k)."""
-    b = beam(pimpl)
+    b = beam(impl)
     for x, sign in ((L / 4, 1.0), (L / 2, -1.0)):  # sin(3π/4) > 0, sin(3π/2) < 0
         for alpha in (0.0, 0.05):
-            item = pimpl.Equipment.tuned(b, 3, 0.01, x, detuning=alpha)
-            s = pimpl.System(b, [item], 10)
+            item = impl.Equipment.tuned(b, 3, 0.01, x, detuning=alpha)
+            s = impl.System(b, [item], 10)
             pt = s.modes(method="perturbation")
             (p,) = pt.tuned_pairs
             W3 = b.frequencies(3)[2]
@@ -154,12 +138,12 @@ def test_tuned_pair_parameters_signed_zeta(pimpl):
             assert lo == pytest.approx(1 / p.zeta, rel=tol)
 
 
-def test_block_eigenvalues_are_the_exact_2x2_block(pimpl):
+def test_block_eigenvalues_are_the_exact_2x2_block(impl):
     """The pair's frequencies are the exact eigenvalues of its first-order block
     [[ω², -ωΩg], [-ωΩg, Ω_l²]] (Ω = (ω + Ω_l)/2; Eqs. 3.1.3-3.1.4 to first order)."""
-    b = beam(pimpl)
-    item = pimpl.Equipment.tuned(b, 1, 0.01, L / 4, detuning=-0.08)
-    s = pimpl.System(b, [item], 10)
+    b = beam(impl)
+    item = impl.Equipment.tuned(b, 1, 0.01, L / 4, detuning=-0.08)
+    s = impl.System(b, [item], 10)
     pt = s.modes(method="perturbation")
     w, W1, g2 = item.frequency, b.frequencies(1)[0], 0.01
     d = (w**2 - W1**2) / 2
@@ -172,15 +156,15 @@ def test_block_eigenvalues_are_the_exact_2x2_block(pimpl):
 
 
 # ----------------------------------------------------------------- orders
-def test_tuned_frequency_error_is_first_order(pimpl):
+def test_tuned_frequency_error_is_first_order(impl):
     """Exactly tuned item: error ~ (1 + a/γ) γ/4, slope 1 over γ = 1e-4 .. 1e-2."""
-    b = beam(pimpl)
+    b = beam(impl)
     n = 10
     gammas = np.logspace(-4, -2, 7)
     for mode, x in ((1, L / 4), (1, L / 2), (3, L / 2)):
         err, pair = [], []
         for g in gammas:
-            s = pimpl.System(b, [pimpl.Equipment.tuned(b, mode, g, x)], n)
+            s = impl.System(b, [impl.Equipment.tuned(b, mode, g, x)], n)
             ex, pt = both(s)
             fe = rel_freq_errors(ex, pt)
             err.append(fe.max())
@@ -194,13 +178,13 @@ def test_tuned_frequency_error_is_first_order(pimpl):
         assert pair[0] / gammas[0] == pytest.approx(c, rel=0.05), (mode, x)
 
 
-def test_detuned_orders(pimpl):
+def test_detuned_orders(impl):
     """Several detuned items: frequencies O(γ), Φ^T M Φ = I + O(γ), e^T M e = O(γ²)."""
-    b = beam(pimpl)
+    b = beam(impl)
     scales = np.logspace(-4, -2, 5)
     fe, orth, se = [], [], []
     for sc in scales:
-        s = pimpl.System(b, detuned_items(pimpl, b, sc), 8)
+        s = impl.System(b, detuned_items(impl, b, sc), 8)
         ex, pt = both(s)
         assert pt.tuned_pairs == []
         S = np.asarray(pt.shapes)
@@ -215,20 +199,20 @@ def test_detuned_orders(pimpl):
     assert max(orth) < 0.1  # and small in absolute terms at γ ~ 1e-2
 
 
-def test_first_order_components_match_exact(pimpl):
+def test_first_order_components_match_exact(impl):
     """Every first-order component (Eqs. 2.1.3-2.1.5, 3.1.7 corrected) matches exact.
 
     One item tuned to mode 1, one detuned item: in M^{1/2}-space the components of
     size >~ γ^1/2 agree to O(γ^1/2) relative. A sign error in any of them (the OCR
     prints several) would make that relative error 2.
     """
-    b = beam(pimpl)
+    b = beam(impl)
     W1 = b.frequencies(1)[0]
     for g in (1e-4, 1e-3):
-        it0 = pimpl.Equipment.tuned(b, 1, g, L / 4)
+        it0 = impl.Equipment.tuned(b, 1, g, L / 4)
         m1 = it0.mass
-        it1 = pimpl.Equipment(m1, m1 * (2.5 * W1) ** 2, 0.0, 0.4 * L)
-        s = pimpl.System(b, [it0, it1], 10)
+        it1 = impl.Equipment(m1, m1 * (2.5 * W1) ** 2, 0.0, 0.4 * L)
+        s = impl.System(b, [it0, it1], 10)
         ex, pt = both(s)
         sq = np.sqrt(np.diag(s.M))
         worst = 0.0
@@ -245,12 +229,12 @@ def test_first_order_components_match_exact(pimpl):
 
 # ----------------------------------------------------------------- the paper's claim
 @pytest.mark.parametrize("x", [L / 4, L / 2])
-def test_paper_claim_tuned_to_mode_1(pimpl, x):
+def test_paper_claim_tuned_to_mode_1(impl, x):
     """§5.1: tuned to mode 1, γ <= 0.1: frequency errors <= about 3%, shape error
     concentrated in the tuned pair."""
-    b = beam(pimpl)
+    b = beam(impl)
     for g in (0.001, 0.01, 0.1):
-        s = pimpl.System(b, [pimpl.Equipment.tuned(b, 1, g, x)], 10)
+        s = impl.System(b, [impl.Equipment.tuned(b, 1, g, x)], 10)
         ex, pt = both(s)
         fe = rel_freq_errors(ex, pt)
         # (1 + a/γ)γ/4 = 2.1% (L/4), 2.5% (L/2) at γ = 0.1, plus O(γ^3/2): 2.9%, 3.2%
@@ -263,14 +247,14 @@ def test_paper_claim_tuned_to_mode_1(pimpl, x):
 
 
 # ----------------------------------------------------------------- clusters
-def test_two_items_on_one_mode(pimpl):
+def test_two_items_on_one_mode(impl):
     """Degenerate cluster {item 0, item 1, mode 1}: 3x3 block, first order."""
-    b = beam(pimpl)
+    b = beam(impl)
     gammas = np.array([1e-4, 1e-3, 1e-2])
     fe, se = [], []
     for g in gammas:
-        items = [pimpl.Equipment.tuned(b, 1, g, L / 4), pimpl.Equipment.tuned(b, 1, 2 * g, 0.4 * L)]
-        s = pimpl.System(b, items, 10)
+        items = [impl.Equipment.tuned(b, 1, g, L / 4), impl.Equipment.tuned(b, 1, 2 * g, 0.4 * L)]
+        s = impl.System(b, items, 10)
         ex, pt = both(s)
         assert sorted((p.item, p.mode) for p in pt.tuned_pairs) == [(0, 1), (1, 1)]
         W1 = b.frequencies(1)[0]
@@ -284,20 +268,20 @@ def test_two_items_on_one_mode(pimpl):
     assert max(se) < 0.5 * 3 * gammas.max()
 
 
-def test_three_items_on_one_mode_second_order_split(pimpl):
+def test_three_items_on_one_mode_second_order_split(impl):
     """First order leaves a 2-dim degenerate subspace (two antiresonant combinations);
     the second-order operator fixes the basis. Without it the shape error is O(1)
     (0.66 measured), with it O(γ)."""
-    b = beam(pimpl)
+    b = beam(impl)
     gammas = np.array([1e-4, 1e-3, 1e-2])
     se = []
     for g in gammas:
         items = [
-            pimpl.Equipment.tuned(b, 1, g, L / 4),
-            pimpl.Equipment.tuned(b, 1, 2 * g, 0.4 * L),
-            pimpl.Equipment.tuned(b, 1, 1.5 * g, 0.6 * L),
+            impl.Equipment.tuned(b, 1, g, L / 4),
+            impl.Equipment.tuned(b, 1, 2 * g, 0.4 * L),
+            impl.Equipment.tuned(b, 1, 1.5 * g, 0.6 * L),
         ]
-        s = pimpl.System(b, items, 10)
+        s = impl.System(b, items, 10)
         ex, pt = both(s)
         assert rel_freq_errors(ex, pt).max() < 2 * 4.5 * g
         se.append(shape_errors(s, ex, pt).max())
@@ -305,17 +289,17 @@ def test_three_items_on_one_mode_second_order_split(pimpl):
     assert 0.9 < slope(gammas, se) < 1.1
 
 
-def test_items_tuned_to_each_other(pimpl):
+def test_items_tuned_to_each_other(impl):
     """Two items at the same frequency, far from every beam mode: their coupling is
     second order, and so is what decides their modes (0.35 shape error without)."""
-    b = beam(pimpl)
+    b = beam(impl)
     W1 = b.frequencies(1)[0]
     for g in (1e-3, 1e-2):
         m1 = g * RHOA * L / 2
         w = 2.2 * W1
         for x2, mm in ((0.55 * L, 1.3), (0.3 * L, 1.0)):  # different spots; same spot
-            items = [pimpl.Equipment(m1, m1 * w * w, 0, 0.3 * L), pimpl.Equipment(mm * m1, mm * m1 * w * w, 0, x2)]
-            s = pimpl.System(b, items, 10)
+            items = [impl.Equipment(m1, m1 * w * w, 0, 0.3 * L), impl.Equipment(mm * m1, mm * m1 * w * w, 0, x2)]
+            s = impl.System(b, items, 10)
             ex, pt = both(s)
             assert pt.tuned_pairs == []
             assert rel_freq_errors(ex, pt).max() < 2 * g
@@ -349,56 +333,56 @@ def test_near_resonant_outside_state_is_merged(reference):
 
 
 # ----------------------------------------------------------------- threshold
-def test_tuning_threshold_switch(pimpl):
+def test_tuning_threshold_switch(impl):
     """Just inside / outside |α| = τ γ^1/2 the item is / is not a tuned pair, and both
     sides stay within the switch's predicted error γ^1/2/(4τ) (+ the O(γ) floor)."""
-    b = beam(pimpl)
+    b = beam(impl)
     g, tau = 1e-3, 3.0
     a0 = tau * math.sqrt(g)
     for alpha, npairs in ((0.99 * a0, 1), (1.01 * a0, 0)):
-        s = pimpl.System(b, [pimpl.Equipment.tuned(b, 1, g, L / 4, detuning=alpha)], 10)
+        s = impl.System(b, [impl.Equipment.tuned(b, 1, g, L / 4, detuning=alpha)], 10)
         ex = s.modes()
         pt = s.modes(method="perturbation", tuning_threshold=tau)
         assert len(pt.tuned_pairs) == npairs
         assert rel_freq_errors(ex, pt).max() < math.sqrt(g) / (4 * tau) + 0.5 * g
-    s = pimpl.System(b, [pimpl.Equipment.tuned(b, 1, g, L / 4, detuning=0.99 * a0)], 10)
+    s = impl.System(b, [impl.Equipment.tuned(b, 1, g, L / 4, detuning=0.99 * a0)], 10)
     assert s.modes(method="perturbation", tuning_threshold=0.9 * tau).tuned_pairs == []
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf")])
-def test_bad_tuning_threshold(pimpl, bad):
-    b = beam(pimpl)
-    s = pimpl.System(b, [pimpl.Equipment.tuned(b, 1, 0.01, L / 4)], 5)
+def test_bad_tuning_threshold(impl, bad):
+    b = beam(impl)
+    s = impl.System(b, [impl.Equipment.tuned(b, 1, 0.01, L / 4)], 5)
     with pytest.raises(ValueError, match="tuning_threshold"):
         s.modes(method="perturbation", tuning_threshold=bad)
 
 
 # ----------------------------------------------------------------- bad input
-def test_tuned_mode_beyond_n_modes(pimpl):
-    b = beam(pimpl)
-    item = pimpl.Equipment.tuned(b, 12, 0.01, 0.3 * L)
-    s = pimpl.System(b, [item], 10)
+def test_tuned_mode_beyond_n_modes(impl):
+    b = beam(impl)
+    item = impl.Equipment.tuned(b, 12, 0.01, 0.3 * L)
+    s = impl.System(b, [item], 10)
     s.modes()  # the exact solution of the truncated model exists...
     with pytest.raises(ValueError, match=r"n_modes must be >= 12.*got 10"):
         s.modes(method="perturbation")  # ...but misses the tuning: refused
-    pt = pimpl.System(b, [item], 12).modes(method="perturbation")
+    pt = impl.System(b, [item], 12).modes(method="perturbation")
     assert [(p.item, p.mode) for p in pt.tuned_pairs][-1] == (0, 12)
 
 
-def test_tuned_at_a_node_is_refused(pimpl):
-    b = beam(pimpl)
+def test_tuned_at_a_node_is_refused(impl):
+    b = beam(impl)
     with pytest.raises(ValueError, match="node"):
-        pimpl.Equipment.tuned(b, 2, 0.01, L / 2)
+        impl.Equipment.tuned(b, 2, 0.01, L / 2)
 
 
-def test_item_at_node_of_the_mode_it_matches(pimpl):
+def test_item_at_node_of_the_mode_it_matches(impl):
     """An item with ω = Ω_2 at L/2 (a node of mode 2) is not coupled to mode 2 at any
     order: no tuned pair, no NaN, and the modes agree with exact (matched by overlap,
     since both have the first-order frequency Ω_2)."""
-    b = beam(pimpl)
+    b = beam(impl)
     W2 = b.frequencies(2)[1]
     m = 0.01 * RHOA * L / 2
-    s = pimpl.System(b, [pimpl.Equipment(m, m * W2**2, 0.0, L / 2)], 10)
+    s = impl.System(b, [impl.Equipment(m, m * W2**2, 0.0, L / 2)], 10)
     ex, pt = both(s)
     assert pt.tuned_pairs == []
     S, P, M = np.asarray(ex.shapes), np.asarray(pt.shapes), np.asarray(s.M)
@@ -410,13 +394,13 @@ def test_item_at_node_of_the_mode_it_matches(pimpl):
         assert abs(pt.frequencies[k] / ex.frequencies[j] - 1) < 0.01  # O(γ)
 
 
-def test_item_without_coupling(pimpl):
+def test_item_without_coupling(impl):
     """An item on a support (x = 0) couples to nothing: its mode is exactly e_r/sqrt(m)."""
-    b = beam(pimpl)
+    b = beam(impl)
     W1 = b.frequencies(1)[0]
     m = 2.0
-    items = [pimpl.Equipment(m, m * W1**2, 0.0, 0.0), pimpl.Equipment.tuned(b, 1, 0.01, L / 4)]
-    s = pimpl.System(b, items, 6)
+    items = [impl.Equipment(m, m * W1**2, 0.0, 0.0), impl.Equipment.tuned(b, 1, 0.01, L / 4)]
+    s = impl.System(b, items, 6)
     pt = s.modes(method="perturbation")
     assert [(p.item, p.mode) for p in pt.tuned_pairs] == [(1, 1)]
     P = np.asarray(pt.shapes)
@@ -435,19 +419,19 @@ def test_zero_coupling_pair_parameters_refused(reference):
         tuned_pair(0, 2, 100.0, 100.0, 0.0)
 
 
-def test_coupling_too_large(pimpl):
+def test_coupling_too_large(impl):
     """γ > 1: the first-order block is not positive definite: a clear error, no NaN."""
-    b = beam(pimpl)
-    s = pimpl.System(b, [pimpl.Equipment.tuned(b, 1, 1.5, L / 4)], 5)
+    b = beam(impl)
+    s = impl.System(b, [impl.Equipment.tuned(b, 1, 1.5, L / 4)], 5)
     with pytest.raises(ValueError, match=r"gamma must be small.*got 1\.5"):
         s.modes(method="perturbation")
 
 
 # ----------------------------------------------------------------- tables, Fig. 2
 def test_tables(reference):
-    from beamequip.reference import _tables as T
+    from beamequip import _tables as T
 
-    t1, t2 = T.table1(), T.table2()
+    t1, t2 = T.table1(impl=reference), T.table2(impl=reference)
     assert len(t1) == len(t2) == 2 * 3 * 5
     for rows, mode in ((t1, 1), (t2, 3)):
         for r in rows:
@@ -490,7 +474,7 @@ def _damped_pair_roots(alpha, xi, gamma):
 
 def test_rho_theta_are_the_roots_of_the_damped_pair(reference):
     """s = Ω[-(ξ ± ρ)/2 + i(1 ± θ/2)] (Eqs. 3.2.12-3.2.13 corrected: 4ξ²α², 1/√2 both)."""
-    from beamequip.reference._tables import rho_theta
+    from beamequip._tables import rho_theta
 
     for alpha, xi, gamma in ((1e-3, 1e-3, 1e-6), (-2e-3, 1e-3, 1e-6), (0.0, 2e-3, 1e-6), (1e-3, 2e-3, 1e-6)):
         s = _damped_pair_roots(alpha, xi, gamma)
@@ -507,7 +491,7 @@ def test_rho_theta_are_the_roots_of_the_damped_pair(reference):
 def test_fig2_claim(reference):
     """§4: "ρ/θ < .04 when γ = 0.01, ξ = 0.01" holds only for |α| < 0.05: the maximum
     over α is 0.0501, near α² = γ - ξ² (≈ ξ/(2(γ - ξ²)^1/2) = 0.0503 to O(ξ²/γ))."""
-    from beamequip.reference._tables import fig2_data, rho_over_theta
+    from beamequip._tables import fig2_data, rho_over_theta
 
     d = fig2_data(alphas=np.linspace(-0.5, 0.5, 20001), xis=[0.01], gammas=[0.01])
     peak = d["max_over_alpha"][0, 0]

@@ -710,19 +710,6 @@ def test_newmark_converges_to_the_exact_propagator_at_second_order(impl, case):
 
 
 # ================================================================== 5. perturbation
-def _require_perturbation(impl: ModuleType) -> None:
-    """Skip when ``modes(method="perturbation")`` is rejected as an unknown method."""
-    b = impl.Beam(1.728e10, 0.3729, 120.0)
-    s = impl.System(b, [impl.Equipment.tuned(b, 1, 0.01, 30.0)], 3)
-    try:
-        s.modes(method="perturbation")
-    except ValueError as exc:
-        msg = str(exc)
-        if "method" in msg and "perturbation" in msg:
-            pytest.skip(f"modes(method='perturbation') not available: {msg}")
-        raise
-
-
 @dataclass(frozen=True)
 class PertCase:
     beam: BeamSpec
@@ -775,7 +762,6 @@ def test_perturbation_error_shrinks_with_the_mass_ratio(impl, pc):
     ~ γ ω²/(ω² - Ω²)) and in a tuned pair (whose first-order splitting is exact to O(γ)):
     γ → γ/10 divides it by ~10; 1/5 allows O(γ^{3/2}) corrections at γ <= 0.1.
     """
-    _require_perturbation(impl)
     note(f"{pc!r}")
     beam = build_beam(impl, pc.beam)
     errs = []
@@ -1033,7 +1019,6 @@ def test_perturbation_does_not_depend_on_the_order_of_identical_items(impl, cp):
     and must do so whatever basis of the degenerate subspace the eigen-solver returns.
     Checked: the item order, and its permutation, give the same perturbation frequencies.
     """
-    _require_perturbation(impl)
     case, perm = cp
     describe(case)
     note(f"perm = {perm}")

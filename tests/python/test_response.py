@@ -21,6 +21,7 @@ import beamequip.reference as ref  # noqa: E402
 from beamequip.reference import exact as ex  # noqa: E402
 from beamequip.reference import response as rs  # noqa: E402
 from beamequip.reference import spectrum as sp  # noqa: E402
+from beamequip.reference.perturbation import perturbation_tuned_pairs  # noqa: E402
 
 # --- the paper's example (§5.2), imperial units
 EI, RHOA, LEN = 1.728e10, 0.3729, 120.0
@@ -334,7 +335,7 @@ def test_pair_parameters_against_exact_eigenvalues():
         ev = np.linalg.eigvals(A)
         ev = ev[ev.imag > 0]
         ev = ev[np.argsort(ev.imag)][:2]
-        Om = rs.tuned_pairs(s)[0].Omega
+        Om = perturbation_tuned_pairs(s)[0].Omega
         return (ev[1].imag - ev[0].imag) / Om, abs(ev[1].real - ev[0].real) / Om
 
     errs = []
@@ -380,7 +381,7 @@ def test_spectrum_choice_for_tuned_estimate():
     # the residual amplitude 2F/w |sin(1.1 pi)| = 0.62 F/w is below the
     # in-pulse peaks (SV = F/w, PSV = 2F/w): the choices then differ widely.
     s = paper_system(0.001, 0.0)
-    Om = rs.tuned_pairs(s)[0].Omega
+    Om = perturbation_tuned_pairs(s)[0].Omega
     load = ref.ImpactLoad.rectangular(1.0, 1.1 * 2 * math.pi / Om, X_P)
     exact = ex.exact_peak(s, load, 1e-4, s.default_t_end(load))[0]
     errs = {}

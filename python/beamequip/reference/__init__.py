@@ -1,15 +1,30 @@
 """Pure-NumPy twin of the beamequip C++ core.
 
 Same names, signatures, attributes and error messages as the compiled
-``beamequip`` package (the contract is ``docs/api.md``); it exists to check
-the core against and to benchmark it. Everything is NumPy: no SciPy.
+``beamequip`` package (the contract is ``docs/api.md``, which also says which parts are
+independent checks and which are ports of the core); it exists to check the core against and
+to benchmark it. Everything is NumPy (no SciPy), and it imports without the compiled core:
+``import beamequip.reference`` never loads ``beamequip._core``.
 
 Public names: :class:`Beam`, :class:`Equipment`, :class:`ImpactLoad`,
 :class:`System`, :class:`ModalResult`, :class:`TimeHistory`,
 :func:`response_spectrum`, :class:`ResponseSpectrum`, :class:`PeakEstimate`,
-:class:`TunedPair`, :class:`Cluster`.
+:class:`TunedPair`, :class:`Cluster`, :func:`required_n_modes`, :func:`truncation_tail`, and
+the constants of :mod:`._constants`.
 """
 
+from ._advice import required_n_modes, truncation_tail
+from ._constants import (
+    ALPHA_MAX,
+    DEFAULT_TUNING_THRESHOLD,
+    MAX_EIGENVALUE_SPREAD,
+    NODE_TOLERANCE,
+    PI,
+    STEPS_PER_PERIOD,
+    TRUNCATION_FACTOR,
+    VALIDATED_MASS_RATIO,
+)
+from .analysis import ESTIMATE_METHODS, MODE_METHODS, PEAK_METHODS, RESPONSE_METHODS
 from .beam import Beam
 from .equipment import Equipment
 from .load import ImpactLoad
@@ -31,4 +46,18 @@ __all__ = [
     "PeakEstimate",
     "TunedPair",
     "Cluster",
+    "required_n_modes",
+    "truncation_tail",
+    "ALPHA_MAX",
+    "DEFAULT_TUNING_THRESHOLD",
+    "MAX_EIGENVALUE_SPREAD",
+    "NODE_TOLERANCE",
+    "PI",
+    "STEPS_PER_PERIOD",
+    "TRUNCATION_FACTOR",
+    "VALIDATED_MASS_RATIO",
+    "ESTIMATE_METHODS",
+    "MODE_METHODS",
+    "PEAK_METHODS",
+    "RESPONSE_METHODS",
 ]

@@ -1,105 +1,158 @@
 """Accuracy advisories, the twin of cpp/src/advice.cpp: the same rules and the same messages.
 
-Each function returns a list of messages; :func:`warn` issues them as
-:class:`beamequip.AccuracyWarning`. The rules are listed in ``docs/errors.md``.
+Each rule returns a list of :class:`Advice`; :func:`warn` issues them as
+:class:`beamequip.AccuracyWarning` (with ``rule`` and ``item``). The rules are listed in
+``docs/errors.md``; which rule goes with which method is decided in :mod:`.analysis` only.
 """
 
 from __future__ import annotations
 
 import math
 import warnings
+from dataclasses import dataclass
 from typing import Any
 
 from .._warnings import AccuracyWarning
-from ._validate import fmt
-from .perturbation import ALPHA_MAX
+from ._constants import STEPS_PER_PERIOD, TRUNCATION_FACTOR, VALIDATED_MASS_RATIO
+from ._validate import fail, fmt
+from .perturbation import detuning, tuning_edge
 
-VALIDATED_MASS_RATIO = 0.1
-"""Largest effective mass ratio the validation tables cover (Tables 1–2)."""
-STEPS_PER_PERIOD = 20.0
-"""20 steps per period: Newmark period error (ω dt)²/12 < 0.8%, peak sampling loss 1.2%."""
+__all__ = [
+    "Advice",
+    "perturbation_advice",
+    "required_n_modes",
+    "rise_time",
+    "time_step_advice",
+    "truncation_advice",
+    "truncation_frequency",
+    "truncation_tail",
+    "warn",
+]
 
 
-def perturbation_advice(system: Any, tau: float) -> list[str]:
-    """Couplings γ_ri beyond the validated range; items detuned but within 1.5x of the threshold."""
+@dataclass(frozen=True)
+class Advice:
+    """One advisory: its rule ("mass_ratio", "tuning_threshold", "time_step", "truncation"),
+    the equipment index it is about (None for the whole system) and the sentence."""
+
+    rule: str
+    item: int | None
+    message: str
+
+
+def perturbation_advice(system: Any, tau: float) -> list[Advice]:
+    """W1: couplings γ_ri beyond the validated range; W2: items detuned but within 1.5x of the
+    tuning threshold."""
     out = []
     beam = system.beam
     n = system.n_modes
     Om = beam.frequencies(n)
-    node = 1e-8 * math.sqrt(2.0 / (beam.rhoA * beam.L))
     for r, e in enumerate(system.equipment):
         w = e.frequency
         phi = beam.mode_shapes(n, e.x)
         gmax, imax = 0.0, 0
         worst, iworst, worst_alpha, worst_edge = 0.0, 0, 0.0, 0.0
         for i in range(n):
-            if abs(phi[i]) <= node:
+            if beam.is_node_value(i + 1, phi[i]):
                 continue
             g = math.sqrt(e.mass) * phi[i]
             if g * g > gmax:
                 gmax, imax = g * g, i + 1
-            alpha = abs(w - Om[i]) / (0.5 * (w + Om[i]))
-            edge = min(tau * abs(g), ALPHA_MAX)
+            alpha = abs(detuning(w, Om[i]))
+            edge = tuning_edge(tau, g)
             if edge < alpha <= 1.5 * edge and edge / alpha > worst:  # alpha > edge >= 0 here
                 worst, iworst, worst_alpha, worst_edge = edge / alpha, i + 1, alpha, edge
         if iworst:
-            out.append(
+            out.append(Advice(
+                "tuning_threshold", r,
                 f"equipment[{r}] is treated as detuned from beam mode {iworst} with |alpha| = "
                 f"{fmt(worst_alpha)}, within 1.5x of the tuning threshold "
                 f"min(tau*gamma^(1/2), 0.343) = {fmt(worst_edge)}: the detuned formulas are least "
-                "accurate there; compare with method='exact'"
-            )
+                "accurate there; compare with method='exact'"))
         if gmax > VALIDATED_MASS_RATIO:
-            out.append(
+            out.append(Advice(
+                "mass_ratio", r,
                 f"equipment[{r}] has the effective mass ratio gamma = {fmt(gmax)} against beam "
                 f"mode {imax}, beyond {fmt(VALIDATED_MASS_RATIO)}, the largest the validation "
                 "tables cover (Tables 1-2: tuned frequency errors up to 3.2% for mode 1, 7.4% for "
-                "mode 3 at 0.1); compare with method='exact'"
-            )
+                "mode 3 at 0.1); compare with method='exact'"))
     return out
 
 
-def time_step_advice(system: Any, dt: float) -> list[str]:
-    """Every exact mode up to 3x max(item frequencies, Ω_1) needs 20 steps per period."""
+def time_step_advice(system: Any, dt: float) -> list[Advice]:
+    """W3: every exact mode up to 3x max(item frequencies, Ω_1) needs 20 steps per period."""
     w_items = float(system.beam.frequencies(1)[0])
     for e in system.equipment:
         w_items = max(w_items, e.frequency)
     limit = 2.0 * math.pi / (STEPS_PER_PERIOD * dt)
     needed = 3.0 * w_items
     if needed > limit:
-        return [
+        return [Advice(
+            "time_step", None,
             f"dt = {fmt(dt)} s gives fewer than {fmt(STEPS_PER_PERIOD)} steps per period to modes "
             f"up to {fmt(needed)} rad/s (3x the highest item or fundamental frequency): use dt <= "
-            f"{fmt(2.0 * math.pi / (STEPS_PER_PERIOD * needed))} s for period errors below 0.8%"
-        ]
+            f"{fmt(2.0 * math.pi / (STEPS_PER_PERIOD * needed))} s for period errors below 0.8%")]
     return []
 
 
-def truncation_advice(system: Any, load: Any) -> list[str]:
-    """Ω_n should reach max(3x the highest item frequency, 3·2π/t_rise).
-
-    t_rise = max|p| / max|dp/dt| over the load's sloped pieces (its length if none is sloped).
-    """
-    w_items = max((e.frequency for e in system.equipment), default=0.0)
+def rise_time(load: Any) -> float:
+    """max|p| / max|dp/dt| over the load's sloped pieces (its length if none is sloped) [s]."""
     t, p = [float(v) for v in load.times], [float(v) for v in load.values]
     slope = max(abs(p[k] - p[k - 1]) / (t[k] - t[k - 1]) for k in range(1, len(t)))
     pmax = max(abs(v) for v in p)
-    t_min = pmax / slope if slope > 0.0 and pmax > 0.0 else t[-1] - t[0]
-    needed = max(3.0 * w_items, 6.0 * math.pi / t_min)
+    return pmax / slope if slope > 0.0 and pmax > 0.0 else t[-1] - t[0]
+
+
+def truncation_frequency(equipment: Any, load: Any = None) -> float:
+    """3 x the highest item frequency and (with a load) 3 x 2π/rise_time [rad/s]."""
+    needed = TRUNCATION_FACTOR * max((e.frequency for e in equipment), default=0.0)
+    if load is not None:
+        needed = max(needed, TRUNCATION_FACTOR * 2.0 * math.pi / rise_time(load))
+    return needed
+
+
+def _modes_reaching(beam: Any, needed: float, start: int) -> int:
+    """The smallest n >= start with Ω_n >= needed (at most 100000)."""
+    n = max(start, 1)
+    guess = math.ceil(math.sqrt(needed / float(beam.frequencies(1)[0]))) - 2
+    if guess > n:
+        n = min(guess, 100000)
+    while n < 100000 and float(beam.frequencies(n)[-1]) < needed:
+        n += 1
+    return n
+
+
+def required_n_modes(beam: Any, equipment: Any, load: Any = None) -> int:
+    """The truncation rule: the smallest n with Ω_n >= :func:`truncation_frequency`."""
+    return _modes_reaching(beam, truncation_frequency(list(equipment), load), 1)
+
+
+def truncation_tail(n: int) -> float:
+    """Σ_{i>n} i⁻⁴ / ζ(4): the largest share of a static deflection the modes above n carry."""
+    if n < 1:
+        fail("n", ">= 1", n, shown=str(n))
+    N = n + 1001.0
+    tail = 1.0 / (3.0 * N**3) + 1.0 / (2.0 * N**4) + 2.0 / (3.0 * N**5)
+    for i in range(n + 1000, n, -1):
+        tail += (1.0 / i) ** 4
+    return tail / (math.pi**4 / 90.0)
+
+
+def truncation_advice(system: Any, load: Any) -> list[Advice]:
+    """W4: Ω_n below :func:`truncation_frequency` of the items and the load."""
+    needed = truncation_frequency(system.equipment, load)
     top = float(system.beam.frequencies(system.n_modes)[-1])
     if top < needed:
-        n = system.n_modes
-        while float(system.beam.frequencies(n)[-1]) < needed and n < 100000:
-            n += 1
-        return [
+        n = _modes_reaching(system.beam, needed, system.n_modes)
+        return [Advice(
+            "truncation", None,
             f"n_modes = {system.n_modes} retains beam modes up to {fmt(top)} rad/s, below "
-            f"{fmt(needed)} rad/s = max(3x the highest item frequency, 3x 2pi/{fmt(t_min)} s, the "
-            f"load's rise time): use n_modes >= {n}"
-        ]
+            f"{fmt(needed)} rad/s = max(3x the highest item frequency, 3x 2pi/"
+            f"{fmt(rise_time(load))} s, the load's rise time): use n_modes >= {n}")]
     return []
 
 
-def warn(messages: list[str]) -> None:
-    """Issue each message as an AccuracyWarning (attributed to the caller of the API)."""
-    for msg in messages:
-        warnings.warn(msg, AccuracyWarning, stacklevel=3)
+def warn(advice: list[Advice], stacklevel: int = 3) -> None:
+    """Issue each advisory as an AccuracyWarning (attributed to the caller of the API)."""
+    for a in advice:
+        warnings.warn(AccuracyWarning(a.message, rule=a.rule, item=a.item), stacklevel=stacklevel)

@@ -1,13 +1,13 @@
 """Input validation shared by every class of :mod:`beamequip.reference`.
 
-Every failed check raises :class:`ValueError` with the message form fixed by
-``docs/api.md``::
+Every failed check raises :class:`beamequip.InvalidArgumentError` (a ``ValueError``, the class
+the C++ core raises too) with the message form fixed by ``docs/api.md``::
 
     "<name> must be <requirement>, got <value>"
 
-where numbers are printed with ``f"{v:.6g}"`` (the C++ core uses
-``std::ostringstream`` with ``setprecision(6)``, which prints the same text).
-NaN and infinity are rejected everywhere.
+and the parts as attributes (``parameter``, ``requirement``, ``value``, ``item``); numbers are
+printed with ``f"{v:.6g}"`` (the C++ core's ``snprintf("%.6g")`` prints the same text). NaN and
+infinity are rejected everywhere.
 """
 
 from __future__ import annotations
@@ -15,11 +15,14 @@ from __future__ import annotations
 import math
 import operator
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
+from .._errors import InvalidArgumentError, format_value
+
 __all__ = [
+    "fail",
     "fmt",
     "as_float",
     "finite",
@@ -33,14 +36,20 @@ __all__ = [
 ]
 
 
-def fmt(value: Any) -> str:
-    """Format a value for an error message (``%.6g`` for numbers)."""
-    if isinstance(value, str):
-        return repr(value)
-    try:
-        return f"{value:.6g}"
-    except (TypeError, ValueError):
-        return repr(value)
+fmt = format_value
+"""Format a value for a message (``%.6g`` for numbers, strings quoted)."""
+
+
+def fail(name: str, requirement: str, value: Any, *, shown: str | None = None,
+         item: int | None = None) -> NoReturn:
+    """Raise ``InvalidArgumentError("<name> must be <requirement>, got <value>")``.
+
+    ``value`` is the bad value: a number, or a string as the message shows it (``"'foo'"``,
+    ``"an empty list"``); ``item`` the equipment index the parameter belongs to.
+    """
+    if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
+        value = float(value)
+    raise InvalidArgumentError(name, requirement, value, shown=shown, item=item)
 
 
 def as_float(name: str, value: Any) -> float:
@@ -57,7 +66,7 @@ def finite(name: str, value: Any) -> float:
     """Return ``value`` as ``float`` after checking that it is finite."""
     v = as_float(name, value)
     if not math.isfinite(v):
-        raise ValueError(f"{name} must be finite, got {fmt(v)}")
+        fail(name, "finite", v)
     return v
 
 
@@ -65,7 +74,7 @@ def positive(name: str, value: Any) -> float:
     """Return ``value`` as ``float`` after checking ``0 < value < inf``."""
     v = as_float(name, value)
     if not (math.isfinite(v) and v > 0.0):
-        raise ValueError(f"{name} must be positive and finite, got {fmt(v)}")
+        fail(name, "positive and finite", v)
     return v
 
 
@@ -73,7 +82,7 @@ def nonnegative(name: str, value: Any) -> float:
     """Return ``value`` as ``float`` after checking ``0 <= value < inf``."""
     v = as_float(name, value)
     if not (math.isfinite(v) and v >= 0.0):
-        raise ValueError(f"{name} must be non-negative and finite, got {fmt(v)}")
+        fail(name, "non-negative and finite", v)
     return v
 
 
@@ -89,12 +98,10 @@ def integer_at_least(name: str, value: Any, minimum: int) -> int:
     except TypeError:
         v = as_float(name, value)
         if not (math.isfinite(v) and v == math.floor(v)):
-            raise ValueError(
-                f"{name} must be an integer >= {minimum}, got {fmt(v)}"
-            ) from None
+            fail(name, f"an integer >= {minimum}", v)
         n = int(v)
     if n < minimum:
-        raise ValueError(f"{name} must be >= {minimum}, got {n}")
+        fail(name, f">= {minimum}", n, shown=str(n))
     return int(n)
 
 
@@ -102,9 +109,7 @@ def in_beam(name: str, value: Any, length: float) -> float:
     """Return a position as ``float`` after checking it is finite and in ``[0, L]``."""
     v = finite(name, value)
     if not (0.0 <= v <= length):
-        raise ValueError(
-            f"{name} must be in [0, L] = [0, {fmt(length)}], got {fmt(v)}"
-        )
+        fail(name, f"in [0, L] = [0, {fmt(length)}]", v)
     return v
 
 
@@ -117,7 +122,7 @@ def finite_array(name: str, value: Any) -> np.ndarray:
     bad = ~np.isfinite(arr)
     if bad.any():
         first = arr.reshape(-1)[np.flatnonzero(bad.reshape(-1))[0]]
-        raise ValueError(f"{name} must be finite, got {fmt(first)}")
+        fail(name, "finite", first)
     return arr
 
 
@@ -127,9 +132,7 @@ def in_beam_array(name: str, value: Any, length: float) -> np.ndarray:
     bad = (arr < 0.0) | (arr > length)
     if bad.any():
         first = arr.reshape(-1)[np.flatnonzero(bad.reshape(-1))[0]]
-        raise ValueError(
-            f"{name} must be in [0, L] = [0, {fmt(length)}], got {fmt(first)}"
-        )
+        fail(name, f"in [0, L] = [0, {fmt(length)}]", first)
     return arr
 
 
@@ -137,5 +140,5 @@ def choice(name: str, value: Any, valid: Sequence[str]) -> str:
     """Check that a ``method=`` style string is one of ``valid``."""
     if not isinstance(value, str) or value not in valid:
         listed = ", ".join(repr(v) for v in valid)
-        raise ValueError(f"{name} must be one of {listed}, got {fmt(value)}")
+        fail(name, f"one of {listed}", fmt(value))
     return value

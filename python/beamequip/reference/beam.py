@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
+from ._constants import NODE_TOLERANCE
 
 __all__ = ["Beam"]
 
@@ -43,10 +44,8 @@ class Beam:
         k = math.pi / self._L
         w1 = k * k * math.sqrt(self._EI / self._rhoA)
         if not (math.isfinite(w1) and w1 > 0.0 and math.isfinite(self._amp) and self._amp > 0.0):
-            raise ValueError(
-                "EI must be such that Omega_1 = (pi/L)^2 sqrt(EI/rhoA) and sqrt(2/(rhoA L)) are "
-                f"positive and finite (got Omega_1 = {_v.fmt(w1)}), got {_v.fmt(self._EI)}"
-            )
+            _v.fail("EI", "such that Omega_1 = (pi/L)^2 sqrt(EI/rhoA) and sqrt(2/(rhoA L)) are "
+                    f"positive and finite (got Omega_1 = {_v.fmt(w1)})", self._EI)
         self._wave = math.sqrt(self._EI / self._rhoA)
 
     @property
@@ -123,6 +122,19 @@ class Beam:
         xs = _v.in_beam("x", x, self._L)
         i = np.arange(1, n + 1, dtype=np.float64)
         return self._amp * np.sin(i * math.pi * xs / self._L)
+
+    def mode_amplitude(self, i: int) -> float:
+        """Largest |φ_i(x)| over the span: sqrt(2/(ρA L)) for every mode [1/sqrt(mass)]."""
+        return self._amp
+
+    def is_node_value(self, i: int, phi: float) -> bool:
+        """The node test (the core's ``Beam::is_node_value``): a value φ = φ_i(x) of mode i is a
+        node when |φ| <= NODE_TOLERANCE · mode_amplitude(i), i.e. |sin(iπx/L)| <= 1e-8."""
+        return abs(phi) <= NODE_TOLERANCE * self.mode_amplitude(i)
+
+    def is_node(self, i: int, x: float) -> bool:
+        """True when x is a node of mode i (``is_node_value`` of φ_i(x))."""
+        return self.is_node_value(i, float(self.mode_shape(i, x)))
 
     def __repr__(self) -> str:
         return f"Beam(EI={self._EI!r}, rhoA={self._rhoA!r}, L={self._L!r})"

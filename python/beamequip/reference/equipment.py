@@ -92,7 +92,7 @@ class Equipment:
         mass_ratio : float
             Effective mass ratio
             :math:`\gamma = (2 m/\rho A L)\sin^2(l\pi x/L)` (below Eq. 1.9,
-            with the square the OCR lost; see NOTES.md), > 0 and finite.
+            with the square the OCR lost; docs/derivation.md Part I §1), > 0 and finite.
         x : float
             Attachment point [length] in [0, L], not at a node of mode l.
         detuning : float, optional
@@ -115,20 +115,57 @@ class Equipment:
         xs = _v.in_beam("x", x, beam.L)
         alpha = _v.finite("detuning", detuning)
         if not abs(alpha) < 2.0:
-            raise ValueError(
-                f"detuning must be in (-2, 2), got {_v.fmt(alpha)}"
-            )
+            _v.fail("detuning", "in (-2, 2)", alpha)
         xi = _v.nonnegative("damping_ratio", damping_ratio)
+        # at a node the item does not couple to the mode: gamma = 0 for every mass
+        if beam.is_node(mode, xs):
+            _v.fail("x", f"away from the nodes of mode {mode}", xs)
         s = math.sin(mode * math.pi * xs / beam.L)
-        if not abs(s) > 1e-8:
-            raise ValueError(
-                f"x must be off the nodes of mode {mode}, got {_v.fmt(xs)}, "
-                f"which is at a node of mode {mode}"
-            )
         mass = gamma * beam.rhoA * beam.L / (2.0 * s * s)
         omega_l = float(beam.frequencies(mode)[mode - 1])
         omega = omega_l * (2.0 + alpha) / (2.0 - alpha)
         return Equipment(mass, mass * omega * omega, 2.0 * xi * mass * omega, xs)
+
+    @staticmethod
+    def from_frequency(
+        *,
+        mass: float,
+        frequency: float | None = None,
+        omega: float | None = None,
+        damping_ratio: float = 0.0,
+        x: float,
+    ) -> "Equipment":
+        r"""An item given by its mass, natural frequency and damping ratio.
+
+        Parameters
+        ----------
+        mass : float
+            m [mass], > 0.
+        frequency : float, optional
+            Natural frequency f [Hz] (as the TOML input has it), > 0; ω = 2πf.
+        omega : float, optional
+            Natural frequency ω [rad/s] (give ``frequency`` or ``omega``, not both).
+        damping_ratio : float, optional
+            ξ = c/(2mω), >= 0.
+        x : float
+            Attachment point [length].
+
+        Returns
+        -------
+        Equipment
+            k = mω², c = 2ξmω.
+        """
+        if (frequency is None) == (omega is None):
+            _v.fail("omega" if frequency is not None else "frequency",
+                    "given alone (frequency in Hz or omega in rad/s, one of the two)",
+                    "both" if frequency is not None else "neither")
+        if frequency is not None:
+            w = 2.0 * math.pi * _v.positive("frequency", frequency)
+        else:
+            w = _v.positive("omega", omega)
+        m = _v.positive("mass", mass)
+        xi = _v.nonnegative("damping_ratio", damping_ratio)
+        return Equipment(m, m * w * w, 2.0 * xi * m * w, x)
 
     def __repr__(self) -> str:
         return (

@@ -126,9 +126,9 @@ def expm(A: Any) -> np.ndarray:
     """
     A = np.asarray(A, dtype=np.float64)
     if A.ndim != 2 or A.shape[0] != A.shape[1]:
-        raise ValueError(f"A must be a square matrix, got shape {A.shape}")
+        _v.fail("A", "a square matrix", f"shape {A.shape}")
     if not np.isfinite(A).all():
-        raise ValueError("A must be finite, got a non-finite entry")
+        _v.fail("A", "finite", "a non-finite entry")
     n = A.shape[0]
     if n == 0:
         return np.eye(0)
@@ -321,12 +321,13 @@ def exact_response(system: Any, load: Any, t: Any):
     M, C, K, P = _check(system, load)
     ta = _v.finite_array("t", t)
     if ta.ndim != 1:
-        raise ValueError(f"t must be a one-dimensional array, got shape {ta.shape}")
+        _v.fail("t", "a one-dimensional array", f"shape {ta.shape}")
     if ta.size and ta[0] < 0.0:
-        raise ValueError(f"t must be >= 0, got {_v.fmt(ta[0])}")
+        _v.fail("t", ">= 0", ta[0])
     if ta.size > 1 and not (np.diff(ta) >= 0.0).all():
         k = int(np.flatnonzero(~(np.diff(ta) >= 0.0))[0]) + 1
-        raise ValueError(f"t must be non-decreasing, got t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])}")
+        _v.fail("t", "non-decreasing", ta[k],
+                shown=f"t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])}")
     prop = _Propagator(M, C, K, P)
     N = M.shape[0]
     # propagate to the distinct times (a repeated time is the same state)
@@ -367,7 +368,7 @@ def exact_peak(system: Any, load: Any, dt: Any, t_end: Any) -> np.ndarray:
     dtv = _v.positive("dt", dt)
     te = _v.finite("t_end", t_end)
     if not te >= dtv:
-        raise ValueError(f"t_end must be >= dt ({_v.fmt(dtv)}), got {_v.fmt(te)}")
+        _v.fail("t_end", f">= dt ({_v.fmt(dtv)})", te)
     n_steps = int(math.floor(te / dtv + 1e-9))
     m = int(system.n_equipment)
     peak = np.zeros(m)

@@ -44,24 +44,20 @@ class ImpactLoad:
         ta = _v.finite_array("t", t)
         pa = _v.finite_array("p", p)
         if ta.ndim != 1:
-            raise ValueError(f"t must be one-dimensional, got {ta.ndim} dimensions")
+            _v.fail("t", "one-dimensional", f"{ta.ndim} dimensions")
         if pa.ndim != 1:
-            raise ValueError(f"p must be one-dimensional, got {pa.ndim} dimensions")
+            _v.fail("p", "one-dimensional", f"{pa.ndim} dimensions")
         if ta.size < 2:
-            raise ValueError(f"t must have at least 2 samples, got {ta.size}")
+            _v.fail("t", "of length >= 2", ta.size, shown=str(ta.size))
         if pa.size != ta.size:
-            raise ValueError(
-                f"p must have the same length as t ({ta.size}), got {pa.size}"
-            )
+            _v.fail("p", f"of the same length as t ({ta.size})", pa.size, shown=str(pa.size))
         if ta[0] < 0.0:
-            raise ValueError(f"t must start at t[0] >= 0, got {_v.fmt(ta[0])}")
+            _v.fail("t[0]", "non-negative and finite", ta[0])
         steps = np.diff(ta)
         if not (steps > 0.0).all():
             k = int(np.flatnonzero(~(steps > 0.0))[0]) + 1
-            raise ValueError(
-                f"t must be strictly increasing, got t[{k}] = {_v.fmt(ta[k])} "
-                f"after t[{k - 1}] = {_v.fmt(ta[k - 1])}"
-            )
+            _v.fail("t", f"strictly increasing (t[{k}] = {_v.fmt(ta[k])} after "
+                    f"{_v.fmt(ta[k - 1])})", ta[k])
         self._t = ta
         self._p = pa
         self._x = _v.finite("x", x)
@@ -276,7 +272,7 @@ class ImpactLoad:
         av = _v.finite("a", a)
         bv = _v.finite("b", b)
         if not bv > av:
-            raise ValueError(f"b must be > a ({_v.fmt(av)}), got {_v.fmt(bv)}")
+            _v.fail("b", f"> a ({_v.fmt(av)})", bv)
         f0, f1 = self._step_moments_array(np.array([av]), np.array([bv]))
         return float(f0[0]), float(f1[0])
 

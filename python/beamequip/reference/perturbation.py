@@ -34,8 +34,10 @@ operator, as degenerate perturbation theory prescribes. A single state is the
 non-degenerate case, Eqs. 2.1.1–2.1.5. Every mode then gets its first-order
 components on the states outside its cluster.
 
-The numerical core :func:`_perturbation_core` takes plain arrays so that it
-ports to C++ line by line.
+The computation has the three steps of the C++ core (``cpp/src/perturbation.cpp``), one
+function each, on plain arrays: :func:`_form_clusters` (rules (a) and (b)),
+:func:`_solve_clusters` (every cluster's block, the guard (c)), :func:`_assemble_modes`; the
+van Vleck second-order coupling is one function, :func:`_van_vleck`.
 """
 
 from __future__ import annotations
@@ -47,45 +49,38 @@ from typing import Any, Sequence
 import numpy as np
 
 from . import _validate as _v
+from ._constants import ALPHA_MAX, DEFAULT_TUNING_THRESHOLD
 from .results import ModalResult
 
 __all__ = [
     "DEFAULT_TUNING_THRESHOLD",
     "ALPHA_MAX",
+    "detuning",
+    "is_tuned",
+    "tuning_edge",
     "TunedPair",
     "Cluster",
     "PerturbationResult",
     "tuned_pair",
     "perturbation_modes",
+    "perturbation_tuned_pairs",
 ]
 
-DEFAULT_TUNING_THRESHOLD: float = 3.0
-r"""Default :math:`\tau`: item and mode are tuned when :math:`|\alpha| \le 3\gamma^{1/2}`.
 
-At the switch the detuned formulas miss the pair's own level shift, a relative
-frequency error of about :math:`\gamma^{1/2}/(4\tau)`; keeping it within the
-paper's "about 3%" for every γ <= 0.1 needs τ >= 2.64. The switch's
-mode-shape error is about :math:`1/(64\tau^6)` = 2e-5 at τ = 3, below the
-tuned pair's own first-order shape error (≈ 0.08 γ) for γ >~ 3e-4. At the
-boundary ζ = (τ² + 1)^{1/2} − τ = 0.16. ``docs/derivation.md (Part II)`` ("Tuning
-detection") has the α-sweep behind these numbers
-(:func:`beamequip.reference._tables.threshold_sweep`).
-"""
 
-ALPHA_MAX: float = 6.0 - 4.0 * math.sqrt(2.0)
-r"""Largest |α| ever treated as tuned: 6 − 4√2 = 0.343, i.e. ω/Ω_l within (1/√2, √2).
+def detuning(omega: float, Omega_l: float) -> float:
+    """α = (ω − Ω_l)/Ω, Ω = (ω + Ω_l)/2 (Eq. 3.1.4), the core's ``detuning``."""
+    return (omega - Omega_l) / (0.5 * (omega + Omega_l))
 
-Beyond it a first-order block is no better than the detuned formulas for the
-pair's own second-order terms (for the H + W block the crossover is exactly
-here; for the block used, 2 − √2 = 0.586), and clusters that take in far,
-strongly coupled modes lose accuracy fast (the α-sweep in
-docs/derivation.md (Part II), §4: at γ = 0.1, tuned to mode 3 at L/4, the
-largest frequency error over |α| <= 0.4 is 16% with this cap, 43% with 0.586).
-"""
 
-# |sin(i pi x / L)| at or below this counts as a node: no coupling (the same
-# rule as Equipment.tuned in docs/api.md).
-_NODE_TOL = 1e-8
+def tuning_edge(tau: float, g: float) -> float:
+    """min(τ|g|, ALPHA_MAX): the tuning threshold of rule (a) (the core's ``tuning_edge``)."""
+    return min(tau * abs(g), ALPHA_MAX)
+
+
+def is_tuned(alpha: float, g: float, tau: float) -> bool:
+    """Rule (a), the one definition of a tuned pair: |α| <= tuning_edge(τ, g)."""
+    return abs(alpha) <= tuning_edge(tau, g)
 
 
 @dataclass(frozen=True)
@@ -179,10 +174,8 @@ def tuned_pair(item: int, mode: int, omega: float, Omega_l: float, g: float) -> 
     wl = _v.positive("Omega_l", Omega_l)
     gg = _v.finite("g", g)
     if gg == 0.0:
-        raise ValueError(
-            f"g must be nonzero (equipment[{item}] at a node of beam mode {mode} "
-            f"has gamma = 0 and zeta undefined), got {_v.fmt(gg)}"
-        )
+        _v.fail("g", f"nonzero (equipment[{item}] at a node of beam mode {mode} has gamma = 0 "
+                "and zeta undefined)", gg, item=int(item))
     Om = 0.5 * (w + wl)
     alpha = (w - wl) / Om
     gamma = gg * gg
@@ -204,16 +197,136 @@ def _union(parent: list[int], a: int, b: int) -> None:
         parent[max(ra, rb)] = min(ra, rb)
 
 
-def _vv(wa: float, wb: float, da: float, db: float) -> float:
-    """van Vleck second-order term wa*wb*(1/da + 1/db)/2.
+def _van_vleck(w: np.ndarray, d: np.ndarray) -> np.ndarray:
+    r"""The van Vleck second-order coupling of k states through nq outside states,
 
-    0 when a numerator is 0 (no coupling), and when a gap is exactly 0: that
-    outside state is resonant with the cluster, and the merge guard of
-    _perturbation_core takes it into the cluster before the result is used.
+    :math:`S_{ab} = \sum_q w_{qa} w_{qb} (1/d_{qa} + 1/d_{qb})/2`
+
+    with ``w`` (nq, k) the first-order couplings of the outside states to the states and ``d``
+    (nq, k) their gaps. A term is 0 when a coupling is 0 (no coupling) or a gap is exactly 0
+    (that outside state is resonant with the cluster: the merge guard of
+    :func:`_solve_clusters` takes it in before the result is used). The one loop of rule (b)
+    and of :func:`_solve_cluster`.
     """
-    if wa == 0.0 or wb == 0.0 or da == 0.0 or db == 0.0:
-        return 0.0
-    return 0.5 * wa * wb * (1.0 / da + 1.0 / db)
+    ok = (w != 0.0) & (d != 0.0)
+    inv = np.divide(1.0, d, out=np.zeros_like(d), where=d != 0.0)
+    wz = np.where(ok, w, 0.0)
+    both = ok[:, :, None] & ok[:, None, :]
+    terms = 0.5 * wz[:, :, None] * wz[:, None, :] * (inv[:, :, None] + inv[:, None, :])
+    return np.where(both, terms, 0.0).sum(axis=0)
+
+
+def _form_clusters(
+    omegas: np.ndarray, Omegas: np.ndarray, g: np.ndarray, lam0: np.ndarray, W: np.ndarray,
+    tau: float,
+) -> tuple[list[int], list[TunedPair]]:
+    """Step 1: rules (a) and (b) as unions of the states (items, then beam modes).
+
+    Returns the union-find parents and the rule-(a) pairs in the order found.
+    """
+    m, n = omegas.size, Omegas.size
+    parent = list(range(m + n))
+    # (a) item r tuned to beam mode i (section 3.1)
+    pairs: list[TunedPair] = []
+    tuned = np.zeros((m, n), dtype=bool)
+    for r in range(m):
+        for i in range(n):
+            if g[r, i] == 0.0:
+                continue
+            if is_tuned(detuning(omegas[r], Omegas[i]), g[r, i], tau):
+                tuned[r, i] = True
+                pairs.append(tuned_pair(r, i + 1, omegas[r], Omegas[i], g[r, i]))
+                _union(parent, r, m + i)
+    # (b) items tuned to each other: their coupling is second order, the van Vleck coupling
+    # through the beam modes tuned to neither (gaps bounded away from 0 by (a))
+    for r in range(m):
+        for s in range(r + 1, m):
+            skip = tuned[r] | tuned[s]
+            w = np.where(skip[:, None], 0.0, W[m:, [r, s]])
+            d = lam0[[r, s]][None, :] - lam0[m:][:, None]
+            h = _van_vleck(w, d)[0, 1]
+            if h != 0.0 and abs(lam0[r] - lam0[s]) <= 2.0 * tau * abs(h):
+                _union(parent, r, s)
+    return parent, pairs
+
+
+def _solve_clusters(
+    parent: list[int], lam0: np.ndarray, W: np.ndarray, V: np.ndarray, tau: float, m: int,
+    g: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, list[list[int]]]:
+    """Step 2: solve every cluster; merge what a solved mode finds tuned to it, and repeat.
+
+    An outside state that rule (a), applied to a cluster mode instead of an unperturbed
+    state, finds tuned to it (a near-resonance the pairwise rules cannot see) is merged in,
+    and all is solved again; clusters only grow, so this ends (at worst with one block of all
+    states). Returns the eigenvalues and the modes in the transformed space (column per mode,
+    in cluster order) and the clusters.
+    """
+    N = lam0.size
+    while True:
+        roots: dict[int, list[int]] = {}
+        for p in range(N):
+            roots.setdefault(_find(parent, p), []).append(p)
+        clusters = sorted(roots.values())
+        lam = np.zeros(N)
+        Psi = np.zeros((N, N))  # transformed space psi', column per mode
+        merged = False
+        col = 0
+        for P in clusters:
+            Pa = np.array(P)
+            inP = np.zeros(N, dtype=bool)
+            inP[Pa] = True
+            Q = np.flatnonzero(~inP)
+            mu, C = _solve_cluster(Pa, Q, lam0, W, V, tau, m, g)
+            for a in range(Pa.size):
+                num = W[np.ix_(Q, Pa)] @ C[:, a]  # first-order numerators
+                den = mu[a] - lam0[Q]
+                # guard (c): rule (a) between an outside state q and this cluster mode, with
+                # the coupling g_qa = num / (the item's eigenvalue): lam_q if q is an item,
+                # mu_a if q is a beam mode. For a single state it is rule (a) itself, so it
+                # only ever adds states to real clusters.
+                sq, sm = np.sqrt(lam0[Q]), math.sqrt(mu[a])
+                lam_item = np.where(Q < m, lam0[Q], mu[a])
+                aq = np.abs(sq - sm) / (0.5 * (sq + sm))
+                for qi in np.flatnonzero(num != 0.0):
+                    if is_tuned(aq[qi], num[qi] / lam_item[qi], tau):
+                        _union(parent, int(Pa[0]), int(Q[qi]))
+                        merged = True
+                psi = np.zeros(N)
+                psi[Pa] = C[:, a]
+                # den = 0 with num != 0 is a resonance the guard has just merged
+                ok = (num != 0.0) & (den != 0.0)
+                psi[Q[ok]] = num[ok] / den[ok]
+                lam[col] = mu[a]
+                Psi[:, col] = psi
+                col += 1
+        if not merged:
+            return lam, Psi, clusters
+
+
+def _assemble_modes(
+    lam: np.ndarray, Psi: np.ndarray, masses: np.ndarray, n: int, clusters: list[list[int]],
+) -> tuple[np.ndarray, np.ndarray, list[Cluster]]:
+    """Step 3: frequencies ascending, shapes in Y = (u, U) with the sign convention of
+    ModalResult (largest |M^{1/2} phi| = |psi'| entry positive), clusters of > 1 state."""
+    m = masses.size
+    N = lam.size
+    order = np.argsort(lam, kind="stable")
+    lam = lam[order]
+    Psi = Psi[:, order]
+    absP = np.abs(Psi)
+    big = absP.max(axis=0)
+    pick = np.argmax(absP >= big * (1.0 - 1e-12), axis=0)
+    signs = np.where(Psi[pick, np.arange(N)] < 0.0, -1.0, 1.0)
+    Psi = Psi * signs[None, :]
+    Tdiag = np.concatenate([1.0 / np.sqrt(masses), np.ones(n)])  # Eq. 1.8
+    shapes = Tdiag[:, None] * Psi
+    out_clusters = [
+        Cluster(tuple(p for p in P if p < m), tuple(p - m + 1 for p in P if p >= m))
+        for P in clusters
+        if len(P) > 1
+    ]
+    return np.sqrt(lam), shapes, out_clusters
 
 
 def _perturbation_core(
@@ -251,99 +364,9 @@ def _perturbation_core(
     # V: second order, beam block of E (Eq. 1.9): sum_r omega_r^2 g_ri g_rj
     V = np.zeros((N, N))
     V[m:, m:] = (g * (omegas * omegas)[:, None]).T @ g
-
-    parent = list(range(N))
-
-    # (a) item r tuned to beam mode i: |alpha_ri| <= tau |g_ri| (section 3.1)
-    pairs: list[TunedPair] = []
-    tuned = np.zeros((m, n), dtype=bool)
-    for r in range(m):
-        for i in range(n):
-            if g[r, i] == 0.0:
-                continue
-            Om = 0.5 * (omegas[r] + Omegas[i])
-            alpha = (omegas[r] - Omegas[i]) / Om
-            if abs(alpha) <= min(tau * abs(g[r, i]), ALPHA_MAX):
-                tuned[r, i] = True
-                pairs.append(tuned_pair(r, i + 1, omegas[r], Omegas[i], g[r, i]))
-                _union(parent, r, m + i)
-
-    # (b) items tuned to each other: their coupling is second order (through the
-    # beam modes tuned to neither); van Vleck form, gaps bounded away from 0 by (a)
-    for r in range(m):
-        for s in range(r + 1, m):
-            h = 0.0
-            for i in range(n):
-                if tuned[r, i] or tuned[s, i]:
-                    continue
-                h += _vv(W[r, m + i], W[m + i, s], lam0[r] - lam0[m + i], lam0[s] - lam0[m + i])
-            if h != 0.0 and abs(lam0[r] - lam0[s]) <= 2.0 * tau * abs(h):
-                _union(parent, r, s)
-
-    # Solve every cluster. An outside state that rule (a), applied to a cluster
-    # mode instead of an unperturbed state, finds tuned to it (a near-resonance
-    # the pairwise rules cannot see) is merged in, and all is solved again;
-    # clusters only grow, so this ends (at worst with one block of all states).
-    while True:
-        roots: dict[int, list[int]] = {}
-        for p in range(N):
-            roots.setdefault(_find(parent, p), []).append(p)
-        clusters = sorted(roots.values())
-        lam = np.zeros(N)
-        Psi = np.zeros((N, N))  # transformed space psi', column per mode
-        merged = False
-        col = 0
-        for P in clusters:
-            Pa = np.array(P)
-            inP = np.zeros(N, dtype=bool)
-            inP[Pa] = True
-            Q = np.flatnonzero(~inP)
-            mu, C = _solve_cluster(Pa, Q, lam0, W, V, tau, m, g)
-            for a in range(Pa.size):
-                num = W[np.ix_(Q, Pa)] @ C[:, a]  # first-order numerators
-                den = mu[a] - lam0[Q]
-                # guard: rule (a) between an outside state q and this cluster mode,
-                # |alpha_qa| <= tau g_qa, g_qa = |num| / (item's eigenvalue): lam_q if
-                # q is an item, mu_a if q is a beam mode. For a single state it is
-                # rule (a) itself, so it only ever adds states to real clusters.
-                sq, sm = np.sqrt(lam0[Q]), math.sqrt(mu[a])
-                lam_item = np.where(Q < m, lam0[Q], mu[a])
-                aq = np.abs(sq - sm) / (0.5 * (sq + sm))
-                big = (aq <= tau * np.abs(num) / lam_item) & (aq <= ALPHA_MAX)
-                big &= num != 0.0
-                if np.any(big):
-                    for q in Q[big]:
-                        _union(parent, int(Pa[0]), int(q))
-                    merged = True
-                psi = np.zeros(N)
-                psi[Pa] = C[:, a]
-                # den = 0 with num != 0 is a resonance the guard has just merged
-                ok = (num != 0.0) & (den != 0.0)
-                psi[Q[ok]] = num[ok] / den[ok]
-                lam[col] = mu[a]
-                Psi[:, col] = psi
-                col += 1
-        if not merged:
-            break
-
-    order = np.argsort(lam, kind="stable")
-    lam = lam[order]
-    Psi = Psi[:, order]
-    # sign convention of ModalResult: largest |M^{1/2} phi| = |psi'| entry positive
-    absP = np.abs(Psi)
-    big = absP.max(axis=0)
-    pick = np.argmax(absP >= big * (1.0 - 1e-12), axis=0)
-    signs = np.where(Psi[pick, np.arange(N)] < 0.0, -1.0, 1.0)
-    Psi = Psi * signs[None, :]
-    Tdiag = np.concatenate([1.0 / np.sqrt(masses), np.ones(n)])  # Eq. 1.8
-    shapes = Tdiag[:, None] * Psi
-    freqs = np.sqrt(lam)
-
-    out_clusters = [
-        Cluster(tuple(p for p in P if p < m), tuple(p - m + 1 for p in P if p >= m))
-        for P in clusters
-        if len(P) > 1
-    ]
+    parent, pairs = _form_clusters(omegas, Omegas, g, lam0, W, tau)
+    lam, Psi, clusters = _solve_clusters(parent, lam0, W, V, tau, m, g)
+    freqs, shapes, out_clusters = _assemble_modes(lam, Psi, masses, n, clusters)
     pairs.sort(key=lambda t: (t.item, t.mode))
     return freqs, shapes, pairs, out_clusters
 
@@ -384,13 +407,11 @@ def _solve_cluster(
                 B[a, b] = W[Pa[a], Pa[b]] * 0.5 * (sq[a] + sq[b]) / w_item
     mu, C = np.linalg.eigh(B)
     _check_positive(mu, Pa, m, g)
-    # second-order operator between block eigenvectors (van Vleck form)
-    WQ = W[np.ix_(Q, Pa)] @ C  # (|Q|, k): coupling of outside state q to vector a
+    # second-order operator between block eigenvectors: C^T V_P C plus the van Vleck
+    # coupling through the outside states, WQ = W[Q, Pa] C (outside state q to vector a)
+    WQ = W[np.ix_(Q, Pa)] @ C  # (|Q|, k)
     S = C.T @ V[np.ix_(Pa, Pa)] @ C
-    for a in range(k):
-        for b in range(k):
-            for qi in range(Q.size):
-                S[a, b] += _vv(WQ[qi, a], WQ[qi, b], mu[a] - lam0[Q[qi]], mu[b] - lam0[Q[qi]])
+    S = S + _van_vleck(WQ, mu[None, :] - lam0[Q][:, None])
     S = 0.5 * (S + S.T)
     parent = list(range(k))
     for a in range(k):
@@ -428,11 +449,10 @@ def _check_positive(mu: np.ndarray, Pa: np.ndarray, m: int, g: np.ndarray) -> No
     items = [int(p) for p in Pa if p < m]
     modes = [int(p) - m + 1 for p in Pa if p >= m]
     gam = max((float(g[r, i - 1]) ** 2 for r in items for i in modes), default=0.0)
-    raise ValueError(
-        f"gamma must be small for method='perturbation' (the first-order block of "
-        f"equipment {items} and beam modes {modes} has the eigenvalue "
-        f"{_v.fmt(float(mu.min()))} <= 0; use method='exact'), got {_v.fmt(gam)}"
-    )
+    _v.fail("gamma", "small for method='perturbation' (the first-order block of "
+            f"equipment {items} and beam modes {modes} has the eigenvalue "
+            f"{_v.fmt(float(mu.min()))} <= 0; use method='exact')", gam,
+            item=items[0] if items else None)
 
 
 # --------------------------------------------------------------------------- facade
@@ -445,12 +465,11 @@ def _coupling(system: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     masses = np.array([e.mass for e in items], dtype=np.float64)
     omegas = np.array([math.sqrt(e.stiffness / e.mass) for e in items], dtype=np.float64)
     Omegas = np.asarray(beam.frequencies(n), dtype=np.float64)
-    amp = math.sqrt(2.0 / (beam.rhoA * beam.L))
     g = np.zeros((m, n))
     for r, e in enumerate(items):
         for i in range(1, n + 1):
             phi = float(beam.mode_shape(i, e.x))
-            if abs(phi) <= _NODE_TOL * amp:  # |sin(i pi x/L)| <= 1e-8: a node
+            if beam.is_node_value(i, phi):  # no coupling at a node
                 continue
             g[r, i - 1] = math.sqrt(e.mass) * phi
     return masses, omegas, Omegas, g
@@ -468,28 +487,24 @@ def _check_truncation(system: Any, omegas: np.ndarray, tau: float) -> None:
     if not items:
         return
     W1 = float(beam.frequencies(1)[0])
-    amp = math.sqrt(2.0 / (beam.rhoA * beam.L))
     for r, e in enumerate(items):
         # Omega_i = i^2 Omega_1: the modes nearest to omega_r are around sqrt(omega_r/Omega_1)
         c = math.sqrt(omegas[r] / W1)
         found: list[tuple[int, float, float]] = []
         for i in range(max(n + 1, int(math.floor(c)) - 1), int(math.ceil(c)) + 2):
             phi = float(beam.mode_shape(i, e.x))
-            if abs(phi) <= _NODE_TOL * amp:
+            if beam.is_node_value(i, phi):
                 continue
-            Wi = W1 * i * i
-            alpha = (omegas[r] - Wi) / (0.5 * (omegas[r] + Wi))
+            alpha = detuning(omegas[r], W1 * i * i)
             gri = math.sqrt(e.mass) * phi
-            if abs(alpha) <= min(tau * abs(gri), ALPHA_MAX):  # rule (a) of the core
+            if is_tuned(alpha, gri, tau):  # rule (a)
                 found.append((i, alpha, gri * gri))
         if found:
             i, alpha, gam = min(found, key=lambda t: abs(t[1]))
             need = max(t[0] for t in found)
-            raise ValueError(
-                f"n_modes must be >= {need} to include beam mode(s) "
-                f"{[t[0] for t in found]}, to which equipment[{r}] is tuned "
-                f"(mode {i}: alpha = {_v.fmt(alpha)}, gamma = {_v.fmt(gam)}), got {n}"
-            )
+            _v.fail("n_modes", f">= {need} to include beam mode(s) {[t[0] for t in found]}, to "
+                    f"which equipment[{r}] is tuned (mode {i}: alpha = {_v.fmt(alpha)}, "
+                    f"gamma = {_v.fmt(gam)})", n, shown=str(n), item=r)
 
 
 def perturbation_modes(
@@ -528,3 +543,11 @@ def perturbation_modes(
     _check_truncation(system, omegas, tau)
     freqs, shapes, pairs, clusters = _perturbation_core(masses, omegas, Omegas, g, tau)
     return PerturbationResult(freqs, shapes, "perturbation", pairs, clusters)
+
+
+def perturbation_tuned_pairs(
+    system: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD
+) -> list[TunedPair]:
+    """``perturbation_modes(system, tuning_threshold).tuned_pairs``, the project's one
+    definition of the tuned pairs (the core's ``perturbation_tuned_pairs``)."""
+    return list(perturbation_modes(system, tuning_threshold).tuned_pairs)

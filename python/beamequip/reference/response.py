@@ -39,34 +39,24 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
+from ._constants import DEFAULT_TUNING_THRESHOLD
 from .results import TimeHistory
-from .perturbation import TunedPair, perturbation_modes
+from .perturbation import TunedPair, perturbation_tuned_pairs
 from .spectrum import response_spectrum
 
 __all__ = [
     "ClosedFormHistory",
     "PeakEstimate",
-    "tuned_pairs",
     "pair_parameters",
     "closed_form_response",
     "peak_estimate",
     "peak_estimate_array",
 ]
 
-DEFAULT_TUNING_THRESHOLD = 3.0
 _SPECTRA = ("residual_psv", "residual_sv", "psv", "sv")
 
 
 # ---------------------------------------------------------------------- pairs
-def tuned_pairs(system: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD) -> list[TunedPair]:
-    r"""The tuned (item, mode) pairs of ``system``: those of the perturbation analysis,
-    ``perturbation_modes(system, tuning_threshold).tuned_pairs`` (the project's one
-    definition of tuning, §3.1).
-    """
-    tau = _v.positive("tuning_threshold", tuning_threshold)
-    return list(perturbation_modes(system, tau).tuned_pairs)
-
-
 def pair_parameters(gamma: float, alpha: float, xi: float) -> tuple[float, float]:
     r"""θ and ρ of Eqs. 3.2.12–3.2.13 (corrected).
 
@@ -100,20 +90,14 @@ def _sdof_pole(w: float, xi: float) -> tuple[complex, complex]:
     return complex(-xi * w, wd), 1.0 / (2j * wd)
 
 
-# |sin(i pi x / L)| at or below this is a node: no coupling (Equipment.tuned's rule)
-_NODE_TOL = 1e-8
-
-
 def _ratio(num: float, den: float, item: int, mode: int) -> float:
     """A first-order coefficient num/den: 0 without coupling (num == 0); a coupled
     exact resonance (den == 0) only a tuned pair can represent."""
     if num == 0.0:
         return 0.0
     if den == 0.0:
-        raise ValueError(
-            f"pairs must contain every resonant (item, mode) pair (equipment[{item}] and "
-            f"beam mode {mode} have equal frequencies), got no such pair"
-        )
+        _v.fail("pairs", f"to contain every resonant (item, mode) pair (equipment[{item}] and "
+                f"beam mode {mode} have equal frequencies)", "no such pair", item=item)
     return num / den
 
 
@@ -135,31 +119,33 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
     zb = float(system.beam_damping_ratio)
     Om = np.asarray(beam.frequencies(n), dtype=np.float64)
     n_dof = m + n
-    amp = math.sqrt(2.0 / (beam.rhoA * beam.L))
     phi_p = np.array(beam.mode_shapes(n, xp), dtype=np.float64)
     phi_r = np.array([beam.mode_shapes(n, e.x) for e in eq], dtype=np.float64).reshape(m, n)
     # couplings at a node are exactly 0 (no 0/0 at an exact resonance with a node)
-    phi_p[np.abs(phi_p) <= _NODE_TOL * amp] = 0.0
-    phi_r[np.abs(phi_r) <= _NODE_TOL * amp] = 0.0
+    for i in range(n):
+        if beam.is_node_value(i + 1, phi_p[i]):
+            phi_p[i] = 0.0
+        for r in range(m):
+            if beam.is_node_value(i + 1, phi_r[r, i]):
+                phi_r[r, i] = 0.0
     mass = np.array([e.mass for e in eq], dtype=np.float64)
     w = np.array([e.frequency for e in eq], dtype=np.float64)
     xi = np.array([e.damping_ratio for e in eq], dtype=np.float64)
     if zb >= 1.0:
-        raise ValueError(f"beam_damping_ratio must be < 1 for the closed form (under-damped), got {_v.fmt(zb)}")
+        _v.fail("beam_damping_ratio", "< 1 for the closed form (under-damped)", zb)
     for r in np.flatnonzero(xi >= 1.0)[:1]:
-        raise ValueError(
-            f"equipment[{r}].damping_ratio must be < 1 for the closed form (under-damped), got {_v.fmt(xi[r])}"
-        )
+        _v.fail(f"equipment[{r}].damping_ratio", "< 1 for the closed form (under-damped)", xi[r],
+                item=int(r))
     sq = np.sqrt(mass)
     g = sq[:, None] * phi_r  # signed sqrt of the effective mass ratios
-    pairs = tuned_pairs(system, tau)
+    pairs = perturbation_tuned_pairs(system, tau)
     item_pair = {}
     mode_pair = {}
     for p in pairs:
         if p.item in item_pair or (p.mode - 1) in mode_pair:
             raise NotImplementedError(
                 "closed form / peak estimate support disjoint tuned pairs only "
-                f"(item {p.item} / beam mode {p.mode} is in more than one pair)"
+                f"(equipment[{p.item}] / beam mode {p.mode} is in more than one pair)"
             )
         item_pair[p.item] = p
         mode_pair[p.mode - 1] = p
@@ -403,9 +389,9 @@ def closed_form_response(
     xp = _check(system, load)
     ta = _v.finite_array("t", t)
     if ta.ndim != 1:
-        raise ValueError(f"t must be one-dimensional, got {ta.ndim} dimensions")
+        _v.fail("t", "one-dimensional", f"{ta.ndim} dimensions")
     if ta.size and ta.min() < 0.0:
-        raise ValueError(f"t must be >= 0, got {_v.fmt(ta.min())}")
+        _v.fail("t", ">= 0", ta.min())
     model = _build(system, xp, tuning_threshold)
     N = int(system.n_dof)
     if model.poles.size == 0 or ta.size == 0:

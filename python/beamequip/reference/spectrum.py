@@ -5,7 +5,7 @@ oscillator
 
 .. math::  \ddot x + 2\xi\omega\dot x + \omega^2 x = p(t), \qquad x(0)=\dot x(0)=0,
 
-(NOTES.md; :math:`S_D` has units of force·time², and
+(``docs/derivation.md`` Part I §7; :math:`S_D` has units of force·time², and
 :math:`\varphi_i(x_p)\varphi_i(x_r)` [1/mass] turns it into a displacement).
 For the piecewise-linear :class:`~beamequip.reference.ImpactLoad` the
 response over each segment is known in closed form, so the spectrum is
@@ -347,15 +347,15 @@ def response_spectrum(
     values = np.asarray(values, dtype=np.float64)
     w = np.atleast_1d(_v.finite_array("omega", omega)).astype(np.float64)
     if w.size == 0:
-        raise ValueError("omega must be a non-empty array, got an empty array")
+        _v.fail("omega", "a non-empty array", "an empty array")
     shape = w.shape
     w = w.reshape(-1)
     bad = ~(w > 0.0)
     if bad.any():
-        raise ValueError(f"omega must be positive and finite, got {_v.fmt(w[np.flatnonzero(bad)[0]])}")
+        _v.fail("omega", "positive and finite", w[np.flatnonzero(bad)[0]])
     xi = _v.finite("damping_ratio", damping_ratio)
     if not (0.0 <= xi < 1.0):
-        raise ValueError(f"damping_ratio must be in [0, 1), got {_v.fmt(xi)}")
+        _v.fail("damping_ratio", "in [0, 1)", xi)
     if not isinstance(residual, (bool, np.bool_)):
         raise TypeError(f"residual must be a bool, got {residual!r}")
     x, v, sd, sv = _state_at_end(times, values, w, xi)

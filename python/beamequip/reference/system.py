@@ -10,23 +10,56 @@ import numpy as np
 
 from . import _advice
 from . import _validate as _v
-from . import exact as _exact
-from . import response as _response
+from . import analysis as _analysis
+from ._constants import DEFAULT_TUNING_THRESHOLD, MAX_EIGENVALUE_SPREAD
 from .beam import Beam
 from .equipment import Equipment
 from .load import ImpactLoad
-from .newmark import integrate, n_steps_for
+from .newmark import n_steps_for
 from .results import ModalResult, TimeHistory
 
 __all__ = ["System"]
 
-_MODES_METHODS = ("exact", "perturbation")
-_PEAK_METHODS = ("newmark", "exact", "spectrum")
-_RESPONSE_METHODS = ("exact", "closed_form")
+
+def _format_beyond(value: float, limit: float) -> str:
+    """value with more digits than %.6g when the two would print alike (the core's
+    format_beyond): "1.0000004e+12" beside a limit of 1e12."""
+    s = _v.fmt(value)
+    for digits in range(7, 18):
+        if s != _v.fmt(limit):
+            break
+        s = f"{value:.{digits}g}"
+        if s != f"{limit:.{digits}g}":
+            break
+    return s
 
 
-MAX_EIGENVALUE_SPREAD = 1e12
-"""Largest λ_max/λ_min that exact modes accept (the core's kMaxEigenvalueSpread)."""
+def _spread_cause(system: "System") -> str:
+    """Why the eigenvalue spread is too large, in the user's terms (the core's spread_cause)."""
+    beam = system.beam
+    W1 = float(beam.frequencies(1)[0])
+    Wn = float(beam.frequencies(system.n_modes)[-1])
+    w_item, r_item = 0.0, -1
+    for r, e in enumerate(system.equipment):
+        if e.frequency > w_item:
+            w_item, r_item = e.frequency, r
+    item_on_top = r_item >= 0 and w_item >= Wn
+    if item_on_top:
+        cause = (f"equipment[{r_item}] has the fixed-base frequency {_v.fmt(w_item)} rad/s, "
+                 f"{_v.fmt(w_item / W1)} times the beam's fundamental {_v.fmt(W1)} rad/s")
+    else:
+        cause = (f"the {system.n_modes} beam modes retained span Omega_n/Omega_1 = n^2 = "
+                 f"{_v.fmt(Wn / W1)}")
+    period = 2.0 * math.pi / W1
+    if period > 100.0 or period < 1e-5:
+        cause += (f"; the units look inconsistent: the beam's fundamental period is "
+                  f"{_v.fmt(period)} s (EI, rhoA and L must be in one consistent system, e.g. "
+                  "N*m^2, kg/m and m, or lb*in^2, lb*s^2/in^2 and in)")
+    elif item_on_top:
+        cause += ": an item that much stiffer than the beam is better modelled as a rigid mass on it"
+    else:
+        cause += ": retain fewer beam modes"
+    return cause
 
 
 class System:
@@ -38,11 +71,15 @@ class System:
         The beam.
     equipment : iterable of Equipment
         The items (may be empty); each item's x must lie in [0, L].
-    n_modes : int
-        Number n of beam modes kept, >= 1.
+    n_modes : int, optional
+        Number n of beam modes kept, >= 1; None (default): the truncation rule
+        (:func:`~beamequip.reference._advice.required_n_modes` of the items and, if given,
+        ``load``), as in the core.
     beam_damping_ratio : float, optional
         Modal damping ratio :math:`\zeta_b` of every beam mode, >= 0 and finite
         (the paper's beam is undamped: 0).
+    load : ImpactLoad, optional
+        Only read when ``n_modes`` is None.
 
     Notes
     -----
@@ -65,21 +102,32 @@ class System:
         self,
         beam: Beam,
         equipment: Iterable[Equipment],
-        n_modes: int,
+        n_modes: int | None = None,
         beam_damping_ratio: float = 0.0,
+        *,
+        load: ImpactLoad | None = None,
     ) -> None:
         if not isinstance(beam, Beam):
             raise TypeError(f"beam must be a Beam, got {type(beam).__name__}")
+        if isinstance(equipment, Equipment):
+            raise TypeError(
+                "equipment must be a list of Equipment, got a single Equipment (write [item])")
+        if isinstance(equipment, str) or not hasattr(equipment, "__iter__"):
+            raise TypeError(f"equipment must be a list of Equipment, got {type(equipment).__name__}")
         items = list(equipment)
         for r, e in enumerate(items):
             if not isinstance(e, Equipment):
                 raise TypeError(
                     f"equipment[{r}] must be an Equipment, got {type(e).__name__}"
                 )
-        n = _v.integer_at_least("n_modes", n_modes, 1)
+        if n_modes is None:
+            n = _advice.required_n_modes(beam, items, load)
+        else:
+            n = _v.integer_at_least("n_modes", n_modes, 1)
         zb = _v.nonnegative("beam_damping_ratio", beam_damping_ratio)
         for r, e in enumerate(items):
-            _v.in_beam(f"equipment[{r}].x", e.x, beam.L)
+            if not (0.0 <= e.x <= beam.L):
+                _v.fail(f"equipment[{r}].x", f"in [0, L] = [0, {_v.fmt(beam.L)}]", e.x, item=r)
         self._beam = beam
         self._eq = items
         self._n = n
@@ -208,23 +256,13 @@ class System:
             Frequencies ascending [rad/s], shapes with :math:`\Phi^T\bar M\Phi = I`
             and the sign convention of :class:`ModalResult`.
         """
-        _v.choice("method", method, _MODES_METHODS)
-        if method == "perturbation":
-            try:
-                from .perturbation import perturbation_modes
-            except ImportError as exc:  # written in another issue
-                raise NotImplementedError(
-                    "method='perturbation' is not available in beamequip.reference yet"
-                ) from exc
-            result = perturbation_modes(self, **kw)
-            _advice.warn(_advice.perturbation_advice(
-                self, kw.get("tuning_threshold", _response.DEFAULT_TUNING_THRESHOLD)))
-            return result
-        if kw:
+        if method == "exact" and kw:
             raise TypeError(
                 f"modes(method='exact') takes no options, got {sorted(kw)!r}"
             )
-        return self._exact_modes()
+        r = _analysis.modes(self, method, **kw)
+        _advice.warn(r.advice)
+        return r.result
 
     def _exact_modes(self) -> ModalResult:
         if self._modes is None:
@@ -245,11 +283,10 @@ class System:
                 )
             spread = lam[-1] / lam[0]
             if spread > MAX_EIGENVALUE_SPREAD:  # eps * 1e12: the lowest keep ~4 digits
-                raise ValueError(
-                    "K must be such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= 1e12 (the "
-                    "lowest frequencies would lose their digits; an item much stiffer than the "
-                    f"beam is better modelled as a mass on it), got {_v.fmt(spread)}"
-                )
+                _v.fail("K", "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= "
+                        f"{_v.fmt(MAX_EIGENVALUE_SPREAD)} (beyond it the lowest frequencies lose "
+                        f"their digits; {_spread_cause(self)})", float(spread),
+                        shown=_format_beyond(float(spread), MAX_EIGENVALUE_SPREAD))
             freqs = np.sqrt(lam)
             self._modes = ModalResult(freqs, shapes, "exact", [])
         return self._modes
@@ -296,11 +333,11 @@ class System:
         dtv = _v.positive("dt", dt)
         te = _v.finite("t_end", t_end)
         if not te >= dtv:
-            raise ValueError(f"t_end must be >= dt ({_v.fmt(dtv)}), got {_v.fmt(te)}")
+            _v.fail("t_end", f">= dt ({_v.fmt(dtv)})", te)
         b = _v.positive("beta", beta)
         g = _v.finite("gamma", gamma)
         if g < 0.5:
-            raise ValueError(f"gamma must be >= 0.5 (unconditionally unstable below), got {_v.fmt(g)}")
+            _v.fail("gamma", ">= 0.5 (unconditionally unstable below)", g)
         return dtv, te, b, g, n_steps_for(dtv, te), self.load_vector(xp)
 
     def newmark(
@@ -334,13 +371,9 @@ class System:
         TimeHistory
             Samples at :math:`t_k = k\,dt`, k = 0..n_steps.
         """
-        dtv, _, b, g, n_steps, P = self._check_run(load, dt, t_end, beta, gamma)
-        U, V, A = integrate(
-            self._M, self._C, self._K, P, load, dtv, n_steps, b, g, history=True
-        )
-        t = np.arange(n_steps + 1, dtype=np.float64) * dtv
-        _advice.warn(_advice.time_step_advice(self, dtv) + _advice.truncation_advice(self, load))
-        return TimeHistory(t, U, V, A, self, "newmark")
+        r = _analysis.newmark_response(self, load, dt, t_end, beta, gamma)
+        _advice.warn(r.advice)
+        return r.result
 
     def peak_response(
         self,
@@ -348,7 +381,7 @@ class System:
         method: str = "newmark",
         dt: float = 1e-4,
         t_end: float | None = None,
-        tuning_threshold: float = _response.DEFAULT_TUNING_THRESHOLD,
+        tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
     ) -> np.ndarray:
         r"""Peak :math:`\max_{0\le t\le t_{end}} |u_r(t)|` of every item [length].
 
@@ -376,47 +409,18 @@ class System:
         ndarray, shape (m,)
             One peak per item, in the order given.
         """
-        _v.choice("method", method, _PEAK_METHODS)
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
-        if method == "spectrum":
-            result = _response.peak_estimate_array(self, load, tuning_threshold=tuning_threshold)
-            _advice.warn(_advice.perturbation_advice(self, tuning_threshold)
-                         + _advice.truncation_advice(self, load))
-            return result
-        if t_end is None:
-            t_end = self.default_t_end(load)
-        dtv, te, b, g, n_steps, P = self._check_run(load, dt, t_end, 0.25, 0.5)
-        if self.n_equipment == 0:
-            result = np.zeros(0)
-        elif method == "exact":
-            result = _exact.exact_peak(self, load, dtv, te)
-        else:
-            result = self._newmark_peak(load, P, dtv, n_steps, b, g)
-        _advice.warn(_advice.time_step_advice(self, dtv) + _advice.truncation_advice(self, load))
-        return result
-
-    def _newmark_peak(self, load, P, dtv, n_steps, b, g) -> np.ndarray:
-        return integrate(
-            self._M,
-            self._C,
-            self._K,
-            P,
-            load,
-            dtv,
-            n_steps,
-            b,
-            g,
-            history=False,
-            n_peak=self.n_equipment,
-        )
+        r = _analysis.peak_response(self, load, method, dt, t_end, tuning_threshold)
+        _advice.warn(r.advice)
+        return r.result
 
     def response(
         self,
         load: ImpactLoad,
         t: Any,
         method: str = "exact",
-        tuning_threshold: float = _response.DEFAULT_TUNING_THRESHOLD,
+        tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
     ) -> TimeHistory:
         r"""Time history of all N unknowns at the times ``t``, from rest.
 
@@ -439,23 +443,19 @@ class System:
         -------
         TimeHistory
         """
-        _v.choice("method", method, _RESPONSE_METHODS)
+        _v.choice("method", method, _analysis.RESPONSE_METHODS)
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
-        if method == "closed_form":
-            result = _response.closed_form_response(self, load, t, tuning_threshold)
-            _advice.warn(_advice.truncation_advice(self, load)
-                         + _advice.perturbation_advice(self, tuning_threshold))
-            return result
-        result = _exact.exact_response(self, load, t)
-        _advice.warn(_advice.truncation_advice(self, load))
-        return result
+        r = _analysis.response(self, load, t, method, tuning_threshold)
+        _advice.warn(r.advice)
+        return r.result
 
     def peak_estimate(
         self,
         load: ImpactLoad,
-        tuning_threshold: float = _response.DEFAULT_TUNING_THRESHOLD,
+        tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
         spectrum: str = "residual_psv",
+        method: str = "spectrum",
     ) -> list:
         r"""Peak displacement of every item estimated from the response spectrum (§4).
 
@@ -470,6 +470,8 @@ class System:
             τ: item r and beam mode i are tuned when :math:`|\alpha_{ri}| \le \tau\gamma_{ri}^{1/2}`.
         spectrum : {"residual_psv", "residual_sv", "psv", "sv"}
             The spectrum value S of the tuned estimate at (Ω, ξ/2).
+        method : {"spectrum"}
+            The estimate method (see :mod:`.analysis`).
 
         Returns
         -------
@@ -478,11 +480,9 @@ class System:
         """
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
-        result = _response.peak_estimate(self, load, tuning_threshold=tuning_threshold,
-                                         spectrum=spectrum)
-        _advice.warn(_advice.perturbation_advice(self, tuning_threshold)
-                     + _advice.truncation_advice(self, load))
-        return result
+        r = _analysis.peak_estimate(self, load, method, tuning_threshold, spectrum)
+        _advice.warn(r.advice)
+        return r.result
 
     def __repr__(self) -> str:
         return (

@@ -1,17 +1,17 @@
-r"""The paper's Tables 1–2 and Fig. 2, regenerated with the NumPy reference.
+r"""The paper's Tables 1–2 and Fig. 2 regenerated (behind :mod:`beamequip.paper`).
 
 * :func:`table1` / :func:`table2`: exact against perturbation frequencies and
   mode-shape errors (§5.1) for one item at L/4 and at L/2, γ = 0.001, 0.01,
-  0.1, tuned to beam mode 1 (Table 1) or 3 (Table 2).
+  0.1, tuned to beam mode 1 (Table 1) or 3 (Table 2); beside them the paper's own printed
+  formulas (:func:`paper_shapes`), evaluated for comparison.
 * :func:`rho_over_theta` / :func:`fig2_data`: ρ/θ of Eqs. 3.2.12–3.2.13
   (re-derived: the roots of the damped tuned 2×2 block, see
   ``docs/derivation.md (Part II)``).
 * :func:`threshold_sweep`: the α-sweep behind the default tuning threshold.
 
-The paper's beam (§5.2, consistent imperial units): EI = 1.728e10 lb·in²,
-ρA = 0.3729 lb·s²/in², L = 120 in (Ω_1 = 147.54 rad/s). The constants are
-repeated here (rather than imported from :mod:`beamequip.paper`) so that this
-module needs nothing but the reference package.
+Every system is built and solved by ``impl``: the C++ core (``beamequip``, the default) or
+the NumPy twin (``beamequip.reference``, which the tests pass). The paper's beam is that of
+:mod:`beamequip.paper`.
 """
 
 from __future__ import annotations
@@ -19,17 +19,13 @@ from __future__ import annotations
 import math
 from typing import Any, Iterable
 
+from types import ModuleType
+
 import numpy as np
 
-from .beam import Beam
-from .equipment import Equipment
-from .perturbation import DEFAULT_TUNING_THRESHOLD, perturbation_modes
-from .system import System
+from .paper import EI, RHOA, L
 
 __all__ = [
-    "EI",
-    "RHOA",
-    "L",
     "TABLE_N_MODES",
     "shape_error",
     "paper_shapes",
@@ -42,9 +38,6 @@ __all__ = [
     "threshold_sweep",
 ]
 
-EI: float = 1.728e10
-RHOA: float = 0.3729
-L: float = 120.0
 TABLE_N_MODES: int = 10
 """Beam modes kept for Tables 1–2.
 
@@ -71,7 +64,16 @@ def shape_error(exact: np.ndarray, approx: np.ndarray, M: np.ndarray) -> float:
     return float(d @ M @ d)
 
 
-def paper_shapes(system: System, item: int, mode: int) -> tuple[np.ndarray, np.ndarray]:
+def _implementation(impl: ModuleType | None) -> ModuleType:
+    """``impl``, or the C++ core by default."""
+    if impl is None:
+        import beamequip
+
+        return beamequip
+    return impl
+
+
+def paper_shapes(system: Any, item: int, mode: int) -> tuple[np.ndarray, np.ndarray]:
     r"""The paper's modal matrix for one tuned pair, Eqs. 3.1.1–3.1.8 as corrected.
 
     Item ``item`` (k) is tuned to beam mode ``mode`` (l); every other item and
@@ -156,8 +158,8 @@ def table(
     mass_ratios: Iterable[float] = (0.001, 0.01, 0.1),
     n_modes: int = TABLE_N_MODES,
     n_show: int | None = 5,
-    tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
-    impl: Any = None,
+    tuning_threshold: float | None = None,
+    impl: ModuleType | None = None,
 ) -> list[dict[str, Any]]:
     r"""Rows of Table 1 (``mode=1``) or Table 2 (``mode=3``).
 
@@ -183,15 +185,15 @@ def table(
         at any γ, its "essentially independent of the mass ratio").
 
     ``impl`` is the implementation that builds and solves the systems: a module with
-    ``Beam``, ``Equipment``, ``System`` (default: this NumPy reference; ``beamequip.paper``
-    passes the C++ core).
+    ``Beam``, ``Equipment``, ``System`` (default: the C++ core; the tests also pass
+    ``beamequip.reference``); ``tuning_threshold`` defaults to its
+    ``DEFAULT_TUNING_THRESHOLD``.
     """
-    if impl is None:
-        b = Beam(EI, RHOA, L)
-        make_item, make_system = Equipment.tuned, System
-    else:
-        b = impl.Beam(EI, RHOA, L)
-        make_item, make_system = impl.Equipment.tuned, impl.System
+    I = _implementation(impl)
+    if tuning_threshold is None:
+        tuning_threshold = I.DEFAULT_TUNING_THRESHOLD
+    b = I.Beam(EI, RHOA, L)
+    make_item, make_system = I.Equipment.tuned, I.System
     rows: list[dict[str, Any]] = []
     for x in positions:
         for gamma in mass_ratios:
@@ -318,6 +320,7 @@ def threshold_sweep(
     cases: Iterable[tuple[int, float]] = ((1, L / 4), (1, L / 2), (3, L / 4), (3, L / 2)),
     alphas: Any = None,
     n_modes: int = TABLE_N_MODES,
+    impl: ModuleType | None = None,
 ) -> list[dict[str, Any]]:
     r"""Largest errors over an α sweep for each tuning threshold τ.
 
@@ -329,17 +332,19 @@ def threshold_sweep(
     if alphas is None:
         alphas = np.linspace(-0.4, 0.4, 161)
     al = np.asarray(alphas, dtype=np.float64)
-    b = Beam(EI, RHOA, L)
+    I = _implementation(impl)
+    b = I.Beam(EI, RHOA, L)
     out: list[dict[str, Any]] = []
     for mode, x in cases:
         for gamma in mass_ratios:
-            systems = [System(b, [Equipment.tuned(b, mode, gamma, x, a)], n_modes) for a in al]
+            systems = [I.System(b, [I.Equipment.tuned(b, mode, gamma, x, a)], n_modes)
+                       for a in al]
             exact = [s.modes() for s in systems]
             for tau in thresholds:
                 fe = np.zeros(al.size)
                 se = np.zeros(al.size)
                 for k, (s, ex) in enumerate(zip(systems, exact)):
-                    pt = perturbation_modes(s, tuning_threshold=tau)
+                    pt = s.modes(method="perturbation", tuning_threshold=tau)
                     fe[k] = np.max(np.abs(pt.frequencies - ex.frequencies) / ex.frequencies)
                     se[k] = max(
                         shape_error(ex.shapes[:, j], pt.shapes[:, j], s.M)

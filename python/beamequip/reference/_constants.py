@@ -1,0 +1,48 @@
+"""Every number the twin's rules are built on, each defined once (the core's are in
+``cpp/include/beamequip/constants.hpp`` and ``beamequip._core``; the tests hold them equal)."""
+
+from __future__ import annotations
+
+import math
+
+__all__ = [
+    "ALPHA_MAX",
+    "DEFAULT_TUNING_THRESHOLD",
+    "MAX_EIGENVALUE_SPREAD",
+    "NODE_TOLERANCE",
+    "PI",
+    "STEPS_PER_PERIOD",
+    "TRUNCATION_FACTOR",
+    "VALIDATED_MASS_RATIO",
+]
+
+PI: float = math.pi
+"""π to the precision of a double."""
+
+NODE_TOLERANCE: float = 1e-8
+"""|sin(iπx/L)| at or below this counts as a node of mode i: no coupling (``Beam.is_node``)."""
+
+DEFAULT_TUNING_THRESHOLD: float = 3.0
+r"""Default :math:`\tau`: item and mode are tuned when :math:`|\alpha| \le 3\gamma^{1/2}`.
+
+At the switch the detuned formulas miss the pair's own level shift, a relative frequency error
+of about :math:`\gamma^{1/2}/(4\tau)`; keeping it within the paper's "about 3%" for every
+γ <= 0.1 needs τ >= 2.64. The switch's mode-shape error is about :math:`1/(64\tau^6)` = 2e-5 at
+τ = 3 (``docs/derivation.md`` Part II §5 has the α-sweep behind these numbers).
+"""
+
+ALPHA_MAX: float = 6.0 - 4.0 * math.sqrt(2.0)
+r"""Largest |α| ever treated as tuned: 6 − 4√2 = 0.343, i.e. ω/Ω_l within (1/√2, √2)
+(``docs/derivation.md`` Part II §4)."""
+
+VALIDATED_MASS_RATIO: float = 0.1
+"""Largest effective mass ratio the validation tables cover (Tables 1–2)."""
+
+STEPS_PER_PERIOD: float = 20.0
+"""20 steps per period: Newmark period error (ω dt)²/12 < 0.8%, peak sampling loss 1.2%."""
+
+MAX_EIGENVALUE_SPREAD: float = 1e12
+"""Largest λ_max/λ_min that exact modes accept (ε·1e12 = 2e-4: four digits left)."""
+
+TRUNCATION_FACTOR: float = 3.0
+"""The retained beam modes reach this multiple of the highest item frequency and of 2π/t_rise."""
