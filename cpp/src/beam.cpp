@@ -1,5 +1,6 @@
 #include "beamequip/beam.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "beamequip/validate.hpp"
@@ -38,6 +39,17 @@ Eigen::VectorXd Beam::frequencies(int n) const {
     Eigen::VectorXd w(n);
     for (int i = 0; i < n; ++i) w[i] = frequency(i + 1);
     return w;
+}
+
+int Beam::nearest_mode(double omega) const {
+    require_positive("omega", omega);
+    const double c = std::max(1.0, std::round(std::sqrt(omega / frequency(1))));
+    if (!(c < 1e8)) fail("omega", "within the first 1e8 beam modes", omega);
+    int best = static_cast<int>(c);
+    for (const int i : {best - 1, best + 1}) {
+        if (i >= 1 && std::abs(omega - frequency(i)) < std::abs(omega - frequency(best))) best = i;
+    }
+    return best;
 }
 
 double Beam::mode_shape(int i, double x) const {

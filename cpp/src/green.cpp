@@ -302,6 +302,7 @@ TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
     h.displacement.setZero();
     h.velocity.setZero();
     h.acceleration.setZero();
+    h.envelope = Eigen::MatrixXd::Zero(nt, system.n_dof());
     if (nP == 0 || nt == 0) return h;
 
     // q_j at every knot by the exact recurrence over the linear pieces:
@@ -349,7 +350,9 @@ TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
         }
     }
     const Eigen::MatrixXcd CT = g.coefficients.transpose();  // (nP, N)
-    h.displacement = 2.0 * (Q.transpose() * CT).real();
+    const Eigen::MatrixXcd Z = Q.transpose() * CT;  // Y = 2 Re Z: its envelope is 2 |Z|
+    h.displacement = 2.0 * Z.real();
+    h.envelope = 2.0 * Z.cwiseAbs();
     // Y' = sum 2 Re[c s q] (+ p sum 2 Re c = 0: every Green's function starts at 0)
     Q.array().colwise() *= g.poles.array();
     h.velocity = 2.0 * (Q.transpose() * CT).real();

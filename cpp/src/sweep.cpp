@@ -7,6 +7,7 @@
 
 #include "beamequip/analysis.hpp"
 #include "beamequip/modal.hpp"
+#include "beamequip/perturbation.hpp"
 #include "beamequip/validate.hpp"
 
 namespace beamequip {
@@ -22,8 +23,17 @@ void check_method(const std::string& s) {
     fail("methods", "a list of " + listed, "'" + s + "'");
 }
 
-void require_list(const char* name, const std::vector<double>& v) {
-    if (v.empty()) fail(name, "a non-empty list", "an empty list");
+// The grid with every empty axis filled by the base item's own value against `mode`.
+SweepGrid filled(const SweepGrid& grid, const Equipment& e, const Beam& beam, int mode) {
+    SweepGrid g = grid;
+    if (g.mass_ratio.empty()) {
+        const double phi = beam.mode_shape(mode, e.x());
+        g.mass_ratio = {e.mass() * phi * phi};  // gamma = g^2, g = sqrt(m) phi_l(x)
+    }
+    if (g.detuning.empty()) g.detuning = {detuning(e.frequency(), beam.frequency(mode))};
+    if (g.position.empty()) g.position = {e.x()};
+    if (g.damping_ratio.empty()) g.damping_ratio = {e.damping_ratio()};
+    return g;
 }
 
 }  // namespace
@@ -32,17 +42,17 @@ std::size_t sweep_size(const SweepGrid& g) {
     return g.mass_ratio.size() * g.detuning.size() * g.position.size() * g.damping_ratio.size();
 }
 
-SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& grid,
-                  const SweepOptions& o) {
-    require_list("mass_ratio", grid.mass_ratio);
-    require_list("detuning", grid.detuning);
-    require_list("position", grid.position);
-    require_list("damping_ratio", grid.damping_ratio);
-    if (o.item < 0 || o.item >= base.n_equipment()) {
+SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& axes,
+                  const SweepOptions& options) {
+    if (options.item < 0 || options.item >= base.n_equipment()) {
         fail("item", "in [0, " + std::to_string(base.n_equipment()) + ")",
-             static_cast<double>(o.item));
+             static_cast<double>(options.item));
     }
-    if (o.mode < 1) fail("mode", ">= 1", static_cast<double>(o.mode));
+    if (options.mode < 0) fail("mode", ">= 1 (or 0: the nearest beam mode)", options.mode);
+    SweepOptions o = options;
+    const Equipment& swept = base.equipment()[o.item];
+    if (o.mode == 0) o.mode = base.beam().nearest_mode(swept.frequency());
+    const SweepGrid grid = filled(axes, swept, base.beam(), o.mode);
     if (o.methods.empty()) fail("methods", "a non-empty list", "an empty list");
     for (const auto& s : o.methods) check_method(s);
     const auto& estimates = estimate_methods();
@@ -64,6 +74,8 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
 
     const std::size_t n = sweep_size(grid);
     SweepResult out;
+    out.axes = grid;
+    out.mode = o.mode;
     out.methods = o.methods;
     out.peaks = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n),
                                       static_cast<Eigen::Index>(o.methods.size()));

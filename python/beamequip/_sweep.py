@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass
 from typing import Any, Iterable, Sequence
@@ -10,6 +9,7 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 
 from . import _core
+from ._errors import InvalidArgumentError
 
 __all__ = ["SweepResult", "sweep"]
 
@@ -55,21 +55,16 @@ class SweepResult:
         return out
 
 
-def _axis(name: str, values: float | Iterable[float] | None, default: float) -> list[float]:
+def _axis(name: str, values: float | Iterable[float] | None) -> list[float]:
+    """An axis as a list; None is the empty list, which the core fills with the base item's own
+    value."""
     if values is None:
-        return [float(default)]
+        return []
     arr = np.atleast_1d(np.asarray(values, dtype=float))
     if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(f"{name} must be a number or a non-empty 1-D sequence, got shape {arr.shape}")
+        raise InvalidArgumentError(name, "a number or a non-empty 1-D sequence",
+                                   f"shape {arr.shape}")
     return [float(v) for v in arr]
-
-
-def _nearest_mode(system: Any, item: Any) -> int:
-    """The beam mode nearest in frequency to the item (Ω_i = i² Ω_1)."""
-    w1 = float(system.beam.frequencies(1)[0])
-    c = max(1, round(math.sqrt(item.frequency / w1)))
-    cands = [i for i in (c - 1, c, c + 1) if i >= 1]
-    return min(cands, key=lambda i: abs(item.frequency - i * i * w1))
 
 
 def sweep(
@@ -85,7 +80,7 @@ def sweep(
     threads: int | None = None,
     dt: float = 1e-4,
     t_end: float | None = None,
-    tuning_threshold: float = 3.0,
+    tuning_threshold: float = _core.DEFAULT_TUNING_THRESHOLD,
     spectrum: str = "residual_psv",
     progress: bool = False,
 ) -> SweepResult:
@@ -127,29 +122,23 @@ def sweep(
     -------
     SweepResult
     """
-    items = list(base_system.equipment)
-    if not isinstance(item, (int, np.integer)) or not 0 <= item < len(items):
-        raise ValueError(f"item must be an index in [0, {len(items)}), got {item!r}")
-    e = items[item]
-    beam = base_system.beam
-    if mode is None:
-        mode = _nearest_mode(base_system, e)
-    elif isinstance(mode, bool) or not isinstance(mode, (int, np.integer)) or mode < 1:
-        raise ValueError(f"mode must be an integer >= 1, got {mode!r}")
-    s = math.sin(mode * math.pi * e.x / beam.L)
-    gamma0 = 2.0 * e.mass / (beam.rhoA * beam.L) * s * s
-    Om_l = float(beam.frequencies(mode)[mode - 1])
-    alpha0 = (e.frequency - Om_l) / (0.5 * (e.frequency + Om_l))
-    g = _axis("mass_ratio", mass_ratio, gamma0)
-    a = _axis("detuning", detuning, alpha0)
-    x = _axis("position", position, e.x)
-    z = _axis("damping_ratio", damping_ratio, e.damping_ratio)
+    n_items = base_system.n_equipment
+    if isinstance(item, bool) or not isinstance(item, (int, np.integer)) or not 0 <= item < n_items:
+        raise InvalidArgumentError("item", f"an index in [0, {n_items})", repr(item))
+    if mode is not None and (isinstance(mode, bool) or not isinstance(mode, (int, np.integer))
+                             or mode < 1):
+        raise InvalidArgumentError("mode", "an integer >= 1", repr(mode))
+    g = _axis("mass_ratio", mass_ratio)
+    a = _axis("detuning", detuning)
+    x = _axis("position", position)
+    z = _axis("damping_ratio", damping_ratio)
     n_threads = (os.cpu_count() or 1) if threads is None else int(threads)
     if n_threads < 1:
-        raise ValueError(f"threads must be >= 1, got {threads}")
-    callback = _progress_bar(len(g) * len(a) * len(x) * len(z)) if progress else None
+        raise InvalidArgumentError("threads", ">= 1", float(n_threads), shown=str(threads))
+    total = max(len(g), 1) * max(len(a), 1) * max(len(x), 1) * max(len(z), 1)
+    callback = _progress_bar(total) if progress else None
     try:
-        raw = _core.sweep(base_system, load, g, a, x, z, item=item, mode=mode,
+        raw = _core.sweep(base_system, load, g, a, x, z, item=item, mode=mode or 0,
                           methods=list(methods), threads=n_threads, dt=dt,
                           t_end=0.0 if t_end is None else float(t_end),
                           tuning_threshold=tuning_threshold, spectrum=spectrum,
@@ -161,7 +150,8 @@ def sweep(
     peaks = {name: np.asarray(raw["peaks"])[:, j].reshape(shape)
              for j, name in enumerate(raw["methods"])}
     formula = np.asarray(raw["formula"], dtype=object).reshape(shape)
-    return SweepResult(np.asarray(g), np.asarray(a), np.asarray(x), np.asarray(z), peaks, formula)
+    axes = raw["axes"]
+    return SweepResult(*(np.asarray(v, dtype=float) for v in axes), peaks, formula)
 
 
 class _progress_bar:

@@ -8,14 +8,16 @@ Commands::
     beamequip peak SYSTEM.toml [--csv FILE]
     beamequip sweep SYSTEM.toml --mass-ratio ... --detuning ... [--csv FILE]
 
-SYSTEM.toml is the input format of ``docs/toml.md``. Every error is one line
-``beamequip: error: <file>: <key>: <what>`` on stderr with exit status 2.
+SYSTEM.toml is the input format of ``docs/toml.md``. Each command is a small function that
+calls one library function (:func:`beamequip.report.run`, :mod:`beamequip.summary`) and prints
+what it returns. Every error is one line ``beamequip: error: <file>: <key>: <what>`` on stderr
+with exit status 2, every warning one line ``beamequip: warning: <file>: <what>``; items are
+counted from 1 in file order and named (``item 2 (pump)``) in both.
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import os
 import sys
@@ -26,7 +28,8 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from .io import PEAK_METHODS, Input, InputError
+from ._format import Table, render_text, text_table, write_csv
+from .io import PEAK_METHODS, Input, InputError, input_error, relabel
 
 EXIT_ERROR = 2
 
@@ -35,98 +38,65 @@ class CommandError(Exception):
     """An error to print as ``beamequip: error: <message>`` (exit status 2)."""
 
 
-# --------------------------------------------------------------------------- helpers
+class _Context:
+    """The input file being worked on: its path and item names label errors and warnings."""
+
+    path = ""
+    names: tuple[str, ...] = ()
+
+
 def _read(path: str) -> Input:
     from .io import read_input
 
-    return read_input(path)
+    inp = read_input(path)
+    _Context.path, _Context.names = str(inp.path), inp.item_names
+    return inp
 
 
-def _guard(inp: Input, key: str, fn: Callable[..., Any], *args: Any, **kw: Any) -> Any:
-    """Run a computation; a ValueError/NotImplementedError of the core names the file."""
+def _library(inp: Input, fn: Callable[..., Any], *args: Any, default: str = "equipment",
+             **kw: Any) -> Any:
+    """Call a library function on an input; an error of the core names the file and the key
+    its parameter came from."""
     try:
-        return fn(*args, **kw)
+        return fn(inp, *args, **kw)
     except (ValueError, NotImplementedError) as exc:
         if isinstance(exc, InputError):
             raise
-        raise InputError(inp.path, key, str(exc)) from None
+        raise input_error(inp.path, exc, inp.item_names, default=default) from None
 
 
-def _open_csv(path: str) -> Any:
+def _write_csv(path: str, header: Sequence[str], rows: Sequence[Sequence[Any]]) -> None:
     try:
-        return open(path, "w", newline="", encoding="utf-8")
+        write_csv(path, header, rows)
+    except OSError as exc:
+        raise CommandError(f"{path}: cannot write: {exc.strerror or exc}") from None
+    print(f"wrote {path} ({len(rows)} rows)")
+
+
+def _plot(path: str, make: Callable[[], Any]) -> None:
+    from . import plot
+
+    try:
+        plot.save(make(), path)
+    except ImportError as exc:
+        raise CommandError(f"--plot: {exc}") from None
     except OSError as exc:
         raise CommandError(f"{path}: cannot write: {exc.strerror or exc}") from None
 
 
-def _g(v: Any) -> Any:
-    if isinstance(v, (float, np.floating)):
-        return f"{float(v):.10g}"
-    return v
+def _print_summary(inp: Input, summary: Any) -> None:
+    from .summary import describe
 
-
-def _write_csv(path: str, header: Sequence[str], rows: Sequence[Sequence[Any]]) -> None:
-    with _open_csv(path) as fh:
-        w = csv.writer(fh)
-        w.writerow(header)
-        for r in rows:
-            w.writerow([_g(v) for v in r])
-    print(f"wrote {path} ({len(rows)} rows)")
-
-
-def _table(headers: Sequence[str], rows: Sequence[Sequence[Any]], align: str | None = None) -> str:
-    from .report import text_table
-
-    return text_table(headers, rows, align, indent="  ")
-
-
-def _err(e: float) -> str:
-    from .report import fmt_err
-
-    return fmt_err(e)
-
-
-def _signed(v: float, spec: str = "g") -> str:
-    from .report import fmt_signed
-
-    return fmt_signed(v, spec)
-
-
-def _item_label(inp: Input, r: int) -> str:
-    name = inp.item_names[r]
-    return f"{r + 1} ({name})" if name else str(r + 1)
-
-
-def _describe(inp: Input) -> str:
-    s = inp.system
-    b = s.beam
-    u = inp.units
-    W1 = float(b.frequencies(1)[0])
-    lines = [inp.title,
-             f"  beam: EI = {b.EI:.6g} {u['EI']}, ρA = {b.rhoA:.6g} {u['rhoA']}, "
-             f"L = {b.L:.6g} {u['length']}; Ω1 = {W1:.5g} rad/s ({W1 / (2 * math.pi):.4g} Hz)"
-             + (f", beam damping ζ = {s.beam_damping_ratio:g}" if s.beam_damping_ratio else "")]
-    for r, e in enumerate(s.equipment):
-        lines.append(f"  item {_item_label(inp, r)}: m = {e.mass:.4g} {u['mass']}, "
-                     f"f = {e.frequency / (2 * math.pi):.4g} Hz, ξ = {e.damping_ratio:.3g}, "
-                     f"x = {e.x:.4g} {u['length']}")
-    ld = inp.load
-    lines.append(f"  load: {_load_kind(inp)} at x = {ld.x:.4g} {u['length']}, "
-                 f"duration {ld.duration:.4g} s, peak {np.max(np.abs(ld.values)):.4g} {u['force']}")
-    lines.append(f"  {s.n_modes} beam modes")
-    return "\n".join(lines)
-
-
-def _load_kind(inp: Input) -> str:
-    return str(inp.raw.get("load", {}).get("kind", "load")).replace("_", "-")
-
-
-def _indent(text: str, pad: str = "  ") -> str:
-    return "\n".join(pad + line if line else line for line in text.splitlines())
+    print(describe(inp))
+    print(render_text(summary.sections, heading="{}"))
 
 
 def _progress_wanted(args: argparse.Namespace) -> bool:
     return not getattr(args, "no_progress", False)
+
+
+def _names(inp: Input) -> list[str]:
+    return [n or f"item {r + 1}" for r, n in enumerate(inp.item_names)]
 
 
 # ------------------------------------------------------------------------------ paper
@@ -140,47 +110,24 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     print(f"beam: EI = {paper.EI:g} lb·in², ρA = {paper.RHOA:g} lb·s²/in², L = {paper.L:g} in; "
           f"Ω1 = {W1:.5g} rad/s, T1 = {2 * math.pi / W1:.4g} s")
     print("units: in, lb, s; every response is per lb of load")
-    res = report.collect(dt=args.dt, quick=args.quick)
-    for head, body in report.text_sections(res):
-        print(f"\n== {head}\n{_indent(body)}")
-    written: list[Path] = []
-    fig_note = ""
     if args.out is not None:
-        out = Path(args.out)
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise CommandError(f"{out}: cannot create the output directory: "
-                               f"{exc.strerror or exc}") from None
         n = report.N_ALPHA_QUICK if args.quick else report.N_ALPHA_FULL
-        print(f"\n== Fig. 3: estimate vs exact peak over α ∈ [−0.3, 0.3], {n} points per panel")
-        report.collect_fig3(res, n_alpha=n, progress=_progress_wanted(args), threads=args.threads,
-                            log=lambda s: print("  " + s, flush=True))
-        head, body = report.text_sections(res)[-1]
-        print(_indent(body))
-        try:
-            written += report.write_csvs(res, out)
-            figures: list[Path] = []
-            try:
-                figures = report.write_figures(res, out / "figures")
-            except ImportError as exc:
-                fig_note = f"figures skipped: {exc}"
-            written += figures
-            written.append(report.write_report(
-                res, out, figures, command="beamequip paper --out DIR" +
-                (" --quick" if args.quick else "")))
-        except OSError as exc:
-            raise CommandError(f"{exc.filename or out}: cannot write: "
-                               f"{exc.strerror or exc}") from None
-    print("\n== Summary: largest errors (estimate/exact − 1)")
-    print(_table(["quantity", "largest error", "where"], report.summary_rows(res), "lrl"))
-    if written:
-        n_csv = sum(p.suffix == ".csv" for p in written)
-        n_png = sum(p.suffix == ".png" for p in written)
+        print(f"Fig. 3: estimate vs exact peak over α ∈ [−0.3, 0.3], {n} points per panel",
+              flush=True)
+    try:
+        rep = report.run(dt=args.dt, quick=args.quick, out=args.out, threads=args.threads,
+                         progress=_progress_wanted(args), log=lambda s: print("  " + s, flush=True))
+    except OSError as exc:
+        raise CommandError(f"{exc.filename or args.out}: cannot write: "
+                           f"{exc.strerror or exc}") from None
+    print(rep.text())
+    if rep.written:
+        n_csv = sum(p.suffix == ".csv" for p in rep.written)
+        n_png = sum(p.suffix == ".png" for p in rep.written)
         if n_png:
             print(f"wrote {n_csv} CSV files, {n_png} figures and report.md to {args.out}")
         else:
-            print(f"wrote {n_csv} CSV files and report.md to {args.out}; {fig_note}")
+            print(f"wrote {n_csv} CSV files and report.md to {args.out}; {rep.figures_skipped}")
     print(f"done in {time.perf_counter() - t0:.2f} s"
           + ("" if args.out else "; `beamequip paper --out DIR` also writes CSV files, "
                                   "figures and report.md"))
@@ -188,214 +135,55 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
 
 # ------------------------------------------------------------------------------ modes
-def _character(system: Any, shape: np.ndarray, inp: Input) -> str:
-    """Where the mode's kinetic energy sits: the entries of M^{1/2}ψ with >= 10% share."""
-    m = system.n_equipment
-    w = np.diag(system.M) * shape**2
-    w = w / w.sum()
-    order = np.argsort(-w)
-    parts = []
-    for k in order[:3]:
-        if w[k] < 0.1 and parts:
-            break
-        name = (f"item {_item_label(inp, int(k))}" if k < m else f"beam {int(k) - m + 1}")
-        parts.append(f"{name} {100 * w[k]:.0f}%")
-    return ", ".join(parts)
-
-
 def _cmd_modes(args: argparse.Namespace) -> int:
+    from . import summary
+
     inp = _read(args.system)
-    s = inp.system
-    tau = inp.analysis.tuning_threshold
-    ex = _guard(inp, "analysis", s.modes) if args.method in ("exact", "both") else None
-    pt = _guard(inp, "analysis.tuning_threshold", s.modes, method="perturbation",
-                tuning_threshold=tau)
-    print(_describe(inp))
-    n = s.n_dof if args.first is None else min(args.first, s.n_dof)
-    main_res = ex if ex is not None else pt
-    two_pi = 2 * math.pi
-    header = ["mode"]
-    rows: list[list[Any]] = []
-    csv_rows: list[list[Any]] = []
-    if args.method == "both":
-        header += ["exact ω [rad/s]", "perturbation ω [rad/s]", "error", "f [Hz]", "T [s]",
-                   "kinetic energy (exact)"]
-        csv_head = ["mode", "omega_exact", "f_exact_hz", "period_exact", "omega_perturbation",
-                    "f_perturbation_hz", "period_perturbation", "relative_error", "character"]
-    else:
-        header += ["ω [rad/s]", "f [Hz]", "T [s]", "kinetic energy"]
-        csv_head = ["mode", "omega", "f_hz", "period", "character"]
-    for j in range(n):
-        w = float(main_res.frequencies[j])
-        ch = _character(s, main_res.shapes[:, j], inp)
-        if args.method == "both":
-            wp = float(pt.frequencies[j])
-            rows.append([j + 1, f"{w:.6g}", f"{wp:.6g}", _err(wp / w - 1), f"{w / two_pi:.5g}",
-                         f"{two_pi / w:.5g}", ch])
-            csv_rows.append([j + 1, w, w / two_pi, two_pi / w, wp, wp / two_pi, two_pi / wp,
-                             wp / w - 1, ch])
-        else:
-            rows.append([j + 1, f"{w:.6g}", f"{w / two_pi:.5g}", f"{two_pi / w:.5g}", ch])
-            csv_rows.append([j + 1, w, w / two_pi, two_pi / w, ch])
-    label = {"exact": "exact (generalized eigenproblem)",
-             "perturbation": "first-order perturbation (§2.1, §3.1)",
-             "both": "exact and first-order perturbation"}[args.method]
-    print(f"\nmodes: {label}" + (f"; first {n} of {s.n_dof}" if n < s.n_dof else ""))
-    print(_table(header, rows, "r" * (len(header) - 1) + "l"))
-    print(f"\ntuned pairs (|α| <= τ γ^1/2, τ = {tau:g}):")
-    if pt.tuned_pairs:
-        print(_table(["item", "beam mode", "Ω [rad/s]", "α", "γ", "ζ"],
-                     [[_item_label(inp, p.item), p.mode, f"{p.Omega:.6g}", _signed(p.alpha, ".4g"),
-                       f"{p.gamma:.4g}", f"{p.zeta:.4g}"] for p in pt.tuned_pairs], "lrrrrr"))
-    else:
-        print("  none: every item is detuned from every beam mode (Eq. 2.1.5 holds)")
-    multi = [c for c in pt.clusters if len(c.items) + len(c.modes) > 2]
-    if multi:
-        print("clusters solved as one block (more than one tuned pair share an item or a mode):")
-        for c in multi:
-            print(f"  items {', '.join(_item_label(inp, i) for i in c.items)} with beam modes "
-                  f"{', '.join(str(m) for m in c.modes)}")
+    res = _library(inp, summary.modes, method=args.method, first=args.first, default="analysis")
+    _print_summary(inp, res)
     if args.csv:
-        _write_csv(args.csv, csv_head, csv_rows)
+        _write_csv(args.csv, res.csv_header, res.csv_rows)
     if args.plot:
         from . import plot
 
-        which = list(range(1, min(n, 6, s.n_dof) + 1))
-        try:
-            fig = plot.mode_shapes(s, main_res, which=which,
-                                   item_names=[nm or f"item {r + 1}"
-                                               for r, nm in enumerate(inp.item_names)],
-                                   units=inp.units["length"],
-                                   title=f"{inp.title}: {main_res.method} modes")
-            plot.save(fig, args.plot)
-        except ImportError as exc:
-            raise CommandError(f"--plot: {exc}") from None
-        except OSError as exc:
-            raise CommandError(f"{args.plot}: cannot write: {exc.strerror or exc}") from None
+        s = inp.system
+        which = list(range(1, min(args.first or 6, 6, s.n_dof) + 1))
+        _plot(args.plot, lambda: plot.mode_shapes(
+            s, res.result, which=which, item_names=_names(inp), units=inp.units["length"],
+            title=f"{inp.title}: {res.result.method} modes"))
         print(f"wrote {args.plot} (modes {which[0]}–{which[-1]})")
     return 0
 
 
 # ---------------------------------------------------------------------------- respond
 def _cmd_respond(args: argparse.Namespace) -> int:
+    from . import summary
+
     inp = _read(args.system)
-    s, ld, an = inp.system, inp.load, inp.analysis
-    t_end = _guard(inp, "analysis.t_end", an.window, s, ld)
-    nt = int(math.floor(t_end / an.dt + 1e-9))
-    if nt + 1 > 5_000_000:
-        raise InputError(inp.path, "analysis.dt",
-                         f"{nt + 1} time points (t_end {t_end:.6g} s / dt {an.dt:.6g} s) is too "
-                         "many; raise dt or lower t_end")
-    t0 = time.perf_counter()
-    if args.method == "newmark":
-        h = _guard(inp, "analysis", s.newmark, ld, an.dt, t_end)
-    else:
-        t = np.arange(nt + 1) * an.dt
-        h = _guard(inp, "equipment", s.response, ld, t, method=args.method,
-                   tuning_threshold=an.tuning_threshold)
-    elapsed = time.perf_counter() - t0
-    u = np.asarray(h.equipment_displacement)
-    rel = np.asarray(h.equipment_relative_displacement)
-    t = np.asarray(h.t)
-    L = inp.units["length"]
-    print(_describe(inp))
-    print(f"\nresponse: {args.method}, dt = {an.dt:g} s, t = 0 … {t[-1]:.4g} s "
-          f"({t.size} points, {elapsed:.2f} s)"
-          + ("" if an.t_end is not None else " — the default window, System.default_t_end"))
-    if s.n_equipment == 0:
-        print("  no equipment in the file: nothing to report")
-    rows = []
-    for r, e in enumerate(s.equipment):
-        k = int(np.argmax(np.abs(u[:, r])))
-        kr = int(np.argmax(np.abs(rel[:, r])))
-        rows.append([_item_label(inp, r), f"{e.x:.4g}", f"{abs(u[k, r]):.5e}", f"{t[k]:.4f}",
-                     f"{abs(rel[kr, r]):.5e}", f"{t[kr]:.4f}"])
-    if rows:
-        print(_table(["item", f"x [{L}]", f"peak |u| [{L}]", "at t [s]",
-                      f"peak |u − y(x)| [{L}]", "at t [s]"], rows, "lrrrrr"))
-        print("  (u: item displacement from the supports; u − y(x): relative to the beam under it)")
+    res = _library(inp, summary.respond, method=args.method, default="analysis")
+    _print_summary(inp, res)
     if args.csv:
-        head = ["t"] + [f"u_{r + 1}" for r in range(s.n_equipment)] + \
-               [f"u_{r + 1}_relative" for r in range(s.n_equipment)]
-        _write_csv(args.csv, head, np.column_stack([t, u, rel]).tolist())
+        _write_csv(args.csv, res.csv_header, res.csv_rows)
     if args.plot:
         from . import plot
 
-        try:
-            fig = plot.time_history(h, item_names=[n or f"item {r + 1}" for r, n in
-                                                   enumerate(inp.item_names)],
-                                    units=L, title=f"{inp.title} ({args.method})")
-            plot.save(fig, args.plot)
-        except ImportError as exc:
-            raise CommandError(f"--plot: {exc}") from None
-        except OSError as exc:
-            raise CommandError(f"{args.plot}: cannot write: {exc.strerror or exc}") from None
+        _plot(args.plot, lambda: plot.time_history(
+            res.result, item_names=_names(inp), units=inp.units["length"],
+            title=f"{inp.title} ({args.method})", envelope=True, system=inp.system,
+            load=inp.load))
         print(f"wrote {args.plot}")
     return 0
 
 
 # ------------------------------------------------------------------------------- peak
-_FORMULAS = {"srss": "srss (Eq. 4.1.1)", "tuned": "tuned (Eq. 4.1.5)"}
-
-
 def _cmd_peak(args: argparse.Namespace) -> int:
+    from . import summary
+
     inp = _read(args.system)
-    s, ld, an = inp.system, inp.load, inp.analysis
-    t_end = _guard(inp, "analysis.t_end", an.window, s, ld)
-    est_note = ""
-    try:
-        est: list[Any] | None = s.peak_estimate(ld, tuning_threshold=an.tuning_threshold)
-    except NotImplementedError as exc:  # e.g. an item in two tuned pairs: no estimate (§4)
-        est, est_note = None, str(exc)
-    except ValueError as exc:
-        raise InputError(inp.path, "equipment", str(exc)) from None
-    t0 = time.perf_counter()
-    exact = _guard(inp, "analysis", s.peak_response, ld, method="exact", dt=an.dt, t_end=t_end)
-    nm = (_guard(inp, "analysis", s.peak_response, ld, method="newmark", dt=an.dt, t_end=t_end)
-          if "newmark" in an.methods else None)
-    elapsed = time.perf_counter() - t0
-    L = inp.units["length"]
-    print(_describe(inp))
-    print(f"\npeak |u| of each item [{L}]: estimate from the load's response spectrum (§4) vs "
-          f"the exact state-space solution (dt = {an.dt:g} s, 0 … {t_end:.4g} s, {elapsed:.2f} s)")
-    head = ["item", "formula", "mode", "α", "γ", "estimate", "exact", "error"]
-    if nm is not None:
-        head += ["Newmark", "error"]
-    rows = []
-    csv_rows = []
-    for r in range(s.n_equipment):
-        ex = float(exact[r])
-        if est is None:
-            row = [_item_label(inp, r), "n/a", "-", "-", "-", "n/a", f"{ex:.5e}", "n/a"]
-            crow = [r + 1, inp.item_names[r], "", "", "", "", "", ex, ""]
-        else:
-            e = est[r]
-            err = e.estimate / ex - 1.0 if ex > 0 else math.nan
-            tuned = e.formula == "tuned"
-            row = [_item_label(inp, r), _FORMULAS.get(e.formula, e.formula),
-                   str(e.mode) if tuned else "-", _signed(e.alpha, ".4g") if tuned else "-",
-                   f"{e.gamma:.4g}" if tuned else "-", f"{e.estimate:.5e}", f"{ex:.5e}",
-                   _err(err)]
-            crow = [r + 1, inp.item_names[r], e.formula, e.mode, e.alpha if tuned else "",
-                    e.gamma if tuned else "", e.estimate, ex, err]
-        if nm is not None:
-            row += [f"{float(nm[r]):.5e}", _err(float(nm[r]) / ex - 1.0 if ex > 0 else math.nan)]
-            crow += [float(nm[r])]
-        rows.append(row)
-        csv_rows.append(crow)
-    if rows:
-        print(_table(head, rows, "ll" + "r" * (len(head) - 2)))
-    else:
-        print("  no equipment in the file: nothing to report")
-    if est_note:
-        print(f"  no estimate: {est_note}")
-    print("  srss: Eq. 4.1.1, the SRSS of the item's modal peaks (item detuned from every mode)\n"
-          "  tuned: Eq. 4.1.5, the beat of the tuned pair (item, beam mode) with α, γ of §3.1;"
-          f" τ = {an.tuning_threshold:g}")
+    res = _library(inp, summary.peak)
+    _print_summary(inp, res)
     if args.csv:
-        _write_csv(args.csv, ["item", "name", "formula", "mode", "alpha", "gamma", "estimate",
-                              "exact", "relative_error"] + (["newmark"] if nm is not None else []),
-                   csv_rows)
+        _write_csv(args.csv, res.csv_header, res.csv_rows)
     return 0
 
 
@@ -448,80 +236,40 @@ _SWEEP_OPTS = {"mass_ratio": "--mass-ratio", "detuning": "--detuning", "x": "--p
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from ._sweep import sweep
+    from . import summary
 
     inp = _read(args.system)
-    s, ld, an = inp.system, inp.load, inp.analysis
-    m = s.n_equipment
+    m = inp.system.n_equipment
     if m == 0:
         raise InputError(inp.path, "equipment", "a sweep needs at least one [[equipment]] item")
     if not 1 <= args.item <= m:
         raise CommandError(f"--item: must be in 1..{m} (the items of {inp.path}), got {args.item}")
     if args.mode is not None and args.mode < 1:
         raise CommandError(f"--mode: must be >= 1, got {args.mode}")
-    methods = args.methods or list(an.methods)
+    methods = args.methods or list(inp.analysis.methods)
     sizes = [len(v) if v is not None else 1 for v in
              (args.mass_ratio, args.detuning, args.position, args.damping_ratio)]
-    total = int(np.prod(sizes))
-    if total > 1_000_000:
-        raise CommandError(f"the grid has {total} configurations; at most 1000000")
-    print(_describe(inp))
-    print(f"\nsweep of item {_item_label(inp, args.item - 1)}: {total} configurations "
-          f"({' × '.join(str(n) for n in sizes)} of γ, α, x, ξ); methods {', '.join(methods)}")
-    t0 = time.perf_counter()
+    if int(np.prod(sizes)) > 1_000_000:
+        raise CommandError(f"the grid has {int(np.prod(sizes))} configurations; at most 1000000")
     try:
-        res = sweep(s, ld, mass_ratio=args.mass_ratio, detuning=args.detuning,
-                    position=args.position, damping_ratio=args.damping_ratio, methods=methods,
-                    item=args.item - 1, mode=args.mode, threads=args.threads, dt=an.dt,
-                    t_end=an.t_end, tuning_threshold=an.tuning_threshold,
-                    progress=_progress_wanted(args))
-    except (ValueError, NotImplementedError) as exc:
-        msg = str(exc)
-        head = msg.split(" ", 1)[0].split("[", 1)[0]
-        opt = _SWEEP_OPTS.get(head)
-        if isinstance(exc, NotImplementedError) and "spectrum" in methods:
-            msg += "; --methods exact (or exact,newmark) skips the estimate"
-        if opt is None:
-            raise InputError(inp.path, f"equipment[{args.item}]", msg) from None
-        raise CommandError(f"{opt}: {msg}") from None
-    elapsed = time.perf_counter() - t0
-    recs = res.records()
-    both = "spectrum" in methods and "exact" in methods
-    L = inp.units["length"]
-    print(f"done in {elapsed:.2f} s on {args.threads or os.cpu_count() or 1} threads")
-    head = ["γ", "α", f"x [{L}]", "ξ"] + [f"{mm} [{L}]" for mm in methods] + \
-           (["formula"] if "spectrum" in methods else []) + (["error"] if both else [])
-    rows = []
-    csv_rows = []
-    for r in recs:
-        row = [f"{r['mass_ratio']:.4g}", _signed(r['detuning'], ".4g"), f"{r['position']:.4g}",
-               f"{r['damping_ratio']:.4g}"] + [f"{r[mm]:.4e}" for mm in methods]
-        crow = [r["mass_ratio"], r["detuning"], r["position"], r["damping_ratio"]] + \
-               [r[mm] for mm in methods]
+        res = summary.sweep(inp, args.item - 1, methods, mass_ratio=args.mass_ratio,
+                            detuning=args.detuning, position=args.position,
+                            damping_ratio=args.damping_ratio, mode=args.mode,
+                            threads=args.threads, progress=_progress_wanted(args))
+    except NotImplementedError as exc:
+        msg = relabel(str(exc), inp.item_names)
         if "spectrum" in methods:
-            row.append(r["formula"])
-            crow.append(r["formula"])
-        if both:
-            e = r["spectrum"] / r["exact"] - 1.0 if r["exact"] > 0 else math.nan
-            row.append(_err(e))
-            crow.append(e)
-        rows.append(row)
-        csv_rows.append(crow)
-    limit = 40
-    shown = rows if len(rows) <= limit else rows[:limit]
-    print(_table(head, shown, "r" * len(head)))
-    if len(rows) > limit:
-        print(f"  … {len(rows) - limit} more rows" + ("" if args.csv else "; --csv FILE writes all"))
-    if both:
-        errs = np.array([c[-1] for c in csv_rows], dtype=float)
-        k = int(np.nanargmax(np.abs(errs)))
-        print(f"largest |estimate/exact − 1|: {_err(errs[k])} at γ = {recs[k]['mass_ratio']:.4g}, "
-              f"α = {_signed(recs[k]['detuning'], '.4g')}, x = {recs[k]['position']:.4g}, "
-              f"ξ = {recs[k]['damping_ratio']:.4g} ({recs[k]['formula']})")
+            msg += "; --methods exact (or exact,newmark) skips the estimate"
+        raise InputError(inp.path, f"equipment[{args.item}]", msg) from None
+    except ValueError as exc:
+        opt = _SWEEP_OPTS.get(str(getattr(exc, "parameter", "")).split("[", 1)[0])
+        if opt is None:
+            raise input_error(inp.path, exc, inp.item_names,
+                              default=f"equipment[{args.item}]") from None
+        raise CommandError(f"{opt}: {relabel(str(exc), inp.item_names)}") from None
+    _print_summary(inp, res)
     if args.csv:
-        _write_csv(args.csv, ["mass_ratio", "detuning", "position", "damping_ratio"] + methods +
-                   (["formula"] if "spectrum" in methods else []) +
-                   (["relative_error"] if both else []), csv_rows)
+        _write_csv(args.csv, res.csv_header, res.csv_rows)
     return 0
 
 
@@ -702,36 +450,35 @@ def main(argv: Sequence[str] | None = None) -> int:
                 pass
     parser = build_parser()
     args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else list(argv)))
+    _Context.path, _Context.names = getattr(args, "system", "") or "", ()
     with warnings.catch_warnings():
         _route_warnings(args)
         return _run(args)
 
 
 def _route_warnings(args: argparse.Namespace) -> None:
-    """Warnings as one line each, ``beamequip: warning: <file>: <message>``, each text once.
+    """Warnings as one line each, ``beamequip: warning: <file>: <message>``, each text once,
+    items named as in the tables (``item 1 (rack)``).
 
     ``beamequip paper`` computes the paper's edge cases on purpose and reports their errors
     beside the exact values: its AccuracyWarnings are not shown.
     """
-    import beamequip as be
+    from ._warnings import AccuracyWarning
 
-    category = getattr(be, "AccuracyWarning", None)
     if args.command == "paper":
-        if category is not None:
-            warnings.simplefilter("ignore", category)
+        warnings.simplefilter("ignore", AccuracyWarning)
         return
-    if category is not None:
-        warnings.filterwarnings("always", category=category)
+    warnings.filterwarnings("always", category=AccuracyWarning)
     seen: set[str] = set()
-    where = f"{args.system}: " if getattr(args, "system", None) else ""
 
     def show(message: Warning | str, category: type[Warning], filename: str, lineno: int,
              file: Any = None, line: str | None = None) -> None:
-        text = str(message)
+        text = relabel(str(message), _Context.names)
         if text in seen:
             return
         seen.add(text)
         sys.stdout.flush()
+        where = f"{_Context.path}: " if _Context.path else ""
         print(f"beamequip: warning: {where}{text}", file=sys.stderr)
 
     warnings.showwarning = show
@@ -746,7 +493,7 @@ def _run(args: argparse.Namespace) -> int:
         return EXIT_ERROR
     except (ValueError, NotImplementedError) as exc:
         sys.stdout.flush()
-        print(f"beamequip: error: {exc}", file=sys.stderr)
+        print(f"beamequip: error: {relabel(str(exc), _Context.names)}", file=sys.stderr)
         return EXIT_ERROR
     except ImportError as exc:
         print(f"beamequip: error: {exc}", file=sys.stderr)

@@ -6,8 +6,10 @@ The format is documented in ``docs/toml.md``; ``examples/*.toml`` are complete f
 
 Every problem with a file raises :class:`InputError`, a ``ValueError`` whose message is one
 line ``<file>: <key>: <what>``: the key is the dotted TOML path (``beam.EI``,
-``equipment[2].x`` — items counted from 1 in file order, ``load.csv``, ...), and what the
-core's validation said is kept verbatim after it.
+``equipment[2].x`` — items counted from 1 in file order, as everywhere in the command line,
+``load.csv``, ...). An error of the core names its parameter (``InvalidArgumentError``): the
+key is the one that parameter came from (:func:`input_error`) and the core's requirement and
+value follow it.
 """
 
 from __future__ import annotations
@@ -19,12 +21,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
+from ._core import DEFAULT_TUNING_THRESHOLD
+
 __all__ = [
     "Analysis",
     "Input",
     "InputError",
     "PEAK_METHODS",
     "UNIT_PRESETS",
+    "input_error",
+    "item_label",
     "load_system",
     "parse_input",
     "read_input",
@@ -32,7 +38,8 @@ __all__ = [
 ]
 
 PEAK_METHODS: tuple[str, ...] = ("spectrum", "exact", "newmark")
-"""Peak methods of ``[analysis] methods`` (those of ``System.peak_response``)."""
+"""Peak methods of ``[analysis] methods`` (those of ``System.peak_response``, in the order the
+command line prints them)."""
 
 LOAD_KINDS: tuple[str, ...] = ("rectangular", "half_sine", "triangular", "sampled")
 
@@ -55,14 +62,66 @@ class InputError(ValueError):
         super().__init__(f"{self.file}: {key}: {what}")
 
 
+def item_label(r: int, name: str = "") -> str:
+    """Item r (0-based) as the command line names it: counted from 1 in file order, with its
+    name: ``"item 2 (pump)"``, or ``"item 2"``."""
+    return f"item {r + 1} ({name})" if name else f"item {r + 1}"
+
+
+def relabel(text: str, item_names: Sequence[str]) -> str:
+    """A core message in the command line's terms: every ``equipment[r]`` (the Python API's
+    0-based index) becomes :func:`item_label` of r."""
+    for r in range(len(item_names) - 1, -1, -1):  # equipment[10] before equipment[1]
+        text = text.replace(f"equipment[{r}]", item_label(r, item_names[r]))
+    return text
+
+
+# The TOML key each parameter of the core comes from (the rest: "equipment").
+_CORE_KEYS: dict[str, str] = {
+    "EI": "beam.EI", "rhoA": "beam.rhoA", "L": "beam.L", "K": "beam",
+    "beam_damping_ratio": "beam.damping_ratio", "n_modes": "analysis.n_modes",
+    "tuning_threshold": "analysis.tuning_threshold", "dt": "analysis.dt",
+    "t_end": "analysis.t_end", "load.x": "load.x", "x_p": "load.x",
+}
+# Parameters of one item (InvalidArgumentError.item set) and the item's TOML key for them.
+_ITEM_KEYS: dict[str, str] = {"gamma": "mass_ratio", "g": "x", "pairs": ""}
+
+
+def input_error(path: str | Path, exc: Exception, item_names: Sequence[str] = (),
+                keys: dict[str, str] | None = None, default: str = "equipment") -> InputError:
+    """An error of the core as an :class:`InputError` under the TOML key its parameter came
+    from: ``keys`` (the parameters of the constructor just called) first, then the
+    item the error names (``equipment[k].<field>``, k from 1), then the system-wide
+    parameters; ``default`` otherwise. When the key names the parameter the text is
+    ``"must be <requirement>, got <value>"``, else the whole message; items are named as
+    :func:`item_label` does."""
+    from ._errors import InvalidArgumentError
+
+    if not isinstance(exc, InvalidArgumentError):
+        return InputError(path, default, relabel(str(exc), item_names))
+    name = exc.parameter.split("[", 1)[0]
+    key: str | None = (keys or {}).get(name)
+    if key is None and exc.item is not None:
+        field = exc.parameter.split("].", 1)[1] if "]." in exc.parameter else             _ITEM_KEYS.get(name, name)
+        key = f"equipment[{exc.item + 1}]" + (f".{field}" if field else "")
+    if key is None:
+        key = _CORE_KEYS.get(exc.parameter, _CORE_KEYS.get(name))
+    if key is None:
+        return InputError(path, default, relabel(str(exc), item_names))
+    named = key.rsplit(".", 1)[-1] in (name, _ITEM_KEYS.get(name)) or key == _CORE_KEYS.get(name)
+    what = f"must be {exc.requirement}, got {exc.shown}" if named else str(exc)
+    return InputError(path, key, relabel(what, item_names))
+
+
 @dataclass(frozen=True)
 class Analysis:
     """The ``[analysis]`` table: how the system is analysed.
 
     Attributes
     ----------
-    n_modes : int
-        Beam modes retained (default 20).
+    n_modes : int or None
+        Beam modes retained; None (the default): the automatic choice of
+        ``System(n_modes=None, load=...)`` from the items and the load (``required_n_modes``).
     dt : float
         Newmark step and sampling interval of exact histories and peaks [s] (default 1e-4).
     t_end : float or None
@@ -72,14 +131,14 @@ class Analysis:
         Peak methods reported by ``beamequip peak`` and computed by ``beamequip sweep``:
         any of "spectrum" (the estimate of §4), "exact", "newmark" (default spectrum, exact).
     tuning_threshold : float
-        τ of the tuned-pair rule |α| <= τ γ^{1/2} (§3.1), default 3.
+        τ of the tuned-pair rule |α| <= τ γ^{1/2} (§3.1), default the core's 3.
     """
 
-    n_modes: int = 20
+    n_modes: int | None = None
     dt: float = 1e-4
     t_end: float | None = None
     methods: tuple[str, ...] = ("spectrum", "exact")
-    tuning_threshold: float = 3.0
+    tuning_threshold: float = DEFAULT_TUNING_THRESHOLD
 
     def window(self, system: Any, load: Any) -> float:
         """t_end, or the system's default window for this load when t_end is None [s]."""
@@ -200,6 +259,7 @@ class _Parser:
     def __init__(self, path: Path, base: Path) -> None:
         self.path = path
         self.base = base
+        self.names: list[str] = []  # the item names read so far
 
     # -- helpers
     def fail(self, key: str, what: str) -> InputError:
@@ -282,14 +342,12 @@ class _Parser:
 
     def core(self, keys: dict[str, str], default_key: str, fn: Callable[..., Any], *args: Any,
              **kw: Any) -> Any:
-        """Call a core constructor; a ValueError names its parameter first ("EI must be ..."):
+        """Call a core constructor; its error names its parameter (InvalidArgumentError):
         report it under the TOML key that parameter came from."""
         try:
             return fn(*args, **kw)
         except ValueError as exc:
-            msg = str(exc)
-            head = msg.split(" ", 1)[0].split("[", 1)[0]
-            raise self.fail(keys.get(head, default_key), msg) from None
+            raise input_error(self.path, exc, self.names, keys, default_key) from None
 
     # -- sections
     def parse(self, data: dict[str, Any]) -> Input:
@@ -320,7 +378,7 @@ class _Parser:
             raise self.fail("equipment", "must be an array of tables [[equipment]], got "
                             + _type_name(eq))
         items = []
-        names = []
+        names = self.names
         for k, e in enumerate(eq, start=1):
             item, name = self.equipment(e, f"equipment[{k}]", beam, be)
             items.append(item)
@@ -330,9 +388,8 @@ class _Parser:
         assert load_t is not None
         load = self.load(load_t, L, be)
 
-        system = self.core({"n_modes": "analysis.n_modes",
-                            "beam_damping_ratio": "beam.damping_ratio"}, "equipment",
-                           be.System, beam, items, analysis.n_modes, zb)
+        system = self.core({}, "equipment", be.System, beam, items, analysis.n_modes, zb,
+                           load=load)
         if analysis.t_end is not None and analysis.t_end < analysis.dt:
             raise self.fail("analysis.t_end", f"must be >= dt ({analysis.dt:.6g}), "
                                               f"got {analysis.t_end:.6g}")
@@ -370,21 +427,25 @@ class _Parser:
             elif "frequency" in e:
                 f = self.number(e, "frequency", where, check=lambda v: v > 0,
                                 requirement="positive (natural frequency in Hz)")
-                k = mass * (2 * math.pi * f) ** 2
+                k = None
             else:
                 raise self.fail(f"{where}.stiffness",
                                 "missing: give stiffness, or frequency [Hz] "
                                 "(or mode and mass_ratio for an item tuned to a beam mode)")
             if "damping" in e and "damping_ratio" in e:
                 raise self.fail(f"{where}.damping_ratio", "give damping or damping_ratio, not both")
+            if k is None:  # by frequency [Hz]: the core's k = m (2 pi f)^2
+                k = self.core(keys, where, be.Equipment.from_frequency, mass=mass, frequency=f,
+                              x=x).stiffness
             if "damping_ratio" in e:
                 xi = self.number(e, "damping_ratio", where, check=lambda v: v >= 0,
                                  requirement="non-negative")
-                c = 2.0 * xi * math.sqrt(k * mass)
+                item = self.core(keys, where, be.Equipment.from_frequency, mass=mass,
+                                 omega=math.sqrt(k / mass), damping_ratio=xi, x=x)
             else:
                 c = self.number(e, "damping", where, default=0.0, check=lambda v: v >= 0,
                                 requirement="non-negative")
-            item = self.core(keys, where, be.Equipment, mass, k, c, x)
+                item = self.core(keys, where, be.Equipment, mass, k, c, x)
         return item, name
 
     def load(self, t: dict[str, Any], L: float, be: Any) -> Any:
@@ -447,7 +508,7 @@ class _Parser:
         self.check_keys(t, _ANALYSIS_KEYS, "analysis")
         d = Analysis()
         n_modes = self.integer(t, "n_modes", "analysis", default=d.n_modes)
-        if n_modes > 2000:
+        if n_modes is not None and n_modes > 2000:
             raise self.fail("analysis.n_modes", f"must be <= 2000, got {n_modes}")
         dt = self.number(t, "dt", "analysis", default=d.dt, check=lambda v: v > 0,
                          requirement="positive")

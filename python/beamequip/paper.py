@@ -150,21 +150,6 @@ def fig2_data(**kw: Any) -> dict[str, Any]:
     return _tables.fig2_data(**kw)
 
 
-def format_table(rows: list[dict[str, Any]], title: str) -> str:
-    """Plain-text rendering of :func:`table1` / :func:`table2` rows."""
-    lines = [title,
-             f"{'x/L':>5} {'gamma':>6} {'mode':>4} {'':1} {'exact [rad/s]':>13} "
-             f"{'perturbation':>13} {'rel. error':>11} {'e^T M e':>10}"]
-    for r in rows:
-        lines.append(
-            f"{r['x_over_L']:5.2f} {r['gamma']:6.3g} {r['mode']:4d} {'*' if r['tuned'] else ' ':1} "
-            f"{r['exact_frequency']:13.4f} {r['perturbation_frequency']:13.4f} "
-            f"{r['relative_error']:+11.3e} {r['shape_error']:10.2e}"
-        )
-    lines.append("(* = one of the two tuned modes)")
-    return "\n".join(lines)
-
-
 # --------------------------------------------------------------------------- §5.2 figures
 def fig3_data(
     gamma: float,
@@ -218,8 +203,8 @@ def fig4_data(
 ) -> dict[str, Any]:
     """Fig. 4: the damped beat u(t) of the tuned item (α = 0, ξ = 0.05, γ = 0.01).
 
-    Returns the closed-form history (§3.2, ``response(method="closed_form")``) beside the exact
-    one, and the beat period measured from the exact history (the mean spacing of the minima
+    Returns the closed-form history (§3.2, ``response(method="closed_form")``) and its envelope
+    2|Σ_j c_j q_j(t)| beside the exact one, and the beat period measured from the exact history (the mean spacing of the minima
     of its envelope) next to the prediction 2π/(θΩ) with θ of Eq. 3.2.12 (the paper: about
     0.5 s).
     """
@@ -227,7 +212,8 @@ def fig4_data(
     p = load()
     t = np.arange(int(round(t_end / dt)) + 1) * dt
     exact = s.response(p, t, method="exact").equipment_displacement[:, 0]
-    closed = s.response(p, t, method="closed_form").equipment_displacement[:, 0]
+    cf = s.response(p, t, method="closed_form")
+    closed = cf.equipment_displacement[:, 0]
     pair = s.modes(method="perturbation").tuned_pairs[0]
     A = pair.gamma - damping_ratio**2 + pair.alpha**2
     theta = math.sqrt(0.5 * (math.hypot(A, 2 * damping_ratio * pair.alpha) + A))
@@ -235,6 +221,7 @@ def fig4_data(
         "t": t,
         "exact": exact,
         "closed_form": closed,
+        "closed_form_envelope": cf.equipment_envelope[:, 0],
         "beat_period_measured": _beat_period(t, exact, pair.Omega),
         "beat_period_predicted": 2 * math.pi / (theta * pair.Omega),
         "theta": theta,

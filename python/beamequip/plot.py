@@ -1,4 +1,4 @@
-"""Figures: mode shapes, time histories with their beat envelope, peak against detuning
+"""Figures: mode shapes, time histories with the closed-form envelope, peak against detuning
 (the paper's Fig. 3), response spectra, and the paper's Figs. 2 and 4.
 
 Needs matplotlib (``python -m pip install "beamequip[plot]"``); it is imported when a
@@ -17,10 +17,10 @@ from typing import Any, Sequence
 import numpy as np
 
 __all__ = [
-    "beat_envelope",
     "fig2",
     "fig4",
     "mode_shapes",
+    "paper_spectrum",
     "peak_vs_detuning",
     "pyplot",
     "response_spectrum",
@@ -108,10 +108,13 @@ def mode_shapes(
 ) -> Any:
     """Mode shapes of the combined system along the beam, with the items marked.
 
-    One panel per mode: the beam deflection y(x) = Σ_i φ_i(x) ψ_{m+i}, scaled to a maximum of
-    1, and at each item's position a stem from the beam to the item's own displacement u_r in
-    the same scale (clipped at ±1.6 and marked with a triangle when larger); the label gives
-    u_r / y(x_r), whose sign tells whether the item moves with the beam or against it.
+    One panel per mode: the beam deflection y(x) = Σ_i φ_i(x) ψ_{m+i} and, at each item's
+    position, a stem from the beam to the item's displacement u_r, all in one scale in which
+    the largest of max|y| and the |u_r| is 1 (a mode that is almost all item motion shows a
+    nearly still beam). The panel's title gives the items' share of the mode's kinetic
+    energy; the label u/y, the item's displacement over the beam's under it (its sign: with
+    the beam or against it), is shown where the beam moves there (|y(x_r)| at least 5% of
+    max|y|), "y ≈ 0 (node)" otherwise.
 
     Parameters
     ----------
@@ -124,7 +127,6 @@ def mode_shapes(
     units : str
         Length unit of the x axis.
     """
-    plt = pyplot()
     if modes is None:
         modes = system.modes()
     which = list(range(1, min(n, system.n_dof) + 1)) if which is None else list(which)
@@ -134,91 +136,60 @@ def mode_shapes(
     names = list(item_names) if item_names else [f"item {r + 1}" for r in range(m)]
     x = np.linspace(0.0, beam.L, x_points)
     phi = np.array([beam.mode_shape(i, x) for i in range(1, system.n_modes + 1)])  # (n, nx)
+    phi_items = np.array([beam.mode_shapes(system.n_modes, e.x) for e in items]).reshape(m, -1)
+    mass = np.diag(np.asarray(system.M))
     fig, axes = _new(len(which), 1, figsize=(7.5, 2.1 * len(which) + 0.9), sharex=True)
-    clip = 1.6
     for row, j in enumerate(which):
         ax = axes[row, 0]
-        psi = modes.shapes[:, j - 1]
+        psi = np.asarray(modes.shapes[:, j - 1])
         y = psi[m:] @ phi
-        s = float(np.max(np.abs(y))) or 1.0
+        yb = phi_items @ psi[m:]  # the beam under each item
+        u = psi[:m]
+        top = max(float(np.max(np.abs(y))), float(np.max(np.abs(u), initial=0.0))) or 1.0
+        ke = mass * psi**2
+        item_share = float(ke[:m].sum() / ke.sum()) if ke.sum() > 0 else 0.0
         ax.axhline(0.0, color="0.75", lw=0.8, zorder=0)
-        ax.plot(x, y / s, color="k", lw=1.8, label="beam deflection y(x)" if row == 0 else None)
+        ax.plot(x, y / top, color="k", lw=1.8, label="beam deflection y(x)" if row == 0 else None)
+        ymax = float(np.max(np.abs(y)))
         for r, e in enumerate(items):
-            yb = float(psi[m:] @ np.array([beam.mode_shape(i, e.x)
-                                           for i in range(1, system.n_modes + 1)])) / s
-            u = float(psi[r]) / s
             c = _COLORS[r % len(_COLORS)]
-            shown = max(-clip, min(clip, u))
-            ax.plot([e.x, e.x], [yb, shown], color=c, lw=1.2, ls=":")
-            marker = "o" if abs(u) <= clip else ("^" if u > 0 else "v")
-            ax.plot([e.x], [shown], marker=marker, ms=8, color=c, ls="none")
-            if row == 0:
-                ax.plot([], [], marker="o", ms=8, color=c, ls="none",
-                        label=f"{names[r]}: displacement u")
-            ratio = u / yb if abs(yb) > 1e-9 * max(1.0, abs(u)) else math.inf
-            txt = f"u/y = {ratio:+.3g}" if math.isfinite(ratio) else "y(x) = 0"
-            ax.annotate(txt, (e.x, 0.5 * (yb + shown)), xytext=(7, 0),
+            ax.plot([e.x, e.x], [yb[r] / top, u[r] / top], color=c, lw=1.2, ls=":")
+            ax.plot([e.x], [u[r] / top], marker="o", ms=8, color=c, ls="none",
+                    label=f"{names[r]}: displacement u" if row == 0 else None)
+            if abs(yb[r]) >= 0.05 * ymax and ymax > 0:
+                txt = f"u/y = {u[r] / yb[r]:+.3g}"
+            else:
+                txt = "y ≈ 0 (node)"
+            ax.annotate(txt, (e.x, 0.5 * (yb[r] + u[r]) / top), xytext=(7, 0),
                         textcoords="offset points", fontsize=8, color=c, va="center",
                         bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 0.5})
         ax.plot([0, beam.L], [0, 0], ls="none", marker="^", ms=9, color="0.35",
                 label="supports" if row == 0 else None)
         w = float(modes.frequencies[j - 1])
-        ax.set_ylim(-1.95, 1.95)
+        ax.set_ylim(-1.3, 1.3)
         ax.set_yticks([-1, 0, 1])
         ax.set_ylabel("shape")
-        ax.set_title(f"mode {j}: ω = {w:.5g} rad/s, f = {w / (2 * math.pi):.4g} Hz",
+        share = (f"; {'item' if m == 1 else 'items'} {100 * item_share:.0f}% of the kinetic "
+                 "energy" if m else "")
+        ax.set_title(f"mode {j}: ω = {w:.5g} rad/s, f = {w / (2 * math.pi):.4g} Hz{share}",
                      loc="left", fontsize=9, pad=3)
     axes[-1, 0].set_xlabel(f"position along the beam x [{units}]")
     axes[-1, 0].set_xlim(-0.02 * beam.L, 1.02 * beam.L)
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="upper center", ncol=min(3, len(labels)), fontsize=9,
-               frameon=False, bbox_to_anchor=(0.5, 1.0))
-    axes[-1, 0].annotate("u/y: item displacement over the beam's under it "
-                         "(▲/▼: beyond the axis)", (0.0, -0.42), xycoords="axes fraction",
-                         fontsize=8, color="0.3")
-    fig.suptitle(title or f"{modes.method} modes (beam scaled to max |y| = 1)", y=1.04,
-                 fontsize=11)
-    fig.tight_layout()
+    axes[-1, 0].annotate("one scale per mode: the largest of max|y| and |u| is 1; u/y: the item's "
+                         "displacement over the beam's under it", (0.0, -0.42),
+                         xycoords="axes fraction", fontsize=8, color="0.3")
+    # the title, then the legend's rows, then the panels: room reserved at the top [in]
+    height = fig.get_figheight()
+    top = 1.0 - (0.4 + 0.22 * math.ceil(len(labels) / 3)) / height
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, top))
+    fig.legend(handles, labels, loc="lower center", ncol=min(3, len(labels)), fontsize=9,
+               frameon=False, bbox_to_anchor=(0.5, top))
+    fig.suptitle(title or f"{modes.method} modes", y=1.0 - 0.08 / height, va="top", fontsize=11)
     return fig
 
 
 # ------------------------------------------------------------------------ time history
-def beat_envelope(t: np.ndarray, u: np.ndarray, carrier: float | None = None
-                  ) -> tuple[np.ndarray, np.ndarray]:
-    """Envelope of an oscillation: the line through its crests (the points where |u| is the
-    largest within a quarter of the carrier period T either side).
-
-    ``carrier`` [rad/s] defaults to the mean zero-crossing rate of u. Returns the crest times
-    (with the first and last time) and the envelope values there.
-    """
-    t = np.asarray(t, dtype=float)
-    u = np.asarray(u, dtype=float)
-    dt = float(t[1] - t[0])
-    if carrier is None:
-        sgn = np.signbit(u[np.abs(u) > 1e-12 * (np.max(np.abs(u)) or 1.0)])
-        n_cross = int(np.count_nonzero(sgn[1:] != sgn[:-1]))
-        span = float(t[-1] - t[0])
-        carrier = math.pi * n_cross / span if n_cross >= 2 and span > 0 else 2 * math.pi / span
-    w = max(1, int(round(2 * math.pi / carrier / dt)))
-    if u.size < 2 * w:
-        return t, np.abs(u)
-    au = np.abs(u)
-    if u.size * w > 50_000_000:  # long histories: block maxima
-        nb = u.size // w
-        env = au[: nb * w].reshape(nb, w).max(axis=1)
-        k = np.argmax(au[: nb * w].reshape(nb, w), axis=1) + w * np.arange(nb)
-        return t[k], env
-    # the crests of |u| (T/2 apart): the points where |u| is the largest within T/4 either side
-    h = max(1, w // 4)
-    a = np.pad(au, (h, h), mode="constant")
-    runmax = np.lib.stride_tricks.sliding_window_view(a, 2 * h + 1).max(axis=1)
-    crest = np.flatnonzero((au >= runmax) & (au > 0))
-    if crest.size < 2:
-        return t, au
-    idx = np.concatenate([[0], crest, [u.size - 1]])
-    return t[idx], np.concatenate([[au[0]], au[crest], [au[crest[-1]]]])
-
-
 def _history_arrays(history: Any) -> tuple[np.ndarray, np.ndarray, str]:
     if hasattr(history, "equipment_displacement"):
         return (np.asarray(history.t), np.asarray(history.equipment_displacement),
@@ -226,6 +197,25 @@ def _history_arrays(history: Any) -> tuple[np.ndarray, np.ndarray, str]:
     t, u = history
     u = np.asarray(u, dtype=float)
     return np.asarray(t, dtype=float), (u[:, None] if u.ndim == 1 else u), ""
+
+
+def _closed_form_envelope(history: Any, system: Any = None, load: Any = None,
+                          tuning_threshold: float | None = None) -> np.ndarray | None:
+    """The items' closed-form envelope 2|Σ_j c_j q_j(t)| at the history's times (nt, m):
+    the history's own when it is a closed form, else that of ``system.response(load, t,
+    method="closed_form")`` when a system and a load are given (None if not, or if the closed
+    form does not cover the system)."""
+    env = getattr(history, "equipment_envelope", None)
+    if env is not None:
+        return np.asarray(env)
+    if system is None or load is None:
+        return None
+    kw = {} if tuning_threshold is None else {"tuning_threshold": tuning_threshold}
+    try:
+        cf = system.response(load, np.asarray(history.t), method="closed_form", **kw)
+    except (ValueError, NotImplementedError):
+        return None
+    return np.asarray(cf.equipment_envelope)
 
 
 def time_history(
@@ -236,8 +226,10 @@ def time_history(
     envelope: bool = True,
     title: str | None = None,
     separate: bool | None = None,
+    system: Any = None,
+    load: Any = None,
 ) -> Any:
-    """Equipment displacement u_r(t), with the beat envelope and the peak marked.
+    """Equipment displacement u_r(t), with the closed-form envelope and the peak marked.
 
     Parameters
     ----------
@@ -249,7 +241,9 @@ def time_history(
     units : str
         Length unit of the displacement axis.
     envelope : bool
-        Draw ±(max |u| over each carrier period) as a dashed line.
+        Draw ±2|Σ_j c_j q_j(t)|, the envelope of the closed form (§2.2/§3.2): the history's own
+        for a closed-form history (never below it), else that of the closed form of
+        ``system`` under ``load`` at the same times (drawn when both are given).
     separate : bool, optional
         One panel per item (default when there is more than one item).
     """
@@ -258,6 +252,8 @@ def time_history(
     names = list(item_names) if item_names else [f"item {r + 1}" for r in range(U.shape[1])]
     if separate is None:
         separate = len(idx) > 1
+    env = _closed_form_envelope(history, system, load) if envelope else None
+    own = method == "closed_form"
     nrows = len(idx) if separate else 1
     fig, axes = _new(nrows, 1, figsize=(8.0, 2.6 * nrows + 1.4 if separate else 4.6),
                      sharex=True)
@@ -268,16 +264,20 @@ def time_history(
         u = U[:, r] * f
         j = int(np.argmax(np.abs(u)))
         ax.plot(t, u, color=c, lw=0.9, label=f"{names[r]}: u(t)")
-        if envelope and u.size > 4:
-            tc, env = beat_envelope(t, u)
-            ax.plot(tc, env, color=c, lw=1.3, ls="--", alpha=0.8,
-                    label="envelope (through the crests of |u|)" if (k == 0 or separate) else None)
-            ax.plot(tc, -env, color=c, lw=1.3, ls="--", alpha=0.8)
+        if env is not None:
+            e = env[:, r] * f
+            lab = ("envelope 2|Σ c_j q_j(t)| of this closed form" if own else
+                   "envelope of the closed form (§2.2/§3.2) of this system")
+            ax.plot(t, e, color=c, lw=1.3, ls="--", alpha=0.8,
+                    label=lab if (k == 0 or separate) else None)
+            ax.plot(t, -e, color=c, lw=1.3, ls="--", alpha=0.8)
         ax.plot([t[j]], [u[j]], "o", color="k", ms=5, zorder=5, mfc=c,
                 label=f"peak |u| = {abs(u[j]) / f:.4g} {units} at t = {t[j]:.4g} s")
         ax.axhline(0.0, color="0.75", lw=0.7, zorder=0)
         ax.set_ylabel(f"u [{ulab}]")
         top = float(np.max(np.abs(U[:, idx] * f))) if not separate else abs(float(u[j]))
+        if env is not None:
+            top = max(top, float(np.max(env[:, idx if not separate else [r]] * f)))
         if top > 0:
             ax.set_ylim(-1.1 * top, (1.25 + 0.12 * (3 if separate else len(idx) + 2)) * top)
         ax.legend(loc="upper right", fontsize=8, ncol=1 if separate or len(idx) == 1 else 2,
@@ -439,13 +439,14 @@ def fig2(data: dict[str, Any], claim: float = 0.04) -> Any:
     """Fig. 2: ρ/θ against α; (a) γ = 0.01 for each ξ, (b) ξ = 0.01 for each γ.
 
     ``data`` is ``beamequip.paper.fig2_data()``; the paper's claim ρ/θ < ``claim`` at
-    γ = ξ = 0.01 is drawn as a dotted line.
+    γ = ξ = 0.01 is drawn as a dotted line. The legends sit below the panels, clear of the
+    curves.
     """
     a = np.asarray(data["alpha"])
     xi = np.asarray(data["xi"])
     gam = np.asarray(data["gamma"])
     r = np.asarray(data["rho_over_theta"])
-    fig, axes = _new(1, 2, figsize=(11.0, 4.3), sharey=True)
+    fig, axes = _new(1, 2, figsize=(11.0, 5.0), sharey=True)
     ig = int(np.argmin(np.abs(gam - 0.01)))
     ix = int(np.argmin(np.abs(xi - 0.01)))
     for k in range(xi.size):
@@ -459,7 +460,8 @@ def fig2(data: dict[str, Any], claim: float = 0.04) -> Any:
         ax.set_xlabel("detuning α")
         ax.set_title(sub, fontsize=11)
         ax.set_xlim(a[0], a[-1])
-        ax.legend(fontsize=8, loc="upper right")
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3,
+                  frameon=False)
     m = float(data["max_over_alpha"][ig, ix])
     am = float(abs(data["argmax_alpha"][ig, ix]))
     for ax in axes[0]:
@@ -468,6 +470,7 @@ def fig2(data: dict[str, Any], claim: float = 0.04) -> Any:
                         textcoords="offset points", fontsize=8)
     axes[0, 0].set_ylabel("ρ/θ (Eqs. 3.2.12–3.2.13)")
     axes[0, 0].set_ylim(0.0, min(0.3, 1.15 * float(np.nanmax(np.where(np.isfinite(r), r, 0)))))
+    fig.suptitle("Fig. 2: ρ/θ of the damped tuned pair against the detuning", fontsize=12)
     fig.tight_layout()
     return fig
 
@@ -475,31 +478,59 @@ def fig2(data: dict[str, Any], claim: float = 0.04) -> Any:
 def fig4(data: dict[str, Any], units: str = "in/lb") -> Any:
     """Fig. 4: the damped beat of the tuned item, exact and closed form (§3.2).
 
-    ``data`` is ``beamequip.paper.fig4_data()``; the measured and predicted beat periods are
-    given in the legend.
+    ``data`` is ``beamequip.paper.fig4_data()``; the envelope drawn is the closed form's,
+    2|Σ_j c_j q_j(t)| (``closed_form_envelope``); the measured and predicted beat periods are
+    given in the title.
     """
     t = np.asarray(data["t"])
     ex = np.asarray(data["exact"])
     cf = np.asarray(data["closed_form"])
-    fig, axes = _new(1, 1, figsize=(8.5, 4.6))
+    env = np.asarray(data["closed_form_envelope"])
+    fig, axes = _new(1, 1, figsize=(8.5, 4.8))
     ax = axes[0, 0]
     f, ulab = _scale(ex, units)
-    ex = ex * f
-    cf = cf * f
-    ax.plot(t, ex, color=_COLORS[0], lw=0.8, label="exact (state space)")
-    ax.plot(t, cf, color=_COLORS[1], lw=0.8, alpha=0.75, label="closed form (§3.2)")
-    tc, env = beat_envelope(t, ex, data.get("Omega"))
-    ax.plot(tc, env, "k--", lw=1.1, label="envelope of the exact history")
-    ax.plot(tc, -env, "k--", lw=1.1)
+    ax.plot(t, ex * f, color=_COLORS[0], lw=0.8, label="exact (state space)")
+    ax.plot(t, cf * f, color=_COLORS[1], lw=0.8, alpha=0.75, label="closed form (§3.2)")
+    ax.plot(t, env * f, "k--", lw=1.1, label="envelope of the closed form, 2|Σ c_j q_j(t)|")
+    ax.plot(t, -env * f, "k--", lw=1.1)
     meas = data.get("beat_period_measured")
     pred = data["beat_period_predicted"]
-    txt = (f"beat period: measured {meas:.4g} s, predicted 2π/(θΩ) = {pred:.4g} s"
+    txt = (f"beat period measured {meas:.4g} s, predicted 2π/(θΩ) = {pred:.4g} s"
            if meas else f"beat period predicted 2π/(θΩ) = {pred:.4g} s")
-    ax.set_title(f"tuned item (α = 0, γ = 0.01, ξ = 0.05): {txt}", fontsize=10)
+    ax.set_title(f"Fig. 4: damped beat of the tuned item (α = 0, γ = 0.01, ξ = 0.05)\n{txt}",
+                 fontsize=10)
     ax.set_xlabel("time t [s]")
     ax.set_ylabel(f"u [{ulab}]")
     ax.set_xlim(t[0], t[-1])
     ax.axhline(0.0, color="0.75", lw=0.7, zorder=0)
     ax.legend(fontsize=9, loc="upper right")
+    fig.tight_layout()
+    return fig
+
+
+def paper_spectrum(load: Any, damping_ratio: float, fundamental: float,
+                   omega: Any = None) -> Any:
+    """The displacement spectra the estimates of §4 read, for the paper's pulse: the
+    whole-history S_D at the item's damping ratio ξ (the SRSS terms, Eq. 4.1.1) and the
+    residual S_D of the free vibration after the pulse at ξ/2 (the tuned estimate, Eq. 4.1.5,
+    reads it at Ω: each of a tuned pair's two modes carries half the item's damping, the
+    pair's envelope decaying as e^{−ξΩt/2})."""
+    import beamequip as be
+
+    w = np.linspace(20.0, 1500.0, 1000) if omega is None else np.asarray(omega, dtype=float)
+    specs = [be.response_spectrum(load, w, damping_ratio),
+             be.response_spectrum(load, w, 0.5 * damping_ratio, residual=True)]
+    fig = response_spectrum(
+        specs, quantity="SD", units="in", marks={"Ω₁": fundamental, "Ω₂": 4 * fundamental},
+        logy=True,
+        labels=[f"whole history, ξ = {damping_ratio:g} (SRSS terms, Eq. 4.1.1)",
+                f"residual (free vibration after the pulse), ξ/2 = {0.5 * damping_ratio:g}: "
+                "the tuned estimate's (Eq. 4.1.5),\neach mode of a tuned pair carrying half "
+                "the item's damping"],
+        title=f"S_D of x'' + 2ξωx' + ω²x = p(t), p: the 1 lb × {float(load.duration):g} s "
+              "pulse (unit mass)")
+    ax = fig.axes[0]  # the legend below the axes, clear of the curves and the marks
+    ax.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False)
+    fig.set_figheight(5.3)
     fig.tight_layout()
     return fig

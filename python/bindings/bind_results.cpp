@@ -106,6 +106,22 @@ method : str
         .def_readonly("velocity", &TimeHistory::velocity)
         .def_readonly("acceleration", &TimeHistory::acceleration)
         .def_readonly("method", &TimeHistory::method)
+        .def_property_readonly(
+            "envelope",
+            [](const TimeHistory& h) -> py::object {
+                if (h.envelope.size() == 0 && h.method != "closed_form") return py::none();
+                return py::cast(h.envelope);
+            },
+            "For method 'closed_form': (nt, N) 2|Σ_j c_j q_j(t)|, the modulus of the analytic "
+            "signal whose real part is the displacement (never below it; the exact envelope of "
+            "the closed-form history after the load). None for the other methods.")
+        .def_property_readonly(
+            "equipment_envelope",
+            [](const TimeHistory& h) -> py::object {
+                if (h.envelope.size() == 0 && h.method != "closed_form") return py::none();
+                return py::cast(Eigen::MatrixXd(h.envelope.leftCols(h.n_equipment())));
+            },
+            "envelope[:, :m] (the items), or None.")
         .def_property_readonly("equipment_displacement", &TimeHistory::equipment_displacement)
         .def_property_readonly("equipment_relative_displacement",
                                &TimeHistory::equipment_relative_displacement)

@@ -60,6 +60,8 @@ void bind_sweep(py::module_& m) {
             }
             bindings::warn_accuracy(shown);
             py::dict out;
+            out["axes"] = py::make_tuple(result.axes.mass_ratio, result.axes.detuning,
+                                         result.axes.position, result.axes.damping_ratio);
             out["methods"] = result.methods;
             out["peaks"] = result.peaks;
             out["formula"] = result.formula;
@@ -67,7 +69,7 @@ void bind_sweep(py::module_& m) {
             return out;
         },
         "base"_a, "load"_a, "mass_ratio"_a, "detuning"_a, "position"_a, "damping_ratio"_a,
-        "item"_a = 0, "mode"_a = 1, "methods"_a = std::vector<std::string>{"spectrum", "exact"},
+        "item"_a = 0, "mode"_a = 0, "methods"_a = std::vector<std::string>{"spectrum", "exact"},
         "threads"_a = 0, "dt"_a = 1e-4, "t_end"_a = 0.0, "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
         "spectrum"_a = "residual_psv", "progress"_a = py::none(),
         "Low-level grid sweep in the core (see beamequip.sweep for the documented facade).");

@@ -70,8 +70,6 @@ TEST(Sweep, RejectsBadGridBeforeWork) {
     Paper p;
     SweepGrid grid{{0.01}, {0.0}, {30.0}, {0.001}};
     SweepOptions o;
-    grid.mass_ratio = {};
-    EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
     grid.mass_ratio = {-0.01};
     EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
     grid.mass_ratio = {0.01};
@@ -85,6 +83,23 @@ TEST(Sweep, RejectsBadGridBeforeWork) {
     o.methods = {"exact"};
     o.item = 3;
     EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
+}
+
+TEST(Sweep, AnEmptyAxisKeepsTheBaseItemsValue) {
+    // the base item (gamma 0.01, alpha 0, x = L/4, xi 0.001 against mode 1): empty axes and
+    // mode 0 (the nearest beam mode) reproduce it exactly
+    Paper p;
+    SweepOptions o;
+    o.methods = {"spectrum"};
+    o.mode = 0;
+    const SweepResult r = sweep(p.base, p.load, SweepGrid{}, o);
+    ASSERT_EQ(r.peaks.rows(), 1);
+    EXPECT_EQ(r.shape, (std::vector<Eigen::Index>{1, 1, 1, 1}));
+    const double single =
+        peak_estimate(p.base, p.load, perturbation_tuned_pairs(p.base, 3.0))[0].estimate;
+    EXPECT_NEAR(r.peaks(0, 0), single, 1e-12 * single);
+    EXPECT_EQ(p.beam.nearest_mode(p.beam.frequency(3) * 1.1), 3);
+    EXPECT_EQ(p.beam.nearest_mode(1.0), 1);
 }
 
 TEST(Sweep, ErrorInsideAWorkerReachesTheCaller) {

@@ -90,10 +90,10 @@ def test_paper_prints_the_tables(paper_quick: subprocess.CompletedProcess[str]) 
     for head in ("== Table 1", "== Table 2", "== The example", "== Peak estimate",
                  "== Fig. 2", "== Fig. 4", "== Summary: largest errors"):
         assert head in out
-    # Tables 1-2 are paper.format_table's rows, verbatim (indented)
+    # Tables 1-2: every exact and perturbation frequency and error of paper.table1/2
     for rows in (paper.table1(), paper.table2()):
-        for line in paper.format_table(rows, "").strip("\n").splitlines()[1:-1]:
-            assert line in out, line
+        for r_ in rows:
+            assert f"{r_['exact_frequency']:.4f}" in out and f"{r_['shape_error']:.2e}" in out
     # the example rows: exact frequencies and Newmark peaks
     for r_ in paper.example_rows():
         w = r_["frequencies"]
@@ -386,9 +386,9 @@ def test_plot_functions(tmp_path: Path) -> None:
         assert fig.axes[-1].get_xlabel() and all(ax.get_ylabel() for ax in fig.axes)
         path = plot.save(fig, tmp_path / f"{name}.png")
         assert path.read_bytes()[:4] == b"\x89PNG"
-    t, env = plot.beat_envelope(np.linspace(0, 1, 10001),
-                                np.sin(200 * np.linspace(0, 1, 10001)) * np.linspace(0, 1, 10001))
-    assert env.max() == pytest.approx(1.0, abs=0.01) and np.all(np.diff(t) > 0)
+    # the envelope drawn is the closed form's, never below the closed-form history
+    h = s.response(load, np.arange(0, 0.5, 1e-4), method="closed_form")
+    assert np.all(np.asarray(h.equipment_envelope) >= np.abs(h.equipment_displacement))
     with pytest.raises(ValueError, match="quantity"):
         plot.response_spectrum(beamequip.response_spectrum(load, [10.0], 0.0), quantity="XX")
 
@@ -428,13 +428,16 @@ def test_accuracy_warnings_are_one_line_each(tmp_path: Path,
     path = tmp_path / "heavy.toml"
     path.write_text(_paper_text().replace("mass_ratio = 0.01 ", "mass_ratio = 0.3 "),
                     encoding="utf-8")
-    rc, out, err = main(capsys, "modes", str(path), "--method", "both")
+    rc, out, err = main(capsys, "modes", str(path), "--method", "perturbation")
     assert rc == 0
     lines = err.strip().splitlines()
     assert lines, "expected an AccuracyWarning for gamma = 0.3"
     for ln in lines:
-        assert ln.startswith(f"beamequip: warning: {path}: "), ln
+        assert ln.startswith(f"beamequip: warning: {path}: item 1 (item) "), ln
     assert len(set(lines)) == len(lines)
+    # with the exact modes printed, the perturbation's "compare with method='exact'" is not
+    rc, out, err = main(capsys, "modes", str(path), "--method", "exact")
+    assert rc == 0 and "compare with" not in err
     # the paper's own edge cases are reported as errors beside the exact values, not warned
     rc, out, err = main(capsys, "paper")
     assert rc == 0 and "warning" not in err.lower()

@@ -118,7 +118,12 @@ def test_defaults_and_minimal_file(tmp_path: Path) -> None:
     inp = io.read_input(write(tmp_path, PAPER_TOML, "minimal.toml"))
     assert inp.title == "minimal"
     assert inp.analysis == io.Analysis()
-    assert inp.analysis.n_modes == 20 and inp.analysis.methods == ("spectrum", "exact")
+    assert inp.analysis.methods == ("spectrum", "exact")
+    # n_modes left out: the automatic choice from the item and the load (the truncation rule)
+    assert inp.analysis.n_modes is None
+    assert inp.system.n_modes == be.required_n_modes(inp.system.beam, inp.system.equipment,
+                                                            inp.load) == 2
+    assert inp.analysis.tuning_threshold == be.DEFAULT_TUNING_THRESHOLD
     assert inp.units["length"] == "length"
     assert inp.item_names == ("",)
 

@@ -46,6 +46,9 @@ public:
     }
     /// x in [0, L] is a node of mode i >= 1 (is_node_value of phi_i(x)).
     bool is_node(int i, double x) const { return is_node_value(i, mode_shape(i, x)); }
+    /// The mode i >= 1 whose frequency Omega_i = i^2 Omega_1 is nearest to omega [rad/s] (the
+    /// lower one on a tie).
+    int nearest_mode(double omega) const;
 
 private:
     double m_EI, m_rhoA, m_L, m_amp;

@@ -17,6 +17,10 @@ struct TimeHistory {
     Eigen::MatrixXd displacement;    ///< (nt, N): u_r [length], then U_i [sqrt(mass)·length]
     Eigen::MatrixXd velocity;        ///< (nt, N), time derivative of displacement
     Eigen::MatrixXd acceleration;    ///< (nt, N), second time derivative
+    /// (nt, N) for "closed_form": 2|sum_j c_j q_j(t)| (green.hpp), the modulus of the analytic
+    /// signal whose real part is `displacement`, so never below |displacement|; after the load
+    /// it is the exact envelope of the closed-form history. Empty for the other methods.
+    Eigen::MatrixXd envelope;
     Eigen::MatrixXd item_mode_shapes;  ///< (m, n): phi_i(x_r) [1/sqrt(mass)]
     std::optional<Beam> beam;        ///< the beam, for y(x, t)
     std::string method;              ///< "newmark", "exact", "closed_form"

@@ -16,7 +16,8 @@
 
 namespace beamequip {
 
-/// The grid: every combination of the four lists (none may be empty).
+/// The grid: every combination of the four lists. An empty list keeps the base item's own
+/// value (its mass ratio and detuning against `mode`, its position, its damping ratio).
 struct SweepGrid {
     std::vector<double> mass_ratio;     ///< gamma of the swept item against `mode` [-]
     std::vector<double> detuning;       ///< alpha [-]
@@ -27,7 +28,7 @@ struct SweepGrid {
 /// What to compute per configuration.
 struct SweepOptions {
     int item = 0;                    ///< index of the swept item in the base system
-    int mode = 1;                    ///< beam mode the item is tuned to
+    int mode = 0;                    ///< beam mode the item is tuned to; 0: the nearest
     /// any of peak_methods() (analysis.hpp): newmark, exact, spectrum
     std::vector<std::string> methods{"spectrum", "exact"};
     int threads = 0;                 ///< pool size; 0: all hardware threads
@@ -41,6 +42,8 @@ struct SweepOptions {
 /// Peaks of the swept item, flattened in C order over
 /// (mass_ratio, detuning, position, damping_ratio).
 struct SweepResult {
+    SweepGrid axes;                     ///< the axes evaluated (empty ones filled)
+    int mode = 0;                       ///< the beam mode the item was tuned to
     std::vector<std::string> methods;
     Eigen::MatrixXd peaks;              ///< (n_configurations, n_methods) [length]
     /// per configuration: the formula of the first estimate method ("srss"/"tuned" for

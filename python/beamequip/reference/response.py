@@ -327,11 +327,24 @@ class ClosedFormHistory(TimeHistory):
     ``tuned_pairs`` (list of :class:`~beamequip.reference.perturbation.TunedPair`: the pairs the model used).
     """
 
-    __slots__ = ("_pairs",)
+    __slots__ = ("_pairs", "_env")
 
-    def __init__(self, t, d, v, a, system, pairs):
+    def __init__(self, t, d, v, a, system, pairs, envelope):
         super().__init__(t, d, v, a, system, "closed_form")
         self._pairs = list(pairs)
+        self._env = np.array(envelope, dtype=np.float64)
+        self._env.flags.writeable = False
+
+    @property
+    def envelope(self) -> np.ndarray:
+        """(nt, N) 2|Σ_j c_j q_j(t)|: the modulus of the analytic signal whose real part is
+        the displacement (never below it; the exact envelope after the load)."""
+        return self._env
+
+    @property
+    def equipment_envelope(self) -> np.ndarray:
+        """envelope[:, :m] (the items)."""
+        return self._env[:, : self._m]
 
     @property
     def equipment_velocity(self) -> np.ndarray:
@@ -396,10 +409,12 @@ def closed_form_response(
     N = int(system.n_dof)
     if model.poles.size == 0 or ta.size == 0:
         z = np.zeros((ta.size, N))
-        return ClosedFormHistory(ta, z, z, z, system, model.pairs)
+        return ClosedFormHistory(ta, z, z, z, system, model.pairs, z)
     Q = _convolve(model.poles, np.asarray(load.times, float), np.asarray(load.values, float), ta)
     C = model.coefs.T  # (nP, N)
-    d = 2.0 * (Q @ C).real
+    Z = Q @ C  # Y = 2 Re Z: its envelope is 2 |Z|
+    d = 2.0 * Z.real
+    env = 2.0 * np.abs(Z)
     Q = Q * model.poles[None, :]
     # d/dt q = s q + p(t); sum_j 2 Re c_j = 0 (G(0) = 0), so Y' = sum 2 Re[c s q]
     v = 2.0 * (Q @ C).real
@@ -408,7 +423,7 @@ def closed_form_response(
     p = np.where(ta >= float(np.asarray(load.times)[-1]), 0.0, p)  # p(t+)
     jump = 2.0 * (model.coefs @ model.poles).real  # sum_j 2 Re[c_j s_j], (N,)
     a = 2.0 * (Q @ C).real + np.outer(p, jump)
-    return ClosedFormHistory(ta, d, v, a, system, model.pairs)
+    return ClosedFormHistory(ta, d, v, a, system, model.pairs, env)
 
 
 @dataclass(frozen=True, eq=False)

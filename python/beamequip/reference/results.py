@@ -162,6 +162,16 @@ class TimeHistory:
         return self._method
 
     @property
+    def envelope(self) -> np.ndarray | None:
+        """The closed form's envelope (see ``ClosedFormHistory``); None for other methods."""
+        return None
+
+    @property
+    def equipment_envelope(self) -> np.ndarray | None:
+        """envelope[:, :m], or None."""
+        return None
+
+    @property
     def equipment_displacement(self) -> np.ndarray:
         """u_r(t_k) relative to the fixed supports [length], shape (nt, m)."""
         return self._d[:, : self._m]
