@@ -23,8 +23,16 @@ out.mkdir(parents=True, exist_ok=True)
 system, load, analysis = load_system(here / "paper.toml")
 alphas = np.linspace(-0.3, 0.3, 61)
 gammas = (0.001, 0.01, 0.1)
-res = be.sweep(system, load, mass_ratio=gammas, detuning=alphas, mode=1,
-               methods=("spectrum", "exact"), dt=analysis.dt, progress=True)
+res = be.sweep(
+    system,
+    load,
+    mass_ratio=gammas,
+    detuning=alphas,
+    mode=1,
+    methods=("spectrum", "exact"),
+    dt=analysis.dt,
+    progress=True,
+)
 
 with open(out / "sweep_fig3.csv", "w", newline="") as fh:
     w = csv.writer(fh)
@@ -38,19 +46,30 @@ for k, g in enumerate(gammas):
     ex = res.peaks["exact"][k, :, 0, 0]
     err = est / ex - 1
     j = int(np.argmax(np.abs(err)))
-    print(f"γ = {g:g}: estimate/exact − 1 at α = 0: {err[30]:+.2%}; "
-          f"largest {err[j]:+.1%} at α = {alphas[j]:+.2f}")
+    print(
+        f"γ = {g:g}: estimate/exact − 1 at α = 0: {err[30]:+.2%}; "
+        f"largest {err[j]:+.1%} at α = {alphas[j]:+.2f}"
+    )
 
 try:
     from beamequip import plot
 except ImportError:  # pragma: no cover
     sys.exit(0)
 try:
-    data = [{"gamma": g, "damping_ratio": float(res.damping_ratio[0]), "alpha": alphas,
-             "estimate": res.peaks["spectrum"][k, :, 0, 0], "exact": res.peaks["exact"][k, :, 0, 0],
-             "formula": res.formula[k, :, 0, 0]} for k, g in enumerate(gammas)]
-    fig = plot.peak_vs_detuning(data, units="in/lb",
-                                title="peak |u| of the item at L/4 vs detuning (ξ = 0.001)")
+    data = [
+        {
+            "gamma": g,
+            "damping_ratio": float(res.damping_ratio[0]),
+            "alpha": alphas,
+            "estimate": res.peaks["spectrum"][k, :, 0, 0],
+            "exact": res.peaks["exact"][k, :, 0, 0],
+            "formula": res.formula[k, :, 0, 0],
+        }
+        for k, g in enumerate(gammas)
+    ]
+    fig = plot.peak_vs_detuning(
+        data, units="in/lb", title="peak |u| of the item at L/4 vs detuning (ξ = 0.001)"
+    )
     plot.save(fig, out / "sweep_fig3.png")
     print(f"wrote {out / 'sweep_fig3.png'}")
 except ImportError as exc:

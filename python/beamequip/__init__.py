@@ -58,17 +58,38 @@ def _version() -> str:
 
 __version__ = _version()
 
-_CORE_NAMES = frozenset({
-    "ALPHA_MAX", "DEFAULT_TUNING_THRESHOLD", "ESTIMATE_METHODS", "MAX_EIGENVALUE_SPREAD",
-    "MODE_METHODS", "NODE_TOLERANCE", "PEAK_METHODS", "RESPONSE_METHODS", "STEPS_PER_PERIOD",
-    "VALIDATED_MASS_RATIO", "Beam", "Cluster", "Equipment", "ImpactLoad", "ModalResult",
-    "PeakEstimate", "ResponseSpectrum", "System", "TimeHistory", "TunedPair", "required_n_modes",
-    "response_spectrum", "truncation_tail",
-})
+_CORE_NAMES = frozenset(
+    {
+        "ALPHA_MAX",
+        "DEFAULT_TUNING_THRESHOLD",
+        "ESTIMATE_METHODS",
+        "MAX_EIGENVALUE_SPREAD",
+        "MODE_METHODS",
+        "NODE_TOLERANCE",
+        "PEAK_METHODS",
+        "RESPONSE_METHODS",
+        "STEPS_PER_PERIOD",
+        "VALIDATED_MASS_RATIO",
+        "Beam",
+        "Cluster",
+        "Equipment",
+        "ImpactLoad",
+        "ModalResult",
+        "PeakEstimate",
+        "ResponseSpectrum",
+        "System",
+        "TimeHistory",
+        "TunedPair",
+        "required_n_modes",
+        "response_spectrum",
+        "truncation_tail",
+    }
+)
 _SWEEP_NAMES = frozenset({"SweepResult", "sweep"})
 
-__all__ = sorted(_CORE_NAMES | _SWEEP_NAMES | {"AccuracyWarning", "InvalidArgumentError",
-                                               "build_info"})
+__all__ = sorted(
+    _CORE_NAMES | _SWEEP_NAMES | {"AccuracyWarning", "InvalidArgumentError", "build_info"}
+)
 
 
 def __getattr__(name: str) -> Any:

@@ -35,8 +35,15 @@ class InvalidArgumentError(ValueError):
         The equipment index (0-based) the parameter belongs to, if any.
     """
 
-    def __init__(self, parameter: str, requirement: str, value: Any, *, shown: str | None = None,
-                 item: int | None = None) -> None:
+    def __init__(
+        self,
+        parameter: str,
+        requirement: str,
+        value: Any,
+        *,
+        shown: str | None = None,
+        item: int | None = None,
+    ) -> None:
         self.parameter = parameter
         self.requirement = requirement
         self.value = value
@@ -50,6 +57,7 @@ class InvalidArgumentError(ValueError):
         return (_rebuild, (self.parameter, self.requirement, self.value, self.shown, self.item))
 
 
-def _rebuild(parameter: str, requirement: str, value: Any, shown: str,
-             item: int | None) -> InvalidArgumentError:
+def _rebuild(
+    parameter: str, requirement: str, value: Any, shown: str, item: int | None
+) -> InvalidArgumentError:
     return InvalidArgumentError(parameter, requirement, value, shown=shown, item=item)

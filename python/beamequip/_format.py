@@ -11,9 +11,10 @@ from __future__ import annotations
 import csv
 import math
 import unicodedata
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence, Union
+from typing import Any
 
 import numpy as np
 
@@ -60,8 +61,12 @@ def _width(s: str) -> int:
     return sum(0 if unicodedata.combining(ch) else 1 for ch in s)
 
 
-def text_table(headers: Sequence[str], rows: Iterable[Sequence[Any]],
-               align: str | None = None, indent: str = "") -> str:
+def text_table(
+    headers: Sequence[str],
+    rows: Iterable[Sequence[Any]],
+    align: str | None = None,
+    indent: str = "",
+) -> str:
     """A plain-text table; ``align`` one character per column ('l' or 'r', default right)."""
     cells = [[str(c) for c in r] for r in rows]
     widths = [max([_width(h)] + [_width(r[k]) for r in cells]) for k, h in enumerate(headers)]
@@ -72,20 +77,24 @@ def text_table(headers: Sequence[str], rows: Iterable[Sequence[Any]],
         return c + fill if a == "l" else fill + c
 
     def line(row: Sequence[str]) -> str:
-        return indent + "  ".join(pad(c, w, a) for c, w, a in zip(row, widths, al)).rstrip()
+        cells = (pad(c, w, a) for c, w, a in zip(row, widths, al, strict=True))
+        return (indent + "  ".join(cells)).rstrip()
 
     out = [line(headers), indent + "  ".join("-" * w for w in widths)]
     out += [line(r) for r in cells]
     return "\n".join(out)
 
 
-def md_table(headers: Sequence[str], rows: Iterable[Sequence[Any]],
-             align: str | None = None) -> str:
+def md_table(
+    headers: Sequence[str], rows: Iterable[Sequence[Any]], align: str | None = None
+) -> str:
     """A Markdown table; ``align`` as for :func:`text_table`."""
     al = align or "r" * len(headers)
     sep = ["---:" if a == "r" else ":---" for a in al]
-    out = ["| " + " | ".join(h.replace("|", "\\|") for h in headers) + " |",
-           "| " + " | ".join(sep) + " |"]
+    out = [
+        "| " + " | ".join(h.replace("|", "\\|") for h in headers) + " |",
+        "| " + " | ".join(sep) + " |",
+    ]
     out += ["| " + " | ".join(str(c).replace("|", "\\|") for c in r) + " |" for r in rows]
     return "\n".join(out)
 
@@ -107,7 +116,7 @@ class Figure:
     alt: str
 
 
-Block = Union[str, Table, Figure]
+Block = str | Table | Figure
 
 
 @dataclass

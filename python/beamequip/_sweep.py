@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any, Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -62,8 +63,9 @@ def _axis(name: str, values: float | Iterable[float] | None) -> list[float]:
         return []
     arr = np.atleast_1d(np.asarray(values, dtype=float))
     if arr.ndim != 1 or arr.size == 0:
-        raise InvalidArgumentError(name, "a number or a non-empty 1-D sequence",
-                                   f"shape {arr.shape}")
+        raise InvalidArgumentError(
+            name, "a number or a non-empty 1-D sequence", f"shape {arr.shape}"
+        )
     return [float(v) for v in arr]
 
 
@@ -125,8 +127,9 @@ def sweep(
     n_items = base_system.n_equipment
     if isinstance(item, bool) or not isinstance(item, (int, np.integer)) or not 0 <= item < n_items:
         raise InvalidArgumentError("item", f"an index in [0, {n_items})", repr(item))
-    if mode is not None and (isinstance(mode, bool) or not isinstance(mode, (int, np.integer))
-                             or mode < 1):
+    if mode is not None and (
+        isinstance(mode, bool) or not isinstance(mode, (int, np.integer)) or mode < 1
+    ):
         raise InvalidArgumentError("mode", "an integer >= 1", repr(mode))
     g = _axis("mass_ratio", mass_ratio)
     a = _axis("detuning", detuning)
@@ -138,17 +141,30 @@ def sweep(
     total = max(len(g), 1) * max(len(a), 1) * max(len(x), 1) * max(len(z), 1)
     callback = _progress_bar(total) if progress else None
     try:
-        raw = _core.sweep(base_system, load, g, a, x, z, item=item, mode=mode or 0,
-                          methods=list(methods), threads=n_threads, dt=dt,
-                          t_end=0.0 if t_end is None else float(t_end),
-                          tuning_threshold=tuning_threshold, spectrum=spectrum,
-                          progress=callback)
+        raw = _core.sweep(
+            base_system,
+            load,
+            g,
+            a,
+            x,
+            z,
+            item=item,
+            mode=mode or 0,
+            methods=list(methods),
+            threads=n_threads,
+            dt=dt,
+            t_end=0.0 if t_end is None else float(t_end),
+            tuning_threshold=tuning_threshold,
+            spectrum=spectrum,
+            progress=callback,
+        )
     finally:
         if callback is not None:
             callback.close()
     shape = tuple(int(v) for v in raw["shape"])
-    peaks = {name: np.asarray(raw["peaks"])[:, j].reshape(shape)
-             for j, name in enumerate(raw["methods"])}
+    peaks = {
+        name: np.asarray(raw["peaks"])[:, j].reshape(shape) for j, name in enumerate(raw["methods"])
+    }
     formula = np.asarray(raw["formula"], dtype=object).reshape(shape)
     axes = raw["axes"]
     return SweepResult(*(np.asarray(v, dtype=float) for v in axes), peaks, formula)

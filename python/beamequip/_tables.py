@@ -17,9 +17,9 @@ the NumPy twin (``beamequip.reference``, which the tests pass). The paper's beam
 from __future__ import annotations
 
 import math
-from typing import Any, Iterable
-
+from collections.abc import Iterable
 from types import ModuleType
+from typing import Any
 
 import numpy as np
 
@@ -337,18 +337,16 @@ def threshold_sweep(
     out: list[dict[str, Any]] = []
     for mode, x in cases:
         for gamma in mass_ratios:
-            systems = [I.System(b, [I.Equipment.tuned(b, mode, gamma, x, a)], n_modes)
-                       for a in al]
+            systems = [I.System(b, [I.Equipment.tuned(b, mode, gamma, x, a)], n_modes) for a in al]
             exact = [s.modes() for s in systems]
             for tau in thresholds:
                 fe = np.zeros(al.size)
                 se = np.zeros(al.size)
-                for k, (s, ex) in enumerate(zip(systems, exact)):
+                for k, (s, ex) in enumerate(zip(systems, exact, strict=True)):
                     pt = s.modes(method="perturbation", tuning_threshold=tau)
                     fe[k] = np.max(np.abs(pt.frequencies - ex.frequencies) / ex.frequencies)
                     se[k] = max(
-                        shape_error(ex.shapes[:, j], pt.shapes[:, j], s.M)
-                        for j in range(s.n_dof)
+                        shape_error(ex.shapes[:, j], pt.shapes[:, j], s.M) for j in range(s.n_dof)
                     )
                 k0 = int(np.argmin(np.abs(al)))
                 out.append(

@@ -23,12 +23,12 @@ import os
 import sys
 import time
 import warnings
-from pathlib import Path
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
-from ._format import Table, render_text, text_table, write_csv
+from ._format import render_text, write_csv
 from .io import PEAK_METHODS, Input, InputError, input_error, relabel
 
 EXIT_ERROR = 2
@@ -53,8 +53,9 @@ def _read(path: str) -> Input:
     return inp
 
 
-def _library(inp: Input, fn: Callable[..., Any], *args: Any, default: str = "equipment",
-             **kw: Any) -> Any:
+def _library(
+    inp: Input, fn: Callable[..., Any], *args: Any, default: str = "equipment", **kw: Any
+) -> Any:
     """Call a library function on an input; an error of the core names the file and the key
     its parameter came from."""
     try:
@@ -101,25 +102,36 @@ def _names(inp: Input) -> list[str]:
 
 # ------------------------------------------------------------------------------ paper
 def _cmd_paper(args: argparse.Namespace) -> int:
-    from . import paper, report
     import beamequip as be
+
+    from . import paper, report
 
     t0 = time.perf_counter()
     W1 = float(paper.beam().frequencies(1)[0])
     print(f"beamequip {be.__version__}: the numerical example of the paper (§5)")
-    print(f"beam: EI = {paper.EI:g} lb·in², ρA = {paper.RHOA:g} lb·s²/in², L = {paper.L:g} in; "
-          f"Ω1 = {W1:.5g} rad/s, T1 = {2 * math.pi / W1:.4g} s")
+    print(
+        f"beam: EI = {paper.EI:g} lb·in², ρA = {paper.RHOA:g} lb·s²/in², L = {paper.L:g} in; "
+        f"Ω1 = {W1:.5g} rad/s, T1 = {2 * math.pi / W1:.4g} s"
+    )
     print("units: in, lb, s; every response is per lb of load")
     if args.out is not None:
         n = report.N_ALPHA_QUICK if args.quick else report.N_ALPHA_FULL
-        print(f"Fig. 3: estimate vs exact peak over α ∈ [−0.3, 0.3], {n} points per panel",
-              flush=True)
+        print(
+            f"Fig. 3: estimate vs exact peak over α ∈ [−0.3, 0.3], {n} points per panel", flush=True
+        )
     try:
-        rep = report.run(dt=args.dt, quick=args.quick, out=args.out, threads=args.threads,
-                         progress=_progress_wanted(args), log=lambda s: print("  " + s, flush=True))
+        rep = report.run(
+            dt=args.dt,
+            quick=args.quick,
+            out=args.out,
+            threads=args.threads,
+            progress=_progress_wanted(args),
+            log=lambda s: print("  " + s, flush=True),
+        )
     except OSError as exc:
-        raise CommandError(f"{exc.filename or args.out}: cannot write: "
-                           f"{exc.strerror or exc}") from None
+        raise CommandError(
+            f"{exc.filename or args.out}: cannot write: {exc.strerror or exc}"
+        ) from None
     print(rep.text())
     if rep.written:
         n_csv = sum(p.suffix == ".csv" for p in rep.written)
@@ -128,9 +140,14 @@ def _cmd_paper(args: argparse.Namespace) -> int:
             print(f"wrote {n_csv} CSV files, {n_png} figures and report.md to {args.out}")
         else:
             print(f"wrote {n_csv} CSV files and report.md to {args.out}; {rep.figures_skipped}")
-    print(f"done in {time.perf_counter() - t0:.2f} s"
-          + ("" if args.out else "; `beamequip paper --out DIR` also writes CSV files, "
-                                  "figures and report.md"))
+    print(
+        f"done in {time.perf_counter() - t0:.2f} s"
+        + (
+            ""
+            if args.out
+            else "; `beamequip paper --out DIR` also writes CSV files, figures and report.md"
+        )
+    )
     return 0
 
 
@@ -148,9 +165,17 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 
         s = inp.system
         which = list(range(1, min(args.first or 6, 6, s.n_dof) + 1))
-        _plot(args.plot, lambda: plot.mode_shapes(
-            s, res.result, which=which, item_names=_names(inp), units=inp.units["length"],
-            title=f"{inp.title}: {res.result.method} modes"))
+        _plot(
+            args.plot,
+            lambda: plot.mode_shapes(
+                s,
+                res.result,
+                which=which,
+                item_names=_names(inp),
+                units=inp.units["length"],
+                title=f"{inp.title}: {res.result.method} modes",
+            ),
+        )
         print(f"wrote {args.plot} (modes {which[0]}–{which[-1]})")
     return 0
 
@@ -167,10 +192,18 @@ def _cmd_respond(args: argparse.Namespace) -> int:
     if args.plot:
         from . import plot
 
-        _plot(args.plot, lambda: plot.time_history(
-            res.result, item_names=_names(inp), units=inp.units["length"],
-            title=f"{inp.title} ({args.method})", envelope=True, system=inp.system,
-            load=inp.load))
+        _plot(
+            args.plot,
+            lambda: plot.time_history(
+                res.result,
+                item_names=_names(inp),
+                units=inp.units["length"],
+                title=f"{inp.title} ({args.method})",
+                envelope=True,
+                system=inp.system,
+                load=inp.load,
+            ),
+        )
         print(f"wrote {args.plot}")
     return 0
 
@@ -204,7 +237,8 @@ def _values(text: str) -> list[float]:
                 n = int(bits[2])
             except ValueError:
                 raise argparse.ArgumentTypeError(
-                    f"a range is start:stop:num with an integer num, got {part!r}") from None
+                    f"a range is start:stop:num with an integer num, got {part!r}"
+                ) from None
             if n < 1 or n > 100_000:
                 raise argparse.ArgumentTypeError(f"num must be in [1, 100000], got {n}")
             out += [float(v) for v in np.linspace(a, b, n)]
@@ -223,16 +257,23 @@ def _methods(text: str) -> list[str]:
     ms = [m.strip() for m in text.split(",") if m.strip()]
     for m in ms:
         if m not in PEAK_METHODS:
-            raise argparse.ArgumentTypeError(
-                f"methods are {', '.join(PEAK_METHODS)}; got {m!r}")
+            raise argparse.ArgumentTypeError(f"methods are {', '.join(PEAK_METHODS)}; got {m!r}")
     if not ms:
         raise argparse.ArgumentTypeError("give at least one method")
     return list(dict.fromkeys(ms))
 
 
-_SWEEP_OPTS = {"mass_ratio": "--mass-ratio", "detuning": "--detuning", "x": "--position",
-               "position": "--position", "damping_ratio": "--damping-ratio", "mode": "--mode",
-               "item": "--item", "threads": "--threads", "methods": "--methods"}
+_SWEEP_OPTS = {
+    "mass_ratio": "--mass-ratio",
+    "detuning": "--detuning",
+    "x": "--position",
+    "position": "--position",
+    "damping_ratio": "--damping-ratio",
+    "mode": "--mode",
+    "item": "--item",
+    "threads": "--threads",
+    "methods": "--methods",
+}
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
@@ -247,15 +288,25 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.mode is not None and args.mode < 1:
         raise CommandError(f"--mode: must be >= 1, got {args.mode}")
     methods = args.methods or list(inp.analysis.methods)
-    sizes = [len(v) if v is not None else 1 for v in
-             (args.mass_ratio, args.detuning, args.position, args.damping_ratio)]
+    sizes = [
+        len(v) if v is not None else 1
+        for v in (args.mass_ratio, args.detuning, args.position, args.damping_ratio)
+    ]
     if int(np.prod(sizes)) > 1_000_000:
         raise CommandError(f"the grid has {int(np.prod(sizes))} configurations; at most 1000000")
     try:
-        res = summary.sweep(inp, args.item - 1, methods, mass_ratio=args.mass_ratio,
-                            detuning=args.detuning, position=args.position,
-                            damping_ratio=args.damping_ratio, mode=args.mode,
-                            threads=args.threads, progress=_progress_wanted(args))
+        res = summary.sweep(
+            inp,
+            args.item - 1,
+            methods,
+            mass_ratio=args.mass_ratio,
+            detuning=args.detuning,
+            position=args.position,
+            damping_ratio=args.damping_ratio,
+            mode=args.mode,
+            threads=args.threads,
+            progress=_progress_wanted(args),
+        )
     except NotImplementedError as exc:
         msg = relabel(str(exc), inp.item_names)
         if "spectrum" in methods:
@@ -264,8 +315,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     except ValueError as exc:
         opt = _SWEEP_OPTS.get(str(getattr(exc, "parameter", "")).split("[", 1)[0])
         if opt is None:
-            raise input_error(inp.path, exc, inp.item_names,
-                              default=f"equipment[{args.item}]") from None
+            raise input_error(
+                inp.path, exc, inp.item_names, default=f"equipment[{args.item}]"
+            ) from None
         raise CommandError(f"{opt}: {relabel(str(exc), inp.item_names)}") from None
     _print_summary(inp, res)
     if args.csv:
@@ -286,113 +338,182 @@ class _Formatter(argparse.HelpFormatter):
     def _fill_text(self, text: str, width: int, indent: str) -> str:
         import textwrap
 
-        return "\n".join(textwrap.fill(line, width, initial_indent=indent,
-                                        subsequent_indent=indent + ("  " if line.startswith(
-                                            "example") else ""))
-                         if line.strip() else "" for line in text.splitlines())
+        return "\n".join(
+            textwrap.fill(
+                line,
+                width,
+                initial_indent=indent,
+                subsequent_indent=indent + ("  " if line.startswith("example") else ""),
+            )
+            if line.strip()
+            else ""
+            for line in text.splitlines()
+        )
 
 
 def build_parser() -> argparse.ArgumentParser:
     import beamequip as be
 
     parser = argparse.ArgumentParser(
-        prog="beamequip", formatter_class=_Formatter,
+        prog="beamequip",
+        formatter_class=_Formatter,
         description="Equipment on a simply supported beam hit by an impact force: modes, time "
-                    "histories and peak responses, with the estimates of the paper beside "
-                    "exact solutions.",
+        "histories and peak responses, with the estimates of the paper beside "
+        "exact solutions.",
         epilog="Start with `beamequip paper`. Input files: docs/toml.md; examples/*.toml.\n"
-               "`beamequip COMMAND --help` explains each command.")
+        "`beamequip COMMAND --help` explains each command.",
+    )
     parser.add_argument("--version", action="version", version=f"beamequip {be.__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
     p = sub.add_parser(
-        "paper", formatter_class=_Formatter, help="regenerate the paper's numerical example (§5)",
+        "paper",
+        formatter_class=_Formatter,
+        help="regenerate the paper's numerical example (§5)",
         description="Regenerate the paper's numerical example (§5): Tables 1-2, the example's "
-                    "frequencies and peaks, estimate vs exact peaks, the checks of Figs. 2 and 4, "
-                    "and a summary of the largest errors. With --out, also the Fig. 3 sweeps, CSV "
-                    "files of every table and figure, PNG figures (needs matplotlib) and "
-                    "report.md.",
-        epilog="example: beamequip paper --out paper-out")
+        "frequencies and peaks, estimate vs exact peaks, the checks of Figs. 2 and 4, "
+        "and a summary of the largest errors. With --out, also the Fig. 3 sweeps, CSV "
+        "files of every table and figure, PNG figures (needs matplotlib) and "
+        "report.md.",
+        epilog="example: beamequip paper --out paper-out",
+    )
     p.add_argument("--out", metavar="DIR", help="write CSV files, figures/ and report.md to DIR")
-    p.add_argument("--quick", action="store_true",
-                   help="with --out: Fig. 3 with 13 detunings per panel instead of 61")
-    p.add_argument("--dt", type=_positive_float, default=1e-4, metavar="S",
-                   help="time step of Newmark and the exact peaks [s] (default 1e-4)")
-    p.add_argument("--threads", type=_positive_int, default=None, metavar="N",
-                   help="threads for the Fig. 3 sweeps (default: all cores)")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="with --out: Fig. 3 with 13 detunings per panel instead of 61",
+    )
+    p.add_argument(
+        "--dt",
+        type=_positive_float,
+        default=1e-4,
+        metavar="S",
+        help="time step of Newmark and the exact peaks [s] (default 1e-4)",
+    )
+    p.add_argument(
+        "--threads",
+        type=_positive_int,
+        default=None,
+        metavar="N",
+        help="threads for the Fig. 3 sweeps (default: all cores)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_paper)
 
     sysarg = {"metavar": "SYSTEM.toml", "help": "input file (docs/toml.md)"}
     p = sub.add_parser(
-        "modes", formatter_class=_Formatter, help="natural frequencies, periods and tuned pairs",
+        "modes",
+        formatter_class=_Formatter,
+        help="natural frequencies, periods and tuned pairs",
         description="Natural frequencies [rad/s] and [Hz], periods [s] and where each mode's "
-                    "kinetic energy sits, then the tuned pairs (item, beam mode) and clusters "
-                    "found by the perturbation analysis (§3.1).",
-        epilog="example: beamequip modes examples/paper.toml --method both")
+        "kinetic energy sits, then the tuned pairs (item, beam mode) and clusters "
+        "found by the perturbation analysis (§3.1).",
+        epilog="example: beamequip modes examples/paper.toml --method both",
+    )
     p.add_argument("system", **sysarg)
-    p.add_argument("--method", choices=("exact", "perturbation", "both"), default="exact",
-                   help="exact eigen-solution, first-order perturbation, or both side by side "
-                        "(default exact)")
+    p.add_argument(
+        "--method",
+        choices=("exact", "perturbation", "both"),
+        default="exact",
+        help="exact eigen-solution, first-order perturbation, or both side by side (default exact)",
+    )
     p.add_argument("--first", type=_positive_int, metavar="N", help="list only the first N modes")
     p.add_argument("--csv", metavar="FILE", help="write the table to FILE")
-    p.add_argument("--plot", metavar="FILE.png",
-                   help="plot the shapes of the first modes (up to 6, or --first N) with the "
-                        "items marked (needs matplotlib)")
+    p.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        help="plot the shapes of the first modes (up to 6, or --first N) with the "
+        "items marked (needs matplotlib)",
+    )
     p.set_defaults(func=_cmd_modes)
 
     p = sub.add_parser(
-        "respond", formatter_class=_Formatter, help="equipment time histories and their peaks",
+        "respond",
+        formatter_class=_Formatter,
+        help="equipment time histories and their peaks",
         description="Time histories of every item's displacement over [0, t_end] at the step "
-                    "dt of [analysis] (t_end default: System.default_t_end, the window holding a "
-                    "tuned pair's beat maximum); prints the peaks.",
-        epilog="example: beamequip respond examples/paper.toml --csv u.csv --plot u.png")
+        "dt of [analysis] (t_end default: System.default_t_end, the window holding a "
+        "tuned pair's beat maximum); prints the peaks.",
+        epilog="example: beamequip respond examples/paper.toml --csv u.csv --plot u.png",
+    )
     p.add_argument("system", **sysarg)
-    p.add_argument("--method", choices=("newmark", "exact", "closed_form"), default="exact",
-                   help="newmark (average acceleration), exact (state space) or closed_form "
-                        "(the first-order modal solution of §2.2/§3.2); default exact")
-    p.add_argument("--csv", metavar="FILE",
-                   help="write t, u_k and u_k_relative (to the beam) of every item k")
+    p.add_argument(
+        "--method",
+        choices=("newmark", "exact", "closed_form"),
+        default="exact",
+        help="newmark (average acceleration), exact (state space) or closed_form "
+        "(the first-order modal solution of §2.2/§3.2); default exact",
+    )
+    p.add_argument(
+        "--csv", metavar="FILE", help="write t, u_k and u_k_relative (to the beam) of every item k"
+    )
     p.add_argument("--plot", metavar="FILE.png", help="plot the histories (needs matplotlib)")
     p.set_defaults(func=_cmd_respond)
 
     p = sub.add_parser(
-        "peak", formatter_class=_Formatter, help="estimated vs exact peak of every item",
+        "peak",
+        formatter_class=_Formatter,
+        help="estimated vs exact peak of every item",
         description="Peak displacement of every item: the estimate of §4 from the load's "
-                    "response spectrum (SRSS, Eq. 4.1.1, or the tuned-pair Eq. 4.1.5) beside the "
-                    "exact state-space peak and the relative error; Newmark too when [analysis] "
-                    "methods lists it.",
-        epilog="example: beamequip peak examples/steel_floor_si.toml")
+        "response spectrum (SRSS, Eq. 4.1.1, or the tuned-pair Eq. 4.1.5) beside the "
+        "exact state-space peak and the relative error; Newmark too when [analysis] "
+        "methods lists it.",
+        epilog="example: beamequip peak examples/steel_floor_si.toml",
+    )
     p.add_argument("system", **sysarg)
     p.add_argument("--csv", metavar="FILE", help="write the table to FILE")
     p.set_defaults(func=_cmd_peak)
 
     p = sub.add_parser(
-        "sweep", formatter_class=_Formatter, help="peaks over a grid of one item's parameters",
+        "sweep",
+        formatter_class=_Formatter,
+        help="peaks over a grid of one item's parameters",
         description="Peak response of one item over a grid: every combination of the values "
-                    "given replaces the item by Equipment.tuned(beam, mode, mass_ratio, position, "
-                    "detuning, damping_ratio). An axis left out keeps the item's own value. The "
-                    "grid runs on threads in the C++ core, with a progress bar.\n\n"
-                    "VALUES: a list 0.001,0.01,0.1 or a range start:stop:num (numpy.linspace), "
-                    "or both: 0,0.05:0.3:6",
+        "given replaces the item by Equipment.tuned(beam, mode, mass_ratio, position, "
+        "detuning, damping_ratio). An axis left out keeps the item's own value. The "
+        "grid runs on threads in the C++ core, with a progress bar.\n\n"
+        "VALUES: a list 0.001,0.01,0.1 or a range start:stop:num (numpy.linspace), "
+        "or both: 0,0.05:0.3:6",
         epilog="example: beamequip sweep examples/paper.toml --mass-ratio 0.001,0.01,0.1 "
-               "--detuning -0.3:0.3:61 --csv fig3.csv")
+        "--detuning -0.3:0.3:61 --csv fig3.csv",
+    )
     p.add_argument("system", **sysarg)
-    p.add_argument("--mass-ratio", type=_values, metavar="VALUES",
-                   help="effective mass ratios γ against --mode")
+    p.add_argument(
+        "--mass-ratio",
+        type=_values,
+        metavar="VALUES",
+        help="effective mass ratios γ against --mode",
+    )
     p.add_argument("--detuning", type=_values, metavar="VALUES", help="detunings α (|α| < 2)")
-    p.add_argument("--position", type=_values, metavar="VALUES",
-                   help="item positions x [length unit of the file]")
-    p.add_argument("--damping-ratio", type=_values, metavar="VALUES",
-                   help="item damping ratios ξ")
-    p.add_argument("--item", type=int, default=1, metavar="K",
-                   help="the swept item, counted from 1 in file order (default 1)")
-    p.add_argument("--mode", type=int, metavar="L",
-                   help="beam mode the item is tuned to (default: the nearest in frequency)")
-    p.add_argument("--methods", type=_methods, metavar="LIST",
-                   help="peak methods among spectrum,exact,newmark (default [analysis] methods)")
-    p.add_argument("--threads", type=_positive_int, metavar="N",
-                   help="threads (default: all cores)")
+    p.add_argument(
+        "--position",
+        type=_values,
+        metavar="VALUES",
+        help="item positions x [length unit of the file]",
+    )
+    p.add_argument("--damping-ratio", type=_values, metavar="VALUES", help="item damping ratios ξ")
+    p.add_argument(
+        "--item",
+        type=int,
+        default=1,
+        metavar="K",
+        help="the swept item, counted from 1 in file order (default 1)",
+    )
+    p.add_argument(
+        "--mode",
+        type=int,
+        metavar="L",
+        help="beam mode the item is tuned to (default: the nearest in frequency)",
+    )
+    p.add_argument(
+        "--methods",
+        type=_methods,
+        metavar="LIST",
+        help="peak methods among spectrum,exact,newmark (default [analysis] methods)",
+    )
+    p.add_argument(
+        "--threads", type=_positive_int, metavar="N", help="threads (default: all cores)"
+    )
     p.add_argument("--csv", metavar="FILE", help="write one row per configuration to FILE")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_sweep)
@@ -429,8 +550,13 @@ def _join_negative_values(argv: Sequence[str]) -> list[str]:
     i = 0
     while i < len(argv):
         a = argv[i]
-        if (a in _VALUE_OPTIONS and i + 1 < len(argv) and len(argv[i + 1]) > 1
-                and argv[i + 1][0] == "-" and (argv[i + 1][1].isdigit() or argv[i + 1][1] == ".")):
+        if (
+            a in _VALUE_OPTIONS
+            and i + 1 < len(argv)
+            and len(argv[i + 1]) > 1
+            and argv[i + 1][0] == "-"
+            and (argv[i + 1][1].isdigit() or argv[i + 1][1] == ".")
+        ):
             out.append(f"{a}={argv[i + 1]}")
             i += 2
             continue
@@ -471,8 +597,14 @@ def _route_warnings(args: argparse.Namespace) -> None:
     warnings.filterwarnings("always", category=AccuracyWarning)
     seen: set[str] = set()
 
-    def show(message: Warning | str, category: type[Warning], filename: str, lineno: int,
-             file: Any = None, line: str | None = None) -> None:
+    def show(
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: Any = None,
+        line: str | None = None,
+    ) -> None:
         text = relabel(str(message), _Context.names)
         if text in seen:
             return

@@ -17,9 +17,10 @@ from __future__ import annotations
 import difflib
 import math
 import sys
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any
 
 from ._core import DEFAULT_TUNING_THRESHOLD
 
@@ -45,8 +46,13 @@ LOAD_KINDS: tuple[str, ...] = ("rectangular", "half_sine", "triangular", "sample
 
 UNIT_PRESETS: dict[str, dict[str, str]] = {
     "SI": {"length": "m", "force": "N", "mass": "kg", "EI": "N·m²", "rhoA": "kg/m"},
-    "imperial": {"length": "in", "force": "lb", "mass": "lb·s²/in", "EI": "lb·in²",
-                 "rhoA": "lb·s²/in²"},
+    "imperial": {
+        "length": "in",
+        "force": "lb",
+        "mass": "lb·s²/in",
+        "EI": "lb·in²",
+        "rhoA": "lb·s²/in²",
+    },
 }
 """Unit labels of ``[beam] units = "SI"`` or ``"imperial"`` (any other string is taken as the
 length unit; the numbers are never converted — units only label the output)."""
@@ -78,17 +84,29 @@ def relabel(text: str, item_names: Sequence[str]) -> str:
 
 # The TOML key each parameter of the core comes from (the rest: "equipment").
 _CORE_KEYS: dict[str, str] = {
-    "EI": "beam.EI", "rhoA": "beam.rhoA", "L": "beam.L", "K": "beam",
-    "beam_damping_ratio": "beam.damping_ratio", "n_modes": "analysis.n_modes",
-    "tuning_threshold": "analysis.tuning_threshold", "dt": "analysis.dt",
-    "t_end": "analysis.t_end", "load.x": "load.x", "x_p": "load.x",
+    "EI": "beam.EI",
+    "rhoA": "beam.rhoA",
+    "L": "beam.L",
+    "K": "beam",
+    "beam_damping_ratio": "beam.damping_ratio",
+    "n_modes": "analysis.n_modes",
+    "tuning_threshold": "analysis.tuning_threshold",
+    "dt": "analysis.dt",
+    "t_end": "analysis.t_end",
+    "load.x": "load.x",
+    "x_p": "load.x",
 }
 # Parameters of one item (InvalidArgumentError.item set) and the item's TOML key for them.
 _ITEM_KEYS: dict[str, str] = {"gamma": "mass_ratio", "g": "x", "pairs": ""}
 
 
-def input_error(path: str | Path, exc: Exception, item_names: Sequence[str] = (),
-                keys: dict[str, str] | None = None, default: str = "equipment") -> InputError:
+def input_error(
+    path: str | Path,
+    exc: Exception,
+    item_names: Sequence[str] = (),
+    keys: dict[str, str] | None = None,
+    default: str = "equipment",
+) -> InputError:
     """An error of the core as an :class:`InputError` under the TOML key its parameter came
     from: ``keys`` (the parameters of the constructor just called) first, then the
     item the error names (``equipment[k].<field>``, k from 1), then the system-wide
@@ -102,7 +120,9 @@ def input_error(path: str | Path, exc: Exception, item_names: Sequence[str] = ()
     name = exc.parameter.split("[", 1)[0]
     key: str | None = (keys or {}).get(name)
     if key is None and exc.item is not None:
-        field = exc.parameter.split("].", 1)[1] if "]." in exc.parameter else             _ITEM_KEYS.get(name, name)
+        field = (
+            exc.parameter.split("].", 1)[1] if "]." in exc.parameter else _ITEM_KEYS.get(name, name)
+        )
         key = f"equipment[{exc.item + 1}]" + (f".{field}" if field else "")
     if key is None:
         key = _CORE_KEYS.get(exc.parameter, _CORE_KEYS.get(name))
@@ -209,7 +229,9 @@ def read_input(path: str | Path) -> Input:
     return parse_input(data, p)
 
 
-def parse_input(data: dict[str, Any], path: str | Path = "<input>", base_dir: str | Path | None = None) -> Input:
+def parse_input(
+    data: dict[str, Any], path: str | Path = "<input>", base_dir: str | Path | None = None
+) -> Input:
     """Build an :class:`Input` from already-parsed TOML data (``path`` names it in errors;
     ``base_dir`` resolves ``load.csv``, default the file's directory)."""
     p = Path(path)
@@ -265,8 +287,9 @@ class _Parser:
     def fail(self, key: str, what: str) -> InputError:
         return InputError(self.path, key, what)
 
-    def check_keys(self, table: dict[str, Any], allowed: Iterable[str], where: str,
-                   context: str = "") -> None:
+    def check_keys(
+        self, table: dict[str, Any], allowed: Iterable[str], where: str, context: str = ""
+    ) -> None:
         allowed = tuple(allowed)
         for k in table:
             if k not in allowed:
@@ -279,7 +302,9 @@ class _Parser:
                     msg += f" (allowed: {', '.join(allowed)})"
                 raise self.fail(key, msg)
 
-    def table(self, data: dict[str, Any], name: str, required: bool = True) -> dict[str, Any] | None:
+    def table(
+        self, data: dict[str, Any], name: str, required: bool = True
+    ) -> dict[str, Any] | None:
         if name not in data:
             if required:
                 raise self.fail(name, f"missing table [{name}]")
@@ -289,8 +314,15 @@ class _Parser:
             raise self.fail(name, f"must be a table [{name}], got {_type_name(v)}")
         return v
 
-    def number(self, t: dict[str, Any], key: str, where: str, default: Any = ...,
-               check: Callable[[float], bool] | None = None, requirement: str = "") -> Any:
+    def number(
+        self,
+        t: dict[str, Any],
+        key: str,
+        where: str,
+        default: Any = ...,
+        check: Callable[[float], bool] | None = None,
+        requirement: str = "",
+    ) -> Any:
         full = f"{where}.{key}"
         if key not in t:
             if default is ...:
@@ -306,8 +338,9 @@ class _Parser:
             raise self.fail(full, f"must be {requirement}, got {v:.6g}")
         return v
 
-    def integer(self, t: dict[str, Any], key: str, where: str, default: Any = ...,
-                minimum: int = 1) -> Any:
+    def integer(
+        self, t: dict[str, Any], key: str, where: str, default: Any = ..., minimum: int = 1
+    ) -> Any:
         full = f"{where}.{key}"
         if key not in t:
             if default is ...:
@@ -323,8 +356,14 @@ class _Parser:
             raise self.fail(full, f"must be >= {minimum}, got {v}")
         return v
 
-    def string(self, t: dict[str, Any], key: str, where: str, default: Any = ...,
-               choices: Sequence[str] | None = None) -> Any:
+    def string(
+        self,
+        t: dict[str, Any],
+        key: str,
+        where: str,
+        default: Any = ...,
+        choices: Sequence[str] | None = None,
+    ) -> Any:
         full = f"{where}.{key}" if where else key
         if key not in t:
             if default is ...:
@@ -336,12 +375,14 @@ class _Parser:
         if choices is not None and v not in choices:
             hint = difflib.get_close_matches(v, choices, n=1, cutoff=0.6)
             extra = f" (did you mean '{hint[0]}'?)" if hint else ""
-            raise self.fail(full, f"must be one of {', '.join(repr(c) for c in choices)}; "
-                                  f"got {v!r}{extra}")
+            raise self.fail(
+                full, f"must be one of {', '.join(repr(c) for c in choices)}; got {v!r}{extra}"
+            )
         return v
 
-    def core(self, keys: dict[str, str], default_key: str, fn: Callable[..., Any], *args: Any,
-             **kw: Any) -> Any:
+    def core(
+        self, keys: dict[str, str], default_key: str, fn: Callable[..., Any], *args: Any, **kw: Any
+    ) -> Any:
         """Call a core constructor; its error names its parameter (InvalidArgumentError):
         report it under the TOML key that parameter came from."""
         try:
@@ -362,12 +403,19 @@ class _Parser:
         EI = self.number(beam_t, "EI", "beam", check=positive[0], requirement=positive[1])
         rhoA = self.number(beam_t, "rhoA", "beam", check=positive[0], requirement=positive[1])
         L = self.number(beam_t, "L", "beam", check=positive[0], requirement=positive[1])
-        zb = self.number(beam_t, "damping_ratio", "beam", default=0.0,
-                         check=lambda v: 0 <= v < 1, requirement="in [0, 1)")
+        zb = self.number(
+            beam_t,
+            "damping_ratio",
+            "beam",
+            default=0.0,
+            check=lambda v: 0 <= v < 1,
+            requirement="in [0, 1)",
+        )
         units_label = self.string(beam_t, "units", "beam", default="")
         units = _units(units_label)
-        beam = self.core({"EI": "beam.EI", "rhoA": "beam.rhoA", "L": "beam.L"}, "beam",
-                         be.Beam, EI, rhoA, L)
+        beam = self.core(
+            {"EI": "beam.EI", "rhoA": "beam.rhoA", "L": "beam.L"}, "beam", be.Beam, EI, rhoA, L
+        )
 
         analysis = self.analysis(self.table(data, "analysis", required=False) or {})
 
@@ -375,8 +423,9 @@ class _Parser:
         if isinstance(eq, dict):
             eq = [eq]  # a single [equipment] table is accepted as one item
         if not isinstance(eq, list) or not all(isinstance(e, dict) for e in eq):
-            raise self.fail("equipment", "must be an array of tables [[equipment]], got "
-                            + _type_name(eq))
+            raise self.fail(
+                "equipment", "must be an array of tables [[equipment]], got " + _type_name(eq)
+            )
         items = []
         names = self.names
         for k, e in enumerate(eq, start=1):
@@ -388,33 +437,57 @@ class _Parser:
         assert load_t is not None
         load = self.load(load_t, L, be)
 
-        system = self.core({}, "equipment", be.System, beam, items, analysis.n_modes, zb,
-                           load=load)
+        system = self.core({}, "equipment", be.System, beam, items, analysis.n_modes, zb, load=load)
         if analysis.t_end is not None and analysis.t_end < analysis.dt:
-            raise self.fail("analysis.t_end", f"must be >= dt ({analysis.dt:.6g}), "
-                                              f"got {analysis.t_end:.6g}")
+            raise self.fail(
+                "analysis.t_end", f"must be >= dt ({analysis.dt:.6g}), got {analysis.t_end:.6g}"
+            )
         return Input(system, load, analysis, title, units, tuple(names), self.path, data)
 
     def equipment(self, e: dict[str, Any], where: str, beam: Any, be: Any) -> tuple[Any, str]:
         name = self.string(e, "name", where, default="")
         tuned = "mode" in e or "mass_ratio" in e
         L = beam.L
-        x = self.number(e, "x", where, check=lambda v: 0 <= v <= L,
-                        requirement=f"in [0, L] = [0, {L:.6g}]")
-        keys = {n: f"{where}.{n}" for n in ("mass", "stiffness", "damping", "x", "mode",
-                                            "mass_ratio", "detuning", "damping_ratio")}
+        x = self.number(
+            e, "x", where, check=lambda v: 0 <= v <= L, requirement=f"in [0, L] = [0, {L:.6g}]"
+        )
+        keys = {
+            n: f"{where}.{n}"
+            for n in (
+                "mass",
+                "stiffness",
+                "damping",
+                "x",
+                "mode",
+                "mass_ratio",
+                "detuning",
+                "damping_ratio",
+            )
+        }
         if tuned:
-            self.check_keys(e, _TUNED_KEYS, where,
-                            " for an item given by mode and mass_ratio")
+            self.check_keys(e, _TUNED_KEYS, where, " for an item given by mode and mass_ratio")
             mode = self.integer(e, "mode", where)
             if mode > 10_000:
                 raise self.fail(f"{where}.mode", f"must be <= 10000, got {mode}")
-            gamma = self.number(e, "mass_ratio", where, check=lambda v: v > 0,
-                                requirement="positive")
-            alpha = self.number(e, "detuning", where, default=0.0,
-                                check=lambda v: abs(v) < 2, requirement="in (-2, 2)")
-            xi = self.number(e, "damping_ratio", where, default=0.0, check=lambda v: v >= 0,
-                             requirement="non-negative")
+            gamma = self.number(
+                e, "mass_ratio", where, check=lambda v: v > 0, requirement="positive"
+            )
+            alpha = self.number(
+                e,
+                "detuning",
+                where,
+                default=0.0,
+                check=lambda v: abs(v) < 2,
+                requirement="in (-2, 2)",
+            )
+            xi = self.number(
+                e,
+                "damping_ratio",
+                where,
+                default=0.0,
+                check=lambda v: v >= 0,
+                requirement="non-negative",
+            )
             item = self.core(keys, where, be.Equipment.tuned, beam, mode, gamma, x, alpha, xi)
         else:
             self.check_keys(e, _PHYSICAL_KEYS, where)
@@ -422,43 +495,72 @@ class _Parser:
             if "stiffness" in e and "frequency" in e:
                 raise self.fail(f"{where}.frequency", "give stiffness or frequency, not both")
             if "stiffness" in e:
-                k = self.number(e, "stiffness", where, check=lambda v: v > 0,
-                                requirement="positive")
+                k = self.number(
+                    e, "stiffness", where, check=lambda v: v > 0, requirement="positive"
+                )
             elif "frequency" in e:
-                f = self.number(e, "frequency", where, check=lambda v: v > 0,
-                                requirement="positive (natural frequency in Hz)")
+                f = self.number(
+                    e,
+                    "frequency",
+                    where,
+                    check=lambda v: v > 0,
+                    requirement="positive (natural frequency in Hz)",
+                )
                 k = None
             else:
-                raise self.fail(f"{where}.stiffness",
-                                "missing: give stiffness, or frequency [Hz] "
-                                "(or mode and mass_ratio for an item tuned to a beam mode)")
+                raise self.fail(
+                    f"{where}.stiffness",
+                    "missing: give stiffness, or frequency [Hz] "
+                    "(or mode and mass_ratio for an item tuned to a beam mode)",
+                )
             if "damping" in e and "damping_ratio" in e:
                 raise self.fail(f"{where}.damping_ratio", "give damping or damping_ratio, not both")
             if k is None:  # by frequency [Hz]: the core's k = m (2 pi f)^2
-                k = self.core(keys, where, be.Equipment.from_frequency, mass=mass, frequency=f,
-                              x=x).stiffness
+                k = self.core(
+                    keys, where, be.Equipment.from_frequency, mass=mass, frequency=f, x=x
+                ).stiffness
             if "damping_ratio" in e:
-                xi = self.number(e, "damping_ratio", where, check=lambda v: v >= 0,
-                                 requirement="non-negative")
-                item = self.core(keys, where, be.Equipment.from_frequency, mass=mass,
-                                 omega=math.sqrt(k / mass), damping_ratio=xi, x=x)
+                xi = self.number(
+                    e, "damping_ratio", where, check=lambda v: v >= 0, requirement="non-negative"
+                )
+                item = self.core(
+                    keys,
+                    where,
+                    be.Equipment.from_frequency,
+                    mass=mass,
+                    omega=math.sqrt(k / mass),
+                    damping_ratio=xi,
+                    x=x,
+                )
             else:
-                c = self.number(e, "damping", where, default=0.0, check=lambda v: v >= 0,
-                                requirement="non-negative")
+                c = self.number(
+                    e,
+                    "damping",
+                    where,
+                    default=0.0,
+                    check=lambda v: v >= 0,
+                    requirement="non-negative",
+                )
                 item = self.core(keys, where, be.Equipment, mass, k, c, x)
         return item, name
 
     def load(self, t: dict[str, Any], L: float, be: Any) -> Any:
         kind = self.string(t, "kind", "load", choices=LOAD_KINDS)
         self.check_keys(t, _LOAD_KEYS[kind], "load", f" for kind = '{kind}'")
-        x = self.number(t, "x", "load", check=lambda v: 0 <= v <= L,
-                        requirement=f"in [0, L] = [0, {L:.6g}]")
-        keys = {"amplitude": "load.amplitude", "duration": "load.duration", "x": "load.x",
-                "n_segments": "load.n_segments", "t": "load.t", "p": "load.p"}
+        x = self.number(
+            t, "x", "load", check=lambda v: 0 <= v <= L, requirement=f"in [0, L] = [0, {L:.6g}]"
+        )
+        keys = {
+            "amplitude": "load.amplitude",
+            "duration": "load.duration",
+            "x": "load.x",
+            "n_segments": "load.n_segments",
+            "t": "load.t",
+            "p": "load.p",
+        }
         if kind != "sampled":
             A = self.number(t, "amplitude", "load")
-            td = self.number(t, "duration", "load", check=lambda v: v > 0,
-                             requirement="positive")
+            td = self.number(t, "duration", "load", check=lambda v: v > 0, requirement="positive")
             if kind == "half_sine":
                 n = self.integer(t, "n_segments", "load", default=256)
                 return self.core(keys, "load", be.ImpactLoad.half_sine, A, td, x, n)
@@ -474,14 +576,20 @@ class _Parser:
             try:
                 times, values = read_load_csv(csv_path)
             except (OSError, ValueError) as exc:
-                what = (f"cannot read {name}: {exc.strerror or exc}" if isinstance(exc, OSError)
-                        else f"{name}: {exc}")
+                what = (
+                    f"cannot read {name}: {exc.strerror or exc}"
+                    if isinstance(exc, OSError)
+                    else f"{name}: {exc}"
+                )
                 raise self.fail("load.csv", what) from None
             key = "load.csv"
         else:
             if not has_t:
-                raise self.fail("load.t", "missing: a sampled load needs csv = \"file.csv\" or "
-                                          "inline arrays t = [...] and p = [...]")
+                raise self.fail(
+                    "load.t",
+                    'missing: a sampled load needs csv = "file.csv" or '
+                    "inline arrays t = [...] and p = [...]",
+                )
             if not has_p:
                 raise self.fail("load.p", "missing (the force values for load.t)")
             times = self.array(t, "t", "load")
@@ -510,25 +618,37 @@ class _Parser:
         n_modes = self.integer(t, "n_modes", "analysis", default=d.n_modes)
         if n_modes is not None and n_modes > 2000:
             raise self.fail("analysis.n_modes", f"must be <= 2000, got {n_modes}")
-        dt = self.number(t, "dt", "analysis", default=d.dt, check=lambda v: v > 0,
-                         requirement="positive")
-        t_end = self.number(t, "t_end", "analysis", default=None, check=lambda v: v > 0,
-                            requirement="positive")
-        tau = self.number(t, "tuning_threshold", "analysis", default=d.tuning_threshold,
-                          check=lambda v: v > 0, requirement="positive")
+        dt = self.number(
+            t, "dt", "analysis", default=d.dt, check=lambda v: v > 0, requirement="positive"
+        )
+        t_end = self.number(
+            t, "t_end", "analysis", default=None, check=lambda v: v > 0, requirement="positive"
+        )
+        tau = self.number(
+            t,
+            "tuning_threshold",
+            "analysis",
+            default=d.tuning_threshold,
+            check=lambda v: v > 0,
+            requirement="positive",
+        )
         methods: tuple[str, ...] = d.methods
         if "methods" in t:
             m = t["methods"]
             if isinstance(m, str):
                 m = [m]
             if not isinstance(m, list) or not m:
-                raise self.fail("analysis.methods", "must be a non-empty array of strings, e.g. "
-                                                    "[\"spectrum\", \"exact\"]")
+                raise self.fail(
+                    "analysis.methods",
+                    'must be a non-empty array of strings, e.g. ["spectrum", "exact"]',
+                )
             for i, name in enumerate(m):
                 if not isinstance(name, str) or name not in PEAK_METHODS:
-                    raise self.fail(f"analysis.methods[{i}]",
-                                    f"must be one of {', '.join(repr(c) for c in PEAK_METHODS)}; "
-                                    f"got {_show(name)}")
+                    raise self.fail(
+                        f"analysis.methods[{i}]",
+                        f"must be one of {', '.join(repr(c) for c in PEAK_METHODS)}; "
+                        f"got {_show(name)}",
+                    )
             methods = tuple(dict.fromkeys(m))
         return Analysis(n_modes, dt, t_end, methods, tau)
 
@@ -537,10 +657,22 @@ def _units(label: str) -> dict[str, str]:
     if label in UNIT_PRESETS:
         return dict(UNIT_PRESETS[label], label=label)
     if label:
-        return {"length": label, "force": "force", "mass": "mass", "EI": "force·length²",
-                "rhoA": "mass/length", "label": label}
-    return {"length": "length", "force": "force", "mass": "mass", "EI": "force·length²",
-            "rhoA": "mass/length", "label": ""}
+        return {
+            "length": label,
+            "force": "force",
+            "mass": "mass",
+            "EI": "force·length²",
+            "rhoA": "mass/length",
+            "label": label,
+        }
+    return {
+        "length": "length",
+        "force": "force",
+        "mass": "mass",
+        "EI": "force·length²",
+        "rhoA": "mass/length",
+        "label": "",
+    }
 
 
 def read_load_csv(path: str | Path) -> tuple[list[float], list[float]]:
@@ -589,8 +721,9 @@ def read_load_csv(path: str | Path) -> tuple[list[float], list[float]]:
         if not times and tv < 0:
             raise ValueError(f"line {n}: t must be >= 0, got {tv:.6g}")
         if times and tv <= times[-1]:
-            raise ValueError(f"line {n}: t must be strictly increasing, got {tv:.6g} "
-                             f"after {times[-1]:.6g}")
+            raise ValueError(
+                f"line {n}: t must be strictly increasing, got {tv:.6g} after {times[-1]:.6g}"
+            )
         times.append(tv)
         values.append(pv)
     if len(times) < 2:

@@ -177,10 +177,18 @@ def fig3_data(
     if detuning is None:
         detuning = np.linspace(-0.3, 0.3, 61)
     alphas = np.asarray(detuning, dtype=float)
-    res = sweep(system(mass_ratio=gamma, damping_ratio=damping_ratio), load(),
-                mass_ratio=gamma, detuning=alphas, damping_ratio=damping_ratio,
-                methods=("spectrum", "exact"), mode=1, dt=dt, threads=threads,
-                progress=progress)
+    res = sweep(
+        system(mass_ratio=gamma, damping_ratio=damping_ratio),
+        load(),
+        mass_ratio=gamma,
+        detuning=alphas,
+        damping_ratio=damping_ratio,
+        methods=("spectrum", "exact"),
+        mode=1,
+        dt=dt,
+        threads=threads,
+        progress=progress,
+    )
     est = res.peaks["spectrum"][0, :, 0, 0]
     ex = res.peaks["exact"][0, :, 0, 0]
     return {
@@ -203,10 +211,10 @@ def fig4_data(
 ) -> dict[str, Any]:
     """Fig. 4: the damped beat u(t) of the tuned item (α = 0, ξ = 0.05, γ = 0.01).
 
-    Returns the closed-form history (§3.2, ``response(method="closed_form")``) and its envelope
-    2|Σ_j c_j q_j(t)| beside the exact one, and the beat period measured from the exact history (the mean spacing of the minima
-    of its envelope) next to the prediction 2π/(θΩ) with θ of Eq. 3.2.12 (the paper: about
-    0.5 s).
+    Returns the closed-form history (§3.2, ``response(method="closed_form")``) and its
+    envelope 2|Σ_j c_j q_j(t)| beside the exact one, and the beat period measured from the
+    exact history (the mean spacing of the minima of its envelope) next to the prediction
+    2π/(θΩ) with θ of Eq. 3.2.12 (the paper: about 0.5 s).
     """
     s = system(mass_ratio=gamma, detuning=detuning, damping_ratio=damping_ratio)
     p = load()
@@ -238,8 +246,14 @@ def _beat_period(t: np.ndarray, u: np.ndarray, carrier: float) -> float | None:
     modes), located between samples by the vertex of the parabola through the three envelope
     points around it.
     """
-    k = np.flatnonzero((np.abs(u[1:-1]) >= np.abs(u[:-2])) & (np.abs(u[1:-1]) > np.abs(u[2:]))
-                       & (np.sign(u[1:-1]) != 0)) + 1
+    k = (
+        np.flatnonzero(
+            (np.abs(u[1:-1]) >= np.abs(u[:-2]))
+            & (np.abs(u[1:-1]) > np.abs(u[2:]))
+            & (np.sign(u[1:-1]) != 0)
+        )
+        + 1
+    )
     # keep one extremum per half carrier period (the largest), so ripple does not split them
     half = math.pi / carrier
     te, ee = [], []
@@ -282,7 +296,14 @@ def peak_table(
             p = load()
             est = s.peak_estimate(p)[0]
             exact = float(s.peak_response(p, method="exact", dt=dt)[0])
-            rows.append({"gamma": gamma, "alpha": alpha, "estimate": est.estimate,
-                         "formula": est.formula, "exact": exact,
-                         "relative_error": est.estimate / exact - 1.0})
+            rows.append(
+                {
+                    "gamma": gamma,
+                    "alpha": alpha,
+                    "estimate": est.estimate,
+                    "formula": est.formula,
+                    "exact": exact,
+                    "relative_error": est.estimate / exact - 1.0,
+                }
+            )
     return rows

@@ -11,8 +11,9 @@ from __future__ import annotations
 import math
 import os
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -28,8 +29,7 @@ __all__ = [
     "time_history",
 ]
 
-_COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2",
-           "#7f7f7f")
+_COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f")
 
 
 def _has_display() -> bool:
@@ -52,7 +52,7 @@ def pyplot() -> Any:
         import matplotlib
     except ImportError:
         raise ImportError(
-            "beamequip.plot needs matplotlib: python -m pip install \"beamequip[plot]\" "
+            'beamequip.plot needs matplotlib: python -m pip install "beamequip[plot]" '
             "(or python -m pip install matplotlib)"
         ) from None
     if not os.environ.get("MPLBACKEND") and not _has_display():
@@ -71,8 +71,9 @@ def save(fig: Any, path: str | Path, dpi: int = 150) -> Path:
     return p
 
 
-def _new(nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] = (7.5, 4.5),
-         **kw: Any) -> tuple[Any, Any]:
+def _new(
+    nrows: int = 1, ncols: int = 1, figsize: tuple[float, float] = (7.5, 4.5), **kw: Any
+) -> tuple[Any, Any]:
     plt = pyplot()
     fig, axes = plt.subplots(nrows, ncols, figsize=figsize, squeeze=False, **kw)
     return fig, axes
@@ -154,37 +155,77 @@ def mode_shapes(
         for r, e in enumerate(items):
             c = _COLORS[r % len(_COLORS)]
             ax.plot([e.x, e.x], [yb[r] / top, u[r] / top], color=c, lw=1.2, ls=":")
-            ax.plot([e.x], [u[r] / top], marker="o", ms=8, color=c, ls="none",
-                    label=f"{names[r]}: displacement u" if row == 0 else None)
+            ax.plot(
+                [e.x],
+                [u[r] / top],
+                marker="o",
+                ms=8,
+                color=c,
+                ls="none",
+                label=f"{names[r]}: displacement u" if row == 0 else None,
+            )
             if abs(yb[r]) >= 0.05 * ymax and ymax > 0:
                 txt = f"u/y = {u[r] / yb[r]:+.3g}"
             else:
                 txt = "y ≈ 0 (node)"
-            ax.annotate(txt, (e.x, 0.5 * (yb[r] + u[r]) / top), xytext=(7, 0),
-                        textcoords="offset points", fontsize=8, color=c, va="center",
-                        bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 0.5})
-        ax.plot([0, beam.L], [0, 0], ls="none", marker="^", ms=9, color="0.35",
-                label="supports" if row == 0 else None)
+            ax.annotate(
+                txt,
+                (e.x, 0.5 * (yb[r] + u[r]) / top),
+                xytext=(7, 0),
+                textcoords="offset points",
+                fontsize=8,
+                color=c,
+                va="center",
+                bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 0.5},
+            )
+        ax.plot(
+            [0, beam.L],
+            [0, 0],
+            ls="none",
+            marker="^",
+            ms=9,
+            color="0.35",
+            label="supports" if row == 0 else None,
+        )
         w = float(modes.frequencies[j - 1])
         ax.set_ylim(-1.3, 1.3)
         ax.set_yticks([-1, 0, 1])
         ax.set_ylabel("shape")
-        share = (f"; {'item' if m == 1 else 'items'} {100 * item_share:.0f}% of the kinetic "
-                 "energy" if m else "")
-        ax.set_title(f"mode {j}: ω = {w:.5g} rad/s, f = {w / (2 * math.pi):.4g} Hz{share}",
-                     loc="left", fontsize=9, pad=3)
+        share = (
+            f"; {'item' if m == 1 else 'items'} {100 * item_share:.0f}% of the kinetic energy"
+            if m
+            else ""
+        )
+        ax.set_title(
+            f"mode {j}: ω = {w:.5g} rad/s, f = {w / (2 * math.pi):.4g} Hz{share}",
+            loc="left",
+            fontsize=9,
+            pad=3,
+        )
     axes[-1, 0].set_xlabel(f"position along the beam x [{units}]")
     axes[-1, 0].set_xlim(-0.02 * beam.L, 1.02 * beam.L)
     handles, labels = axes[0, 0].get_legend_handles_labels()
-    axes[-1, 0].annotate("one scale per mode: the largest of max|y| and |u| is 1; u/y: the item's "
-                         "displacement over the beam's under it", (0.0, -0.42),
-                         xycoords="axes fraction", fontsize=8, color="0.3")
+    axes[-1, 0].annotate(
+        "one scale per mode: the largest of max|y| and |u| is 1; u/y: the item's "
+        "displacement over the beam's under it",
+        (0.0, -0.42),
+        xycoords="axes fraction",
+        fontsize=8,
+        color="0.3",
+    )
     # the title, then the legend's rows, then the panels: room reserved at the top [in]
     height = fig.get_figheight()
     top = 1.0 - (0.4 + 0.22 * math.ceil(len(labels) / 3)) / height
     fig.tight_layout(rect=(0.0, 0.0, 1.0, top))
-    fig.legend(handles, labels, loc="lower center", ncol=min(3, len(labels)), fontsize=9,
-               frameon=False, bbox_to_anchor=(0.5, top))
+    fig.legend(
+        handles,
+        labels,
+        loc="lower center",
+        ncol=min(3, len(labels)),
+        fontsize=9,
+        frameon=False,
+        bbox_to_anchor=(0.5, top),
+    )
     fig.suptitle(title or f"{modes.method} modes", y=1.0 - 0.08 / height, va="top", fontsize=11)
     return fig
 
@@ -192,15 +233,19 @@ def mode_shapes(
 # ------------------------------------------------------------------------ time history
 def _history_arrays(history: Any) -> tuple[np.ndarray, np.ndarray, str]:
     if hasattr(history, "equipment_displacement"):
-        return (np.asarray(history.t), np.asarray(history.equipment_displacement),
-                str(getattr(history, "method", "")))
+        return (
+            np.asarray(history.t),
+            np.asarray(history.equipment_displacement),
+            str(getattr(history, "method", "")),
+        )
     t, u = history
     u = np.asarray(u, dtype=float)
     return np.asarray(t, dtype=float), (u[:, None] if u.ndim == 1 else u), ""
 
 
-def _closed_form_envelope(history: Any, system: Any = None, load: Any = None,
-                          tuning_threshold: float | None = None) -> np.ndarray | None:
+def _closed_form_envelope(
+    history: Any, system: Any = None, load: Any = None, tuning_threshold: float | None = None
+) -> np.ndarray | None:
     """The items' closed-form envelope 2|Σ_j c_j q_j(t)| at the history's times (nt, m):
     the history's own when it is a closed form, else that of ``system.response(load, t,
     method="closed_form")`` when a system and a load are given (None if not, or if the closed
@@ -255,8 +300,7 @@ def time_history(
     env = _closed_form_envelope(history, system, load) if envelope else None
     own = method == "closed_form"
     nrows = len(idx) if separate else 1
-    fig, axes = _new(nrows, 1, figsize=(8.0, 2.6 * nrows + 1.4 if separate else 4.6),
-                     sharex=True)
+    fig, axes = _new(nrows, 1, figsize=(8.0, 2.6 * nrows + 1.4 if separate else 4.6), sharex=True)
     for k, r in enumerate(idx):
         ax = axes[k if separate else 0, 0]
         c = _COLORS[r % len(_COLORS)]
@@ -266,13 +310,31 @@ def time_history(
         ax.plot(t, u, color=c, lw=0.9, label=f"{names[r]}: u(t)")
         if env is not None:
             e = env[:, r] * f
-            lab = ("envelope 2|Σ c_j q_j(t)| of this closed form" if own else
-                   "envelope of the closed form (§2.2/§3.2) of this system")
-            ax.plot(t, e, color=c, lw=1.3, ls="--", alpha=0.8,
-                    label=lab if (k == 0 or separate) else None)
+            lab = (
+                "envelope 2|Σ c_j q_j(t)| of this closed form"
+                if own
+                else "envelope of the closed form (§2.2/§3.2) of this system"
+            )
+            ax.plot(
+                t,
+                e,
+                color=c,
+                lw=1.3,
+                ls="--",
+                alpha=0.8,
+                label=lab if (k == 0 or separate) else None,
+            )
             ax.plot(t, -e, color=c, lw=1.3, ls="--", alpha=0.8)
-        ax.plot([t[j]], [u[j]], "o", color="k", ms=5, zorder=5, mfc=c,
-                label=f"peak |u| = {abs(u[j]) / f:.4g} {units} at t = {t[j]:.4g} s")
+        ax.plot(
+            [t[j]],
+            [u[j]],
+            "o",
+            color="k",
+            ms=5,
+            zorder=5,
+            mfc=c,
+            label=f"peak |u| = {abs(u[j]) / f:.4g} {units} at t = {t[j]:.4g} s",
+        )
         ax.axhline(0.0, color="0.75", lw=0.7, zorder=0)
         ax.set_ylabel(f"u [{ulab}]")
         top = float(np.max(np.abs(U[:, idx] * f))) if not separate else abs(float(u[j]))
@@ -280,12 +342,17 @@ def time_history(
             top = max(top, float(np.max(env[:, idx if not separate else [r]] * f)))
         if top > 0:
             ax.set_ylim(-1.1 * top, (1.25 + 0.12 * (3 if separate else len(idx) + 2)) * top)
-        ax.legend(loc="upper right", fontsize=8, ncol=1 if separate or len(idx) == 1 else 2,
-                  framealpha=0.95)
+        ax.legend(
+            loc="upper right",
+            fontsize=8,
+            ncol=1 if separate or len(idx) == 1 else 2,
+            framealpha=0.95,
+        )
     axes[-1, 0].set_xlabel("time t [s]")
     axes[-1, 0].set_xlim(t[0], t[-1])
-    fig.suptitle(title or f"equipment displacement{' (' + method + ')' if method else ''}",
-                 fontsize=11)
+    fig.suptitle(
+        title or f"equipment displacement{' (' + method + ')' if method else ''}", fontsize=11
+    )
     fig.tight_layout()
     return fig
 
@@ -310,8 +377,13 @@ def peak_vs_detuning(
     """
     datas = [data] if isinstance(data, dict) else list(data)
     rows = 2 if error_panel else 1
-    fig, axes = _new(rows, 1, figsize=(7.5, 6.0 if error_panel else 4.5), sharex=True,
-                     gridspec_kw={"height_ratios": [3, 1.4]} if error_panel else None)
+    fig, axes = _new(
+        rows,
+        1,
+        figsize=(7.5, 6.0 if error_panel else 4.5),
+        sharex=True,
+        gridspec_kw={"height_ratios": [3, 1.4]} if error_panel else None,
+    )
     ax = axes[0, 0]
     f, ulab = _scale(np.concatenate([np.asarray(d["exact"], dtype=float) for d in datas]), units)
     for k, d in enumerate(datas):
@@ -331,9 +403,22 @@ def peak_vs_detuning(
             err = 100.0 * (est / ex - 1.0)
             axes[1, 0].plot(a, err, ".-", color=c, lw=1.0, ms=4)
     ax.set_ylabel(f"peak |u| [{ulab}]")
-    top = max(float(np.nanmax(np.concatenate([np.asarray(d["exact"], dtype=float),
-                                              np.asarray(d["estimate"], dtype=float)])))
-              for d in datas) * f
+    top = (
+        max(
+            float(
+                np.nanmax(
+                    np.concatenate(
+                        [
+                            np.asarray(d["exact"], dtype=float),
+                            np.asarray(d["estimate"], dtype=float),
+                        ]
+                    )
+                )
+            )
+            for d in datas
+        )
+        * f
+    )
     ax.set_ylim(0.0, top * (1.25 + 0.1 * len(datas) + (0.04 if len(datas) == 1 else 0.0)))
     ax.legend(fontsize=9, loc="upper right", framealpha=0.95)
     if title is None:
@@ -360,8 +445,9 @@ def _shade(ax: Any, a: np.ndarray, mask: np.ndarray, label: str, color: str = "#
             j = k
             while j + 1 < a.size and mask[j + 1]:
                 j += 1
-            ax.axvspan(edges[k], edges[j + 1], color=color, zorder=0,
-                       label=label if first else None)
+            ax.axvspan(
+                edges[k], edges[j + 1], color=color, zorder=0, label=label if first else None
+            )
             first = False
             k = j + 1
         else:
@@ -370,8 +456,12 @@ def _shade(ax: Any, a: np.ndarray, mask: np.ndarray, label: str, color: str = "#
 
 # ---------------------------------------------------------------- response spectrum
 _SPECTRUM_UNITS = {"SD": "{L}", "SV": "{L}/s", "PSV": "{L}/s", "PSA": "{L}/s²"}
-_SPECTRUM_NAMES = {"SD": "S_D (peak displacement)", "SV": "S_V (peak velocity)",
-                   "PSV": "PSV = ω S_D", "PSA": "PSA = ω² S_D"}
+_SPECTRUM_NAMES = {
+    "SD": "S_D (peak displacement)",
+    "SV": "S_V (peak velocity)",
+    "PSV": "PSV = ω S_D",
+    "PSA": "PSA = ω² S_D",
+}
 
 
 def response_spectrum(
@@ -405,8 +495,11 @@ def response_spectrum(
     fig, axes = _new(1, 1, figsize=(7.5, 4.5))
     ax = axes[0, 0]
     scale = 1.0 / (2 * math.pi) if hz else 1.0
-    f, ulab = (1.0, units) if logy else _scale(
-        np.concatenate([np.asarray(getattr(sp, quantity)) for sp in specs]), "")
+    f, ulab = (
+        (1.0, units)
+        if logy
+        else _scale(np.concatenate([np.asarray(getattr(sp, quantity)) for sp in specs]), "")
+    )
     for k, s in enumerate(specs):
         w = np.asarray(s.omega) * scale
         v = np.asarray(getattr(s, quantity)) * f
@@ -417,8 +510,15 @@ def response_spectrum(
         ax.plot(w, v, color=_COLORS[k % len(_COLORS)], lw=1.5, label=lab)
     for name, om in (marks or {}).items():
         ax.axvline(om * scale, color="0.4", ls=":", lw=1.0)
-        ax.annotate(name, (om * scale, 1.0), xycoords=("data", "axes fraction"),
-                    xytext=(3, -12), textcoords="offset points", fontsize=9, color="0.3")
+        ax.annotate(
+            name,
+            (om * scale, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(3, -12),
+            textcoords="offset points",
+            fontsize=9,
+            color="0.3",
+        )
     unit = _SPECTRUM_UNITS[quantity].format(L=units)
     if logy:
         ax.set_yscale("log")
@@ -450,24 +550,34 @@ def fig2(data: dict[str, Any], claim: float = 0.04) -> Any:
     ig = int(np.argmin(np.abs(gam - 0.01)))
     ix = int(np.argmin(np.abs(xi - 0.01)))
     for k in range(xi.size):
-        axes[0, 0].plot(a, r[ig, k], color=_COLORS[k % len(_COLORS)], lw=1.4,
-                        label=f"ξ = {xi[k]:g}")
+        axes[0, 0].plot(
+            a, r[ig, k], color=_COLORS[k % len(_COLORS)], lw=1.4, label=f"ξ = {xi[k]:g}"
+        )
     for k in range(gam.size):
-        axes[0, 1].plot(a, r[k, ix], color=_COLORS[k % len(_COLORS)], lw=1.4,
-                        label=f"γ = {gam[k]:g}")
-    for ax, sub in zip(axes[0], (f"(a) γ = {gam[ig]:g}", f"(b) ξ = {xi[ix]:g}")):
-        ax.axhline(claim, color="k", ls=":", lw=1.1, label=f"paper: ρ/θ < {claim:g} at γ = ξ = 0.01")
+        axes[0, 1].plot(
+            a, r[k, ix], color=_COLORS[k % len(_COLORS)], lw=1.4, label=f"γ = {gam[k]:g}"
+        )
+    for ax, sub in zip(axes[0], (f"(a) γ = {gam[ig]:g}", f"(b) ξ = {xi[ix]:g}"), strict=True):
+        ax.axhline(
+            claim, color="k", ls=":", lw=1.1, label=f"paper: ρ/θ < {claim:g} at γ = ξ = 0.01"
+        )
         ax.set_xlabel("detuning α")
         ax.set_title(sub, fontsize=11)
         ax.set_xlim(a[0], a[-1])
-        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3,
-                  frameon=False)
+        ax.legend(
+            fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, frameon=False
+        )
     m = float(data["max_over_alpha"][ig, ix])
     am = float(abs(data["argmax_alpha"][ig, ix]))
     for ax in axes[0]:
         ax.plot([-am, am], [m, m], "kx", ms=7)
-    axes[0, 0].annotate(f"max {m:.4f} at |α| = {am:.4g}", (am, m), xytext=(8, 6),
-                        textcoords="offset points", fontsize=8)
+    axes[0, 0].annotate(
+        f"max {m:.4f} at |α| = {am:.4g}",
+        (am, m),
+        xytext=(8, 6),
+        textcoords="offset points",
+        fontsize=8,
+    )
     axes[0, 0].set_ylabel("ρ/θ (Eqs. 3.2.12–3.2.13)")
     axes[0, 0].set_ylim(0.0, min(0.3, 1.15 * float(np.nanmax(np.where(np.isfinite(r), r, 0)))))
     fig.suptitle("Fig. 2: ρ/θ of the damped tuned pair against the detuning", fontsize=12)
@@ -495,10 +605,14 @@ def fig4(data: dict[str, Any], units: str = "in/lb") -> Any:
     ax.plot(t, -env * f, "k--", lw=1.1)
     meas = data.get("beat_period_measured")
     pred = data["beat_period_predicted"]
-    txt = (f"beat period measured {meas:.4g} s, predicted 2π/(θΩ) = {pred:.4g} s"
-           if meas else f"beat period predicted 2π/(θΩ) = {pred:.4g} s")
-    ax.set_title(f"Fig. 4: damped beat of the tuned item (α = 0, γ = 0.01, ξ = 0.05)\n{txt}",
-                 fontsize=10)
+    txt = (
+        f"beat period measured {meas:.4g} s, predicted 2π/(θΩ) = {pred:.4g} s"
+        if meas
+        else f"beat period predicted 2π/(θΩ) = {pred:.4g} s"
+    )
+    ax.set_title(
+        f"Fig. 4: damped beat of the tuned item (α = 0, γ = 0.01, ξ = 0.05)\n{txt}", fontsize=10
+    )
     ax.set_xlabel("time t [s]")
     ax.set_ylabel(f"u [{ulab}]")
     ax.set_xlim(t[0], t[-1])
@@ -508,8 +622,7 @@ def fig4(data: dict[str, Any], units: str = "in/lb") -> Any:
     return fig
 
 
-def paper_spectrum(load: Any, damping_ratio: float, fundamental: float,
-                   omega: Any = None) -> Any:
+def paper_spectrum(load: Any, damping_ratio: float, fundamental: float, omega: Any = None) -> Any:
     """The displacement spectra the estimates of §4 read, for the paper's pulse: the
     whole-history S_D at the item's damping ratio ξ (the SRSS terms, Eq. 4.1.1) and the
     residual S_D of the free vibration after the pulse at ξ/2 (the tuned estimate, Eq. 4.1.5,
@@ -518,17 +631,25 @@ def paper_spectrum(load: Any, damping_ratio: float, fundamental: float,
     import beamequip as be
 
     w = np.linspace(20.0, 1500.0, 1000) if omega is None else np.asarray(omega, dtype=float)
-    specs = [be.response_spectrum(load, w, damping_ratio),
-             be.response_spectrum(load, w, 0.5 * damping_ratio, residual=True)]
+    specs = [
+        be.response_spectrum(load, w, damping_ratio),
+        be.response_spectrum(load, w, 0.5 * damping_ratio, residual=True),
+    ]
     fig = response_spectrum(
-        specs, quantity="SD", units="in", marks={"Ω₁": fundamental, "Ω₂": 4 * fundamental},
+        specs,
+        quantity="SD",
+        units="in",
+        marks={"Ω₁": fundamental, "Ω₂": 4 * fundamental},
         logy=True,
-        labels=[f"whole history, ξ = {damping_ratio:g} (SRSS terms, Eq. 4.1.1)",
-                f"residual (free vibration after the pulse), ξ/2 = {0.5 * damping_ratio:g}: "
-                "the tuned estimate's (Eq. 4.1.5),\neach mode of a tuned pair carrying half "
-                "the item's damping"],
+        labels=[
+            f"whole history, ξ = {damping_ratio:g} (SRSS terms, Eq. 4.1.1)",
+            f"residual (free vibration after the pulse), ξ/2 = {0.5 * damping_ratio:g}: "
+            "the tuned estimate's (Eq. 4.1.5),\neach mode of a tuned pair carrying half "
+            "the item's damping",
+        ],
         title=f"S_D of x'' + 2ξωx' + ω²x = p(t), p: the 1 lb × {float(load.duration):g} s "
-              "pulse (unit mass)")
+        "pulse (unit mass)",
+    )
     ax = fig.axes[0]  # the legend below the axes, clear of the curves and the marks
     ax.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False)
     fig.set_figheight(5.3)

@@ -10,9 +10,10 @@ that report.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -100,13 +101,18 @@ def collect(dt: float = 1e-4, quick: bool = False) -> PaperResults:
     f4["closed_form_max_difference"] = float(np.max(np.abs(cf4 - ex4))) / f4["exact_peak"]
     m = f4["beat_period_measured"]
     f4["beat_period_error"] = (f4["beat_period_predicted"] / m - 1.0) if m else math.nan
-    return PaperResults(dt, quick, paper.table1(), paper.table2(), ex_rows,
-                        paper.peak_table(dt=dt), f2, check, f4)
+    return PaperResults(
+        dt, quick, paper.table1(), paper.table2(), ex_rows, paper.peak_table(dt=dt), f2, check, f4
+    )
 
 
-def collect_fig3(res: PaperResults, n_alpha: int | None = None, progress: bool = False,
-                 threads: int | None = None,
-                 log: Callable[[str], None] | None = None) -> dict[str, dict[str, Any]]:
+def collect_fig3(
+    res: PaperResults,
+    n_alpha: int | None = None,
+    progress: bool = False,
+    threads: int | None = None,
+    log: Callable[[str], None] | None = None,
+) -> dict[str, dict[str, Any]]:
     """Figs. 3a–c: estimate and exact peak over α ∈ [−0.3, 0.3] (61 points, 13 when quick)."""
     import time
 
@@ -114,11 +120,13 @@ def collect_fig3(res: PaperResults, n_alpha: int | None = None, progress: bool =
     alphas = np.linspace(-0.3, 0.3, n)
     for letter, gamma in FIG3_PANELS.items():
         t0 = time.perf_counter()
-        res.fig3[letter] = paper.fig3_data(gamma, detuning=alphas, dt=res.dt, threads=threads,
-                                           progress=progress)
+        res.fig3[letter] = paper.fig3_data(
+            gamma, detuning=alphas, dt=res.dt, threads=threads, progress=progress
+        )
         if log is not None:
-            log(f"Fig. 3{letter} (γ = {gamma:g}): {n} detunings in "
-                f"{time.perf_counter() - t0:.2f} s")
+            log(
+                f"Fig. 3{letter} (γ = {gamma:g}): {n} detunings in {time.perf_counter() - t0:.2f} s"
+            )
     return res.fig3
 
 
@@ -147,144 +155,308 @@ def summary_rows(res: PaperResults) -> list[tuple[str, str, str]]:
     for name, rows in (("Table 1", res.table1), ("Table 2", res.table2)):
         f = max(rows, key=lambda r: abs(r["relative_error"]))
         s = max(rows, key=lambda r: r["shape_error"])
-        out.append((f"{name}: perturbation frequency vs exact", fmt_err(f["relative_error"]),
-                    f"x/L = {f['x_over_L']:.2f}, γ = {f['gamma']:g}, mode {f['mode']}"))
-        out.append((f"{name}: mode shape error eᵀM̄e", f"{s['shape_error']:.3g}",
-                    f"x/L = {s['x_over_L']:.2f}, γ = {s['gamma']:g}, mode {s['mode']}"))
+        out.append(
+            (
+                f"{name}: perturbation frequency vs exact",
+                fmt_err(f["relative_error"]),
+                f"x/L = {f['x_over_L']:.2f}, γ = {f['gamma']:g}, mode {f['mode']}",
+            )
+        )
+        out.append(
+            (
+                f"{name}: mode shape error eᵀM̄e",
+                f"{s['shape_error']:.3g}",
+                f"x/L = {s['x_over_L']:.2f}, γ = {s['gamma']:g}, mode {s['mode']}",
+            )
+        )
     n = max(res.example, key=lambda r: abs(r["newmark_error"]))
-    out.append((f"Newmark peak vs exact (dt = {res.dt:g} s)", fmt_err(n["newmark_error"]),
-                f"γ = {n['gamma']:g}, α = 0"))
+    out.append(
+        (
+            f"Newmark peak vs exact (dt = {res.dt:g} s)",
+            fmt_err(n["newmark_error"]),
+            f"γ = {n['gamma']:g}, α = 0",
+        )
+    )
     p = max(res.peaks, key=lambda r: abs(r["relative_error"]))
-    out.append((f"peak estimate vs exact ({len(res.peaks)} points)", fmt_err(p["relative_error"]),
-                f"γ = {p['gamma']:g}, α = {fmt_signed(p['alpha'])} ({p['formula']})"))
+    out.append(
+        (
+            f"peak estimate vs exact ({len(res.peaks)} points)",
+            fmt_err(p["relative_error"]),
+            f"γ = {p['gamma']:g}, α = {fmt_signed(p['alpha'])} ({p['formula']})",
+        )
+    )
     for letter, d in res.fig3.items():
         st = _fig3_stats(d)
-        out.append((f"Fig. 3{letter}: estimate vs exact over α ({st['n']} points)",
-                    fmt_err(st["max_error"]),
-                    f"γ = {d['gamma']:g}, α = {fmt_signed(st['alpha_at_max'], '.3g')} "
-                    f"({st['formula_at_max']})"))
+        out.append(
+            (
+                f"Fig. 3{letter}: estimate vs exact over α ({st['n']} points)",
+                fmt_err(st["max_error"]),
+                f"γ = {d['gamma']:g}, α = {fmt_signed(st['alpha_at_max'], '.3g')} "
+                f"({st['formula_at_max']})",
+            )
+        )
     c = res.fig2_check
-    out.append(("Fig. 2: max ρ/θ vs the paper's 0.04", f"{c['max']:.4f} ({fmt_err(c['excess'])})",
-                f"γ = ξ = 0.01, |α| = {c['argmax']:.4g}"))
+    out.append(
+        (
+            "Fig. 2: max ρ/θ vs the paper's 0.04",
+            f"{c['max']:.4f} ({fmt_err(c['excess'])})",
+            f"γ = ξ = 0.01, |α| = {c['argmax']:.4g}",
+        )
+    )
     f4 = res.fig4
-    out.append(("Fig. 4: beat period 2π/(θΩ) vs measured", fmt_err(f4["beat_period_error"]),
-                f"{f4['beat_period_predicted']:.4g} s vs {f4['beat_period_measured']:.4g} s"))
-    out.append(("Fig. 4: closed-form peak vs exact", fmt_err(f4["closed_form_peak_error"]),
-                "α = 0, γ = 0.01, ξ = 0.05"))
+    out.append(
+        (
+            "Fig. 4: beat period 2π/(θΩ) vs measured",
+            fmt_err(f4["beat_period_error"]),
+            f"{f4['beat_period_predicted']:.4g} s vs {f4['beat_period_measured']:.4g} s",
+        )
+    )
+    out.append(
+        (
+            "Fig. 4: closed-form peak vs exact",
+            fmt_err(f4["closed_form_peak_error"]),
+            "α = 0, γ = 0.01, ξ = 0.05",
+        )
+    )
     return out
 
 
 # ------------------------------------------------------------------------- sections
 def _table_rows(rows: list[dict[str, Any]]) -> Table:
-    return Table(["x/L", "γ", "mode", "tuned", "exact ω [rad/s]", "perturbation ω [rad/s]",
-                  "error", "eᵀM̄e"],
-                 [[f"{r['x_over_L']:.2f}", f"{r['gamma']:g}", r["mode"],
-                   "yes" if r["tuned"] else "", f"{r['exact_frequency']:.4f}",
-                   f"{r['perturbation_frequency']:.4f}", fmt_err(r["relative_error"]),
-                   f"{r['shape_error']:.2e}"] for r in rows])
+    return Table(
+        ["x/L", "γ", "mode", "tuned", "exact ω [rad/s]", "perturbation ω [rad/s]", "error", "eᵀM̄e"],
+        [
+            [
+                f"{r['x_over_L']:.2f}",
+                f"{r['gamma']:g}",
+                r["mode"],
+                "yes" if r["tuned"] else "",
+                f"{r['exact_frequency']:.4f}",
+                f"{r['perturbation_frequency']:.4f}",
+                fmt_err(r["relative_error"]),
+                f"{r['shape_error']:.2e}",
+            ]
+            for r in rows
+        ],
+    )
 
 
 def sections(res: PaperResults) -> list[Section]:
     """The report's sections, in the order of ``report.md`` (the summary first)."""
-    secs: list[Section] = [Section("Summary: largest errors",
-                                   [Table(["quantity", "largest error", "where"],
-                                          summary_rows(res), "lrl")])]
-    secs.append(Section(
-        "Table 1: item tuned to beam mode 1", [_table_rows(res.table1)],
-        intro="One item exactly tuned (α = 0) to mode 1 at L/4 and L/2; 10 beam modes. "
-              "Perturbation frequencies (§2.1, §3.1) against the exact ones; eᵀM̄e is the "
-              "mode-shape error (e = exact − perturbation shape, both mass-normalized). "
-              "The paper's own Eqs. 3.1.3–3.1.4 give the same frequencies as the perturbation "
-              "solution for the tuned pair; `table1.csv` also has the paper's unnormalized "
-              "shape error.",
-        text_title="Table 1: one item tuned to beam mode 1 (α = 0, 10 modes); perturbation "
-                   "(§3.1) vs exact"))
+    secs: list[Section] = [
+        Section(
+            "Summary: largest errors",
+            [Table(["quantity", "largest error", "where"], summary_rows(res), "lrl")],
+        )
+    ]
+    secs.append(
+        Section(
+            "Table 1: item tuned to beam mode 1",
+            [_table_rows(res.table1)],
+            intro="One item exactly tuned (α = 0) to mode 1 at L/4 and L/2; 10 beam modes. "
+            "Perturbation frequencies (§2.1, §3.1) against the exact ones; eᵀM̄e is the "
+            "mode-shape error (e = exact − perturbation shape, both mass-normalized). "
+            "The paper's own Eqs. 3.1.3–3.1.4 give the same frequencies as the perturbation "
+            "solution for the tuned pair; `table1.csv` also has the paper's unnormalized "
+            "shape error.",
+            text_title="Table 1: one item tuned to beam mode 1 (α = 0, 10 modes); perturbation "
+            "(§3.1) vs exact",
+        )
+    )
     secs.append(Section("Table 2: item tuned to beam mode 3", [_table_rows(res.table2)]))
-    secs.append(Section(
-        "The example: frequencies and Newmark peak",
-        [Table(["γ", "ω₁ [rad/s]", "ω₂ [rad/s]", "ω₃ [rad/s]", "window [s]",
-                "Newmark peak [in]", "exact peak [in]", "error"],
-               [[f"{r['gamma']:g}", f"{r['frequencies'][0]:.3f}", f"{r['frequencies'][1]:.3f}",
-                 f"{r['frequencies'][2]:.3f}", f"{r['t_end']:.3f}", f"{r['newmark_peak']:.6e}",
-                 f"{r['exact_peak']:.6e}", fmt_err(r["newmark_error"])] for r in res.example])],
-        intro=f"Item at L/4 tuned to mode 1, ξ = {paper.DAMPING_RATIO:g}, {paper.N_MODES} modes. "
-              "Exact frequencies of the first three modes; the peak of the average-acceleration "
-              f"Newmark solution (dt = {res.dt:g} s) against the exact state-space peak on the "
-              "same grid over `System.default_t_end`.",
-        text_title=f"The example: item at L/4 tuned to mode 1, ξ = {paper.DAMPING_RATIO:g}, "
-                   f"1 lb × {paper.PULSE_DURATION:g} s pulse at 3L/4, {paper.N_MODES} modes"))
-    secs.append(Section(
-        "Peak estimates (§4) against the exact peak",
-        [Table(["γ", "α", "formula", "estimate [in]", "exact [in]", "error"],
-               [[f"{r['gamma']:g}", fmt_signed(r['alpha']), r["formula"], f"{r['estimate']:.4e}",
-                 f"{r['exact']:.4e}", fmt_err(r["relative_error"])] for r in res.peaks],
-               "rrlrrr"),
-         f"(srss = Eq. 4.1.1, tuned = Eq. 4.1.5; exact: state space, dt = {res.dt:g} s)"],
-        intro="`System.peak_estimate`: SRSS (Eq. 4.1.1) for a detuned item, the tuned formula "
-              "(Eq. 4.1.5) when the item and mode 1 form a tuned pair (|α| ≤ 3γ^½).",
-        text_title="Peak estimate (§4) vs exact peak [in per lb]"))
+    secs.append(
+        Section(
+            "The example: frequencies and Newmark peak",
+            [
+                Table(
+                    [
+                        "γ",
+                        "ω₁ [rad/s]",
+                        "ω₂ [rad/s]",
+                        "ω₃ [rad/s]",
+                        "window [s]",
+                        "Newmark peak [in]",
+                        "exact peak [in]",
+                        "error",
+                    ],
+                    [
+                        [
+                            f"{r['gamma']:g}",
+                            f"{r['frequencies'][0]:.3f}",
+                            f"{r['frequencies'][1]:.3f}",
+                            f"{r['frequencies'][2]:.3f}",
+                            f"{r['t_end']:.3f}",
+                            f"{r['newmark_peak']:.6e}",
+                            f"{r['exact_peak']:.6e}",
+                            fmt_err(r["newmark_error"]),
+                        ]
+                        for r in res.example
+                    ],
+                )
+            ],
+            intro=f"Item at L/4 tuned to mode 1, ξ = {paper.DAMPING_RATIO:g}, {paper.N_MODES} modes. "
+            "Exact frequencies of the first three modes; the peak of the average-acceleration "
+            f"Newmark solution (dt = {res.dt:g} s) against the exact state-space peak on the "
+            "same grid over `System.default_t_end`.",
+            text_title=f"The example: item at L/4 tuned to mode 1, ξ = {paper.DAMPING_RATIO:g}, "
+            f"1 lb × {paper.PULSE_DURATION:g} s pulse at 3L/4, {paper.N_MODES} modes",
+        )
+    )
+    secs.append(
+        Section(
+            "Peak estimates (§4) against the exact peak",
+            [
+                Table(
+                    ["γ", "α", "formula", "estimate [in]", "exact [in]", "error"],
+                    [
+                        [
+                            f"{r['gamma']:g}",
+                            fmt_signed(r["alpha"]),
+                            r["formula"],
+                            f"{r['estimate']:.4e}",
+                            f"{r['exact']:.4e}",
+                            fmt_err(r["relative_error"]),
+                        ]
+                        for r in res.peaks
+                    ],
+                    "rrlrrr",
+                ),
+                f"(srss = Eq. 4.1.1, tuned = Eq. 4.1.5; exact: state space, dt = {res.dt:g} s)",
+            ],
+            intro="`System.peak_estimate`: SRSS (Eq. 4.1.1) for a detuned item, the tuned formula "
+            "(Eq. 4.1.5) when the item and mode 1 form a tuned pair (|α| ≤ 3γ^½).",
+            text_title="Peak estimate (§4) vs exact peak [in per lb]",
+        )
+    )
     c, f2 = res.fig2_check, res.fig2
-    secs.append(Section(
-        "Fig. 2: ρ/θ of the damped tuned pair",
-        [Table(["γ \\ ξ"] + [f"{x:g}" for x in f2["xi"]],
-               [[f"{g:g}"] + [("∞" if not math.isfinite(v) else f"{v:.4f}")
-                              for v in f2["max_over_alpha"][ig]]
-                for ig, g in enumerate(f2["gamma"])]),
-         "(∞: θ = 0 at some α, an overdamped pair.)",
-         f"At γ = ξ = 0.01: max over α = {c['max']:.4f} at |α| = {c['argmax']:.4g}; the paper "
-         f"says < {c['claim']:g} ({fmt_err(c['excess'])} above it); ρ/θ ≥ {c['claim']:g} for "
-         f"{c['above_from']:.4g} ≤ |α| ≤ {c['above_to']:.4g}.",
-         Figure("fig2", "Fig. 2: rho/theta against alpha")],
-        intro="ρ/θ from Eqs. 3.2.12–3.2.13 (corrected, `docs/derivation.md` Part II §6). "
-              "Maximum over α ∈ [−0.5, 0.5] for each (γ, ξ):",
-        text_title="Fig. 2: ρ/θ of the damped tuned pair (Eqs. 3.2.12–3.2.13)"))
+    secs.append(
+        Section(
+            "Fig. 2: ρ/θ of the damped tuned pair",
+            [
+                Table(
+                    ["γ \\ ξ"] + [f"{x:g}" for x in f2["xi"]],
+                    [
+                        [f"{g:g}"]
+                        + [
+                            ("∞" if not math.isfinite(v) else f"{v:.4f}")
+                            for v in f2["max_over_alpha"][ig]
+                        ]
+                        for ig, g in enumerate(f2["gamma"])
+                    ],
+                ),
+                "(∞: θ = 0 at some α, an overdamped pair.)",
+                f"At γ = ξ = 0.01: max over α = {c['max']:.4f} at |α| = {c['argmax']:.4g}; the paper "
+                f"says < {c['claim']:g} ({fmt_err(c['excess'])} above it); ρ/θ ≥ {c['claim']:g} for "
+                f"{c['above_from']:.4g} ≤ |α| ≤ {c['above_to']:.4g}.",
+                Figure("fig2", "Fig. 2: rho/theta against alpha"),
+            ],
+            intro="ρ/θ from Eqs. 3.2.12–3.2.13 (corrected, `docs/derivation.md` Part II §6). "
+            "Maximum over α ∈ [−0.5, 0.5] for each (γ, ξ):",
+            text_title="Fig. 2: ρ/θ of the damped tuned pair (Eqs. 3.2.12–3.2.13)",
+        )
+    )
     if res.fig3:
         rows = []
         for letter, d in res.fig3.items():
             st = _fig3_stats(d)
-            rows.append([f"3{letter}", f"{d['gamma']:g}", st["n"],
-                         f"{fmt_err(st['max_error'])} (α = "
-                         f"{fmt_signed(st['alpha_at_max'], '.3g')}, {st['formula_at_max']})",
-                         fmt_err(st["error_at_zero"]),
-                         f"{fmt_err(st['near_min'])} … {fmt_err(st['near_max'])}",
-                         f"{st['n_below']}/{st['n']}"])
-        secs.append(Section(
-            "Fig. 3: peak against detuning",
-            [Table(["fig.", "γ", "points", "largest error", "error at α = 0",
-                    "range for |α| ≤ 0.05", "estimate below exact"], rows, "rrrlrlr")],
-            intro="Item at L/4 tuned to mode 1 (ξ = 0.001), α ∈ [−0.3, 0.3]. The estimate of §4 "
-                  "against the exact peak; the CSV files have every point, the tables below the "
-                  "points at multiples of 0.05.",
-            text_title="Fig. 3: peak estimate vs exact over α ∈ [−0.3, 0.3] (ξ = 0.001)"))
+            rows.append(
+                [
+                    f"3{letter}",
+                    f"{d['gamma']:g}",
+                    st["n"],
+                    f"{fmt_err(st['max_error'])} (α = "
+                    f"{fmt_signed(st['alpha_at_max'], '.3g')}, {st['formula_at_max']})",
+                    fmt_err(st["error_at_zero"]),
+                    f"{fmt_err(st['near_min'])} … {fmt_err(st['near_max'])}",
+                    f"{st['n_below']}/{st['n']}",
+                ]
+            )
+        secs.append(
+            Section(
+                "Fig. 3: peak against detuning",
+                [
+                    Table(
+                        [
+                            "fig.",
+                            "γ",
+                            "points",
+                            "largest error",
+                            "error at α = 0",
+                            "range for |α| ≤ 0.05",
+                            "estimate below exact",
+                        ],
+                        rows,
+                        "rrrlrlr",
+                    )
+                ],
+                intro="Item at L/4 tuned to mode 1 (ξ = 0.001), α ∈ [−0.3, 0.3]. The estimate of §4 "
+                "against the exact peak; the CSV files have every point, the tables below the "
+                "points at multiples of 0.05.",
+                text_title="Fig. 3: peak estimate vs exact over α ∈ [−0.3, 0.3] (ξ = 0.001)",
+            )
+        )
         for letter, d in res.fig3.items():
             a = np.asarray(d["alpha"])
             pick = [k for k in range(a.size) if abs(a[k] / 0.05 - round(a[k] / 0.05)) < 1e-6]
-            secs.append(Section(
-                f"Fig. 3{letter}: γ = {d['gamma']:g}",
-                [Figure(f"fig3{letter}", f"Fig. 3{letter}"),
-                 Table(["α", "formula", "estimate [in]", "exact [in]", "error"],
-                       [[fmt_signed(a[k], '.2f'), d["formula"][k], f"{d['estimate'][k]:.4e}",
-                         f"{d['exact'][k]:.4e}", fmt_err(d["relative_error"][k])]
-                        for k in pick], "rlrrr")],
-                level=3))
+            secs.append(
+                Section(
+                    f"Fig. 3{letter}: γ = {d['gamma']:g}",
+                    [
+                        Figure(f"fig3{letter}", f"Fig. 3{letter}"),
+                        Table(
+                            ["α", "formula", "estimate [in]", "exact [in]", "error"],
+                            [
+                                [
+                                    fmt_signed(a[k], ".2f"),
+                                    d["formula"][k],
+                                    f"{d['estimate'][k]:.4e}",
+                                    f"{d['exact'][k]:.4e}",
+                                    fmt_err(d["relative_error"][k]),
+                                ]
+                                for k in pick
+                            ],
+                            "rlrrr",
+                        ),
+                    ],
+                    level=3,
+                )
+            )
     f4 = res.fig4
-    secs.append(Section(
-        "Fig. 4: the damped beat of a tuned item",
-        [Table(["quantity", "closed form / predicted", "exact / measured", "error"],
-               [["beat period [s]", f"{f4['beat_period_predicted']:.4f}",
-                 f"{f4['beat_period_measured']:.4f}", fmt_err(f4["beat_period_error"])],
-                ["peak |u| [in]", f"{f4['closed_form_peak']:.4e}", f"{f4['exact_peak']:.4e}",
-                 fmt_err(f4["closed_form_peak_error"])]], "lrrr"),
-         f"(predicted: 2π/(θΩ), θ = {f4['theta']:.4g}; the paper: about 0.5 s.)",
-         f"(largest |closed form − exact| over the 2 s history: "
-         f"{100 * f4['closed_form_max_difference']:.3g}% of the exact peak, a phase drift over "
-         "the long beat; `docs/derivation.md` Part III §4)",
-         Figure("fig4", "Fig. 4: beat")],
-        intro="α = 0, γ = 0.01, ξ = 0.05: the closed-form history of §3.2 against the exact one. "
-              "The beat period is measured as the mean spacing of the envelope's nodes in the "
-              "exact history and predicted as 2π/(θΩ) (θ of Eq. 3.2.12); the paper says "
-              "about 0.5 s.",
-        text_title="Fig. 4: damped beat of the tuned item (α = 0, γ = 0.01, ξ = 0.05)"))
+    secs.append(
+        Section(
+            "Fig. 4: the damped beat of a tuned item",
+            [
+                Table(
+                    ["quantity", "closed form / predicted", "exact / measured", "error"],
+                    [
+                        [
+                            "beat period [s]",
+                            f"{f4['beat_period_predicted']:.4f}",
+                            f"{f4['beat_period_measured']:.4f}",
+                            fmt_err(f4["beat_period_error"]),
+                        ],
+                        [
+                            "peak |u| [in]",
+                            f"{f4['closed_form_peak']:.4e}",
+                            f"{f4['exact_peak']:.4e}",
+                            fmt_err(f4["closed_form_peak_error"]),
+                        ],
+                    ],
+                    "lrrr",
+                ),
+                f"(predicted: 2π/(θΩ), θ = {f4['theta']:.4g}; the paper: about 0.5 s.)",
+                f"(largest |closed form − exact| over the 2 s history: "
+                f"{100 * f4['closed_form_max_difference']:.3g}% of the exact peak, a phase drift over "
+                "the long beat; `docs/derivation.md` Part III §4)",
+                Figure("fig4", "Fig. 4: beat"),
+            ],
+            intro="α = 0, γ = 0.01, ξ = 0.05: the closed-form history of §3.2 against the exact one. "
+            "The beat period is measured as the mean spacing of the envelope's nodes in the "
+            "exact history and predicted as 2π/(θΩ) (θ of Eq. 3.2.12); the paper says "
+            "about 0.5 s.",
+            text_title="Fig. 4: damped beat of the tuned item (α = 0, γ = 0.01, ξ = 0.05)",
+        )
+    )
     return secs
 
 
@@ -320,35 +492,53 @@ def _preamble(res: PaperResults, command: str) -> str:
         "γ = 2m/(ρAL)·sin²(lπx/L) and detuning α = (ω − Ω_l)/Ω. Load: a rectangular pulse "
         f"of 1 lb and {paper.PULSE_DURATION:g} s at 3L/4 (responses are per lb). Exact "
         "values: the generalized eigenproblem (modes) and exact state-space propagation "
-        f"sampled every {res.dt:g} s (peaks).\n")
+        f"sampled every {res.dt:g} s (peaks).\n"
+    )
 
 
 def _closing(res: PaperResults, figures: bool) -> list[Section]:
     out = []
     if figures:
-        out.append(Section(
-            "Mode shapes and the pulse's spectrum",
-            [Figure("modes", "mode shapes"),
-             "The displacement spectrum of the pulse: the whole-history S_D at the item's ξ, "
-             "and the residual spectrum (the free vibration after the pulse) at ξ/2, the value "
-             "the tuned estimate (Eq. 4.1.5) reads at Ω: the pair's beat envelope decays at the "
-             "mean rate ξΩ/2 of its two poles. Its notches at Ωt_d = 2πk (ω ≈ 126 k rad/s) are "
-             "where the tuned estimate of Fig. 3 undershoots (α = −0.3 puts Ω near the first).",
-             Figure("spectrum", "response spectrum")],
-            intro="The first four exact modes of the example at γ = 0.01, α = 0: the beam "
-                  "deflection and the item's displacement u in one scale, the largest entry "
-                  "of each mode at 1 (u/y is the item's ratio to the beam's deflection under "
-                  "it). Modes 1 and 2 are the tuned pair: the item moves about ten times as "
-                  "much as the beam, in phase in one mode and against it in the other."))
-    out.append(Section("Files", [
-        "`table1.csv`, `table2.csv`, `example.csv`, `peak_table.csv`, `fig2.csv`, "
-        + ("`fig3a.csv`, `fig3b.csv`, `fig3c.csv`, " if res.fig3 else "")
-        + "`fig4.csv`, `summary.csv`" + (", and the figures in `figures/`." if figures else ".")]))
+        out.append(
+            Section(
+                "Mode shapes and the pulse's spectrum",
+                [
+                    Figure("modes", "mode shapes"),
+                    "The displacement spectrum of the pulse: the whole-history S_D at the item's ξ, "
+                    "and the residual spectrum (the free vibration after the pulse) at ξ/2, the value "
+                    "the tuned estimate (Eq. 4.1.5) reads at Ω: the pair's beat envelope decays at the "
+                    "mean rate ξΩ/2 of its two poles. Its notches at Ωt_d = 2πk (ω ≈ 126 k rad/s) are "
+                    "where the tuned estimate of Fig. 3 undershoots (α = −0.3 puts Ω near the first).",
+                    Figure("spectrum", "response spectrum"),
+                ],
+                intro="The first four exact modes of the example at γ = 0.01, α = 0: the beam "
+                "deflection and the item's displacement u in one scale, the largest entry "
+                "of each mode at 1 (u/y is the item's ratio to the beam's deflection under "
+                "it). Modes 1 and 2 are the tuned pair: the item moves about ten times as "
+                "much as the beam, in phase in one mode and against it in the other.",
+            )
+        )
+    out.append(
+        Section(
+            "Files",
+            [
+                "`table1.csv`, `table2.csv`, `example.csv`, `peak_table.csv`, `fig2.csv`, "
+                + ("`fig3a.csv`, `fig3b.csv`, `fig3c.csv`, " if res.fig3 else "")
+                + "`fig4.csv`, `summary.csv`"
+                + (", and the figures in `figures/`." if figures else ".")
+            ],
+        )
+    )
     return out
 
 
-def write_report(res: PaperResults, secs: Sequence[Section], out: Path,
-                 figures: Sequence[Path] = (), command: str = "beamequip paper --out DIR") -> Path:
+def write_report(
+    res: PaperResults,
+    secs: Sequence[Section],
+    out: Path,
+    figures: Sequence[Path] = (),
+    command: str = "beamequip paper --out DIR",
+) -> Path:
     """``report.md`` in ``out``: the preamble, the sections and the figures as Markdown."""
     figs = {}
     for p in figures:
@@ -360,9 +550,20 @@ def write_report(res: PaperResults, secs: Sequence[Section], out: Path,
     return path
 
 
-_TABLE_COLS = ("position", "x_over_L", "gamma", "mode", "tuned", "exact_frequency",
-               "perturbation_frequency", "relative_error", "shape_error", "paper_frequency",
-               "paper_relative_error", "paper_shape_error")
+_TABLE_COLS = (
+    "position",
+    "x_over_L",
+    "gamma",
+    "mode",
+    "tuned",
+    "exact_frequency",
+    "perturbation_frequency",
+    "relative_error",
+    "shape_error",
+    "paper_frequency",
+    "paper_relative_error",
+    "paper_shape_error",
+)
 
 
 def write_csvs(res: PaperResults, out: Path) -> list[Path]:
@@ -370,37 +571,102 @@ def write_csvs(res: PaperResults, out: Path) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     files = []
     for name, rows in (("table1", res.table1), ("table2", res.table2)):
-        files.append(write_csv(out / f"{name}.csv", _TABLE_COLS,
-                               ([r[c] for c in _TABLE_COLS] for r in rows)))
-    files.append(write_csv(
-        out / "example.csv",
-        ["gamma", "omega_1", "omega_2", "omega_3", "t_end", "newmark_peak", "exact_peak",
-         "newmark_relative_error"],
-        ([r["gamma"], *r["frequencies"][:3], r["t_end"], r["newmark_peak"], r["exact_peak"],
-          r["newmark_error"]] for r in res.example)))
-    files.append(write_csv(
-        out / "peak_table.csv", ["gamma", "alpha", "formula", "estimate", "exact", "relative_error"],
-        ([r["gamma"], r["alpha"], r["formula"], r["estimate"], r["exact"], r["relative_error"]]
-         for r in res.peaks)))
+        files.append(
+            write_csv(out / f"{name}.csv", _TABLE_COLS, ([r[c] for c in _TABLE_COLS] for r in rows))
+        )
+    files.append(
+        write_csv(
+            out / "example.csv",
+            [
+                "gamma",
+                "omega_1",
+                "omega_2",
+                "omega_3",
+                "t_end",
+                "newmark_peak",
+                "exact_peak",
+                "newmark_relative_error",
+            ],
+            (
+                [
+                    r["gamma"],
+                    *r["frequencies"][:3],
+                    r["t_end"],
+                    r["newmark_peak"],
+                    r["exact_peak"],
+                    r["newmark_error"],
+                ]
+                for r in res.example
+            ),
+        )
+    )
+    files.append(
+        write_csv(
+            out / "peak_table.csv",
+            ["gamma", "alpha", "formula", "estimate", "exact", "relative_error"],
+            (
+                [
+                    r["gamma"],
+                    r["alpha"],
+                    r["formula"],
+                    r["estimate"],
+                    r["exact"],
+                    r["relative_error"],
+                ]
+                for r in res.peaks
+            ),
+        )
+    )
     f2 = res.fig2
     cols = [(ig, ix) for ig in range(len(f2["gamma"])) for ix in range(len(f2["xi"]))]
-    files.append(write_csv(
-        out / "fig2.csv",
-        ["alpha"] + [f"rho_over_theta_gamma{f2['gamma'][ig]:g}_xi{f2['xi'][ix]:g}"
-                     for ig, ix in cols],
-        ([a] + [f2["rho_over_theta"][ig, ix, k] for ig, ix in cols]
-         for k, a in enumerate(f2["alpha"]))))
+    files.append(
+        write_csv(
+            out / "fig2.csv",
+            ["alpha"]
+            + [f"rho_over_theta_gamma{f2['gamma'][ig]:g}_xi{f2['xi'][ix]:g}" for ig, ix in cols],
+            (
+                [a] + [f2["rho_over_theta"][ig, ix, k] for ig, ix in cols]
+                for k, a in enumerate(f2["alpha"])
+            ),
+        )
+    )
     for letter, d in res.fig3.items():
-        files.append(write_csv(
-            out / f"fig3{letter}.csv",
-            ["gamma", "damping_ratio", "alpha", "formula", "estimate", "exact", "relative_error"],
-            ([d["gamma"], d["damping_ratio"], a, f, e, x, r] for a, f, e, x, r in
-             zip(d["alpha"], d["formula"], d["estimate"], d["exact"], d["relative_error"]))))
+        files.append(
+            write_csv(
+                out / f"fig3{letter}.csv",
+                [
+                    "gamma",
+                    "damping_ratio",
+                    "alpha",
+                    "formula",
+                    "estimate",
+                    "exact",
+                    "relative_error",
+                ],
+                (
+                    [d["gamma"], d["damping_ratio"], a, f, e, x, r]
+                    for a, f, e, x, r in zip(
+                        d["alpha"],
+                        d["formula"],
+                        d["estimate"],
+                        d["exact"],
+                        d["relative_error"],
+                        strict=True,
+                    )
+                ),
+            )
+        )
     f4 = res.fig4
-    files.append(write_csv(out / "fig4.csv", ["t", "exact", "closed_form"],
-                           zip(f4["t"], f4["exact"], f4["closed_form"])))
-    files.append(write_csv(out / "summary.csv", ["quantity", "largest_error", "where"],
-                           summary_rows(res)))
+    files.append(
+        write_csv(
+            out / "fig4.csv",
+            ["t", "exact", "closed_form"],
+            zip(f4["t"], f4["exact"], f4["closed_form"], strict=True),
+        )
+    )
+    files.append(
+        write_csv(out / "summary.csv", ["quantity", "largest_error", "where"], summary_rows(res))
+    )
     return files
 
 
@@ -415,25 +681,48 @@ def write_figures(res: PaperResults, figdir: Path) -> list[Path]:
     figdir.mkdir(parents=True, exist_ok=True)
     files = [plot.save(plot.fig2(res.fig2, claim=FIG2_CLAIM), figdir / "fig2.png")]
     for letter, d in res.fig3.items():
-        fig = plot.peak_vs_detuning(d, units="in/lb", title=(
-            f"Fig. 3{letter}: peak |u| of the item at L/4 vs detuning "
-            f"(γ = {d['gamma']:g}, ξ = {d['damping_ratio']:g})"))
+        fig = plot.peak_vs_detuning(
+            d,
+            units="in/lb",
+            title=(
+                f"Fig. 3{letter}: peak |u| of the item at L/4 vs detuning "
+                f"(γ = {d['gamma']:g}, ξ = {d['damping_ratio']:g})"
+            ),
+        )
         files.append(plot.save(fig, figdir / f"fig3{letter}.png"))
     files.append(plot.save(plot.fig4(res.fig4, units="in/lb"), figdir / "fig4.png"))
     s = paper.system(mass_ratio=0.01)
-    files.append(plot.save(plot.mode_shapes(
-        s, which=[1, 2, 3, 4], item_names=["item (L/4, tuned to mode 1, γ = 0.01)"],
-        units="in", title="exact modes of the paper's system (γ = 0.01, α = 0)"),
-        figdir / "modes.png"))
-    files.append(plot.save(plot.paper_spectrum(paper.load(), paper.DAMPING_RATIO,
-                                               float(paper.beam().frequencies(1)[0])),
-                           figdir / "spectrum.png"))
+    files.append(
+        plot.save(
+            plot.mode_shapes(
+                s,
+                which=[1, 2, 3, 4],
+                item_names=["item (L/4, tuned to mode 1, γ = 0.01)"],
+                units="in",
+                title="exact modes of the paper's system (γ = 0.01, α = 0)",
+            ),
+            figdir / "modes.png",
+        )
+    )
+    files.append(
+        plot.save(
+            plot.paper_spectrum(
+                paper.load(), paper.DAMPING_RATIO, float(paper.beam().frequencies(1)[0])
+            ),
+            figdir / "spectrum.png",
+        )
+    )
     return files
 
 
-def run(dt: float = 1e-4, quick: bool = False, out: str | Path | None = None,
-        threads: int | None = None, progress: bool = False,
-        log: Callable[[str], None] | None = None) -> PaperReport:
+def run(
+    dt: float = 1e-4,
+    quick: bool = False,
+    out: str | Path | None = None,
+    threads: int | None = None,
+    progress: bool = False,
+    log: Callable[[str], None] | None = None,
+) -> PaperReport:
     """The paper's example: compute every table and check; with ``out``, also the Fig. 3
     sweeps (61 detunings per panel, 13 when ``quick``), the CSV files, the figures (when
     matplotlib is installed) and ``report.md`` in that directory.
@@ -458,8 +747,13 @@ def run(dt: float = 1e-4, quick: bool = False, out: str | Path | None = None,
     except ImportError as exc:
         report.figures_skipped = f"figures skipped: {exc}"
     report.written += figures
-    report.written.append(write_report(
-        res, secs, outdir, figures,
-        command="beamequip paper --out DIR" + (" --quick" if quick else "")))
+    report.written.append(
+        write_report(
+            res,
+            secs,
+            outdir,
+            figures,
+            command="beamequip paper --out DIR" + (" --quick" if quick else ""),
+        )
+    )
     return report
-

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -46,24 +47,32 @@ def describe(inp: Input) -> str:
 
     s, b, u = inp.system, inp.system.beam, inp.units
     W1 = float(b.frequencies(1)[0])
-    lines = [inp.title,
-             f"  beam: EI = {b.EI:.6g} {u['EI']}, ρA = {b.rhoA:.6g} {u['rhoA']}, "
-             f"L = {b.L:.6g} {u['length']}; Ω1 = {W1:.5g} rad/s ({W1 / (2 * math.pi):.4g} Hz)"
-             + (f", beam damping ζ = {s.beam_damping_ratio:g}" if s.beam_damping_ratio else "")]
+    lines = [
+        inp.title,
+        f"  beam: EI = {b.EI:.6g} {u['EI']}, ρA = {b.rhoA:.6g} {u['rhoA']}, "
+        f"L = {b.L:.6g} {u['length']}; Ω1 = {W1:.5g} rad/s ({W1 / (2 * math.pi):.4g} Hz)"
+        + (f", beam damping ζ = {s.beam_damping_ratio:g}" if s.beam_damping_ratio else ""),
+    ]
     for r, e in enumerate(s.equipment):
-        lines.append(f"  {item_label(r, inp.item_names[r])}: m = {e.mass:.4g} {u['mass']}, "
-                     f"f = {e.frequency / (2 * math.pi):.4g} Hz, ξ = {e.damping_ratio:.3g}, "
-                     f"x = {e.x:.4g} {u['length']}")
+        lines.append(
+            f"  {item_label(r, inp.item_names[r])}: m = {e.mass:.4g} {u['mass']}, "
+            f"f = {e.frequency / (2 * math.pi):.4g} Hz, ξ = {e.damping_ratio:.3g}, "
+            f"x = {e.x:.4g} {u['length']}"
+        )
     ld = inp.load
     kind = str(inp.raw.get("load", {}).get("kind", "load")).replace("_", "-")
-    lines.append(f"  load: {kind} at x = {ld.x:.4g} {u['length']}, duration {ld.duration:.4g} s, "
-                 f"peak {np.max(np.abs(ld.values)):.4g} {u['force']}")
+    lines.append(
+        f"  load: {kind} at x = {ld.x:.4g} {u['length']}, duration {ld.duration:.4g} s, "
+        f"peak {np.max(np.abs(ld.values)):.4g} {u['force']}"
+    )
     n = s.n_modes
     if inp.analysis.n_modes is None:
         top = float(b.frequencies(n)[-1])
-        lines.append(f"  {n} beam modes (automatic: Ω{n} = {top:.5g} rad/s reaches 3 × the "
-                     "highest item frequency and 3 × 2π/(the load's rise time); the omitted modes "
-                     f"carry at most {100 * be.truncation_tail(n):.2g}% of a static deflection)")
+        lines.append(
+            f"  {n} beam modes (automatic: Ω{n} = {top:.5g} rad/s reaches 3 × the "
+            "highest item frequency and 3 × 2π/(the load's rise time); the omitted modes "
+            f"carry at most {100 * be.truncation_tail(n):.2g}% of a static deflection)"
+        )
     else:
         lines.append(f"  {n} beam modes")
     return "\n".join(lines)
@@ -110,10 +119,26 @@ def modes(inp: Input, method: str = "exact", first: int | None = None) -> Summar
     rows: list[list[Any]] = []
     csv_rows: list[list[Any]] = []
     if method == "both":
-        header = ["mode", "exact ω [rad/s]", "perturbation ω [rad/s]", "error", "f [Hz]",
-                  "T [s]", "kinetic energy (exact)"]
-        csv_header = ["mode", "omega_exact", "f_exact_hz", "period_exact", "omega_perturbation",
-                      "f_perturbation_hz", "period_perturbation", "relative_error", "character"]
+        header = [
+            "mode",
+            "exact ω [rad/s]",
+            "perturbation ω [rad/s]",
+            "error",
+            "f [Hz]",
+            "T [s]",
+            "kinetic energy (exact)",
+        ]
+        csv_header = [
+            "mode",
+            "omega_exact",
+            "f_exact_hz",
+            "period_exact",
+            "omega_perturbation",
+            "f_perturbation_hz",
+            "period_perturbation",
+            "relative_error",
+            "character",
+        ]
     else:
         header = ["mode", "ω [rad/s]", "f [Hz]", "T [s]", "kinetic energy"]
         csv_header = ["mode", "omega", "f_hz", "period", "character"]
@@ -122,36 +147,73 @@ def modes(inp: Input, method: str = "exact", first: int | None = None) -> Summar
         ch = _character(inp, main.shapes[:, j])
         if method == "both":
             wp = float(pt.frequencies[j])
-            rows.append([j + 1, f"{w:.6g}", f"{wp:.6g}", fmt_err(wp / w - 1), f"{w / two_pi:.5g}",
-                         f"{two_pi / w:.5g}", ch])
-            csv_rows.append([j + 1, w, w / two_pi, two_pi / w, wp, wp / two_pi, two_pi / wp,
-                             wp / w - 1, ch])
+            rows.append(
+                [
+                    j + 1,
+                    f"{w:.6g}",
+                    f"{wp:.6g}",
+                    fmt_err(wp / w - 1),
+                    f"{w / two_pi:.5g}",
+                    f"{two_pi / w:.5g}",
+                    ch,
+                ]
+            )
+            csv_rows.append(
+                [j + 1, w, w / two_pi, two_pi / w, wp, wp / two_pi, two_pi / wp, wp / w - 1, ch]
+            )
         else:
             rows.append([j + 1, f"{w:.6g}", f"{w / two_pi:.5g}", f"{two_pi / w:.5g}", ch])
             csv_rows.append([j + 1, w, w / two_pi, two_pi / w, ch])
-    label = {"exact": "exact (generalized eigenproblem)",
-             "perturbation": "first-order perturbation (§2.1, §3.1)",
-             "both": "exact and first-order perturbation"}[method]
-    secs = [Section(f"modes: {label}" + (f"; first {n} of {s.n_dof}" if n < s.n_dof else ""),
-                    [Table(header, rows, "r" * (len(header) - 1) + "l")])]
+    label = {
+        "exact": "exact (generalized eigenproblem)",
+        "perturbation": "first-order perturbation (§2.1, §3.1)",
+        "both": "exact and first-order perturbation",
+    }[method]
+    secs = [
+        Section(
+            f"modes: {label}" + (f"; first {n} of {s.n_dof}" if n < s.n_dof else ""),
+            [Table(header, rows, "r" * (len(header) - 1) + "l")],
+        )
+    ]
     pairs: list[Any] = []
     if pt.tuned_pairs:
-        pairs.append(Table(["item", "beam mode", "Ω [rad/s]", "α", "γ", "ζ (Eq. 3.1.9)"],
-                           [[_cell(inp, p.item), p.mode, f"{p.Omega:.6g}",
-                             fmt_signed(p.alpha, ".4g"), f"{p.gamma:.4g}", f"{p.zeta:.4g}"]
-                            for p in pt.tuned_pairs], "lrrrrr"))
-        pairs.append("Ω = (ω + Ω_l)/2, α = (ω − Ω_l)/Ω, γ the effective mass ratio; ζ is the "
-                     "pair's eigenvector factor, not a damping ratio: its two modes are (1, −ζ) "
-                     "and (ζ, 1) in (√m·u, U_l), |ζ| = 1 when exactly tuned, signed as φ_l(x).")
+        pairs.append(
+            Table(
+                ["item", "beam mode", "Ω [rad/s]", "α", "γ", "ζ (Eq. 3.1.9)"],
+                [
+                    [
+                        _cell(inp, p.item),
+                        p.mode,
+                        f"{p.Omega:.6g}",
+                        fmt_signed(p.alpha, ".4g"),
+                        f"{p.gamma:.4g}",
+                        f"{p.zeta:.4g}",
+                    ]
+                    for p in pt.tuned_pairs
+                ],
+                "lrrrrr",
+            )
+        )
+        pairs.append(
+            "Ω = (ω + Ω_l)/2, α = (ω − Ω_l)/Ω, γ the effective mass ratio; ζ is the "
+            "pair's eigenvector factor, not a damping ratio: its two modes are (1, −ζ) "
+            "and (ζ, 1) in (√m·u, U_l), |ζ| = 1 when exactly tuned, signed as φ_l(x)."
+        )
     else:
         pairs.append("none: every item is detuned from every beam mode (Eq. 2.1.5 holds)")
     multi = [c for c in pt.clusters if len(c.items) + len(c.modes) > 2]
     if multi:
-        pairs.append("clusters solved as one block (more than one tuned pair share an item or a "
-                     "mode):\n" + "\n".join(
-                         "  " + ", ".join(item_label(i, inp.item_names[i]) for i in c.items)
-                         + " with beam modes " + ", ".join(str(m) for m in c.modes)
-                         for c in multi))
+        pairs.append(
+            "clusters solved as one block (more than one tuned pair share an item or a "
+            "mode):\n"
+            + "\n".join(
+                "  "
+                + ", ".join(item_label(i, inp.item_names[i]) for i in c.items)
+                + " with beam modes "
+                + ", ".join(str(m) for m in c.modes)
+                for c in multi
+            )
+        )
     secs.append(Section(f"tuned pairs (|α| <= τ γ^1/2, τ = {tau:g}):", pairs))
     return Summary(secs, csv_header, csv_rows, result=main)
 
@@ -175,15 +237,19 @@ def respond(inp: Input, method: str = "exact") -> Summary:
     t_end = an.window(s, ld)
     nt = int(math.floor(t_end / an.dt + 1e-9)) + 1
     if nt > MAX_POINTS:
-        raise InvalidArgumentError("dt", f"such that t_end/dt gives at most {MAX_POINTS} time "
-                                   f"points (t_end = {t_end:.6g} s; raise dt or lower t_end)",
-                                   an.dt)
+        raise InvalidArgumentError(
+            "dt",
+            f"such that t_end/dt gives at most {MAX_POINTS} time "
+            f"points (t_end = {t_end:.6g} s; raise dt or lower t_end)",
+            an.dt,
+        )
     t0 = time.perf_counter()
     if method == "newmark":
         h = s.newmark(ld, an.dt, t_end)
     else:
-        h = s.response(ld, np.arange(nt) * an.dt, method=method,
-                       tuning_threshold=an.tuning_threshold)
+        h = s.response(
+            ld, np.arange(nt) * an.dt, method=method, tuning_threshold=an.tuning_threshold
+        )
     elapsed = time.perf_counter() - t0
     u = np.asarray(h.equipment_displacement)
     rel = np.asarray(h.equipment_relative_displacement)
@@ -194,18 +260,41 @@ def respond(inp: Input, method: str = "exact") -> Summary:
     for r, e in enumerate(s.equipment):
         k = int(np.argmax(np.abs(u[:, r])))
         kr = int(np.argmax(np.abs(rel[:, r])))
-        rows.append([_cell(inp, r), f"{e.x:.4g}", f"{abs(u[k, r]):.5e}", f"{t[k]:.4f}",
-                     f"{abs(rel[kr, r]):.5e}", f"{t[kr]:.4f}"])
+        rows.append(
+            [
+                _cell(inp, r),
+                f"{e.x:.4g}",
+                f"{abs(u[k, r]):.5e}",
+                f"{t[k]:.4f}",
+                f"{abs(rel[kr, r]):.5e}",
+                f"{t[kr]:.4f}",
+            ]
+        )
     if rows:
-        blocks.append(Table(["item", f"x [{L}]", f"peak |u| [{L}]", "at t [s]",
-                             f"peak |u − y(x)| [{L}]", "at t [s]"], rows, "lrrrrr"))
-        blocks.append("(u: item displacement from the supports; u − y(x): relative to the beam "
-                      "under it)")
+        blocks.append(
+            Table(
+                [
+                    "item",
+                    f"x [{L}]",
+                    f"peak |u| [{L}]",
+                    "at t [s]",
+                    f"peak |u − y(x)| [{L}]",
+                    "at t [s]",
+                ],
+                rows,
+                "lrrrrr",
+            )
+        )
+        blocks.append(
+            "(u: item displacement from the supports; u − y(x): relative to the beam under it)"
+        )
     else:
         blocks.append("no equipment in the file: nothing to report")
-    title = (f"response: {method}, dt = {an.dt:g} s, t = 0 … {t[-1]:.4g} s ({t.size} points, "
-             f"computed in {elapsed:.2f} s)"
-             + ("" if an.t_end is not None else " — the default window, System.default_t_end"))
+    title = (
+        f"response: {method}, dt = {an.dt:g} s, t = 0 … {t[-1]:.4g} s ({t.size} points, "
+        f"computed in {elapsed:.2f} s)"
+        + ("" if an.t_end is not None else " — the default window, System.default_t_end")
+    )
     m = s.n_equipment
     header = ["t"] + [f"u_{r + 1}" for r in range(m)] + [f"u_{r + 1}_relative" for r in range(m)]
     return Summary([Section(title, blocks)], header, np.column_stack([t, u, rel]).tolist(), h)
@@ -226,8 +315,11 @@ def peak(inp: Input) -> Summary:
         est, note = None, str(exc)
     t0 = time.perf_counter()
     exact = s.peak_response(ld, method="exact", dt=an.dt, t_end=t_end)
-    nm = (s.peak_response(ld, method="newmark", dt=an.dt, t_end=t_end)
-          if "newmark" in an.methods else None)
+    nm = (
+        s.peak_response(ld, method="newmark", dt=an.dt, t_end=t_end)
+        if "newmark" in an.methods
+        else None
+    )
     elapsed = time.perf_counter() - t0
     L = inp.units["length"]
     header = ["item", "formula", "mode", "α", "γ", "estimate", "exact", "error"]
@@ -243,37 +335,76 @@ def peak(inp: Input) -> Summary:
             e = est[r]
             err = e.estimate / ex - 1.0 if ex > 0 else math.nan
             tuned = e.formula == "tuned"
-            row = [_cell(inp, r), _FORMULAS.get(e.formula, e.formula),
-                   str(e.mode) if tuned else "-", fmt_signed(e.alpha, ".4g") if tuned else "-",
-                   f"{e.gamma:.4g}" if tuned else "-", f"{e.estimate:.5e}", f"{ex:.5e}",
-                   fmt_err(err)]
-            crow = [r + 1, inp.item_names[r], e.formula, e.mode, e.alpha if tuned else "",
-                    e.gamma if tuned else "", e.estimate, ex, err]
+            row = [
+                _cell(inp, r),
+                _FORMULAS.get(e.formula, e.formula),
+                str(e.mode) if tuned else "-",
+                fmt_signed(e.alpha, ".4g") if tuned else "-",
+                f"{e.gamma:.4g}" if tuned else "-",
+                f"{e.estimate:.5e}",
+                f"{ex:.5e}",
+                fmt_err(err),
+            ]
+            crow = [
+                r + 1,
+                inp.item_names[r],
+                e.formula,
+                e.mode,
+                e.alpha if tuned else "",
+                e.gamma if tuned else "",
+                e.estimate,
+                ex,
+                err,
+            ]
         if nm is not None:
             row += [f"{float(nm[r]):.5e}", fmt_err(float(nm[r]) / ex - 1.0 if ex > 0 else math.nan)]
             crow += [float(nm[r])]
         rows.append(row)
         csv_rows.append(crow)
-    blocks: list[Any] = ([Table(header, rows, "ll" + "r" * (len(header) - 2))] if rows
-                         else ["no equipment in the file: nothing to report"])
+    blocks: list[Any] = (
+        [Table(header, rows, "ll" + "r" * (len(header) - 2))]
+        if rows
+        else ["no equipment in the file: nothing to report"]
+    )
     if note:
         blocks.append(f"no estimate: {note}")
-    blocks.append("srss: Eq. 4.1.1, the SRSS of the item's modal peaks (item detuned from every "
-                  "mode)\ntuned: Eq. 4.1.5, the beat of the tuned pair (item, beam mode) with α, γ "
-                  f"of §3.1; τ = {an.tuning_threshold:g}")
-    title = (f"peak |u| of each item [{L}]: estimate from the load's response spectrum (§4) vs "
-             f"the exact state-space solution (dt = {an.dt:g} s, 0 … {t_end:.4g} s; "
-             f"computed in {elapsed:.2f} s)")
-    csv_header = (["item", "name", "formula", "mode", "alpha", "gamma", "estimate", "exact",
-                   "relative_error"] + (["newmark"] if nm is not None else []))
+    blocks.append(
+        "srss: Eq. 4.1.1, the SRSS of the item's modal peaks (item detuned from every "
+        "mode)\ntuned: Eq. 4.1.5, the beat of the tuned pair (item, beam mode) with α, γ "
+        f"of §3.1; τ = {an.tuning_threshold:g}"
+    )
+    title = (
+        f"peak |u| of each item [{L}]: estimate from the load's response spectrum (§4) vs "
+        f"the exact state-space solution (dt = {an.dt:g} s, 0 … {t_end:.4g} s; "
+        f"computed in {elapsed:.2f} s)"
+    )
+    csv_header = [
+        "item",
+        "name",
+        "formula",
+        "mode",
+        "alpha",
+        "gamma",
+        "estimate",
+        "exact",
+        "relative_error",
+    ] + (["newmark"] if nm is not None else [])
     return Summary([Section(title, blocks)], csv_header, csv_rows, est)
 
 
 # ------------------------------------------------------------------------------ sweep
-def sweep(inp: Input, item: int, methods: Sequence[str], mass_ratio: Any = None,
-          detuning: Any = None, position: Any = None, damping_ratio: Any = None,
-          mode: int | None = None, threads: int | None = None,
-          progress: bool = False) -> Summary:
+def sweep(
+    inp: Input,
+    item: int,
+    methods: Sequence[str],
+    mass_ratio: Any = None,
+    detuning: Any = None,
+    position: Any = None,
+    damping_ratio: Any = None,
+    mode: int | None = None,
+    threads: int | None = None,
+    progress: bool = False,
+) -> Summary:
     """Peaks of item ``item`` (0-based) over a grid of its parameters (``beamequip.sweep``),
     with the estimate's error against the exact peak when both are computed."""
     import os
@@ -282,22 +413,43 @@ def sweep(inp: Input, item: int, methods: Sequence[str], mass_ratio: Any = None,
 
     s, ld, an = inp.system, inp.load, inp.analysis
     t0 = time.perf_counter()
-    res = run_sweep(s, ld, mass_ratio=mass_ratio, detuning=detuning, position=position,
-                    damping_ratio=damping_ratio, methods=methods, item=item, mode=mode,
-                    threads=threads, dt=an.dt, t_end=an.t_end,
-                    tuning_threshold=an.tuning_threshold, progress=progress)
+    res = run_sweep(
+        s,
+        ld,
+        mass_ratio=mass_ratio,
+        detuning=detuning,
+        position=position,
+        damping_ratio=damping_ratio,
+        methods=methods,
+        item=item,
+        mode=mode,
+        threads=threads,
+        dt=an.dt,
+        t_end=an.t_end,
+        tuning_threshold=an.tuning_threshold,
+        progress=progress,
+    )
     elapsed = time.perf_counter() - t0
     recs = res.records()
     both = "spectrum" in methods and "exact" in methods
     L = inp.units["length"]
-    head = ["γ", "α", f"x [{L}]", "ξ"] + [f"{m} [{L}]" for m in methods] + \
-           (["formula"] if "spectrum" in methods else []) + (["error"] if both else [])
+    head = (
+        ["γ", "α", f"x [{L}]", "ξ"]
+        + [f"{m} [{L}]" for m in methods]
+        + (["formula"] if "spectrum" in methods else [])
+        + (["error"] if both else [])
+    )
     rows, csv_rows = [], []
     for r in recs:
-        row = [f"{r['mass_ratio']:.4g}", fmt_signed(r['detuning'], ".4g"), f"{r['position']:.4g}",
-               f"{r['damping_ratio']:.4g}"] + [f"{r[m]:.4e}" for m in methods]
-        crow = [r["mass_ratio"], r["detuning"], r["position"], r["damping_ratio"]] + \
-               [r[m] for m in methods]
+        row = [
+            f"{r['mass_ratio']:.4g}",
+            fmt_signed(r["detuning"], ".4g"),
+            f"{r['position']:.4g}",
+            f"{r['damping_ratio']:.4g}",
+        ] + [f"{r[m]:.4e}" for m in methods]
+        crow = [r["mass_ratio"], r["detuning"], r["position"], r["damping_ratio"]] + [
+            r[m] for m in methods
+        ]
         if "spectrum" in methods:
             row.append(r["formula"])
             crow.append(r["formula"])
@@ -313,15 +465,22 @@ def sweep(inp: Input, item: int, methods: Sequence[str], mass_ratio: Any = None,
     if both:
         errs = np.array([c[-1] for c in csv_rows], dtype=float)
         k = int(np.nanargmax(np.abs(errs)))
-        blocks.append(f"largest |estimate/exact − 1|: {fmt_err(errs[k])} at γ = "
-                      f"{recs[k]['mass_ratio']:.4g}, α = {fmt_signed(recs[k]['detuning'], '.4g')}, "
-                      f"x = {recs[k]['position']:.4g}, ξ = {recs[k]['damping_ratio']:.4g} "
-                      f"({recs[k]['formula']})")
+        blocks.append(
+            f"largest |estimate/exact − 1|: {fmt_err(errs[k])} at γ = "
+            f"{recs[k]['mass_ratio']:.4g}, α = {fmt_signed(recs[k]['detuning'], '.4g')}, "
+            f"x = {recs[k]['position']:.4g}, ξ = {recs[k]['damping_ratio']:.4g} "
+            f"({recs[k]['formula']})"
+        )
     n_threads = threads or os.cpu_count() or 1
-    title = (f"sweep of {item_label(item, inp.item_names[item])}: {len(recs)} configurations "
-             f"({' × '.join(str(n) for n in res.formula.shape)} of γ, α, x, ξ); methods "
-             f"{', '.join(methods)}; computed in {elapsed:.2f} s on {n_threads} threads")
-    csv_header = (["mass_ratio", "detuning", "position", "damping_ratio"] + list(methods)
-                  + (["formula"] if "spectrum" in methods else [])
-                  + (["relative_error"] if both else []))
+    title = (
+        f"sweep of {item_label(item, inp.item_names[item])}: {len(recs)} configurations "
+        f"({' × '.join(str(n) for n in res.formula.shape)} of γ, α, x, ξ); methods "
+        f"{', '.join(methods)}; computed in {elapsed:.2f} s on {n_threads} threads"
+    )
+    csv_header = (
+        ["mass_ratio", "detuning", "position", "damping_ratio"]
+        + list(methods)
+        + (["formula"] if "spectrum" in methods else [])
+        + (["relative_error"] if both else [])
+    )
     return Summary([Section(title, blocks)], csv_header, csv_rows, res)

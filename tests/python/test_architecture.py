@@ -28,8 +28,9 @@ def _run(code: str) -> subprocess.CompletedProcess[str]:
     env = dict(os.environ)
     pkg = str(Path(beamequip.__file__).resolve().parent.parent)
     env["PYTHONPATH"] = os.pathsep.join([pkg] + [p for p in [env.get("PYTHONPATH")] if p])
-    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
-                          timeout=120)
+    return subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120
+    )
 
 
 # ------------------------------------------------------------------ the twin stands alone
@@ -43,7 +44,8 @@ def test_reference_imports_and_runs_without_the_core() -> None:
         "s = r.System(b, [r.Equipment.tuned(b, 1, 0.01, 30.0)], 10)\n"
         "print(round(float(s.modes().frequencies[0]), 2))\n"
         "print(s.peak_estimate(r.ImpactLoad.rectangular(1.0, 0.05, 90.0))[0].formula)\n"
-        "print('beamequip._core' in sys.modules and sys.modules['beamequip._core'] is not None)\n")
+        "print('beamequip._core' in sys.modules and sys.modules['beamequip._core'] is not None)\n"
+    )
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == ["140.3", "tuned", "False"]
 
@@ -56,8 +58,11 @@ def test_importing_the_reference_does_not_load_the_core() -> None:
 
 def test_product_code_never_imports_the_twin() -> None:
     """Nothing under python/beamequip/ outside reference/ imports it (the test oracle)."""
-    pattern = re.compile(r"^\s*(from\s+(\.|beamequip\.)reference\b|import\s+beamequip\.reference\b"
-                         r"|from\s+(\.|beamequip)\s+import\s+.*\breference\b)", re.M)
+    pattern = re.compile(
+        r"^\s*(from\s+(\.|beamequip\.)reference\b|import\s+beamequip\.reference\b"
+        r"|from\s+(\.|beamequip)\s+import\s+.*\breference\b)",
+        re.M,
+    )
     pkg = ROOT / "python" / "beamequip"
     files = sorted(pkg.glob("*.py"))
     assert len(files) > 5
@@ -66,9 +71,16 @@ def test_product_code_never_imports_the_twin() -> None:
 
 
 # ------------------------------------------------------------------ one source per constant
-CONSTANTS = ("PI", "NODE_TOLERANCE", "DEFAULT_TUNING_THRESHOLD", "ALPHA_MAX",
-             "VALIDATED_MASS_RATIO", "STEPS_PER_PERIOD", "MAX_EIGENVALUE_SPREAD",
-             "TRUNCATION_FACTOR")
+CONSTANTS = (
+    "PI",
+    "NODE_TOLERANCE",
+    "DEFAULT_TUNING_THRESHOLD",
+    "ALPHA_MAX",
+    "VALIDATED_MASS_RATIO",
+    "STEPS_PER_PERIOD",
+    "MAX_EIGENVALUE_SPREAD",
+    "TRUNCATION_FACTOR",
+)
 
 
 @pytest.mark.parametrize("name", CONSTANTS)
@@ -99,24 +111,43 @@ def test_version_has_one_source() -> None:
 # ------------------------------------------------------------------ structured errors
 ERRORS = [
     ("EI", lambda I: I.Beam(-2.5, RHOA, L), "EI", -2.5, None),
-    ("item x", lambda I: I.System(I.Beam(EI, RHOA, L), [I.Equipment(1.0, 1.0, 0.0, 10.0),
-                                                        I.Equipment(1.0, 1.0, 0.0, 130.0)], 3),
-     "equipment[1].x", 130.0, 1),
+    (
+        "item x",
+        lambda I: I.System(
+            I.Beam(EI, RHOA, L),
+            [I.Equipment(1.0, 1.0, 0.0, 10.0), I.Equipment(1.0, 1.0, 0.0, 130.0)],
+            3,
+        ),
+        "equipment[1].x",
+        130.0,
+        1,
+    ),
     ("method", lambda I: paper.system(impl=I).modes(method="foo"), "method", "'foo'", None),
-    ("n_modes below a tuned mode",
-     lambda I: I.System(I.Beam(EI, RHOA, L), [I.Equipment.tuned(I.Beam(EI, RHOA, L), 12, 0.01,
-                                                                 36.0)], 10).modes(
-         method="perturbation"), "n_modes", 10.0, 0),
+    (
+        "n_modes below a tuned mode",
+        lambda I: I.System(
+            I.Beam(EI, RHOA, L), [I.Equipment.tuned(I.Beam(EI, RHOA, L), 12, 0.01, 36.0)], 10
+        ).modes(method="perturbation"),
+        "n_modes",
+        10.0,
+        0,
+    ),
     ("n_modes 1.5", lambda I: I.System(I.Beam(EI, RHOA, L), [], 1.5), "n_modes", 1.5, None),
-    ("closed form damping", lambda I: I.System(
-        I.Beam(EI, RHOA, L), [I.Equipment(0.01, 225.0, 2.5 * math.sqrt(2.25), 30.0)], 4).response(
-        I.ImpactLoad.rectangular(1.0, 0.05, 90.0), [0.0, 0.01], method="closed_form"),
-     "equipment[0].damping_ratio", 1.25, 0),
+    (
+        "closed form damping",
+        lambda I: I.System(
+            I.Beam(EI, RHOA, L), [I.Equipment(0.01, 225.0, 2.5 * math.sqrt(2.25), 30.0)], 4
+        ).response(I.ImpactLoad.rectangular(1.0, 0.05, 90.0), [0.0, 0.01], method="closed_form"),
+        "equipment[0].damping_ratio",
+        1.25,
+        0,
+    ),
 ]
 
 
-@pytest.mark.parametrize("call, parameter, value, item", [e[1:] for e in ERRORS],
-                         ids=[e[0] for e in ERRORS])
+@pytest.mark.parametrize(
+    "call, parameter, value, item", [e[1:] for e in ERRORS], ids=[e[0] for e in ERRORS]
+)
 def test_errors_carry_parameter_value_and_item(impl, call, parameter, value, item) -> None:
     with pytest.raises(InvalidArgumentError) as info:
         with warnings.catch_warnings():
@@ -137,8 +168,9 @@ def test_core_and_twin_errors_agree(call) -> None:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", AccuracyWarning)
                 call(I)
-        got.append((info.value.parameter, info.value.requirement, info.value.shown,
-                    info.value.item))
+        got.append(
+            (info.value.parameter, info.value.requirement, info.value.shown, info.value.item)
+        )
     assert got[0] == got[1]
 
 
@@ -163,16 +195,20 @@ def test_a_single_item_without_a_list_is_a_one_line_type_error(impl) -> None:
     b = impl.Beam(EI, RHOA, L)
     with pytest.raises(TypeError) as info:
         impl.System(b, impl.Equipment.tuned(b, 1, 0.01, 30.0), 20)
-    assert str(info.value) == ("equipment must be a list of Equipment, got a single Equipment "
-                               "(write [item])")
+    assert str(info.value) == (
+        "equipment must be a list of Equipment, got a single Equipment (write [item])"
+    )
 
 
-@pytest.mark.parametrize("call, name", [
-    (lambda I: I.System(I.Beam(EI, RHOA, L), [], 2.5), "n_modes"),
-    (lambda I: I.Beam(EI, RHOA, L).frequencies(2.5), "n"),
-    (lambda I: I.Equipment.tuned(I.Beam(EI, RHOA, L), 1.5, 0.01, 30.0), "mode"),
-    (lambda I: I.ImpactLoad.half_sine(1.0, 0.05, 90.0, n_segments=1.5), "n_segments"),
-])
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda I: I.System(I.Beam(EI, RHOA, L), [], 2.5), "n_modes"),
+        (lambda I: I.Beam(EI, RHOA, L).frequencies(2.5), "n"),
+        (lambda I: I.Equipment.tuned(I.Beam(EI, RHOA, L), 1.5, 0.01, 30.0), "mode"),
+        (lambda I: I.ImpactLoad.half_sine(1.0, 0.05, 90.0, n_segments=1.5), "n_segments"),
+    ],
+)
 def test_non_integral_counts_are_one_line_errors(impl, call, name) -> None:
     with pytest.raises(InvalidArgumentError) as info:
         call(impl)
@@ -229,8 +265,11 @@ def test_equipment_from_frequency(impl) -> None:
 def test_units_inconsistency_is_named(impl) -> None:
     """examples/steel_floor_si.toml with L = 6000 (mm): the message names the cause."""
     b = impl.Beam(1.698e7, 159.0, 6000.0)
-    s = impl.System(b, [impl.Equipment.from_frequency(mass=1.5, frequency=60.0,
-                                                      damping_ratio=0.02, x=4500.0)], 30)
+    s = impl.System(
+        b,
+        [impl.Equipment.from_frequency(mass=1.5, frequency=60.0, damping_ratio=0.02, x=4500.0)],
+        30,
+    )
     with pytest.raises(InvalidArgumentError) as info:
         s.modes()
     msg = str(info.value)
@@ -252,5 +291,6 @@ def test_rules_are_shared(impl) -> None:
     assert b.is_node(2, L / 2) and not b.is_node(1, L / 4)
     with pytest.raises(InvalidArgumentError, match="away from the nodes of mode 2"):
         impl.Equipment.tuned(b, 2, 0.01, L / 2)
-    np.testing.assert_equal(ref.Beam(EI, RHOA, L).is_node(3, 40.0),
-                            beamequip.Beam(EI, RHOA, L).is_node(3, 40.0))
+    np.testing.assert_equal(
+        ref.Beam(EI, RHOA, L).is_node(3, 40.0), beamequip.Beam(EI, RHOA, L).is_node(3, 40.0)
+    )

@@ -36,8 +36,14 @@ def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]
     pkg_dir = str(Path(beamequip.__file__).resolve().parent.parent)
     env["PYTHONPATH"] = os.pathsep.join([pkg_dir] + [p for p in [env.get("PYTHONPATH")] if p])
     env.setdefault("MPLBACKEND", "Agg")
-    return subprocess.run([sys.executable, "-m", "beamequip", *args], capture_output=True,
-                          text=True, env=env, cwd=cwd, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "beamequip", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=cwd,
+        timeout=120,
+    )
 
 
 def main(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
@@ -87,8 +93,15 @@ def test_paper_prints_the_tables(paper_quick: subprocess.CompletedProcess[str]) 
     r = paper_quick
     assert r.returncode == 0, r.stderr
     out = r.stdout
-    for head in ("== Table 1", "== Table 2", "== The example", "== Peak estimate",
-                 "== Fig. 2", "== Fig. 4", "== Summary: largest errors"):
+    for head in (
+        "== Table 1",
+        "== Table 2",
+        "== The example",
+        "== Peak estimate",
+        "== Fig. 2",
+        "== Fig. 4",
+        "== Summary: largest errors",
+    ):
         assert head in out
     # Tables 1-2: every exact and perturbation frequency and error of paper.table1/2
     for rows in (paper.table1(), paper.table2()):
@@ -118,14 +131,26 @@ def test_paper_prints_the_tables(paper_quick: subprocess.CompletedProcess[str]) 
     assert "Traceback" not in r.stderr
 
 
-def test_paper_out_writes_csv_report_and_figures(tmp_path: Path,
-                                                 capsys: pytest.CaptureFixture[str]) -> None:
+def test_paper_out_writes_csv_report_and_figures(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     out_dir = tmp_path / "out"
     rc, out, err = main(capsys, "paper", "--quick", "--out", str(out_dir), "--no-progress")
     assert rc == 0, err
     names = {p.name for p in out_dir.iterdir()}
-    for n in ("table1.csv", "table2.csv", "example.csv", "peak_table.csv", "fig2.csv",
-              "fig3a.csv", "fig3b.csv", "fig3c.csv", "fig4.csv", "summary.csv", "report.md"):
+    for n in (
+        "table1.csv",
+        "table2.csv",
+        "example.csv",
+        "peak_table.csv",
+        "fig2.csv",
+        "fig3a.csv",
+        "fig3b.csv",
+        "fig3c.csv",
+        "fig4.csv",
+        "summary.csv",
+        "report.md",
+    ):
         assert n in names
     # Fig. 3 CSVs: 13 detunings with --quick, the numbers of paper.fig3_data
     for letter, gamma in (("a", 0.001), ("b", 0.01), ("c", 0.1)):
@@ -133,8 +158,7 @@ def test_paper_out_writes_csv_report_and_figures(tmp_path: Path,
         assert len(rows) == 13
         ref = paper.fig3_data(gamma, detuning=np.linspace(-0.3, 0.3, 13))
         np.testing.assert_allclose([float(r["exact"]) for r in rows], ref["exact"], rtol=1e-8)
-        np.testing.assert_allclose([float(r["estimate"]) for r in rows], ref["estimate"],
-                                   rtol=1e-8)
+        np.testing.assert_allclose([float(r["estimate"]) for r in rows], ref["estimate"], rtol=1e-8)
         assert [r["formula"] for r in rows] == list(ref["formula"])
     t1 = read_csv(out_dir / "table1.csv")
     assert len(t1) == len(paper.table1())
@@ -142,8 +166,14 @@ def test_paper_out_writes_csv_report_and_figures(tmp_path: Path,
     f4 = read_csv(out_dir / "fig4.csv")
     assert set(f4[0]) == {"t", "exact", "closed_form"} and len(f4) == 20001
     report = (out_dir / "report.md").read_text(encoding="utf-8")
-    for head in ("## Summary: largest errors", "## Table 1", "## Table 2", "## Fig. 2",
-                 "## Fig. 3", "## Fig. 4"):
+    for head in (
+        "## Summary: largest errors",
+        "## Table 1",
+        "## Table 2",
+        "## Fig. 2",
+        "## Fig. 3",
+        "## Fig. 4",
+    ):
         assert head in report
     assert "Fig. 3a" in out and "wrote 10 CSV files" in out
     try:
@@ -152,13 +182,13 @@ def test_paper_out_writes_csv_report_and_figures(tmp_path: Path,
         assert "figures skipped" in out
     else:
         pngs = {p.name for p in (out_dir / "figures").iterdir()}
-        assert {"fig2.png", "fig3a.png", "fig3b.png", "fig3c.png", "fig4.png",
-                "modes.png"} <= pngs
+        assert {"fig2.png", "fig3a.png", "fig3b.png", "fig3c.png", "fig4.png", "modes.png"} <= pngs
         assert "](figures/fig3a.png)" in report
 
 
-def test_paper_out_without_matplotlib(tmp_path: Path, capsys: pytest.CaptureFixture[str],
-                                      monkeypatch: pytest.MonkeyPatch) -> None:
+def test_paper_out_without_matplotlib(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
     monkeypatch.setitem(sys.modules, "matplotlib", None)
     monkeypatch.delitem(sys.modules, "matplotlib.pyplot", raising=False)
     rc, out, err = main(capsys, "paper", "--quick", "--out", str(tmp_path), "--no-progress")
@@ -183,8 +213,9 @@ def test_modes_exact_and_both(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     rows = read_csv(csv_path)
     assert len(rows) == s.n_dof
     np.testing.assert_allclose([float(r["omega_exact"]) for r in rows], ex.frequencies, rtol=1e-9)
-    np.testing.assert_allclose([float(r["omega_perturbation"]) for r in rows], pt.frequencies,
-                               rtol=1e-9)
+    np.testing.assert_allclose(
+        [float(r["omega_perturbation"]) for r in rows], pt.frequencies, rtol=1e-9
+    )
     np.testing.assert_allclose([float(r["period_exact"]) for r in rows], ex.periods, rtol=1e-9)
     rc, out, _ = main(capsys, "modes", PAPER_TOML, "--method", "perturbation", "--first", "3")
     assert rc == 0 and "first 3 of 21" in out
@@ -213,8 +244,9 @@ def test_respond(tmp_path: Path, capsys: pytest.CaptureFixture[str], method: str
 def test_respond_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     pytest.importorskip("matplotlib")
     png = tmp_path / "u.png"
-    rc, out, err = main(capsys, "respond", str(EXAMPLES / "steel_floor_si.toml"), "--plot",
-                        str(png))
+    rc, out, err = main(
+        capsys, "respond", str(EXAMPLES / "steel_floor_si.toml"), "--plot", str(png)
+    )
     assert rc == 0, err
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
 
@@ -231,7 +263,8 @@ def test_peak(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert "tuned (Eq. 4.1.5)" in out and "Newmark" in out
     row = read_csv(csv_path)[0]
     assert row["formula"] == "tuned" and float(row["relative_error"]) == pytest.approx(
-        est.estimate / ex - 1, rel=1e-8)
+        est.estimate / ex - 1, rel=1e-8
+    )
 
 
 def test_peak_three_items(capsys: pytest.CaptureFixture[str]) -> None:
@@ -245,16 +278,38 @@ def test_peak_three_items(capsys: pytest.CaptureFixture[str]) -> None:
 # ------------------------------------------------------------------------------- sweep
 def test_sweep(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     csv_path = tmp_path / "sweep.csv"
-    rc, out, err = main(capsys, "sweep", PAPER_TOML, "--mass-ratio", "0.001,0.01",
-                        "--detuning", "-0.2:0.2:5", "--methods", "spectrum,exact",
-                        "--threads", "2", "--csv", str(csv_path), "--no-progress")
+    rc, out, err = main(
+        capsys,
+        "sweep",
+        PAPER_TOML,
+        "--mass-ratio",
+        "0.001,0.01",
+        "--detuning",
+        "-0.2:0.2:5",
+        "--methods",
+        "spectrum,exact",
+        "--threads",
+        "2",
+        "--csv",
+        str(csv_path),
+        "--no-progress",
+    )
     assert rc == 0, err
     rows = read_csv(csv_path)
     assert len(rows) == 10
-    assert list(rows[0]) == ["mass_ratio", "detuning", "position", "damping_ratio", "spectrum",
-                             "exact", "formula", "relative_error"]
-    np.testing.assert_allclose(sorted({float(r["detuning"]) for r in rows}),
-                               np.linspace(-0.2, 0.2, 5))
+    assert list(rows[0]) == [
+        "mass_ratio",
+        "detuning",
+        "position",
+        "damping_ratio",
+        "spectrum",
+        "exact",
+        "formula",
+        "relative_error",
+    ]
+    np.testing.assert_allclose(
+        sorted({float(r["detuning"]) for r in rows}), np.linspace(-0.2, 0.2, 5)
+    )
     ref = paper.fig3_data(0.01, detuning=np.linspace(-0.2, 0.2, 5))
     got = [float(r["exact"]) for r in rows if float(r["mass_ratio"]) == 0.01]
     np.testing.assert_allclose(got, ref["exact"], rtol=1e-9)
@@ -263,21 +318,33 @@ def test_sweep(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
 
 def test_sweep_position_progress_subprocess(tmp_path: Path) -> None:
     csv_path = tmp_path / "x.csv"
-    r = run("sweep", PAPER_TOML, "--position", "20,30,40", "--methods", "spectrum",
-            "--csv", str(csv_path))
+    r = run(
+        "sweep",
+        PAPER_TOML,
+        "--position",
+        "20,30,40",
+        "--methods",
+        "spectrum",
+        "--csv",
+        str(csv_path),
+    )
     assert r.returncode == 0, r.stderr
     rows = read_csv(csv_path)
     assert [float(r_["position"]) for r_ in rows] == [20.0, 30.0, 40.0]
     assert "configurations" in r.stderr or "config" in r.stderr  # the progress bar
 
 
-@pytest.mark.parametrize("args,fragment", [
-    (["--position", "60", "--mode", "2"], "--position: x must be away from the nodes"),
-    (["--detuning", "3"], "--detuning: detuning must be in (-2, 2)"),
-    (["--item", "2"], "--item: must be in 1..1"),
-])
-def test_sweep_bad_values(capsys: pytest.CaptureFixture[str], args: list[str],
-                          fragment: str) -> None:
+@pytest.mark.parametrize(
+    "args,fragment",
+    [
+        (["--position", "60", "--mode", "2"], "--position: x must be away from the nodes"),
+        (["--detuning", "3"], "--detuning: detuning must be in (-2, 2)"),
+        (["--item", "2"], "--item: must be in 1..1"),
+    ],
+)
+def test_sweep_bad_values(
+    capsys: pytest.CaptureFixture[str], args: list[str], fragment: str
+) -> None:
     rc, out, err = main(capsys, "sweep", PAPER_TOML, *args, "--no-progress")
     assert rc == 2
     assert err.startswith("beamequip: error: --")
@@ -306,31 +373,42 @@ def _paper_text() -> str:
 def _sampled(csv_line: str) -> str:
     text = _paper_text()
     text = text.replace('kind = "rectangular"', 'kind = "sampled"')
-    lines = [ln for ln in text.splitlines()
-             if not ln.startswith(("amplitude", "duration"))]
+    lines = [ln for ln in text.splitlines() if not ln.startswith(("amplitude", "duration"))]
     text = "\n".join(lines) + "\n"
     return text.replace("x = 90.0 ", csv_line + "\nx = 90.0 ")
 
 
 BAD_FILES = {
     "missing_key": (lambda t: t.replace("rhoA = 0.3729", "#"), "beam.rhoA", "missing"),
-    "unknown_key": (lambda t: t.replace("L = 120.0", "L = 120.0\nspan = 3"), "beam.span",
-                    "unknown key"),
-    "negative_EI": (lambda t: t.replace("EI = 1.728e10", "EI = -1.728e10"), "beam.EI",
-                    "positive"),
-    "bad_kind": (lambda t: t.replace('kind = "rectangular"', 'kind = "square"'), "load.kind",
-                 "'square'"),
+    "unknown_key": (
+        lambda t: t.replace("L = 120.0", "L = 120.0\nspan = 3"),
+        "beam.span",
+        "unknown key",
+    ),
+    "negative_EI": (lambda t: t.replace("EI = 1.728e10", "EI = -1.728e10"), "beam.EI", "positive"),
+    "bad_kind": (
+        lambda t: t.replace('kind = "rectangular"', 'kind = "square"'),
+        "load.kind",
+        "'square'",
+    ),
     "missing_csv": (lambda t: _sampled('csv = "missing.csv"'), "load.csv", "cannot read"),
-    "non_increasing": (lambda t: _sampled("t = [0, 0.02, 0.02]\np = [0, 1, 0]"), "load.t",
-                       "strictly increasing"),
-    "non_increasing_csv": (lambda t: _sampled('csv = "bad.csv"'), "load.csv",
-                           "bad.csv: line 3: t must be strictly increasing"),
+    "non_increasing": (
+        lambda t: _sampled("t = [0, 0.02, 0.02]\np = [0, 1, 0]"),
+        "load.t",
+        "strictly increasing",
+    ),
+    "non_increasing_csv": (
+        lambda t: _sampled('csv = "bad.csv"'),
+        "load.csv",
+        "bad.csv: line 3: t must be strictly increasing",
+    ),
 }
 
 
 @pytest.mark.parametrize("case", sorted(BAD_FILES))
-def test_bad_files_exit_2_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
-                                   case: str) -> None:
+def test_bad_files_exit_2_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], case: str
+) -> None:
     edit, key, fragment = BAD_FILES[case]
     (tmp_path / "bad.csv").write_text("0,0\n0.01,1\n0.01,0\n", encoding="utf-8")
     path = tmp_path / f"{case}.toml"
@@ -357,8 +435,10 @@ def test_bad_file_in_a_subprocess_has_no_traceback(tmp_path: Path) -> None:
 def test_missing_input_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     rc, _, err = main(capsys, "peak", str(tmp_path / "nope.toml"))
     assert rc == 2
-    assert err.strip() == f"beamequip: error: {tmp_path / 'nope.toml'}: file: cannot read: " \
-                          "No such file or directory"
+    assert (
+        err.strip() == f"beamequip: error: {tmp_path / 'nope.toml'}: file: cannot read: "
+        "No such file or directory"
+    )
 
 
 def test_unwritable_csv(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
@@ -375,12 +455,19 @@ def test_plot_functions(tmp_path: Path) -> None:
     s, load = inp.system, inp.load
     figs = {
         "modes": plot.mode_shapes(s, which=[1, 2, 3, 5], item_names=inp.item_names, units="m"),
-        "history": plot.time_history(s.response(load, np.arange(0, 0.5, 1e-4)),
-                                     item_names=inp.item_names, units="m"),
-        "detuning": plot.peak_vs_detuning(paper.fig3_data(0.01, detuning=np.linspace(-.2, .2, 5))),
+        "history": plot.time_history(
+            s.response(load, np.arange(0, 0.5, 1e-4)), item_names=inp.item_names, units="m"
+        ),
+        "detuning": plot.peak_vs_detuning(
+            paper.fig3_data(0.01, detuning=np.linspace(-0.2, 0.2, 5))
+        ),
         "spectrum": plot.response_spectrum(
-            beamequip.response_spectrum(load, np.linspace(10, 1000, 50), 0.02), quantity="PSV",
-            units="m/N", hz=True, marks={"f1": 89.6}),
+            beamequip.response_spectrum(load, np.linspace(10, 1000, 50), 0.02),
+            quantity="PSV",
+            units="m/N",
+            hz=True,
+            marks={"f1": 89.6},
+        ),
     }
     for name, fig in figs.items():
         assert fig.axes[-1].get_xlabel() and all(ax.get_ylabel() for ax in fig.axes)
@@ -403,10 +490,12 @@ def test_plot_without_matplotlib(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 def test_peak_without_an_estimate_still_prints_the_exact_peaks(
-        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     # two items tuned to mode 1: one cluster, which the estimate of §4 does not cover
-    text = _paper_text().replace("[load]", "[[equipment]]\nmode = 1\nmass_ratio = 0.01\n"
-                                           "x = 90.0\ndetuning = 0.01\n\n[load]")
+    text = _paper_text().replace(
+        "[load]", "[[equipment]]\nmode = 1\nmass_ratio = 0.01\nx = 90.0\ndetuning = 0.01\n\n[load]"
+    )
     path = tmp_path / "cluster.toml"
     path.write_text(text, encoding="utf-8")
     rc, out, err = main(capsys, "peak", str(path))
@@ -415,19 +504,22 @@ def test_peak_without_an_estimate_still_prints_the_exact_peaks(
     for v in s.peak_response(load, method="exact"):
         assert f"{v:.5e}" in out
     assert "no estimate:" in out
-    rc, out, err = main(capsys, "sweep", str(path), "--item", "2", "--detuning", "0,0.05",
-                        "--no-progress")
+    rc, out, err = main(
+        capsys, "sweep", str(path), "--item", "2", "--detuning", "0,0.05", "--no-progress"
+    )
     assert rc == 2 and "--methods exact" in err
 
 
-def test_accuracy_warnings_are_one_line_each(tmp_path: Path,
-                                              capsys: pytest.CaptureFixture[str]) -> None:
+def test_accuracy_warnings_are_one_line_each(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     if not hasattr(beamequip, "AccuracyWarning"):
         pytest.skip("this core has no AccuracyWarning")
     # gamma = 0.3: beyond the mass ratios the validation tables cover
     path = tmp_path / "heavy.toml"
-    path.write_text(_paper_text().replace("mass_ratio = 0.01 ", "mass_ratio = 0.3 "),
-                    encoding="utf-8")
+    path.write_text(
+        _paper_text().replace("mass_ratio = 0.01 ", "mass_ratio = 0.3 "), encoding="utf-8"
+    )
     rc, out, err = main(capsys, "modes", str(path), "--method", "perturbation")
     assert rc == 0
     lines = err.strip().splitlines()

@@ -114,12 +114,18 @@ def test_newmark_history_and_peak(seed):
     if sc.n_equipment:
         close(hc.equipment_displacement, hr.equipment_displacement, rtol=1e-9)
         close(hc.equipment_relative_displacement, hr.equipment_relative_displacement, rtol=1e-9)
-        close(sc.peak_response(lc, method="newmark", dt=dt, t_end=t_end),
-              sr.peak_response(lr, method="newmark", dt=dt, t_end=t_end), rtol=1e-9)
+        close(
+            sc.peak_response(lc, method="newmark", dt=dt, t_end=t_end),
+            sr.peak_response(lr, method="newmark", dt=dt, t_end=t_end),
+            rtol=1e-9,
+        )
     x = sc.beam.L / 3
     close(hc.beam_displacement(x), hr.beam_displacement(x), rtol=1e-9)
-    close(hc.beam_displacement(np.array([x, 2 * x])), hr.beam_displacement(np.array([x, 2 * x])),
-          rtol=1e-9)
+    close(
+        hc.beam_displacement(np.array([x, 2 * x])),
+        hr.beam_displacement(np.array([x, 2 * x])),
+        rtol=1e-9,
+    )
 
 
 @pytest.mark.parametrize("seed", SEEDS[:6])
@@ -161,11 +167,31 @@ def test_same_error_messages(name, call):
 
 ADVICE_CASES = [
     # (description, builder of (system kwargs), call) — each triggers a different rule
-    ("mass ratio beyond the tables", dict(mass_ratio=0.2), lambda s, p: s.modes(method="perturbation")),
-    ("near the tuning threshold", dict(mass_ratio=0.001, detuning=0.12), lambda s, p: s.peak_estimate(p)),
-    ("coarse step", dict(mass_ratio=0.01), lambda s, p: s.peak_response(p, method="newmark", dt=5e-3, t_end=0.2)),
-    ("too few modes", dict(mass_ratio=0.01, n_modes=1), lambda s, p: s.peak_response(p, method="spectrum")),
-    ("none for the paper's example", dict(mass_ratio=0.01), lambda s, p: s.peak_response(p, method="exact")),
+    (
+        "mass ratio beyond the tables",
+        dict(mass_ratio=0.2),
+        lambda s, p: s.modes(method="perturbation"),
+    ),
+    (
+        "near the tuning threshold",
+        dict(mass_ratio=0.001, detuning=0.12),
+        lambda s, p: s.peak_estimate(p),
+    ),
+    (
+        "coarse step",
+        dict(mass_ratio=0.01),
+        lambda s, p: s.peak_response(p, method="newmark", dt=5e-3, t_end=0.2),
+    ),
+    (
+        "too few modes",
+        dict(mass_ratio=0.01, n_modes=1),
+        lambda s, p: s.peak_response(p, method="spectrum"),
+    ),
+    (
+        "none for the paper's example",
+        dict(mass_ratio=0.01),
+        lambda s, p: s.peak_response(p, method="exact"),
+    ),
 ]
 
 

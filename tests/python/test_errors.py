@@ -22,8 +22,9 @@ from __future__ import annotations
 import math
 import re
 import warnings
+from collections.abc import Callable
 from types import ModuleType
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 import pytest
@@ -42,7 +43,9 @@ def _which(I: ModuleType) -> str:
     return REF if I is _ref else CORE
 
 
-def _bug(request: pytest.FixtureRequest, I: ModuleType, where: tuple[str, ...], reason: str) -> None:
+def _bug(
+    request: pytest.FixtureRequest, I: ModuleType, where: tuple[str, ...], reason: str
+) -> None:
     """Mark the running test xfail(strict=True) if implementation I has the bug."""
     if where and _which(I) in where:
         request.applymarker(pytest.mark.xfail(strict=True, reason="BUG: " + reason))
@@ -55,8 +58,14 @@ def _beam(I):
 def _sys(I, n=10, zb=0.0, **kw):
     """One item tuned to mode 1 at L/4 (γ = 0.01, ξ = 0.01)."""
     b = _beam(I)
-    item = I.Equipment.tuned(b, kw.pop("mode", 1), kw.pop("mass_ratio", 0.01), kw.pop("x", L / 4),
-                             detuning=kw.pop("detuning", 0.0), damping_ratio=kw.pop("xi", 0.01))
+    item = I.Equipment.tuned(
+        b,
+        kw.pop("mode", 1),
+        kw.pop("mass_ratio", 0.01),
+        kw.pop("x", L / 4),
+        detuning=kw.pop("detuning", 0.0),
+        damping_ratio=kw.pop("xi", 0.01),
+    )
     assert not kw
     return I.System(b, [item], n, zb)
 
@@ -98,118 +107,492 @@ ROWS: list[Row] = [
     ("Beam L nan", lambda I: I.Beam(EI, RHOA, NAN), "L", NAN, OK, ""),
     ("Beam EI -inf", lambda I: I.Beam(-INF, RHOA, L), "EI", -INF, OK, ""),
     ("mode_shape x inf", lambda I: _beam(I).mode_shape(1, INF), "x", INF, OK, ""),
-    ("mode_shape x nan in array", lambda I: _beam(I).mode_shape(1, _t(10.0, NAN)), "x", NAN, OK, ""),
+    (
+        "mode_shape x nan in array",
+        lambda I: _beam(I).mode_shape(1, _t(10.0, NAN)),
+        "x",
+        NAN,
+        OK,
+        "",
+    ),
     ("mode_shapes n<1", lambda I: _beam(I).mode_shapes(0, 10.0), "n", 0, OK, ""),
     ("mode_shapes x nan", lambda I: _beam(I).mode_shapes(3, NAN), "x", NAN, OK, ""),
     # ---- Equipment (mass, stiffness > 0, damping >= 0, x finite)
     ("Equipment mass inf", lambda I: I.Equipment(INF, 1e3, 0.0, 30.0), "mass", INF, OK, ""),
-    ("Equipment stiffness nan", lambda I: I.Equipment(1.0, NAN, 0.0, 30.0), "stiffness", NAN, OK, ""),
-    ("Equipment stiffness -inf", lambda I: I.Equipment(1.0, -INF, 0.0, 30.0), "stiffness", -INF, OK, ""),
+    (
+        "Equipment stiffness nan",
+        lambda I: I.Equipment(1.0, NAN, 0.0, 30.0),
+        "stiffness",
+        NAN,
+        OK,
+        "",
+    ),
+    (
+        "Equipment stiffness -inf",
+        lambda I: I.Equipment(1.0, -INF, 0.0, 30.0),
+        "stiffness",
+        -INF,
+        OK,
+        "",
+    ),
     ("Equipment damping inf", lambda I: I.Equipment(1.0, 1e3, INF, 30.0), "damping", INF, OK, ""),
-    ("System item x=L+", lambda I: I.System(_beam(I), [I.Equipment(1.0, 1e3, 0.0, L * (1 + 1e-12))], 3),
-     "x", L * (1 + 1e-12), OK, ""),
-    ("System second item x<0", lambda I: I.System(
-        _beam(I), [I.Equipment(1.0, 1e3, 0.0, 30.0), I.Equipment(1.0, 1e3, 0.0, -0.5)], 3),
-     "equipment[1].x", -0.5, OK, ""),
+    (
+        "System item x=L+",
+        lambda I: I.System(_beam(I), [I.Equipment(1.0, 1e3, 0.0, L * (1 + 1e-12))], 3),
+        "x",
+        L * (1 + 1e-12),
+        OK,
+        "",
+    ),
+    (
+        "System second item x<0",
+        lambda I: I.System(
+            _beam(I), [I.Equipment(1.0, 1e3, 0.0, 30.0), I.Equipment(1.0, 1e3, 0.0, -0.5)], 3
+        ),
+        "equipment[1].x",
+        -0.5,
+        OK,
+        "",
+    ),
     # ---- Equipment.tuned
-    ("tuned mass_ratio inf", lambda I: I.Equipment.tuned(_beam(I), 1, INF, 30.0), "mass_ratio", INF, OK, ""),
+    (
+        "tuned mass_ratio inf",
+        lambda I: I.Equipment.tuned(_beam(I), 1, INF, 30.0),
+        "mass_ratio",
+        INF,
+        OK,
+        "",
+    ),
     ("tuned x nan", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, NAN), "x", NAN, OK, ""),
     ("tuned x<0", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, -1.0), "x", -1.0, OK, ""),
-    ("tuned x=L (node of every mode)", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, L), "x", L, OK, ""),
-    ("tuned x at node of mode 3", lambda I: I.Equipment.tuned(_beam(I), 3, 0.01, L / 3), "x", L / 3, OK, ""),
-    ("tuned detuning=-2", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, detuning=-2.0), "detuning", -2.0, OK, ""),
-    ("tuned detuning inf", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, detuning=INF), "detuning", INF, OK, ""),
-    ("tuned damping_ratio nan", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, damping_ratio=NAN),
-     "damping_ratio", NAN, OK, ""),
+    (
+        "tuned x=L (node of every mode)",
+        lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, L),
+        "x",
+        L,
+        OK,
+        "",
+    ),
+    (
+        "tuned x at node of mode 3",
+        lambda I: I.Equipment.tuned(_beam(I), 3, 0.01, L / 3),
+        "x",
+        L / 3,
+        OK,
+        "",
+    ),
+    (
+        "tuned detuning=-2",
+        lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, detuning=-2.0),
+        "detuning",
+        -2.0,
+        OK,
+        "",
+    ),
+    (
+        "tuned detuning inf",
+        lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, detuning=INF),
+        "detuning",
+        INF,
+        OK,
+        "",
+    ),
+    (
+        "tuned damping_ratio nan",
+        lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, damping_ratio=NAN),
+        "damping_ratio",
+        NAN,
+        OK,
+        "",
+    ),
     # ---- ImpactLoad
-    ("rectangular amplitude inf", lambda I: I.ImpactLoad.rectangular(INF, 0.05, 90.0), "amplitude", INF, OK, ""),
-    ("half_sine duration nan", lambda I: I.ImpactLoad.half_sine(1.0, NAN, 90.0), "duration", NAN, OK, ""),
+    (
+        "rectangular amplitude inf",
+        lambda I: I.ImpactLoad.rectangular(INF, 0.05, 90.0),
+        "amplitude",
+        INF,
+        OK,
+        "",
+    ),
+    (
+        "half_sine duration nan",
+        lambda I: I.ImpactLoad.half_sine(1.0, NAN, 90.0),
+        "duration",
+        NAN,
+        OK,
+        "",
+    ),
     ("half_sine x nan", lambda I: I.ImpactLoad.half_sine(1.0, 0.05, NAN), "x", NAN, OK, ""),
-    ("triangular amplitude nan", lambda I: I.ImpactLoad.triangular(NAN, 0.05, 90.0), "amplitude", NAN, OK, ""),
-    ("triangular duration inf", lambda I: I.ImpactLoad.triangular(1.0, INF, 90.0), "duration", INF, OK, ""),
+    (
+        "triangular amplitude nan",
+        lambda I: I.ImpactLoad.triangular(NAN, 0.05, 90.0),
+        "amplitude",
+        NAN,
+        OK,
+        "",
+    ),
+    (
+        "triangular duration inf",
+        lambda I: I.ImpactLoad.triangular(1.0, INF, 90.0),
+        "duration",
+        INF,
+        OK,
+        "",
+    ),
     ("triangular x inf", lambda I: I.ImpactLoad.triangular(1.0, 0.05, INF), "x", INF, OK, ""),
-    ("sampled t -inf", lambda I: I.ImpactLoad.sampled(_t(-INF, 0.1), _t(1.0, 2.0), 90.0), "t", -INF, OK, ""),
-    ("sampled p -inf", lambda I: I.ImpactLoad.sampled(_t(0.0, 0.1), _t(-INF, 2.0), 90.0), "p", -INF, OK, ""),
+    (
+        "sampled t -inf",
+        lambda I: I.ImpactLoad.sampled(_t(-INF, 0.1), _t(1.0, 2.0), 90.0),
+        "t",
+        -INF,
+        OK,
+        "",
+    ),
+    (
+        "sampled p -inf",
+        lambda I: I.ImpactLoad.sampled(_t(0.0, 0.1), _t(-INF, 2.0), 90.0),
+        "p",
+        -INF,
+        OK,
+        "",
+    ),
     ("sampled t empty", lambda I: I.ImpactLoad.sampled(_t(), _t(), 90.0), "t", 0, OK, ""),
-    ("sampled t longer than p", lambda I: I.ImpactLoad.sampled(_t(0.0, 0.1), _t(1.0, 2.0, 3.0), 90.0), "p", 3, OK, ""),
-    ("sampled t equal at start", lambda I: I.ImpactLoad.sampled(_t(0.0, 0.0, 0.1), _t(1.0, 2.0, 3.0), 90.0),
-     "t", 0.0, OK, ""),
+    (
+        "sampled t longer than p",
+        lambda I: I.ImpactLoad.sampled(_t(0.0, 0.1), _t(1.0, 2.0, 3.0), 90.0),
+        "p",
+        3,
+        OK,
+        "",
+    ),
+    (
+        "sampled t equal at start",
+        lambda I: I.ImpactLoad.sampled(_t(0.0, 0.0, 0.1), _t(1.0, 2.0, 3.0), 90.0),
+        "t",
+        0.0,
+        OK,
+        "",
+    ),
     ("evaluate t inf", lambda I: _rect(I).evaluate(INF), "t", INF, OK, ""),
     ("evaluate t nan in array", lambda I: _rect(I).evaluate(_t(0.0, NAN)), "t", NAN, OK, ""),
     ("step_moments b=a", lambda I: _rect(I).step_moments(0.1, 0.1), "b", 0.1, OK, ""),
     ("step_moments b inf", lambda I: _rect(I).step_moments(0.0, INF), "b", INF, OK, ""),
     ("step_moments a -inf", lambda I: _rect(I).step_moments(-INF, 0.0), "a", -INF, OK, ""),
     # ---- System
-    ("beam_damping_ratio inf", lambda I: I.System(_beam(I), [], 3, beam_damping_ratio=INF),
-     "beam_damping_ratio", INF, OK, ""),
+    (
+        "beam_damping_ratio inf",
+        lambda I: I.System(_beam(I), [], 3, beam_damping_ratio=INF),
+        "beam_damping_ratio",
+        INF,
+        OK,
+        "",
+    ),
     ("load_vector x_p<0", lambda I: _sys(I).load_vector(-1e-9), "x_p", -1e-9, OK, ""),
     # ---- newmark (dt > 0, t_end >= dt, beta > 0, gamma >= 1/2, load.x in [0, L])
     ("newmark dt inf", lambda I: _sys(I).newmark(_rect(I), INF, 0.1), "dt", INF, OK, ""),
-    ("newmark beta nan", lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, beta=NAN), "beta", NAN, OK, ""),
-    ("newmark beta negative", lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, beta=-0.25), "beta", -0.25, OK, ""),
-    ("newmark gamma nan", lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, gamma=NAN), "gamma", NAN, OK, ""),
-    ("newmark gamma negative", lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, gamma=-1.0), "gamma", -1.0, OK, ""),
-    ("newmark gamma<1/2", lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, gamma=0.4), "gamma", 0.4, OK, ""),
+    (
+        "newmark beta nan",
+        lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, beta=NAN),
+        "beta",
+        NAN,
+        OK,
+        "",
+    ),
+    (
+        "newmark beta negative",
+        lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, beta=-0.25),
+        "beta",
+        -0.25,
+        OK,
+        "",
+    ),
+    (
+        "newmark gamma nan",
+        lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, gamma=NAN),
+        "gamma",
+        NAN,
+        OK,
+        "",
+    ),
+    (
+        "newmark gamma negative",
+        lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, gamma=-1.0),
+        "gamma",
+        -1.0,
+        OK,
+        "",
+    ),
+    (
+        "newmark gamma<1/2",
+        lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, gamma=0.4),
+        "gamma",
+        0.4,
+        OK,
+        "",
+    ),
     # ---- peak_response
-    ("peak exact dt 0", lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=0.0, t_end=0.1), "dt", 0.0, OK, ""),
-    ("peak exact dt nan", lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=NAN, t_end=0.1), "dt", NAN, OK, ""),
-    ("peak exact t_end<dt", lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=1e-3, t_end=1e-4),
-     "t_end", 1e-4, OK, ""),
-    ("peak exact t_end nan", lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=1e-3, t_end=NAN),
-     "t_end", NAN, OK, ""),
-    ("peak exact t_end inf", lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=1e-3, t_end=INF),
-     "t_end", INF, OK, ""),
-    ("peak exact t_end negative", lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=1e-3, t_end=-1.0),
-     "t_end", -1.0, OK, ""),
-    ("peak newmark t_end inf", lambda I: _sys(I).peak_response(_rect(I), method="newmark", dt=1e-3, t_end=INF),
-     "t_end", INF, OK, ""),
-    ("peak exact load.x<0", lambda I: _sys(I).peak_response(_rect(I, -1.0), method="exact", dt=1e-3, t_end=0.01),
-     "load.x", -1.0, OK, ""),
-    ("peak spectrum load.x>L", lambda I: _sys(I).peak_response(_rect(I, 121.0), method="spectrum"), "load.x", 121.0, OK, ""),
-    ("peak spectrum tuning_threshold 0", lambda I: _sys(I).peak_response(_rect(I), method="spectrum", tuning_threshold=0.0),
-     "tuning_threshold", 0.0, OK, ""),
-    ("peak spectrum tuning_threshold nan", lambda I: _sys(I).peak_response(_rect(I), method="spectrum", tuning_threshold=NAN),
-     "tuning_threshold", NAN, OK, ""),
-    ("peak_estimate tuning_threshold inf", lambda I: _sys(I).peak_estimate(_rect(I), tuning_threshold=INF),
-     "tuning_threshold", INF, OK, ""),
-    ("peak_estimate beam_damping_ratio>=1", lambda I: _sys(I, zb=1.0).peak_estimate(_rect(I)),
-     "beam_damping_ratio", 1.0, OK, ""),
-    ("peak_estimate equipment damping_ratio>=1", lambda I: _sys(I, xi=1.0).peak_estimate(_rect(I)),
-     "equipment[0].damping_ratio", 1.0, OK, ""),
+    (
+        "peak exact dt 0",
+        lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=0.0, t_end=0.1),
+        "dt",
+        0.0,
+        OK,
+        "",
+    ),
+    (
+        "peak exact dt nan",
+        lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=NAN, t_end=0.1),
+        "dt",
+        NAN,
+        OK,
+        "",
+    ),
+    (
+        "peak exact t_end<dt",
+        lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=1e-3, t_end=1e-4),
+        "t_end",
+        1e-4,
+        OK,
+        "",
+    ),
+    (
+        "peak exact t_end nan",
+        lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=1e-3, t_end=NAN),
+        "t_end",
+        NAN,
+        OK,
+        "",
+    ),
+    (
+        "peak exact t_end inf",
+        lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=1e-3, t_end=INF),
+        "t_end",
+        INF,
+        OK,
+        "",
+    ),
+    (
+        "peak exact t_end negative",
+        lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=1e-3, t_end=-1.0),
+        "t_end",
+        -1.0,
+        OK,
+        "",
+    ),
+    (
+        "peak newmark t_end inf",
+        lambda I: _sys(I).peak_response(_rect(I), method="newmark", dt=1e-3, t_end=INF),
+        "t_end",
+        INF,
+        OK,
+        "",
+    ),
+    (
+        "peak exact load.x<0",
+        lambda I: _sys(I).peak_response(_rect(I, -1.0), method="exact", dt=1e-3, t_end=0.01),
+        "load.x",
+        -1.0,
+        OK,
+        "",
+    ),
+    (
+        "peak spectrum load.x>L",
+        lambda I: _sys(I).peak_response(_rect(I, 121.0), method="spectrum"),
+        "load.x",
+        121.0,
+        OK,
+        "",
+    ),
+    (
+        "peak spectrum tuning_threshold 0",
+        lambda I: _sys(I).peak_response(_rect(I), method="spectrum", tuning_threshold=0.0),
+        "tuning_threshold",
+        0.0,
+        OK,
+        "",
+    ),
+    (
+        "peak spectrum tuning_threshold nan",
+        lambda I: _sys(I).peak_response(_rect(I), method="spectrum", tuning_threshold=NAN),
+        "tuning_threshold",
+        NAN,
+        OK,
+        "",
+    ),
+    (
+        "peak_estimate tuning_threshold inf",
+        lambda I: _sys(I).peak_estimate(_rect(I), tuning_threshold=INF),
+        "tuning_threshold",
+        INF,
+        OK,
+        "",
+    ),
+    (
+        "peak_estimate beam_damping_ratio>=1",
+        lambda I: _sys(I, zb=1.0).peak_estimate(_rect(I)),
+        "beam_damping_ratio",
+        1.0,
+        OK,
+        "",
+    ),
+    (
+        "peak_estimate equipment damping_ratio>=1",
+        lambda I: _sys(I, xi=1.0).peak_estimate(_rect(I)),
+        "equipment[0].damping_ratio",
+        1.0,
+        OK,
+        "",
+    ),
     # ---- response (t finite, >= 0; "exact": non-decreasing)
     ("response exact t nan", lambda I: _sys(I).response(_rect(I), _t(0.0, NAN)), "t", NAN, OK, ""),
     ("response exact t inf", lambda I: _sys(I).response(_rect(I), _t(0.0, INF)), "t", INF, OK, ""),
     ("response exact t<0", lambda I: _sys(I).response(_rect(I), _t(-0.1, 0.0)), "t", -0.1, OK, ""),
-    ("response exact t decreasing", lambda I: _sys(I).response(_rect(I), _t(0.0, 0.2, 0.1)), "t", 0.1, OK, ""),
-    ("response exact load.x>L", lambda I: _sys(I).response(_rect(I, 130.0), _t(0.0, 0.1)), "load.x", 130.0, OK, ""),
-    ("response closed_form t inf", lambda I: _sys(I).response(_rect(I), _t(0.0, INF), method="closed_form"),
-     "t", INF, OK, ""),
-    ("response closed_form load.x>L", lambda I: _sys(I).response(_rect(I, 130.0), _t(0.0), method="closed_form"),
-     "load.x", 130.0, OK, ""),
-    ("response closed_form beam_damping_ratio>=1",
-     lambda I: _sys(I, zb=2.0).response(_rect(I), _t(0.0), method="closed_form"), "beam_damping_ratio", 2.0, OK, ""),
+    (
+        "response exact t decreasing",
+        lambda I: _sys(I).response(_rect(I), _t(0.0, 0.2, 0.1)),
+        "t",
+        0.1,
+        OK,
+        "",
+    ),
+    (
+        "response exact load.x>L",
+        lambda I: _sys(I).response(_rect(I, 130.0), _t(0.0, 0.1)),
+        "load.x",
+        130.0,
+        OK,
+        "",
+    ),
+    (
+        "response closed_form t inf",
+        lambda I: _sys(I).response(_rect(I), _t(0.0, INF), method="closed_form"),
+        "t",
+        INF,
+        OK,
+        "",
+    ),
+    (
+        "response closed_form load.x>L",
+        lambda I: _sys(I).response(_rect(I, 130.0), _t(0.0), method="closed_form"),
+        "load.x",
+        130.0,
+        OK,
+        "",
+    ),
+    (
+        "response closed_form beam_damping_ratio>=1",
+        lambda I: _sys(I, zb=2.0).response(_rect(I), _t(0.0), method="closed_form"),
+        "beam_damping_ratio",
+        2.0,
+        OK,
+        "",
+    ),
     # ---- perturbation checks reached through the other entry points (modes(): test_perturbation.py)
-    ("n_modes below tuned mode: peak_estimate",
-     lambda I: _sys(I, n=10, mode=12, x=0.3 * L).peak_estimate(_rect(I)), "n_modes", 10, OK, ""),
-    ("n_modes below tuned mode: peak_response spectrum",
-     lambda I: _sys(I, n=10, mode=12, x=0.3 * L).peak_response(_rect(I), method="spectrum"), "n_modes", 10, OK, ""),
-    ("n_modes below tuned mode: closed_form",
-     lambda I: _sys(I, n=10, mode=12, x=0.3 * L).response(_rect(I), _t(0.0), method="closed_form"), "n_modes", 10, OK, ""),
-    ("gamma too large: peak_estimate", lambda I: _sys(I, n=5, mass_ratio=1.5).peak_estimate(_rect(I)), "gamma", 1.5, OK, ""),
-    ("gamma too large: closed_form",
-     lambda I: _sys(I, n=5, mass_ratio=1.5).response(_rect(I), _t(0.0), method="closed_form"), "gamma", 1.5, OK, ""),
+    (
+        "n_modes below tuned mode: peak_estimate",
+        lambda I: _sys(I, n=10, mode=12, x=0.3 * L).peak_estimate(_rect(I)),
+        "n_modes",
+        10,
+        OK,
+        "",
+    ),
+    (
+        "n_modes below tuned mode: peak_response spectrum",
+        lambda I: _sys(I, n=10, mode=12, x=0.3 * L).peak_response(_rect(I), method="spectrum"),
+        "n_modes",
+        10,
+        OK,
+        "",
+    ),
+    (
+        "n_modes below tuned mode: closed_form",
+        lambda I: _sys(I, n=10, mode=12, x=0.3 * L).response(
+            _rect(I), _t(0.0), method="closed_form"
+        ),
+        "n_modes",
+        10,
+        OK,
+        "",
+    ),
+    (
+        "gamma too large: peak_estimate",
+        lambda I: _sys(I, n=5, mass_ratio=1.5).peak_estimate(_rect(I)),
+        "gamma",
+        1.5,
+        OK,
+        "",
+    ),
+    (
+        "gamma too large: closed_form",
+        lambda I: _sys(I, n=5, mass_ratio=1.5).response(_rect(I), _t(0.0), method="closed_form"),
+        "gamma",
+        1.5,
+        OK,
+        "",
+    ),
     # ---- response_spectrum (omega: non-empty, each > 0 finite; damping_ratio in [0, 1))
-    ("spectrum omega 0", lambda I: I.response_spectrum(_rect(I), _t(1.0, 0.0), 0.0), "omega", 0.0, OK, ""),
-    ("spectrum omega nan", lambda I: I.response_spectrum(_rect(I), _t(1.0, NAN), 0.0), "omega", NAN, OK, ""),
-    ("spectrum omega inf", lambda I: I.response_spectrum(_rect(I), _t(INF), 0.0), "omega", INF, OK, ""),
-    ("spectrum omega empty", lambda I: I.response_spectrum(_rect(I), _t(), 0.0), "omega", "empty", OK, ""),
-    ("spectrum damping_ratio<0", lambda I: I.response_spectrum(_rect(I), _t(10.0), -0.1), "damping_ratio", -0.1, OK, ""),
-    ("spectrum damping_ratio nan", lambda I: I.response_spectrum(_rect(I), _t(10.0), NAN), "damping_ratio", NAN, OK, ""),
-    ("spectrum damping_ratio inf", lambda I: I.response_spectrum(_rect(I), _t(10.0), INF), "damping_ratio", INF, OK, ""),
+    (
+        "spectrum omega 0",
+        lambda I: I.response_spectrum(_rect(I), _t(1.0, 0.0), 0.0),
+        "omega",
+        0.0,
+        OK,
+        "",
+    ),
+    (
+        "spectrum omega nan",
+        lambda I: I.response_spectrum(_rect(I), _t(1.0, NAN), 0.0),
+        "omega",
+        NAN,
+        OK,
+        "",
+    ),
+    (
+        "spectrum omega inf",
+        lambda I: I.response_spectrum(_rect(I), _t(INF), 0.0),
+        "omega",
+        INF,
+        OK,
+        "",
+    ),
+    (
+        "spectrum omega empty",
+        lambda I: I.response_spectrum(_rect(I), _t(), 0.0),
+        "omega",
+        "empty",
+        OK,
+        "",
+    ),
+    (
+        "spectrum damping_ratio<0",
+        lambda I: I.response_spectrum(_rect(I), _t(10.0), -0.1),
+        "damping_ratio",
+        -0.1,
+        OK,
+        "",
+    ),
+    (
+        "spectrum damping_ratio nan",
+        lambda I: I.response_spectrum(_rect(I), _t(10.0), NAN),
+        "damping_ratio",
+        NAN,
+        OK,
+        "",
+    ),
+    (
+        "spectrum damping_ratio inf",
+        lambda I: I.response_spectrum(_rect(I), _t(10.0), INF),
+        "damping_ratio",
+        INF,
+        OK,
+        "",
+    ),
 ]
 
 
-@pytest.mark.parametrize("call, name, value, where, reason", [r[1:] for r in ROWS], ids=[r[0] for r in ROWS])
+@pytest.mark.parametrize(
+    "call, name, value, where, reason", [r[1:] for r in ROWS], ids=[r[0] for r in ROWS]
+)
 def test_bad_input(request, impl, call, name, value, where, reason):
     _bug(request, impl, where, reason)
     with pytest.raises(ValueError, match=_names(name)) as info:
@@ -226,7 +609,11 @@ COUNTS = [
     ("frequencies n 2.5", lambda I: _beam(I).frequencies(2.5), "n"),
     ("mode_shapes n 2.5", lambda I: _beam(I).mode_shapes(2.5, 10.0), "n"),
     ("tuned mode 1.5", lambda I: I.Equipment.tuned(_beam(I), 1.5, 0.01, 30.0), "mode"),
-    ("half_sine n_segments 1.5", lambda I: I.ImpactLoad.half_sine(1.0, 0.05, 90.0, n_segments=1.5), "n_segments"),
+    (
+        "half_sine n_segments 1.5",
+        lambda I: I.ImpactLoad.half_sine(1.0, 0.05, 90.0, n_segments=1.5),
+        "n_segments",
+    ),
     ("Beam EI str", lambda I: I.Beam("big", RHOA, L), "EI"),
     ("System equipment float", lambda I: I.System(_beam(I), [1.0], 3), "equipment"),
 ]
@@ -252,9 +639,21 @@ def test_non_integer_mode_number_is_refused(request, impl):
 # ---- arrays of the wrong shape from Python
 SHAPES = [
     ("response exact t 2-D", lambda I: _sys(I).response(_rect(I), np.zeros((2, 2))), "t"),
-    ("response closed_form t 2-D", lambda I: _sys(I).response(_rect(I), np.zeros((2, 2)), method="closed_form"), "t"),
-    ("sampled t, p 2-D", lambda I: I.ImpactLoad.sampled(np.zeros((2, 2)), np.ones((2, 2)), 90.0), "t"),
-    ("sampled t 2-D, p 1-D", lambda I: I.ImpactLoad.sampled(np.array([[0.0, 0.1]]), _t(1.0, 2.0), 90.0), "t"),
+    (
+        "response closed_form t 2-D",
+        lambda I: _sys(I).response(_rect(I), np.zeros((2, 2)), method="closed_form"),
+        "t",
+    ),
+    (
+        "sampled t, p 2-D",
+        lambda I: I.ImpactLoad.sampled(np.zeros((2, 2)), np.ones((2, 2)), 90.0),
+        "t",
+    ),
+    (
+        "sampled t 2-D, p 1-D",
+        lambda I: I.ImpactLoad.sampled(np.array([[0.0, 0.1]]), _t(1.0, 2.0), 90.0),
+        "t",
+    ),
 ]
 
 
@@ -341,7 +740,9 @@ SWEEP_ROWS = [
 ]
 
 
-@pytest.mark.parametrize("kw, name, value", [r[1:] for r in SWEEP_ROWS], ids=[r[0] for r in SWEEP_ROWS])
+@pytest.mark.parametrize(
+    "kw, name, value", [r[1:] for r in SWEEP_ROWS], ids=[r[0] for r in SWEEP_ROWS]
+)
 def test_sweep_bad_grid(kw, name, value):
     with pytest.raises(ValueError, match=_names(name)) as info:
         _sweep(**kw)
@@ -356,8 +757,12 @@ def test_sweep_without_equipment():
 
 def test_sweep_load_outside_the_beam():
     with pytest.raises(ValueError, match=r"load\.x.*130"):
-        beamequip.sweep(paper.system(), beamequip.ImpactLoad.rectangular(1.0, 0.05, 130.0),
-                        mass_ratio=[0.01], methods=("spectrum",))
+        beamequip.sweep(
+            paper.system(),
+            beamequip.ImpactLoad.rectangular(1.0, 0.05, 130.0),
+            mass_ratio=[0.01],
+            methods=("spectrum",),
+        )
 
 
 def test_sweep_mode_below_one_names_mode():
@@ -395,10 +800,15 @@ def test_warns_mass_ratio_beyond_the_tables(impl, entry):
     # at L/2 the item couples equally to modes 1, 3, 5, ... (at L/4 it would couple twice as
     # strongly to mode 2 as to mode 1: the rule reports the largest gamma_ri)
     s, p = _paper(impl, mass_ratio=0.11, position=L / 2), paper.load(impl=impl)
-    with pytest.warns(AccuracyWarning, match=r"equipment\[0\] has the effective mass ratio gamma = 0\.11 "
-                      r"against beam mode 1"):
+    with pytest.warns(
+        AccuracyWarning,
+        match=r"equipment\[0\] has the effective mass ratio gamma = 0\.11 "
+        r"against beam mode 1",
+    ):
         call(s, p)
-    assert not _fires(lambda: call(_paper(impl, mass_ratio=0.09, position=L / 2), p), "effective mass ratio")
+    assert not _fires(
+        lambda: call(_paper(impl, mass_ratio=0.09, position=L / 2), p), "effective mass ratio"
+    )
     # the exact analyses have no such restriction
     assert not _fires(lambda: s.modes(), "effective mass ratio")
 
@@ -409,10 +819,14 @@ def test_warns_detuned_near_the_tuning_threshold(impl, entry):
     call = PERTURBATION_ENTRIES[entry]
     p = paper.load(impl=impl)
     a = 3.0 * math.sqrt(0.001)  # tau = 3, gamma = 0.001: the threshold 0.0949
-    with pytest.warns(AccuracyWarning, match=r"equipment\[0\] is treated as detuned from beam mode 1"):
+    with pytest.warns(
+        AccuracyWarning, match=r"equipment\[0\] is treated as detuned from beam mode 1"
+    ):
         call(_paper(impl, mass_ratio=0.001, detuning=1.2 * a), p)
     for alpha in (0.9 * a, 1.6 * a):  # tuned; or far enough from the threshold
-        assert not _fires(lambda: call(_paper(impl, mass_ratio=0.001, detuning=alpha), p), "detuned")
+        assert not _fires(
+            lambda: call(_paper(impl, mass_ratio=0.001, detuning=alpha), p), "detuned"
+        )
     # the threshold moves with tuning_threshold (tau = 1: 1.2 a is beyond 1.5 x 1 sqrt(gamma))
     s = _paper(impl, mass_ratio=0.001, detuning=1.2 * a)
     assert not _fires(lambda: s.modes(method="perturbation", tuning_threshold=1.0), "detuned")
@@ -421,7 +835,9 @@ def test_warns_detuned_near_the_tuning_threshold(impl, entry):
 # rule 3: fewer than 20 steps per period for modes up to 3 max(item frequencies, Omega_1)
 STEP_ENTRIES = {
     "newmark": lambda s, p, dt: s.newmark(p, dt, 0.06),
-    "peak_response(newmark)": lambda s, p, dt: s.peak_response(p, method="newmark", dt=dt, t_end=0.06),
+    "peak_response(newmark)": lambda s, p, dt: s.peak_response(
+        p, method="newmark", dt=dt, t_end=0.06
+    ),
     "peak_response(exact)": lambda s, p, dt: s.peak_response(p, method="exact", dt=dt, t_end=0.06),
 }
 
@@ -445,7 +861,9 @@ def test_warns_coarse_time_step(impl, entry):
 # rule 4: Omega_n < max(3 x highest item frequency, 3 x 2 pi / t_rise)
 TRUNCATION_ENTRIES = {
     "newmark": lambda s, p: s.newmark(p, 1e-4, 0.01),
-    "peak_response(newmark)": lambda s, p: s.peak_response(p, method="newmark", dt=1e-4, t_end=0.01),
+    "peak_response(newmark)": lambda s, p: s.peak_response(
+        p, method="newmark", dt=1e-4, t_end=0.01
+    ),
     "peak_response(exact)": lambda s, p: s.peak_response(p, method="exact", dt=1e-4, t_end=0.01),
     "peak_response(spectrum)": lambda s, p: s.peak_response(p, method="spectrum"),
     "peak_estimate": lambda s, p: s.peak_estimate(p),
@@ -459,7 +877,9 @@ def test_warns_too_few_beam_modes(impl, entry):
     call = TRUNCATION_ENTRIES[entry]
     p = paper.load(impl=impl)  # rectangular, 0.05 s: 3 x 2pi/0.05 = 377 rad/s
     # item at Omega_1 = 147.5: needed = max(442.6, 377) -> Omega_2 = 590 suffices
-    with pytest.warns(AccuracyWarning, match=r"n_modes = 1 retains beam modes up to .*use n_modes >= 2"):
+    with pytest.warns(
+        AccuracyWarning, match=r"n_modes = 1 retains beam modes up to .*use n_modes >= 2"
+    ):
         call(_paper(impl, n_modes=1), p)
     assert not _fires(lambda: call(_paper(impl, n_modes=2), p), "retains beam modes")
     # a fast load: a half-sine of 10 ms rises in td/pi = 3.2 ms -> 5922 rad/s -> n_modes >= 7
@@ -490,7 +910,9 @@ PAPER_CALLS = {
     "peak_response(spectrum)": lambda s, p: s.peak_response(p, method="spectrum"),
     "peak_estimate": lambda s, p: s.peak_estimate(p),
     "response(exact)": lambda s, p: s.response(p, np.linspace(0.0, 0.2, 201)),
-    "response(closed_form)": lambda s, p: s.response(p, np.linspace(0.0, 0.2, 201), method="closed_form"),
+    "response(closed_form)": lambda s, p: s.response(
+        p, np.linspace(0.0, 0.2, 201), method="closed_form"
+    ),
 }
 
 
@@ -525,13 +947,22 @@ def _extreme_cases(I) -> dict[str, tuple[Any, Any]]:
     P = _rect(I)
     return {
         "item on a support x=0": (I.System(b, [I.Equipment(0.05, 0.05 * W1**2, 0.01, 0.0)], 6), P),
-        "item on a support x=L, undamped": (I.System(b, [I.Equipment(0.05, 0.05 * W1**2, 0.0, L)], 6), P),
+        "item on a support x=L, undamped": (
+            I.System(b, [I.Equipment(0.05, 0.05 * W1**2, 0.0, L)], 6),
+            P,
+        ),
         "load at a support x=0": (_sys(I, n=6), _rect(I, 0.0)),
         "load at a support x=L (half-sine)": (_sys(I, n=6), I.ImpactLoad.half_sine(1.0, 0.01, L)),
         "load at a node of the tuned mode": (_sys(I, n=6, mode=2, x=L / 4), _rect(I, L / 2)),
-        "tiny mass (1e-12 of the beam)": (I.System(b, [I.Equipment(1e-12 * mb, 1e-12 * mb * W1**2, 0.0, 30.0)], 6), P),
+        "tiny mass (1e-12 of the beam)": (
+            I.System(b, [I.Equipment(1e-12 * mb, 1e-12 * mb * W1**2, 0.0, 30.0)], 6),
+            P,
+        ),
         "tuned gamma 1e-12": (_sys(I, n=6, mass_ratio=1e-12, xi=0.0), P),
-        "huge mass (1e6 x the beam), tuned": (I.System(b, [I.Equipment(1e6 * mb, 1e6 * mb * W1**2, 0.0, 30.0)], 6), P),
+        "huge mass (1e6 x the beam), tuned": (
+            I.System(b, [I.Equipment(1e6 * mb, 1e6 * mb * W1**2, 0.0, 30.0)], 6),
+            P,
+        ),
         "huge mass on a soft spring": (I.System(b, [I.Equipment(1e6 * mb, 1.0, 0.0, 30.0)], 6), P),
         "zero damping everywhere": (_sys(I, n=6, xi=0.0), P),
         "detuning 1.999": (_sys(I, n=6, detuning=1.999), P),
@@ -540,7 +971,10 @@ def _extreme_cases(I) -> dict[str, tuple[Any, Any]]:
         "critically damped item": (_sys(I, n=3, xi=1.0), P),
         "critically damped beam": (_sys(I, n=3, zb=1.0), P),
         "zero amplitude": (_sys(I, n=6), _rect(I, amplitude=0.0)),
-        "load starting late": (_sys(I, n=6), I.ImpactLoad.sampled(_t(0.5, 0.6), _t(1.0, 1.0), 90.0)),
+        "load starting late": (
+            _sys(I, n=6),
+            I.ImpactLoad.sampled(_t(0.5, 0.6), _t(1.0, 1.0), 90.0),
+        ),
         "no equipment": (I.System(b, [], 4), P),
         "two identical items": (I.System(b, [I.Equipment.tuned(b, 1, 0.01, 30.0)] * 2, 4), P),
     }
@@ -549,14 +983,22 @@ def _extreme_cases(I) -> dict[str, tuple[Any, Any]]:
 _T = np.linspace(0.0, 0.1, 21)
 NEVER_NAN_CALLS = {
     "modes(exact)": lambda s, p: (s.modes().frequencies, s.modes().shapes),
-    "modes(perturbation)": lambda s, p: (s.modes(method="perturbation").frequencies,
-                                         s.modes(method="perturbation").shapes),
-    "newmark": lambda s, p: (s.newmark(p, 1e-3, 0.1).displacement, s.newmark(p, 1e-3, 0.1).acceleration),
+    "modes(perturbation)": lambda s, p: (
+        s.modes(method="perturbation").frequencies,
+        s.modes(method="perturbation").shapes,
+    ),
+    "newmark": lambda s, p: (
+        s.newmark(p, 1e-3, 0.1).displacement,
+        s.newmark(p, 1e-3, 0.1).acceleration,
+    ),
     "peak_response(newmark)": lambda s, p: s.peak_response(p, method="newmark", dt=1e-3, t_end=0.1),
     "peak_response(exact)": lambda s, p: s.peak_response(p, method="exact", dt=1e-3, t_end=0.1),
     "peak_response(spectrum)": lambda s, p: s.peak_response(p, method="spectrum"),
-    "response(exact)": lambda s, p: (s.response(p, _T).displacement, s.response(p, _T).acceleration,
-                                     s.response(p, _T).equipment_relative_displacement),
+    "response(exact)": lambda s, p: (
+        s.response(p, _T).displacement,
+        s.response(p, _T).acceleration,
+        s.response(p, _T).equipment_relative_displacement,
+    ),
     "response(closed_form)": lambda s, p: s.response(p, _T, method="closed_form").displacement,
     "default_t_end": lambda s, p: s.default_t_end(p),
 }
@@ -592,8 +1034,9 @@ def test_damping_ratio_of_a_tiny_item(request, impl):
     assert impl.Equipment(1e-200, 1e-200, 2e-200, 30.0).damping_ratio == pytest.approx(1.0)
 
 
-@pytest.mark.parametrize("EI_, rhoA_, L_", [(1e300, 1e-300, 1.0), (1e-300, 1e300, 1e10)],
-                         ids=["overflow", "underflow"])
+@pytest.mark.parametrize(
+    "EI_, rhoA_, L_", [(1e300, 1e-300, 1.0), (1e-300, 1e300, 1e10)], ids=["overflow", "underflow"]
+)
 def test_beam_frequencies_are_positive_and_finite(request, impl, EI_, rhoA_, L_):
     try:
         b = impl.Beam(EI_, rhoA_, L_)

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import pytest
@@ -69,7 +70,7 @@ def exact_response(
     disp = np.zeros((t_out.size, N))
     vel = np.zeros((t_out.size, N))
     j = 1
-    for s0, s1 in zip(points[:-1], points[1:]):
+    for s0, s1 in zip(points[:-1], points[1:], strict=True):
         mid = 0.5 * (s0 + s1)
         g = np.searchsorted(knots_t, mid, side="right") - 1
         if 0 <= g < knots_t.size - 1:
@@ -379,7 +380,9 @@ def test_load_factories_and_evaluate(impl):
     np.testing.assert_allclose(hs.values, A * np.sin(np.pi * tk / td), rtol=1e-14, atol=1e-12)
     # evaluate is the piecewise-linear interpolant, not the sine
     t = np.linspace(0.0, td, 101)
-    np.testing.assert_allclose(hs.evaluate(t), np.interp(t, hs.times, hs.values), rtol=1e-13, atol=1e-12)
+    np.testing.assert_allclose(
+        hs.evaluate(t), np.interp(t, hs.times, hs.values), rtol=1e-13, atol=1e-12
+    )
     assert impl.ImpactLoad.half_sine(A, td, x).times.size == 257
 
     smp = impl.ImpactLoad.sampled([0.01, 0.02, 0.05], [1.0, -3.0, 2.0], 10.0)
@@ -399,7 +402,7 @@ def _moments_by_quadrature(load, a, b):
     tk = np.asarray(load.times)
     pts = np.concatenate(([a], tk[(tk > a) & (tk < b)], [b]))
     I0 = I1 = 0.0
-    for s0, s1 in zip(pts[:-1], pts[1:]):
+    for s0, s1 in zip(pts[:-1], pts[1:], strict=True):
         w = s1 - s0
         q1, q3 = load.evaluate(s0 + 0.25 * w), load.evaluate(s0 + 0.75 * w)
         p0, p1 = 1.5 * q1 - 0.5 * q3, 1.5 * q3 - 0.5 * q1
@@ -544,8 +547,13 @@ def test_newmark_second_order_damped_against_expm(impl):
     n_fine = int(math.floor(t_end / dts[-1] + 1e-9))
     t_fine = np.arange(n_fine + 1) * dts[-1]
     exact, _ = exact_response(
-        sys_.M, sys_.C, sys_.K, sys_.load_vector(load.x), np.asarray(load.times),
-        np.asarray(load.values), t_fine,
+        sys_.M,
+        sys_.C,
+        sys_.K,
+        sys_.load_vector(load.x),
+        np.asarray(load.times),
+        np.asarray(load.values),
+        t_fine,
     )
     ue = exact[:, :2]
     scale = np.abs(ue).max()
@@ -637,7 +645,10 @@ def test_history_views_and_peak_response_consistency(impl):
     np.testing.assert_allclose(yb[:, 1], hist.beam_displacement(xs[1]), rtol=1e-13, atol=1e-30)
     scale = np.abs(hist.displacement[:, :2]).max()
     np.testing.assert_allclose(
-        hist.equipment_relative_displacement, hist.displacement[:, :2] - yb, rtol=0, atol=1e-12 * scale
+        hist.equipment_relative_displacement,
+        hist.displacement[:, :2] - yb,
+        rtol=0,
+        atol=1e-12 * scale,
     )
     # equation of motion at every sample: M a + C v + K u = P p(t_k) for the
     # step loads; between pulses (after the load) the residual must vanish.
@@ -669,7 +680,9 @@ def test_default_t_end(impl):
     assert sys_.default_t_end(load) == pytest.approx(0.05 + 1000 * T1, rel=1e-12)
     # bare beam: 10 T_1
     sys_ = impl.System(beam, [], 4)
-    assert sys_.default_t_end(load) == pytest.approx(0.05 + 10 * 2 * math.pi / omega_hand(1), rel=1e-12)
+    assert sys_.default_t_end(load) == pytest.approx(
+        0.05 + 10 * 2 * math.pi / omega_hand(1), rel=1e-12
+    )
 
 
 _EXACT_CACHE: dict[tuple[str, float], tuple[np.ndarray, np.ndarray]] = {}
@@ -701,8 +714,13 @@ def test_paper_example_newmark_peak_against_expm(impl, gamma):
         n2 = int(math.floor(2 * t_end / dt + 1e-9))
         t = np.arange(n2 + 1) * dt
         disp, _ = exact_response(
-            sys_.M, sys_.C, sys_.K, sys_.load_vector(load.x), np.asarray(load.times),
-            np.asarray(load.values), t,
+            sys_.M,
+            sys_.C,
+            sys_.K,
+            sys_.load_vector(load.x),
+            np.asarray(load.times),
+            np.asarray(load.values),
+            t,
         )
         _EXACT_CACHE[key] = (t, np.abs(disp[:, 0]))
     t, ue = _EXACT_CACHE[key]
@@ -772,34 +790,129 @@ BAD: list[tuple[str, Callable[[Any], Any], str, Any]] = [
     ("equipment x<0", lambda I: _sys(I, [I.Equipment(1.0, 1e3, 0.0, -1.0)]), "x", -1.0),
     # Equipment.tuned
     ("tuned mode<1", lambda I: I.Equipment.tuned(_beam(I), 0, 0.01, 30.0), "mode", 0),
-    ("tuned mass_ratio negative", lambda I: I.Equipment.tuned(_beam(I), 1, -0.01, 30.0), "mass_ratio", -0.01),
-    ("tuned mass_ratio zero", lambda I: I.Equipment.tuned(_beam(I), 1, 0.0, 30.0), "mass_ratio", 0.0),
-    ("tuned mass_ratio nan", lambda I: I.Equipment.tuned(_beam(I), 1, NAN, 30.0), "mass_ratio", NAN),
+    (
+        "tuned mass_ratio negative",
+        lambda I: I.Equipment.tuned(_beam(I), 1, -0.01, 30.0),
+        "mass_ratio",
+        -0.01,
+    ),
+    (
+        "tuned mass_ratio zero",
+        lambda I: I.Equipment.tuned(_beam(I), 1, 0.0, 30.0),
+        "mass_ratio",
+        0.0,
+    ),
+    (
+        "tuned mass_ratio nan",
+        lambda I: I.Equipment.tuned(_beam(I), 1, NAN, 30.0),
+        "mass_ratio",
+        NAN,
+    ),
     ("tuned at node", lambda I: I.Equipment.tuned(_beam(I), 2, 0.01, 60.0), "x", 60.0),
     ("tuned at support", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 0.0), "x", 0.0),
     ("tuned x>L", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 130.0), "x", 130.0),
-    ("tuned detuning>=2", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, detuning=2.5), "detuning", 2.5),
-    ("tuned detuning nan", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, detuning=NAN), "detuning", NAN),
-    ("tuned damping_ratio<0", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, damping_ratio=-0.1), "damping_ratio", -0.1),
-    ("tuned damping_ratio inf", lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, damping_ratio=INF), "damping_ratio", INF),
+    (
+        "tuned detuning>=2",
+        lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, detuning=2.5),
+        "detuning",
+        2.5,
+    ),
+    (
+        "tuned detuning nan",
+        lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, detuning=NAN),
+        "detuning",
+        NAN,
+    ),
+    (
+        "tuned damping_ratio<0",
+        lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, damping_ratio=-0.1),
+        "damping_ratio",
+        -0.1,
+    ),
+    (
+        "tuned damping_ratio inf",
+        lambda I: I.Equipment.tuned(_beam(I), 1, 0.01, 30.0, damping_ratio=INF),
+        "damping_ratio",
+        INF,
+    ),
     # ImpactLoad
     ("rect duration zero", lambda I: I.ImpactLoad.rectangular(1.0, 0.0, 90.0), "duration", 0.0),
-    ("rect duration negative", lambda I: I.ImpactLoad.rectangular(1.0, -0.05, 90.0), "duration", -0.05),
+    (
+        "rect duration negative",
+        lambda I: I.ImpactLoad.rectangular(1.0, -0.05, 90.0),
+        "duration",
+        -0.05,
+    ),
     ("rect duration inf", lambda I: I.ImpactLoad.rectangular(1.0, INF, 90.0), "duration", INF),
     ("rect amplitude nan", lambda I: I.ImpactLoad.rectangular(NAN, 0.05, 90.0), "amplitude", NAN),
     ("rect x nan", lambda I: I.ImpactLoad.rectangular(1.0, 0.05, NAN), "x", NAN),
     ("half_sine duration zero", lambda I: I.ImpactLoad.half_sine(1.0, 0.0, 90.0), "duration", 0.0),
-    ("half_sine amplitude inf", lambda I: I.ImpactLoad.half_sine(INF, 0.05, 90.0), "amplitude", INF),
-    ("half_sine n_segments", lambda I: I.ImpactLoad.half_sine(1.0, 0.05, 90.0, n_segments=0), "n_segments", 0),
-    ("triangular duration negative", lambda I: I.ImpactLoad.triangular(1.0, -1.0, 90.0), "duration", -1.0),
-    ("sampled t nan", lambda I: I.ImpactLoad.sampled([0.0, NAN, 0.2], [1.0, 2.0, 3.0], 90.0), "t|times", NAN),
-    ("sampled t inf", lambda I: I.ImpactLoad.sampled([0.0, 0.1, INF], [1.0, 2.0, 3.0], 90.0), "t|times", INF),
-    ("sampled p inf", lambda I: I.ImpactLoad.sampled([0.0, 0.1, 0.2], [1.0, INF, 3.0], 90.0), "p|values", INF),
-    ("sampled p nan", lambda I: I.ImpactLoad.sampled([0.0, 0.1, 0.2], [1.0, 2.0, NAN], 90.0), "p|values", NAN),
-    ("sampled t decreasing", lambda I: I.ImpactLoad.sampled([0.0, 0.2, 0.1], [1.0, 2.0, 3.0], 90.0), "t|times", 0.1),
-    ("sampled t repeated", lambda I: I.ImpactLoad.sampled([0.0, 0.1, 0.1], [1.0, 2.0, 3.0], 90.0), "t|times", 0.1),
-    ("sampled t0 negative", lambda I: I.ImpactLoad.sampled([-0.1, 0.0, 0.1], [1.0, 2.0, 3.0], 90.0), "t|times", -0.1),
-    ("sampled length mismatch", lambda I: I.ImpactLoad.sampled([0.0, 0.1, 0.2], [1.0, 2.0], 90.0), "p|values", 2),
+    (
+        "half_sine amplitude inf",
+        lambda I: I.ImpactLoad.half_sine(INF, 0.05, 90.0),
+        "amplitude",
+        INF,
+    ),
+    (
+        "half_sine n_segments",
+        lambda I: I.ImpactLoad.half_sine(1.0, 0.05, 90.0, n_segments=0),
+        "n_segments",
+        0,
+    ),
+    (
+        "triangular duration negative",
+        lambda I: I.ImpactLoad.triangular(1.0, -1.0, 90.0),
+        "duration",
+        -1.0,
+    ),
+    (
+        "sampled t nan",
+        lambda I: I.ImpactLoad.sampled([0.0, NAN, 0.2], [1.0, 2.0, 3.0], 90.0),
+        "t|times",
+        NAN,
+    ),
+    (
+        "sampled t inf",
+        lambda I: I.ImpactLoad.sampled([0.0, 0.1, INF], [1.0, 2.0, 3.0], 90.0),
+        "t|times",
+        INF,
+    ),
+    (
+        "sampled p inf",
+        lambda I: I.ImpactLoad.sampled([0.0, 0.1, 0.2], [1.0, INF, 3.0], 90.0),
+        "p|values",
+        INF,
+    ),
+    (
+        "sampled p nan",
+        lambda I: I.ImpactLoad.sampled([0.0, 0.1, 0.2], [1.0, 2.0, NAN], 90.0),
+        "p|values",
+        NAN,
+    ),
+    (
+        "sampled t decreasing",
+        lambda I: I.ImpactLoad.sampled([0.0, 0.2, 0.1], [1.0, 2.0, 3.0], 90.0),
+        "t|times",
+        0.1,
+    ),
+    (
+        "sampled t repeated",
+        lambda I: I.ImpactLoad.sampled([0.0, 0.1, 0.1], [1.0, 2.0, 3.0], 90.0),
+        "t|times",
+        0.1,
+    ),
+    (
+        "sampled t0 negative",
+        lambda I: I.ImpactLoad.sampled([-0.1, 0.0, 0.1], [1.0, 2.0, 3.0], 90.0),
+        "t|times",
+        -0.1,
+    ),
+    (
+        "sampled length mismatch",
+        lambda I: I.ImpactLoad.sampled([0.0, 0.1, 0.2], [1.0, 2.0], 90.0),
+        "p|values",
+        2,
+    ),
     ("sampled too short", lambda I: I.ImpactLoad.sampled([0.0], [1.0], 90.0), "t|times", 1),
     ("sampled x inf", lambda I: I.ImpactLoad.sampled([0.0, 0.1], [1.0, 2.0], INF), "x", INF),
     ("evaluate t nan", lambda I: _rect(I).evaluate(NAN), "t", NAN),
@@ -808,8 +921,18 @@ BAD: list[tuple[str, Callable[[Any], Any], str, Any]] = [
     # System
     ("n_modes zero", lambda I: _sys(I, n=0), "n_modes", 0),
     ("n_modes negative", lambda I: _sys(I, n=-3), "n_modes", -3),
-    ("beam_damping_ratio negative", lambda I: I.System(_beam(I), [], 3, beam_damping_ratio=-0.01), "beam_damping_ratio", -0.01),
-    ("beam_damping_ratio nan", lambda I: I.System(_beam(I), [], 3, beam_damping_ratio=NAN), "beam_damping_ratio", NAN),
+    (
+        "beam_damping_ratio negative",
+        lambda I: I.System(_beam(I), [], 3, beam_damping_ratio=-0.01),
+        "beam_damping_ratio",
+        -0.01,
+    ),
+    (
+        "beam_damping_ratio nan",
+        lambda I: I.System(_beam(I), [], 3, beam_damping_ratio=NAN),
+        "beam_damping_ratio",
+        NAN,
+    ),
     ("load_vector x_p>L", lambda I: _sys(I).load_vector(130.0), "x_p", 130.0),
     ("load_vector x_p nan", lambda I: _sys(I).load_vector(NAN), "x_p", NAN),
     ("modes method", lambda I: _sys(I).modes(method="foo"), "method", "'foo'"),
@@ -820,14 +943,49 @@ BAD: list[tuple[str, Callable[[Any], Any], str, Any]] = [
     ("newmark t_end<dt", lambda I: _one_item_sys(I).newmark(_rect(I), 1e-4, 5e-5), "t_end", 5e-5),
     ("newmark t_end nan", lambda I: _one_item_sys(I).newmark(_rect(I), 1e-4, NAN), "t_end", NAN),
     ("newmark t_end inf", lambda I: _one_item_sys(I).newmark(_rect(I), 1e-4, INF), "t_end", INF),
-    ("newmark load x>L", lambda I: _one_item_sys(I).newmark(_rect(I, 130.0), 1e-4, 0.01), "x", 130.0),
-    ("newmark load x<0", lambda I: _one_item_sys(I).newmark(_rect(I, -10.0), 1e-4, 0.01), "x", -10.0),
-    ("newmark beta zero", lambda I: _one_item_sys(I).newmark(_rect(I), 1e-4, 0.01, beta=0.0), "beta", 0.0),
-    ("peak dt zero", lambda I: _one_item_sys(I).peak_response(_rect(I), dt=0.0, t_end=0.1), "dt", 0.0),
+    (
+        "newmark load x>L",
+        lambda I: _one_item_sys(I).newmark(_rect(I, 130.0), 1e-4, 0.01),
+        "x",
+        130.0,
+    ),
+    (
+        "newmark load x<0",
+        lambda I: _one_item_sys(I).newmark(_rect(I, -10.0), 1e-4, 0.01),
+        "x",
+        -10.0,
+    ),
+    (
+        "newmark beta zero",
+        lambda I: _one_item_sys(I).newmark(_rect(I), 1e-4, 0.01, beta=0.0),
+        "beta",
+        0.0,
+    ),
+    (
+        "peak dt zero",
+        lambda I: _one_item_sys(I).peak_response(_rect(I), dt=0.0, t_end=0.1),
+        "dt",
+        0.0,
+    ),
     ("peak dt nan", lambda I: _one_item_sys(I).peak_response(_rect(I), dt=NAN), "dt", NAN),
-    ("peak t_end<dt", lambda I: _one_item_sys(I).peak_response(_rect(I), dt=1e-4, t_end=5e-5), "t_end", 5e-5),
-    ("peak load x>L", lambda I: _one_item_sys(I).peak_response(_rect(I, 121.0), t_end=0.01), "x", 121.0),
-    ("peak method", lambda I: _one_item_sys(I).peak_response(_rect(I), method="foo"), "method", "'foo'"),
+    (
+        "peak t_end<dt",
+        lambda I: _one_item_sys(I).peak_response(_rect(I), dt=1e-4, t_end=5e-5),
+        "t_end",
+        5e-5,
+    ),
+    (
+        "peak load x>L",
+        lambda I: _one_item_sys(I).peak_response(_rect(I, 121.0), t_end=0.01),
+        "x",
+        121.0,
+    ),
+    (
+        "peak method",
+        lambda I: _one_item_sys(I).peak_response(_rect(I), method="foo"),
+        "method",
+        "'foo'",
+    ),
     (
         "beam_displacement x>L",
         lambda I: _one_item_sys(I).newmark(_rect(I), 1e-3, 0.01).beam_displacement(130.0),
@@ -876,8 +1034,12 @@ def _random_case(I, rng, m, n):
             mode = 1
         items.append(
             I.Equipment.tuned(
-                beam, mode, rng.uniform(1e-3, 0.05), x,
-                detuning=rng.uniform(-0.5, 0.5), damping_ratio=rng.uniform(0, 0.05),
+                beam,
+                mode,
+                rng.uniform(1e-3, 0.05),
+                x,
+                detuning=rng.uniform(-0.5, 0.5),
+                damping_ratio=rng.uniform(0, 0.05),
             )
         )
     sys_ = I.System(beam, items, n, beam_damping_ratio=rng.uniform(0, 0.02))

@@ -121,8 +121,11 @@ def test_defaults_and_minimal_file(tmp_path: Path) -> None:
     assert inp.analysis.methods == ("spectrum", "exact")
     # n_modes left out: the automatic choice from the item and the load (the truncation rule)
     assert inp.analysis.n_modes is None
-    assert inp.system.n_modes == be.required_n_modes(inp.system.beam, inp.system.equipment,
-                                                            inp.load) == 2
+    assert (
+        inp.system.n_modes
+        == be.required_n_modes(inp.system.beam, inp.system.equipment, inp.load)
+        == 2
+    )
     assert inp.analysis.tuning_threshold == be.DEFAULT_TUNING_THRESHOLD
     assert inp.units["length"] == "length"
     assert inp.item_names == ("",)
@@ -133,7 +136,8 @@ def test_physical_item_forms(tmp_path: Path) -> None:
         "mode = 1\nmass_ratio = 0.01\nx = 30.0\ndamping_ratio = 0.001",
         "mass = 2.0\nfrequency = 10.0\ndamping_ratio = 0.05\nx = 30.0\n\n"
         "[[equipment]]\nmass = 2.0\nstiffness = 800\ndamping = 4\nx = 60\n\n"
-        "[[equipment]]\nmass = 1\nstiffness = 5\nx = 0")
+        "[[equipment]]\nmass = 1\nstiffness = 5\nx = 0",
+    )
     s, _, _ = io.load_system(write(tmp_path, text))
     a, b, c = s.equipment
     assert a.stiffness == pytest.approx(2.0 * (2 * math.pi * 10.0) ** 2)
@@ -157,25 +161,30 @@ def test_units_labels(tmp_path: Path) -> None:
 def test_sampled_inline_and_scale(tmp_path: Path) -> None:
     text = PAPER_TOML.replace(
         'kind = "rectangular"\namplitude = 1.0\nduration = 0.05',
-        'kind = "sampled"\nt = [0, 0.01, 0.02]\np = [0, 2, 0]\nscale = 1.5')
+        'kind = "sampled"\nt = [0, 0.01, 0.02]\np = [0, 2, 0]\nscale = 1.5',
+    )
     _, load, _ = io.load_system(write(tmp_path, text))
     np.testing.assert_array_equal(load.times, [0, 0.01, 0.02])
     np.testing.assert_array_equal(load.values, [0, 3, 0])
 
 
-@pytest.mark.parametrize("content", [
-    "t,p\n0,0\n0.01,2\n0.02,0\n",
-    "# comment\n\n0;0\n0.01;2\n0.02;0\n",
-    "0 0\n0.01\t2\n0.02 0\n",
-    "\ufefftime [s],force [lb]\n0,0\n0.01,2\n0.02,0\n",
-])
+@pytest.mark.parametrize(
+    "content",
+    [
+        "t,p\n0,0\n0.01,2\n0.02,0\n",
+        "# comment\n\n0;0\n0.01;2\n0.02;0\n",
+        "0 0\n0.01\t2\n0.02 0\n",
+        "\ufefftime [s],force [lb]\n0,0\n0.01,2\n0.02,0\n",
+    ],
+)
 def test_sampled_csv_relative_to_the_file(tmp_path: Path, content: str) -> None:
     sub = tmp_path / "loads"
     sub.mkdir()
     (sub / "pulse.csv").write_text(content, encoding="utf-8")
     text = PAPER_TOML.replace(
         'kind = "rectangular"\namplitude = 1.0\nduration = 0.05',
-        'kind = "sampled"\ncsv = "loads/pulse.csv"')
+        'kind = "sampled"\ncsv = "loads/pulse.csv"',
+    )
     _, load, _ = io.load_system(write(tmp_path, text))
     np.testing.assert_array_equal(load.times, [0, 0.01, 0.02])
     np.testing.assert_array_equal(load.values, [0, 2, 0])
@@ -201,23 +210,48 @@ BAD = [
     ("duration = 0.05\n", "", "load.duration", ["missing"]),
     ("duration = 0.05", "duration = 0", "load.duration", ["positive"]),
     ("x = 90.0", "x = 130.0", "load.x", ["[0, L]", "130"]),
-    ("amplitude = 1.0\n", "amplitude = 1.0\nn_segments = 4\n", "load.n_segments",
-     ["unknown key", "rectangular"]),
+    (
+        "amplitude = 1.0\n",
+        "amplitude = 1.0\nn_segments = 4\n",
+        "load.n_segments",
+        ["unknown key", "rectangular"],
+    ),
     ("x = 30.0", "x = 130.0", "equipment[1].x", ["[0, L]"]),
-    ("mode = 1\nmass_ratio = 0.01\nx = 30.0", "mode = 2\nmass_ratio = 0.01\nx = 60.0",
-     "equipment[1].x", ["node", "mode 2", "60"]),
+    (
+        "mode = 1\nmass_ratio = 0.01\nx = 30.0",
+        "mode = 2\nmass_ratio = 0.01\nx = 60.0",
+        "equipment[1].x",
+        ["node", "mode 2", "60"],
+    ),
     ("mode = 1", "mode = 0", "equipment[1].mode", [">= 1"]),
     ("mode = 1", "mode = 1.5", "equipment[1].mode", ["integer"]),
     ("mass_ratio = 0.01", "mass_ratio = -0.01", "equipment[1].mass_ratio", ["positive"]),
-    ("damping_ratio = 0.001", "damping_ratio = 0.001\ndetuning = 2.5", "equipment[1].detuning",
-     ["(-2, 2)"]),
-    ("damping_ratio = 0.001", "damping_ratio = 0.001\nstiffness = 5",
-     "equipment[1].stiffness", ["unknown key", "mode and mass_ratio"]),
-    ("mass_ratio = 0.01", "masratio = 0.01", "equipment[1].masratio", ["did you mean 'mass_ratio'"]),
+    (
+        "damping_ratio = 0.001",
+        "damping_ratio = 0.001\ndetuning = 2.5",
+        "equipment[1].detuning",
+        ["(-2, 2)"],
+    ),
+    (
+        "damping_ratio = 0.001",
+        "damping_ratio = 0.001\nstiffness = 5",
+        "equipment[1].stiffness",
+        ["unknown key", "mode and mass_ratio"],
+    ),
+    (
+        "mass_ratio = 0.01",
+        "masratio = 0.01",
+        "equipment[1].masratio",
+        ["did you mean 'mass_ratio'"],
+    ),
     ("[load]", "[analysis]\nn_modes = 0\n\n[load]", "analysis.n_modes", [">= 1"]),
     ("[load]", "[analysis]\ndt = -1\n\n[load]", "analysis.dt", ["positive"]),
-    ("[load]", "[analysis]\nmethods = [\"exact\", \"rk4\"]\n\n[load]", "analysis.methods[1]",
-     ["'rk4'"]),
+    (
+        "[load]",
+        '[analysis]\nmethods = ["exact", "rk4"]\n\n[load]',
+        "analysis.methods[1]",
+        ["'rk4'"],
+    ),
     ("[load]", "[analysis]\nt_end = 1e-5\n\n[load]", "analysis.t_end", [">= dt"]),
     ("[load]", "[analysis]\nsolver = 1\n\n[load]", "analysis.solver", ["unknown key"]),
     ("[beam]", "colour = 1\n[beam]", "colour", ["unknown key", "top level"]),
@@ -225,8 +259,9 @@ BAD = [
 
 
 @pytest.mark.parametrize("old,new,key,fragments", BAD, ids=[b[2] + ":" + b[1][:20] for b in BAD])
-def test_bad_values_name_file_and_key(tmp_path: Path, old: str, new: str, key: str,
-                                      fragments: list[str]) -> None:
+def test_bad_values_name_file_and_key(
+    tmp_path: Path, old: str, new: str, key: str, fragments: list[str]
+) -> None:
     assert old in PAPER_TOML
     expect_error(write(tmp_path, PAPER_TOML.replace(old, new, 1)), key, *fragments)
 
@@ -243,44 +278,62 @@ def test_second_item_is_numbered_2(tmp_path: Path) -> None:
 
 
 def test_both_stiffness_and_frequency(tmp_path: Path) -> None:
-    text = PAPER_TOML.replace("mode = 1\nmass_ratio = 0.01\n",
-                              "mass = 1\nstiffness = 3\nfrequency = 2\n")
+    text = PAPER_TOML.replace(
+        "mode = 1\nmass_ratio = 0.01\n", "mass = 1\nstiffness = 3\nfrequency = 2\n"
+    )
     expect_error(write(tmp_path, text), "equipment[1].frequency", "not both")
     text = PAPER_TOML.replace("mode = 1\nmass_ratio = 0.01\n", "mass = 1\n")
     expect_error(write(tmp_path, text), "equipment[1].stiffness", "missing")
 
 
 def _sampled(extra: str) -> str:
-    return PAPER_TOML.replace('kind = "rectangular"\namplitude = 1.0\nduration = 0.05',
-                              'kind = "sampled"\n' + extra)
+    return PAPER_TOML.replace(
+        'kind = "rectangular"\namplitude = 1.0\nduration = 0.05', 'kind = "sampled"\n' + extra
+    )
 
 
 def test_sampled_errors(tmp_path: Path) -> None:
-    expect_error(write(tmp_path, _sampled('csv = "nope.csv"')), "load.csv",
-                 "cannot read nope.csv", "No such file")
+    expect_error(
+        write(tmp_path, _sampled('csv = "nope.csv"')),
+        "load.csv",
+        "cannot read nope.csv",
+        "No such file",
+    )
     (tmp_path / "dup.csv").write_text("t,p\n0,0\n0.01,1\n0.01,2\n", encoding="utf-8")
-    expect_error(write(tmp_path, _sampled('csv = "dup.csv"')), "load.csv",
-                 "dup.csv: line 4", "strictly increasing")
+    expect_error(
+        write(tmp_path, _sampled('csv = "dup.csv"')),
+        "load.csv",
+        "dup.csv: line 4",
+        "strictly increasing",
+    )
     (tmp_path / "three.csv").write_text("0,0,1\n", encoding="utf-8")
     expect_error(write(tmp_path, _sampled('csv = "three.csv"')), "load.csv", "2 columns")
     (tmp_path / "text.csv").write_text("t,p\n0,0\n0.1,abc\n", encoding="utf-8")
-    expect_error(write(tmp_path, _sampled('csv = "text.csv"')), "load.csv", "line 3",
-                 "not a number")
+    expect_error(
+        write(tmp_path, _sampled('csv = "text.csv"')), "load.csv", "line 3", "not a number"
+    )
     (tmp_path / "one.csv").write_text("t,p\n0,1\n", encoding="utf-8")
     expect_error(write(tmp_path, _sampled('csv = "one.csv"')), "load.csv", "at least 2")
     (tmp_path / "neg.csv").write_text("-1,0\n0,1\n", encoding="utf-8")
     expect_error(write(tmp_path, _sampled('csv = "neg.csv"')), "load.csv", ">= 0")
-    expect_error(write(tmp_path, _sampled("t = [0, 0.02, 0.01]\np = [0, 1, 0]")), "load.t",
-                 "strictly increasing")
-    expect_error(write(tmp_path, _sampled("t = [0, 0.02]\np = [0, 1, 0]")), "load.p",
-                 "same length")
+    expect_error(
+        write(tmp_path, _sampled("t = [0, 0.02, 0.01]\np = [0, 1, 0]")),
+        "load.t",
+        "strictly increasing",
+    )
+    expect_error(write(tmp_path, _sampled("t = [0, 0.02]\np = [0, 1, 0]")), "load.p", "same length")
     expect_error(write(tmp_path, _sampled("t = [0, 0.02]")), "load.p", "missing")
     expect_error(write(tmp_path, _sampled("")), "load.t", "csv")
     expect_error(write(tmp_path, _sampled('t = [0, "a"]\np = [0, 1]')), "load.t[1]", "number")
-    expect_error(write(tmp_path, _sampled('csv = "x.csv"\nt = [0, 1]\np = [0, 1]')), "load.csv",
-                 "not both")
-    expect_error(write(tmp_path, _sampled("amplitude = 3\nt = [0, 1]\np = [0, 1]")),
-                 "load.amplitude", "unknown key", "sampled")
+    expect_error(
+        write(tmp_path, _sampled('csv = "x.csv"\nt = [0, 1]\np = [0, 1]')), "load.csv", "not both"
+    )
+    expect_error(
+        write(tmp_path, _sampled("amplitude = 3\nt = [0, 1]\np = [0, 1]")),
+        "load.amplitude",
+        "unknown key",
+        "sampled",
+    )
 
 
 def test_syntax_and_unreadable_files(tmp_path: Path) -> None:

@@ -65,7 +65,10 @@ def level_shift(b, mode, x, n):
     W = b.frequencies(n)
     s_l = math.sin(mode * math.pi * x / L) ** 2
     return sum(
-        math.sin(i * math.pi * x / L) ** 2 / s_l * W[mode - 1] ** 2 / (W[mode - 1] ** 2 - W[i - 1] ** 2)
+        math.sin(i * math.pi * x / L) ** 2
+        / s_l
+        * W[mode - 1] ** 2
+        / (W[mode - 1] ** 2 - W[i - 1] ** 2)
         for i in range(1, n + 1)
         if i != mode
     )
@@ -298,7 +301,10 @@ def test_items_tuned_to_each_other(impl):
         m1 = g * RHOA * L / 2
         w = 2.2 * W1
         for x2, mm in ((0.55 * L, 1.3), (0.3 * L, 1.0)):  # different spots; same spot
-            items = [impl.Equipment(m1, m1 * w * w, 0, 0.3 * L), impl.Equipment(mm * m1, mm * m1 * w * w, 0, x2)]
+            items = [
+                impl.Equipment(m1, m1 * w * w, 0, 0.3 * L),
+                impl.Equipment(mm * m1, mm * m1 * w * w, 0, x2),
+            ]
             s = impl.System(b, items, 10)
             ex, pt = both(s)
             assert pt.tuned_pairs == []
@@ -308,8 +314,11 @@ def test_items_tuned_to_each_other(impl):
 
 def test_clusters_are_reported(reference):
     b = reference.Beam(EI, RHOA, L)
-    items = [reference.Equipment.tuned(b, 1, 1e-3, L / 4), reference.Equipment.tuned(b, 1, 2e-3, 0.4 * L),
-             reference.Equipment.tuned(b, 3, 1e-3, L / 4)]
+    items = [
+        reference.Equipment.tuned(b, 1, 1e-3, L / 4),
+        reference.Equipment.tuned(b, 1, 2e-3, 0.4 * L),
+        reference.Equipment.tuned(b, 3, 1e-3, L / 4),
+    ]
     pt = reference.System(b, items, 10).modes(method="perturbation")
     assert [(c.items, c.modes) for c in pt.clusters] == [((0, 1), (1,)), ((2,), (3,))]
 
@@ -446,7 +455,9 @@ def test_tables(reference):
     # of the paper's unnormalized vectors, whose error is ~2(1 - 2^-1/2)^2 = 0.17)
     for x in (L / 4, L / 2):
         e = [r["shape_error"] for r in t1 if r["tuned"] and r["position"] == x and r["mode"] == 1]
-        assert e[1] / e[0] == pytest.approx(10, rel=0.1) and e[2] / e[1] == pytest.approx(10, rel=0.1)
+        assert e[1] / e[0] == pytest.approx(10, rel=0.1) and e[2] / e[1] == pytest.approx(
+            10, rel=0.1
+        )
         p = [r["paper_shape_error"] for r in t1 if r["tuned"] and r["position"] == x]
         assert all(0.16 < v < 0.25 for v in p)
 
@@ -464,7 +475,7 @@ def test_table_truncation(reference):
 def _damped_pair_roots(alpha, xi, gamma):
     """Exact roots (Im > 0) of the damped 2-DOF tuned system, Ω = 1."""
     wk, wl, g = 1 + alpha / 2, 1 - alpha / 2, math.sqrt(gamma)
-    K = np.array([[wk**2, -wk**2 * g], [-wk**2 * g, wl**2 + wk**2 * gamma]])
+    K = np.array([[wk**2, -(wk**2) * g], [-(wk**2) * g, wl**2 + wk**2 * gamma]])
     C = 2 * xi * wk * np.array([[1, -g], [-g, gamma]])
     A = np.block([[np.zeros((2, 2)), np.eye(2)], [-K, -C]])
     s = np.linalg.eigvals(A)
@@ -476,7 +487,12 @@ def test_rho_theta_are_the_roots_of_the_damped_pair(reference):
     """s = Ω[-(ξ ± ρ)/2 + i(1 ± θ/2)] (Eqs. 3.2.12-3.2.13 corrected: 4ξ²α², 1/√2 both)."""
     from beamequip._tables import rho_theta
 
-    for alpha, xi, gamma in ((1e-3, 1e-3, 1e-6), (-2e-3, 1e-3, 1e-6), (0.0, 2e-3, 1e-6), (1e-3, 2e-3, 1e-6)):
+    for alpha, xi, gamma in (
+        (1e-3, 1e-3, 1e-6),
+        (-2e-3, 1e-3, 1e-6),
+        (0.0, 2e-3, 1e-6),
+        (1e-3, 2e-3, 1e-6),
+    ):
         s = _damped_pair_roots(alpha, xi, gamma)
         theta, rho = rho_theta(alpha, xi, gamma)
         # first order: relative error O(ε) with ε ~ 1e-3

@@ -65,7 +65,7 @@ def assert_same(rs, rp, cp):
         err = float(np.max(np.abs(Pc[:, j] - Pr[:, j])))
         assert err <= tol, (j, err, tol)  # same values, so also the same sign convention
     assert len(cp.tuned_pairs) == len(rp.tuned_pairs)
-    for c, r in zip(cp.tuned_pairs, rp.tuned_pairs):
+    for c, r in zip(cp.tuned_pairs, rp.tuned_pairs, strict=True):
         assert (c.item, c.mode) == (r.item, r.mode)
         assert c.Omega == pytest.approx(r.Omega, rel=1e-12)
         assert c.alpha == pytest.approx(r.alpha, rel=1e-12, abs=1e-14)
@@ -160,11 +160,30 @@ def test_random_systems_agree(core):
             continue
         for c in rp.clusters:
             ni, nm = len(c.items), len(c.modes)
-            seen["pair" if (ni, nm) == (1, 1) else "items_on_one_mode" if nm == 1 and ni > 1
-                 else "items_only" if nm == 0 else "item_with_modes" if ni == 1 else "mixed"] += 1
+            seen[
+                "pair"
+                if (ni, nm) == (1, 1)
+                else "items_on_one_mode"
+                if nm == 1 and ni > 1
+                else "items_only"
+                if nm == 0
+                else "item_with_modes"
+                if ni == 1
+                else "mixed"
+            ] += 1
     # the generator reaches every case the port must reproduce
-    for key in ("tuned", "same_mode", "each_other", "detuned", "plain", "pair",
-                "items_on_one_mode", "items_only", "item_with_modes", "mixed"):
+    for key in (
+        "tuned",
+        "same_mode",
+        "each_other",
+        "detuned",
+        "plain",
+        "pair",
+        "items_on_one_mode",
+        "items_only",
+        "item_with_modes",
+        "mixed",
+    ):
         assert seen[key] > 0, (key, seen)
 
 
@@ -191,7 +210,11 @@ def test_paper_tuned_pairs(core):
 def test_own_equipment_tuned_gives_the_same_system(core):
     """Equipment.tuned of the core and of the reference build the same item."""
     rb, cb = ref.Beam(EI, RHOA, L), core.Beam(EI, RHOA, L)
-    for mode, g, x, a in ((1, 0.01, L / 4, 0.0), (3, 1e-3, 0.4 * L, 0.05), (2, 0.05, 0.3 * L, -0.1)):
+    for mode, g, x, a in (
+        (1, 0.01, L / 4, 0.0),
+        (3, 1e-3, 0.4 * L, 0.05),
+        (2, 0.05, 0.3 * L, -0.1),
+    ):
         r = ref.Equipment.tuned(rb, mode, g, x, detuning=a)
         c = core.Equipment.tuned(cb, mode, g, x, detuning=a)
         assert c.mass == pytest.approx(r.mass, rel=1e-15)
@@ -208,10 +231,16 @@ def test_clusters(core):
     W1 = b.frequencies(1)[0]
     T = ref.Equipment.tuned
     cases = [
-        ([T(b, 1, 1e-3, L / 4), T(b, 1, 2e-3, 0.4 * L), T(b, 3, 1e-3, L / 4)], 10,
-         [((0, 1), (1,)), ((2,), (3,))]),
-        ([T(b, 1, 1e-2, L / 4), T(b, 1, 2e-2, 0.4 * L), T(b, 1, 1.5e-2, 0.6 * L)], 10,
-         [((0, 1, 2), (1,))]),
+        (
+            [T(b, 1, 1e-3, L / 4), T(b, 1, 2e-3, 0.4 * L), T(b, 3, 1e-3, L / 4)],
+            10,
+            [((0, 1), (1,)), ((2,), (3,))],
+        ),
+        (
+            [T(b, 1, 1e-2, L / 4), T(b, 1, 2e-2, 0.4 * L), T(b, 1, 1.5e-2, 0.6 * L)],
+            10,
+            [((0, 1, 2), (1,))],
+        ),
     ]
     for items, n, expect in cases:
         rp = compare(core, items, n)
@@ -220,10 +249,14 @@ def test_clusters(core):
         m1 = g * RHOA * L / 2
         w = 2.2 * W1
         for x2, mm in ((0.55 * L, 1.3), (0.3 * L, 1.0)):
-            items = [ref.Equipment(m1, m1 * w * w, 0, 0.3 * L),
-                     ref.Equipment(mm * m1, mm * m1 * w * w, 0, x2)]
+            items = [
+                ref.Equipment(m1, m1 * w * w, 0, 0.3 * L),
+                ref.Equipment(mm * m1, mm * m1 * w * w, 0, x2),
+            ]
             rp = compare(core, items, 10)
-            assert rp.tuned_pairs == [] and [(c.items, c.modes) for c in rp.clusters] == [((0, 1), ())]
+            assert rp.tuned_pairs == [] and [(c.items, c.modes) for c in rp.clusters] == [
+                ((0, 1), ())
+            ]
 
 
 def test_near_resonant_outside_state_is_merged(core):
@@ -244,7 +277,9 @@ def test_special_items(core):
     W1, W2 = b.frequencies(2)
     rp = compare(core, [], 6)
     assert rp.tuned_pairs == [] and rp.clusters == []
-    rp = compare(core, [ref.Equipment(2.0, 2.0 * W1**2, 0.0, 0.0), ref.Equipment.tuned(b, 1, 0.01, L / 4)], 6)
+    rp = compare(
+        core, [ref.Equipment(2.0, 2.0 * W1**2, 0.0, 0.0), ref.Equipment.tuned(b, 1, 0.01, L / 4)], 6
+    )
     assert [(p.item, p.mode) for p in rp.tuned_pairs] == [(1, 1)]
     m = 0.01 * RHOA * L / 2
     rs, cs = systems(core, [ref.Equipment(m, m * W2**2, 0.0, L / 2)], 10)
@@ -255,8 +290,12 @@ def test_special_items(core):
     np.testing.assert_allclose(np.asarray(cp.frequencies), rp.frequencies, rtol=1e-14)
     Pr, Pc = rp.shapes, np.asarray(cp.shapes)
     for j in range(rs.n_dof):
-        d = np.min([np.max(np.abs(Pc[:, j] - Pr[:, k])) / np.max(np.abs(Pr[:, k]))
-                    for k in range(rs.n_dof)])
+        d = np.min(
+            [
+                np.max(np.abs(Pc[:, j] - Pr[:, k])) / np.max(np.abs(Pr[:, k]))
+                for k in range(rs.n_dof)
+            ]
+        )
         assert d < 1e-12
 
 
@@ -307,8 +346,11 @@ def test_error_tuned_above_n_modes(core):
     msg = _same_error(core, [ref.Equipment.tuned(b, 12, 0.01, 0.3 * L)], 10)
     assert msg.startswith("n_modes must be >= 12") and msg.endswith("got 10")
     # two modes in reach, the second item is the one refused
-    msg = _same_error(core, [ref.Equipment.tuned(b, 2, 0.01, 0.3 * L),
-                             ref.Equipment.tuned(b, 7, 0.05, 0.3 * L)], 6)
+    msg = _same_error(
+        core,
+        [ref.Equipment.tuned(b, 2, 0.01, 0.3 * L), ref.Equipment.tuned(b, 7, 0.05, 0.3 * L)],
+        6,
+    )
     assert "equipment[1]" in msg and msg.endswith("got 6")
 
 
@@ -317,7 +359,9 @@ def test_error_gamma_too_large(core):
     for g, mode in ((1.5, 1), (1.2, 3)):
         msg = _same_error(core, [ref.Equipment.tuned(b, mode, g, L / 4)], 5)
         assert msg.startswith("gamma must be small for method='perturbation'")
-    msg = _same_error(core, [ref.Equipment.tuned(b, 1, 0.8, L / 4), ref.Equipment.tuned(b, 1, 0.9, 0.4 * L)], 5)
+    msg = _same_error(
+        core, [ref.Equipment.tuned(b, 1, 0.8, L / 4), ref.Equipment.tuned(b, 1, 0.9, 0.4 * L)], 5
+    )
     assert "equipment [0, 1] and beam modes [1]" in msg
 
 
@@ -335,4 +379,6 @@ def test_error_bad_method(core):
         rs.modes(method="foo")
     with pytest.raises(ValueError) as c:
         cs.modes(method="foo")
-    assert str(c.value) == str(r.value) == "method must be one of 'exact', 'perturbation', got 'foo'"
+    assert (
+        str(c.value) == str(r.value) == "method must be one of 'exact', 'perturbation', got 'foo'"
+    )

@@ -53,7 +53,6 @@ from types import ModuleType
 from typing import Any
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, Phase, assume, event, example, given, note, settings
 from hypothesis import strategies as st
 
@@ -107,7 +106,7 @@ class BeamSpec:
         return self.ei or self.rhoA * (self.omega1 * self.L**2 / math.pi**2) ** 2
 
     @staticmethod
-    def exact(EI: float, rhoA: float, L: float) -> "BeamSpec":
+    def exact(EI: float, rhoA: float, L: float) -> BeamSpec:
         return BeamSpec(L, rhoA, (math.pi / L) ** 2 * math.sqrt(EI / rhoA), EI)
 
     @property
@@ -271,14 +270,14 @@ def build_item(mod: ModuleType, beam: Any, b: BeamSpec, it: ItemSpec) -> Any:
     if it.kind == "plain":
         mass = it.mass_frac * b.rhoA * b.L
         omega = it.freq_ratio * b.omega1
-        return mod.Equipment(mass, mass * omega**2, 2.0 * it.xi * mass * omega, min(it.s * b.L, b.L))
+        return mod.Equipment(
+            mass, mass * omega**2, 2.0 * it.xi * mass * omega, min(it.s * b.L, b.L)
+        )
     x = b.L * (it.half + it.u) / it.mode
     return mod.Equipment.tuned(beam, it.mode, it.gamma, x, it.alpha, it.xi)
 
 
-def build_load(
-    mod: ModuleType, case: Case, scale: float = 1.0, mirror: bool = False
-) -> Any:
+def build_load(mod: ModuleType, case: Case, scale: float = 1.0, mirror: bool = False) -> Any:
     ld, b = case.load, case.beam
     x = min(ld.s * b.L, b.L)
     if mirror:
@@ -382,7 +381,9 @@ def compare_shapes(
         err = float(np.max(np.abs(a - b)))
         if tie:
             err = min(err, float(np.max(np.abs(a + b))))
-        assert err <= 4.0 * tol + 1e-13, f"{what}: mode {j}: |dv| = {err:.3e} > 4 dA/gap = {4 * tol:.3e}"
+        assert err <= 4.0 * tol + 1e-13, (
+            f"{what}: mode {j}: |dv| = {err:.3e} > 4 dA/gap = {4 * tol:.3e}"
+        )
 
 
 def exact_history(mod: ModuleType, system: Any, load: Any, t: np.ndarray) -> Any:
@@ -436,7 +437,9 @@ def test_exact_modes_are_M_orthonormal_and_diagonalize_K(impl, case):
     # backward error of the symmetric eigen-solver, normwise: ~ c N eps λ_max (c ~ 10)
     R = Phi.T @ K @ Phi - np.diag(lam)
     err = float(np.max(np.abs(R)))
-    assert err <= backward_tol(s, lam[-1]), f"Phi^T K Phi - diag(w^2): {err:.3e} vs λ_max {lam[-1]:.3e}"
+    assert err <= backward_tol(s, lam[-1]), (
+        f"Phi^T K Phi - diag(w^2): {err:.3e} vs λ_max {lam[-1]:.3e}"
+    )
     # sign convention: the entry of largest |M̄^{1/2} φ| is positive (ties within 1e-12 rel.
     # resolved by index; a column whose two largest entries are this close is not checked)
     V = np.sqrt(np.diag(M))[:, None] * Phi
@@ -465,7 +468,9 @@ def test_core_and_reference_agree(core, case):
     # which moves ω by < 1e-10 ω_max for the spread ω_max/ω_min < 1e4 of these systems
     assert_close(mc.frequencies, mr.frequencies, 1e-10, "frequencies")
     lam = np.asarray(mr.frequencies) ** 2
-    compare_shapes(mc.shapes, mr.shapes, np.asarray(sr.M), lam, 2 * backward_tol(sr, lam[-1]), "shapes")
+    compare_shapes(
+        mc.shapes, mr.shapes, np.asarray(sr.M), lam, 2 * backward_tol(sr, lam[-1]), "shapes"
+    )
     dt, t_end = grid(case, lr, 1500)
     pc = sc.peak_response(lc, dt=dt, t_end=t_end)
     pr = sr.peak_response(lr, dt=dt, t_end=t_end)
@@ -503,7 +508,9 @@ def compare_perturbation(sc: Any, sr: Any) -> None:
             out.append(exc)
     pc, pr = out
     if isinstance(pc, ValueError) or isinstance(pr, ValueError):
-        assert isinstance(pc, ValueError) and isinstance(pr, ValueError), f"core: {pc!r}; reference: {pr!r}"
+        assert isinstance(pc, ValueError) and isinstance(pr, ValueError), (
+            f"core: {pc!r}; reference: {pr!r}"
+        )
         assert str(pc) == str(pr), f"messages differ: core {pc}; reference {pr}"
         return
     assert pc.method == pr.method == "perturbation"
@@ -539,8 +546,12 @@ def ep_item(impl: ModuleType, beam: Any, c: EPCase) -> Any:
     return impl.Equipment.tuned(beam, 1, c.gamma, c.u * c.beam.L, alpha, xi)
 
 
-_OFFSETS = st.one_of(st.just(0.0), st.sampled_from((-1.0, 1.0)).flatmap(
-    lambda sg: _log_uniform(-12.0, -9.0).map(lambda v: sg * v)))
+_OFFSETS = st.one_of(
+    st.just(0.0),
+    st.sampled_from((-1.0, 1.0)).flatmap(
+        lambda sg: _log_uniform(-12.0, -9.0).map(lambda v: sg * v)
+    ),
+)
 
 
 @st.composite
@@ -557,7 +568,11 @@ def ep_cases(draw: Any) -> EPCase:
 
 # the paper's beam, γ = 0.001 at L/4, a half-sine of 1000 lb for 0.023 T_1 at L/3
 _EP_EXAMPLE = EPCase(
-    BeamSpec(L=120.0, rhoA=0.3729, omega1=147.54107066), 0.001, 0.25, 0.0, 0.0,
+    BeamSpec(L=120.0, rhoA=0.3729, omega1=147.54107066),
+    0.001,
+    0.25,
+    0.0,
+    0.0,
     LoadSpec("half_sine", 1000.0, 0.0235, 1.0 / 3.0, 256),
 )
 
@@ -583,7 +598,10 @@ def test_exact_propagators_agree_at_an_exceptional_point(core, c):
         dt, t_end = grid(case, load, 1000)
         t = np.arange(1001) * dt
         res.append(
-            (np.asarray(exact_history(mod, s, load, t).displacement), exact_peak(mod, s, load, dt, t_end))
+            (
+                np.asarray(exact_history(mod, s, load, t).displacement),
+                exact_peak(mod, s, load, dt, t_end),
+            )
         )
     fl = FLOOR * disp_scale(Case(c.beam, (), 1, 0.0, c.load, 2.0))
     assert_close(res[0][0], res[1][0], 1e-9, "exact history at the exceptional point", atol=fl)
@@ -693,7 +711,9 @@ def test_newmark_converges_to_the_exact_propagator_at_second_order(impl, case):
             ue = np.asarray(he.equipment_displacement)
             # the same exact propagator sampled on the same grid, two code paths: round-off
             # (~n_steps eps growth of the propagated state)
-            assert_close(pe, np.max(np.abs(ue), axis=0), 1e-9, "exact peak vs exact history", atol=fl)
+            assert_close(
+                pe, np.max(np.abs(ue), axis=0), 1e-9, "exact peak vs exact history", atol=fl
+            )
             pn = np.asarray(s.peak_response(load, dt=h, t_end=t_end))
             # |max|a| - max|b|| <= max|a - b| (plus the round-off above)
             e_eq = float(np.max(np.abs(Yn[:, :m] - Ye[:, :m])))
@@ -703,7 +723,9 @@ def test_newmark_converges_to_the_exact_propagator_at_second_order(impl, case):
     # "well above round-off": Newmark's own round-off is ~n eps κ ~ 1e-12 of the response
     assume(errs[0] > 1e-7 * scale)
     ratio = errs[1] / errs[0]
-    note(f"e(dt) = {errs[0]:.3e}, e(dt/2) = {errs[1]:.3e}, ratio = {ratio:.4f}, scale = {scale:.3e}")
+    note(
+        f"e(dt) = {errs[0]:.3e}, e(dt/2) = {errs[1]:.3e}, ratio = {ratio:.4f}, scale = {scale:.3e}"
+    )
     lo = math.floor(ratio * 50) / 50
     event(f"e(dt/2)/e(dt) in [{lo:.2f}, {lo + 0.02:.2f})")
     assert 0.2 <= ratio <= 0.35, f"e(dt/2)/e(dt) = {ratio:.4f}, not second order"
@@ -745,7 +767,9 @@ def perturbation_cases(draw: Any) -> PertCase:
         # ω/Ω_l within [0.8, 1.25]: for l <= 2 every other mode is beyond ALPHA_MAX
         # (|α| >= 0.57 to Ω_3 = 2.25 Ω_2; for l = 4, Ω_5 = 1.56 Ω_4 would be tuned too)
         kappa = draw(st.floats(-1.0, 1.0))
-        return PertCase(beam, n_modes, "tuned", mode, draw(st.integers(0, mode - 1)), u, gamma, kappa=kappa)
+        return PertCase(
+            beam, n_modes, "tuned", mode, draw(st.integers(0, mode - 1)), u, gamma, kappa=kappa
+        )
     # ω/Ω_1 in [0.3, 0.6] or [1.6, 2.5]: |α| > 6 - 4√2 = 0.343 (ALPHA_MAX, i.e. ω/Ω_i
     # outside (1/√2, √2)) to every beam mode Ω_i = i² Ω_1: detuned whatever γ
     r = draw(st.one_of(st.floats(0.3, 0.6), st.floats(1.6, 2.5)))
@@ -815,10 +839,25 @@ def test_response_is_linear_in_the_load_amplitude(impl, case, c):
     rtol_a = rtol * max(1.0, 4.0 / (w_min * dt) ** 2)
     rtol_v = rtol * max(1.0, 2.0 / (w_min * dt))
     pairs = [
-        ("Newmark displacement", np.asarray(hc.displacement), factor * np.asarray(h.displacement), rtol),
+        (
+            "Newmark displacement",
+            np.asarray(hc.displacement),
+            factor * np.asarray(h.displacement),
+            rtol,
+        ),
         ("Newmark velocity", np.asarray(hc.velocity), factor * np.asarray(h.velocity), rtol_v),
-        ("Newmark acceleration", np.asarray(hc.acceleration), factor * np.asarray(h.acceleration), rtol_a),
-        ("exact displacement", np.asarray(ec.displacement), factor * np.asarray(e.displacement), rtol),
+        (
+            "Newmark acceleration",
+            np.asarray(hc.acceleration),
+            factor * np.asarray(h.acceleration),
+            rtol_a,
+        ),
+        (
+            "exact displacement",
+            np.asarray(ec.displacement),
+            factor * np.asarray(e.displacement),
+            rtol,
+        ),
         ("exact velocity", np.asarray(ec.velocity), factor * np.asarray(e.velocity), rtol),
         ("Newmark peak", np.asarray(pc), abs(factor) * np.asarray(p), rtol),
     ]
@@ -863,7 +902,9 @@ def test_response_is_unchanged_by_mirroring_the_beam(impl, case):
     dt, t_end = grid(case, load, 1000)
     h, hm = s.newmark(load, dt, t_end), sm.newmark(load_m, dt, t_end)
     # 1e-13 relative perturbations grow like ω_max t (phase) over the window: < 1e-9
-    assert_close(hm.displacement, np.asarray(h.displacement) * d[None, :], 1e-9, "mirrored Y", atol=fl)
+    assert_close(
+        hm.displacement, np.asarray(h.displacement) * d[None, :], 1e-9, "mirrored Y", atol=fl
+    )
     assert_close(hm.velocity, np.asarray(h.velocity) * d[None, :], 1e-9, "mirrored Y'", atol=fl_v)
     xs = np.array([0.0, 0.21, 0.5, 0.77]) * L
     assert_close(
@@ -877,7 +918,10 @@ def test_response_is_unchanged_by_mirroring_the_beam(impl, case):
             "mirrored u - y(x_r)",
             atol=fl,
         )
-        pk, pkm = s.peak_response(load, dt=dt, t_end=t_end), sm.peak_response(load_m, dt=dt, t_end=t_end)
+        pk, pkm = (
+            s.peak_response(load, dt=dt, t_end=t_end),
+            sm.peak_response(load_m, dt=dt, t_end=t_end),
+        )
         assert_close(pkm, pk, 1e-9, "mirrored Newmark peaks", atol=fl)
         pe, pem = exact_peak(impl, s, load, dt, t_end), exact_peak(impl, sm, load_m, dt, t_end)
         assert_close(pem, pe, 1e-9, "mirrored exact peaks", atol=fl)
@@ -918,7 +962,9 @@ def test_results_do_not_depend_on_the_item_order(impl, cp):
     assert lam_err <= lam_tol, f"eigenvalues differ by {lam_err:.3e} > {lam_tol:.3e}"
     # frequencies normwise 1e-10 (as in the core-vs-reference test)
     assert_close(mp.frequencies, mo.frequencies, 1e-10, "permuted frequencies")
-    compare_shapes(np.asarray(mp.shapes), np.asarray(mo.shapes)[P, :], np.asarray(sp.M), lam, lam_tol, "shapes")
+    compare_shapes(
+        np.asarray(mp.shapes), np.asarray(mo.shapes)[P, :], np.asarray(sp.M), lam, lam_tol, "shapes"
+    )
     dt, t_end = grid(case, load, 1000)
     pk = np.asarray(s.peak_response(load, dt=dt, t_end=t_end))
     pkp = np.asarray(sp.peak_response(load, dt=dt, t_end=t_end))

@@ -93,7 +93,7 @@ def test_half_sine_undamped_closed_form():
     # impulse response is bounded by 1/w, so |dSD| <= F pi^2 td/(12 n^2 w).
     bound = F * math.pi**2 * td / (12 * n * n * w)
     err = np.abs(s.SD - exact)
-    assert (err <= bound * 1.001 + 1e-12 * exact).all(), (err / bound)
+    assert (err <= bound * 1.001 + 1e-12 * exact).all(), err / bound
     # and the bound is not vacuous: it is a small fraction of the peak
     assert (bound / exact < 1e-3).all()
 
@@ -115,10 +115,22 @@ def _ivp_peaks(load, w, xi, residual=False):
         def ev_a(t, z):
             return a + b * (t - t0) - 2 * xi * w * z[1] - w * w * z[0]
 
-        sol = solve_ivp(f, (t0, t1), y0, method="DOP853", rtol=1e-12, atol=1e-16,
-                        events=(ev_v, ev_a), max_step=(t1 - t0) / 4)
-        pts_x = np.concatenate([sol.y_events[0][:, 0], sol.y[0]]) if sol.y_events[0].size else sol.y[0]
-        pts_v = np.concatenate([sol.y_events[1][:, 1], sol.y[1]]) if sol.y_events[1].size else sol.y[1]
+        sol = solve_ivp(
+            f,
+            (t0, t1),
+            y0,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-16,
+            events=(ev_v, ev_a),
+            max_step=(t1 - t0) / 4,
+        )
+        pts_x = (
+            np.concatenate([sol.y_events[0][:, 0], sol.y[0]]) if sol.y_events[0].size else sol.y[0]
+        )
+        pts_v = (
+            np.concatenate([sol.y_events[1][:, 1], sol.y[1]]) if sol.y_events[1].size else sol.y[1]
+        )
         return sol.y[:, -1], np.abs(pts_x).max(), np.abs(pts_v).max()
 
     for k in range(tk.size - 1):
@@ -136,7 +148,9 @@ def test_spectrum_vs_solve_ivp(kind, xi):
     if kind == "triangular":
         load = ref.ImpactLoad.triangular(5.0, 0.03, 0.0)
     elif kind == "sampled":
-        load = ref.ImpactLoad.sampled([0.002, 0.006, 0.011, 0.019, 0.024], [1.0, -3.0, 2.5, 4.0, -1.0], 0.0)
+        load = ref.ImpactLoad.sampled(
+            [0.002, 0.006, 0.011, 0.019, 0.024], [1.0, -3.0, 2.5, 4.0, -1.0], 0.0
+        )
     else:
         load = ref.ImpactLoad.rectangular(-2.0, 0.013, 0.0)
     w = np.array([20.0, 150.0, 700.0, 2500.0])
@@ -177,7 +191,11 @@ def test_spectrum_peak_inside_long_linear_segment():
     t = np.linspace(0, T1, 4_000_001)
     A, B = 1.0 / w**2 - 2 * xi * b / w**3, b / w**2
     y0, yv0 = -A, -B
-    x = A + B * t + np.exp(-xi * w * t) * (y0 * np.cos(wd * t) + (yv0 + xi * w * y0) / wd * np.sin(wd * t))
+    x = (
+        A
+        + B * t
+        + np.exp(-xi * w * t) * (y0 * np.cos(wd * t) + (yv0 + xi * w * y0) / wd * np.sin(wd * t))
+    )
     dt = t[1] - t[0]
     k = int(np.argmax(np.abs(x)))
     assert 0 < k < t.size - 1  # the peak is interior to the segment
@@ -228,7 +246,7 @@ def test_exact_response_vs_solve_ivp():
     z = np.zeros(2 * N)
     Z = np.zeros((t.size, 2 * N))
     tl = load.times[-1]
-    for a, b in zip(edges[:-1], edges[1:]):
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
         live = load.times[0] <= a < tl  # the load is linear on (a, b), zero outside
 
         def f(tt, zz, live=live):
@@ -246,7 +264,12 @@ def test_exact_response_vs_solve_ivp():
     assert h.method == "exact"
     # the acceleration closes the equation of motion with p(t+)
     p = np.where(t >= load.times[-1], 0.0, load.evaluate(t))
-    resid = h.acceleration @ s.M.T + h.velocity @ s.C.T + h.displacement @ s.K.T - np.outer(p, s.load_vector(50.0))
+    resid = (
+        h.acceleration @ s.M.T
+        + h.velocity @ s.C.T
+        + h.displacement @ s.K.T
+        - np.outer(p, s.load_vector(50.0))
+    )
     assert np.abs(resid).max() <= 1e-9 * np.abs(h.displacement @ s.K.T).max()
 
 
@@ -424,7 +447,9 @@ def test_sweep_report_and_upper_bounds():
         rows = []
         for a in alphas:
             err, est = _estimate_error(g, a)
-            err_psv, _ = _estimate_error(g, a, spectrum="psv") if est.formula == "tuned" else (err, est)
+            err_psv, _ = (
+                _estimate_error(g, a, spectrum="psv") if est.formula == "tuned" else (err, est)
+            )
             rows.append((a, est.formula, err, err_psv))
             if err < 0:
                 below.append((g, a, err))

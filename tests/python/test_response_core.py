@@ -139,7 +139,9 @@ CASES = {
 
 def _times():
     # t = 0, points inside and at the end of the loads, far beyond them, and out of order
-    t = np.concatenate([np.linspace(0.0, 0.06, 241), [0.05, 0.016, 0.03], np.linspace(0.3, 1.2, 40)])
+    t = np.concatenate(
+        [np.linspace(0.0, 0.06, 241), [0.05, 0.016, 0.03], np.linspace(0.3, 1.2, 40)]
+    )
     rng = np.random.default_rng(3)
     return rng.permutation(t)
 
@@ -221,14 +223,19 @@ def test_closed_form_validation_parity():
             s.response(load, np.array([0.0]), method="foo")
         # an over-damped item has no under-damped closed form
         beam = mod.Beam(EI, RHOA, LEN)
-        od = mod.System(beam, [mod.Equipment(0.01, 225.0, 3.75, X_E)], 4)  # xi = c/(2 sqrt(k m)) = 1.25
+        od = mod.System(
+            beam, [mod.Equipment(0.01, 225.0, 3.75, X_E)], 4
+        )  # xi = c/(2 sqrt(k m)) = 1.25
         with pytest.raises(ValueError, match=r"equipment\[0\]\.damping_ratio.*1\.25"):
             od.response(load, np.array([0.0, 0.1]), method="closed_form")
         # an item (or a mode) in two tuned pairs: two items tuned to mode 1
         beam = mod.Beam(EI, RHOA, LEN)
         two = mod.System(
             beam,
-            [mod.Equipment.tuned(beam, 1, 1e-3, X_E), mod.Equipment.tuned(beam, 1, 1e-3, 40.0, 0.01)],
+            [
+                mod.Equipment.tuned(beam, 1, 1e-3, X_E),
+                mod.Equipment.tuned(beam, 1, 1e-3, 40.0, 0.01),
+            ],
             6,
         )
         with pytest.raises(NotImplementedError, match="disjoint"):
@@ -239,8 +246,17 @@ def test_closed_form_validation_parity():
 
 # ============================================================== peak estimates
 EST_CASES = {
-    **{f"paper_gamma{g}_alpha{a}": (lambda mod, g=g, a=a: (paper_system(mod, g, a), pulse(mod)))
-       for g, a in [(0.001, 0.0), (0.001, -0.03), (0.001, 0.15), (0.01, 0.05), (0.1, -0.3), (0.1, 0.2)]},
+    **{
+        f"paper_gamma{g}_alpha{a}": (lambda mod, g=g, a=a: (paper_system(mod, g, a), pulse(mod)))
+        for g, a in [
+            (0.001, 0.0),
+            (0.001, -0.03),
+            (0.001, 0.15),
+            (0.01, 0.05),
+            (0.1, -0.3),
+            (0.1, 0.2),
+        ]
+    },
     "tuned_xi_above_sqrt_gamma": lambda mod: (paper_system(mod, 1e-4, 0.0, xi=0.05), pulse(mod)),
     "undamped_tuned": lambda mod: (paper_system(mod, 0.001, 0.01, xi=0.0), pulse(mod)),
     "two_items": CASES["two_items_beam_damping"],
@@ -266,11 +282,13 @@ def test_peak_estimate_core_vs_reference(case, spectrum):
     assert len(ec) == len(er) == sr.n_equipment
     if case == "two_disjoint_pairs":
         assert [(e.formula, e.mode) for e in ec] == [("tuned", 2), ("tuned", 1)]
-    for a, b in zip(ec, er):
+    for a, b in zip(ec, er, strict=True):
         assert (a.item, a.formula, a.mode, a.spectrum) == (b.item, b.formula, b.mode, b.spectrum)
         # 1e-10 relative to the estimate for the terms that make it up (a term can be ~0)
         for name in ("estimate", "dominant", "non_dominant"):
-            assert getattr(a, name) == pytest.approx(getattr(b, name), rel=1e-10, abs=1e-10 * b.estimate)
+            assert getattr(a, name) == pytest.approx(
+                getattr(b, name), rel=1e-10, abs=1e-10 * b.estimate
+            )
         for name in ("Omega", "alpha", "gamma", "theta", "rho", "xi", "Gamma", "spectrum_value"):
             assert getattr(a, name) == pytest.approx(getattr(b, name), rel=1e-10, abs=1e-14)
         for name in ("coefficients", "omegas", "damping_ratios", "SD"):
@@ -314,7 +332,9 @@ def test_peak_estimate_record_parity():
 
 
 # ============================================================== exact peak
-@pytest.mark.parametrize("gamma, alpha, xi", [(0.001, 0.0, 0.001), (0.01, 0.1, 0.02), (0.1, -0.2, 0.0)])
+@pytest.mark.parametrize(
+    "gamma, alpha, xi", [(0.001, 0.0, 0.001), (0.01, 0.1, 0.02), (0.1, -0.2, 0.0)]
+)
 def test_exact_peak_core_vs_reference(gamma, alpha, xi):
     sc, sr = paper_system(core, gamma, alpha, xi), paper_system(ref, gamma, alpha, xi)
     t_end = sr.default_t_end(pulse(ref))

@@ -63,19 +63,27 @@ def perturbation_advice(system: Any, tau: float) -> list[Advice]:
             if edge < alpha <= 1.5 * edge and edge / alpha > worst:  # alpha > edge >= 0 here
                 worst, iworst, worst_alpha, worst_edge = edge / alpha, i + 1, alpha, edge
         if iworst:
-            out.append(Advice(
-                "tuning_threshold", r,
-                f"equipment[{r}] is treated as detuned from beam mode {iworst} with |alpha| = "
-                f"{fmt(worst_alpha)}, within 1.5x of the tuning threshold "
-                f"min(tau*gamma^(1/2), 0.343) = {fmt(worst_edge)}: the detuned formulas are least "
-                "accurate there; compare with method='exact'"))
+            out.append(
+                Advice(
+                    "tuning_threshold",
+                    r,
+                    f"equipment[{r}] is treated as detuned from beam mode {iworst} with |alpha| = "
+                    f"{fmt(worst_alpha)}, within 1.5x of the tuning threshold "
+                    f"min(tau*gamma^(1/2), 0.343) = {fmt(worst_edge)}: the detuned formulas are least "
+                    "accurate there; compare with method='exact'",
+                )
+            )
         if gmax > VALIDATED_MASS_RATIO:
-            out.append(Advice(
-                "mass_ratio", r,
-                f"equipment[{r}] has the effective mass ratio gamma = {fmt(gmax)} against beam "
-                f"mode {imax}, beyond {fmt(VALIDATED_MASS_RATIO)}, the largest the validation "
-                "tables cover (Tables 1-2: tuned frequency errors up to 3.2% for mode 1, 7.4% for "
-                "mode 3 at 0.1); compare with method='exact'"))
+            out.append(
+                Advice(
+                    "mass_ratio",
+                    r,
+                    f"equipment[{r}] has the effective mass ratio gamma = {fmt(gmax)} against beam "
+                    f"mode {imax}, beyond {fmt(VALIDATED_MASS_RATIO)}, the largest the validation "
+                    "tables cover (Tables 1-2: tuned frequency errors up to 3.2% for mode 1, 7.4% for "
+                    "mode 3 at 0.1); compare with method='exact'",
+                )
+            )
     return out
 
 
@@ -87,11 +95,15 @@ def time_step_advice(system: Any, dt: float) -> list[Advice]:
     limit = 2.0 * math.pi / (STEPS_PER_PERIOD * dt)
     needed = 3.0 * w_items
     if needed > limit:
-        return [Advice(
-            "time_step", None,
-            f"dt = {fmt(dt)} s gives fewer than {fmt(STEPS_PER_PERIOD)} steps per period to modes "
-            f"up to {fmt(needed)} rad/s (3x the highest item or fundamental frequency): use dt <= "
-            f"{fmt(2.0 * math.pi / (STEPS_PER_PERIOD * needed))} s for period errors below 0.8%")]
+        return [
+            Advice(
+                "time_step",
+                None,
+                f"dt = {fmt(dt)} s gives fewer than {fmt(STEPS_PER_PERIOD)} steps per period to modes "
+                f"up to {fmt(needed)} rad/s (3x the highest item or fundamental frequency): use dt <= "
+                f"{fmt(2.0 * math.pi / (STEPS_PER_PERIOD * needed))} s for period errors below 0.8%",
+            )
+        ]
     return []
 
 
@@ -144,11 +156,15 @@ def truncation_advice(system: Any, load: Any) -> list[Advice]:
     top = float(system.beam.frequencies(system.n_modes)[-1])
     if top < needed:
         n = _modes_reaching(system.beam, needed, system.n_modes)
-        return [Advice(
-            "truncation", None,
-            f"n_modes = {system.n_modes} retains beam modes up to {fmt(top)} rad/s, below "
-            f"{fmt(needed)} rad/s = max(3x the highest item frequency, 3x 2pi/"
-            f"{fmt(rise_time(load))} s, the load's rise time): use n_modes >= {n}")]
+        return [
+            Advice(
+                "truncation",
+                None,
+                f"n_modes = {system.n_modes} retains beam modes up to {fmt(top)} rad/s, below "
+                f"{fmt(needed)} rad/s = max(3x the highest item frequency, 3x 2pi/"
+                f"{fmt(rise_time(load))} s, the load's rise time): use n_modes >= {n}",
+            )
+        ]
     return []
 
 

@@ -40,8 +40,9 @@ fmt = format_value
 """Format a value for a message (``%.6g`` for numbers, strings quoted)."""
 
 
-def fail(name: str, requirement: str, value: Any, *, shown: str | None = None,
-         item: int | None = None) -> NoReturn:
+def fail(
+    name: str, requirement: str, value: Any, *, shown: str | None = None, item: int | None = None
+) -> NoReturn:
     """Raise ``InvalidArgumentError("<name> must be <requirement>, got <value>")``.
 
     ``value`` is the bad value: a number, or a string as the message shows it (``"'foo'"``,

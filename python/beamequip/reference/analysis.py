@@ -6,7 +6,8 @@ arguments, calls these functions and issues the advice as warnings.
 
 from __future__ import annotations
 
-from typing import Any, Callable, NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -46,16 +47,20 @@ class _EstimateMethod(NamedTuple):
     advice: Callable[..., list[Advice]]
 
 
-def _spectrum_estimates(system: Any, load: Any, tuning_threshold: float,
-                        spectrum: str) -> list[Any]:
-    return _response.peak_estimate(system, load, tuning_threshold=tuning_threshold,
-                                   spectrum=spectrum)
+def _spectrum_estimates(
+    system: Any, load: Any, tuning_threshold: float, spectrum: str
+) -> list[Any]:
+    return _response.peak_estimate(
+        system, load, tuning_threshold=tuning_threshold, spectrum=spectrum
+    )
 
 
-def _perturbation_and_truncation(system: Any, load: Any, tuning_threshold: float,
-                                 spectrum: str) -> list[Advice]:
-    return (_advice.perturbation_advice(system, tuning_threshold)
-            + _advice.truncation_advice(system, load))
+def _perturbation_and_truncation(
+    system: Any, load: Any, tuning_threshold: float, spectrum: str
+) -> list[Advice]:
+    return _advice.perturbation_advice(system, tuning_threshold) + _advice.truncation_advice(
+        system, load
+    )
 
 
 # the estimate methods: the one table (the core's kEstimateMethods)
@@ -73,30 +78,44 @@ def _grid_advice(system: Any, load: Any, dt: float) -> list[Advice]:
     return _advice.time_step_advice(system, dt) + _advice.truncation_advice(system, load)
 
 
-def modes(system: Any, method: str = "exact",
-          tuning_threshold: float = DEFAULT_TUNING_THRESHOLD) -> Advised:
+def modes(
+    system: Any, method: str = "exact", tuning_threshold: float = DEFAULT_TUNING_THRESHOLD
+) -> Advised:
     """Modal properties by method; "perturbation" carries W1/W2."""
     _v.choice("method", method, MODE_METHODS)
     if method == "perturbation":
-        return Advised(perturbation_modes(system, tuning_threshold),
-                       _advice.perturbation_advice(system, tuning_threshold))
+        return Advised(
+            perturbation_modes(system, tuning_threshold),
+            _advice.perturbation_advice(system, tuning_threshold),
+        )
     return Advised(system._exact_modes(), [])
 
 
-def peak_estimate(system: Any, load: Any, method: str = "spectrum",
-                  tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
-                  spectrum: str = "residual_psv") -> Advised:
+def peak_estimate(
+    system: Any,
+    load: Any,
+    method: str = "spectrum",
+    tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
+    spectrum: str = "residual_psv",
+) -> Advised:
     """Peak estimate of every item by an estimate method, with its advice."""
     _v.choice("method", method, ESTIMATE_METHODS)
     e = _ESTIMATES[method]
-    return Advised(e.estimate(system, load, tuning_threshold, spectrum),
-                   e.advice(system, load, tuning_threshold, spectrum))
+    return Advised(
+        e.estimate(system, load, tuning_threshold, spectrum),
+        e.advice(system, load, tuning_threshold, spectrum),
+    )
 
 
-def peak_response(system: Any, load: Any, method: str = "newmark", dt: float = 1e-4,
-                  t_end: float | None = None,
-                  tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
-                  spectrum: str = "residual_psv") -> Advised:
+def peak_response(
+    system: Any,
+    load: Any,
+    method: str = "newmark",
+    dt: float = 1e-4,
+    t_end: float | None = None,
+    tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
+    spectrum: str = "residual_psv",
+) -> Advised:
     """Peak |u_r| of every item (an array (m,)) by method, with its advice."""
     _v.choice("method", method, PEAK_METHODS)
     if method in _ESTIMATES:
@@ -110,27 +129,46 @@ def peak_response(system: Any, load: Any, method: str = "newmark", dt: float = 1
     elif method == "exact":
         peaks = _exact.exact_peak(system, load, dtv, te)
     else:
-        peaks = integrate(system.M, system.C, system.K, P, load, dtv, n_steps, b, g,
-                          history=False, n_peak=system.n_equipment)
+        peaks = integrate(
+            system.M,
+            system.C,
+            system.K,
+            P,
+            load,
+            dtv,
+            n_steps,
+            b,
+            g,
+            history=False,
+            n_peak=system.n_equipment,
+        )
     return Advised(peaks, _grid_advice(system, load, dtv))
 
 
-def response(system: Any, load: Any, t: Any, method: str = "exact",
-             tuning_threshold: float = DEFAULT_TUNING_THRESHOLD) -> Advised:
+def response(
+    system: Any,
+    load: Any,
+    t: Any,
+    method: str = "exact",
+    tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
+) -> Advised:
     """Time history at the times t by method, with its advice."""
     _v.choice("method", method, RESPONSE_METHODS)
     if method == "closed_form":
         h = _response.closed_form_response(system, load, t, tuning_threshold)
-        return Advised(h, _advice.perturbation_advice(system, tuning_threshold)
-                       + _advice.truncation_advice(system, load))
+        return Advised(
+            h,
+            _advice.perturbation_advice(system, tuning_threshold)
+            + _advice.truncation_advice(system, load),
+        )
     return Advised(_exact.exact_response(system, load, t), _advice.truncation_advice(system, load))
 
 
-def newmark_response(system: Any, load: Any, dt: float, t_end: float, beta: float = 0.25,
-                     gamma: float = 0.5) -> Advised:
+def newmark_response(
+    system: Any, load: Any, dt: float, t_end: float, beta: float = 0.25, gamma: float = 0.5
+) -> Advised:
     """Newmark time history, with W3 and W4."""
     dtv, _, b, g, n_steps, P = system._check_run(load, dt, t_end, beta, gamma)
     U, V, A = integrate(system.M, system.C, system.K, P, load, dtv, n_steps, b, g, history=True)
     t = np.arange(n_steps + 1, dtype=np.float64) * dtv
     return Advised(TimeHistory(t, U, V, A, system, "newmark"), _grid_advice(system, load, dtv))
-

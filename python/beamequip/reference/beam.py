@@ -44,8 +44,12 @@ class Beam:
         k = math.pi / self._L
         w1 = k * k * math.sqrt(self._EI / self._rhoA)
         if not (math.isfinite(w1) and w1 > 0.0 and math.isfinite(self._amp) and self._amp > 0.0):
-            _v.fail("EI", "such that Omega_1 = (pi/L)^2 sqrt(EI/rhoA) and sqrt(2/(rhoA L)) are "
-                    f"positive and finite (got Omega_1 = {_v.fmt(w1)})", self._EI)
+            _v.fail(
+                "EI",
+                "such that Omega_1 = (pi/L)^2 sqrt(EI/rhoA) and sqrt(2/(rhoA L)) are "
+                f"positive and finite (got Omega_1 = {_v.fmt(w1)})",
+                self._EI,
+            )
         self._wave = math.sqrt(self._EI / self._rhoA)
 
     @property

@@ -80,7 +80,7 @@ class Equipment:
         x: float,
         detuning: float = 0.0,
         damping_ratio: float = 0.0,
-    ) -> "Equipment":
+    ) -> Equipment:
         r"""An item with a given effective mass ratio and detuning to beam mode ``mode``.
 
         Parameters
@@ -134,7 +134,7 @@ class Equipment:
         omega: float | None = None,
         damping_ratio: float = 0.0,
         x: float,
-    ) -> "Equipment":
+    ) -> Equipment:
         r"""An item given by its mass, natural frequency and damping ratio.
 
         Parameters
@@ -156,9 +156,11 @@ class Equipment:
             k = mω², c = 2ξmω.
         """
         if (frequency is None) == (omega is None):
-            _v.fail("omega" if frequency is not None else "frequency",
-                    "given alone (frequency in Hz or omega in rad/s, one of the two)",
-                    "both" if frequency is not None else "neither")
+            _v.fail(
+                "omega" if frequency is not None else "frequency",
+                "given alone (frequency in Hz or omega in rad/s, one of the two)",
+                "both" if frequency is not None else "neither",
+            )
         if frequency is not None:
             w = 2.0 * math.pi * _v.positive("frequency", frequency)
         else:

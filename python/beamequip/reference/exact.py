@@ -31,7 +31,8 @@ Derivation: ``docs/derivation.md (Part III)`` §2.
 from __future__ import annotations
 
 import math
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -48,14 +49,32 @@ _PADE = {
     5: (30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0),
     7: (17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0),
     9: (
-        17643225600.0, 8821612800.0, 2075673600.0, 302702400.0, 30270240.0,
-        2162160.0, 110880.0, 3960.0, 90.0, 1.0,
+        17643225600.0,
+        8821612800.0,
+        2075673600.0,
+        302702400.0,
+        30270240.0,
+        2162160.0,
+        110880.0,
+        3960.0,
+        90.0,
+        1.0,
     ),
     13: (
-        64764752532480000.0, 32382376266240000.0, 7771770303897600.0,
-        1187353796428800.0, 129060195264000.0, 10559470521600.0,
-        670442572800.0, 33522128640.0, 1323241920.0, 40840800.0, 960960.0,
-        16380.0, 182.0, 1.0,
+        64764752532480000.0,
+        32382376266240000.0,
+        7771770303897600.0,
+        1187353796428800.0,
+        129060195264000.0,
+        10559470521600.0,
+        670442572800.0,
+        33522128640.0,
+        1323241920.0,
+        40840800.0,
+        960960.0,
+        16380.0,
+        182.0,
+        1.0,
     ),
 }
 _THETA = {
@@ -158,8 +177,20 @@ def _expm_core(A: np.ndarray) -> np.ndarray:
     A2 = As @ As
     A4 = A2 @ A2
     A6 = A4 @ A2
-    U = As @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2) + b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * ident)
-    V = A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2) + b[6] * A6 + b[4] * A4 + b[2] * A2 + b[0] * ident
+    U = As @ (
+        A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2)
+        + b[7] * A6
+        + b[5] * A4
+        + b[3] * A2
+        + b[1] * ident
+    )
+    V = (
+        A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2)
+        + b[6] * A6
+        + b[4] * A4
+        + b[2] * A2
+        + b[0] * ident
+    )
     R = np.linalg.solve(V - U, V + U)
     for _ in range(s):
         R = R @ R
@@ -229,7 +260,12 @@ def _pieces(times: np.ndarray, values: np.ndarray):
     for j in range(times.size - 1):
         h = float(times[j + 1] - times[j])
         pieces.append(
-            (float(times[j]), float(times[j + 1]), float(values[j]), float(values[j + 1] - values[j]) / h)
+            (
+                float(times[j]),
+                float(times[j + 1]),
+                float(values[j]),
+                float(values[j + 1] - values[j]) / h,
+            )
         )
     pieces.append((float(times[-1]), math.inf, 0.0, 0.0))
     return pieces
@@ -326,8 +362,12 @@ def exact_response(system: Any, load: Any, t: Any):
         _v.fail("t", ">= 0", ta[0])
     if ta.size > 1 and not (np.diff(ta) >= 0.0).all():
         k = int(np.flatnonzero(~(np.diff(ta) >= 0.0))[0]) + 1
-        _v.fail("t", "non-decreasing", ta[k],
-                shown=f"t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])}")
+        _v.fail(
+            "t",
+            "non-decreasing",
+            ta[k],
+            shown=f"t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])}",
+        )
     prop = _Propagator(M, C, K, P)
     N = M.shape[0]
     # propagate to the distinct times (a repeated time is the same state)

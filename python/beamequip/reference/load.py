@@ -56,8 +56,11 @@ class ImpactLoad:
         steps = np.diff(ta)
         if not (steps > 0.0).all():
             k = int(np.flatnonzero(~(steps > 0.0))[0]) + 1
-            _v.fail("t", f"strictly increasing (t[{k}] = {_v.fmt(ta[k])} after "
-                    f"{_v.fmt(ta[k - 1])})", ta[k])
+            _v.fail(
+                "t",
+                f"strictly increasing (t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])})",
+                ta[k],
+            )
         self._t = ta
         self._p = pa
         self._x = _v.finite("x", x)
@@ -66,7 +69,7 @@ class ImpactLoad:
 
     # ------------------------------------------------------------------ factories
     @staticmethod
-    def rectangular(amplitude: float, duration: float, x: float) -> "ImpactLoad":
+    def rectangular(amplitude: float, duration: float, x: float) -> ImpactLoad:
         """Rectangular pulse: knots t = (0, duration), p = (A, A).
 
         Parameters
@@ -83,9 +86,7 @@ class ImpactLoad:
         return ImpactLoad([0.0, td], [a, a], x)
 
     @staticmethod
-    def half_sine(
-        amplitude: float, duration: float, x: float, n_segments: int = 256
-    ) -> "ImpactLoad":
+    def half_sine(amplitude: float, duration: float, x: float, n_segments: int = 256) -> ImpactLoad:
         r"""Half-sine pulse, as its piecewise-linear interpolant.
 
         Knots :math:`t_k = k\,t_d/n`, :math:`p_k = A\sin(\pi k/n)` (:math:`p_n = 0` exactly),
@@ -112,7 +113,7 @@ class ImpactLoad:
         return ImpactLoad(t, p, x)
 
     @staticmethod
-    def triangular(amplitude: float, duration: float, x: float) -> "ImpactLoad":
+    def triangular(amplitude: float, duration: float, x: float) -> ImpactLoad:
         """Symmetric triangular pulse: knots (0, td/2, td), p = (0, A, 0).
 
         Parameters
@@ -129,7 +130,7 @@ class ImpactLoad:
         return ImpactLoad([0.0, 0.5 * td, td], [0.0, a, 0.0], x)
 
     @staticmethod
-    def sampled(t: Any, p: Any, x: float) -> "ImpactLoad":
+    def sampled(t: Any, p: Any, x: float) -> ImpactLoad:
         """A measured history: linear between samples, zero outside [t[0], t[-1]].
 
         Parameters
@@ -238,9 +239,7 @@ class ImpactLoad:
         I1 = np.add.reduceat(i1, starts)
         return I0, I1
 
-    def _step_moments_array(
-        self, a: np.ndarray, b: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
+    def _step_moments_array(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Vectorized :meth:`step_moments` (no validation; ``a < b`` elementwise)."""
         I0, I1 = self._moments(a, b)
         h = b - a

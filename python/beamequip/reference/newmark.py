@@ -134,11 +134,7 @@ def integrate(
         for j in range(nloc):
             k = k0 + j
             f1k = f1[j]
-            rhs = (
-                P * f1k
-                + mdiag * (c0 * u + c1 * v + c2 * a)
-                + C @ (c3 * u + c4 * v + c5 * a)
-            )
+            rhs = P * f1k + mdiag * (c0 * u + c1 * v + c2 * a) + C @ (c3 * u + c4 * v + c5 * a)
             un = _solve_cholesky(lower, upper, rhs)
             an = (un - u) * c0 - v * c1 - c2 * a
             vn = v + dt * (g1 * a + gamma * an)

@@ -43,8 +43,9 @@ van Vleck second-order coupling is one function, :func:`_van_vleck`.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -65,7 +66,6 @@ __all__ = [
     "perturbation_modes",
     "perturbation_tuned_pairs",
 ]
-
 
 
 def detuning(omega: float, Omega_l: float) -> float:
@@ -174,8 +174,13 @@ def tuned_pair(item: int, mode: int, omega: float, Omega_l: float, g: float) -> 
     wl = _v.positive("Omega_l", Omega_l)
     gg = _v.finite("g", g)
     if gg == 0.0:
-        _v.fail("g", f"nonzero (equipment[{item}] at a node of beam mode {mode} has gamma = 0 "
-                "and zeta undefined)", gg, item=int(item))
+        _v.fail(
+            "g",
+            f"nonzero (equipment[{item}] at a node of beam mode {mode} has gamma = 0 "
+            "and zeta undefined)",
+            gg,
+            item=int(item),
+        )
     Om = 0.5 * (w + wl)
     alpha = (w - wl) / Om
     gamma = gg * gg
@@ -217,7 +222,11 @@ def _van_vleck(w: np.ndarray, d: np.ndarray) -> np.ndarray:
 
 
 def _form_clusters(
-    omegas: np.ndarray, Omegas: np.ndarray, g: np.ndarray, lam0: np.ndarray, W: np.ndarray,
+    omegas: np.ndarray,
+    Omegas: np.ndarray,
+    g: np.ndarray,
+    lam0: np.ndarray,
+    W: np.ndarray,
     tau: float,
 ) -> tuple[list[int], list[TunedPair]]:
     """Step 1: rules (a) and (b) as unions of the states (items, then beam modes).
@@ -251,7 +260,12 @@ def _form_clusters(
 
 
 def _solve_clusters(
-    parent: list[int], lam0: np.ndarray, W: np.ndarray, V: np.ndarray, tau: float, m: int,
+    parent: list[int],
+    lam0: np.ndarray,
+    W: np.ndarray,
+    V: np.ndarray,
+    tau: float,
+    m: int,
     g: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, list[list[int]]]:
     """Step 2: solve every cluster; merge what a solved mode finds tuned to it, and repeat.
@@ -305,7 +319,11 @@ def _solve_clusters(
 
 
 def _assemble_modes(
-    lam: np.ndarray, Psi: np.ndarray, masses: np.ndarray, n: int, clusters: list[list[int]],
+    lam: np.ndarray,
+    Psi: np.ndarray,
+    masses: np.ndarray,
+    n: int,
+    clusters: list[list[int]],
 ) -> tuple[np.ndarray, np.ndarray, list[Cluster]]:
     """Step 3: frequencies ascending, shapes in Y = (u, U) with the sign convention of
     ModalResult (largest |M^{1/2} phi| = |psi'| entry positive), clusters of > 1 state."""
@@ -449,10 +467,14 @@ def _check_positive(mu: np.ndarray, Pa: np.ndarray, m: int, g: np.ndarray) -> No
     items = [int(p) for p in Pa if p < m]
     modes = [int(p) - m + 1 for p in Pa if p >= m]
     gam = max((float(g[r, i - 1]) ** 2 for r in items for i in modes), default=0.0)
-    _v.fail("gamma", "small for method='perturbation' (the first-order block of "
-            f"equipment {items} and beam modes {modes} has the eigenvalue "
-            f"{_v.fmt(float(mu.min()))} <= 0; use method='exact')", gam,
-            item=items[0] if items else None)
+    _v.fail(
+        "gamma",
+        "small for method='perturbation' (the first-order block of "
+        f"equipment {items} and beam modes {modes} has the eigenvalue "
+        f"{_v.fmt(float(mu.min()))} <= 0; use method='exact')",
+        gam,
+        item=items[0] if items else None,
+    )
 
 
 # --------------------------------------------------------------------------- facade
@@ -502,9 +524,15 @@ def _check_truncation(system: Any, omegas: np.ndarray, tau: float) -> None:
         if found:
             i, alpha, gam = min(found, key=lambda t: abs(t[1]))
             need = max(t[0] for t in found)
-            _v.fail("n_modes", f">= {need} to include beam mode(s) {[t[0] for t in found]}, to "
-                    f"which equipment[{r}] is tuned (mode {i}: alpha = {_v.fmt(alpha)}, "
-                    f"gamma = {_v.fmt(gam)})", n, shown=str(n), item=r)
+            _v.fail(
+                "n_modes",
+                f">= {need} to include beam mode(s) {[t[0] for t in found]}, to "
+                f"which equipment[{r}] is tuned (mode {i}: alpha = {_v.fmt(alpha)}, "
+                f"gamma = {_v.fmt(gam)})",
+                n,
+                shown=str(n),
+                item=r,
+            )
 
 
 def perturbation_modes(

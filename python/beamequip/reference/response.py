@@ -40,8 +40,8 @@ import numpy as np
 
 from . import _validate as _v
 from ._constants import DEFAULT_TUNING_THRESHOLD
+from .perturbation import perturbation_tuned_pairs
 from .results import TimeHistory
-from .perturbation import TunedPair, perturbation_tuned_pairs
 from .spectrum import response_spectrum
 
 __all__ = [
@@ -96,8 +96,13 @@ def _ratio(num: float, den: float, item: int, mode: int) -> float:
     if num == 0.0:
         return 0.0
     if den == 0.0:
-        _v.fail("pairs", f"to contain every resonant (item, mode) pair (equipment[{item}] and "
-                f"beam mode {mode} have equal frequencies)", "no such pair", item=item)
+        _v.fail(
+            "pairs",
+            f"to contain every resonant (item, mode) pair (equipment[{item}] and "
+            f"beam mode {mode} have equal frequencies)",
+            "no such pair",
+            item=item,
+        )
     return num / den
 
 
@@ -134,8 +139,12 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
     if zb >= 1.0:
         _v.fail("beam_damping_ratio", "< 1 for the closed form (under-damped)", zb)
     for r in np.flatnonzero(xi >= 1.0)[:1]:
-        _v.fail(f"equipment[{r}].damping_ratio", "< 1 for the closed form (under-damped)", xi[r],
-                item=int(r))
+        _v.fail(
+            f"equipment[{r}].damping_ratio",
+            "< 1 for the closed form (under-damped)",
+            xi[r],
+            item=int(r),
+        )
     sq = np.sqrt(mass)
     g = sq[:, None] * phi_r  # signed sqrt of the effective mass ratios
     pairs = perturbation_tuned_pairs(system, tau)
@@ -202,8 +211,9 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
         N = 1.0 + z * z
         # modal loads a_+ = v_+^T P' + corrections, a_- likewise (Eq. 3.2.5's p)
         # first-order components of v_+, v_- toward the beam modes i != l (via W_{m+i,k})
-        beam_comp = np.array([0.0 if i == l else _ratio(Wrm[k, i], Omg**2 - lam_mode[i], k, i + 1)
-                              for i in range(n)])
+        beam_comp = np.array(
+            [0.0 if i == l else _ratio(Wrm[k, i], Omg**2 - lam_mode[i], k, i + 1) for i in range(n)]
+        )
         corr = float(np.sum(beam_comp * phi_p))
         a = np.array([-z * phi_p[l] + corr, phi_p[l] + z * corr])
         # rows of (psi_+, psi_-) in real space, all N unknowns
@@ -213,7 +223,9 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
             if r == k:
                 continue
             # e_r^T W v_+ = W_{r,m+l}(-zeta), e_r^T W v_- = W_{r,m+l}
-            rows[r] = np.array([-z, 1.0]) * _ratio(Wrm[r, l], Omg**2 - lam_item[r], r, l + 1) / sq[r]
+            rows[r] = (
+                np.array([-z, 1.0]) * _ratio(Wrm[r, l], Omg**2 - lam_item[r], r, l + 1) / sq[r]
+            )
         rows[m + l] = np.array([-z, 1.0])
         # e_{m+i}^T W v_+ = W_{m+i,k}, e_{m+i}^T W v_- = W_{m+i,k} zeta
         rows[m:, 0] += beam_comp
@@ -242,8 +254,9 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
         theta = abs(disc.real)
         rho = abs(disc.imag)
         xi_m = (tr / 2.0).imag  # = xi (+ zeta_b) : envelope e^{-xi_m Omega t / 2}
-        tuned[k] = dict(pair=p, theta=theta, rho=rho, xi=xi_m, Omega=Omg,
-                        amp=abs(phi_p[l] * phi_r[k, l]))
+        tuned[k] = dict(
+            pair=p, theta=theta, rho=rho, xi=xi_m, Omega=Omg, amp=abs(phi_p[l] * phi_r[k, l])
+        )
         # non-dominant part of u_k from the pair: the load S (1, zeta) drives
         # m_k^{-1/2}(h_+ + zeta^2 h_-)/N S ~ m_k^{-1/2} S h_Omega
         srss[k].append((corr / sq[k], Omg, 0.5 * xi_m))
@@ -256,9 +269,15 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
             for r in range(m):
                 if r != k:
                     srss[r].append((rows[r, j] * a[j] / N, wj, xj))
-    return _Model(np.array(poles, dtype=complex), np.array(coefs, dtype=complex).T.reshape(n_dof, -1)
-                  if coefs else np.zeros((n_dof, 0), complex), pairs, srss, tuned)
-
+    return _Model(
+        np.array(poles, dtype=complex),
+        np.array(coefs, dtype=complex).T.reshape(n_dof, -1)
+        if coefs
+        else np.zeros((n_dof, 0), complex),
+        pairs,
+        srss,
+        tuned,
+    )
 
 
 # ---------------------------------------------------------------------- convolution
@@ -286,7 +305,9 @@ def _phi12(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return p1, p2
 
 
-def _convolve(poles: np.ndarray, times: np.ndarray, values: np.ndarray, t: np.ndarray) -> np.ndarray:
+def _convolve(
+    poles: np.ndarray, times: np.ndarray, values: np.ndarray, t: np.ndarray
+) -> np.ndarray:
     r""":math:`q_j(t) = \int_0^t e^{s_j(t-\tau)}p(\tau)d\tau` at the times t, exactly.
 
     On a load segment starting at a with :math:`p = q_0 + \sigma(\tau - a)`:
@@ -357,7 +378,9 @@ class ClosedFormHistory(TimeHistory):
         return list(self._pairs)
 
     def __repr__(self) -> str:
-        return f"ClosedFormHistory(nt={self.t.size}, m={self._m}, n_dof={self.displacement.shape[1]})"
+        return (
+            f"ClosedFormHistory(nt={self.t.size}, m={self._m}, n_dof={self.displacement.shape[1]})"
+        )
 
 
 def _check(system: Any, load: Any) -> float:
@@ -494,9 +517,24 @@ class PeakEstimate:
         return s + ")"
 
 
-_DETAIL_KEYS = ("mode", "Omega", "alpha", "gamma", "theta", "rho", "xi", "Gamma", "spectrum",
-                "spectrum_value", "dominant", "non_dominant", "coefficients", "omegas",
-                "damping_ratios", "SD")
+_DETAIL_KEYS = (
+    "mode",
+    "Omega",
+    "alpha",
+    "gamma",
+    "theta",
+    "rho",
+    "xi",
+    "Gamma",
+    "spectrum",
+    "spectrum_value",
+    "dominant",
+    "non_dominant",
+    "coefficients",
+    "omegas",
+    "damping_ratios",
+    "SD",
+)
 
 
 def _gamma_factor(x: float) -> float:
@@ -512,8 +550,9 @@ def _terms(load: Any, terms: list) -> tuple[dict, float]:
     coef = np.array([c for c, _, _ in terms], dtype=np.float64)
     om = np.array([wj for _, wj, _ in terms], dtype=np.float64)
     xs = np.array([xj for _, _, xj in terms], dtype=np.float64)
-    SD = np.array([float(response_spectrum(load, wj, xj).SD[0]) for _, wj, xj in terms],
-                  dtype=np.float64)
+    SD = np.array(
+        [float(response_spectrum(load, wj, xj).SD[0]) for _, wj, xj in terms], dtype=np.float64
+    )
     x = np.abs(coef * SD)
     big = float(x.max()) if terms else 0.0
     # sqrt(sum x^2), scaled by the largest term: no overflow for huge loads
@@ -578,10 +617,26 @@ def peak_estimate(
             # the pair is excited, and the whole answer when phi_l(x_p) = 0
             est = math.hypot(dom, srss)
             p = d["pair"]
-            out.append(PeakEstimate(r, est, "tuned", mode=int(p.mode), Omega=Om, alpha=p.alpha,
-                                    gamma=p.gamma, theta=th, rho=d["rho"], xi=xm, Gamma=Gam,
-                                    spectrum=spectrum, spectrum_value=S, dominant=dom,
-                                    non_dominant=srss, **arrays))
+            out.append(
+                PeakEstimate(
+                    r,
+                    est,
+                    "tuned",
+                    mode=int(p.mode),
+                    Omega=Om,
+                    alpha=p.alpha,
+                    gamma=p.gamma,
+                    theta=th,
+                    rho=d["rho"],
+                    xi=xm,
+                    Gamma=Gam,
+                    spectrum=spectrum,
+                    spectrum_value=S,
+                    dominant=dom,
+                    non_dominant=srss,
+                    **arrays,
+                )
+            )
         else:
             out.append(PeakEstimate(r, srss, "srss", **arrays))
     return out

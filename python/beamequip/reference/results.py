@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any, Sequence
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -120,7 +121,7 @@ class TimeHistory:
         displacement: Any,
         velocity: Any,
         acceleration: Any,
-        system: "System",
+        system: System,
         method: str,
     ) -> None:
         self._t = _readonly(t)

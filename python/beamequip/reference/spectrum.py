@@ -205,8 +205,19 @@ def _segment_peaks(x0, v0, a, b, h, w, xi):
         hi = np.where(j == nz[owner], h, np.minimum(zq + j * hq, h))
         lo = np.minimum(lo, h)
         sd_sel = _bracket_roots(
-            lo, hi, B[owner], A[owner], c1[owner], c2[owner], d1[owner], d2[owner],
-            e1[owner], e2[owner], sig[owner], wd[owner], h,
+            lo,
+            hi,
+            B[owner],
+            A[owner],
+            c1[owner],
+            c2[owner],
+            d1[owner],
+            d2[owner],
+            e1[owner],
+            e2[owner],
+            sig[owner],
+            wd[owner],
+            h,
         )
         # reduce per omega
         best = np.zeros(w.size)
@@ -238,7 +249,16 @@ def _bracket_roots(lo, hi, B, A, c1, c2, d1, d2, e1, e2, sig, wd, h):
     k = np.flatnonzero(has)
     lo, hi, flo = lo[k], hi[k], flo[k]
     B, A, c1, c2, d1, d2, e1, e2, sig, wd = (
-        B[k], A[k], c1[k], c2[k], d1[k], d2[k], e1[k], e2[k], sig[k], wd[k]
+        B[k],
+        A[k],
+        c1[k],
+        c2[k],
+        d1[k],
+        d2[k],
+        e1[k],
+        e2[k],
+        sig[k],
+        wd[k],
     )
     fl = B + _damped(d1, d2, sig, wd, lo)
     fh = B + _damped(d1, d2, sig, wd, hi)
@@ -365,4 +385,6 @@ def response_spectrum(
     else:
         sd = np.maximum(sd, sdr)
         sv = np.maximum(sv, svr)
-    return ResponseSpectrum(w.reshape(shape), sd.reshape(shape), sv.reshape(shape), xi, bool(residual))
+    return ResponseSpectrum(
+        w.reshape(shape), sd.reshape(shape), sv.reshape(shape), xi, bool(residual)
+    )

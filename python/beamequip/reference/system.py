@@ -34,7 +34,7 @@ def _format_beyond(value: float, limit: float) -> str:
     return s
 
 
-def _spread_cause(system: "System") -> str:
+def _spread_cause(system: System) -> str:
     """Why the eigenvalue spread is too large, in the user's terms (the core's spread_cause)."""
     beam = system.beam
     W1 = float(beam.frequencies(1)[0])
@@ -45,18 +45,26 @@ def _spread_cause(system: "System") -> str:
             w_item, r_item = e.frequency, r
     item_on_top = r_item >= 0 and w_item >= Wn
     if item_on_top:
-        cause = (f"equipment[{r_item}] has the fixed-base frequency {_v.fmt(w_item)} rad/s, "
-                 f"{_v.fmt(w_item / W1)} times the beam's fundamental {_v.fmt(W1)} rad/s")
+        cause = (
+            f"equipment[{r_item}] has the fixed-base frequency {_v.fmt(w_item)} rad/s, "
+            f"{_v.fmt(w_item / W1)} times the beam's fundamental {_v.fmt(W1)} rad/s"
+        )
     else:
-        cause = (f"the {system.n_modes} beam modes retained span Omega_n/Omega_1 = n^2 = "
-                 f"{_v.fmt(Wn / W1)}")
+        cause = (
+            f"the {system.n_modes} beam modes retained span Omega_n/Omega_1 = n^2 = "
+            f"{_v.fmt(Wn / W1)}"
+        )
     period = 2.0 * math.pi / W1
     if period > 100.0 or period < 1e-5:
-        cause += (f"; the units look inconsistent: the beam's fundamental period is "
-                  f"{_v.fmt(period)} s (EI, rhoA and L must be in one consistent system, e.g. "
-                  "N*m^2, kg/m and m, or lb*in^2, lb*s^2/in^2 and in)")
+        cause += (
+            f"; the units look inconsistent: the beam's fundamental period is "
+            f"{_v.fmt(period)} s (EI, rhoA and L must be in one consistent system, e.g. "
+            "N*m^2, kg/m and m, or lb*in^2, lb*s^2/in^2 and in)"
+        )
     elif item_on_top:
-        cause += ": an item that much stiffer than the beam is better modelled as a rigid mass on it"
+        cause += (
+            ": an item that much stiffer than the beam is better modelled as a rigid mass on it"
+        )
     else:
         cause += ": retain fewer beam modes"
     return cause
@@ -111,15 +119,16 @@ class System:
             raise TypeError(f"beam must be a Beam, got {type(beam).__name__}")
         if isinstance(equipment, Equipment):
             raise TypeError(
-                "equipment must be a list of Equipment, got a single Equipment (write [item])")
+                "equipment must be a list of Equipment, got a single Equipment (write [item])"
+            )
         if isinstance(equipment, str) or not hasattr(equipment, "__iter__"):
-            raise TypeError(f"equipment must be a list of Equipment, got {type(equipment).__name__}")
+            raise TypeError(
+                f"equipment must be a list of Equipment, got {type(equipment).__name__}"
+            )
         items = list(equipment)
         for r, e in enumerate(items):
             if not isinstance(e, Equipment):
-                raise TypeError(
-                    f"equipment[{r}] must be an Equipment, got {type(e).__name__}"
-                )
+                raise TypeError(f"equipment[{r}] must be an Equipment, got {type(e).__name__}")
         if n_modes is None:
             n = _advice.required_n_modes(beam, items, load)
         else:
@@ -257,9 +266,7 @@ class System:
             and the sign convention of :class:`ModalResult`.
         """
         if method == "exact" and kw:
-            raise TypeError(
-                f"modes(method='exact') takes no options, got {sorted(kw)!r}"
-            )
+            raise TypeError(f"modes(method='exact') takes no options, got {sorted(kw)!r}")
         r = _analysis.modes(self, method, **kw)
         _advice.warn(r.advice)
         return r.result
@@ -283,10 +290,14 @@ class System:
                 )
             spread = lam[-1] / lam[0]
             if spread > MAX_EIGENVALUE_SPREAD:  # eps * 1e12: the lowest keep ~4 digits
-                _v.fail("K", "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= "
-                        f"{_v.fmt(MAX_EIGENVALUE_SPREAD)} (beyond it the lowest frequencies lose "
-                        f"their digits; {_spread_cause(self)})", float(spread),
-                        shown=_format_beyond(float(spread), MAX_EIGENVALUE_SPREAD))
+                _v.fail(
+                    "K",
+                    "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= "
+                    f"{_v.fmt(MAX_EIGENVALUE_SPREAD)} (beyond it the lowest frequencies lose "
+                    f"their digits; {_spread_cause(self)})",
+                    float(spread),
+                    shown=_format_beyond(float(spread), MAX_EIGENVALUE_SPREAD),
+                )
             freqs = np.sqrt(lam)
             self._modes = ModalResult(freqs, shapes, "exact", [])
         return self._modes
