@@ -166,8 +166,8 @@ def sweep(
         name: np.asarray(raw["peaks"])[:, j].reshape(shape) for j, name in enumerate(raw["methods"])
     }
     formula = np.asarray(raw["formula"], dtype=object).reshape(shape)
-    axes = raw["axes"]
-    return SweepResult(*(np.asarray(v, dtype=float) for v in axes), peaks, formula)
+    ax = [np.asarray(v, dtype=float) for v in raw["axes"]]  # empty axes filled by the core
+    return SweepResult(ax[0], ax[1], ax[2], ax[3], peaks, formula)
 
 
 class _progress_bar:

@@ -400,7 +400,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_paper)
 
-    sysarg = {"metavar": "SYSTEM.toml", "help": "input file (docs/toml.md)"}
+    sysarg: dict[str, Any] = {"metavar": "SYSTEM.toml", "help": "input file (docs/toml.md)"}
     p = sub.add_parser(
         "modes",
         formatter_class=_Formatter,

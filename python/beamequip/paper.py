@@ -256,15 +256,16 @@ def _beat_period(t: np.ndarray, u: np.ndarray, carrier: float) -> float | None:
     )
     # keep one extremum per half carrier period (the largest), so ripple does not split them
     half = math.pi / carrier
-    te, ee = [], []
+    crest_t: list[float] = []
+    crest_u: list[float] = []
     for i in k:
-        if te and t[i] - te[-1] < 0.5 * half:
-            if abs(u[i]) > ee[-1]:
-                te[-1], ee[-1] = t[i], abs(u[i])
+        if crest_t and t[i] - crest_t[-1] < 0.5 * half:
+            if abs(u[i]) > crest_u[-1]:
+                crest_t[-1], crest_u[-1] = t[i], abs(u[i])
             continue
-        te.append(t[i])
-        ee.append(abs(u[i]))
-    te, ee = np.asarray(te), np.asarray(ee)
+        crest_t.append(t[i])
+        crest_u.append(abs(u[i]))
+    te, ee = np.asarray(crest_t), np.asarray(crest_u)
     nodes = []
     window = 5 * 2 * math.pi / carrier
     for j in range(1, ee.size - 1):

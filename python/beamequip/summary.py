@@ -85,7 +85,7 @@ def _character(inp: Input, shape: np.ndarray) -> str:
     m = s.n_equipment
     w = np.diag(s.M) * shape**2
     w = w / w.sum()
-    parts = []
+    parts: list[str] = []
     for k in np.argsort(-w)[:3]:
         if w[k] < 0.1 and parts:
             break

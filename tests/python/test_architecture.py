@@ -294,3 +294,31 @@ def test_rules_are_shared(impl) -> None:
     np.testing.assert_equal(
         ref.Beam(EI, RHOA, L).is_node(3, 40.0), beamequip.Beam(EI, RHOA, L).is_node(3, 40.0)
     )
+
+
+def test_the_stubs_cover_the_core() -> None:
+    """python/beamequip/_core.pyi names what beamequip._core has (and nothing else)."""
+    import ast
+
+    tree = ast.parse((ROOT / "python" / "beamequip" / "_core.pyi").read_text(encoding="utf-8"))
+    stub: dict[str, set[str]] = {}
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            stub[node.name] = {
+                n.name if isinstance(n, ast.FunctionDef) else n.target.id  # type: ignore[attr-defined]
+                for n in node.body
+                if isinstance(n, ast.FunctionDef | ast.AnnAssign)
+            }
+        elif isinstance(node, ast.FunctionDef):
+            stub[node.name] = set()
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            stub[node.target.id] = set()
+        elif isinstance(node, ast.ImportFrom) and node.module in ("_errors", "_warnings"):
+            stub.update({a.asname or a.name: set() for a in node.names})
+    public = {n for n in dir(_core) if not n.startswith("_")}
+    assert set(stub) == public
+    for name, members in stub.items():
+        obj = getattr(_core, name)
+        if isinstance(obj, type) and members:
+            have = {a for a in dir(obj) if not a.startswith("_")}
+            assert members - {"__init__"} == have, name

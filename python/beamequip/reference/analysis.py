@@ -124,6 +124,7 @@ def peak_response(
     if t_end is None:
         t_end = system.default_t_end(load)
     dtv, te, b, g, n_steps, P = system._check_run(load, dt, t_end, 0.25, 0.5)
+    peaks: Any
     if system.n_equipment == 0:
         peaks = np.zeros(0)
     elif method == "exact":

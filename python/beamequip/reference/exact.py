@@ -219,12 +219,12 @@ class _Propagator:
         self.Aa = Aa
         self._cache: list[tuple[float, np.ndarray, list[np.ndarray]]] = []
 
-    def _entry(self, h: float):
+    def _entry(self, h: float) -> tuple[np.ndarray, list[np.ndarray]]:
         for hc, E, pw in self._cache:
             if abs(hc - h) <= _CACHE_RTOL * h:
                 return E, pw
         E = expm(self.Aa * h)
-        pw: list[np.ndarray] = [E]
+        pw = [E]
         self._cache.append((h, E, pw))
         if len(self._cache) > 4096:  # bound memory for pathological grids
             self._cache.pop(0)
@@ -252,7 +252,7 @@ def _runs(h: np.ndarray) -> list[tuple[int, int]]:
     return out
 
 
-def _pieces(times: np.ndarray, values: np.ndarray):
+def _pieces(times: np.ndarray, values: np.ndarray) -> list[tuple[float, float, float, float]]:
     """Intervals on which the load is linear: (start, end, p(start+), slope)."""
     pieces = []
     if times[0] > 0.0:
@@ -322,7 +322,7 @@ def _march(
         tc = float(targets[-1])
 
 
-def _check(system: Any, load: Any):
+def _check(system: Any, load: Any) -> tuple[Any, ...]:
     for name in ("M", "C", "K", "load_vector", "n_equipment"):
         if not hasattr(system, name):
             raise TypeError(f"system must be a System, got {type(system).__name__}")
@@ -335,7 +335,7 @@ def _check(system: Any, load: Any):
     return M, C, K, np.asarray(P, dtype=np.float64)
 
 
-def exact_response(system: Any, load: Any, t: Any):
+def exact_response(system: Any, load: Any, t: Any) -> Any:
     r"""Exact response history of Eq. 1.6 at the times ``t`` (from rest at t = 0).
 
     Parameters
@@ -374,7 +374,7 @@ def exact_response(system: Any, load: Any, t: Any):
     tu, back = np.unique(ta, return_inverse=True)
     Zu = np.zeros((tu.size, 2 * N))
 
-    def emit(ii, zz):
+    def emit(ii: Any, zz: np.ndarray) -> None:
         Zu[ii] = zz
 
     if tu.size:
@@ -417,7 +417,7 @@ def exact_peak(system: Any, load: Any, dt: Any, t_end: Any) -> np.ndarray:
     grid = np.arange(n_steps + 1, dtype=np.float64) * dtv
     prop = _Propagator(M, C, K, P)
 
-    def emit(ii, zz):
+    def emit(ii: Any, zz: np.ndarray) -> None:
         np.maximum(peak, np.abs(zz[:, :m]).max(axis=0), out=peak)
 
     _march(prop, np.asarray(load.times, float), np.asarray(load.values, float), grid, emit)

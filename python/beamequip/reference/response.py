@@ -350,7 +350,9 @@ class ClosedFormHistory(TimeHistory):
 
     __slots__ = ("_pairs", "_env")
 
-    def __init__(self, t, d, v, a, system, pairs, envelope):
+    def __init__(
+        self, t: Any, d: Any, v: Any, a: Any, system: Any, pairs: Any, envelope: Any
+    ) -> None:
         super().__init__(t, d, v, a, system, "closed_form")
         self._pairs = list(pairs)
         self._env = np.array(envelope, dtype=np.float64)

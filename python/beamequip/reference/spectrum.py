@@ -124,18 +124,18 @@ class ResponseSpectrum:
 
 
 # ---------------------------------------------------------------------- helpers
-def _deriv(c1, c2, sig, wd):
+def _deriv(c1: Any, c2: Any, sig: Any, wd: Any) -> tuple[Any, Any]:
     r"""Coefficients of f' for :math:`f = e^{-\sigma\tau}(c_1\cos\omega_d\tau + c_2\sin\omega_d\tau)`."""
     return -sig * c1 + wd * c2, -sig * c2 - wd * c1
 
 
-def _damped(c1, c2, sig, wd, tau):
+def _damped(c1: Any, c2: Any, sig: Any, wd: Any, tau: Any) -> Any:
     """Evaluate e^{-sig tau}(c1 cos(wd tau) + c2 sin(wd tau))."""
     ph = wd * tau
     return np.exp(-sig * tau) * (c1 * np.cos(ph) + c2 * np.sin(ph))
 
 
-def _first_zero(q1, q2, wd):
+def _first_zero(q1: Any, q2: Any, wd: Any) -> Any:
     r"""Smallest τ >= 0 with :math:`q_1\cos\omega_d\tau + q_2\sin\omega_d\tau = 0`.
 
     The sinusoid is :math:`Q\cos(\omega_d\tau - \phi)`, φ = atan2(q2, q1), whose
@@ -145,7 +145,9 @@ def _first_zero(q1, q2, wd):
     return phase / wd
 
 
-def _segment_peaks(x0, v0, a, b, h, w, xi):
+def _segment_peaks(
+    x0: Any, v0: Any, a: float, b: float, h: float, w: np.ndarray, xi: float
+) -> tuple[Any, Any, Any, Any]:
     r"""Exact state at the end of one linear-load segment and its peaks.
 
     On the segment p(t_k + τ) = a + bτ, 0 <= τ <= h, the solution is
@@ -227,7 +229,21 @@ def _segment_peaks(x0, v0, a, b, h, w, xi):
     return xh, vh, sd, sv
 
 
-def _bracket_roots(lo, hi, B, A, c1, c2, d1, d2, e1, e2, sig, wd, h):
+def _bracket_roots(
+    lo: Any,
+    hi: Any,
+    B: Any,
+    A: Any,
+    c1: Any,
+    c2: Any,
+    d1: Any,
+    d2: Any,
+    e1: Any,
+    e2: Any,
+    sig: Any,
+    wd: Any,
+    h: float,
+) -> Any:
     r"""|x| at the root of F = B + y' in each bracket [lo, hi] (0 where none).
 
     F is monotone on every bracket (its derivative y'' keeps one sign between
@@ -291,7 +307,7 @@ def _bracket_roots(lo, hi, B, A, c1, c2, d1, d2, e1, e2, sig, wd, h):
     return out
 
 
-def _free_peaks(x, v, w, xi):
+def _free_peaks(x: Any, v: Any, w: np.ndarray, xi: float) -> tuple[Any, Any]:
     r"""Peaks of the free vibration from (x, v) for τ >= 0 (p = 0).
 
     ξ = 0: the amplitudes :math:`\sqrt{x^2 + (v/\omega)^2}` and
@@ -319,7 +335,9 @@ def _free_peaks(x, v, w, xi):
     return sd, sv
 
 
-def _state_at_end(times, values, w, xi):
+def _state_at_end(
+    times: np.ndarray, values: np.ndarray, w: np.ndarray, xi: float
+) -> tuple[Any, Any, Any, Any]:
     """Run the exact recurrence over all segments; (x, v, SD, SV) at t_last."""
     x = np.zeros(w.size)
     v = np.zeros(w.size)
