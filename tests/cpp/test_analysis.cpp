@@ -206,3 +206,26 @@ TEST(Sweep, AdviceIsThatOfEachConfiguration) {
     }
     EXPECT_TRUE(has_rule(r.advice, "mass_ratio"));
 }
+
+TEST(ClosedForm, EnvelopeBoundsTheHistoryAndDecaysAsTheMode) {
+    // The bare beam in one mode under the pulse: after the load U(t) = A e^{-zeta W t} sin(...),
+    // so the closed form's envelope 2|sum c q| is A e^{-zeta W t}: never below |U|, touching it
+    // at the crests, and decaying by e^{-zeta W dt} between two times after the load.
+    const Beam b = paper::beam();
+    const System s(b, {}, 1, 0.02);
+    const ImpactLoad load = paper::pulse();
+    const double W = b.frequency(1), zeta = 0.02;
+    const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(4001, 0.0, 0.4);
+    const TimeHistory h = response(s, load, t, "closed_form").result;
+    ASSERT_EQ(h.envelope.rows(), t.size());
+    const Eigen::VectorXd u = h.displacement.col(0), e = h.envelope.col(0);
+    EXPECT_TRUE(((e - u.cwiseAbs()).array() >= -1e-15 * e.maxCoeff()).all());
+    const Eigen::Index k1 = 2000, k2 = 3000;  // t = 0.2 s, 0.3 s: after the 0.05 s pulse
+    EXPECT_NEAR(e[k2] / e[k1], std::exp(-zeta * W * (t[k2] - t[k1])), 1e-12);
+    // the crests of |U| reach the envelope to the sampling of the grid (W dt = 0.015 rad:
+    // 1 - cos(0.0075) = 3e-5)
+    EXPECT_NEAR(u.segment(k1, 1000).cwiseAbs().cwiseQuotient(e.segment(k1, 1000)).maxCoeff(), 1.0,
+                1e-4);
+    // the exact history has none
+    EXPECT_EQ(response(s, load, t, "exact").result.envelope.size(), 0);
+}

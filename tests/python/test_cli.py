@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -533,3 +534,61 @@ def test_accuracy_warnings_are_one_line_each(
     # the paper's own edge cases are reported as errors beside the exact values, not warned
     rc, out, err = main(capsys, "paper")
     assert rc == 0 and "warning" not in err.lower()
+
+
+# ------------------------------------------------------------------- what a new user hit
+def test_items_are_counted_from_one_with_their_names_everywhere(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Errors, warnings and tables count items from 1 in file order and name them."""
+    text = (EXAMPLES / "steel_floor_si.toml").read_text(encoding="utf-8")
+    # the pump (item 2) off the beam: the core's equipment[1].x, the file's equipment[2].x
+    bad = tmp_path / "off.toml"
+    bad.write_text(text.replace("x = 3.0                   # [m]", "x = 7.0"), encoding="utf-8")
+    rc, _, err = main(capsys, "peak", str(bad))
+    assert rc == 2
+    assert err.strip().startswith(f"beamequip: error: {bad}: equipment[2].x: must be in [0, L]")
+    assert "equipment[1]" not in err
+    # a warning about the rack (item 1): its name, never the API's 0-based equipment[0]
+    heavy = tmp_path / "heavy.toml"
+    heavy.write_text(text.replace("mass = 60.0 ", "mass = 200.0 "), encoding="utf-8")
+    rc, out, err = main(capsys, "peak", str(heavy))
+    assert rc == 0
+    assert "item 1 (rack) has the effective mass ratio" in err and "equipment[" not in err
+    assert "1 (rack)" in out
+
+
+def test_modes_explains_zeta_and_peak_labels_its_time(capsys: pytest.CaptureFixture[str]) -> None:
+    rc, out, _ = main(capsys, "modes", PAPER_TOML)
+    assert rc == 0 and "ζ (Eq. 3.1.9)" in out and "not a damping ratio" in out
+    rc, out, _ = main(capsys, "peak", PAPER_TOML)
+    header = next(ln for ln in out.splitlines() if ln.startswith("peak |u| of each item"))
+    assert rc == 0 and re.search(r"; computed in \d+\.\d\d s\)$", header), header
+
+
+def test_automatic_n_modes_is_described(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "auto.toml"
+    path.write_text(_paper_text().replace("n_modes = 20\n", ""), encoding="utf-8")
+    rc, out, _ = main(capsys, "modes", str(path))
+    assert rc == 0
+    assert "2 beam modes (automatic" in out and "of a static deflection" in out
+
+
+def test_units_inconsistency_is_reported(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """L in mm with SI EI: one line that names the cause."""
+    text = (EXAMPLES / "steel_floor_si.toml").read_text(encoding="utf-8")
+    for a, b in (
+        ("L = 6.0 ", "L = 6000.0 "),
+        ("x = 2.0 ", "x = 2000.0 "),
+        ("x = 3.0 ", "x = 3000.0 "),
+        ("x = 4.5 ", "x = 4500.0 "),
+        ("x = 4.0 ", "x = 4000.0 "),
+    ):
+        text = text.replace(a, b)
+    path = tmp_path / "mm.toml"
+    path.write_text(text, encoding="utf-8")
+    rc, _, err = main(capsys, "modes", str(path))
+    assert rc == 2 and len(err.strip().splitlines()) == 1
+    assert "the units look inconsistent" in err and "item 3 (sensor)" in err
