@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-# The paper's example beam (§5, consistent imperial units, see NOTES.md).
+# The paper's example beam (§5, consistent imperial units, docs/derivation.md Part I §7).
 EI, RHOA, L = 1.728e10, 0.3729, 120.0
 
 
@@ -95,7 +95,7 @@ def exact_response(
 # Beam
 # ==========================================================================
 def test_paper_beam_fundamental(impl):
-    # The paper (and NOTES.md) print Omega_1 = 147.54 rad/s and T_1 = 0.04259 s:
+    # The paper (docs/derivation.md Part I §7) prints Omega_1 = 147.54 rad/s and T_1 = 0.04259 s:
     # the tolerances are half a unit of the last printed digit.
     beam = paper_beam(impl)
     w1 = beam.frequencies(1)[0]
@@ -342,7 +342,7 @@ def test_exact_modes_with_equipment(impl):
     j = np.argmax(np.abs(S), axis=0)
     assert np.all(S[j, np.arange(S.shape[1])] > 0)
     # physics: the item tuned to mode 1 splits Omega_1 into a pair around it,
-    # gap ~ sqrt(gamma) Omega_1 to first order in gamma (NOTES.md): 10%
+    # gap ~ sqrt(gamma) Omega_1 to first order in gamma (docs/derivation.md Part I §7, Part II §3): 10%
     W1 = omega_hand(1)
     assert w[0] < W1 < w[1]
     assert (w[1] - w[0]) / W1 == pytest.approx(math.sqrt(0.01), rel=0.1)

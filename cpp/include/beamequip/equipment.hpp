@@ -17,7 +17,7 @@ public:
 
     /// Item tuned (or detuned by `detuning`) to beam mode `mode`, with the paper's definitions:
     /// mass ratio gamma = 2 m / (rhoA L) sin^2(l pi x / L) (Eq. 1.9 with the square restored,
-    /// docs/derivation.md (Part I) §2), detuning alpha = (omega - Omega_l) / Omega with
+    /// docs/derivation.md (Part I) §1), detuning alpha = (omega - Omega_l) / Omega with
     /// Omega = (omega + Omega_l) / 2 (Eq. 3.1.4), so omega = Omega_l (2 + alpha) / (2 - alpha);
     /// k = m omega^2, c = 2 xi m omega.
     /// \throws InvalidArgument for mode < 1, mass_ratio <= 0, x outside [0, L] or at a node of
