@@ -55,7 +55,7 @@ BENCHMARK(BM_PerturbationModes)->Args({1, 20})->Args({10, 50});
 
 void BM_TunedPairs(benchmark::State& st) {
     const System s = make_system(1, 20);
-    for (auto _ : st) benchmark::DoNotOptimize(tuned_pairs(s, 3.0).data());
+    for (auto _ : st) benchmark::DoNotOptimize(perturbation_tuned_pairs(s, 3.0).data());
 }
 BENCHMARK(BM_TunedPairs);
 

@@ -28,10 +28,11 @@ void sdof_pole(double w, double xi, cd& s, cd& fac) {
 double ratio(double num, double den, int item, int mode) {
     if (num == 0.0) return 0.0;
     if (den == 0.0) {
-        fail("pairs",
-             "to contain every resonant (item, mode) pair (equipment[" + std::to_string(item) +
-                 "] and beam mode " + std::to_string(mode) + " have equal frequencies)",
-             "no such pair");
+        throw InvalidArgument("pairs",
+                              "to contain every resonant (item, mode) pair (" + item_name(item) +
+                                  " and beam mode " + std::to_string(mode) +
+                                  " have equal frequencies)",
+                              "no such pair", std::nullopt, item);
     }
     return num / den;
 }
@@ -78,8 +79,6 @@ void phi12(cd z, cd& p1, cd& p2) {
 
 namespace {
 
-// green_model; with want_coefficients false the poles and coefficients are left empty (the
-// SRSS terms, pair_of_item and the tuned-pair models are the same, as are the checks).
 // The inputs both first-order models need: the load on the beam, every mode under-damped.
 void check_closed_form(const System& system, double x_p) {
     require_in_beam("load.x", x_p, system.beam().L());
@@ -88,26 +87,27 @@ void check_closed_form(const System& system, double x_p) {
     for (int r = 0; r < system.n_equipment(); ++r) {
         const double xi = system.equipment()[static_cast<std::size_t>(r)].damping_ratio();
         if (xi >= 1.0) {
-            fail(idx("equipment", r) + ".damping_ratio", "< 1 for the closed form (under-damped)",
-                 xi);
+            fail_item(r, item_name(r) + ".damping_ratio", "< 1 for the closed form (under-damped)",
+                      xi);
         }
     }
 }
 
+// green_model; with want_coefficients false the poles and coefficients are left empty (the
+// SRSS terms, pair_of_item and the tuned-pair models are the same, as are the checks).
 GreenModel green_core(const System& system, double x_p, const std::vector<TunedPair>& pairs,
                       bool want_coefficients) {
     const Beam& beam = system.beam();
     check_closed_form(system, x_p);
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
     const double zb = system.beam_damping_ratio();
-    const double amp = std::sqrt(2.0 / (beam.rhoA() * beam.L()));
     const Eigen::VectorXd& Om = system.beam_frequencies();
     Eigen::VectorXd phi_p = beam.mode_shapes(n, x_p);
     Eigen::MatrixXd phi_r = system.mode_shapes_at_items();
     for (int i = 0; i < n; ++i) {
-        if (std::abs(phi_p[i]) <= kNodeTolerance * amp) phi_p[i] = 0.0;
+        if (beam.is_node_value(i + 1, phi_p[i])) phi_p[i] = 0.0;
         for (int r = 0; r < m; ++r) {
-            if (std::abs(phi_r(r, i)) <= kNodeTolerance * amp) phi_r(r, i) = 0.0;
+            if (beam.is_node_value(i + 1, phi_r(r, i))) phi_r(r, i) = 0.0;
         }
     }
     // per item: sqrt(m_r), omega_r, xi_r, then omega_r^2 and the zeroth-order eigenvalue
@@ -136,8 +136,8 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
             fail("pairs",
                  "disjoint for the paper's model (one item per beam mode and one mode per item; "
                  "closed_form_model covers every cluster)",
-                 "equipment[" + std::to_string(p.item) + "] / beam mode " +
-                     std::to_string(p.mode) + " in more than one pair");
+                 item_name(p.item) + " / beam mode " + std::to_string(p.mode) +
+                     " in more than one pair");
         }
         out.pair_of_item[p.item] = k;
         pair_of_mode[p.mode - 1] = k;
@@ -299,10 +299,6 @@ GreenModel green_model_terms(const System& system, double x_p,
     return green_core(system, x_p, pairs, false);
 }
 
-std::vector<TunedPair> tuned_pairs(const System& system, double tuning_threshold) {
-    return perturbation_tuned_pairs(system, tuning_threshold);
-}
-
 bool paper_model_applies(const std::vector<Cluster>& clusters) {
     for (const Cluster& c : clusters) {
         if (c.items.size() != 1 || c.modes.size() != 1) return false;
@@ -356,6 +352,7 @@ TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
     h.displacement.setZero();
     h.velocity.setZero();
     h.acceleration.setZero();
+    h.envelope = Eigen::MatrixXd::Zero(nt, system.n_dof());
     if (nP == 0 || nt == 0) return h;
 
     // q_j at every knot by the exact recurrence over the linear pieces:
@@ -403,7 +400,9 @@ TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
         }
     }
     const Eigen::MatrixXcd CT = g.coefficients.transpose();  // (nP, N)
-    h.displacement = 2.0 * (Q.transpose() * CT).real();
+    const Eigen::MatrixXcd Z = Q.transpose() * CT;  // Y = 2 Re Z: its envelope is 2 |Z|
+    h.displacement = 2.0 * Z.real();
+    h.envelope = 2.0 * Z.cwiseAbs();
     // Y' = sum 2 Re[c s q] (+ p sum 2 Re c = 0: every Green's function starts at 0)
     Q.array().colwise() *= g.poles.array();
     h.velocity = 2.0 * (Q.transpose() * CT).real();

@@ -72,14 +72,11 @@ double srss_of(const std::vector<SrssTerm>& terms, const PreparedLoad& load, Pea
 }
 
 // The estimates of every item into est (m); with details, the full PeakEstimate of each.
-// Returns the model's `paper` flag (false: the general first-order model, "modal_srss").
-bool estimate_all(const System& system, const ImpactLoad& load, double tuning_threshold,
-                  const std::string& spectrum, std::vector<PeakEstimate>* details, double* est,
-                  std::vector<int>* pair_of_item = nullptr) {
+void estimate_all(const System& system, const ImpactLoad& load, double tuning_threshold,
+                  const std::string& spectrum, std::vector<PeakEstimate>* details, double* est) {
     bool residual = false, pseudo = false;
     parse_spectrum(spectrum, residual, pseudo);
     const GreenModel g = closed_form_model(system, load.x(), tuning_threshold, false);
-    if (pair_of_item) *pair_of_item = g.pair_of_item;
     const PreparedLoad prepared(load);
     const int m = system.n_equipment();
     if (details) details->reserve(static_cast<std::size_t>(m));
@@ -126,7 +123,6 @@ bool estimate_all(const System& system, const ImpactLoad& load, double tuning_th
         if (e) e->estimate = estimate;
         est[r] = estimate;
     }
-    return g.paper;
 }
 
 }  // namespace
@@ -144,22 +140,6 @@ Eigen::VectorXd spectrum_peak(const System& system, const ImpactLoad& load,
     Eigen::VectorXd out(system.n_equipment());
     estimate_all(system, load, tuning_threshold, spectrum, nullptr, out.data());
     return out;
-}
-
-double spectrum_peak_of_item(const System& system, const ImpactLoad& load, int item,
-                             double tuning_threshold, const std::string& spectrum,
-                             std::string& formula) {
-    if (item < 0 || item >= system.n_equipment()) {
-        fail("item", "in [0, " + std::to_string(system.n_equipment()) + ")",
-             static_cast<double>(item));
-    }
-    Eigen::VectorXd est(system.n_equipment());
-    std::vector<int> pair_of_item;
-    const bool paper =
-        estimate_all(system, load, tuning_threshold, spectrum, nullptr, est.data(), &pair_of_item);
-    // the formula of peak_estimate
-    formula = pair_of_item[static_cast<std::size_t>(item)] >= 0 ? "tuned" : paper ? "srss" : "modal_srss";
-    return est[item];
 }
 
 }  // namespace beamequip

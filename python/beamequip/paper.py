@@ -122,17 +122,17 @@ def table1(impl: ModuleType | None = None, **kw: Any) -> list[dict[str, Any]]:
     ``relative_error``, ``shape_error`` (e_jᵀ M̄ e_j, e_j = exact − perturbation shape, both
     mass-normalized, signs aligned), and the paper's own formulas for comparison
     (``paper_frequency``, ``paper_relative_error``, ``paper_shape_error``).
-    Keywords go to :func:`beamequip.reference._tables.table` (``n_modes``, ``n_show``,
+    Keywords go to :func:`beamequip._tables.table` (``n_modes``, ``n_show``,
     ``tuning_threshold``, ``positions``, ``mass_ratios``).
     """
-    from .reference import _tables
+    from . import _tables
 
     return _tables.table(1, impl=_impl(impl), **kw)
 
 
 def table2(impl: ModuleType | None = None, **kw: Any) -> list[dict[str, Any]]:
     """Table 2 regenerated: as :func:`table1` with the item tuned to beam mode 3."""
-    from .reference import _tables
+    from . import _tables
 
     return _tables.table(3, impl=_impl(impl), **kw)
 
@@ -145,24 +145,9 @@ def fig2_data(**kw: Any) -> dict[str, Any]:
     |α| < 0.05 or |α| > 0.2: the maximum is 0.050 at |α| = 0.0995
     (``docs/derivation.md (Part II)``).
     """
-    from .reference import _tables
+    from . import _tables
 
     return _tables.fig2_data(**kw)
-
-
-def format_table(rows: list[dict[str, Any]], title: str) -> str:
-    """Plain-text rendering of :func:`table1` / :func:`table2` rows."""
-    lines = [title,
-             f"{'x/L':>5} {'gamma':>6} {'mode':>4} {'':1} {'exact [rad/s]':>13} "
-             f"{'perturbation':>13} {'rel. error':>11} {'e^T M e':>10}"]
-    for r in rows:
-        lines.append(
-            f"{r['x_over_L']:5.2f} {r['gamma']:6.3g} {r['mode']:4d} {'*' if r['tuned'] else ' ':1} "
-            f"{r['exact_frequency']:13.4f} {r['perturbation_frequency']:13.4f} "
-            f"{r['relative_error']:+11.3e} {r['shape_error']:10.2e}"
-        )
-    lines.append("(* = one of the two tuned modes)")
-    return "\n".join(lines)
 
 
 # --------------------------------------------------------------------------- §5.2 figures
@@ -192,10 +177,18 @@ def fig3_data(
     if detuning is None:
         detuning = np.linspace(-0.3, 0.3, 61)
     alphas = np.asarray(detuning, dtype=float)
-    res = sweep(system(mass_ratio=gamma, damping_ratio=damping_ratio), load(),
-                mass_ratio=gamma, detuning=alphas, damping_ratio=damping_ratio,
-                methods=("spectrum", "exact"), mode=1, dt=dt, threads=threads,
-                progress=progress)
+    res = sweep(
+        system(mass_ratio=gamma, damping_ratio=damping_ratio),
+        load(),
+        mass_ratio=gamma,
+        detuning=alphas,
+        damping_ratio=damping_ratio,
+        methods=("spectrum", "exact"),
+        mode=1,
+        dt=dt,
+        threads=threads,
+        progress=progress,
+    )
     est = res.peaks["spectrum"][0, :, 0, 0]
     ex = res.peaks["exact"][0, :, 0, 0]
     return {
@@ -218,16 +211,17 @@ def fig4_data(
 ) -> dict[str, Any]:
     """Fig. 4: the damped beat u(t) of the tuned item (α = 0, ξ = 0.05, γ = 0.01).
 
-    Returns the closed-form history (§3.2, ``response(method="closed_form")``) beside the exact
-    one, and the beat period measured from the exact history (the mean spacing of the minima
-    of its envelope) next to the prediction 2π/(θΩ) with θ of Eq. 3.2.12 (the paper: about
-    0.5 s).
+    Returns the closed-form history (§3.2, ``response(method="closed_form")``) and its
+    envelope 2|Σ_j c_j q_j(t)| beside the exact one, and the beat period measured from the
+    exact history (the mean spacing of the minima of its envelope) next to the prediction
+    2π/(θΩ) with θ of Eq. 3.2.12 (the paper: about 0.5 s).
     """
     s = system(mass_ratio=gamma, detuning=detuning, damping_ratio=damping_ratio)
     p = load()
     t = np.arange(int(round(t_end / dt)) + 1) * dt
     exact = s.response(p, t, method="exact").equipment_displacement[:, 0]
-    closed = s.response(p, t, method="closed_form").equipment_displacement[:, 0]
+    cf = s.response(p, t, method="closed_form")
+    closed = cf.equipment_displacement[:, 0]
     pair = s.modes(method="perturbation").tuned_pairs[0]
     A = pair.gamma - damping_ratio**2 + pair.alpha**2
     theta = math.sqrt(0.5 * (math.hypot(A, 2 * damping_ratio * pair.alpha) + A))
@@ -235,6 +229,7 @@ def fig4_data(
         "t": t,
         "exact": exact,
         "closed_form": closed,
+        "closed_form_envelope": cf.equipment_envelope[:, 0],
         "beat_period_measured": _beat_period(t, exact, pair.Omega),
         "beat_period_predicted": 2 * math.pi / (theta * pair.Omega),
         "theta": theta,
@@ -251,19 +246,26 @@ def _beat_period(t: np.ndarray, u: np.ndarray, carrier: float) -> float | None:
     modes), located between samples by the vertex of the parabola through the three envelope
     points around it.
     """
-    k = np.flatnonzero((np.abs(u[1:-1]) >= np.abs(u[:-2])) & (np.abs(u[1:-1]) > np.abs(u[2:]))
-                       & (np.sign(u[1:-1]) != 0)) + 1
+    k = (
+        np.flatnonzero(
+            (np.abs(u[1:-1]) >= np.abs(u[:-2]))
+            & (np.abs(u[1:-1]) > np.abs(u[2:]))
+            & (np.sign(u[1:-1]) != 0)
+        )
+        + 1
+    )
     # keep one extremum per half carrier period (the largest), so ripple does not split them
     half = math.pi / carrier
-    te, ee = [], []
+    crest_t: list[float] = []
+    crest_u: list[float] = []
     for i in k:
-        if te and t[i] - te[-1] < 0.5 * half:
-            if abs(u[i]) > ee[-1]:
-                te[-1], ee[-1] = t[i], abs(u[i])
+        if crest_t and t[i] - crest_t[-1] < 0.5 * half:
+            if abs(u[i]) > crest_u[-1]:
+                crest_t[-1], crest_u[-1] = t[i], abs(u[i])
             continue
-        te.append(t[i])
-        ee.append(abs(u[i]))
-    te, ee = np.asarray(te), np.asarray(ee)
+        crest_t.append(t[i])
+        crest_u.append(abs(u[i]))
+    te, ee = np.asarray(crest_t), np.asarray(crest_u)
     nodes = []
     window = 5 * 2 * math.pi / carrier
     for j in range(1, ee.size - 1):
@@ -295,7 +297,14 @@ def peak_table(
             p = load()
             est = s.peak_estimate(p)[0]
             exact = float(s.peak_response(p, method="exact", dt=dt)[0])
-            rows.append({"gamma": gamma, "alpha": alpha, "estimate": est.estimate,
-                         "formula": est.formula, "exact": exact,
-                         "relative_error": est.estimate / exact - 1.0})
+            rows.append(
+                {
+                    "gamma": gamma,
+                    "alpha": alpha,
+                    "estimate": est.estimate,
+                    "formula": est.formula,
+                    "exact": exact,
+                    "relative_error": est.estimate / exact - 1.0,
+                }
+            )
     return rows

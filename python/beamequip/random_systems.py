@@ -74,7 +74,8 @@ def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]
         zb = 0.0 if rng.random() < 0.3 else rng.uniform(0.0, 0.03)
         m = int(rng.integers(1, 4))
         cluster = rng.random() < 0.25
-        items, kinds = [], []
+        items: list[Any] = []
+        kinds: list[str] = []
         for r in range(m):
             xi = _log_uniform(rng, 0.001, 0.05)
             while True:
@@ -104,8 +105,7 @@ def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]
         kind = KINDS[int(rng.integers(0, 3))]
         load = getattr(impl.ImpactLoad, kind)(1.0, td, rng.uniform(0.05, 0.95) * L)
         beam_name = "paper beam" if spec is PAPER_BEAM else "floor beam"
-        desc = (f"{beam_name}, zeta_b={zb:.3f}, items {'/'.join(kinds)}, {kind} "
-                f"t_d/T1={td / T1:.2f}")
+        desc = f"{beam_name}, zeta_b={zb:.3f}, items {'/'.join(kinds)}, {kind} t_d/T1={td / T1:.2f}"
         out.append(Case(system, load, tuple(kinds), desc))
     return out
 
@@ -118,5 +118,6 @@ def reference_dt(system: Any) -> float:
 
 def exact_peaks(case: Case) -> np.ndarray:
     """Exact peak |u_r| of every item over the default window (exact state space) [length]."""
-    return np.asarray(case.system.peak_response(case.load, method="exact",
-                                                dt=reference_dt(case.system)))
+    return np.asarray(
+        case.system.peak_response(case.load, method="exact", dt=reference_dt(case.system))
+    )

@@ -1,4 +1,3 @@
-#include "beamequip/green.hpp"
 #include "beamequip/peak.hpp"
 #include "bindings.hpp"
 

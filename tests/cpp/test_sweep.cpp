@@ -6,16 +6,18 @@
 #include "beamequip/modal.hpp"
 #include "beamequip/newmark.hpp"
 #include "beamequip/peak.hpp"
+#include "beamequip/perturbation.hpp"
 #include "beamequip/propagator.hpp"
 #include "beamequip/sweep.hpp"
+#include "paper.hpp"
 
 using namespace beamequip;
 
 namespace {
 struct Paper {
-    Beam beam{1.728e10, 0.3729, 120.0};
-    ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
-    System base{beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.001)}, 8};
+    Beam beam = paper::beam();
+    ImpactLoad load = paper::pulse();
+    System base = paper::system(0.01, 0.0, paper::kDampingRatio, 8);
 };
 }  // namespace
 
@@ -55,9 +57,9 @@ TEST(Sweep, EqualsOneOffComputation) {
     o.t_end = 0.4;
     const SweepResult r = sweep(p.base, p.load, grid, o);
     const System s(p.beam, {Equipment::tuned(p.beam, 1, 0.01, 40.0, 0.1, 0.02)}, 8);
-    std::string formula;
-    EXPECT_DOUBLE_EQ(r.peaks(0, 0), spectrum_peak_of_item(s, p.load, 0, 3.0, "residual_psv", formula));
-    EXPECT_EQ(r.formula[0], formula);
+    const PeakEstimate est = peak_estimate(s, p.load, perturbation_tuned_pairs(s, 3.0))[0];
+    EXPECT_DOUBLE_EQ(r.peaks(0, 0), est.estimate);
+    EXPECT_EQ(r.formula[0], est.formula);
     EXPECT_DOUBLE_EQ(r.peaks(0, 1), exact_peak(s, p.load, 1e-4, 0.4)[0]);
     NewmarkOptions no;
     no.t_end = 0.4;
@@ -68,8 +70,6 @@ TEST(Sweep, RejectsBadGridBeforeWork) {
     Paper p;
     SweepGrid grid{{0.01}, {0.0}, {30.0}, {0.001}};
     SweepOptions o;
-    grid.mass_ratio = {};
-    EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
     grid.mass_ratio = {-0.01};
     EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
     grid.mass_ratio = {0.01};
@@ -83,6 +83,23 @@ TEST(Sweep, RejectsBadGridBeforeWork) {
     o.methods = {"exact"};
     o.item = 3;
     EXPECT_THROW(sweep(p.base, p.load, grid, o), std::invalid_argument);
+}
+
+TEST(Sweep, AnEmptyAxisKeepsTheBaseItemsValue) {
+    // the base item (gamma 0.01, alpha 0, x = L/4, xi 0.001 against mode 1): empty axes and
+    // mode 0 (the nearest beam mode) reproduce it exactly
+    Paper p;
+    SweepOptions o;
+    o.methods = {"spectrum"};
+    o.mode = 0;
+    const SweepResult r = sweep(p.base, p.load, SweepGrid{}, o);
+    ASSERT_EQ(r.peaks.rows(), 1);
+    EXPECT_EQ(r.shape, (std::vector<Eigen::Index>{1, 1, 1, 1}));
+    const double single =
+        peak_estimate(p.base, p.load, perturbation_tuned_pairs(p.base, 3.0))[0].estimate;
+    EXPECT_NEAR(r.peaks(0, 0), single, 1e-12 * single);
+    EXPECT_EQ(p.beam.nearest_mode(p.beam.frequency(3) * 1.1), 3);
+    EXPECT_EQ(p.beam.nearest_mode(1.0), 1);
 }
 
 TEST(Sweep, ErrorInsideAWorkerReachesTheCaller) {

@@ -20,8 +20,8 @@ import pytest
 
 import beamequip as be
 import beamequip._core as core
-from beamequip import random_systems as rsys
 import beamequip.reference as ref
+from beamequip import random_systems as rsys
 from beamequip.reference import envelope as renv
 
 TOLERANCE = 0.01
@@ -36,7 +36,9 @@ def estimate(system, load, **kw):
 
 
 def exact(system, load, **kw):
-    return np.asarray(system.peak_response(load, method="exact", dt=rsys.reference_dt(system), **kw))
+    return np.asarray(
+        system.peak_response(load, method="exact", dt=rsys.reference_dt(system), **kw)
+    )
 
 
 def to_reference(system, load):
@@ -63,8 +65,11 @@ def random_results():
 
 def test_random_systems_within_error_of_exact(random_results):
     errs = np.array([e.estimate / ex - 1.0 for _, _, e, ex in random_results])
-    bad = [(c.description, r, e.estimate / ex - 1.0) for c, r, e, ex in random_results
-           if abs(e.estimate / ex - 1.0) > ERR]
+    bad = [
+        (c.description, r, e.estimate / ex - 1.0)
+        for c, r, e, ex in random_results
+        if abs(e.estimate / ex - 1.0) > ERR
+    ]
     assert not bad, bad
     assert len(errs) > 100  # 1-3 items per system
     assert abs(np.median(errs)) < 1e-3  # no bias: the estimate is the exact sum's maximum
@@ -167,7 +172,7 @@ def test_modes_exact_and_perturbation_agree():
     for case in CASES[:15]:
         a = estimate(case.system, case.load)
         b = estimate(case.system, case.load, modes="exact")
-        for x, y in zip(a, b):
+        for x, y in zip(a, b, strict=True):
             assert x.estimate == pytest.approx(y.estimate, rel=1e-7), case.description
             assert y.first_order_error == 0.0 and y.modes == "exact"
 
@@ -190,7 +195,7 @@ def test_core_and_twin_agree(modes):
         rs, rl = to_reference(case.system, case.load)
         ec = estimate(case.system, case.load, modes=modes)
         er = renv.envelope_estimate(rs, rl, modes=modes)
-        for a, b in zip(ec, er):
+        for a, b in zip(ec, er, strict=True):
             # the same poles (refined by Newton in the core, by the dense eigen-solution in the
             # twin: both exact to ~1e-12) and the same maximum (sparse scan + Newton against a
             # dense scan + golden section, both converged to ~1e-9)
@@ -203,13 +208,16 @@ def test_core_and_twin_agree(modes):
 
 
 # ---------------------------------------------------------------- errors and edge cases
-@pytest.mark.parametrize("kw, name", [
-    (dict(modes="foo"), "modes"),
-    (dict(tolerance=0.0), "tolerance"),
-    (dict(tolerance=1.0), "tolerance"),
-    (dict(t_end=-1.0), "t_end"),
-    (dict(tuning_threshold=0.0), "tuning_threshold"),
-])
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        (dict(modes="foo"), "modes"),
+        (dict(tolerance=0.0), "tolerance"),
+        (dict(tolerance=1.0), "tolerance"),
+        (dict(t_end=-1.0), "t_end"),
+        (dict(tuning_threshold=0.0), "tuning_threshold"),
+    ],
+)
 def test_bad_options_name_the_parameter(kw, name):
     s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.01, 30.0)], 10)
     with pytest.raises(ValueError, match=name):

@@ -65,7 +65,7 @@ inline const std::vector<std::string>& peak_spectra() {
 /// \param spectrum  S of the tuned estimate: "residual_psv" (default: Omega S_D of the free
 ///                  vibration after the load, which the derivation gives), "residual_sv"
 ///                  (its relative velocity), "psv", "sv" (whole-history values)
-/// \throws std::invalid_argument  a bad spectrum name, or a bad input of closed_form_model
+/// \throws InvalidArgument  a bad spectrum name, or a bad input of closed_form_model
 std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& load,
                                         double tuning_threshold = kDefaultTuningThreshold,
                                         const std::string& spectrum = "residual_psv");
@@ -75,12 +75,5 @@ std::vector<PeakEstimate> peak_estimate(const System& system, const ImpactLoad& 
 Eigen::VectorXd spectrum_peak(const System& system, const ImpactLoad& load,
                               double tuning_threshold = kDefaultTuningThreshold,
                               const std::string& spectrum = "residual_psv");
-
-/// The estimate of one item; the formula used ("srss", "tuned", "modal_srss") is returned
-/// through `formula`. Used by sweep().
-/// \throws std::invalid_argument  item outside [0, m), and as peak_estimate()
-double spectrum_peak_of_item(const System& system, const ImpactLoad& load, int item,
-                             double tuning_threshold, const std::string& spectrum,
-                             std::string& formula);
 
 }  // namespace beamequip

@@ -20,8 +20,13 @@ from . import _validate as _v
 from .poles import PoleModel, exact_pole_model, first_order_pole_model, refine
 from .response import _convolve
 
-__all__ = ["EnvelopeEstimate", "envelope_estimate", "envelope_peak", "beat_window",
-           "ENVELOPE_MODES"]
+__all__ = [
+    "EnvelopeEstimate",
+    "envelope_estimate",
+    "envelope_peak",
+    "beat_window",
+    "ENVELOPE_MODES",
+]
 
 ENVELOPE_MODES = ("perturbation", "exact")
 DOMINANT_SHARE = 0.05
@@ -31,9 +36,24 @@ _SCAN = 32  # samples per period of the fastest summed pole
 class EnvelopeEstimate:
     """The envelope estimate of one item's peak; the attributes of the core's record."""
 
-    __slots__ = ("item", "estimate", "bound", "time", "during_pulse", "t_end", "neglected",
-                 "n_poles", "frequencies", "damping_ratios", "shares", "states", "modes",
-                 "fallback", "first_order_error", "refined")
+    __slots__ = (
+        "item",
+        "estimate",
+        "bound",
+        "time",
+        "during_pulse",
+        "t_end",
+        "neglected",
+        "n_poles",
+        "frequencies",
+        "damping_ratios",
+        "shares",
+        "states",
+        "modes",
+        "fallback",
+        "first_order_error",
+        "refined",
+    )
 
     def __init__(self, item: int) -> None:
         self.item = item
@@ -54,8 +74,10 @@ class EnvelopeEstimate:
         self.refined = True
 
     def __repr__(self) -> str:
-        return (f"EnvelopeEstimate(item={self.item}, estimate={_v.fmt(self.estimate)}, "
-                f"bound={_v.fmt(self.bound)}, time={_v.fmt(self.time)}, n_poles={self.n_poles})")
+        return (
+            f"EnvelopeEstimate(item={self.item}, estimate={_v.fmt(self.estimate)}, "
+            f"bound={_v.fmt(self.bound)}, time={_v.fmt(self.time)}, n_poles={self.n_poles})"
+        )
 
 
 def beat_window(frequencies: Any, duration: float) -> float:
@@ -82,14 +104,16 @@ def _pulse(load: Any) -> tuple[np.ndarray, np.ndarray, float, float]:
     return t, p, abs_impulse, variation
 
 
-def _sum(s: np.ndarray, wR: np.ndarray, t: np.ndarray, p: np.ndarray, times: np.ndarray
-         ) -> np.ndarray:
+def _sum(
+    s: np.ndarray, wR: np.ndarray, t: np.ndarray, p: np.ndarray, times: np.ndarray
+) -> np.ndarray:
     """u = Re Σ wR_j q_j at the given times (exact)."""
     return (_convolve(s, t, p, times) @ wR).real
 
 
-def _scan(s: np.ndarray, wR: np.ndarray, t: np.ndarray, p: np.ndarray, t_end: float
-          ) -> tuple[float, float]:
+def _scan(
+    s: np.ndarray, wR: np.ndarray, t: np.ndarray, p: np.ndarray, t_end: float
+) -> tuple[float, float]:
     h = 2.0 * math.pi / (_SCAN * float(np.max(np.abs(s))))
     grid = np.arange(0.0, t_end, h)
     grid = np.append(grid, [t_end])
@@ -120,9 +144,14 @@ def _scan(s: np.ndarray, wR: np.ndarray, t: np.ndarray, p: np.ndarray, t_end: fl
     return value, when
 
 
-def envelope_estimate(system: Any, load: Any, modes: str = "perturbation", t_end: Any = None,
-                      tuning_threshold: float = 3.0, tolerance: float = 0.01
-                      ) -> list[EnvelopeEstimate]:
+def envelope_estimate(
+    system: Any,
+    load: Any,
+    modes: str = "perturbation",
+    t_end: Any = None,
+    tuning_threshold: float = 3.0,
+    tolerance: float = 0.01,
+) -> list[EnvelopeEstimate]:
     """Envelope estimate of every item (the API of the core's ``envelope_estimate``)."""
     _v.choice("modes", modes, ENVELOPE_MODES)
     te = 0.0 if t_end is None else _v.nonnegative("t_end", t_end)
@@ -146,16 +175,23 @@ def envelope_estimate(system: Any, load: Any, modes: str = "perturbation", t_end
         out = _estimate_with(system, first, exact, pulse, te, tol, "")
         if out is not None:
             return out
-        fallback = ("a first-order pole that carries the peak is too far off its exact root "
-                    "to be refined")
+        fallback = (
+            "a first-order pole that carries the peak is too far off its exact root to be refined"
+        )
     out = _estimate_with(system, exact, None, pulse, te, tol, fallback)
     assert out is not None
     return out
 
 
-def _estimate_with(system: Any, model: PoleModel, exact: PoleModel | None,
-                   pulse: tuple[np.ndarray, np.ndarray, float, float], te: float, tol: float,
-                   fallback: str) -> list[EnvelopeEstimate] | None:
+def _estimate_with(
+    system: Any,
+    model: PoleModel,
+    exact: PoleModel | None,
+    pulse: tuple[np.ndarray, np.ndarray, float, float],
+    te: float,
+    tol: float,
+    fallback: str,
+) -> list[EnvelopeEstimate] | None:
     """The estimates with ``model`` (refined from ``exact`` where it matters); None if a pole
     that matters could not be refined."""
     t, p, abs_impulse, variation = pulse
@@ -169,13 +205,13 @@ def _estimate_with(system: Any, model: PoleModel, exact: PoleModel | None,
         # refine the poles that fix the window (the lowest, the closest pair) until exact
         for _ in range(nP + 1):
             f = np.abs(model.poles)
-            order = np.argsort(f, kind="stable")
-            w = [] if model.exact[order[0]] else [int(order[0])]
-            gaps = np.diff(f[order])
+            by_freq = np.argsort(f, kind="stable")
+            w = [] if model.exact[by_freq[0]] else [int(by_freq[0])]
+            gaps = np.diff(f[by_freq])
             pos = np.flatnonzero(gaps > 0.0)
             if pos.size:
                 q = int(pos[np.argmin(gaps[pos])]) + 1
-                w += [int(j) for j in (order[q - 1], order[q]) if not model.exact[j]]
+                w += [int(j) for j in (by_freq[q - 1], by_freq[q]) if not model.exact[j]]
             if not w:
                 break
             if not refine(model, w, exact):

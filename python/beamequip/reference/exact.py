@@ -31,7 +31,8 @@ Derivation: ``docs/derivation.md (Part III)`` §2.
 from __future__ import annotations
 
 import math
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -48,14 +49,32 @@ _PADE = {
     5: (30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0),
     7: (17297280.0, 8648640.0, 1995840.0, 277200.0, 25200.0, 1512.0, 56.0, 1.0),
     9: (
-        17643225600.0, 8821612800.0, 2075673600.0, 302702400.0, 30270240.0,
-        2162160.0, 110880.0, 3960.0, 90.0, 1.0,
+        17643225600.0,
+        8821612800.0,
+        2075673600.0,
+        302702400.0,
+        30270240.0,
+        2162160.0,
+        110880.0,
+        3960.0,
+        90.0,
+        1.0,
     ),
     13: (
-        64764752532480000.0, 32382376266240000.0, 7771770303897600.0,
-        1187353796428800.0, 129060195264000.0, 10559470521600.0,
-        670442572800.0, 33522128640.0, 1323241920.0, 40840800.0, 960960.0,
-        16380.0, 182.0, 1.0,
+        64764752532480000.0,
+        32382376266240000.0,
+        7771770303897600.0,
+        1187353796428800.0,
+        129060195264000.0,
+        10559470521600.0,
+        670442572800.0,
+        33522128640.0,
+        1323241920.0,
+        40840800.0,
+        960960.0,
+        16380.0,
+        182.0,
+        1.0,
     ),
 }
 _THETA = {
@@ -126,9 +145,9 @@ def expm(A: Any) -> np.ndarray:
     """
     A = np.asarray(A, dtype=np.float64)
     if A.ndim != 2 or A.shape[0] != A.shape[1]:
-        raise ValueError(f"A must be a square matrix, got shape {A.shape}")
+        _v.fail("A", "a square matrix", f"shape {A.shape}")
     if not np.isfinite(A).all():
-        raise ValueError("A must be finite, got a non-finite entry")
+        _v.fail("A", "finite", "a non-finite entry")
     n = A.shape[0]
     if n == 0:
         return np.eye(0)
@@ -158,8 +177,20 @@ def _expm_core(A: np.ndarray) -> np.ndarray:
     A2 = As @ As
     A4 = A2 @ A2
     A6 = A4 @ A2
-    U = As @ (A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2) + b[7] * A6 + b[5] * A4 + b[3] * A2 + b[1] * ident)
-    V = A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2) + b[6] * A6 + b[4] * A4 + b[2] * A2 + b[0] * ident
+    U = As @ (
+        A6 @ (b[13] * A6 + b[11] * A4 + b[9] * A2)
+        + b[7] * A6
+        + b[5] * A4
+        + b[3] * A2
+        + b[1] * ident
+    )
+    V = (
+        A6 @ (b[12] * A6 + b[10] * A4 + b[8] * A2)
+        + b[6] * A6
+        + b[4] * A4
+        + b[2] * A2
+        + b[0] * ident
+    )
     R = np.linalg.solve(V - U, V + U)
     for _ in range(s):
         R = R @ R
@@ -188,12 +219,12 @@ class _Propagator:
         self.Aa = Aa
         self._cache: list[tuple[float, np.ndarray, list[np.ndarray]]] = []
 
-    def _entry(self, h: float):
+    def _entry(self, h: float) -> tuple[np.ndarray, list[np.ndarray]]:
         for hc, E, pw in self._cache:
             if abs(hc - h) <= _CACHE_RTOL * h:
                 return E, pw
         E = expm(self.Aa * h)
-        pw: list[np.ndarray] = [E]
+        pw = [E]
         self._cache.append((h, E, pw))
         if len(self._cache) > 4096:  # bound memory for pathological grids
             self._cache.pop(0)
@@ -221,7 +252,7 @@ def _runs(h: np.ndarray) -> list[tuple[int, int]]:
     return out
 
 
-def _pieces(times: np.ndarray, values: np.ndarray):
+def _pieces(times: np.ndarray, values: np.ndarray) -> list[tuple[float, float, float, float]]:
     """Intervals on which the load is linear: (start, end, p(start+), slope)."""
     pieces = []
     if times[0] > 0.0:
@@ -229,7 +260,12 @@ def _pieces(times: np.ndarray, values: np.ndarray):
     for j in range(times.size - 1):
         h = float(times[j + 1] - times[j])
         pieces.append(
-            (float(times[j]), float(times[j + 1]), float(values[j]), float(values[j + 1] - values[j]) / h)
+            (
+                float(times[j]),
+                float(times[j + 1]),
+                float(values[j]),
+                float(values[j + 1] - values[j]) / h,
+            )
         )
     pieces.append((float(times[-1]), math.inf, 0.0, 0.0))
     return pieces
@@ -286,7 +322,7 @@ def _march(
         tc = float(targets[-1])
 
 
-def _check(system: Any, load: Any):
+def _check(system: Any, load: Any) -> tuple[Any, ...]:
     for name in ("M", "C", "K", "load_vector", "n_equipment"):
         if not hasattr(system, name):
             raise TypeError(f"system must be a System, got {type(system).__name__}")
@@ -299,7 +335,7 @@ def _check(system: Any, load: Any):
     return M, C, K, np.asarray(P, dtype=np.float64)
 
 
-def exact_response(system: Any, load: Any, t: Any):
+def exact_response(system: Any, load: Any, t: Any) -> Any:
     r"""Exact response history of Eq. 1.6 at the times ``t`` (from rest at t = 0).
 
     Parameters
@@ -321,19 +357,24 @@ def exact_response(system: Any, load: Any, t: Any):
     M, C, K, P = _check(system, load)
     ta = _v.finite_array("t", t)
     if ta.ndim != 1:
-        raise ValueError(f"t must be a one-dimensional array, got shape {ta.shape}")
+        _v.fail("t", "a one-dimensional array", f"shape {ta.shape}")
     if ta.size and ta[0] < 0.0:
-        raise ValueError(f"t must be >= 0, got {_v.fmt(ta[0])}")
+        _v.fail("t", ">= 0", ta[0])
     if ta.size > 1 and not (np.diff(ta) >= 0.0).all():
         k = int(np.flatnonzero(~(np.diff(ta) >= 0.0))[0]) + 1
-        raise ValueError(f"t must be non-decreasing, got t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])}")
+        _v.fail(
+            "t",
+            "non-decreasing",
+            ta[k],
+            shown=f"t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])}",
+        )
     prop = _Propagator(M, C, K, P)
     N = M.shape[0]
     # propagate to the distinct times (a repeated time is the same state)
     tu, back = np.unique(ta, return_inverse=True)
     Zu = np.zeros((tu.size, 2 * N))
 
-    def emit(ii, zz):
+    def emit(ii: Any, zz: np.ndarray) -> None:
         Zu[ii] = zz
 
     if tu.size:
@@ -367,7 +408,7 @@ def exact_peak(system: Any, load: Any, dt: Any, t_end: Any) -> np.ndarray:
     dtv = _v.positive("dt", dt)
     te = _v.finite("t_end", t_end)
     if not te >= dtv:
-        raise ValueError(f"t_end must be >= dt ({_v.fmt(dtv)}), got {_v.fmt(te)}")
+        _v.fail("t_end", f">= dt ({_v.fmt(dtv)})", te)
     n_steps = int(math.floor(te / dtv + 1e-9))
     m = int(system.n_equipment)
     peak = np.zeros(m)
@@ -376,7 +417,7 @@ def exact_peak(system: Any, load: Any, dt: Any, t_end: Any) -> np.ndarray:
     grid = np.arange(n_steps + 1, dtype=np.float64) * dtv
     prop = _Propagator(M, C, K, P)
 
-    def emit(ii, zz):
+    def emit(ii: Any, zz: np.ndarray) -> None:
         np.maximum(peak, np.abs(zz[:, :m]).max(axis=0), out=peak)
 
     _march(prop, np.asarray(load.times, float), np.asarray(load.values, float), grid, emit)

@@ -44,23 +44,22 @@ class ImpactLoad:
         ta = _v.finite_array("t", t)
         pa = _v.finite_array("p", p)
         if ta.ndim != 1:
-            raise ValueError(f"t must be one-dimensional, got {ta.ndim} dimensions")
+            _v.fail("t", "one-dimensional", f"{ta.ndim} dimensions")
         if pa.ndim != 1:
-            raise ValueError(f"p must be one-dimensional, got {pa.ndim} dimensions")
+            _v.fail("p", "one-dimensional", f"{pa.ndim} dimensions")
         if ta.size < 2:
-            raise ValueError(f"t must have at least 2 samples, got {ta.size}")
+            _v.fail("t", "of length >= 2", ta.size, shown=str(ta.size))
         if pa.size != ta.size:
-            raise ValueError(
-                f"p must have the same length as t ({ta.size}), got {pa.size}"
-            )
+            _v.fail("p", f"of the same length as t ({ta.size})", pa.size, shown=str(pa.size))
         if ta[0] < 0.0:
-            raise ValueError(f"t must start at t[0] >= 0, got {_v.fmt(ta[0])}")
+            _v.fail("t[0]", "non-negative and finite", ta[0])
         steps = np.diff(ta)
         if not (steps > 0.0).all():
             k = int(np.flatnonzero(~(steps > 0.0))[0]) + 1
-            raise ValueError(
-                f"t must be strictly increasing, got t[{k}] = {_v.fmt(ta[k])} "
-                f"after t[{k - 1}] = {_v.fmt(ta[k - 1])}"
+            _v.fail(
+                "t",
+                f"strictly increasing (t[{k}] = {_v.fmt(ta[k])} after {_v.fmt(ta[k - 1])})",
+                ta[k],
             )
         self._t = ta
         self._p = pa
@@ -70,7 +69,7 @@ class ImpactLoad:
 
     # ------------------------------------------------------------------ factories
     @staticmethod
-    def rectangular(amplitude: float, duration: float, x: float) -> "ImpactLoad":
+    def rectangular(amplitude: float, duration: float, x: float) -> ImpactLoad:
         """Rectangular pulse: knots t = (0, duration), p = (A, A).
 
         Parameters
@@ -87,9 +86,7 @@ class ImpactLoad:
         return ImpactLoad([0.0, td], [a, a], x)
 
     @staticmethod
-    def half_sine(
-        amplitude: float, duration: float, x: float, n_segments: int = 256
-    ) -> "ImpactLoad":
+    def half_sine(amplitude: float, duration: float, x: float, n_segments: int = 256) -> ImpactLoad:
         r"""Half-sine pulse, as its piecewise-linear interpolant.
 
         Knots :math:`t_k = k\,t_d/n`, :math:`p_k = A\sin(\pi k/n)` (:math:`p_n = 0` exactly),
@@ -116,7 +113,7 @@ class ImpactLoad:
         return ImpactLoad(t, p, x)
 
     @staticmethod
-    def triangular(amplitude: float, duration: float, x: float) -> "ImpactLoad":
+    def triangular(amplitude: float, duration: float, x: float) -> ImpactLoad:
         """Symmetric triangular pulse: knots (0, td/2, td), p = (0, A, 0).
 
         Parameters
@@ -133,7 +130,7 @@ class ImpactLoad:
         return ImpactLoad([0.0, 0.5 * td, td], [0.0, a, 0.0], x)
 
     @staticmethod
-    def sampled(t: Any, p: Any, x: float) -> "ImpactLoad":
+    def sampled(t: Any, p: Any, x: float) -> ImpactLoad:
         """A measured history: linear between samples, zero outside [t[0], t[-1]].
 
         Parameters
@@ -242,9 +239,7 @@ class ImpactLoad:
         I1 = np.add.reduceat(i1, starts)
         return I0, I1
 
-    def _step_moments_array(
-        self, a: np.ndarray, b: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
+    def _step_moments_array(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Vectorized :meth:`step_moments` (no validation; ``a < b`` elementwise)."""
         I0, I1 = self._moments(a, b)
         h = b - a
@@ -276,7 +271,7 @@ class ImpactLoad:
         av = _v.finite("a", a)
         bv = _v.finite("b", b)
         if not bv > av:
-            raise ValueError(f"b must be > a ({_v.fmt(av)}), got {_v.fmt(bv)}")
+            _v.fail("b", f"> a ({_v.fmt(av)})", bv)
         f0, f1 = self._step_moments_array(np.array([av]), np.array([bv]))
         return float(f0[0]), float(f1[0])
 

@@ -25,7 +25,8 @@ one pole of each conjugate pair kept (:math:`w_j = 2`), real poles once (:math:`
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -48,8 +49,17 @@ class PoleModel:
     ``exact`` (list of bool), ``method``, ``x_p``.
     """
 
-    def __init__(self, poles: Any, weights: Any, residues: Any, states: Sequence[int],
-                 method: str, x_p: float, shapes: Any = None, all_residues: Any = None) -> None:
+    def __init__(
+        self,
+        poles: Any,
+        weights: Any,
+        residues: Any,
+        states: Sequence[int],
+        method: str,
+        x_p: float,
+        shapes: Any = None,
+        all_residues: Any = None,
+    ) -> None:
         order = np.lexsort((np.imag(poles), np.abs(poles)))
         self.poles = np.asarray(poles, dtype=complex)[order]
         self.weights = np.asarray(weights, dtype=float)[order]
@@ -62,8 +72,9 @@ class PoleModel:
         self.exact = [exact] * order.size
         self._shapes = None if shapes is None else np.asarray(shapes)[:, order]
         # (N, nP) residues of every unknown, items first (first_order_pole_model(all_rows=True))
-        self.all_residues = (None if all_residues is None
-                             else np.asarray(all_residues, dtype=complex)[:, order])
+        self.all_residues = (
+            None if all_residues is None else np.asarray(all_residues, dtype=complex)[:, order]
+        )
 
     def __len__(self) -> int:
         return int(self.poles.size)
@@ -109,8 +120,9 @@ def exact_pole_model(system: Any, x_p: float) -> PoleModel:
     return PoleModel(lam, weights, residues, states, "exact", x_p, shapes=shape)
 
 
-def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float,
-                           all_rows: bool = False) -> PoleModel:
+def first_order_pole_model(
+    system: Any, x_p: float, tuning_threshold: float, all_rows: bool = False
+) -> PoleModel:
     """The first-order model (a port of the core's ``first_order_pole_model``); with
     ``all_rows`` also the residues of the beam-modal unknowns (``all_residues``)."""
     m, n = system.n_equipment, system.n_modes
@@ -153,14 +165,17 @@ def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float,
         kap = k + c * s
         den = mass * s * s + kap
         y = phi @ psi[m:]
-        return np.where(np.abs(den) >= RESONANT * np.abs(kap), kap * y / den, psi[:m])
+        rows = psi[:m].astype(complex)
+        away = np.abs(den) >= RESONANT * np.abs(kap)
+        rows[away] = kap[away] * y[away] / den[away]
+        return rows
 
     poles: list[complex] = []
     weights: list[float] = []
     residues: list[np.ndarray] = []
     beam_rows: list[np.ndarray] = []
     states: list[int] = []
-    for g0, g1 in zip(starts[:-1], starts[1:]):
+    for g0, g1 in zip(starts[:-1], starts[1:], strict=True):
         g = np.arange(g0, g1)
         Mg = np.empty((g.size, g.size))
         Cg = np.empty_like(Mg)
@@ -179,10 +194,12 @@ def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float,
                 s1 = complex(-Cj / (2.0 * Mj), math.sqrt(-disc) / (2.0 * Mj))
                 roots.append((s1, 2.0, bg[0] / (Mj * 2j * s1.imag)))
             else:
-                q = math.sqrt(disc)
-                r1, r2 = (-Cj + q) / (2.0 * Mj), (-Cj - q) / (2.0 * Mj)
-                roots += [(complex(r1), 1.0, complex(bg[0] / (Mj * (r1 - r2)))),
-                          (complex(r2), 1.0, complex(bg[0] / (Mj * (r2 - r1))))]
+                sq_disc = math.sqrt(disc)
+                r1, r2 = (-Cj + sq_disc) / (2.0 * Mj), (-Cj - sq_disc) / (2.0 * Mj)
+                roots += [
+                    (complex(r1), 1.0, complex(bg[0] / (Mj * (r1 - r2)))),
+                    (complex(r2), 1.0, complex(bg[0] / (Mj * (r2 - r1)))),
+                ]
             for s1, wgt, beta1 in roots:
                 poles.append(s1)
                 weights.append(wgt)
@@ -213,8 +230,9 @@ def first_order_pole_model(system: Any, x_p: float, tuning_threshold: float,
     full = None
     if all_rows:
         full = np.vstack([R, np.array(beam_rows, dtype=complex).T.reshape(n, len(poles))])
-    return PoleModel(np.array(poles), np.array(weights), R, states, "perturbation", x_p,
-                     all_residues=full)
+    return PoleModel(
+        np.array(poles), np.array(weights), R, states, "perturbation", x_p, all_residues=full
+    )
 
 
 SAME_ROOT = 1e-9

@@ -39,35 +39,25 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
-from .results import TimeHistory
-from .perturbation import TunedPair, perturbation_modes
+from ._constants import DEFAULT_TUNING_THRESHOLD
+from .perturbation import perturbation_modes
 from .poles import first_order_pole_model
+from .results import TimeHistory
 from .spectrum import response_spectrum
 
 __all__ = [
     "ClosedFormHistory",
     "PeakEstimate",
-    "tuned_pairs",
     "pair_parameters",
     "closed_form_response",
     "peak_estimate",
     "peak_estimate_array",
 ]
 
-DEFAULT_TUNING_THRESHOLD = 3.0
 _SPECTRA = ("residual_psv", "residual_sv", "psv", "sv")
 
 
 # ---------------------------------------------------------------------- pairs
-def tuned_pairs(system: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD) -> list[TunedPair]:
-    r"""The tuned (item, mode) pairs of ``system``: those of the perturbation analysis,
-    ``perturbation_modes(system, tuning_threshold).tuned_pairs`` (the project's one
-    definition of tuning, §3.1).
-    """
-    tau = _v.positive("tuning_threshold", tuning_threshold)
-    return list(perturbation_modes(system, tau).tuned_pairs)
-
-
 def pair_parameters(gamma: float, alpha: float, xi: float) -> tuple[float, float]:
     r"""θ and ρ of Eqs. 3.2.12–3.2.13 (corrected).
 
@@ -103,19 +93,18 @@ def _sdof_pole(w: float, xi: float) -> tuple[complex, complex]:
     return complex(-xi * w, wd), 1.0 / (2j * wd)
 
 
-# |sin(i pi x / L)| at or below this is a node: no coupling (Equipment.tuned's rule)
-_NODE_TOL = 1e-8
-
-
 def _ratio(num: float, den: float, item: int, mode: int) -> float:
     """A first-order coefficient num/den: 0 without coupling (num == 0); a coupled
     exact resonance (den == 0) only a tuned pair can represent."""
     if num == 0.0:
         return 0.0
     if den == 0.0:
-        raise ValueError(
-            f"pairs must contain every resonant (item, mode) pair (equipment[{item}] and "
-            f"beam mode {mode} have equal frequencies), got no such pair"
+        _v.fail(
+            "pairs",
+            f"to contain every resonant (item, mode) pair (equipment[{item}] and "
+            f"beam mode {mode} have equal frequencies)",
+            "no such pair",
+            item=item,
         )
     return num / den
 
@@ -138,20 +127,26 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
     zb = float(system.beam_damping_ratio)
     Om = np.asarray(beam.frequencies(n), dtype=np.float64)
     n_dof = m + n
-    amp = math.sqrt(2.0 / (beam.rhoA * beam.L))
     phi_p = np.array(beam.mode_shapes(n, xp), dtype=np.float64)
     phi_r = np.array([beam.mode_shapes(n, e.x) for e in eq], dtype=np.float64).reshape(m, n)
     # couplings at a node are exactly 0 (no 0/0 at an exact resonance with a node)
-    phi_p[np.abs(phi_p) <= _NODE_TOL * amp] = 0.0
-    phi_r[np.abs(phi_r) <= _NODE_TOL * amp] = 0.0
+    for i in range(n):
+        if beam.is_node_value(i + 1, phi_p[i]):
+            phi_p[i] = 0.0
+        for r in range(m):
+            if beam.is_node_value(i + 1, phi_r[r, i]):
+                phi_r[r, i] = 0.0
     mass = np.array([e.mass for e in eq], dtype=np.float64)
     w = np.array([e.frequency for e in eq], dtype=np.float64)
     xi = np.array([e.damping_ratio for e in eq], dtype=np.float64)
     if zb >= 1.0:
-        raise ValueError(f"beam_damping_ratio must be < 1 for the closed form (under-damped), got {_v.fmt(zb)}")
+        _v.fail("beam_damping_ratio", "< 1 for the closed form (under-damped)", zb)
     for r in np.flatnonzero(xi >= 1.0)[:1]:
-        raise ValueError(
-            f"equipment[{r}].damping_ratio must be < 1 for the closed form (under-damped), got {_v.fmt(xi[r])}"
+        _v.fail(
+            f"equipment[{r}].damping_ratio",
+            "< 1 for the closed form (under-damped)",
+            xi[r],
+            item=int(r),
         )
     sq = np.sqrt(mass)
     g = sq[:, None] * phi_r  # signed sqrt of the effective mass ratios
@@ -217,8 +212,9 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
         N = 1.0 + z * z
         # modal loads a_+ = v_+^T P' + corrections, a_- likewise (Eq. 3.2.5's p)
         # first-order components of v_+, v_- toward the beam modes i != l (via W_{m+i,k})
-        beam_comp = np.array([0.0 if i == l else _ratio(Wrm[k, i], Omg**2 - lam_mode[i], k, i + 1)
-                              for i in range(n)])
+        beam_comp = np.array(
+            [0.0 if i == l else _ratio(Wrm[k, i], Omg**2 - lam_mode[i], k, i + 1) for i in range(n)]
+        )
         corr = float(np.sum(beam_comp * phi_p))
         a = np.array([-z * phi_p[l] + corr, phi_p[l] + z * corr])
         # rows of (psi_+, psi_-) in real space, all N unknowns
@@ -228,7 +224,9 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
             if r == k:
                 continue
             # e_r^T W v_+ = W_{r,m+l}(-zeta), e_r^T W v_- = W_{r,m+l}
-            rows[r] = np.array([-z, 1.0]) * _ratio(Wrm[r, l], Omg**2 - lam_item[r], r, l + 1) / sq[r]
+            rows[r] = (
+                np.array([-z, 1.0]) * _ratio(Wrm[r, l], Omg**2 - lam_item[r], r, l + 1) / sq[r]
+            )
         rows[m + l] = np.array([-z, 1.0])
         # e_{m+i}^T W v_+ = W_{m+i,k}, e_{m+i}^T W v_- = W_{m+i,k} zeta
         rows[m:, 0] += beam_comp
@@ -257,8 +255,9 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
         theta = abs(disc.real)
         rho = abs(disc.imag)
         xi_m = (tr / 2.0).imag  # = xi (+ zeta_b) : envelope e^{-xi_m Omega t / 2}
-        tuned[k] = dict(pair=p, theta=theta, rho=rho, xi=xi_m, Omega=Omg,
-                        amp=abs(phi_p[l] * phi_r[k, l]))
+        tuned[k] = dict(
+            pair=p, theta=theta, rho=rho, xi=xi_m, Omega=Omg, amp=abs(phi_p[l] * phi_r[k, l])
+        )
         # non-dominant part of u_k from the pair: the load S (1, zeta) drives
         # m_k^{-1/2}(h_+ + zeta^2 h_-)/N S ~ m_k^{-1/2} S h_Omega
         srss[k].append((corr / sq[k], Omg, 0.5 * xi_m))
@@ -271,9 +270,15 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
             for r in range(m):
                 if r != k:
                     srss[r].append((rows[r, j] * a[j] / N, wj, xj))
-    return _Model(np.array(poles, dtype=complex), np.array(coefs, dtype=complex).T.reshape(n_dof, -1)
-                  if coefs else np.zeros((n_dof, 0), complex), pairs, srss, tuned)
-
+    return _Model(
+        np.array(poles, dtype=complex),
+        np.array(coefs, dtype=complex).T.reshape(n_dof, -1)
+        if coefs
+        else np.zeros((n_dof, 0), complex),
+        pairs,
+        srss,
+        tuned,
+    )
 
 
 def _general(system: Any, xp: float, tau: float) -> _Model:
@@ -288,8 +293,10 @@ def _general(system: Any, xp: float, tau: float) -> _Model:
         if not wd > 0.0:
             continue  # a real pole has no oscillator of the spectrum
         for r in range(m):
-            srss[r].append((2.0 * wd * float(abs(pm.residues[r, j])), pm.frequency(j),
-                            pm.damping_ratio(j)))
+            srss[r].append(
+                (2.0 * wd * float(abs(pm.residues[r, j])), pm.frequency(j), pm.damping_ratio(j))
+            )
+    assert pm.all_residues is not None
     coefs = pm.all_residues * (0.5 * pm.weights)[None, :]  # Y = sum 2 Re[(w/2) R q]
     return _Model(pm.poles.copy(), coefs, [], srss, {}, paper=False)
 
@@ -319,7 +326,9 @@ def _phi12(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return p1, p2
 
 
-def _convolve(poles: np.ndarray, times: np.ndarray, values: np.ndarray, t: np.ndarray) -> np.ndarray:
+def _convolve(
+    poles: np.ndarray, times: np.ndarray, values: np.ndarray, t: np.ndarray
+) -> np.ndarray:
     r""":math:`q_j(t) = \int_0^t e^{s_j(t-\tau)}p(\tau)d\tau` at the times t, exactly.
 
     On a load segment starting at a with :math:`p = q_0 + \sigma(\tau - a)`:
@@ -360,11 +369,26 @@ class ClosedFormHistory(TimeHistory):
     ``tuned_pairs`` (list of :class:`~beamequip.reference.perturbation.TunedPair`: the pairs the model used).
     """
 
-    __slots__ = ("_pairs",)
+    __slots__ = ("_pairs", "_env")
 
-    def __init__(self, t, d, v, a, system, pairs):
+    def __init__(
+        self, t: Any, d: Any, v: Any, a: Any, system: Any, pairs: Any, envelope: Any
+    ) -> None:
         super().__init__(t, d, v, a, system, "closed_form")
         self._pairs = list(pairs)
+        self._env = np.array(envelope, dtype=np.float64)
+        self._env.flags.writeable = False
+
+    @property
+    def envelope(self) -> np.ndarray:
+        """(nt, N) 2|Σ_j c_j q_j(t)|: the modulus of the analytic signal whose real part is
+        the displacement (never below it; the exact envelope after the load)."""
+        return self._env
+
+    @property
+    def equipment_envelope(self) -> np.ndarray:
+        """envelope[:, :m] (the items)."""
+        return self._env[:, : self._m]
 
     @property
     def equipment_velocity(self) -> np.ndarray:
@@ -377,7 +401,9 @@ class ClosedFormHistory(TimeHistory):
         return list(self._pairs)
 
     def __repr__(self) -> str:
-        return f"ClosedFormHistory(nt={self.t.size}, m={self._m}, n_dof={self.displacement.shape[1]})"
+        return (
+            f"ClosedFormHistory(nt={self.t.size}, m={self._m}, n_dof={self.displacement.shape[1]})"
+        )
 
 
 def _check(system: Any, load: Any) -> float:
@@ -422,17 +448,19 @@ def closed_form_response(
     xp = _check(system, load)
     ta = _v.finite_array("t", t)
     if ta.ndim != 1:
-        raise ValueError(f"t must be one-dimensional, got {ta.ndim} dimensions")
+        _v.fail("t", "one-dimensional", f"{ta.ndim} dimensions")
     if ta.size and ta.min() < 0.0:
-        raise ValueError(f"t must be >= 0, got {_v.fmt(ta.min())}")
+        _v.fail("t", ">= 0", ta.min())
     model = _build(system, xp, tuning_threshold)
     N = int(system.n_dof)
     if model.poles.size == 0 or ta.size == 0:
         z = np.zeros((ta.size, N))
-        return ClosedFormHistory(ta, z, z, z, system, model.pairs)
+        return ClosedFormHistory(ta, z, z, z, system, model.pairs, z)
     Q = _convolve(model.poles, np.asarray(load.times, float), np.asarray(load.values, float), ta)
     C = model.coefs.T  # (nP, N)
-    d = 2.0 * (Q @ C).real
+    Z = Q @ C  # Y = 2 Re Z: its envelope is 2 |Z|
+    d = 2.0 * Z.real
+    env = 2.0 * np.abs(Z)
     Q = Q * model.poles[None, :]
     # d/dt q = s q + p(t); sum_j 2 Re c_j = 0 (G(0) = 0), so Y' = sum 2 Re[c s q]
     v = 2.0 * (Q @ C).real
@@ -441,7 +469,7 @@ def closed_form_response(
     p = np.where(ta >= float(np.asarray(load.times)[-1]), 0.0, p)  # p(t+)
     jump = 2.0 * (model.coefs @ model.poles).real  # sum_j 2 Re[c_j s_j], (N,)
     a = 2.0 * (Q @ C).real + np.outer(p, jump)
-    return ClosedFormHistory(ta, d, v, a, system, model.pairs)
+    return ClosedFormHistory(ta, d, v, a, system, model.pairs, env)
 
 
 @dataclass(frozen=True, eq=False)
@@ -512,9 +540,24 @@ class PeakEstimate:
         return s + ")"
 
 
-_DETAIL_KEYS = ("mode", "Omega", "alpha", "gamma", "theta", "rho", "xi", "Gamma", "spectrum",
-                "spectrum_value", "dominant", "non_dominant", "coefficients", "omegas",
-                "damping_ratios", "SD")
+_DETAIL_KEYS = (
+    "mode",
+    "Omega",
+    "alpha",
+    "gamma",
+    "theta",
+    "rho",
+    "xi",
+    "Gamma",
+    "spectrum",
+    "spectrum_value",
+    "dominant",
+    "non_dominant",
+    "coefficients",
+    "omegas",
+    "damping_ratios",
+    "SD",
+)
 
 
 def _gamma_factor(x: float) -> float:
@@ -530,8 +573,9 @@ def _terms(load: Any, terms: list) -> tuple[dict, float]:
     coef = np.array([c for c, _, _ in terms], dtype=np.float64)
     om = np.array([wj for _, wj, _ in terms], dtype=np.float64)
     xs = np.array([xj for _, _, xj in terms], dtype=np.float64)
-    SD = np.array([float(response_spectrum(load, wj, xj).SD[0]) for _, wj, xj in terms],
-                  dtype=np.float64)
+    SD = np.array(
+        [float(response_spectrum(load, wj, xj).SD[0]) for _, wj, xj in terms], dtype=np.float64
+    )
     x = np.abs(coef * SD)
     big = float(x.max()) if terms else 0.0
     # sqrt(sum x^2), scaled by the largest term: no overflow for huge loads
@@ -596,10 +640,26 @@ def peak_estimate(
             # the pair is excited, and the whole answer when phi_l(x_p) = 0
             est = math.hypot(dom, srss)
             p = d["pair"]
-            out.append(PeakEstimate(r, est, "tuned", mode=int(p.mode), Omega=Om, alpha=p.alpha,
-                                    gamma=p.gamma, theta=th, rho=d["rho"], xi=xm, Gamma=Gam,
-                                    spectrum=spectrum, spectrum_value=S, dominant=dom,
-                                    non_dominant=srss, **arrays))
+            out.append(
+                PeakEstimate(
+                    r,
+                    est,
+                    "tuned",
+                    mode=int(p.mode),
+                    Omega=Om,
+                    alpha=p.alpha,
+                    gamma=p.gamma,
+                    theta=th,
+                    rho=d["rho"],
+                    xi=xm,
+                    Gamma=Gam,
+                    spectrum=spectrum,
+                    spectrum_value=S,
+                    dominant=dom,
+                    non_dominant=srss,
+                    **arrays,
+                )
+            )
         else:
             out.append(PeakEstimate(r, srss, "srss" if model.paper else "modal_srss", **arrays))
     return out

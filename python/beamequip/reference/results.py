@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any, Sequence
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -120,7 +121,7 @@ class TimeHistory:
         displacement: Any,
         velocity: Any,
         acceleration: Any,
-        system: "System",
+        system: System,
         method: str,
     ) -> None:
         self._t = _readonly(t)
@@ -160,6 +161,16 @@ class TimeHistory:
     def method(self) -> str:
         """The method that produced the history."""
         return self._method
+
+    @property
+    def envelope(self) -> np.ndarray | None:
+        """The closed form's envelope (see ``ClosedFormHistory``); None for other methods."""
+        return None
+
+    @property
+    def equipment_envelope(self) -> np.ndarray | None:
+        """envelope[:, :m], or None."""
+        return None
 
     @property
     def equipment_displacement(self) -> np.ndarray:

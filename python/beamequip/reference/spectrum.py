@@ -5,7 +5,7 @@ oscillator
 
 .. math::  \ddot x + 2\xi\omega\dot x + \omega^2 x = p(t), \qquad x(0)=\dot x(0)=0,
 
-(NOTES.md; :math:`S_D` has units of force·time², and
+(``docs/derivation.md`` Part I §7; :math:`S_D` has units of force·time², and
 :math:`\varphi_i(x_p)\varphi_i(x_r)` [1/mass] turns it into a displacement).
 For the piecewise-linear :class:`~beamequip.reference.ImpactLoad` the
 response over each segment is known in closed form, so the spectrum is
@@ -124,18 +124,18 @@ class ResponseSpectrum:
 
 
 # ---------------------------------------------------------------------- helpers
-def _deriv(c1, c2, sig, wd):
+def _deriv(c1: Any, c2: Any, sig: Any, wd: Any) -> tuple[Any, Any]:
     r"""Coefficients of f' for :math:`f = e^{-\sigma\tau}(c_1\cos\omega_d\tau + c_2\sin\omega_d\tau)`."""
     return -sig * c1 + wd * c2, -sig * c2 - wd * c1
 
 
-def _damped(c1, c2, sig, wd, tau):
+def _damped(c1: Any, c2: Any, sig: Any, wd: Any, tau: Any) -> Any:
     """Evaluate e^{-sig tau}(c1 cos(wd tau) + c2 sin(wd tau))."""
     ph = wd * tau
     return np.exp(-sig * tau) * (c1 * np.cos(ph) + c2 * np.sin(ph))
 
 
-def _first_zero(q1, q2, wd):
+def _first_zero(q1: Any, q2: Any, wd: Any) -> Any:
     r"""Smallest τ >= 0 with :math:`q_1\cos\omega_d\tau + q_2\sin\omega_d\tau = 0`.
 
     The sinusoid is :math:`Q\cos(\omega_d\tau - \phi)`, φ = atan2(q2, q1), whose
@@ -145,7 +145,9 @@ def _first_zero(q1, q2, wd):
     return phase / wd
 
 
-def _segment_peaks(x0, v0, a, b, h, w, xi):
+def _segment_peaks(
+    x0: Any, v0: Any, a: float, b: float, h: float, w: np.ndarray, xi: float
+) -> tuple[Any, Any, Any, Any]:
     r"""Exact state at the end of one linear-load segment and its peaks.
 
     On the segment p(t_k + τ) = a + bτ, 0 <= τ <= h, the solution is
@@ -205,8 +207,19 @@ def _segment_peaks(x0, v0, a, b, h, w, xi):
         hi = np.where(j == nz[owner], h, np.minimum(zq + j * hq, h))
         lo = np.minimum(lo, h)
         sd_sel = _bracket_roots(
-            lo, hi, B[owner], A[owner], c1[owner], c2[owner], d1[owner], d2[owner],
-            e1[owner], e2[owner], sig[owner], wd[owner], h,
+            lo,
+            hi,
+            B[owner],
+            A[owner],
+            c1[owner],
+            c2[owner],
+            d1[owner],
+            d2[owner],
+            e1[owner],
+            e2[owner],
+            sig[owner],
+            wd[owner],
+            h,
         )
         # reduce per omega
         best = np.zeros(w.size)
@@ -216,7 +229,21 @@ def _segment_peaks(x0, v0, a, b, h, w, xi):
     return xh, vh, sd, sv
 
 
-def _bracket_roots(lo, hi, B, A, c1, c2, d1, d2, e1, e2, sig, wd, h):
+def _bracket_roots(
+    lo: Any,
+    hi: Any,
+    B: Any,
+    A: Any,
+    c1: Any,
+    c2: Any,
+    d1: Any,
+    d2: Any,
+    e1: Any,
+    e2: Any,
+    sig: Any,
+    wd: Any,
+    h: float,
+) -> Any:
     r"""|x| at the root of F = B + y' in each bracket [lo, hi] (0 where none).
 
     F is monotone on every bracket (its derivative y'' keeps one sign between
@@ -238,7 +265,16 @@ def _bracket_roots(lo, hi, B, A, c1, c2, d1, d2, e1, e2, sig, wd, h):
     k = np.flatnonzero(has)
     lo, hi, flo = lo[k], hi[k], flo[k]
     B, A, c1, c2, d1, d2, e1, e2, sig, wd = (
-        B[k], A[k], c1[k], c2[k], d1[k], d2[k], e1[k], e2[k], sig[k], wd[k]
+        B[k],
+        A[k],
+        c1[k],
+        c2[k],
+        d1[k],
+        d2[k],
+        e1[k],
+        e2[k],
+        sig[k],
+        wd[k],
     )
     fl = B + _damped(d1, d2, sig, wd, lo)
     fh = B + _damped(d1, d2, sig, wd, hi)
@@ -271,7 +307,7 @@ def _bracket_roots(lo, hi, B, A, c1, c2, d1, d2, e1, e2, sig, wd, h):
     return out
 
 
-def _free_peaks(x, v, w, xi):
+def _free_peaks(x: Any, v: Any, w: np.ndarray, xi: float) -> tuple[Any, Any]:
     r"""Peaks of the free vibration from (x, v) for τ >= 0 (p = 0).
 
     ξ = 0: the amplitudes :math:`\sqrt{x^2 + (v/\omega)^2}` and
@@ -299,7 +335,9 @@ def _free_peaks(x, v, w, xi):
     return sd, sv
 
 
-def _state_at_end(times, values, w, xi):
+def _state_at_end(
+    times: np.ndarray, values: np.ndarray, w: np.ndarray, xi: float
+) -> tuple[Any, Any, Any, Any]:
     """Run the exact recurrence over all segments; (x, v, SD, SV) at t_last."""
     x = np.zeros(w.size)
     v = np.zeros(w.size)
@@ -347,15 +385,15 @@ def response_spectrum(
     values = np.asarray(values, dtype=np.float64)
     w = np.atleast_1d(_v.finite_array("omega", omega)).astype(np.float64)
     if w.size == 0:
-        raise ValueError("omega must be a non-empty array, got an empty array")
+        _v.fail("omega", "a non-empty array", "an empty array")
     shape = w.shape
     w = w.reshape(-1)
     bad = ~(w > 0.0)
     if bad.any():
-        raise ValueError(f"omega must be positive and finite, got {_v.fmt(w[np.flatnonzero(bad)[0]])}")
+        _v.fail("omega", "positive and finite", w[np.flatnonzero(bad)[0]])
     xi = _v.finite("damping_ratio", damping_ratio)
     if not (0.0 <= xi < 1.0):
-        raise ValueError(f"damping_ratio must be in [0, 1), got {_v.fmt(xi)}")
+        _v.fail("damping_ratio", "in [0, 1)", xi)
     if not isinstance(residual, (bool, np.bool_)):
         raise TypeError(f"residual must be a bool, got {residual!r}")
     x, v, sd, sv = _state_at_end(times, values, w, xi)
@@ -365,4 +403,6 @@ def response_spectrum(
     else:
         sd = np.maximum(sd, sdr)
         sv = np.maximum(sv, svr)
-    return ResponseSpectrum(w.reshape(shape), sd.reshape(shape), sv.reshape(shape), xi, bool(residual))
+    return ResponseSpectrum(
+        w.reshape(shape), sd.reshape(shape), sv.reshape(shape), xi, bool(residual)
+    )

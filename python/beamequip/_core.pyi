@@ -1,0 +1,325 @@
+"""Type stubs of the C++ core beamequip._core (python/bindings/*.cpp); docs/api.md is the
+contract, the docstrings of the compiled module give the equations and units."""
+
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any, overload
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ._errors import InvalidArgumentError as InvalidArgumentError
+from ._warnings import AccuracyWarning as AccuracyWarning
+
+_Array = NDArray[np.float64]
+
+PI: float
+NODE_TOLERANCE: float
+DEFAULT_TUNING_THRESHOLD: float
+ALPHA_MAX: float
+VALIDATED_MASS_RATIO: float
+STEPS_PER_PERIOD: float
+MAX_EIGENVALUE_SPREAD: float
+TRUNCATION_FACTOR: float
+MODE_METHODS: tuple[str, ...]
+PEAK_METHODS: tuple[str, ...]
+ESTIMATE_METHODS: tuple[str, ...]
+RESPONSE_METHODS: tuple[str, ...]
+
+class Beam:
+    def __init__(self, EI: float, rhoA: float, L: float) -> None: ...
+    @property
+    def EI(self) -> float: ...
+    @property
+    def rhoA(self) -> float: ...
+    @property
+    def L(self) -> float: ...
+    def frequencies(self, n: int | float) -> _Array: ...
+    @overload
+    def mode_shape(self, i: int | float, x: float) -> float: ...
+    @overload
+    def mode_shape(self, i: int | float, x: ArrayLike) -> _Array: ...
+    def mode_shapes(self, n: int | float, x: float) -> _Array: ...
+    def is_node(self, i: int | float, x: float) -> bool: ...
+
+class Equipment:
+    def __init__(self, mass: float, stiffness: float, damping: float, x: float) -> None: ...
+    @staticmethod
+    def tuned(
+        beam: Beam,
+        mode: int | float,
+        mass_ratio: float,
+        x: float,
+        detuning: float = 0.0,
+        damping_ratio: float = 0.0,
+    ) -> Equipment: ...
+    @staticmethod
+    def from_frequency(
+        *,
+        mass: float,
+        frequency: float | None = None,
+        omega: float | None = None,
+        damping_ratio: float = 0.0,
+        x: float,
+    ) -> Equipment: ...
+    @property
+    def mass(self) -> float: ...
+    @property
+    def stiffness(self) -> float: ...
+    @property
+    def damping(self) -> float: ...
+    @property
+    def x(self) -> float: ...
+    @property
+    def frequency(self) -> float: ...
+    @property
+    def damping_ratio(self) -> float: ...
+
+class ImpactLoad:
+    @staticmethod
+    def rectangular(amplitude: float, duration: float, x: float) -> ImpactLoad: ...
+    @staticmethod
+    def half_sine(
+        amplitude: float, duration: float, x: float, n_segments: int | float = 256
+    ) -> ImpactLoad: ...
+    @staticmethod
+    def triangular(amplitude: float, duration: float, x: float) -> ImpactLoad: ...
+    @staticmethod
+    def sampled(t: ArrayLike, p: ArrayLike, x: float) -> ImpactLoad: ...
+    @property
+    def x(self) -> float: ...
+    @property
+    def times(self) -> _Array: ...
+    @property
+    def values(self) -> _Array: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def kind(self) -> str: ...
+    @overload
+    def evaluate(self, t: float) -> float: ...
+    @overload
+    def evaluate(self, t: ArrayLike) -> _Array: ...
+    def step_moments(self, a: float, b: float) -> tuple[float, float]: ...
+
+class TunedPair:
+    @property
+    def item(self) -> int: ...
+    @property
+    def mode(self) -> int: ...
+    @property
+    def Omega(self) -> float: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def gamma(self) -> float: ...
+    @property
+    def zeta(self) -> float: ...
+
+class Cluster:
+    @property
+    def items(self) -> tuple[int, ...]: ...
+    @property
+    def modes(self) -> tuple[int, ...]: ...
+
+class ModalResult:
+    @property
+    def frequencies(self) -> _Array: ...
+    @property
+    def shapes(self) -> _Array: ...
+    @property
+    def periods(self) -> _Array: ...
+    @property
+    def method(self) -> str: ...
+    @property
+    def tuned_pairs(self) -> list[TunedPair]: ...
+    @property
+    def clusters(self) -> list[Cluster]: ...
+
+class TimeHistory:
+    @property
+    def t(self) -> _Array: ...
+    @property
+    def displacement(self) -> _Array: ...
+    @property
+    def velocity(self) -> _Array: ...
+    @property
+    def acceleration(self) -> _Array: ...
+    @property
+    def method(self) -> str: ...
+    @property
+    def envelope(self) -> _Array | None: ...
+    @property
+    def equipment_envelope(self) -> _Array | None: ...
+    @property
+    def equipment_displacement(self) -> _Array: ...
+    @property
+    def equipment_relative_displacement(self) -> _Array: ...
+    @overload
+    def beam_displacement(self, x: float) -> _Array: ...
+    @overload
+    def beam_displacement(self, x: ArrayLike) -> _Array: ...
+
+class PeakEstimate:
+    item: int
+    estimate: float
+    formula: str
+    mode: int
+    Omega: float
+    alpha: float
+    gamma: float
+    theta: float
+    rho: float
+    xi: float
+    Gamma: float
+    spectrum: str
+    spectrum_value: float
+    dominant: float
+    non_dominant: float
+    coefficients: _Array
+    omegas: _Array
+    damping_ratios: _Array
+    SD: _Array
+    @property
+    def details(self) -> dict[str, Any]: ...
+
+class PoleModel:
+    poles: NDArray[np.complex128]
+    weights: _Array
+    residues: NDArray[np.complex128]
+    states: list[int]
+    first_order_error: _Array
+    exact: list[bool]
+    method: str
+    x_p: float
+
+class EnvelopeEstimate:
+    item: int
+    estimate: float
+    bound: float
+    time: float
+    during_pulse: bool
+    t_end: float
+    neglected: float
+    n_poles: int
+    frequencies: _Array
+    damping_ratios: _Array
+    shares: _Array
+    states: list[int]
+    modes: str
+    fallback: str
+    first_order_error: float
+    refined: bool
+
+class ResponseSpectrum:
+    @property
+    def omega(self) -> _Array: ...
+    @property
+    def SD(self) -> _Array: ...
+    @property
+    def SV(self) -> _Array: ...
+    @property
+    def PSV(self) -> _Array: ...
+    @property
+    def PSA(self) -> _Array: ...
+    @property
+    def damping_ratio(self) -> float: ...
+    @property
+    def residual(self) -> bool: ...
+
+class System:
+    def __init__(
+        self,
+        beam: Beam,
+        equipment: Iterable[Equipment],
+        n_modes: int | float | None = None,
+        beam_damping_ratio: float = 0.0,
+        *,
+        load: ImpactLoad | None = None,
+    ) -> None: ...
+    @property
+    def beam(self) -> Beam: ...
+    @property
+    def equipment(self) -> list[Equipment]: ...
+    @property
+    def n_modes(self) -> int: ...
+    @property
+    def n_equipment(self) -> int: ...
+    @property
+    def n_dof(self) -> int: ...
+    @property
+    def beam_damping_ratio(self) -> float: ...
+    @property
+    def M(self) -> _Array: ...
+    @property
+    def C(self) -> _Array: ...
+    @property
+    def K(self) -> _Array: ...
+    def load_vector(self, x_p: float) -> _Array: ...
+    def modes(self, method: str = "exact", tuning_threshold: float = ...) -> ModalResult: ...
+    def default_t_end(self, load: ImpactLoad) -> float: ...
+    def newmark(
+        self, load: ImpactLoad, dt: float, t_end: float, beta: float = 0.25, gamma: float = 0.5
+    ) -> TimeHistory: ...
+    def peak_response(
+        self,
+        load: ImpactLoad,
+        method: str = "newmark",
+        dt: float = 1e-4,
+        t_end: float | None = None,
+        tuning_threshold: float = ...,
+    ) -> _Array: ...
+    def peak_estimate(
+        self,
+        load: ImpactLoad,
+        tuning_threshold: float = ...,
+        spectrum: str = "residual_psv",
+        method: str = "spectrum",
+    ) -> list[PeakEstimate]: ...
+    def response(
+        self,
+        load: ImpactLoad,
+        t: ArrayLike,
+        method: str = "exact",
+        tuning_threshold: float = ...,
+    ) -> TimeHistory: ...
+
+def response_spectrum(
+    load: ImpactLoad, omega: ArrayLike, damping_ratio: float, residual: bool = False
+) -> ResponseSpectrum: ...
+def required_n_modes(
+    beam: Beam, equipment: Iterable[Equipment], load: ImpactLoad | None = None
+) -> int: ...
+def truncation_tail(n: int) -> float: ...
+def sweep(
+    base: System,
+    load: ImpactLoad,
+    mass_ratio: Sequence[float],
+    detuning: Sequence[float],
+    position: Sequence[float],
+    damping_ratio: Sequence[float],
+    item: int = 0,
+    mode: int = 0,
+    methods: Sequence[str] = ("spectrum", "exact"),
+    threads: int = 0,
+    dt: float = 1e-4,
+    t_end: float = 0.0,
+    tuning_threshold: float = ...,
+    spectrum: str = "residual_psv",
+    progress: Callable[[int, int], Any] | None = None,
+) -> dict[str, Any]: ...
+def pole_model(
+    system: System,
+    x_p: float,
+    modes: str = "perturbation",
+    tuning_threshold: float = ...,
+    refine: bool = False,
+) -> PoleModel: ...
+def envelope_estimate(
+    system: System,
+    load: ImpactLoad,
+    modes: str = "perturbation",
+    t_end: float | None = None,
+    tuning_threshold: float = ...,
+    tolerance: float = 0.01,
+) -> list[EnvelopeEstimate]: ...
+def build_info() -> dict[str, str]: ...
