@@ -145,4 +145,52 @@ std::vector<Advice> truncation_advice(const System& system, const ImpactLoad& lo
     return out;
 }
 
+std::vector<Advice> envelope_advice(const std::vector<EnvelopeEstimate>& estimates) {
+    std::vector<Advice> out;
+    for (const EnvelopeEstimate& e : estimates) {
+        if (!e.refined) {
+            out.push_back({"envelope", e.item,
+                           item_name(e.item) + ": the envelope estimate sums a first-order pole "
+                           "that could not be refined to its exact root, so it may be off by "
+                           "more than " + format_value(100.0 * kEnvelopeWarning) +
+                               "%; compare with modes='exact'"});
+        }
+        if (e.estimate > 0.0 && e.neglected > kEnvelopeWarning * e.estimate) {
+            out.push_back({"envelope", e.item,
+                           item_name(e.item) + ": the poles left out of the envelope's phased "
+                           "sum may carry up to " +
+                               format_value(100.0 * e.neglected / e.estimate) +
+                               "% of its estimate; lower the tolerance, or compare with "
+                               "method='exact'"});
+        }
+        if (e.estimate > 0.0 && e.time >= e.t_end * (1.0 - 1e-9)) {
+            out.push_back({"window", e.item,
+                           item_name(e.item) + ": the envelope estimate peaks at the end of the "
+                           "window, t_end = " + format_value(e.t_end) +
+                               " s; the response may still rise after it (a longer t_end may "
+                               "give a larger peak)"});
+        }
+    }
+    return out;
+}
+
+std::vector<Advice> spectrum_guard_advice(const std::vector<PeakEstimate>& spectrum,
+                                          const std::vector<EnvelopeEstimate>& envelope) {
+    std::vector<Advice> out;
+    for (std::size_t r = 0; r < spectrum.size() && r < envelope.size(); ++r) {
+        const double s = spectrum[r].estimate, e = envelope[r].estimate;
+        if (!(e > 0.0)) continue;
+        const double d = s / e - 1.0;
+        if (std::abs(d) > kSpectrumGuard) {
+            out.push_back({"spectrum_vs_envelope", static_cast<int>(r),
+                           item_name(static_cast<int>(r)) + ": the estimate of §4 (formula '" +
+                               spectrum[r].formula + "') is " + format_value(100.0 * d) +
+                               "% from the envelope estimate " + format_value(e) +
+                               ", more than " + format_value(100.0 * kSpectrumGuard) +
+                               "%: the paper's formula is off here; use method='envelope'"});
+        }
+    }
+    return out;
+}
+
 }  // namespace beamequip

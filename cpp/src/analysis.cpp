@@ -27,23 +27,51 @@ void append(std::vector<Advice>& to, std::vector<Advice> from) {
 struct EstimateMethod {
     const char* name;
     PeakEstimates (*estimate)(const System&, const ImpactLoad&, const AnalysisOptions&);
-    std::vector<Advice> (*advice)(const System&, const ImpactLoad&, const AnalysisOptions&);
+    std::vector<Advice> (*advice)(const System&, const ImpactLoad&, const AnalysisOptions&,
+                                  const PeakEstimates&);
 };
+
+std::vector<EnvelopeEstimate> envelope_of(const System& s, const ImpactLoad& load,
+                                          const AnalysisOptions& o) {
+    EnvelopeOptions eo;
+    eo.modes = o.modes;
+    eo.t_end = o.t_end ? *o.t_end : 0.0;
+    eo.tuning_threshold = o.tuning_threshold;
+    eo.tolerance = o.tolerance;
+    return envelope_estimate(s, load, eo);
+}
 
 PeakEstimates spectrum_estimates(const System& s, const ImpactLoad& load,
                                  const AnalysisOptions& o) {
     return peak_estimate(s, load, o.tuning_threshold, o.spectrum);
 }
 
-std::vector<Advice> perturbation_and_truncation(const System& s, const ImpactLoad& load,
-                                                const AnalysisOptions& o) {
+// W1, W2, W4 and the guard W6: the cheap accurate estimate checks the paper's formula
+std::vector<Advice> spectrum_advice(const System& s, const ImpactLoad& load,
+                                    const AnalysisOptions& o, const PeakEstimates& est) {
     std::vector<Advice> a = perturbation_advice(s, o.tuning_threshold);
+    append(a, truncation_advice(s, load));
+    append(a, spectrum_guard_advice(std::get<std::vector<PeakEstimate>>(est),
+                                    envelope_of(s, load, o)));
+    return a;
+}
+
+PeakEstimates envelope_estimates(const System& s, const ImpactLoad& load,
+                                 const AnalysisOptions& o) {
+    return envelope_of(s, load, o);
+}
+
+// W5 and W4 (the perturbation's own W1/W2 do not apply: the poles that matter are exact)
+std::vector<Advice> envelope_advice_of(const System& s, const ImpactLoad& load,
+                                       const AnalysisOptions&, const PeakEstimates& est) {
+    std::vector<Advice> a = envelope_advice(std::get<std::vector<EnvelopeEstimate>>(est));
     append(a, truncation_advice(s, load));
     return a;
 }
 
 const EstimateMethod kEstimateMethods[] = {
-    {"spectrum", &spectrum_estimates, &perturbation_and_truncation},
+    {"spectrum", &spectrum_estimates, &spectrum_advice},
+    {"envelope", &envelope_estimates, &envelope_advice_of},
 };
 
 const EstimateMethod* find_estimate(const std::string& method) {
@@ -90,7 +118,8 @@ Advised<PeakEstimates> peak_estimate(const System& system, const ImpactLoad& loa
     const EstimateMethod* e = find_estimate(method);
     if (!e) bad_method(method, estimate_methods());
     PeakEstimates r = e->estimate(system, load, o);
-    return {std::move(r), e->advice(system, load, o)};
+    std::vector<Advice> advice = e->advice(system, load, o, r);
+    return {std::move(r), std::move(advice)};
 }
 
 const std::vector<std::string>& peak_methods() {
@@ -128,7 +157,7 @@ Advised<PeakResponse> peak_response(const System& system, const ImpactLoad& load
             }
         },
         est);
-    return {std::move(r), e->advice(system, load, o)};
+    return {std::move(r), e->advice(system, load, o, est)};
 }
 
 const std::vector<std::string>& response_methods() {

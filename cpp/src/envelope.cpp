@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "beamequip/constants.hpp"
 #include "beamequip/green.hpp"  // phi12
 #include "beamequip/modal.hpp"  // beat_window
 #include "beamequip/validate.hpp"
@@ -26,8 +27,6 @@ constexpr double kTwoPi = 6.28318530717958647692;
 constexpr double kSamplesPerPeriod = 8.0;
 constexpr double kCandidate = 0.9;
 constexpr std::size_t kMaxCandidates = 8;
-// A dominant pole carries at least this share of u(t*).
-constexpr double kDominantShare = 0.05;
 
 // The load as the recurrences use it: knots, ∫|p| and the total variation including the jumps
 // from and to zero at the ends (Part IV §4).
@@ -42,9 +41,12 @@ struct Pulse {
         for (Eigen::Index k = 0; k + 1 < n; ++k) {
             const double h = t[k + 1] - t[k], a = p[k], b = p[k + 1];
             variation += std::abs(b - a);
-            // ∫|p| over a linear piece, exact also where p changes sign inside it
-            abs_impulse += a * b >= 0.0 ? 0.5 * h * (std::abs(a) + std::abs(b))
-                                        : 0.5 * h * (a * a + b * b) / (std::abs(a) + std::abs(b));
+            // ∫|p| over a linear piece, exact also where p changes sign inside it:
+            // h (a² + b²) / (2 (|a| + |b|)), written so that no square overflows
+            const double aa = std::abs(a), ab = std::abs(b);
+            const bool same = (a >= 0.0) == (b >= 0.0) || a == 0.0 || b == 0.0;
+            abs_impulse += same ? 0.5 * h * (aa + ab)
+                                : 0.5 * h * (aa * (aa / (aa + ab)) + ab * (ab / (aa + ab)));
         }
     }
     double duration() const { return t[t.size() - 1]; }

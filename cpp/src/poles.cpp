@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "beamequip/constants.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/perturbation.hpp"
 #include "beamequip/validate.hpp"
@@ -20,19 +21,8 @@ namespace {
 
 using cd = std::complex<double>;
 
-// Poles that differ by less than this relative amount are the same root (a refinement that
-// lands on an already refined pole has converged to the wrong root).
-constexpr double kSameRoot = 1e-9;
 
-// Two modes of the first-order model form one Ritz group when their coupling, relative to
-// their eigenvalue gap, exceeds this: |K_ab − λ̄ M_ab| + ω̄ |C_ab| > kGroupCoupling |λ_a − λ_b|.
-// Below it the coupling moves each pole by less than about kGroupCoupling² of the gap
-// (second order), which refine_poles removes where it matters.
-constexpr double kGroupCoupling = 0.1;
 
-// An item is at resonance with a pole s when |m s² + κ(s)| < kResonant |κ(s)| (the pole's
-// frequency within about 15% of the item's): its mode-shape row then comes from the cluster.
-constexpr double kResonant = 0.3;
 
 // The unperturbed state a (complex) mode shape is mostly made of: argmax |M̄^{1/2} ψ|.
 template <class Vec>
@@ -280,7 +270,11 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
         for (int q = 1; q < N; ++q) {
             const double lbar = 0.5 * (lam[q - 1] + lam[q]);
             const double coupling = std::abs(Ko[q - 1] - lbar * Mo[q - 1]) + std::sqrt(lbar) * std::abs(Co[q - 1]);
-            if (!(coupling > kGroupCoupling * std::abs(lam[q] - lam[q - 1]))) start.push_back(q);
+            // a coupling at round-off level (an item at a node, sin(i pi) != 0 in floating
+            // point) leaves even equal frequencies independent
+            const bool coupled = coupling > kGroupCoupling * std::abs(lam[q] - lam[q - 1]) &&
+                                 coupling > 1e-12 * lbar;
+            if (!coupled) start.push_back(q);
         }
     }
     start.push_back(N);

@@ -20,6 +20,12 @@ VALIDATED_MASS_RATIO: float
 STEPS_PER_PERIOD: float
 MAX_EIGENVALUE_SPREAD: float
 TRUNCATION_FACTOR: float
+ENVELOPE_TOLERANCE: float
+ENVELOPE_WARNING: float
+SPECTRUM_GUARD: float
+GROUP_COUPLING: float
+RESONANT: float
+DOMINANT_SHARE: float
 MODE_METHODS: tuple[str, ...]
 PEAK_METHODS: tuple[str, ...]
 ESTIMATE_METHODS: tuple[str, ...]
@@ -194,6 +200,7 @@ class PoleModel:
 
 class EnvelopeEstimate:
     item: int
+    formula: str
     estimate: float
     bound: float
     time: float
@@ -267,6 +274,9 @@ class System:
         dt: float = 1e-4,
         t_end: float | None = None,
         tuning_threshold: float = ...,
+        *,
+        modes: str = "perturbation",
+        tolerance: float = ...,
     ) -> _Array: ...
     def peak_estimate(
         self,
@@ -274,7 +284,11 @@ class System:
         tuning_threshold: float = ...,
         spectrum: str = "residual_psv",
         method: str = "spectrum",
-    ) -> list[PeakEstimate]: ...
+        *,
+        modes: str = "perturbation",
+        t_end: float | None = None,
+        tolerance: float = ...,
+    ) -> list[PeakEstimate] | list[EnvelopeEstimate]: ...
     def response(
         self,
         load: ImpactLoad,
@@ -314,12 +328,4 @@ def pole_model(
     tuning_threshold: float = ...,
     refine: bool = False,
 ) -> PoleModel: ...
-def envelope_estimate(
-    system: System,
-    load: ImpactLoad,
-    modes: str = "perturbation",
-    t_end: float | None = None,
-    tuning_threshold: float = ...,
-    tolerance: float = 0.01,
-) -> list[EnvelopeEstimate]: ...
 def build_info() -> dict[str, str]: ...

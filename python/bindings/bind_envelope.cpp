@@ -93,6 +93,8 @@ Attributes
 ----------
 item : int
     Equipment index r (0-based).
+formula : str
+    'envelope'.
 estimate : float
     max_t |u_r(t)| of the phased sum of the summed poles [length].
 bound : float
@@ -122,6 +124,7 @@ refined : bool
     Every summed pole is exact.
 )doc")
         .def_readonly("item", &EnvelopeEstimate::item)
+        .def_readonly("formula", &EnvelopeEstimate::formula)
         .def_readonly("estimate", &EnvelopeEstimate::estimate)
         .def_readonly("bound", &EnvelopeEstimate::bound)
         .def_readonly("time", &EnvelopeEstimate::time)
@@ -142,20 +145,4 @@ refined : bool
                    fmt(e.estimate) + ", bound=" + fmt(e.bound) + ", time=" + fmt(e.time) +
                    ", n_poles=" + std::to_string(e.n_poles) + ")";
         });
-
-    m.def(
-        "envelope_estimate",
-        [](const beamequip::System& s, const beamequip::ImpactLoad& load, const std::string& modes,
-           std::optional<double> t_end, double tuning_threshold, double tolerance) {
-            beamequip::EnvelopeOptions o;
-            o.modes = modes;
-            o.t_end = t_end ? *t_end : 0.0;
-            o.tuning_threshold = tuning_threshold;
-            o.tolerance = tolerance;
-            py::gil_scoped_release release;
-            return beamequip::envelope_estimate(s, load, o);
-        },
-        "system"_a, "load"_a, "modes"_a = "perturbation", "t_end"_a = py::none(),
-        "tuning_threshold"_a = beamequip::kDefaultTuningThreshold, "tolerance"_a = 0.01,
-        "Envelope estimate of every item (temporary entry point; see System.peak_estimate).");
 }

@@ -46,12 +46,16 @@ System make_system(const beamequip::Beam& beam, py::handle equipment, py::handle
 }
 
 AnalysisOptions analysis_options(double dt, std::optional<double> t_end, double tau,
-                                 std::string spectrum = "residual_psv") {
+                                 std::string spectrum = "residual_psv",
+                                 std::string modes = "perturbation",
+                                 double tolerance = beamequip::kEnvelopeTolerance) {
     AnalysisOptions o;
     o.dt = dt;
     o.t_end = t_end;
     o.tuning_threshold = tau;
     o.spectrum = std::move(spectrum);
+    o.modes = std::move(modes);
+    o.tolerance = tolerance;
     return o;
 }
 
@@ -179,29 +183,39 @@ TimeHistory
         .def(
             "peak_response",
             [](const System& s, const ImpactLoad& load, const std::string& method, double dt,
-               std::optional<double> t_end, double tuning_threshold) {
-                const AnalysisOptions o = analysis_options(dt, t_end, tuning_threshold);
+               std::optional<double> t_end, double tuning_threshold, const std::string& modes,
+               double tolerance) {
+                const AnalysisOptions o = analysis_options(dt, t_end, tuning_threshold,
+                                                           "residual_psv", modes, tolerance);
                 return advised([&] { return beamequip::peak_response(s, load, method, o); }).peaks;
             },
             "load"_a, "method"_a = "newmark", "dt"_a = 1e-4, "t_end"_a = py::none(),
-            "tuning_threshold"_a = beamequip::kDefaultTuningThreshold, R"doc(
+            "tuning_threshold"_a = beamequip::kDefaultTuningThreshold, py::kw_only(),
+            "modes"_a = "perturbation", "tolerance"_a = beamequip::kEnvelopeTolerance, R"doc(
 Peak |u_r| of every item [length], in the order the items were given.
 
 Parameters
 ----------
 load : ImpactLoad
-method : {'newmark', 'exact', 'spectrum'}
+method : {'newmark', 'exact', 'spectrum', 'envelope'}
     'newmark': average-acceleration Newmark, stepping without storing the history.
     'exact': exact state-space propagation (complex modes; exact for piecewise-linear loads),
     sampled on the same grid t_k = k dt.
     'spectrum': the estimate of §4 from the response spectrum of the load, no time
     integration (see ``peak_estimate``; ``dt`` and ``t_end`` are not used).
+    'envelope': the maximum of the phased modal sum over [0, t_end] (see ``peak_estimate``;
+    ``dt`` is not used): within 2 % of 'exact' (docs/derivation.md (Part IV)).
 dt : float
     Step [s] (for 'exact': the sampling interval of the peak search).
 t_end : float, optional
-    End of the window [s]; default ``default_t_end(load)``.
+    End of the window [s]; default ``default_t_end(load)`` ('envelope': the same rule on its
+    pole model's frequencies).
 tuning_threshold : float, default 3
-    τ of the tuned-pair rule |α| <= τ γ^{1/2} (§3.1), for 'spectrum'.
+    τ of the tuned-pair rule |α| <= τ γ^{1/2} (§3.1), for 'spectrum' and 'envelope'.
+modes : {'perturbation', 'exact'}, keyword-only
+    The pole model of 'envelope' (see ``peak_estimate``).
+tolerance : float, keyword-only, default 0.01
+    The share of the estimate the poles left out of 'envelope' may carry.
 
 Returns
 -------
@@ -210,20 +224,33 @@ ndarray (m,)
         .def(
             "peak_estimate",
             [](const System& s, const ImpactLoad& load, double tuning_threshold,
-               const std::string& spectrum, const std::string& method) {
-                const AnalysisOptions o = analysis_options(1e-4, std::nullopt, tuning_threshold,
-                                                           spectrum);
+               const std::string& spectrum, const std::string& method, const std::string& modes,
+               std::optional<double> t_end, double tolerance) {
+                const AnalysisOptions o = analysis_options(1e-4, t_end, tuning_threshold,
+                                                           spectrum, modes, tolerance);
                 return advised([&] { return beamequip::peak_estimate(s, load, method, o); });
             },
             "load"_a, "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
-            "spectrum"_a = "residual_psv", "method"_a = "spectrum", R"doc(
-Peak displacement of every item estimated from the response spectrum of the load (§4).
+            "spectrum"_a = "residual_psv", "method"_a = "spectrum", py::kw_only(),
+            "modes"_a = "perturbation", "t_end"_a = py::none(),
+            "tolerance"_a = beamequip::kEnvelopeTolerance, R"doc(
+Peak displacement of every item, estimated without a time history.
 
-Detuned items: Eq. 4.1.1, re-derived from Eq. 2.2.4 (SRSS; the beam modes' contributions to
-the item's own modal coordinate add before squaring). An item of a tuned pair (§3.1):
-Eqs. 4.1.5/4.1.7 (corrected), |φ_l(x_p)φ_l(x_k)| e^{−Γ} S/(Ω(θ² + ξ²)^{1/2}),
+method='spectrum' (default), the paper's estimate (§4) from the response spectrum of the
+load. Detuned items: Eq. 4.1.1, re-derived from Eq. 2.2.4 (SRSS; the beam modes'
+contributions to the item's own modal coordinate add before squaring). An item of a tuned
+pair (§3.1): Eqs. 4.1.5/4.1.7 (corrected), |φ_l(x_p)φ_l(x_k)| e^{−Γ} S/(Ω(θ² + ξ²)^{1/2}),
 Γ = arctan(θ/ξ)/(θ/ξ), θ of Eq. 3.2.12, combined in quadrature with the SRSS of the
-non-dominant terms. Derivation: docs/derivation.md (Part III) §5.
+non-dominant terms. Derivation: docs/derivation.md (Part III) §5. An AccuracyWarning marks
+every item where it is more than 15 % from the envelope estimate.
+
+method='envelope', the phased modal sum (docs/derivation.md (Part IV)): every item's
+displacement as Σ_j w_j Re[R_rj q_j(t)] over the poles s_j of the system (first-order
+perturbation poles, those that carry the peak refined to the exact roots by Newton's method
+on the reduced characteristic equation; or the exact model), q_j the closed-form response of
+pole j to the load (in-pulse recurrence, free phasor after it); the poles that can carry all
+but ``tolerance`` of the peak summed with their phases, their maximum over the window found on
+the envelope scale. Within 2 % of the exact peak, with an upper bound of it.
 
 Parameters
 ----------
@@ -234,15 +261,25 @@ spectrum : {'residual_psv', 'residual_sv', 'psv', 'sv'}
     S of the tuned estimate at (Ω, ξ/2). 'residual_psv' (default): the pseudo-velocity
     ΩS_D of the free vibration after the load, which the derivation gives; 'residual_sv':
     its relative velocity; 'psv', 'sv': whole-history values (for comparison).
-method : {'spectrum'}
-    The estimate: 'spectrum', the response-spectrum estimate of §4 described above.
+method : {'spectrum', 'envelope'}
+    The estimate (see above).
+modes : {'perturbation', 'exact'}, keyword-only
+    'envelope': the pole model. 'perturbation' (default): first-order poles and residues (any
+    cluster), the summed ones refined to exact; the exact model replaces it where the
+    perturbation analysis refuses the system or a pole cannot be refined (``fallback`` says
+    why). 'exact': the complex eigen-solution of the state matrix.
+t_end : float, keyword-only, optional
+    'envelope': end of the window [s]; default: the rule of ``default_t_end`` on the model's
+    frequencies.
+tolerance : float, keyword-only, default 0.01
+    'envelope': the share of the estimate the poles left out may carry, in (0, 1).
 
 Returns
 -------
-list of PeakEstimate
-    One per item, in item order. Systems with a cluster beyond one item tuned to one beam
-    mode (two items on one mode, items tuned to each other), for which the paper gives no
-    formula, get 'modal_srss': the SRSS over the poles of the general first-order model.
+list of PeakEstimate ('spectrum') or list of EnvelopeEstimate ('envelope')
+    One per item, in item order. 'spectrum' on systems with a cluster beyond one item tuned
+    to one beam mode (two items on one mode, items tuned to each other), for which the paper
+    gives no formula: 'modal_srss', the SRSS over the poles of the general first-order model.
 )doc")
         .def(
             "response",

@@ -44,6 +44,12 @@ PYBIND11_MODULE(_core, m) {
     m.attr("STEPS_PER_PERIOD") = beamequip::kStepsPerPeriod;
     m.attr("MAX_EIGENVALUE_SPREAD") = beamequip::kMaxEigenvalueSpread;
     m.attr("TRUNCATION_FACTOR") = beamequip::kTruncationFactor;
+    m.attr("ENVELOPE_TOLERANCE") = beamequip::kEnvelopeTolerance;
+    m.attr("ENVELOPE_WARNING") = beamequip::kEnvelopeWarning;
+    m.attr("SPECTRUM_GUARD") = beamequip::kSpectrumGuard;
+    m.attr("GROUP_COUPLING") = beamequip::kGroupCoupling;
+    m.attr("RESONANT") = beamequip::kResonant;
+    m.attr("DOMINANT_SHARE") = beamequip::kDominantShare;
 
     bind_model(m);
     bind_load(m);

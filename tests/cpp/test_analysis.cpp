@@ -74,7 +74,7 @@ TEST(Analysis, PeakResponseOfAnEstimateIsItsEstimate) {
     EXPECT_EQ(pr.result.peaks[0], records[0].estimate);
     EXPECT_EQ(pr.result.formula[0], records[0].formula);
     EXPECT_EQ(pr.result.peaks[0],
-              spectrum_peak(s, load, perturbation_tuned_pairs(s, kDefaultTuningThreshold))[0]);
+              spectrum_peak(s, load, kDefaultTuningThreshold)[0]);
     // the exact peak of the analysis layer is exact_peak on the default window
     const auto ex = peak_response(s, load, "exact");
     EXPECT_EQ(ex.result.peaks[0], exact_peak(s, load, 1e-4, default_t_end(s, load))[0]);
@@ -82,8 +82,9 @@ TEST(Analysis, PeakResponseOfAnEstimateIsItsEstimate) {
 }
 
 TEST(Analysis, MethodListsAndUnknownMethods) {
-    EXPECT_EQ(peak_methods(), (std::vector<std::string>{"newmark", "exact", "spectrum"}));
-    EXPECT_EQ(estimate_methods(), (std::vector<std::string>{"spectrum"}));
+    EXPECT_EQ(peak_methods(),
+              (std::vector<std::string>{"newmark", "exact", "spectrum", "envelope"}));
+    EXPECT_EQ(estimate_methods(), (std::vector<std::string>{"spectrum", "envelope"}));
     const System s = paper::system();
     const InvalidArgument e = error_of([&] { modes(s, "foo"); });
     EXPECT_EQ(e.parameter(), "method");
@@ -91,7 +92,7 @@ TEST(Analysis, MethodListsAndUnknownMethods) {
     EXPECT_FALSE(e.number().has_value());
     EXPECT_EQ(std::string(e.what()), "method must be one of 'exact', 'perturbation', got 'foo'");
     EXPECT_EQ(error_of([&] { peak_response(s, paper::pulse(), "spline"); }).requirement(),
-              "one of 'newmark', 'exact', 'spectrum'");
+              "one of 'newmark', 'exact', 'spectrum', 'envelope'");
     EXPECT_EQ(error_of([&] { peak_estimate(s, paper::pulse(), "exact"); }).parameter(), "method");
 }
 

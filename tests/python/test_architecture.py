@@ -80,6 +80,12 @@ CONSTANTS = (
     "STEPS_PER_PERIOD",
     "MAX_EIGENVALUE_SPREAD",
     "TRUNCATION_FACTOR",
+    "ENVELOPE_TOLERANCE",
+    "ENVELOPE_WARNING",
+    "SPECTRUM_GUARD",
+    "GROUP_COUPLING",
+    "RESONANT",
+    "DOMINANT_SHARE",
 )
 
 
@@ -96,7 +102,7 @@ def test_alpha_max_and_pi_are_what_they_claim() -> None:
 def test_method_lists_agree() -> None:
     for name in ("MODE_METHODS", "PEAK_METHODS", "ESTIMATE_METHODS", "RESPONSE_METHODS"):
         assert tuple(getattr(_core, name)) == tuple(getattr(ref, name)), name
-    assert beamequip.PEAK_METHODS == ("newmark", "exact", "spectrum")
+    assert beamequip.PEAK_METHODS == ("newmark", "exact", "spectrum", "envelope")
 
 
 def test_version_has_one_source() -> None:

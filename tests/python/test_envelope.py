@@ -19,10 +19,8 @@ import numpy as np
 import pytest
 
 import beamequip as be
-import beamequip._core as core
 import beamequip.reference as ref
 from beamequip import random_systems as rsys
-from beamequip.reference import envelope as renv
 
 TOLERANCE = 0.01
 ERR = 2 * TOLERANCE + 1.2e-4  # see the module docstring
@@ -32,7 +30,7 @@ PULSE = be.ImpactLoad.rectangular(1.0, 0.05, 90.0)
 
 
 def estimate(system, load, **kw):
-    return core.envelope_estimate(system, load, **kw)
+    return system.peak_estimate(load, method="envelope", **kw)
 
 
 def exact(system, load, **kw):
@@ -194,7 +192,7 @@ def test_core_and_twin_agree(modes):
     for case in CASES[:8]:
         rs, rl = to_reference(case.system, case.load)
         ec = estimate(case.system, case.load, modes=modes)
-        er = renv.envelope_estimate(rs, rl, modes=modes)
+        er = rs.peak_estimate(rl, method="envelope", modes=modes)
         for a, b in zip(ec, er, strict=True):
             # the same poles (refined by Newton in the core, by the dense eigen-solution in the
             # twin: both exact to ~1e-12) and the same maximum (sparse scan + Newton against a
@@ -224,7 +222,7 @@ def test_bad_options_name_the_parameter(kw, name):
         estimate(s, PULSE, **kw)
     rs, rl = to_reference(s, PULSE)
     with pytest.raises(ValueError, match=name):
-        renv.envelope_estimate(rs, rl, **kw)
+        rs.peak_estimate(rl, method="envelope", **kw)
 
 
 def test_load_outside_the_beam():

@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "beamequip/beam.hpp"
+#include "beamequip/envelope.hpp"
 #include "beamequip/equipment.hpp"
 #include "beamequip/load.hpp"
 #include "beamequip/modal.hpp"
+#include "beamequip/peak.hpp"
 #include "beamequip/system.hpp"
 
 namespace beamequip {
@@ -59,5 +61,18 @@ double truncation_tail(int n);
 
 /// W4: beam-mode truncation: Omega_n below truncation_frequency(items, &load).
 std::vector<Advice> truncation_advice(const System& system, const ImpactLoad& load);
+
+/// The envelope estimate's own diagnostics (docs/derivation.md (Part IV) §5):
+///  - W5 "envelope": a summed pole that could not be refined to its exact root, or poles left
+///    out whose bound exceeds kEnvelopeWarning of the estimate: it may be off by more;
+///  - W7 "window": the estimated peak lies at the end of the window (the response may still
+///    rise after t_end).
+std::vector<Advice> envelope_advice(const std::vector<EnvelopeEstimate>& estimates);
+
+/// W6 "spectrum_vs_envelope": an item whose §4 estimate differs from its envelope estimate by
+/// more than kSpectrumGuard (the envelope is within a few % of the exact peak, so the paper's
+/// formula is off by about as much).
+std::vector<Advice> spectrum_guard_advice(const std::vector<PeakEstimate>& spectrum,
+                                          const std::vector<EnvelopeEstimate>& envelope);
 
 }  // namespace beamequip

@@ -18,6 +18,7 @@
 
 #include "beamequip/advice.hpp"
 #include "beamequip/constants.hpp"
+#include "beamequip/envelope.hpp"
 #include "beamequip/history.hpp"
 #include "beamequip/load.hpp"
 #include "beamequip/modal.hpp"
@@ -40,6 +41,10 @@ struct AnalysisOptions {
     std::optional<double> t_end;     ///< end of the window [s]; empty: default_t_end(system, load)
     double tuning_threshold = kDefaultTuningThreshold;  ///< tau of the tuning rule (§3.1)
     std::string spectrum = "residual_psv";  ///< spectrum value of the tuned estimate (peak.hpp)
+    /// The envelope's pole model (envelope.hpp): "perturbation" (refined where it matters) or
+    /// "exact".
+    std::string modes = "perturbation";
+    double tolerance = kEnvelopeTolerance;  ///< share the envelope's neglected poles may carry
 };
 
 /// Methods of modes(): "exact" (Eq. 1.7), "perturbation" (§2.1, §3.1).
@@ -49,14 +54,17 @@ const std::vector<std::string>& mode_methods();
 Advised<ModalResult> modes(const System& system, const std::string& method = "exact",
                            double tuning_threshold = kDefaultTuningThreshold);
 
-/// The records of peak_estimate(), one type per estimate method ("spectrum": PeakEstimate).
-/// Every record type has `estimate` [length] and `formula` (how it was formed).
-using PeakEstimates = std::variant<std::vector<PeakEstimate>>;
+/// The records of peak_estimate(), one type per estimate method ("spectrum": PeakEstimate,
+/// "envelope": EnvelopeEstimate). Every record type has `estimate` [length] and `formula`.
+using PeakEstimates = std::variant<std::vector<PeakEstimate>, std::vector<EnvelopeEstimate>>;
 
-/// Estimate methods, the methods of peak_estimate(): "spectrum" (§4, peak.hpp).
+/// Estimate methods, the methods of peak_estimate(): "spectrum" (§4, peak.hpp), "envelope"
+/// (the phased modal sum, envelope.hpp).
 const std::vector<std::string>& estimate_methods();
-/// Peak estimate of every item by `method`, in item order, with its advice ("spectrum":
-/// perturbation_advice and truncation_advice).
+/// Peak estimate of every item by `method`, in item order, with its advice. "spectrum":
+/// perturbation_advice, truncation_advice and, where the §4 estimate is more than
+/// kSpectrumGuard from the envelope estimate, spectrum_guard_advice; "envelope":
+/// envelope_advice and truncation_advice.
 /// \throws InvalidArgument  an unknown method, and as the method
 Advised<PeakEstimates> peak_estimate(const System& system, const ImpactLoad& load,
                                      const std::string& method = "spectrum",

@@ -43,4 +43,37 @@ constexpr double kMaxEigenvalueSpread = 1e12;
 /// omitted modes then respond quasi-statically to the items and the load.
 constexpr double kTruncationFactor = 3.0;
 
+// ---- the envelope estimate (docs/derivation.md (Part IV))
+
+/// Default share of the estimate that the poles left out of the envelope's phased sum may carry
+/// (their bound, Part IV §4): 1 %, so that the estimate is within 2 % of the exact peak (the
+/// bound counts first-order residues twice).
+constexpr double kEnvelopeTolerance = 0.01;
+
+/// An envelope estimate whose own diagnostics allow an error above this share (poles left out
+/// beyond it, a pole that could not be refined) comes with an AccuracyWarning (rule W5).
+constexpr double kEnvelopeWarning = 0.10;
+
+/// The §4 estimate (method "spectrum") is flagged where it differs from the envelope estimate
+/// by more than this share (rule W6): the paper's formula is then off by about as much.
+constexpr double kSpectrumGuard = 0.15;
+
+/// Two first-order modes are solved as one damped Rayleigh-Ritz group when their coupling
+/// exceeds this share of their eigenvalue gap, |K_ab - lambda M_ab| + omega |C_ab| >
+/// kGroupCoupling |lambda_a - lambda_b|; below it the coupling moves each pole by about its
+/// square (second order), which the refinement removes where it matters (Part IV §2).
+constexpr double kGroupCoupling = 0.1;
+
+/// An item is at resonance with a pole s when |m s^2 + kappa(s)| < kResonant |kappa(s)|
+/// (kappa = k + c s: the pole's frequency within about 15 % of the item's); away from it the
+/// item's row of the mode follows from the beam's rows by the item's own equation (Part IV §2).
+constexpr double kResonant = 0.3;
+
+/// A pole is dominant at the peak when it carries at least this share of u_r there.
+constexpr double kDominantShare = 0.05;
+
+/// Two roots closer than this (relative) are one: a refinement that lands on a pole refined
+/// before has converged to the wrong root.
+constexpr double kSameRoot = 1e-9;
+
 }  // namespace beamequip

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "beamequip/constants.hpp"
 #include "beamequip/load.hpp"
 #include "beamequip/perturbation.hpp"
 #include "beamequip/poles.hpp"
@@ -34,12 +35,13 @@ struct EnvelopeOptions {
     double t_end = 0.0;  ///< end of the window [s]; 0: the default window (see below)
     double tuning_threshold = kDefaultTuningThreshold;  ///< τ of the perturbation analysis
     /// Largest share of the estimate the neglected poles may carry (their bound) [-].
-    double tolerance = 0.01;
+    double tolerance = kEnvelopeTolerance;
 };
 
 /// The envelope estimate of one item's peak and how it was obtained.
 struct EnvelopeEstimate {
     int item = 0;              ///< equipment index r (0-based)
+    std::string formula = "envelope";  ///< how it was formed (every estimate record has one)
     double estimate = 0.0;     ///< max_t |u_r(t)| of the phased sum of the summed poles [length]
     /// Upper bound of the exact peak over all t >= 0: Σ_j w_j |R_rj| min(∫|p| dt, TV(p)/|s_j|)
     /// over every pole (Part IV §4), first-order residues counted twice [length].

@@ -9,26 +9,35 @@ to benchmark it. Everything is NumPy (no SciPy), and it imports without the comp
 Public names: :class:`Beam`, :class:`Equipment`, :class:`ImpactLoad`,
 :class:`System`, :class:`ModalResult`, :class:`TimeHistory`,
 :func:`response_spectrum`, :class:`ResponseSpectrum`, :class:`PeakEstimate`,
-:class:`TunedPair`, :class:`Cluster`, :func:`required_n_modes`, :func:`truncation_tail`, and
-the constants of :mod:`._constants`.
+:class:`TunedPair`, :class:`Cluster`, :class:`EnvelopeEstimate`, :class:`PoleModel`,
+:func:`pole_model`, :func:`required_n_modes`, :func:`truncation_tail`, and the constants of
+:mod:`._constants`.
 """
 
 from ._advice import required_n_modes, truncation_tail
 from ._constants import (
     ALPHA_MAX,
     DEFAULT_TUNING_THRESHOLD,
+    DOMINANT_SHARE,
+    ENVELOPE_TOLERANCE,
+    ENVELOPE_WARNING,
+    GROUP_COUPLING,
     MAX_EIGENVALUE_SPREAD,
     NODE_TOLERANCE,
     PI,
+    RESONANT,
+    SPECTRUM_GUARD,
     STEPS_PER_PERIOD,
     TRUNCATION_FACTOR,
     VALIDATED_MASS_RATIO,
 )
 from .analysis import ESTIMATE_METHODS, MODE_METHODS, PEAK_METHODS, RESPONSE_METHODS
 from .beam import Beam
+from .envelope import EnvelopeEstimate
 from .equipment import Equipment
 from .load import ImpactLoad
 from .perturbation import Cluster, TunedPair
+from .poles import PoleModel, pole_model
 from .response import PeakEstimate
 from .results import ModalResult, TimeHistory
 from .spectrum import ResponseSpectrum, response_spectrum
@@ -46,13 +55,22 @@ __all__ = [
     "PeakEstimate",
     "TunedPair",
     "Cluster",
+    "EnvelopeEstimate",
+    "PoleModel",
+    "pole_model",
     "required_n_modes",
     "truncation_tail",
     "ALPHA_MAX",
     "DEFAULT_TUNING_THRESHOLD",
+    "DOMINANT_SHARE",
+    "ENVELOPE_TOLERANCE",
+    "ENVELOPE_WARNING",
+    "GROUP_COUPLING",
     "MAX_EIGENVALUE_SPREAD",
     "NODE_TOLERANCE",
     "PI",
+    "RESONANT",
+    "SPECTRUM_GUARD",
     "STEPS_PER_PERIOD",
     "TRUNCATION_FACTOR",
     "VALIDATED_MASS_RATIO",

@@ -13,12 +13,20 @@ from dataclasses import dataclass
 from typing import Any
 
 from .._warnings import AccuracyWarning
-from ._constants import STEPS_PER_PERIOD, TRUNCATION_FACTOR, VALIDATED_MASS_RATIO
+from ._constants import (
+    ENVELOPE_WARNING,
+    SPECTRUM_GUARD,
+    STEPS_PER_PERIOD,
+    TRUNCATION_FACTOR,
+    VALIDATED_MASS_RATIO,
+)
 from ._validate import fail, fmt
 from .perturbation import detuning, tuning_edge
 
 __all__ = [
     "Advice",
+    "envelope_advice",
+    "spectrum_guard_advice",
     "perturbation_advice",
     "required_n_modes",
     "rise_time",
@@ -166,6 +174,66 @@ def truncation_advice(system: Any, load: Any) -> list[Advice]:
             )
         ]
     return []
+
+
+def envelope_advice(estimates: Any) -> list[Advice]:
+    """W5: an unrefined summed pole, or neglected poles beyond 10 % of the estimate; W7: the
+    peak at the end of the window."""
+    out = []
+    for e in estimates:
+        r = e.item
+        if not e.refined:
+            out.append(
+                Advice(
+                    "envelope",
+                    r,
+                    f"equipment[{r}]: the envelope estimate sums a first-order pole that could not "
+                    "be refined to its exact root, so it may be off by more than "
+                    f"{fmt(100.0 * ENVELOPE_WARNING)}%; compare with modes='exact'",
+                )
+            )
+        if e.estimate > 0.0 and e.neglected > ENVELOPE_WARNING * e.estimate:
+            out.append(
+                Advice(
+                    "envelope",
+                    r,
+                    f"equipment[{r}]: the poles left out of the envelope's phased sum may carry up "
+                    f"to {fmt(100.0 * e.neglected / e.estimate)}% of its estimate; lower the "
+                    "tolerance, or compare with method='exact'",
+                )
+            )
+        if e.estimate > 0.0 and e.time >= e.t_end * (1.0 - 1e-9):
+            out.append(
+                Advice(
+                    "window",
+                    r,
+                    f"equipment[{r}]: the envelope estimate peaks at the end of the window, "
+                    f"t_end = {fmt(e.t_end)} s; the response may still rise after it (a longer "
+                    "t_end may give a larger peak)",
+                )
+            )
+    return out
+
+
+def spectrum_guard_advice(spectrum: Any, envelope: Any) -> list[Advice]:
+    """W6: items whose §4 estimate is more than 15 % from the envelope estimate."""
+    out = []
+    for r, (s, e) in enumerate(zip(spectrum, envelope, strict=False)):
+        if not e.estimate > 0.0:
+            continue
+        d = s.estimate / e.estimate - 1.0
+        if abs(d) > SPECTRUM_GUARD:
+            out.append(
+                Advice(
+                    "spectrum_vs_envelope",
+                    r,
+                    f"equipment[{r}]: the estimate of §4 (formula '{s.formula}') is "
+                    f"{fmt(100.0 * d)}% from the envelope estimate {fmt(e.estimate)}, more than "
+                    f"{fmt(100.0 * SPECTRUM_GUARD)}%: the paper's formula is off here; use "
+                    "method='envelope'",
+                )
+            )
+    return out
 
 
 def warn(advice: list[Advice], stacklevel: int = 3) -> None:

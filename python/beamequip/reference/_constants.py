@@ -8,6 +8,12 @@ import math
 __all__ = [
     "ALPHA_MAX",
     "DEFAULT_TUNING_THRESHOLD",
+    "DOMINANT_SHARE",
+    "ENVELOPE_TOLERANCE",
+    "ENVELOPE_WARNING",
+    "GROUP_COUPLING",
+    "RESONANT",
+    "SPECTRUM_GUARD",
     "MAX_EIGENVALUE_SPREAD",
     "NODE_TOLERANCE",
     "PI",
@@ -46,3 +52,23 @@ MAX_EIGENVALUE_SPREAD: float = 1e12
 
 TRUNCATION_FACTOR: float = 3.0
 """The retained beam modes reach this multiple of the highest item frequency and of 2π/t_rise."""
+
+# ---- the envelope estimate (docs/derivation.md (Part IV))
+
+ENVELOPE_TOLERANCE: float = 0.01
+"""Default share of the estimate the poles left out of the phased sum may carry (their bound)."""
+
+ENVELOPE_WARNING: float = 0.10
+"""An envelope estimate whose diagnostics allow more than this error is flagged (rule W5)."""
+
+SPECTRUM_GUARD: float = 0.15
+"""The §4 estimate is flagged where it differs from the envelope estimate by more (rule W6)."""
+
+GROUP_COUPLING: float = 0.1
+"""First-order modes form one Ritz group when |K_ab − λ̄M_ab| + ω̄|C_ab| > 0.1 |λ_a − λ_b|."""
+
+RESONANT: float = 0.3
+"""An item is at resonance with a pole s when |m s² + κ(s)| < 0.3 |κ(s)|."""
+
+DOMINANT_SHARE: float = 0.05
+"""A pole is dominant at the peak when it carries at least 5 % of u_r there."""

@@ -13,10 +13,11 @@ import numpy as np
 
 from . import _advice
 from . import _validate as _v
+from . import envelope as _envelope
 from . import exact as _exact
 from . import response as _response
 from ._advice import Advice
-from ._constants import DEFAULT_TUNING_THRESHOLD
+from ._constants import DEFAULT_TUNING_THRESHOLD, ENVELOPE_TOLERANCE
 from .newmark import integrate
 from .perturbation import perturbation_modes
 from .results import TimeHistory
@@ -42,30 +43,56 @@ class Advised(NamedTuple):
     advice: list[Advice]
 
 
+class _Options(NamedTuple):
+    """The options of the estimates (the core's AnalysisOptions)."""
+
+    tuning_threshold: float
+    spectrum: str
+    modes: str
+    t_end: float | None
+    tolerance: float
+
+
 class _EstimateMethod(NamedTuple):
-    estimate: Callable[..., list[Any]]
-    advice: Callable[..., list[Advice]]
+    estimate: Callable[[Any, Any, _Options], list[Any]]
+    advice: Callable[[Any, Any, _Options, list[Any]], list[Advice]]
 
 
-def _spectrum_estimates(
-    system: Any, load: Any, tuning_threshold: float, spectrum: str
-) -> list[Any]:
+def _envelope_of(system: Any, load: Any, o: _Options) -> list[Any]:
+    return _envelope.envelope_estimate(
+        system,
+        load,
+        modes=o.modes,
+        t_end=o.t_end,
+        tuning_threshold=o.tuning_threshold,
+        tolerance=o.tolerance,
+    )
+
+
+def _spectrum_estimates(system: Any, load: Any, o: _Options) -> list[Any]:
     return _response.peak_estimate(
-        system, load, tuning_threshold=tuning_threshold, spectrum=spectrum
+        system, load, tuning_threshold=o.tuning_threshold, spectrum=o.spectrum
     )
 
 
-def _perturbation_and_truncation(
-    system: Any, load: Any, tuning_threshold: float, spectrum: str
-) -> list[Advice]:
-    return _advice.perturbation_advice(system, tuning_threshold) + _advice.truncation_advice(
-        system, load
+def _spectrum_advice(system: Any, load: Any, o: _Options, est: list[Any]) -> list[Advice]:
+    """W1, W2, W4 and the guard W6 (the envelope estimate checks the paper's formula)."""
+    return (
+        _advice.perturbation_advice(system, o.tuning_threshold)
+        + _advice.truncation_advice(system, load)
+        + _advice.spectrum_guard_advice(est, _envelope_of(system, load, o))
     )
+
+
+def _envelope_advice(system: Any, load: Any, o: _Options, est: list[Any]) -> list[Advice]:
+    """W5/W7 and W4 (the perturbation's W1/W2 do not apply: the poles that matter are exact)."""
+    return _advice.envelope_advice(est) + _advice.truncation_advice(system, load)
 
 
 # the estimate methods: the one table (the core's kEstimateMethods)
 _ESTIMATES: dict[str, _EstimateMethod] = {
-    "spectrum": _EstimateMethod(_spectrum_estimates, _perturbation_and_truncation),
+    "spectrum": _EstimateMethod(_spectrum_estimates, _spectrum_advice),
+    "envelope": _EstimateMethod(_envelope_of, _envelope_advice),
 }
 
 MODE_METHODS: tuple[str, ...] = ("exact", "perturbation")
@@ -97,14 +124,16 @@ def peak_estimate(
     method: str = "spectrum",
     tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
     spectrum: str = "residual_psv",
+    modes: str = "perturbation",
+    t_end: float | None = None,
+    tolerance: float = ENVELOPE_TOLERANCE,
 ) -> Advised:
     """Peak estimate of every item by an estimate method, with its advice."""
     _v.choice("method", method, ESTIMATE_METHODS)
     e = _ESTIMATES[method]
-    return Advised(
-        e.estimate(system, load, tuning_threshold, spectrum),
-        e.advice(system, load, tuning_threshold, spectrum),
-    )
+    o = _Options(tuning_threshold, spectrum, modes, t_end, tolerance)
+    result = e.estimate(system, load, o)
+    return Advised(result, e.advice(system, load, o, result))
 
 
 def peak_response(
@@ -115,11 +144,15 @@ def peak_response(
     t_end: float | None = None,
     tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
     spectrum: str = "residual_psv",
+    modes: str = "perturbation",
+    tolerance: float = ENVELOPE_TOLERANCE,
 ) -> Advised:
     """Peak |u_r| of every item (an array (m,)) by method, with its advice."""
     _v.choice("method", method, PEAK_METHODS)
     if method in _ESTIMATES:
-        est = peak_estimate(system, load, method, tuning_threshold, spectrum)
+        est = peak_estimate(
+            system, load, method, tuning_threshold, spectrum, modes, t_end, tolerance
+        )
         return Advised(np.array([r.estimate for r in est.result], dtype=np.float64), est.advice)
     if t_end is None:
         t_end = system.default_t_end(load)

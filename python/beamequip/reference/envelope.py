@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
+from ._constants import DOMINANT_SHARE, ENVELOPE_TOLERANCE
 from .poles import PoleModel, exact_pole_model, first_order_pole_model, refine
 from .response import _convolve
 
@@ -29,7 +30,6 @@ __all__ = [
 ]
 
 ENVELOPE_MODES = ("perturbation", "exact")
-DOMINANT_SHARE = 0.05
 _SCAN = 32  # samples per period of the fastest summed pole
 
 
@@ -96,10 +96,12 @@ def _pulse(load: Any) -> tuple[np.ndarray, np.ndarray, float, float]:
     t = np.asarray(load.times, dtype=float)
     p = np.asarray(load.values, dtype=float)
     a, b, h = p[:-1], p[1:], np.diff(t)
-    same = a * b >= 0.0
+    aa, ab = np.abs(a), np.abs(b)
+    same = (np.sign(a) * np.sign(b)) >= 0.0
+    # where p changes sign inside a piece: h (a² + b²) / (2 (|a| + |b|)), no square formed
     with np.errstate(invalid="ignore", divide="ignore"):
-        cross = 0.5 * h * (a * a + b * b) / (np.abs(a) + np.abs(b))
-    abs_impulse = float(np.sum(np.where(same, 0.5 * h * (np.abs(a) + np.abs(b)), cross)))
+        cross = 0.5 * h * (aa * (aa / (aa + ab)) + ab * (ab / (aa + ab)))
+    abs_impulse = float(np.sum(np.where(same, 0.5 * h * (aa + ab), cross)))
     variation = float(abs(p[0]) + abs(p[-1]) + np.sum(np.abs(np.diff(p))))
     return t, p, abs_impulse, variation
 
@@ -150,7 +152,7 @@ def envelope_estimate(
     modes: str = "perturbation",
     t_end: Any = None,
     tuning_threshold: float = 3.0,
-    tolerance: float = 0.01,
+    tolerance: float = ENVELOPE_TOLERANCE,
 ) -> list[EnvelopeEstimate]:
     """Envelope estimate of every item (the API of the core's ``envelope_estimate``)."""
     _v.choice("modes", modes, ENVELOPE_MODES)

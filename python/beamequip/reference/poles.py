@@ -31,14 +31,10 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
+from ._constants import GROUP_COUPLING, RESONANT
 from .perturbation import perturbation_modes
 
-__all__ = ["PoleModel", "exact_pole_model", "first_order_pole_model", "refine"]
-
-GROUP_COUPLING = 0.1
-"""Two modes form one Ritz group when |K_ab − λ̄ M_ab| + ω̄ |C_ab| > 0.1 |λ_a − λ_b|."""
-RESONANT = 0.3
-"""An item is at resonance with a pole s when |m s² + κ(s)| < 0.3 |κ(s)|."""
+__all__ = ["PoleModel", "exact_pole_model", "first_order_pole_model", "pole_model", "refine"]
 
 
 class PoleModel:
@@ -157,7 +153,12 @@ def first_order_pole_model(
         lbar = 0.5 * (lam[:-1] + lam[1:])
         coupling = np.abs(Ko - lbar * Mo) + np.sqrt(lbar) * np.abs(Co)
         for q in range(1, N):
-            if not coupling[q - 1] > GROUP_COUPLING * abs(lam[q] - lam[q - 1]):
+            # a coupling at round-off level (an item at a node) leaves equal frequencies apart
+            coupled = (
+                coupling[q - 1] > GROUP_COUPLING * abs(lam[q] - lam[q - 1])
+                and coupling[q - 1] > 1e-12 * lbar[q - 1]
+            )
+            if not coupled:
                 starts.append(q)
     starts.append(N)
 
@@ -235,10 +236,6 @@ def first_order_pole_model(
     )
 
 
-SAME_ROOT = 1e-9
-"""Relative distance below which two poles are the same root."""
-
-
 def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
     """Replace the first-order poles ``which`` by the exact ones they approximate.
 
@@ -269,3 +266,24 @@ def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
         model.residues[:, j] = exact.residues[:, q]
         model.exact[j] = True
     return ok
+
+
+_refine = refine  # the function, under a name the parameter below does not hide
+
+
+def pole_model(
+    system: Any,
+    x_p: float,
+    modes: str = "perturbation",
+    tuning_threshold: float = 3.0,
+    refine: bool = False,
+) -> PoleModel:
+    """The pole–residue model of a system for a load at x_p (the core's ``pole_model``):
+    ``modes`` "exact" or "perturbation"; with ``refine`` every first-order pole is made exact."""
+    _v.choice("modes", modes, ("perturbation", "exact"))
+    if modes == "exact":
+        return exact_pole_model(system, x_p)
+    model = first_order_pole_model(system, x_p, _v.positive("tuning_threshold", tuning_threshold))
+    if refine:
+        _refine(model, range(len(model)), exact_pole_model(system, x_p))
+    return model

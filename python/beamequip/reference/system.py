@@ -11,7 +11,7 @@ import numpy as np
 from . import _advice
 from . import _validate as _v
 from . import analysis as _analysis
-from ._constants import DEFAULT_TUNING_THRESHOLD, MAX_EIGENVALUE_SPREAD
+from ._constants import DEFAULT_TUNING_THRESHOLD, ENVELOPE_TOLERANCE, MAX_EIGENVALUE_SPREAD
 from .beam import Beam
 from .equipment import Equipment
 from .load import ImpactLoad
@@ -393,6 +393,9 @@ class System:
         dt: float = 1e-4,
         t_end: float | None = None,
         tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
+        *,
+        modes: str = "perturbation",
+        tolerance: float = ENVELOPE_TOLERANCE,
     ) -> np.ndarray:
         r"""Peak :math:`\max_{0\le t\le t_{end}} |u_r(t)|` of every item [length].
 
@@ -400,7 +403,7 @@ class System:
         ----------
         load : ImpactLoad
             p(t) at ``load.x`` (in [0, L]).
-        method : {"newmark", "exact", "spectrum"}
+        method : {"newmark", "exact", "spectrum", "envelope"}
             "newmark": :meth:`newmark` with beta = 1/4, gamma = 1/2, tracking
             the peak while stepping (no history kept: O(N) memory).
             "exact": the exact state-space solution
@@ -408,12 +411,15 @@ class System:
             grid :math:`t_k = k\,dt`, k = 0..floor(t_end/dt + 1e-9).
             "spectrum": the estimate of §4 from the response spectrum of the
             load (:meth:`peak_estimate`); ``dt`` and ``t_end`` are not used.
+            "envelope": the maximum of the phased modal sum (:meth:`peak_estimate`).
         dt : float, optional
             Time step / sampling interval [time], > 0 and finite.
         t_end : float or None, optional
             End of the window [time]; None means :meth:`default_t_end`.
         tuning_threshold : float, optional
             τ of the tuned-pair rule :math:`|\alpha| \le \tau\gamma^{1/2}` (§3.1), for "spectrum".
+        modes, tolerance : keyword-only
+            The options of "envelope" (:meth:`peak_estimate`).
 
         Returns
         -------
@@ -422,7 +428,9 @@ class System:
         """
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
-        r = _analysis.peak_response(self, load, method, dt, t_end, tuning_threshold)
+        r = _analysis.peak_response(
+            self, load, method, dt, t_end, tuning_threshold, modes=modes, tolerance=tolerance
+        )
         _advice.warn(r.advice)
         return r.result
 
@@ -467,6 +475,10 @@ class System:
         tuning_threshold: float = DEFAULT_TUNING_THRESHOLD,
         spectrum: str = "residual_psv",
         method: str = "spectrum",
+        *,
+        modes: str = "perturbation",
+        t_end: float | None = None,
+        tolerance: float = ENVELOPE_TOLERANCE,
     ) -> list:
         r"""Peak displacement of every item estimated from the response spectrum (§4).
 
@@ -481,17 +493,23 @@ class System:
             τ: item r and beam mode i are tuned when :math:`|\alpha_{ri}| \le \tau\gamma_{ri}^{1/2}`.
         spectrum : {"residual_psv", "residual_sv", "psv", "sv"}
             The spectrum value S of the tuned estimate at (Ω, ξ/2).
-        method : {"spectrum"}
-            The estimate method (see :mod:`.analysis`).
+        method : {"spectrum", "envelope"}
+            The estimate method (see :mod:`.analysis`): "spectrum", the §4 estimate above;
+            "envelope", the phased modal sum (:mod:`.envelope`).
+        modes, t_end, tolerance : keyword-only
+            The options of "envelope": its pole model ("perturbation", "exact"), window [s],
+            and the share of the estimate the poles left out may carry.
 
         Returns
         -------
-        list of PeakEstimate
+        list of PeakEstimate or of EnvelopeEstimate
             One per item, in item order.
         """
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
-        r = _analysis.peak_estimate(self, load, method, tuning_threshold, spectrum)
+        r = _analysis.peak_estimate(
+            self, load, method, tuning_threshold, spectrum, modes, t_end, tolerance
+        )
         _advice.warn(r.advice)
         return r.result
 
