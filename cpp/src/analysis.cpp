@@ -38,6 +38,7 @@ std::vector<EnvelopeEstimate> envelope_of(const System& s, const ImpactLoad& loa
     eo.t_end = o.t_end ? *o.t_end : 0.0;
     eo.tuning_threshold = o.tuning_threshold;
     eo.tolerance = o.tolerance;
+    eo.bound = o.envelope_bound;
     return envelope_estimate(s, load, eo);
 }
 
@@ -51,8 +52,10 @@ std::vector<Advice> spectrum_advice(const System& s, const ImpactLoad& load,
                                     const AnalysisOptions& o, const PeakEstimates& est) {
     std::vector<Advice> a = perturbation_advice(s, o.tuning_threshold);
     append(a, truncation_advice(s, load));
+    AnalysisOptions guard = o;
+    guard.envelope_bound = false;  // the guard compares estimates only
     append(a, spectrum_guard_advice(std::get<std::vector<PeakEstimate>>(est),
-                                    envelope_of(s, load, o)));
+                                    envelope_of(s, load, guard)));
     return a;
 }
 
@@ -146,7 +149,9 @@ Advised<PeakResponse> peak_response(const System& system, const ImpactLoad& load
     }
     const EstimateMethod* e = find_estimate(method);
     if (!e) bad_method(method, peak_methods());
-    const PeakEstimates est = e->estimate(system, load, o);
+    AnalysisOptions peaks_only = o;
+    peaks_only.envelope_bound = false;  // the estimates alone: no bound to compute
+    const PeakEstimates est = e->estimate(system, load, peaks_only);
     std::visit(
         [&](const auto& records) {
             r.peaks.resize(static_cast<Eigen::Index>(records.size()));

@@ -307,6 +307,7 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
 
     std::vector<cd> qk;
     std::vector<double> c(static_cast<std::size_t>(nP));
+    std::vector<std::vector<Eigen::Index>> summed_sets(static_cast<std::size_t>(m));
     for (int r = 0; r < m; ++r) {
         EnvelopeEstimate& e = out[static_cast<std::size_t>(r)];
         e.t_end = t_end;
@@ -361,12 +362,7 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
         e.during_pulse = pk.time < P.duration();
         e.n_poles = static_cast<int>(k);
         e.neglected = rest;
-        // the bound: first-order residues (not refined) counted twice
-        double bound = 0.0;
-        for (Eigen::Index j = 0; j < nP; ++j) {
-            bound += (model.exact[static_cast<std::size_t>(j)] ? 1.0 : 2.0) * c[static_cast<std::size_t>(j)];
-        }
-        e.bound = bound;
+        summed_sets[static_cast<std::size_t>(r)] = T.index;
         for (Eigen::Index j : T.index) {
             if (!model.exact[static_cast<std::size_t>(j)]) e.refined = false;
             e.first_order_error = std::max(e.first_order_error, model.first_order_error[j]);
@@ -397,6 +393,30 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
             e.shares[a] = u != 0.0 ? parts[dom[static_cast<std::size_t>(a)]].real() / u : 0.0;
             e.states[static_cast<std::size_t>(a)] = model.states[static_cast<std::size_t>(j)];
         }
+    }
+    // The bound (Part IV §4) with every pole exact: refine the rest (after the search, so the
+    // estimates do not depend on whether the bound is asked for); the poles left out are
+    // then counted with their exact residues too.
+    if (!options.bound) return true;
+    if (ch) {
+        std::vector<Eigen::Index> all(static_cast<std::size_t>(nP));
+        std::iota(all.begin(), all.end(), Eigen::Index{0});
+        if (!refine_poles(*ch, model, all)) return false;
+    }
+    std::vector<char> in_sum(static_cast<std::size_t>(nP));
+    for (int r = 0; r < m; ++r) {
+        EnvelopeEstimate& e = out[static_cast<std::size_t>(r)];
+        std::fill(in_sum.begin(), in_sum.end(), 0);
+        for (Eigen::Index j : summed_sets[static_cast<std::size_t>(r)]) in_sum[static_cast<std::size_t>(j)] = 1;
+        double bound = 0.0, left = 0.0;
+        for (Eigen::Index j = 0; j < nP; ++j) {
+            const double cj = model.weights[j] * std::sqrt(std::norm(model.residues(r, j))) *
+                              P.modal_bound(model.poles[j]);
+            bound += cj;
+            if (!in_sum[static_cast<std::size_t>(j)]) left += cj;
+        }
+        e.bound = bound;
+        if (!summed_sets[static_cast<std::size_t>(r)].empty()) e.neglected = left;
     }
     return true;
 }

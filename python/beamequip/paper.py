@@ -159,18 +159,20 @@ def fig3_data(
     threads: int | None = None,
     progress: bool = False,
 ) -> dict[str, Any]:
-    """Fig. 3a–c: peak |u| of the item at L/4 against the detuning α, estimate and exact.
+    """Fig. 3a–c: peak |u| of the item at L/4 against the detuning α, estimates and exact.
 
     The item is tuned to mode 1 with mass ratio ``gamma``; the 0.05 s pulse of 1 lb acts at
-    3L/4. The estimate is ``peak_response(method="spectrum")`` (Eq. 4.1.1 when detuned,
-    Eq. 4.1.5 when tuned); the exact peak is the exact state-space solution sampled every
+    3L/4. The paper's estimate is ``peak_response(method="spectrum")`` (Eq. 4.1.1 when
+    detuned, Eq. 4.1.5 when tuned), beside it the envelope estimate
+    (``method="envelope"``); the exact peak is the exact state-space solution sampled every
     ``dt`` over ``System.default_t_end``.
 
     Returns
     -------
     dict
-        ``alpha`` (n,), ``estimate`` and ``exact`` [in/lb] (n,), ``formula`` (n,),
-        ``relative_error`` = estimate/exact − 1, ``gamma``, ``damping_ratio``.
+        ``alpha`` (n,), ``estimate`` (§4), ``envelope`` and ``exact`` [in/lb] (n,),
+        ``formula`` (n,), ``relative_error`` = estimate/exact − 1, ``envelope_error`` =
+        envelope/exact − 1, ``gamma``, ``damping_ratio``.
     """
     from ._sweep import sweep
 
@@ -183,22 +185,25 @@ def fig3_data(
         mass_ratio=gamma,
         detuning=alphas,
         damping_ratio=damping_ratio,
-        methods=("spectrum", "exact"),
+        methods=("spectrum", "envelope", "exact"),
         mode=1,
         dt=dt,
         threads=threads,
         progress=progress,
     )
     est = res.peaks["spectrum"][0, :, 0, 0]
+    env = res.peaks["envelope"][0, :, 0, 0]
     ex = res.peaks["exact"][0, :, 0, 0]
     return {
         "gamma": gamma,
         "damping_ratio": damping_ratio,
         "alpha": alphas,
         "estimate": est,
+        "envelope": env,
         "exact": ex,
         "formula": res.formula[0, :, 0, 0],
         "relative_error": est / ex - 1.0,
+        "envelope_error": env / ex - 1.0,
     }
 
 
@@ -289,13 +294,19 @@ def peak_table(
     mass_ratios: tuple[float, ...] = MASS_RATIOS,
     dt: float = 1e-4,
 ) -> list[dict[str, Any]]:
-    """Estimate against exact peak for a few (γ, α): the main job's summary of §5.2."""
+    """The estimates against the exact peak for a few (γ, α): the main job's summary of §5.2.
+
+    Each row: ``gamma``, ``alpha``, the paper's estimate (§4) ``estimate`` with its
+    ``formula``, the envelope estimate ``envelope`` and its ``bound``, the ``exact`` peak
+    [in/lb], ``relative_error`` (§4) and ``envelope_error``.
+    """
     rows = []
     for gamma in mass_ratios:
         for alpha in detunings:
             s = system(mass_ratio=gamma, detuning=alpha)
             p = load()
             est = s.peak_estimate(p)[0]
+            env = s.peak_estimate(p, method="envelope")[0]
             exact = float(s.peak_response(p, method="exact", dt=dt)[0])
             rows.append(
                 {
@@ -303,8 +314,11 @@ def peak_table(
                     "alpha": alpha,
                     "estimate": est.estimate,
                     "formula": est.formula,
+                    "envelope": env.estimate,
+                    "bound": env.bound,
                     "exact": exact,
                     "relative_error": est.estimate / exact - 1.0,
+                    "envelope_error": env.estimate / exact - 1.0,
                 }
             )
     return rows

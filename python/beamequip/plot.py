@@ -364,12 +364,13 @@ def peak_vs_detuning(
     title: str | None = None,
     error_panel: bool = True,
 ) -> Any:
-    """Fig. 3 style: peak |u| of the item against the detuning α, estimate and exact.
+    """Fig. 3 style: peak |u| of the item against the detuning α, the estimates and exact.
 
     Parameters
     ----------
     data : dict or list of dict
-        ``beamequip.paper.fig3_data`` output(s) (keys alpha, estimate, exact, formula, gamma).
+        ``beamequip.paper.fig3_data`` output(s) (keys alpha, estimate, exact, formula, gamma;
+        with ``envelope`` the envelope estimate is drawn too, dashed).
     units : str
         Unit of the peak (the paper's pulse is 1 lb: in/lb).
     error_panel : bool
@@ -394,6 +395,10 @@ def peak_vs_detuning(
         lab = f" (γ = {d['gamma']:g})" if len(datas) > 1 else ""
         ax.plot(a, ex, "o", color=c, ms=4, mfc="none", label=f"exact{lab}")
         ax.plot(a, est, "-", color=c, lw=1.6, label=f"estimate (§4){lab}")
+        env = None
+        if "envelope" in d:
+            env = np.asarray(d["envelope"], dtype=float) * f
+            ax.plot(a, env, "--", color="0.15", lw=1.2, label=f"envelope estimate{lab}")
         tuned = np.array([f == "tuned" for f in d["formula"]])
         if len(datas) == 1 and tuned.any():
             _shade(ax, a, tuned, "tuned formula (Eq. 4.1.5)")
@@ -401,7 +406,12 @@ def peak_vs_detuning(
                 _shade(ax, a, ~tuned, "SRSS (Eq. 4.1.1)", color="#f7efdc")
         if error_panel:
             err = 100.0 * (est / ex - 1.0)
-            axes[1, 0].plot(a, err, ".-", color=c, lw=1.0, ms=4)
+            axes[1, 0].plot(a, err, ".-", color=c, lw=1.0, ms=4, label="§4")
+            if env is not None:
+                axes[1, 0].plot(
+                    a, 100.0 * (env / ex - 1.0), "--", color="0.15", lw=1.0, label="envelope"
+                )
+                axes[1, 0].legend(fontsize=8, loc="lower right")
     ax.set_ylabel(f"peak |u| [{ulab}]")
     top = (
         max(
@@ -431,6 +441,58 @@ def peak_vs_detuning(
         last.axhline(0.0, color="0.5", lw=0.8)
         last.set_ylabel("estimate/exact − 1 [%]")
     last.set_xlabel("detuning α = (ω − Ω₁)/Ω")
+    fig.tight_layout()
+    return fig
+
+
+def estimate_errors(
+    spectrum_errors: Any,
+    envelope_errors: Any,
+    title: str | None = None,
+    limit: float = 0.5,
+    zoom: float = 0.02,
+) -> Any:
+    """Histograms of estimate/exact − 1 [%]: the paper's estimate (§4) and the envelope
+    estimate side by side on one scale (±``limit``, errors beyond it piled into the outermost
+    bins, their count written there; the ±10 % band shaded), and the envelope's alone on a
+    scale of ±``zoom``."""
+    fig, axes = _new(1, 3, figsize=(12.0, 3.8), gridspec_kw={"width_ratios": [1, 1, 0.8]})
+    lim = 100.0 * limit
+    for ax, errs, name, color, span in (
+        (axes[0, 0], spectrum_errors, "estimate of §4 (the paper's)", _COLORS[0], lim),
+        (axes[0, 1], envelope_errors, "envelope estimate", _COLORS[1], lim),
+        (axes[0, 2], envelope_errors, f"envelope, ±{100 * zoom:g} %", _COLORS[1], 100.0 * zoom),
+    ):
+        e = 100.0 * np.asarray(errs, dtype=float)
+        low, high = int(np.count_nonzero(e < -span)), int(np.count_nonzero(e > span))
+        if span > 10.0:
+            ax.axvspan(-10.0, 10.0, color="#e8f0f9", zorder=0, label="±10 %")
+        ax.hist(
+            np.clip(e, -span, span),
+            bins=np.linspace(-span, span, 41),
+            color=color,
+            edgecolor="white",
+            lw=0.5,
+        )
+        ax.axvline(0.0, color="0.4", lw=0.8)
+        for count, x, ha in ((low, -span, "left"), (high, span, "right")):
+            if count:
+                ax.annotate(
+                    f"{count} beyond",
+                    (x, 0),
+                    xytext=(0, 4),
+                    textcoords="offset points",
+                    ha=ha,
+                    fontsize=8,
+                )
+        within = int(np.count_nonzero(np.abs(e) <= 10.0))
+        head = f"{name}: {within}/{e.size} within ±10 %" if span > 10.0 else name
+        ax.set_title(head, fontsize=10)
+        ax.set_xlabel("estimate/exact − 1 [%]")
+    axes[0, 0].set_ylabel("items")
+    axes[0, 0].legend(fontsize=8, loc="upper left")
+    if title:
+        fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     return fig
 

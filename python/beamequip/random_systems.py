@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Case", "realistic_systems", "exact_peaks", "reference_dt"]
+__all__ = ["Case", "realistic_systems", "exact_peaks", "reference_dt", "compare_estimates"]
 
 PAPER_BEAM = {"EI": 1.728e10, "rhoA": 0.3729, "L": 120.0, "n_modes": 20}
 FLOOR_BEAM = {"EI": 1.698e7, "rhoA": 159.0, "L": 6.0, "n_modes": 30}
@@ -121,3 +121,40 @@ def exact_peaks(case: Case) -> np.ndarray:
     return np.asarray(
         case.system.peak_response(case.load, method="exact", dt=reference_dt(case.system))
     )
+
+
+def compare_estimates(count: int, seed: int = 0) -> list[dict[str, Any]]:
+    """The §4 estimate and the envelope estimate of every item of ``count`` random systems
+    against the exact peak (:func:`exact_peaks`): one row per item, with ``system`` (its
+    index), ``item``, ``kind`` (tuned<l>/detuned/cluster), ``description``, ``exact``,
+    ``spectrum`` (§4) with its ``formula``, ``envelope`` and ``bound`` [length], and the errors
+    ``spectrum_error``, ``envelope_error`` (estimate/exact − 1) and ``bound_ratio``."""
+    import warnings
+
+    from ._warnings import AccuracyWarning
+
+    rows = []
+    for k, case in enumerate(realistic_systems(count, seed)):
+        ex = exact_peaks(case)
+        with warnings.catch_warnings():  # the errors are the point here, not the advice
+            warnings.simplefilter("ignore", AccuracyWarning)
+            spec = case.system.peak_estimate(case.load)
+            env = case.system.peak_estimate(case.load, method="envelope")
+        for r, (x, s, e) in enumerate(zip(ex, spec, env, strict=True)):
+            rows.append(
+                {
+                    "system": k,
+                    "item": r,
+                    "kind": case.items[r],
+                    "description": case.description,
+                    "exact": float(x),
+                    "spectrum": s.estimate,
+                    "formula": s.formula,
+                    "envelope": e.estimate,
+                    "bound": e.bound,
+                    "spectrum_error": s.estimate / x - 1.0,
+                    "envelope_error": e.estimate / x - 1.0,
+                    "bound_ratio": e.bound / x,
+                }
+            )
+    return rows

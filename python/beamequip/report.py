@@ -28,9 +28,11 @@ from ._format import (
     render_text,
     write_csv,
 )
+from .random_systems import compare_estimates
 
 __all__ = [
     "FIG3_PANELS",
+    "error_distribution",
     "PaperReport",
     "PaperResults",
     "collect",
@@ -47,6 +49,11 @@ FIG3_PANELS: dict[str, float] = {"a": 0.001, "b": 0.01, "c": 0.1}
 
 N_ALPHA_FULL = 61
 N_ALPHA_QUICK = 13
+N_RANDOM_FULL = 60
+N_RANDOM_QUICK = 20
+RANDOM_SEED = 1
+"""The random realistic systems of the report (``beamequip.random_systems``): 60 systems
+(20 when quick), seed 1."""
 FIG2_CLAIM = 0.04
 """The paper's claim ρ/θ < 0.04 at γ = ξ = 0.01 (§3.2)."""
 
@@ -64,6 +71,7 @@ class PaperResults:
     fig2: dict[str, Any]
     fig2_check: dict[str, float]
     fig4: dict[str, Any]
+    random: list[dict[str, Any]] = field(default_factory=list)
     fig3: dict[str, dict[str, Any]] = field(default_factory=dict)
 
 
@@ -101,8 +109,18 @@ def collect(dt: float = 1e-4, quick: bool = False) -> PaperResults:
     f4["closed_form_max_difference"] = float(np.max(np.abs(cf4 - ex4))) / f4["exact_peak"]
     m = f4["beat_period_measured"]
     f4["beat_period_error"] = (f4["beat_period_predicted"] / m - 1.0) if m else math.nan
+    random = compare_estimates(N_RANDOM_QUICK if quick else N_RANDOM_FULL, RANDOM_SEED)
     return PaperResults(
-        dt, quick, paper.table1(), paper.table2(), ex_rows, paper.peak_table(dt=dt), f2, check, f4
+        dt,
+        quick,
+        paper.table1(),
+        paper.table2(),
+        ex_rows,
+        paper.peak_table(dt=dt),
+        f2,
+        check,
+        f4,
+        random,
     )
 
 
@@ -134,7 +152,9 @@ def collect_fig3(
 def _fig3_stats(d: dict[str, Any]) -> dict[str, Any]:
     a = np.asarray(d["alpha"])
     err = np.asarray(d["relative_error"])
+    env = np.asarray(d["envelope_error"])
     k = int(np.argmax(np.abs(err)))
+    ke = int(np.argmax(np.abs(env)))
     k0 = int(np.argmin(np.abs(a)))
     near = np.abs(a) <= 0.05 + 1e-12
     return {
@@ -146,6 +166,22 @@ def _fig3_stats(d: dict[str, Any]) -> dict[str, Any]:
         "near_max": float(err[near].max()),
         "n_below": int(np.count_nonzero(err < 0)),
         "n": int(a.size),
+        "envelope_max_error": float(env[ke]),
+        "envelope_alpha_at_max": float(a[ke]),
+    }
+
+
+def error_distribution(errors: Any) -> dict[str, Any]:
+    """min / median / max of relative errors and how many lie outside ±5 %, ±10 %, below −10 %."""
+    e = np.asarray(errors, dtype=float)
+    return {
+        "n": int(e.size),
+        "min": float(e.min()) if e.size else math.nan,
+        "median": float(np.median(e)) if e.size else math.nan,
+        "max": float(e.max()) if e.size else math.nan,
+        "outside_5": int(np.count_nonzero(np.abs(e) > 0.05)),
+        "outside_10": int(np.count_nonzero(np.abs(e) > 0.10)),
+        "below_10": int(np.count_nonzero(e < -0.10)),
     }
 
 
@@ -180,21 +216,47 @@ def summary_rows(res: PaperResults) -> list[tuple[str, str, str]]:
     p = max(res.peaks, key=lambda r: abs(r["relative_error"]))
     out.append(
         (
-            f"peak estimate vs exact ({len(res.peaks)} points)",
+            f"§4 estimate vs exact ({len(res.peaks)} points)",
             fmt_err(p["relative_error"]),
             f"γ = {p['gamma']:g}, α = {fmt_signed(p['alpha'])} ({p['formula']})",
+        )
+    )
+    p = max(res.peaks, key=lambda r: abs(r["envelope_error"]))
+    out.append(
+        (
+            f"envelope estimate vs exact ({len(res.peaks)} points)",
+            fmt_err(p["envelope_error"]),
+            f"γ = {p['gamma']:g}, α = {fmt_signed(p['alpha'])}",
         )
     )
     for letter, d in res.fig3.items():
         st = _fig3_stats(d)
         out.append(
             (
-                f"Fig. 3{letter}: estimate vs exact over α ({st['n']} points)",
+                f"Fig. 3{letter}: §4 estimate vs exact over α ({st['n']} points)",
                 fmt_err(st["max_error"]),
                 f"γ = {d['gamma']:g}, α = {fmt_signed(st['alpha_at_max'], '.3g')} "
                 f"({st['formula_at_max']})",
             )
         )
+        out.append(
+            (
+                f"Fig. 3{letter}: envelope vs exact over α ({st['n']} points)",
+                fmt_err(st["envelope_max_error"]),
+                f"γ = {d['gamma']:g}, α = {fmt_signed(st['envelope_alpha_at_max'], '.3g')}",
+            )
+        )
+    if res.random:
+        n_sys = len({r["system"] for r in res.random})
+        for key, name in (("spectrum_error", "§4 estimate"), ("envelope_error", "envelope")):
+            worst = max(res.random, key=lambda r: abs(r[key]))
+            out.append(
+                (
+                    f"random systems: {name} vs exact ({len(res.random)} items, {n_sys} systems)",
+                    fmt_err(worst[key]),
+                    f"system {worst['system']}, item {worst['item'] + 1} ({worst['kind']})",
+                )
+            )
     c = res.fig2_check
     out.append(
         (
@@ -304,28 +366,43 @@ def sections(res: PaperResults) -> list[Section]:
     )
     secs.append(
         Section(
-            "Peak estimates (§4) against the exact peak",
+            "Peak estimates against the exact peak",
             [
                 Table(
-                    ["γ", "α", "formula", "estimate [in]", "exact [in]", "error"],
+                    [
+                        "γ",
+                        "α",
+                        "§4 formula",
+                        "§4 estimate [in]",
+                        "envelope [in]",
+                        "bound [in]",
+                        "exact [in]",
+                        "§4 error",
+                        "envelope error",
+                    ],
                     [
                         [
                             f"{r['gamma']:g}",
                             fmt_signed(r["alpha"]),
                             r["formula"],
                             f"{r['estimate']:.4e}",
+                            f"{r['envelope']:.4e}",
+                            f"{r['bound']:.4e}",
                             f"{r['exact']:.4e}",
                             fmt_err(r["relative_error"]),
+                            fmt_err(r["envelope_error"]),
                         ]
                         for r in res.peaks
                     ],
-                    "rrlrrr",
+                    "rrlrrrrrr",
                 ),
                 f"(srss = Eq. 4.1.1, tuned = Eq. 4.1.5; exact: state space, dt = {res.dt:g} s)",
             ],
-            intro="`System.peak_estimate`: SRSS (Eq. 4.1.1) for a detuned item, the tuned formula "
-            "(Eq. 4.1.5) when the item and mode 1 form a tuned pair (|α| ≤ 3γ^½).",
-            text_title="Peak estimate (§4) vs exact peak [in per lb]",
+            intro="`System.peak_estimate`: the paper's estimate (§4) — SRSS (Eq. 4.1.1) for a "
+            "detuned item, the tuned formula (Eq. 4.1.5) when the item and mode 1 form a tuned "
+            "pair (|α| ≤ 3γ^½) — beside the envelope estimate (`method='envelope'`, the phased "
+            "modal sum of `docs/derivation.md` Part IV) and its upper bound of the exact peak.",
+            text_title="Peak estimates (§4 and envelope) vs exact peak [in per lb]",
         )
     )
     c, f2 = res.fig2_check, res.fig2
@@ -369,6 +446,8 @@ def sections(res: PaperResults) -> list[Section]:
                     fmt_err(st["error_at_zero"]),
                     f"{fmt_err(st['near_min'])} … {fmt_err(st['near_max'])}",
                     f"{st['n_below']}/{st['n']}",
+                    f"{fmt_err(st['envelope_max_error'])} (α = "
+                    f"{fmt_signed(st['envelope_alpha_at_max'], '.3g')})",
                 ]
             )
         secs.append(
@@ -380,19 +459,20 @@ def sections(res: PaperResults) -> list[Section]:
                             "fig.",
                             "γ",
                             "points",
-                            "largest error",
-                            "error at α = 0",
-                            "range for |α| ≤ 0.05",
-                            "estimate below exact",
+                            "§4: largest error",
+                            "§4: error at α = 0",
+                            "§4: range for |α| ≤ 0.05",
+                            "§4 below exact",
+                            "envelope: largest error",
                         ],
                         rows,
-                        "rrrlrlr",
+                        "rrrlrlrl",
                     )
                 ],
                 intro="Item at L/4 tuned to mode 1 (ξ = 0.001), α ∈ [−0.3, 0.3]. The estimate of §4 "
-                "against the exact peak; the CSV files have every point, the tables below the "
-                "points at multiples of 0.05.",
-                text_title="Fig. 3: peak estimate vs exact over α ∈ [−0.3, 0.3] (ξ = 0.001)",
+                "and the envelope estimate against the exact peak; the CSV files have every "
+                "point, the tables below the points at multiples of 0.05.",
+                text_title="Fig. 3: peak estimates vs exact over α ∈ [−0.3, 0.3] (ξ = 0.001)",
             )
         )
         for letter, d in res.fig3.items():
@@ -404,18 +484,28 @@ def sections(res: PaperResults) -> list[Section]:
                     [
                         Figure(f"fig3{letter}", f"Fig. 3{letter}"),
                         Table(
-                            ["α", "formula", "estimate [in]", "exact [in]", "error"],
+                            [
+                                "α",
+                                "§4 formula",
+                                "§4 estimate [in]",
+                                "envelope [in]",
+                                "exact [in]",
+                                "§4 error",
+                                "envelope error",
+                            ],
                             [
                                 [
                                     fmt_signed(a[k], ".2f"),
                                     d["formula"][k],
                                     f"{d['estimate'][k]:.4e}",
+                                    f"{d['envelope'][k]:.4e}",
                                     f"{d['exact'][k]:.4e}",
                                     fmt_err(d["relative_error"][k]),
+                                    fmt_err(d["envelope_error"][k]),
                                 ]
                                 for k in pick
                             ],
-                            "rlrrr",
+                            "rlrrrrr",
                         ),
                     ],
                     level=3,
@@ -457,7 +547,63 @@ def sections(res: PaperResults) -> list[Section]:
             text_title="Fig. 4: damped beat of the tuned item (α = 0, γ = 0.01, ξ = 0.05)",
         )
     )
+    if res.random:
+        secs.append(_random_section(res))
     return secs
+
+
+def _random_section(res: PaperResults) -> Section:
+    """The error distributions of the two estimates over the random realistic systems."""
+    rows = res.random
+    n_sys = len({r["system"] for r in rows})
+    table = []
+    for key, name in (("spectrum_error", "§4 estimate"), ("envelope_error", "envelope")):
+        d = error_distribution([r[key] for r in rows])
+        table.append(
+            [
+                name,
+                fmt_err(d["min"]),
+                fmt_err(d["median"]),
+                fmt_err(d["max"]),
+                f"{d['n'] - d['outside_5']}/{d['n']}",
+                f"{d['n'] - d['outside_10']}/{d['n']}",
+                f"{d['below_10']}",
+            ]
+        )
+    ratios = np.array([r["bound_ratio"] for r in rows])
+    kinds: dict[str, int] = {}
+    for r in rows:
+        kinds[r["kind"]] = kinds.get(r["kind"], 0) + 1
+    return Section(
+        "Random realistic systems: the two estimates against the exact peak",
+        [
+            Table(
+                [
+                    "estimate",
+                    "min error",
+                    "median",
+                    "max error",
+                    "within ±5 %",
+                    "within ±10 %",
+                    "below −10 %",
+                ],
+                table,
+                "lrrrrrr",
+            ),
+            f"The envelope's bound is at or above the exact peak for "
+            f"{int(np.count_nonzero(ratios >= 1.0))}/{ratios.size} items (bound/exact: min "
+            f"{ratios.min():.3f}, median {np.median(ratios):.3f}, max {ratios.max():.3f}). "
+            "Items: " + ", ".join(f"{v} {k}" for k, v in sorted(kinds.items())) + ".",
+            Figure("random_errors", "error histograms of the two estimates"),
+        ],
+        intro=f"{n_sys} systems of `beamequip.random_systems.realistic_systems({n_sys}, seed="
+        f"{RANDOM_SEED})` ({len(rows)} items): one to three items on the paper's beam or a 6 m "
+        "steel floor beam, tuned (γ up to 0.3), detuned, or two items on one mode and items "
+        "tuned to each other; rectangular, half-sine and triangular pulses with t_d/T₁ from "
+        "0.05 to 3; item damping 0.1–5 %, beam damping 0–3 %. Exact peaks: the state-space "
+        "solution sampled at dt ≤ T/200 over `default_t_end`. `random.csv` has every item.",
+        text_title=f"Random realistic systems ({len(rows)} items): estimate/exact − 1",
+    )
 
 
 @dataclass
@@ -524,7 +670,7 @@ def _closing(res: PaperResults, figures: bool) -> list[Section]:
             [
                 "`table1.csv`, `table2.csv`, `example.csv`, `peak_table.csv`, `fig2.csv`, "
                 + ("`fig3a.csv`, `fig3b.csv`, `fig3c.csv`, " if res.fig3 else "")
-                + "`fig4.csv`, `summary.csv`"
+                + "`fig4.csv`, `random.csv`, `summary.csv`"
                 + (", and the figures in `figures/`." if figures else ".")
             ],
         )
@@ -603,15 +749,28 @@ def write_csvs(res: PaperResults, out: Path) -> list[Path]:
     files.append(
         write_csv(
             out / "peak_table.csv",
-            ["gamma", "alpha", "formula", "estimate", "exact", "relative_error"],
+            [
+                "gamma",
+                "alpha",
+                "formula",
+                "estimate",
+                "envelope",
+                "bound",
+                "exact",
+                "relative_error",
+                "envelope_error",
+            ],
             (
                 [
                     r["gamma"],
                     r["alpha"],
                     r["formula"],
                     r["estimate"],
+                    r["envelope"],
+                    r["bound"],
                     r["exact"],
                     r["relative_error"],
+                    r["envelope_error"],
                 ]
                 for r in res.peaks
             ),
@@ -640,17 +799,21 @@ def write_csvs(res: PaperResults, out: Path) -> list[Path]:
                     "alpha",
                     "formula",
                     "estimate",
+                    "envelope",
                     "exact",
                     "relative_error",
+                    "envelope_error",
                 ],
                 (
-                    [d["gamma"], d["damping_ratio"], a, f, e, x, r]
-                    for a, f, e, x, r in zip(
+                    [d["gamma"], d["damping_ratio"], a, f, e, v, x, r, ve]
+                    for a, f, e, v, x, r, ve in zip(
                         d["alpha"],
                         d["formula"],
                         d["estimate"],
+                        d["envelope"],
                         d["exact"],
                         d["relative_error"],
+                        d["envelope_error"],
                         strict=True,
                     )
                 ),
@@ -662,6 +825,25 @@ def write_csvs(res: PaperResults, out: Path) -> list[Path]:
             out / "fig4.csv",
             ["t", "exact", "closed_form"],
             zip(f4["t"], f4["exact"], f4["closed_form"], strict=True),
+        )
+    )
+    random_cols = [
+        "system",
+        "item",
+        "kind",
+        "description",
+        "exact",
+        "spectrum",
+        "formula",
+        "envelope",
+        "bound",
+        "spectrum_error",
+        "envelope_error",
+        "bound_ratio",
+    ]
+    files.append(
+        write_csv(
+            out / "random.csv", random_cols, ([r[c] for c in random_cols] for r in res.random)
         )
     )
     files.append(
@@ -691,6 +873,18 @@ def write_figures(res: PaperResults, figdir: Path) -> list[Path]:
         )
         files.append(plot.save(fig, figdir / f"fig3{letter}.png"))
     files.append(plot.save(plot.fig4(res.fig4, units="in/lb"), figdir / "fig4.png"))
+    if res.random:
+        files.append(
+            plot.save(
+                plot.estimate_errors(
+                    [r["spectrum_error"] for r in res.random],
+                    [r["envelope_error"] for r in res.random],
+                    title=f"estimate/exact − 1 over {len(res.random)} items of random realistic "
+                    "systems",
+                ),
+                figdir / "random_errors.png",
+            )
+        )
     s = paper.system(mass_ratio=0.01)
     files.append(
         plot.save(

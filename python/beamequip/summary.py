@@ -22,7 +22,11 @@ from .io import Input, item_label
 
 __all__ = ["Summary", "describe", "modes", "peak", "respond", "sweep"]
 
-_FORMULAS = {"srss": "srss (Eq. 4.1.1)", "tuned": "tuned (Eq. 4.1.5)"}
+_FORMULAS = {
+    "srss": "srss (Eq. 4.1.1)",
+    "tuned": "tuned (Eq. 4.1.5)",
+    "modal_srss": "modal_srss",
+}
 SWEEP_ROWS_SHOWN = 40
 
 
@@ -302,14 +306,16 @@ def respond(inp: Input, method: str = "exact") -> Summary:
 
 # ------------------------------------------------------------------------------- peak
 def peak(inp: Input) -> Summary:
-    """Each item's estimated peak (§4: SRSS, Eq. 4.1.1, or the tuned Eq. 4.1.5) beside the
-    exact state-space peak and the error; Newmark too when ``[analysis] methods`` lists it.
-    An input the estimate does not cover (an item in two tuned pairs) gives the exact peaks
-    and a note."""
+    """Each item's peak by the two estimates — the paper's (§4: SRSS, Eq. 4.1.1, or the tuned
+    Eq. 4.1.5; 'modal_srss' for clusters the paper has no formula for) and the envelope
+    estimate (the phased modal sum, with its upper bound) — beside the exact state-space peak,
+    with their errors; Newmark too when ``[analysis] methods`` lists it."""
     s, ld, an = inp.system, inp.load, inp.analysis
     t_end = an.window(s, ld)
-    note = ""
-    est: list[Any] | None = s.peak_estimate(ld, tuning_threshold=an.tuning_threshold)
+    t0 = time.perf_counter()
+    est = s.peak_estimate(ld, tuning_threshold=an.tuning_threshold)
+    env = s.peak_estimate(ld, tuning_threshold=an.tuning_threshold, method="envelope")
+    t_est = time.perf_counter() - t0
     t0 = time.perf_counter()
     exact = s.peak_response(ld, method="exact", dt=an.dt, t_end=t_end)
     nm = (
@@ -319,42 +325,49 @@ def peak(inp: Input) -> Summary:
     )
     elapsed = time.perf_counter() - t0
     L = inp.units["length"]
-    header = ["item", "formula", "mode", "α", "γ", "estimate", "exact", "error"]
+    header = ["item", "§4 formula", "mode", "α", "γ", "§4 estimate", "envelope", "bound"]
+    header += ["exact", "§4 error", "envelope error"]
     if nm is not None:
         header += ["Newmark", "error"]
     rows, csv_rows = [], []
     for r in range(s.n_equipment):
         ex = float(exact[r])
-        if est is None:
-            row = [_cell(inp, r), "n/a", "-", "-", "-", "n/a", f"{ex:.5e}", "n/a"]
-            crow: list[Any] = [r + 1, inp.item_names[r], "", "", "", "", "", ex, ""]
-        else:
-            e = est[r]
-            err = e.estimate / ex - 1.0 if ex > 0 else math.nan
-            tuned = e.formula == "tuned"
-            row = [
-                _cell(inp, r),
-                _FORMULAS.get(e.formula, e.formula),
-                str(e.mode) if tuned else "-",
-                fmt_signed(e.alpha, ".4g") if tuned else "-",
-                f"{e.gamma:.4g}" if tuned else "-",
-                f"{e.estimate:.5e}",
-                f"{ex:.5e}",
-                fmt_err(err),
-            ]
-            crow = [
-                r + 1,
-                inp.item_names[r],
-                e.formula,
-                e.mode,
-                e.alpha if tuned else "",
-                e.gamma if tuned else "",
-                e.estimate,
-                ex,
-                err,
-            ]
+        e, v = est[r], env[r]
+
+        def rel(x: float, ex: float = ex) -> float:
+            return x / ex - 1.0 if ex > 0 else math.nan
+
+        tuned = e.formula == "tuned"
+        row = [
+            _cell(inp, r),
+            _FORMULAS.get(e.formula, e.formula),
+            str(e.mode) if tuned else "-",
+            fmt_signed(e.alpha, ".4g") if tuned else "-",
+            f"{e.gamma:.4g}" if tuned else "-",
+            f"{e.estimate:.5e}",
+            f"{v.estimate:.5e}",
+            f"{v.bound:.5e}",
+            f"{ex:.5e}",
+            fmt_err(rel(e.estimate)),
+            fmt_err(rel(v.estimate)),
+        ]
+        crow: list[Any] = [
+            r + 1,
+            inp.item_names[r],
+            e.formula,
+            e.mode,
+            e.alpha if tuned else "",
+            e.gamma if tuned else "",
+            e.estimate,
+            v.estimate,
+            v.bound,
+            v.time,
+            ex,
+            rel(e.estimate),
+            rel(v.estimate),
+        ]
         if nm is not None:
-            row += [f"{float(nm[r]):.5e}", fmt_err(float(nm[r]) / ex - 1.0 if ex > 0 else math.nan)]
+            row += [f"{float(nm[r]):.5e}", fmt_err(rel(float(nm[r])))]
             crow += [float(nm[r])]
         rows.append(row)
         csv_rows.append(crow)
@@ -363,17 +376,18 @@ def peak(inp: Input) -> Summary:
         if rows
         else ["no equipment in the file: nothing to report"]
     )
-    if note:
-        blocks.append(f"no estimate: {note}")
     blocks.append(
         "srss: Eq. 4.1.1, the SRSS of the item's modal peaks (item detuned from every "
         "mode)\ntuned: Eq. 4.1.5, the beat of the tuned pair (item, beam mode) with α, γ "
-        f"of §3.1; τ = {an.tuning_threshold:g}"
+        f"of §3.1; τ = {an.tuning_threshold:g}\nmodal_srss: the SRSS over the first-order "
+        "modes, for a cluster the paper has no formula for\nenvelope: the maximum of the "
+        "phased modal sum (docs/derivation.md Part IV); bound: an upper bound of the exact "
+        f"peak\n(both estimates computed in {1e6 * t_est:.0f} µs)"
     )
     title = (
-        f"peak |u| of each item [{L}]: estimate from the load's response spectrum (§4) vs "
-        f"the exact state-space solution (dt = {an.dt:g} s, 0 … {t_end:.4g} s; "
-        f"computed in {elapsed:.2f} s)"
+        f"peak |u| of each item [{L}]: the estimates (§4 and envelope) vs the exact "
+        f"state-space solution (dt = {an.dt:g} s, 0 … {t_end:.4g} s; computed in "
+        f"{elapsed:.2f} s)"
     )
     csv_header = [
         "item",
@@ -383,8 +397,12 @@ def peak(inp: Input) -> Summary:
         "alpha",
         "gamma",
         "estimate",
+        "envelope",
+        "bound",
+        "envelope_time",
         "exact",
         "relative_error",
+        "envelope_error",
     ] + (["newmark"] if nm is not None else [])
     return Summary([Section(title, blocks)], csv_header, csv_rows, est)
 

@@ -118,6 +118,10 @@ def test_paper_prints_the_tables(paper_quick: subprocess.CompletedProcess[str]) 
     assert len(rows) == 9
     for p in rows:
         assert f"{p['estimate']:.4e}" in out and f"{p['exact']:.4e}" in out
+        assert f"{p['envelope']:.4e}" in out and f"{p['bound']:.4e}" in out
+    # the two estimates on the random realistic systems, and their error distributions
+    assert "== Random realistic systems" in out
+    assert "envelope vs exact" in out
     # Fig. 2 check and Fig. 4 beat period
     f2 = paper.fig2_data()
     assert f"max over α = {f2['max_over_alpha'][1, 2]:.4f}" in out
@@ -126,7 +130,7 @@ def test_paper_prints_the_tables(paper_quick: subprocess.CompletedProcess[str]) 
     assert f"{f4['beat_period_measured']:.4f}" in out
     assert f"{f4['beat_period_predicted']:.4f}" in out
     # the summary comes last (CI shows the tail)
-    tail = out.strip().splitlines()[-12:]
+    tail = out.strip().splitlines()[-25:]
     assert any("Summary" in t for t in tail) or any("largest error" in t for t in tail)
     assert out.strip().splitlines()[-1].startswith("done in")
     assert "Traceback" not in r.stderr
@@ -149,6 +153,7 @@ def test_paper_out_writes_csv_report_and_figures(
         "fig3b.csv",
         "fig3c.csv",
         "fig4.csv",
+        "random.csv",
         "summary.csv",
         "report.md",
     ):
@@ -160,6 +165,7 @@ def test_paper_out_writes_csv_report_and_figures(
         ref = paper.fig3_data(gamma, detuning=np.linspace(-0.3, 0.3, 13))
         np.testing.assert_allclose([float(r["exact"]) for r in rows], ref["exact"], rtol=1e-8)
         np.testing.assert_allclose([float(r["estimate"]) for r in rows], ref["estimate"], rtol=1e-8)
+        np.testing.assert_allclose([float(r["envelope"]) for r in rows], ref["envelope"], rtol=1e-8)
         assert [r["formula"] for r in rows] == list(ref["formula"])
     t1 = read_csv(out_dir / "table1.csv")
     assert len(t1) == len(paper.table1())
@@ -174,9 +180,12 @@ def test_paper_out_writes_csv_report_and_figures(
         "## Fig. 2",
         "## Fig. 3",
         "## Fig. 4",
+        "## Random realistic systems",
     ):
         assert head in report
-    assert "Fig. 3a" in out and "wrote 10 CSV files" in out
+    assert "Fig. 3a" in out and "wrote 11 CSV files" in out
+    rnd = read_csv(out_dir / "random.csv")
+    assert len(rnd) > 20 and {"spectrum_error", "envelope_error", "bound_ratio"} <= set(rnd[0])
     try:
         import matplotlib  # noqa: F401
     except ImportError:
@@ -184,6 +193,7 @@ def test_paper_out_writes_csv_report_and_figures(
     else:
         pngs = {p.name for p in (out_dir / "figures").iterdir()}
         assert {"fig2.png", "fig3a.png", "fig3b.png", "fig3c.png", "fig4.png", "modes.png"} <= pngs
+        assert "random_errors.png" in pngs
         assert "](figures/fig3a.png)" in report
 
 

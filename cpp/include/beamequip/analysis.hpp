@@ -45,6 +45,9 @@ struct AnalysisOptions {
     /// "exact".
     std::string modes = "perturbation";
     double tolerance = kEnvelopeTolerance;  ///< share the envelope's neglected poles may carry
+    /// The envelope's bound (EnvelopeOptions::bound); peak_response() clears it, as it returns
+    /// the estimates only.
+    bool envelope_bound = true;
 };
 
 /// Methods of modes(): "exact" (Eq. 1.7), "perturbation" (§2.1, §3.1).

@@ -36,6 +36,9 @@ struct EnvelopeOptions {
     double tuning_threshold = kDefaultTuningThreshold;  ///< τ of the perturbation analysis
     /// Largest share of the estimate the neglected poles may carry (their bound) [-].
     double tolerance = kEnvelopeTolerance;
+    /// Compute `bound` (and `neglected` with exact residues): every pole is made exact, after
+    /// the search (the estimate does not depend on it). peak_response() skips it.
+    bool bound = true;
 };
 
 /// The envelope estimate of one item's peak and how it was obtained.
@@ -44,12 +47,15 @@ struct EnvelopeEstimate {
     std::string formula = "envelope";  ///< how it was formed (every estimate record has one)
     double estimate = 0.0;     ///< max_t |u_r(t)| of the phased sum of the summed poles [length]
     /// Upper bound of the exact peak over all t >= 0: Σ_j w_j |R_rj| min(∫|p| dt, TV(p)/|s_j|)
-    /// over every pole (Part IV §4), first-order residues counted twice [length].
+    /// over every pole, each exact (Part IV §4) [length]; 0 when not asked for
+    /// (EnvelopeOptions::bound).
     double bound = 0.0;
     double time = 0.0;         ///< time of the estimated peak [s]
     bool during_pulse = false; ///< the peak lies within the load's duration
     double t_end = 0.0;        ///< end of the window searched [s]
-    double neglected = 0.0;    ///< bound of what the poles left out of the sum contribute [length]
+    /// Bound of what the poles left out of the sum contribute [length] (with exact residues when
+    /// the bound is computed, else with those the selection used).
+    double neglected = 0.0;
     int n_poles = 0;           ///< poles summed with their phases
     /// The dominant poles at the peak, largest |share| first: every summed pole whose share of
     /// u_r(time) is at least 5%, and at least one.

@@ -51,6 +51,7 @@ class _Options(NamedTuple):
     modes: str
     t_end: float | None
     tolerance: float
+    envelope_bound: bool = True  # peak_response and the guard do without the bound
 
 
 class _EstimateMethod(NamedTuple):
@@ -66,6 +67,7 @@ def _envelope_of(system: Any, load: Any, o: _Options) -> list[Any]:
         t_end=o.t_end,
         tuning_threshold=o.tuning_threshold,
         tolerance=o.tolerance,
+        bound=o.envelope_bound,
     )
 
 
@@ -80,7 +82,9 @@ def _spectrum_advice(system: Any, load: Any, o: _Options, est: list[Any]) -> lis
     return (
         _advice.perturbation_advice(system, o.tuning_threshold)
         + _advice.truncation_advice(system, load)
-        + _advice.spectrum_guard_advice(est, _envelope_of(system, load, o))
+        + _advice.spectrum_guard_advice(
+            est, _envelope_of(system, load, o._replace(envelope_bound=False))
+        )
     )
 
 
@@ -127,11 +131,13 @@ def peak_estimate(
     modes: str = "perturbation",
     t_end: float | None = None,
     tolerance: float = ENVELOPE_TOLERANCE,
+    envelope_bound: bool = True,
 ) -> Advised:
-    """Peak estimate of every item by an estimate method, with its advice."""
+    """Peak estimate of every item by an estimate method, with its advice (``envelope_bound``
+    False: the envelope's records without their bound, as peak_response needs)."""
     _v.choice("method", method, ESTIMATE_METHODS)
     e = _ESTIMATES[method]
-    o = _Options(tuning_threshold, spectrum, modes, t_end, tolerance)
+    o = _Options(tuning_threshold, spectrum, modes, t_end, tolerance, envelope_bound)
     result = e.estimate(system, load, o)
     return Advised(result, e.advice(system, load, o, result))
 
@@ -151,7 +157,7 @@ def peak_response(
     _v.choice("method", method, PEAK_METHODS)
     if method in _ESTIMATES:
         est = peak_estimate(
-            system, load, method, tuning_threshold, spectrum, modes, t_end, tolerance
+            system, load, method, tuning_threshold, spectrum, modes, t_end, tolerance, False
         )
         return Advised(np.array([r.estimate for r in est.result], dtype=np.float64), est.advice)
     if t_end is None:

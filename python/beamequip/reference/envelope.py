@@ -153,6 +153,7 @@ def envelope_estimate(
     t_end: Any = None,
     tuning_threshold: float = 3.0,
     tolerance: float = ENVELOPE_TOLERANCE,
+    bound: bool = True,
 ) -> list[EnvelopeEstimate]:
     """Envelope estimate of every item (the API of the core's ``envelope_estimate``)."""
     _v.choice("modes", modes, ENVELOPE_MODES)
@@ -166,7 +167,7 @@ def envelope_estimate(
     exact = exact_pole_model(system, xp)
     pulse = _pulse(load)
     if modes == "exact":
-        out = _estimate_with(system, exact, None, pulse, te, tol, "")
+        out = _estimate_with(system, exact, None, pulse, te, tol, "", bound)
         assert out is not None
         return out
     try:
@@ -174,13 +175,13 @@ def envelope_estimate(
     except ValueError as err:  # the perturbation analysis refuses the system
         fallback = str(err)
     else:
-        out = _estimate_with(system, first, exact, pulse, te, tol, "")
+        out = _estimate_with(system, first, exact, pulse, te, tol, "", bound)
         if out is not None:
             return out
         fallback = (
             "a first-order pole that carries the peak is too far off its exact root to be refined"
         )
-    out = _estimate_with(system, exact, None, pulse, te, tol, fallback)
+    out = _estimate_with(system, exact, None, pulse, te, tol, fallback, bound)
     assert out is not None
     return out
 
@@ -193,6 +194,7 @@ def _estimate_with(
     te: float,
     tol: float,
     fallback: str,
+    bound: bool = True,
 ) -> list[EnvelopeEstimate] | None:
     """The estimates with ``model`` (refined from ``exact`` where it matters); None if a pole
     that matters could not be refined."""
@@ -225,6 +227,7 @@ def _estimate_with(
         bound_q = np.minimum(abs_impulse, variation / np.abs(model.poles))
         return model.weights * np.abs(model.residues[r]) * bound_q
 
+    summed_sets: list[list[int]] = [[] for _ in range(m)]
     for r in range(m):
         e = out[r]
         e.t_end, e.modes, e.fallback = window, model.method, fallback
@@ -256,7 +259,7 @@ def _estimate_with(
         e.estimate, e.time = value, when
         e.during_pulse = when < duration
         e.n_poles, e.neglected = k, rest
-        e.bound = float(sum((1.0 if model.exact[j] else 2.0) * c[j] for j in range(nP)))
+        summed_sets[r] = list(summed)
         e.refined = all(model.exact[j] for j in summed)
         e.first_order_error = max([0.0] + [float(model.first_order_error[j]) for j in summed])
         parts = (_convolve(s, t, p, np.array([when]))[0] * wR).real
@@ -268,6 +271,16 @@ def _estimate_with(
         e.damping_ratios = np.array([model.damping_ratio(j) for j in idx])
         e.shares = np.array([parts[q] / u if u != 0.0 else 0.0 for q in dom])
         e.states = [model.states[j] for j in idx]
+    # the bound with every pole exact, after the search (Part IV §4)
+    if not bound:
+        return out
+    if exact is not None and not refine(model, range(nP), exact):
+        return None
+    for r in range(m):
+        c = contributions(r)
+        out[r].bound = float(c.sum())
+        if summed_sets[r]:
+            out[r].neglected = float(sum(c[j] for j in range(nP) if j not in summed_sets[r]))
     return out
 
 
