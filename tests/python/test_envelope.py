@@ -78,6 +78,18 @@ def test_random_systems_bound_is_above_exact(random_results):
     assert not low, low
 
 
+def test_random_systems_neglected_poles_within_twice_the_tolerance(random_results):
+    """The selection leaves out poles whose first-order bound is below tolerance x estimate;
+    with exact residues (the record's `neglected`) they stay within twice that: the premise of
+    ERR."""
+    over = [
+        (c.description, r, e.neglected / e.estimate)
+        for c, r, e, _ in random_results
+        if e.neglected > 2 * TOLERANCE * e.estimate
+    ]
+    assert not over, over
+
+
 def test_random_systems_cover_what_they_claim():
     kinds = {k for c in CASES for k in c.items}
     assert {"detuned", "cluster", "tuned1", "tuned2", "tuned3"} <= kinds
