@@ -55,11 +55,11 @@ void SmallLU::solve(cd* x) const {
     }
 }
 
-Characteristic::Characteristic(const System& system, double x_p)
+Characteristic::Characteristic(const System& system, double x_p, bool undamped)
     : m_m(system.n_equipment()), m_n(system.n_modes()) {
     m_Om = system.beam_frequencies().array();
     m_Om2 = m_Om.square();
-    m_zeta = Eigen::ArrayXd::Constant(m_n, system.beam_damping_ratio());
+    m_zeta = Eigen::ArrayXd::Constant(m_n, undamped ? 0.0 : system.beam_damping_ratio());
     m_c1 = 2.0 * m_zeta * m_Om;
     m_phi = system.mode_shapes_at_items();
     m_phip = system.load_vector(x_p).tail(m_n).array();
@@ -68,7 +68,7 @@ Characteristic::Characteristic(const System& system, double x_p)
     m_c.resize(m_m);
     for (int r = 0; r < m_m; ++r) {
         m_k[r] = system.equipment()[static_cast<std::size_t>(r)].stiffness();
-        m_c[r] = system.equipment()[static_cast<std::size_t>(r)].damping();
+        m_c[r] = undamped ? 0.0 : system.equipment()[static_cast<std::size_t>(r)].damping();
     }
     m_kept.assign(static_cast<std::size_t>(m_n), 0);
     for (Eigen::ArrayXd* a : {&m_wre, &m_wim, &m_pre, &m_pim, &m_re, &m_im, &m_d2}) a->resize(m_n);
@@ -142,9 +142,10 @@ bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_st
     s = seed;
     for (int it = 0; it < 50; ++it) {
         eval(s);
-        m_last = s;
-        m_factored = m_lu.factor(m_A);
-        if (!m_factored) return true;  // A singular at s: s is a root
+        if (!m_lu.factor(m_A)) {  // A singular at s: s is a root
+            m_root = s;
+            return true;
+        }
         // (det A)'/det A = tr(A⁻¹ A'), column by column
         const int K = static_cast<int>(m_A.rows());
         cd g = 0.0;
@@ -155,7 +156,10 @@ bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_st
             g += m_v[c];
         }
         for (const cd& d : deflate) g -= inv(s - d);
-        if (!std::isfinite(g.real()) || !std::isfinite(g.imag())) return true;
+        if (!std::isfinite(g.real()) || !std::isfinite(g.imag())) {
+            m_root = s;
+            return true;
+        }
         cd delta = -inv(g);
         // a step longer than max_step would leave the seed's own root for a neighbour's
         const double len = std::sqrt(std::norm(delta));
@@ -163,20 +167,24 @@ bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_st
         s += delta;
         // Newton converges quadratically: after a step of relative size 1e-10 the error is of
         // the order of its square, far below the round-off of s
-        if (std::norm(delta) <= 1e-20 * std::norm(s)) return true;
+        if (std::norm(delta) <= 1e-20 * std::norm(s)) {
+            m_root = s;
+            return true;
+        }
     }
     return false;
 }
 
 void Characteristic::residues(Eigen::VectorXcd& R) {
     const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
-    cd s = m_last;
-    // A was last factored within Newton's last step of the root, where it is nearly singular:
-    // inverse iteration from there gives the null vector (if it was exactly singular, step off)
-    if (!m_factored) {
+    // A is singular at the root to round-off: inverse iteration there gives its null vector
+    // (should a pivot come out exactly zero, a point 1e-12 |s| off the root serves as well)
+    cd s = m_root;
+    eval(s);
+    if (!m_lu.factor(m_A)) {
         s *= 1.0 + 1e-12;
         eval(s);
-        m_factored = m_lu.factor(m_A);
+        m_lu.factor(m_A);
     }
     m_v.resize(K);
     for (int k = 0; k < K; ++k) m_v[k] = cd(1.0, 0.1 * (k + 1));
@@ -184,7 +192,6 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
         m_lu.solve(m_v.data());
         m_v /= m_v.norm();
     }
-    eval(s);
     const cd den = (m_v.transpose() * m_Ap * m_v).value();
     const cd vb = (m_v.transpose() * m_b).value();
     R.resize(m);

@@ -36,8 +36,9 @@ class Characteristic {
 public:
     using cd = std::complex<double>;
 
-    /// The data of Eq. 1.6 for a load at x_p.
-    Characteristic(const System& system, double x_p);
+    /// The data of Eq. 1.6 for a load at x_p; with `undamped` every damping (items and beam)
+    /// left out, so that the roots are the undamped natural frequencies i omega_j.
+    Characteristic(const System& system, double x_p, bool undamped = false);
 
     /// The beam modes whose poles lie within half of |s| of s: kept explicit.
     const std::vector<int>& near(cd s);
@@ -50,7 +51,8 @@ public:
     /// the root and residues() gives the residues there.
     bool root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
 
-    /// The residues of the m item displacements at the root found by the last root() call:
+    /// The residues of the m item displacements at the root found by the last root() call
+    /// (one more evaluation and factorization there):
     /// R_r = −v_f[r] (vᵀ b)/(m_r s² vᵀ A' v), v the null vector of A(s) (into R, size m).
     void residues(Eigen::VectorXcd& R);
 
@@ -70,8 +72,7 @@ private:
     Eigen::MatrixXcd m_A, m_Ap;
     Eigen::VectorXcd m_b, m_v;
     SmallLU m_lu;
-    cd m_last = 0.0;         // the last point A was factored at
-    bool m_factored = false;  // ... and whether it was regular there
+    cd m_root = 0.0;  // the root the last root() call found
 };
 
 }  // namespace beamequip::detail

@@ -257,6 +257,75 @@ void check_options(const EnvelopeOptions& o) {
 
 namespace {
 
+// The poles `which` and every other pole of their Ritz groups.
+std::vector<Eigen::Index> with_groups(const PoleModel& model, const std::vector<Eigen::Index>& which) {
+    std::vector<Eigen::Index> out = which;
+    for (Eigen::Index j : which) {
+        const int g = model.groups[static_cast<std::size_t>(j)];
+        if (g < 0) continue;
+        for (Eigen::Index q = 0; q < model.size(); ++q) {
+            if (model.groups[static_cast<std::size_t>(q)] == g &&
+                std::find(out.begin(), out.end(), q) == out.end()) {
+                out.push_back(q);
+            }
+        }
+    }
+    return out;
+}
+
+// The default window: the rule of default_t_end, beat_window, on the undamped exact natural
+// frequencies. Only the lowest and the closest pair matter: starting from the model's undamped
+// frequencies (exact for the exact model, Rayleigh quotients for the first-order one) they are
+// refined by Newton on the undamped characteristic matrix until the lowest and the closest pair
+// are all exact (the window is then default_t_end's, to round-off). Should two refine to one
+// root, the exact modes decide.
+double default_t_end_of(const System& system, double duration) {
+    return beat_window(exact_modes(system).frequencies, duration);
+}
+
+double window(const System& system, const PoleModel& model, double duration) {
+    Eigen::VectorXd w = model.undamped_frequencies;
+    if (model.method == "exact") return beat_window(w, duration);
+    const Eigen::Index n = w.size();
+    std::vector<char> exact(static_cast<std::size_t>(n), 0);
+    detail::Characteristic ch0(system, model.x_p, true);
+    std::vector<Eigen::Index> idx(static_cast<std::size_t>(n));
+    for (Eigen::Index guard = 0; guard <= n; ++guard) {
+        std::iota(idx.begin(), idx.end(), Eigen::Index{0});
+        std::stable_sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return w[a] < w[b]; });
+        std::vector<Eigen::Index> todo;
+        if (!exact[static_cast<std::size_t>(idx[0])]) todo.push_back(idx[0]);
+        double gap = HUGE_VAL;
+        std::size_t close = 0;
+        for (std::size_t q = 1; q < idx.size(); ++q) {
+            const double g = w[idx[q]] - w[idx[q - 1]];
+            if (g > 0.0 && g < gap) {
+                gap = g;
+                close = q;
+            }
+        }
+        if (close > 0) {
+            for (Eigen::Index j : {idx[close - 1], idx[close]}) {
+                if (!exact[static_cast<std::size_t>(j)]) todo.push_back(j);
+            }
+        }
+        if (todo.empty()) return beat_window(w, duration);
+        for (Eigen::Index j : todo) {
+            double near = 0.5 * w[j];
+            for (Eigen::Index q = 0; q < n; ++q) {
+                if (q != j) near = std::min(near, 0.5 * std::abs(w[q] - w[j]));
+            }
+            cd s;
+            const bool ok = near > 0.0 && ch0.root(cd(0.0, w[j]), {}, near, s) &&
+                            std::abs(s.imag() - w[j]) < near;
+            if (!ok) return default_t_end_of(system, duration);
+            w[j] = std::abs(s.imag());
+            exact[static_cast<std::size_t>(j)] = 1;
+        }
+    }
+    return beat_window(w, duration);
+}
+
 // The estimates with a given model; false if a pole that matters could not be refined (the
 // caller then takes the exact model).
 bool estimate_with(const System& system, PoleModel& model, detail::Characteristic* ch,
@@ -268,42 +337,8 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
     for (int r = 0; r < m; ++r) out[static_cast<std::size_t>(r)].item = r;
     if (nP == 0) return true;
 
-    // The window: the rule of default_t_end on the model's frequencies, after refining the
-    // poles that fix it (the lowest, and the closest pair) until they are exact.
     std::vector<Eigen::Index> order(static_cast<std::size_t>(nP));
-    Eigen::VectorXd freq(nP);
-    auto sorted_by_frequency = [&] {
-        for (Eigen::Index j = 0; j < nP; ++j) freq[j] = model.frequency(j);
-        std::iota(order.begin(), order.end(), Eigen::Index{0});
-        std::stable_sort(order.begin(), order.end(),
-                         [&](Eigen::Index a, Eigen::Index b) { return freq[a] < freq[b]; });
-    };
-    sorted_by_frequency();
-    if (ch && options.t_end == 0.0) {
-        for (Eigen::Index guard = 0; guard <= nP; ++guard) {
-            std::vector<Eigen::Index> w;
-            if (!model.exact[static_cast<std::size_t>(order[0])]) w.push_back(order[0]);
-            double gap = HUGE_VAL;
-            Eigen::Index close = -1;
-            for (std::size_t q = 1; q < order.size(); ++q) {
-                const double g = freq[order[q]] - freq[order[q - 1]];
-                if (g > 0.0 && g < gap) {
-                    gap = g;
-                    close = static_cast<Eigen::Index>(q);
-                }
-            }
-            if (close > 0) {
-                for (Eigen::Index j : {order[static_cast<std::size_t>(close) - 1],
-                                       order[static_cast<std::size_t>(close)]}) {
-                    if (!model.exact[static_cast<std::size_t>(j)]) w.push_back(j);
-                }
-            }
-            if (w.empty()) break;
-            if (!refine_poles(*ch, model, w)) return false;
-            sorted_by_frequency();
-        }
-    }
-    const double t_end = options.t_end > 0.0 ? options.t_end : beat_window(freq, P.duration());
+    const double t_end = options.t_end > 0.0 ? options.t_end : window(system, model, P.duration());
 
     std::vector<cd> qk;
     std::vector<double> c(static_cast<std::size_t>(nP));
@@ -337,8 +372,12 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
         for (;;) {
             std::vector<Eigen::Index> summed(order.begin(), order.begin() + static_cast<long>(k));
             if (ch) {
-                if (!refine_poles(*ch, model, summed)) return false;
-                for (Eigen::Index j : summed) c[static_cast<std::size_t>(j)] = contribution(j);
+                // with the poles of their Ritz groups: a group's poles share their first-order
+                // errors, and a dark member (two items nearly in anti-phase) can be badly
+                // under-ranked by its first-order residue
+                const std::vector<Eigen::Index> refine = with_groups(model, summed);
+                if (!refine_poles(*ch, model, refine)) return false;
+                for (Eigen::Index j : refine) c[static_cast<std::size_t>(j)] = contribution(j);
             }
             T.s.clear();
             T.wR.clear();
@@ -350,8 +389,34 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
                 T.wR.push_back(model.weights[j] * model.residues(r, j));
             }
             pk = search(T, P, t_end, qk);
-            if (rest <= options.tolerance * pk.value || k == order.size()) break;
-            // add poles until the rest is below the tolerance of this estimate
+            if (k == order.size()) break;
+            // First-order residues are not to be trusted with the decision (they range from
+            // 0.3 to 18 times the exact ones): every pole left out that could carry more than
+            // tolerance / kFirstOrderMargin of the estimate is refined first, and the rest is
+            // judged with its exact residues.
+            if (ch) {
+                std::vector<Eigen::Index> doubtful;
+                for (std::size_t q = k; q < order.size(); ++q) {
+                    const Eigen::Index j = order[q];
+                    if (!model.exact[static_cast<std::size_t>(j)] &&
+                        c[static_cast<std::size_t>(j)] * kFirstOrderMargin >
+                            options.tolerance * pk.value) {
+                        doubtful.push_back(j);
+                    }
+                }
+                if (!doubtful.empty()) {
+                    if (!refine_poles(*ch, model, doubtful)) return false;
+                    for (Eigen::Index j : doubtful) c[static_cast<std::size_t>(j)] = contribution(j);
+                }
+            }
+            rest = 0.0;
+            for (std::size_t q = k; q < order.size(); ++q) rest += c[static_cast<std::size_t>(order[q])];
+            if (rest <= options.tolerance * pk.value) break;
+            // re-rank what is left out, and add poles until the rest is below the tolerance
+            std::stable_sort(order.begin() + static_cast<long>(k), order.end(),
+                             [&](Eigen::Index a, Eigen::Index b) {
+                                 return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
+                             });
             while (k < order.size() && rest > options.tolerance * pk.value) {
                 rest -= c[static_cast<std::size_t>(order[k++])];
             }

@@ -15,57 +15,17 @@
 #include <vector>
 
 #include "beamequip/validate.hpp"
+#include "union_find.hpp"
 
 namespace beamequip {
 
 namespace {
 
-// ------------------------------------------------------------------ union-find (_find, _union)
-int find_root(std::vector<int>& parent, int a) {
-    while (parent[a] != a) {
-        parent[a] = parent[parent[a]];
-        a = parent[a];
-    }
-    return a;
-}
+using detail::find_root;
+using detail::Groups;
+using detail::groups_of;
+using detail::unite;
 
-// The root of a set is always its smallest state.
-void unite(std::vector<int>& parent, int a, int b) {
-    const int ra = find_root(parent, a);
-    const int rb = find_root(parent, b);
-    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
-}
-
-// The groups of a union-find forest, each ascending, ordered by their smallest member
-// (the reference's sorted(roots.values()) / dict in insertion order), in flat form: group c
-// is members[start[c] .. start[c + 1]). The buffers are reused across calls.
-struct Groups {
-    std::vector<int> members, start, slot, root;
-    int count() const { return static_cast<int>(start.size()) - 1; }
-    const int* of(int c) const { return members.data() + start[c]; }
-    int size_of(int c) const { return start[c + 1] - start[c]; }
-};
-
-void groups_of(std::vector<int>& parent, Groups& out) {
-    const int N = static_cast<int>(parent.size());
-    out.slot.assign(N, -1);  // slot[root]: the group index of a root
-    out.root.resize(N);
-    out.members.resize(N);
-    out.start.assign(N + 1, 0);  // group sizes, then their offsets
-    int nc = 0;
-    for (int p = 0; p < N; ++p) {
-        const int r = find_root(parent, p);
-        out.root[p] = r;
-        if (out.slot[r] < 0) out.slot[r] = nc++;
-        ++out.start[out.slot[r] + 1];
-    }
-    out.start.resize(nc + 1);
-    for (int c = 0; c < nc; ++c) out.start[c + 1] += out.start[c];
-    // fill in ascending p, so each group is ascending; root[] becomes p's fill position
-    for (int p = 0; p < N; ++p) out.root[p] = out.slot[out.root[p]];
-    out.slot.assign(out.start.begin(), out.start.end() - 1);  // next free place per group
-    for (int p = 0; p < N; ++p) out.members[out.slot[out.root[p]]++] = p;
-}
 
 // The van Vleck second-order coupling of k states through nq outside states (_van_vleck),
 //     S(a, b) += sum_q w(q, a) w(q, b) (1/d(q, a) + 1/d(q, b)) / 2,

@@ -14,6 +14,7 @@
 #include "beamequip/perturbation.hpp"
 #include "beamequip/validate.hpp"
 #include "characteristic.hpp"
+#include "union_find.hpp"
 
 namespace beamequip {
 
@@ -46,6 +47,7 @@ void sort_model(PoleModel& pm) {
     PoleModel out;
     out.method = pm.method;
     out.x_p = pm.x_p;
+    out.undamped_frequencies = pm.undamped_frequencies;
     out.poles.resize(nP);
     out.weights.resize(nP);
     out.residues.resize(pm.residues.rows(), nP);
@@ -53,6 +55,7 @@ void sort_model(PoleModel& pm) {
     out.first_order_error.resize(nP);
     out.states.resize(static_cast<std::size_t>(nP));
     out.exact.resize(static_cast<std::size_t>(nP));
+    out.groups.resize(static_cast<std::size_t>(nP));
     for (Eigen::Index j = 0; j < nP; ++j) {
         const Eigen::Index o = order[static_cast<std::size_t>(j)];
         out.poles[j] = pm.poles[o];
@@ -62,6 +65,7 @@ void sort_model(PoleModel& pm) {
         out.first_order_error[j] = pm.first_order_error[o];
         out.states[static_cast<std::size_t>(j)] = pm.states[static_cast<std::size_t>(o)];
         out.exact[static_cast<std::size_t>(j)] = pm.exact[static_cast<std::size_t>(o)];
+        out.groups[static_cast<std::size_t>(j)] = pm.groups[static_cast<std::size_t>(o)];
     }
     pm = std::move(out);
 }
@@ -143,6 +147,7 @@ PoleModel from_list(const PoleList& list, const Eigen::MatrixXcd& item_rows,
     pm.first_order_error = Eigen::VectorXd::Constant(nP, -1.0);
     pm.states.resize(static_cast<std::size_t>(nP));
     pm.exact.assign(static_cast<std::size_t>(nP), false);
+    pm.groups.assign(static_cast<std::size_t>(nP), -1);
     for (Eigen::Index j = 0; j < nP; ++j) {
         const std::size_t q = static_cast<std::size_t>(j);
         pm.poles[j] = list.poles[q];
@@ -196,6 +201,7 @@ PoleModel exact_pole_model(const System& system, double x_p) {
     Eigen::MatrixXcd rows(m, static_cast<Eigen::Index>(list.shapes.size()));
     for (Eigen::Index j = 0; j < rows.cols(); ++j) rows.col(j) = list.shapes[static_cast<std::size_t>(j)].head(m);
     PoleModel pm = from_list(list, rows, sqrt_mass, "exact", x_p);
+    pm.undamped_frequencies = W;
     pm.first_order_error.setZero();
     pm.exact.assign(pm.exact.size(), true);
     sort_model(pm);
@@ -257,14 +263,16 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
         Cab = C1[0];
         Kab = K1[0];
     };
-    // Rayleigh quotients; then groups of consecutive modes (in the perturbation's ascending
-    // order) whose coupling is not negligible against their eigenvalue gap
+    // Rayleigh quotients; then the Ritz groups: consecutive modes (in the perturbation's
+    // ascending order) whose coupling is not negligible against their eigenvalue gap, and
+    // modes that share a participating state (the modes of one perturbation cluster: a tuned
+    // pair, or items nearly in anti-phase, whose dark member the group's solve keeps honest)
     Eigen::ArrayXd Md, Cd, Kd, Mo, Co, Ko;
     products(0, 0, N, Md, Cd, Kd);
     const Eigen::ArrayXd lam = Kd / Md;
-    std::vector<int> order(static_cast<std::size_t>(N));
-    std::iota(order.begin(), order.end(), 0);
-    std::vector<int> start{0};  // group g is order[start[g] .. start[g + 1])
+    const Eigen::VectorXd sqrt_mass = system.mass_diagonal().cwiseSqrt();
+    std::vector<int> parent(static_cast<std::size_t>(N));
+    std::iota(parent.begin(), parent.end(), 0);
     if (N > 1) {
         products(0, 1, N - 1, Mo, Co, Ko);
         for (int q = 1; q < N; ++q) {
@@ -274,19 +282,32 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
             // point) leaves even equal frequencies independent
             const bool coupled = coupling > kGroupCoupling * std::abs(lam[q] - lam[q - 1]) &&
                                  coupling > 1e-12 * lbar;
-            if (!coupled) start.push_back(q);
+            if (coupled) detail::unite(parent, q - 1, q);
         }
     }
-    start.push_back(N);
+    std::vector<int> owner(static_cast<std::size_t>(N), -1);  // state -> first mode it takes part in
+    for (int j = 0; j < N; ++j) {
+        const Eigen::ArrayXd part = sqrt_mass.array() * F.col(j).array().abs();
+        const double peak = part.maxCoeff();
+        for (int p = 0; p < N; ++p) {
+            if (!(part[p] >= kParticipation * peak)) continue;
+            if (owner[static_cast<std::size_t>(p)] < 0) {
+                owner[static_cast<std::size_t>(p)] = j;
+            } else {
+                detail::unite(parent, owner[static_cast<std::size_t>(p)], j);
+            }
+        }
+    }
+    detail::Groups ritz;
+    detail::groups_of(parent, ritz);
 
-    const Eigen::VectorXd sqrt_mass = system.mass_diagonal().cwiseSqrt();
     PoleModel out;
     out.method = "perturbation";
     out.x_p = x_p;
     std::vector<cd> poles;
     std::vector<double> weights;
-    std::vector<int> states;
-    std::vector<Eigen::Index> cols;  // residue columns, filled below
+    std::vector<int> states, groups;
+    int group = -1;  // the Ritz group of the poles pushed (-1: a single mode)
     poles.reserve(static_cast<std::size_t>(N));
     Eigen::MatrixXcd R(all_rows ? N : m, N);  // residues (item rows, and beam rows if asked)
     auto push = [&](cd s, double w, int state) {
@@ -295,28 +316,39 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
         poles.push_back(s);
         weights.push_back(w);
         states.push_back(state);
+        groups.push_back(group);
         return j;
     };
-    // Item rows of a mode with beam rows ψ_b at the pole s. An item r away from resonance
-    // follows the beam: its own equation gives u_r = κ_r y(x_r)/(m_r s² + κ_r), κ = k + c s,
-    // exact for the given beam rows. This carries the response of one item through another
-    // item's mode (zero at first order, where items couple only through the beam) to the next
-    // order. At its own resonance (|m_r s² + κ_r| < kResonant |κ_r|) an item keeps the row of
-    // its cluster.
-    auto item_row = [&](int r, cd s, cd psi_r, cd y_r) {
+    // Item rows of a mode with beam rows ψ_b at the pole s. An item follows the beam by its
+    // own equation, u_r = κ_r y(x_r)/(m_r s² + κ_r), κ = k + c s, exact for the given beam rows
+    // and pole. This carries the response of one item through another item's mode (zero at
+    // first order, where items couple only through the beam) to the next order, also when the
+    // two are close in frequency. An item that takes part in the mode (|√m_r ψ_r| at least
+    // kParticipation of the mode's largest entry) and is near resonance with it
+    // (|m_r s² + κ_r| < kResonant |κ_r|) keeps its cluster row: there the small denominator
+    // would magnify the first-order pole's error. So does an item resonant to round-off.
+    auto item_row = [&](int r, cd s, cd psi_r, cd y_r, double peak) {
         const cd kap = k[r] + c[r] * s, den = mass[r] * s * s + kap;
-        return std::abs(den) >= kResonant * std::abs(kap) ? kap * y_r / den : psi_r;
+        const double near = std::abs(den) / std::abs(kap);
+        const bool participant = std::sqrt(mass[r]) * std::abs(psi_r) >= kParticipation * peak;
+        if ((participant && near < kResonant) || near <= 1e-12) return psi_r;
+        return kap * y_r / den;
     };
-    for (std::size_t g = 0; g + 1 < start.size(); ++g) {
-        const int k0 = start[g], kg = start[g + 1] - k0;
+    // the largest |M̄^{1/2} ψ| entry of a mode
+    auto peak_of = [&](const auto& psi) { return (sqrt_mass.array() * psi.array().abs()).maxCoeff(); };
+    for (int g = 0; g < ritz.count(); ++g) {
+        const int kg = ritz.size_of(g);
+        const int* members = ritz.of(g);
+        group = kg == 1 ? -1 : g;
         if (kg == 1) {
             // a single mode: the closed form of M s² + C s + K = 0
-            const int j = order[static_cast<std::size_t>(k0)];
+            const int j = members[0];
             const double bj = Fb.col(j).dot(phip);
             const double disc = Cd[j] * Cd[j] - 4.0 * Md[j] * Kd[j];
             const int state = dominant_state(sqrt_mass, F.col(j));
             auto fill = [&](Eigen::Index col, cd s, cd beta) {
-                for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, Fi(r, j), Y(r, j)) * beta;
+                const double peak = peak_of(F.col(j));
+                for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, Fi(r, j), Y(r, j), peak) * beta;
                 if (all_rows) R.col(col).tail(n) = Fb.col(j).cast<cd>() * beta;
             };
             if (disc < 0.0) {
@@ -334,11 +366,11 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
         Eigen::MatrixXd Mg(kg, kg), Cg(kg, kg), Kg(kg, kg), Fg(N, kg);
         Eigen::VectorXd bg(kg);
         for (int a = 0; a < kg; ++a) {
-            const int ja = order[static_cast<std::size_t>(k0 + a)];
+            const int ja = members[a];
             Fg.col(a) = F.col(ja);
             bg[a] = Fb.col(ja).dot(phip);
             for (int b = a; b < kg; ++b) {
-                prod(ja, order[static_cast<std::size_t>(k0 + b)], Mg(a, b), Cg(a, b), Kg(a, b));
+                prod(ja, members[b], Mg(a, b), Cg(a, b), Kg(a, b));
                 Mg(b, a) = Mg(a, b);
                 Cg(b, a) = Cg(a, b);
                 Kg(b, a) = Kg(a, b);
@@ -351,7 +383,8 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
             const cd s = list.poles[q];
             const Eigen::Index col = push(s, list.weights[q], dominant_state(sqrt_mass, psi));
             const Eigen::VectorXcd y = phi.cast<cd>() * psi.tail(n);
-            for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, psi[r], y[r]) * list.betas[q];
+            const double peak = peak_of(psi);
+            for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, psi[r], y[r], peak) * list.betas[q];
             if (all_rows) R.col(col).tail(n) = psi.tail(n) * list.betas[q];
         }
     }
@@ -361,8 +394,12 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
     out.residues = R.topLeftCorner(m, nP);
     if (all_rows) out.all_residues = R.leftCols(nP);
     out.states = states;
+    out.groups = groups;
     out.first_order_error = Eigen::VectorXd::Constant(nP, -1.0);
     out.exact.assign(static_cast<std::size_t>(nP), false);
+    out.undamped_frequencies = lam.sqrt().matrix();
+    std::sort(out.undamped_frequencies.data(),
+              out.undamped_frequencies.data() + out.undamped_frequencies.size());
     sort_model(out);
     return out;
 }

@@ -26,6 +26,8 @@ SPECTRUM_GUARD: float
 GROUP_COUPLING: float
 RESONANT: float
 DOMINANT_SHARE: float
+FIRST_ORDER_MARGIN: float
+PARTICIPATION: float
 MODE_METHODS: tuple[str, ...]
 PEAK_METHODS: tuple[str, ...]
 ESTIMATE_METHODS: tuple[str, ...]
@@ -195,6 +197,8 @@ class PoleModel:
     states: list[int]
     first_order_error: _Array
     exact: list[bool]
+    groups: list[int]
+    undamped_frequencies: _Array
     method: str
     x_p: float
 

@@ -27,6 +27,11 @@ first_order_error : ndarray (nP,)
     |s_first − s|/|s| where a first-order pole was refined, −1 where not, 0 for 'exact'.
 exact : list of bool
     Where the pole and its residues are exact.
+groups : list of int
+    The Ritz group of each pole (−1: a pole of its own).
+undamped_frequencies : ndarray (N,)
+    The undamped natural frequencies [rad/s]: exact for 'exact', the Rayleigh quotients of the
+    perturbation modes for 'perturbation'.
 method : str
     'exact' or 'perturbation'.
 x_p : float
@@ -38,6 +43,8 @@ x_p : float
         .def_readonly("states", &PoleModel::states)
         .def_readonly("first_order_error", &PoleModel::first_order_error)
         .def_readonly("exact", &PoleModel::exact)
+        .def_readonly("groups", &PoleModel::groups)
+        .def_readonly("undamped_frequencies", &PoleModel::undamped_frequencies)
         .def_readonly("method", &PoleModel::method)
         .def_readonly("x_p", &PoleModel::x_p)
         .def("__repr__", [](const PoleModel& p) {

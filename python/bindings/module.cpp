@@ -50,6 +50,8 @@ PYBIND11_MODULE(_core, m) {
     m.attr("GROUP_COUPLING") = beamequip::kGroupCoupling;
     m.attr("RESONANT") = beamequip::kResonant;
     m.attr("DOMINANT_SHARE") = beamequip::kDominantShare;
+    m.attr("FIRST_ORDER_MARGIN") = beamequip::kFirstOrderMargin;
+    m.attr("PARTICIPATION") = beamequip::kParticipation;
 
     bind_model(m);
     bind_load(m);

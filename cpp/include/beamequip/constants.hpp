@@ -69,6 +69,15 @@ constexpr double kGroupCoupling = 0.1;
 /// item's row of the mode follows from the beam's rows by the item's own equation (Part IV §2).
 constexpr double kResonant = 0.3;
 
+/// A pole left out of the envelope's sum is made exact before it is judged negligible when its
+/// first-order bound exceeds tolerance / kFirstOrderMargin of the estimate: first-order
+/// residues were measured as low as 0.31 of the exact ones on random systems, so 8 covers them.
+constexpr double kFirstOrderMargin = 8.0;
+
+/// An item takes part in a mode when its mass-weighted entry |m_r^{1/2} psi_r| is at least this
+/// share of the mode's largest: it then keeps its cluster row near resonance (Part IV §2.2).
+constexpr double kParticipation = 0.3;
+
 /// A pole is dominant at the peak when it carries at least this share of u_r there.
 constexpr double kDominantShare = 0.05;
 

@@ -46,11 +46,17 @@ struct PoleModel {
     Eigen::VectorXd first_order_error;
     /// Per pole: true where the pole and its residues are exact (exact model, or refined).
     std::vector<bool> exact;
+    /// Per pole: its Ritz group (the first-order model solves each group as one damped block;
+    /// its poles share their errors), -1 for a pole of its own (every pole of the exact model).
+    std::vector<int> groups;
     std::string method;          ///< "exact" or "perturbation"
     double x_p = 0.0;            ///< the load position the residues are for [length]
     /// (N, nP) residues of all N unknowns Y = (u, U), items first (rows 0..m-1 equal
     /// `residues`); filled only where asked for (first_order_pole_model with all_rows).
     Eigen::MatrixXcd all_residues;
+    /// The N undamped natural frequencies [rad/s], ascending: exact (exact_modes) for the
+    /// exact model, the Rayleigh quotients of the perturbation modes for the first-order one.
+    Eigen::VectorXd undamped_frequencies;
 
     Eigen::Index size() const { return poles.size(); }
     /// Undamped-equivalent natural frequency |s_j| [rad/s].

@@ -11,7 +11,9 @@ __all__ = [
     "DOMINANT_SHARE",
     "ENVELOPE_TOLERANCE",
     "ENVELOPE_WARNING",
+    "FIRST_ORDER_MARGIN",
     "GROUP_COUPLING",
+    "PARTICIPATION",
     "RESONANT",
     "SPECTRUM_GUARD",
     "MAX_EIGENVALUE_SPREAD",
@@ -69,6 +71,13 @@ GROUP_COUPLING: float = 0.1
 
 RESONANT: float = 0.3
 """An item is at resonance with a pole s when |m s² + κ(s)| < 0.3 |κ(s)|."""
+
+FIRST_ORDER_MARGIN: float = 8.0
+"""A pole left out of the sum is made exact first when its first-order bound exceeds
+tolerance/8 of the estimate (first-order residues measured down to 0.31 of exact)."""
+
+PARTICIPATION: float = 0.3
+"""An item takes part in a mode when |m_r^½ ψ_r| is at least 0.3 of the mode's largest entry."""
 
 DOMINANT_SHARE: float = 0.05
 """A pole is dominant at the peak when it carries at least 5 % of u_r there."""

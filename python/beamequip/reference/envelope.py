@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
-from ._constants import DOMINANT_SHARE, ENVELOPE_TOLERANCE
-from .poles import PoleModel, exact_pole_model, first_order_pole_model, refine
+from ._constants import DOMINANT_SHARE, ENVELOPE_TOLERANCE, FIRST_ORDER_MARGIN
+from .poles import PoleModel, exact_pole_model, first_order_pole_model, refine, with_groups
 from .response import _convolve
 
 __all__ = [
@@ -166,6 +166,9 @@ def envelope_estimate(
     system.load_vector(xp)  # checks the position before any fallback
     exact = exact_pole_model(system, xp)
     pulse = _pulse(load)
+    # the default window is default_t_end's: the undamped exact frequencies (here from the
+    # dense eigen-solution; the core refines the few that fix it by Newton)
+    te = te if te > 0.0 else float(system.default_t_end(load))
     if modes == "exact":
         out = _estimate_with(system, exact, None, pulse, te, tol, "", bound)
         assert out is not None
@@ -205,22 +208,7 @@ def _estimate_with(
     out = [EnvelopeEstimate(r) for r in range(m)]
     if nP == 0:
         return out
-    if exact is not None and te == 0.0:
-        # refine the poles that fix the window (the lowest, the closest pair) until exact
-        for _ in range(nP + 1):
-            f = np.abs(model.poles)
-            by_freq = np.argsort(f, kind="stable")
-            w = [] if model.exact[by_freq[0]] else [int(by_freq[0])]
-            gaps = np.diff(f[by_freq])
-            pos = np.flatnonzero(gaps > 0.0)
-            if pos.size:
-                q = int(pos[np.argmin(gaps[pos])]) + 1
-                w += [int(j) for j in (by_freq[q - 1], by_freq[q]) if not model.exact[j]]
-            if not w:
-                break
-            if not refine(model, w, exact):
-                return None
-    window = te if te > 0.0 else beat_window(np.abs(model.poles), duration)
+    window = te
 
     def contributions(r: int) -> np.ndarray:
         """w_j |R_rj| max|q_j|: the bound of what each pole can add (Part IV §4)."""
@@ -242,16 +230,32 @@ def _estimate_with(
             k += 1
         while True:
             summed = order[:k]
-            if exact is not None:
-                if not refine(model, summed, exact):
+            if exact is not None:  # with their Ritz groups (a dark member may be under-ranked)
+                if not refine(model, with_groups(model, summed), exact):
                     return None
                 c = contributions(r)
             rest = float(sum(c[j] for j in order[k:]))
             s = model.poles[summed]
             wR = model.weights[summed] * model.residues[r, summed]
             value, when = _scan(s, wR, t, p, window)
-            if rest <= tol * value or k == nP:
+            if k == nP:
                 break
+            # first-order residues do not decide what is negligible: the poles left out that
+            # could carry more than tolerance/FIRST_ORDER_MARGIN of it are made exact first
+            if exact is not None:
+                doubtful = [
+                    j
+                    for j in order[k:]
+                    if not model.exact[j] and c[j] * FIRST_ORDER_MARGIN > tol * value
+                ]
+                if doubtful:
+                    if not refine(model, doubtful, exact):
+                        return None
+                    c = contributions(r)
+            rest = float(sum(c[j] for j in order[k:]))
+            if rest <= tol * value:
+                break
+            order = order[:k] + sorted(order[k:], key=lambda j: -c[j])
             while k < nP and rest > tol * value:
                 rest -= c[order[k]]
                 k += 1

@@ -31,10 +31,17 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
-from ._constants import GROUP_COUPLING, RESONANT
-from .perturbation import perturbation_modes
+from ._constants import GROUP_COUPLING, PARTICIPATION, RESONANT
+from .perturbation import _find, _union, perturbation_modes
 
-__all__ = ["PoleModel", "exact_pole_model", "first_order_pole_model", "pole_model", "refine"]
+__all__ = [
+    "PoleModel",
+    "exact_pole_model",
+    "first_order_pole_model",
+    "pole_model",
+    "refine",
+    "with_groups",
+]
 
 
 class PoleModel:
@@ -55,6 +62,7 @@ class PoleModel:
         x_p: float,
         shapes: Any = None,
         all_residues: Any = None,
+        groups: Sequence[int] | None = None,
     ) -> None:
         order = np.lexsort((np.imag(poles), np.abs(poles)))
         self.poles = np.asarray(poles, dtype=complex)[order]
@@ -66,7 +74,10 @@ class PoleModel:
         exact = method == "exact"
         self.first_order_error = np.zeros(order.size) if exact else np.full(order.size, -1.0)
         self.exact = [exact] * order.size
+        # the Ritz group of each pole (-1: a pole of its own)
+        self.groups = [-1 if groups is None else int(groups[k]) for k in order]
         self._shapes = None if shapes is None else np.asarray(shapes)[:, order]
+        self.undamped_frequencies = np.zeros(0)  # set by the model functions
         # (N, nP) residues of every unknown, items first (first_order_pole_model(all_rows=True))
         self.all_residues = (
             None if all_residues is None else np.asarray(all_residues, dtype=complex)[:, order]
@@ -113,7 +124,9 @@ def exact_pole_model(system: Any, x_p: float) -> PoleModel:
     residues = shape[:m, :] * b[None, :]
     residues[:, real] = residues[:, real].real
     states = [_dominant(system, shape[:, j]) for j in range(lam.size)]
-    return PoleModel(lam, weights, residues, states, "exact", x_p, shapes=shape)
+    pm = PoleModel(lam, weights, residues, states, "exact", x_p, shapes=shape)
+    pm.undamped_frequencies = np.asarray(W, dtype=float).copy()
+    return pm
 
 
 def first_order_pole_model(
@@ -147,28 +160,45 @@ def first_order_pole_model(
     idx = np.arange(N)
     Md, Cd, Kd = products(idx, idx)
     lam = Kd / Md
-    starts = [0]
+    # Ritz groups: consecutive modes coupled beyond GROUP_COUPLING of their gap, and modes that
+    # share a participating state (the modes of one perturbation cluster)
+    parent = list(range(N))
     if N > 1:
         Mo, Co, Ko = products(idx[:-1], idx[1:])
         lbar = 0.5 * (lam[:-1] + lam[1:])
         coupling = np.abs(Ko - lbar * Mo) + np.sqrt(lbar) * np.abs(Co)
         for q in range(1, N):
             # a coupling at round-off level (an item at a node) leaves equal frequencies apart
-            coupled = (
+            if (
                 coupling[q - 1] > GROUP_COUPLING * abs(lam[q] - lam[q - 1])
                 and coupling[q - 1] > 1e-12 * lbar[q - 1]
-            )
-            if not coupled:
-                starts.append(q)
-    starts.append(N)
+            ):
+                _union(parent, q - 1, q)
+    sqm = np.sqrt(np.diag(system.M))
+    owner: dict[int, int] = {}
+    for j in range(N):
+        part = sqm * np.abs(F[:, j])
+        for p_ in np.flatnonzero(part >= PARTICIPATION * part.max()):
+            if int(p_) in owner:
+                _union(parent, owner[int(p_)], j)
+            else:
+                owner[int(p_)] = j
+    members: dict[int, list[int]] = {}
+    for j in range(N):
+        members.setdefault(_find(parent, j), []).append(j)
 
     def item_rows(s: complex, psi: np.ndarray) -> np.ndarray:
+        """Item rows by the items' own equation, u_r = κ_r y_r/(m_r s² + κ_r), but for an item
+        that takes part in the mode near resonance (or resonant to round-off): its cluster row."""
         kap = k + c * s
         den = mass * s * s + kap
         y = phi @ psi[m:]
         rows = psi[:m].astype(complex)
-        away = np.abs(den) >= RESONANT * np.abs(kap)
-        rows[away] = kap[away] * y[away] / den[away]
+        near = np.abs(den) / np.abs(kap)
+        peak = float(np.max(np.sqrt(np.diag(system.M)) * np.abs(psi)))
+        participant = np.sqrt(mass) * np.abs(psi[:m]) >= PARTICIPATION * peak
+        follow = ~((participant & (near < RESONANT)) | (near <= 1e-12))
+        rows[follow] = kap[follow] * y[follow] / den[follow]
         return rows
 
     poles: list[complex] = []
@@ -176,8 +206,10 @@ def first_order_pole_model(
     residues: list[np.ndarray] = []
     beam_rows: list[np.ndarray] = []
     states: list[int] = []
-    for g0, g1 in zip(starts[:-1], starts[1:], strict=True):
-        g = np.arange(g0, g1)
+    groups: list[int] = []
+    for gi, mem in enumerate(members.values()):
+        g = np.array(mem)
+        group = -1 if g.size == 1 else gi
         Mg = np.empty((g.size, g.size))
         Cg = np.empty_like(Mg)
         Kg = np.empty_like(Mg)
@@ -207,6 +239,7 @@ def first_order_pole_model(
                 residues.append(item_rows(s1, psi) * beta1)
                 beam_rows.append(psi[m:] * beta1)
                 states.append(_dominant(system, psi))
+                groups.append(group)
             continue
         # the state (w̄ y, ẏ), w̄² the mean eigenvalue of the block: a balanced state matrix
         wbar = math.sqrt(max(float(np.mean(np.diag(Kg) / np.diag(Mg))), 1e-300))
@@ -227,13 +260,23 @@ def first_order_pole_model(
             residues.append(item_rows(s, psi) * beta[j])
             beam_rows.append(psi[m:] * beta[j])
             states.append(_dominant(system, psi))
+            groups.append(group)
     R = np.array(residues, dtype=complex).T.reshape(m, len(poles))
     full = None
     if all_rows:
         full = np.vstack([R, np.array(beam_rows, dtype=complex).T.reshape(n, len(poles))])
-    return PoleModel(
-        np.array(poles), np.array(weights), R, states, "perturbation", x_p, all_residues=full
+    pm = PoleModel(
+        np.array(poles),
+        np.array(weights),
+        R,
+        states,
+        "perturbation",
+        x_p,
+        all_residues=full,
+        groups=groups,
     )
+    pm.undamped_frequencies = np.sort(np.sqrt(lam))
+    return pm
 
 
 def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
@@ -287,3 +330,14 @@ def pole_model(
     if refine:
         _refine(model, range(len(model)), exact_pole_model(system, x_p))
     return model
+
+
+def with_groups(model: PoleModel, which: Sequence[int]) -> list[int]:
+    """The poles ``which`` and every other pole of their Ritz groups."""
+    out = list(which)
+    for j in which:
+        g = model.groups[j]
+        if g < 0:
+            continue
+        out += [q for q in range(len(model)) if model.groups[q] == g and q not in out]
+    return out

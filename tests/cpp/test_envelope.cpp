@@ -1,0 +1,218 @@
+// The pole models (poles.hpp) and the envelope estimate (envelope.hpp) against exact solutions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+#include "beamequip/analysis.hpp"
+#include "beamequip/envelope.hpp"
+#include "beamequip/modal.hpp"
+#include "beamequip/poles.hpp"
+#include "beamequip/propagator.hpp"
+#include "paper.hpp"
+
+using namespace beamequip;
+
+namespace {
+
+// Two items tuned to mode 1 and one detuned item on the paper's beam with beam damping: a
+// cluster (two items on one mode) beside a single mode.
+System cluster_system() {
+    const Beam b = paper::beam();
+    const double W1 = b.frequency(1);
+    const double wd = 2.7 * W1, md = 0.2;
+    return System(b,
+                  {Equipment::tuned(b, 1, 0.01, 30.0, 0.0, 0.002),
+                   Equipment::tuned(b, 1, 0.005, 50.0, 0.01, 0.01),
+                   Equipment(md, md * wd * wd, 2.0 * 0.02 * md * wd, 80.0)},
+                  20, 0.01);
+}
+
+// max over the items of |a - b| / max |b|
+double rel_diff(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+    return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
+// The exact peak on a fine grid (the reference of the estimates): dt = T_min / 400.
+double exact_peak_of(const System& s, const ImpactLoad& load, int item, double t_end) {
+    double w = s.beam_frequencies()[0];
+    for (const auto& e : s.equipment()) w = std::max(w, e.frequency());
+    const double dt = 2.0 * paper::kPi / w / 400.0;
+    return exact_peak(s, load, dt, t_end)[item];
+}
+
+}  // namespace
+
+TEST(Poles, RefinedFirstOrderModelIsTheExactOne) {
+    // Newton on the reduced characteristic matrix against the dense eigen-solution: every pole
+    // to 1e-10 (the dense solver's own error, eps ||A|| ~ eps Omega_20, is 1e-13 of the lowest
+    // pole; Newton stops once a step is below 1e-10 |s|), every residue to 1e-9 of the item's
+    // largest (inverse iteration at the root)
+    const System s = cluster_system();
+    const PoleModel ex = exact_pole_model(s, paper::kXp);
+    PoleModel fo = first_order_pole_model(s, paper::kXp, kDefaultTuningThreshold);
+    ASSERT_EQ(fo.size(), ex.size());
+    std::vector<Eigen::Index> all(static_cast<std::size_t>(fo.size()));
+    for (Eigen::Index j = 0; j < fo.size(); ++j) all[static_cast<std::size_t>(j)] = j;
+    EXPECT_TRUE(refine_poles(s, fo, all));
+    for (Eigen::Index j = 0; j < fo.size(); ++j) {
+        // the nearest exact pole
+        Eigen::Index k = 0;
+        (ex.poles.array() - fo.poles[j]).abs().minCoeff(&k);
+        EXPECT_LT(std::abs(ex.poles[k] - fo.poles[j]), 1e-10 * std::abs(ex.poles[k])) << j;
+        for (int r = 0; r < s.n_equipment(); ++r) {
+            const double scale = ex.residues.row(r).cwiseAbs().maxCoeff();
+            EXPECT_LT(std::abs(ex.residues(r, k) - fo.residues(r, j)), 1e-9 * scale) << j << " " << r;
+        }
+        EXPECT_TRUE(fo.exact[static_cast<std::size_t>(j)]);
+        EXPECT_GE(fo.first_order_error[j], 0.0);
+    }
+}
+
+TEST(Poles, FirstOrderModelIsFirstOrder) {
+    // gamma = 1e-3: the first-order poles of the tuned pair within O(gamma) = 1e-3 relative
+    // (measured ~1e-4 after Rayleigh-Ritz), not exact
+    const System s = paper::system(1e-3, 0.0, 0.001, 10);
+    const PoleModel ex = exact_pole_model(s, paper::kXp);
+    const PoleModel fo = first_order_pole_model(s, paper::kXp, kDefaultTuningThreshold);
+    ASSERT_EQ(fo.size(), ex.size());
+    for (Eigen::Index j = 0; j < fo.size(); ++j) {
+        EXPECT_LT(std::abs(fo.poles[j] - ex.poles[j]), 1e-3 * std::abs(ex.poles[j])) << j;
+        EXPECT_FALSE(fo.exact[static_cast<std::size_t>(j)]);
+    }
+    EXPECT_GT(rel_diff(fo.poles, ex.poles), 1e-12);  // first order, not exact
+}
+
+TEST(Poles, ModelReproducesTheExactHistory) {
+    // Eq. IV.1 with the exact model against the exact propagator: the modal sum is exact
+    const System s = cluster_system();
+    const ImpactLoad load = ImpactLoad::triangular(1.0, 0.02, paper::kXp);
+    const PoleModel pm = exact_pole_model(s, paper::kXp);
+    Eigen::VectorXd t(40);
+    for (int k = 0; k < t.size(); ++k) t[k] = 0.003 + 0.0071 * k;  // inside and after the pulse
+    const TimeHistory h = exact_response_at(s, load, t);
+    for (int k = 0; k < t.size(); ++k) {
+        // q_j(t) by the exact piece recurrence
+        for (int r = 0; r < s.n_equipment(); ++r) {
+            double u = 0.0;
+            for (Eigen::Index j = 0; j < pm.size(); ++j) {
+                const std::complex<double> sj = pm.poles[j];
+                std::complex<double> q = 0.0, p1, p2;
+                const Eigen::VectorXd& tk = load.times();
+                const Eigen::VectorXd& pk = load.values();
+                for (Eigen::Index i = 0; i + 1 < tk.size() && tk[i] < t[k]; ++i) {
+                    const double hh = std::min(tk[i + 1], t[k]) - tk[i];
+                    const double sl = (pk[i + 1] - pk[i]) / (tk[i + 1] - tk[i]);
+                    phi12(sj * hh, p1, p2);
+                    q = std::exp(sj * hh) * q + pk[i] * hh * p1 + sl * hh * hh * p2;
+                }
+                if (t[k] > load.duration()) q *= std::exp(sj * (t[k] - load.duration()));
+                u += pm.weights[j] * (pm.residues(r, j) * q).real();
+            }
+            const double scale = h.displacement.col(r).cwiseAbs().maxCoeff();
+            EXPECT_NEAR(u, h.displacement(k, r), 1e-9 * scale) << k << " " << r;
+        }
+    }
+}
+
+TEST(Envelope, WithinTwoPercentOfTheExactPeakWithABound) {
+    // 2 x tolerance (the neglected poles, exact residues) + the reference's sampling (T/400):
+    // docs/derivation.md (Part IV) §5
+    const double err = 2.0 * kEnvelopeTolerance + 1e-4;
+    std::vector<std::pair<System, ImpactLoad>> cases;
+    cases.emplace_back(paper::system(0.01, 0.0, 0.001, 20), paper::pulse());
+    cases.emplace_back(paper::system(0.001, -0.15, 0.001, 20), paper::pulse());
+    cases.emplace_back(paper::system(0.1, -0.3, 0.001, 20), paper::pulse());
+    cases.emplace_back(cluster_system(), ImpactLoad::half_sine(1.0, 0.03, paper::kXp, 32));
+    cases.emplace_back(cluster_system(), ImpactLoad::rectangular(1.0, 0.12, 40.0));  // long pulse
+    for (const auto& [s, load] : cases) {
+        for (const char* modes : {"perturbation", "exact"}) {
+            EnvelopeOptions o;
+            o.modes = modes;
+            const std::vector<EnvelopeEstimate> est = envelope_estimate(s, load, o);
+            ASSERT_EQ(static_cast<int>(est.size()), s.n_equipment());
+            for (const EnvelopeEstimate& e : est) {
+                const double ex = exact_peak_of(s, load, e.item, e.t_end);
+                EXPECT_NEAR(e.estimate / ex, 1.0, err) << modes << " item " << e.item;
+                EXPECT_GE(e.bound, ex) << modes << " item " << e.item;
+                EXPECT_TRUE(e.refined);
+                EXPECT_LE(e.neglected, 2.0 * kEnvelopeTolerance * e.estimate);
+                EXPECT_EQ(e.formula, "envelope");
+                ASSERT_GE(e.frequencies.size(), 1);
+                EXPECT_NEAR(e.shares.sum(), 1.0, 0.5);  // the dominant ones carry most of it
+            }
+        }
+    }
+}
+
+TEST(Envelope, DefaultWindowIsTheExactMethodsWindow) {
+    // the rule of default_t_end on the undamped exact frequencies that fix it (refined by
+    // Newton on the undamped characteristic matrix): the same window to round-off
+    const System s = cluster_system();
+    const ImpactLoad load = paper::pulse();
+    for (const char* modes : {"perturbation", "exact"}) {
+        EnvelopeOptions o;
+        o.modes = modes;
+        EXPECT_NEAR(envelope_estimate(s, load, o)[0].t_end / default_t_end(s, load), 1.0, 1e-9);
+    }
+}
+
+TEST(Envelope, StrongCouplingFallsBackToTheExactModel) {
+    const Beam b = paper::beam();
+    const System s(b, {Equipment::tuned(b, 1, 1.5, 60.0, 0.0, 0.01)}, 10);
+    const EnvelopeEstimate e = envelope_estimate(s, paper::pulse())[0];
+    EXPECT_EQ(e.modes, "exact");
+    EXPECT_NE(e.fallback.find("gamma"), std::string::npos);
+    EXPECT_NEAR(e.estimate / exact_peak_of(s, paper::pulse(), 0, e.t_end), 1.0,
+                2.0 * kEnvelopeTolerance + 1e-4);
+}
+
+TEST(Envelope, BadOptionsNameTheParameter) {
+    const System s = paper::system();
+    auto parameter = [&](EnvelopeOptions o) {
+        try {
+            envelope_estimate(s, paper::pulse(), o);
+        } catch (const InvalidArgument& e) {
+            return e.parameter();
+        }
+        return std::string("no error");
+    };
+    EnvelopeOptions o;
+    o.modes = "foo";
+    EXPECT_EQ(parameter(o), "modes");
+    o = {};
+    o.tolerance = 0.0;
+    EXPECT_EQ(parameter(o), "tolerance");
+    o = {};
+    o.t_end = -1.0;
+    EXPECT_EQ(parameter(o), "t_end");
+    o = {};
+    o.tuning_threshold = 0.0;
+    EXPECT_EQ(parameter(o), "tuning_threshold");
+}
+
+TEST(Envelope, AnalysisLayerGivesEstimatesAndAdvice) {
+    // peak_response(envelope) is the records' estimate; the §4 estimate of Fig. 3a's worst
+    // point (+195 %, SRSS at alpha = -0.15) is flagged by the guard W6
+    const System s = paper::system(0.001, -0.15, 0.001, 20);
+    const ImpactLoad load = paper::pulse();
+    const auto est = peak_estimate(s, load, "envelope");
+    const auto& records = std::get<std::vector<EnvelopeEstimate>>(est.result);
+    const auto peaks = peak_response(s, load, "envelope");
+    EXPECT_DOUBLE_EQ(peaks.result.peaks[0], records[0].estimate);
+    EXPECT_EQ(peaks.result.formula[0], "envelope");
+    const auto spec = peak_estimate(s, load, "spectrum");
+    bool guard = false;
+    for (const Advice& a : spec.advice) guard = guard || a.rule == "spectrum_vs_envelope";
+    EXPECT_TRUE(guard);
+    // a tolerance above kEnvelopeWarning: W5
+    AnalysisOptions o;
+    o.tolerance = 0.5;
+    bool w5 = false;
+    const auto loose = peak_estimate(s, load, "envelope", o);
+    for (const Advice& a : loose.advice) w5 = w5 || a.rule == "envelope";
+    const EnvelopeEstimate& e = std::get<std::vector<EnvelopeEstimate>>(loose.result)[0];
+    EXPECT_EQ(w5, e.neglected > kEnvelopeWarning * e.estimate);
+}
