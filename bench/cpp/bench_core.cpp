@@ -67,17 +67,25 @@ void BM_SpectrumPeak(benchmark::State& st) {
 }
 BENCHMARK(BM_SpectrumPeak)->Args({1, 20})->Args({10, 50});
 
+// Newmark peak over 40 000 steps; range(2) = 1 for the dense step (the test oracle, the
+// kernel of issue 5), 0 for the structured O(mN) step (issue 12).
 void BM_NewmarkPeak(benchmark::State& st) {
     const int m = static_cast<int>(st.range(0)), n = static_cast<int>(st.range(1));
     const System s = make_system(m, n);
     NewmarkOptions o;
     o.dt = 1e-4;
     o.t_end = 4.0;  // 40 000 steps
+    o.solver = st.range(2) ? NewmarkSolver::dense : NewmarkSolver::structured;
     for (auto _ : st) benchmark::DoNotOptimize(newmark_peak(s, pulse(), o).data());
     st.counters["ns_per_step"] = benchmark::Counter(
         40000.0, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_NewmarkPeak)->Args({1, 20})->Args({10, 50})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NewmarkPeak)
+    ->ArgNames({"m", "n", "dense"})
+    ->Args({1, 20, 0})->Args({1, 20, 1})
+    ->Args({1, 200, 0})->Args({1, 200, 1})
+    ->Args({10, 50, 0})->Args({10, 50, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // The floating-point work of one Newmark step on N = 21, counted as in issue 5: two dense
 // matrix-vector products and two triangular solves, nothing else.

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "beamequip/newmark.hpp"
 
@@ -106,4 +107,55 @@ TEST(Newmark, RejectsBadOptions) {
     const ImpactLoad outside = ImpactLoad::rectangular(1.0, 0.05, 200.0);
     o.t_end = 1.0;
     EXPECT_THROW(newmark_peak(c.system, outside, o), std::invalid_argument);
+}
+
+namespace {
+// m items, item r tuned to beam mode r + 1 at one of its antinodes (bench/cpp/bench_core.cpp).
+System tuned_items(int m, int n, double beam_damping, double xi) {
+    const Beam b(1.728e10, 0.3729, 120.0);
+    std::vector<Equipment> items;
+    for (int r = 0; r < m; ++r) {
+        const int k = r + 1, j = k / 3;
+        const double x = r == 0 ? b.L() / 4 : b.L() * (2 * j + 1) / (2.0 * k);
+        items.push_back(Equipment::tuned(b, k, r == 0 ? 0.01 : 0.001, x, 0.0, xi));
+    }
+    return System(b, items, n, beam_damping);
+}
+}  // namespace
+
+TEST(Newmark, StructuredStepEqualsDenseStep) {
+    // The structured step runs the same recurrence as the dense one; only the linear algebra
+    // (Woodbury against a dense Cholesky) differs, so peaks and histories agree to round-off
+    // amplified by the condition of K_eff and accumulated over the 3000 steps (measured
+    // 1e-12 to 8e-12 of the largest displacement): 1e-10 relative, the bound of issue 12.
+    const Beam b(1.728e10, 0.3729, 120.0);
+    const ImpactLoad load = ImpactLoad::sampled(
+        (Eigen::VectorXd(5) << 0.0, 0.01, 0.0213, 0.03, 0.05).finished(),
+        (Eigen::VectorXd(5) << 1.0, -2.0, 3.0, 0.5, 1.0).finished(), 90.0);
+    std::vector<System> systems = {
+        tuned_items(1, 20, 0.0, 0.001), tuned_items(10, 50, 0.0, 0.001),
+        tuned_items(3, 12, 0.02, 0.05), System(b, {}, 7, 0.01),
+        // a heavy, stiff, strongly damped item (omega ~ 40 Omega_1) and a light soft one
+        System(b, {Equipment(5.0, 5.0 * std::pow(40.0 * b.frequency(1), 2), 3e4, 17.0),
+                   Equipment(0.01, 10.0, 0.3, 61.0)}, 15, 0.005)};
+    for (std::size_t c = 0; c < systems.size(); ++c) {
+        const System& s = systems[c];
+        NewmarkOptions o;
+        o.dt = 2e-4;
+        o.t_end = 0.6;
+        const TimeHistory hs = newmark(s, load, o);
+        o.solver = NewmarkSolver::dense;
+        const TimeHistory hd = newmark(s, load, o);
+        const double scale = hd.displacement.cwiseAbs().maxCoeff();
+        EXPECT_LT((hs.displacement - hd.displacement).cwiseAbs().maxCoeff(), 1e-10 * scale) << c << " diff " << (hs.displacement - hd.displacement).cwiseAbs().maxCoeff() / scale;
+        EXPECT_LT((hs.acceleration - hd.acceleration).cwiseAbs().maxCoeff(),
+                  1e-10 * hd.acceleration.cwiseAbs().maxCoeff()) << c;
+        if (s.n_equipment() == 0) continue;
+        const Eigen::VectorXd pd = newmark_peak(s, load, o);
+        o.solver = NewmarkSolver::structured;
+        const Eigen::VectorXd ps = newmark_peak(s, load, o);
+        for (int r = 0; r < s.n_equipment(); ++r) {
+            EXPECT_NEAR(ps[r], pd[r], 1e-10 * pd[r]) << "system " << c << " item " << r;
+        }
+    }
 }

@@ -57,6 +57,13 @@ TEST(NoAllocation, NewmarkAndExactStepLoops) {
                   for (int k = 1; k < stepper.n_steps(); ++k) stepper.step();
               }),
               0);
+    o.solver = NewmarkSolver::dense;  // the oracle step too
+    NewmarkStepper dense(s, load, o);
+    dense.step();
+    EXPECT_EQ(count_mallocs([&] {
+                  for (int k = 1; k < dense.n_steps(); ++k) dense.step();
+              }),
+              0);
     ExactPropagator p(s, load);
     p.advance_to(1e-4);
     EXPECT_EQ(count_mallocs([&] {

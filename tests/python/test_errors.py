@@ -628,14 +628,21 @@ def test_numerically_indefinite_stiffness_is_an_exception(request, impl):
         s.default_t_end(_rect(impl))
 
 
-def test_indefinite_effective_stiffness_is_an_exception(impl):
-    """Newmark's Keff = K + g/(b dt) C + M/(b dt^2) fails its Cholesky factorization for the
-    same system: core RuntimeError('newmark: the effective stiffness is not positive definite'),
-    reference numpy.linalg.LinAlgError('Matrix is not positive definite', a ValueError)."""
+def test_indefinite_effective_stiffness_is_an_exception_or_the_rigid_limit(impl):
+    """Newmark's Keff = K + g/(b dt) C + M/(b dt^2) at k = 1e25. The reference factors it
+    densely and fails (numpy.linalg.LinAlgError('Matrix is not positive definite'), a
+    ValueError). The core solves Keff = D + k w w^T by Woodbury, with D and k positive, so
+    nothing is lost to round-off and it must give the rigidly mounted item: the k = 1e12
+    history (omega = 1e6 rad/s, Omega_1^2/omega^2 ~ 2e-8 from rigid), to 1e-6."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", AccuracyWarning)
-        with pytest.raises((RuntimeError, ValueError), match="positive definite"):
-            _stiff(impl, 1e25).newmark(_rect(impl), 1e-3, 0.01)
+        if impl is _ref:
+            with pytest.raises((RuntimeError, ValueError), match="positive definite"):
+                _stiff(impl, 1e25).newmark(_rect(impl), 1e-3, 0.01)
+            return
+        stiff = _stiff(impl, 1e25).newmark(_rect(impl), 1e-3, 0.3).displacement
+        rigid = _stiff(impl, 1e12).newmark(_rect(impl), 1e-3, 0.3).displacement
+    np.testing.assert_allclose(stiff, rigid, rtol=0, atol=1e-6 * np.abs(rigid).max())
 
 
 def test_ill_conditioned_stiffness_does_not_give_a_plausible_wrong_frequency(request, impl):
