@@ -3,6 +3,7 @@
 //   cmake -S . -B build -DBEAMEQUIP_BUILD_BENCH=ON && cmake --build build && build/bench/cpp/beamequip_bench
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <vector>
 
 #include "beamequip/modal.hpp"
@@ -129,6 +130,34 @@ void BM_ResponseSpectrum(benchmark::State& st) {
                                                 benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ResponseSpectrum)->Unit(benchmark::kMillisecond);
+
+// Issue 12's record: white noise, 20 000 samples at 1e-3 s; 1000 periods 0.01-10 s
+// (geometric), xi = 5 %. range(0): threads.
+void BM_ResponseSpectrumWhiteNoise(benchmark::State& st) {
+    const int ns = 20000, nw = 1000;
+    Eigen::VectorXd t(ns), p(ns), w(nw);
+    unsigned long long seed = 12345;
+    for (int k = 0; k < ns; ++k) {
+        t[k] = k * 1e-3;
+        // a sum of 12 uniforms (an approximately normal sample), from a 64-bit LCG
+        double s = -6.0;
+        for (int j = 0; j < 12; ++j) {
+            seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+            s += static_cast<double>(seed >> 11) * 0x1.0p-53;
+        }
+        p[k] = s;
+    }
+    for (int j = 0; j < nw; ++j) w[j] = 2.0 * 3.14159265358979323846 / (0.01 * std::pow(1000.0, j / (nw - 1.0)));
+    const ImpactLoad load = ImpactLoad::sampled(t, p, 90.0);
+    const int threads = static_cast<int>(st.range(0));
+    for (auto _ : st) {
+        benchmark::DoNotOptimize(response_spectrum(load, w, 0.05, false, threads).SD.data());
+    }
+    st.counters["ns_per_oscillator_sample"] =
+        benchmark::Counter(double(ns) * nw, benchmark::Counter::kIsIterationInvariantRate |
+                                                benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ResponseSpectrumWhiteNoise)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

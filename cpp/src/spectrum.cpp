@@ -1,12 +1,14 @@
 #include "beamequip/spectrum.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
 #include <string>
 
 #include "beamequip/validate.hpp"
+#include "parallel.hpp"
 
 namespace beamequip {
 
@@ -101,19 +103,21 @@ struct Tracker {
     }
 };
 
-// Extrema of x = xp + y and x' = B + y' on (0, h), xp linear, B = slope/w^2 constant.
+// Extrema of x = xp + y and x' = B + y' on (0, h), xp linear, B = slope/w^2 constant, for the
+// peaks that want_x / want_v ask for (the caller's cheap test could not rule them out).
 // The extrema of a damped sinusoid alternate in sign and shrink (e^{-sigma pi/wd} per half
 // period), so x' = B + y' takes its extreme values at the first two zeros of y'' in the piece;
 // on a constant piece (slope 0) the same holds for x and the zeros of y'. A sloped piece
 // needs every zero of x' = B + y': x' is monotone between consecutive zeros of y'', so each
 // is bracketed and found by safeguarded Newton.
 void scan_piece(const Damped& d, double p_a, double slope, double w2, double sigma, double h,
-                Tracker& tr, bool velocity) {
+                Tracker& tr, bool want_x, bool want_v) {
     const double off_v = slope / w2;
     auto xp = [&](double t) { return (p_a + slope * t) / w2 - 2.0 * sigma * slope / (w2 * w2); };
+    // The bound of the whole free motion, |A| + |B| (e^{-sigma t} <= 1): a second test.
     const double pmax = std::max(std::abs(xp(0.0)), std::abs(xp(h)));
-    const bool need_x = pmax + d.value_bound() > tr.x;
-    const bool need_v = velocity && std::abs(off_v) + d.rate_bound() > tr.v;
+    const bool need_x = want_x && pmax + d.value_bound() > tr.x;
+    const bool need_v = want_v && std::abs(off_v) + d.rate_bound() > tr.v;
     if (need_v) {
         d.accel_roots(0.0, h, [&](double t) { tr.v = std::max(tr.v, std::abs(off_v + d.rate(t))); },
                       2);
@@ -139,6 +143,91 @@ void scan_piece(const Damped& d, double p_a, double slope, double w2, double sig
     interval(h);
 }
 
+// The exact map of one piece of length h: the state at its end from the state at its start
+// and the load p0 + (p1 - p0) tau / h, x1 = fxx x + fxv v + gx0 p0 + gx1 p1 (v1 alike), and
+// the constants of the cheap test of peaks_on_pieces.
+struct PieceMap {
+    double fxx = 0, fxv = 0, gx0 = 0, gx1 = 0, fvx = 0, fvv = 0, gv0 = 0, gv1 = 0;
+    double h = -1.0, h2_8 = 0.0;  // h, h^2 / 8
+    double hx = 0.0;              // min(1 / wd, h)
+    double hv = 0.0;              // min(1, wd h)
+};
+
+struct Oscillator {
+    double w2, sigma, wd;
+    // The closed form over one piece: the particular part (p0 + slope tau)/w^2 - 2 xi slope/w^3
+    // plus the free motion from the remaining state; e = e^{-sigma h}, c, sn = cos, sin wd h.
+    void end_state(double x, double v, double p0, double slope, double h, double e, double c,
+                   double sn, double& x1, double& v1) const {
+        const double xp0 = p0 / w2 - 2.0 * sigma * slope / (w2 * w2);
+        const double y0 = x - xp0, u0 = v - slope / w2;
+        x1 = xp0 + slope * h / w2 + e * (y0 * c + (u0 + sigma * y0) / wd * sn);
+        v1 = slope / w2 + e * (u0 * c - (w2 * y0 + sigma * u0) / wd * sn);
+    }
+    // The map. The closed form loses |x_p| / |gain| ~ (w h)^-2 of its digits to cancellation
+    // in the load gains (the particular part p/w^2 is added and taken away), so for w h < 1
+    // the map is summed as the Taylor series of the exponential and its phi-functions in the
+    // scaled state s = (w x, v), s' = S s / h + (0, p), S = h [0 w; -w -2 sigma]:
+    //   e^S = sum T_k,  int_0^h e^{S(h-t)/h} (t/h) dt = h sum T_k / ((k+1)(k+2)),
+    //   int_0^h e^{S(h-t)/h} (1 - t/h) dt = h sum T_k / (k+2),   T_k = S^k / k!,
+    // every term positive-definite in size (|S| < 2), stopped when T_k is below round-off of
+    // the smallest entry kept (~ w h). For w h >= 1 the closed form's response to unit inputs
+    // (it is linear in x, v, p0, p1) loses at most a few bits.
+    PieceMap map(double h) const {
+        PieceMap m;
+        const double w = std::sqrt(w2);
+        if (w * h < 1.0) {
+            const double s01 = w * h, s10 = -w * h, s11 = -2.0 * sigma * h;
+            double t00 = 1.0, t01 = 0.0, t10 = 0.0, t11 = 1.0;  // T_k
+            double e00 = 0.0, e01 = 0.0, e10 = 0.0, e11 = 0.0;
+            double a0 = 0.0, a1 = 0.0, b0 = 0.0, b1 = 0.0;  // second columns of the two sums
+            const double stop = 1e-17 * std::min(1.0, w * h);
+            for (int k = 0; k < 60; ++k) {
+                e00 += t00;
+                e01 += t01;
+                e10 += t10;
+                e11 += t11;
+                const double c1 = 1.0 / (k + 2.0), c2 = c1 / (k + 1.0);
+                a0 += c1 * t01;
+                a1 += c1 * t11;
+                b0 += c2 * t01;
+                b1 += c2 * t11;
+                if (std::max(std::max(std::abs(t00), std::abs(t01)),
+                             std::max(std::abs(t10), std::abs(t11))) < stop) {
+                    break;
+                }
+                // T_{k+1} = T_k S / (k + 1)
+                const double r = 1.0 / (k + 1.0);
+                const double n00 = t01 * s10 * r, n01 = (t00 * s01 + t01 * s11) * r;
+                const double n10 = t11 * s10 * r, n11 = (t10 * s01 + t11 * s11) * r;
+                t00 = n00;
+                t01 = n01;
+                t10 = n10;
+                t11 = n11;
+            }
+            m.fxx = e00;
+            m.fxv = e01 / w;
+            m.fvx = e10 * w;
+            m.fvv = e11;
+            m.gx0 = h * a0 / w;
+            m.gv0 = h * a1;
+            m.gx1 = h * b0 / w;
+            m.gv1 = h * b1;
+        } else {
+            const double e = std::exp(-sigma * h), c = std::cos(wd * h), sn = std::sin(wd * h);
+            end_state(1.0, 0.0, 0.0, 0.0, h, e, c, sn, m.fxx, m.fvx);
+            end_state(0.0, 1.0, 0.0, 0.0, h, e, c, sn, m.fxv, m.fvv);
+            end_state(0.0, 0.0, 1.0, -1.0 / h, h, e, c, sn, m.gx0, m.gv0);
+            end_state(0.0, 0.0, 0.0, 1.0 / h, h, e, c, sn, m.gx1, m.gv1);
+        }
+        m.h = h;
+        m.h2_8 = 0.125 * h * h;
+        m.hx = std::min(1.0 / wd, h);
+        m.hv = std::min(1.0, wd * h);
+        return m;
+    }
+};
+
 }  // namespace
 
 namespace {
@@ -146,53 +235,76 @@ namespace {
 // The load's knots with every interior knot that lies on the line through its neighbours
 // removed (to 4 ulp of the largest |p|): the same piecewise-linear function, so the same exact
 // response, in fewer pieces. A sampled pulse with a long constant or zero tail becomes a few
-// pieces.
-void merge_collinear(const ImpactLoad& load, std::vector<double>& t, std::vector<double>& p) {
+// pieces. Each knot after the first carries the slope of the piece that ends there and the
+// index of its length among the distinct lengths (`steps`; left empty when there are more
+// than kMaxSteps).
+void prepare_knots(const ImpactLoad& load, std::vector<PreparedLoad::Knot>& kn,
+                   std::vector<double>& steps) {
     const Eigen::VectorXd& T = load.times();
     const Eigen::VectorXd& P = load.values();
     const double tol = 4.0 * std::numeric_limits<double>::epsilon() * P.cwiseAbs().maxCoeff();
-    t.assign(1, T[0]);
-    p.assign(1, P[0]);
+    kn.clear();
+    kn.push_back({T[0], P[0], 0.0, 0});
     const Eigen::Index n = T.size();
     for (Eigen::Index k = 1; k + 1 < n; ++k) {
-        const double ta = t.back(), pa = p.back();
+        const double ta = kn.back().t, pa = kn.back().p;
         const double on_line = pa + (P[k + 1] - pa) * (T[k] - ta) / (T[k + 1] - ta);
-        if (std::abs(P[k] - on_line) > tol) {
-            t.push_back(T[k]);
-            p.push_back(P[k]);
-        }
+        if (std::abs(P[k] - on_line) > tol) kn.push_back({T[k], P[k], 0.0, 0});
     }
-    t.push_back(T[n - 1]);
-    p.push_back(P[n - 1]);
+    kn.push_back({T[n - 1], P[n - 1], 0.0, 0});
+    steps.clear();
+    bool tabled = true;
+    for (std::size_t k = 1; k < kn.size(); ++k) {
+        const double h = kn[k].t - kn[k - 1].t;
+        kn[k].slope = (kn[k].p - kn[k - 1].p) / h;
+        if (!tabled) continue;
+        std::size_t j = 0;
+        while (j < steps.size() && steps[j] != h) ++j;
+        if (j == PreparedLoad::kMaxSteps) {
+            tabled = false;  // too many lengths: a map per piece
+            continue;
+        }
+        if (j == steps.size()) steps.push_back(h);
+        kn[k].step = static_cast<int>(j);
+    }
+    if (!tabled) steps.clear();
 }
 
-OscillatorPeaks peaks_on_pieces(const std::vector<double>& t, const std::vector<double>& p,
-                                double omega, double xi, bool velocity) {
-    const double w2 = omega * omega, sigma = xi * omega, wd = omega * std::sqrt(1.0 - xi * xi);
-    double x = 0.0, v = 0.0;  // at rest until the first knot
-    Tracker tr;
-    double h_cached = -1.0, e = 0.0, c = 0.0, sn = 0.0;
-    for (std::size_t k = 1; k < t.size(); ++k) {
-        const double h = t[k] - t[k - 1];
-        const double slope = (p[k] - p[k - 1]) / h;
-        // Particular solution of the linear piece p_a + slope tau: xp = (p_a + slope tau)/w^2
-        // - 2 xi slope / w^3; the rest is free motion from the remaining initial state.
-        const double xp0 = p[k - 1] / w2 - 2.0 * sigma * slope / (w2 * w2);
-        const Damped d{sigma, wd, w2, x - xp0, v - slope / w2};
-        scan_piece(d, p[k - 1], slope, w2, sigma, h, tr, velocity);
-        if (h != h_cached) {  // uniformly sampled loads reuse the piece's exponentials
-            h_cached = h;
-            e = std::exp(-sigma * h);
-            c = std::cos(wd * h);
-            sn = std::sin(wd * h);
-        }
-        x = xp0 + slope * h / w2 + e * (d.y0 * c + (d.v0 + sigma * d.y0) / wd * sn);
-        v = slope / w2 + e * (d.v0 * c - (w2 * d.y0 + sigma * d.v0) / wd * sn);
-        tr.see(x, v);
+// The cheap test of a piece: can its interior raise the running peaks? On [0, h]
+//   |x(t) - L(t)| <= h^2/8 max|x''|     (L the chord through the end values), and
+//   x' has no zero in (0, h) if |x'(0)| or |x'(h)| exceeds h max|x''|
+// (x' changes by at most h max|x''|). x'' = y'' = e^{-sigma t}(a0 cos wd t + b sin wd t), with
+// a0 = x''(0) = p0 - 2 sigma v - w^2 x and b = -(w^2 v - slope + sigma a0)/wd, so
+// |x''| <= |a0| + |b| min(1, wd t) <= |a0| + |w^2 v - slope + sigma a0| min(1/wd, h) = M2:
+// the Taylor-size bound for short pieces, the amplitude bound for long ones. The same for x'
+// with x''' = e^{-sigma t}(c3 cos + d3 sin), c3 = slope - 2 sigma a0 - w^2 v and
+// |d3| <= sigma |b| + wd |a0|. Only the pieces the test cannot clear get the root search.
+// kSafe covers the round-off of the bounds themselves.
+constexpr double kSafe = 1.0 + 1e-12;
+
+// Oscillators per lockstep group of response_spectrum.
+constexpr std::size_t kLanes = 4;
+
+// The state of L oscillators advanced in lockstep over the pieces, as Eigen arrays (the lanes
+// of SIMD registers: the arithmetic is branch-free per lane); a lane whose cheap test fails
+// gets the exact root search of scan_piece on its own.
+template <int L>
+struct LaneMaps {
+    using A = Eigen::Array<double, L, 1>;
+    A fxx, fxv, gx0, gx1, fvx, fvv, gv0, gv1, hx, hv;
+    void set(int l, const PieceMap& m) {
+        fxx[l] = m.fxx, fxv[l] = m.fxv, gx0[l] = m.gx0, gx1[l] = m.gx1;
+        fvx[l] = m.fvx, fvv[l] = m.fvv, gv0[l] = m.gv0, gv1[l] = m.gv1;
+        hx[l] = m.hx, hv[l] = m.hv;
     }
-    // Free vibration after the last knot (the load drops to zero there).
+};
+
+// Peaks of the free vibration after the last knot (the load drops to zero there), from the
+// state (x, v) at the last knot, combined with the peaks tr of the loaded phase.
+OscillatorPeaks finish(const Oscillator& osc, double xi, double x, double v, const Tracker& tr,
+                       bool velocity) {
     OscillatorPeaks out;
-    const Damped f{sigma, wd, w2, x, v};
+    const Damped f{osc.sigma, osc.wd, osc.w2, x, v};
     Tracker res;
     res.see(x, v);
     if (xi == 0.0) {
@@ -202,7 +314,7 @@ OscillatorPeaks peaks_on_pieces(const std::vector<double>& t, const std::vector<
     } else {
         // Extremum amplitudes decay by e^{-sigma pi / wd} from one to the next: the first
         // extremum after the end of the load is the largest.
-        const double period = kPi / wd;
+        const double period = kPi / osc.wd;
         if (velocity) {
             f.accel_roots(
                 0.0, 2.0 * period, [&](double r) { res.v = std::max(res.v, std::abs(f.rate(r))); },
@@ -212,11 +324,81 @@ OscillatorPeaks peaks_on_pieces(const std::vector<double>& t, const std::vector<
             0.0, 2.0 * period, [&](double r) { res.x = std::max(res.x, std::abs(f.value(r))); }, 1);
     }
     out.residual_displacement = res.x;
-    out.residual_velocity = res.v;
+    out.residual_velocity = velocity ? res.v : 0.0;
     out.displacement = std::max(tr.x, res.x);
     out.velocity = velocity ? std::max(tr.v, res.v) : 0.0;
-    if (!velocity) out.residual_velocity = 0.0;
     return out;
+}
+
+// Peaks of L oscillators (omega[l], xi) under the prepared pieces into out[0..L-1].
+template <int L>
+void peaks_on_pieces(const std::vector<PreparedLoad::Knot>& kn, const std::vector<double>& steps,
+                     const double* omega, double xi, bool velocity, OscillatorPeaks* out) {
+    using A = Eigen::Array<double, L, 1>;
+    Oscillator osc[L];
+    A w2, sg, wd;
+    for (int l = 0; l < L; ++l) {
+        w2[l] = omega[l] * omega[l];
+        sg[l] = xi * omega[l];
+        wd[l] = omega[l] * std::sqrt(1.0 - xi * xi);
+        osc[l] = Oscillator{w2[l], sg[l], wd[l]};
+    }
+    const A sg_wd = sg / wd, two_sg = 2.0 * sg;
+    // The maps of every distinct piece length (a uniformly sampled record has a handful: the
+    // rounding of its sample times), else one per piece.
+    std::array<LaneMaps<L>, PreparedLoad::kMaxSteps> maps;
+    const bool tabled = !steps.empty();
+    for (std::size_t j = 0; j < steps.size(); ++j) {
+        for (int l = 0; l < L; ++l) maps[j].set(l, osc[l].map(steps[j]));
+    }
+    double own_h = -1.0;
+    // At rest until the first knot; x''(t_0+) = p_0.
+    A x = A::Zero(), v = A::Zero(), a = A::Constant(kn[0].p), trx = A::Zero(), trv = A::Zero();
+    // The velocity test's margins are pushed below zero when velocity peaks are not wanted.
+    const double no_v = velocity ? 0.0 : -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < kn.size(); ++k) {
+        const double p0 = kn[k - 1].p, p1 = kn[k].p, slope = kn[k].slope;
+        const double h = kn[k].t - kn[k - 1].t, h2_8 = 0.125 * h * h;
+        if (!tabled && h != own_h) {
+            own_h = h;
+            for (int l = 0; l < L; ++l) maps[0].set(l, osc[l].map(h));
+        }
+        const LaneMaps<L>& m = maps[tabled ? kn[k].step : 0];
+        const A x1 = m.fxx * x + m.fxv * v + (m.gx0 * p0 + m.gx1 * p1);
+        const A v1 = m.fvx * x + m.fvv * v + (m.gv0 * p0 + m.gv1 * p1);
+        const A a1 = p1 - two_sg * v1 - w2 * x1;  // x''(t_k): p is continuous there
+        const A ax = x.abs(), ax1 = x1.abs(), av = v.abs(), av1 = v1.abs();
+        const A aa = a.abs(), aa1 = a1.abs();
+        trx = trx.max(ax1);
+        trv = trv.max(av1);
+        const A c3 = slope - two_sg * a - w2 * v;  // third derivative at t_{k-1}+
+        const A q = (c3 + sg * a).abs();
+        const A M2 = (aa + q * m.hx) * kSafe;
+        const A M3 = (c3.abs() + (sg_wd * q + wd * aa) * m.hv) * kSafe;
+        // A lane needs the search for x iff both its margins are >= 0; for the velocity alike.
+        const A need_x = (h * M2 - av.max(av1)).min(ax.max(ax1) + h2_8 * M2 - trx);
+        const A need_v = (h * M3 - aa.max(aa1)).min(av.max(av1) + h2_8 * M3 - trv) + no_v;
+        if (need_x.max(need_v).maxCoeff() >= 0.0) {
+            for (int l = 0; l < L; ++l) {
+                const bool want_x = need_x[l] >= 0.0, want_v = need_v[l] >= 0.0;
+                if (!want_x && !want_v) continue;
+                // Particular solution of the linear piece p0 + slope tau: xp = (p0 + slope
+                // tau)/w^2 - 2 xi slope / w^3; the rest is free motion from the remaining state.
+                const double xp0 = p0 / w2[l] - 2.0 * sg[l] * slope / (w2[l] * w2[l]);
+                const Damped d{sg[l], wd[l], w2[l], x[l] - xp0, v[l] - slope / w2[l]};
+                Tracker tr{trx[l], trv[l]};
+                scan_piece(d, p0, slope, w2[l], sg[l], h, tr, want_x, want_v);
+                trx[l] = tr.x;
+                trv[l] = tr.v;
+            }
+        }
+        x = x1;
+        v = v1;
+        a = a1;
+    }
+    for (int l = 0; l < L; ++l) {
+        out[l] = finish(osc[l], xi, x[l], v[l], Tracker{trx[l], trv[l]}, velocity);
+    }
 }
 
 void check_oscillator(double omega, double xi) {
@@ -231,21 +413,24 @@ OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double xi
     return PreparedLoad(load).peaks(omega, xi);
 }
 
-PreparedLoad::PreparedLoad(const ImpactLoad& load) { merge_collinear(load, m_t, m_p); }
+PreparedLoad::PreparedLoad(const ImpactLoad& load) { prepare_knots(load, m_knots, m_steps); }
 
 OscillatorPeaks PreparedLoad::peaks(double omega, double xi, bool velocity) const {
     check_oscillator(omega, xi);
-    return peaks_on_pieces(m_t, m_p, omega, xi, velocity);
+    OscillatorPeaks out;
+    peaks_on_pieces<1>(m_knots, m_steps, &omega, xi, velocity, &out);
+    return out;
 }
 
 ResponseSpectrum response_spectrum(const ImpactLoad& load, const Eigen::VectorXd& omega,
-                                   double damping_ratio, bool residual) {
+                                   double damping_ratio, bool residual, int threads) {
     if (omega.size() == 0) fail("omega", "a non-empty array", "an empty array");
     for (Eigen::Index j = 0; j < omega.size(); ++j) {
         require_positive("omega[" + std::to_string(j) + "]", omega[j]);
     }
     require_finite("damping_ratio", damping_ratio);
     if (damping_ratio < 0.0 || damping_ratio >= 1.0) fail("damping_ratio", "in [0, 1)", damping_ratio);
+    if (threads < 0) fail("threads", ">= 0 (0: all hardware threads)", static_cast<double>(threads));
     ResponseSpectrum s;
     s.omega = omega;
     s.damping_ratio = damping_ratio;
@@ -254,11 +439,22 @@ ResponseSpectrum response_spectrum(const ImpactLoad& load, const Eigen::VectorXd
     s.SD.resize(n);
     s.SV.resize(n);
     const PreparedLoad prepared(load);
-    for (Eigen::Index j = 0; j < n; ++j) {
-        const OscillatorPeaks pk = prepared.peaks(omega[j], damping_ratio);
-        s.SD[j] = residual ? pk.residual_displacement : pk.displacement;
-        s.SV[j] = residual ? pk.residual_velocity : pk.velocity;
-    }
+    // Groups of kLanes oscillators run in lockstep (the last group padded with its own last
+    // oscillator); groups are independent and write their own entries.
+    const std::size_t nw = static_cast<std::size_t>(n);
+    const std::size_t groups = (nw + kLanes - 1) / kLanes;
+    const std::vector<PreparedLoad::Knot>& kn = prepared.knots();
+    detail::parallel_for(groups, detail::pool_size(threads, groups), 2, [&](std::size_t g) {
+        double w[kLanes];
+        for (std::size_t l = 0; l < kLanes; ++l) w[l] = omega[std::min(g * kLanes + l, nw - 1)];
+        OscillatorPeaks pk[kLanes];
+        peaks_on_pieces<kLanes>(kn, prepared.steps(), w, damping_ratio, true, pk);
+        for (std::size_t l = 0; l < kLanes && g * kLanes + l < nw; ++l) {
+            const Eigen::Index i = static_cast<Eigen::Index>(g * kLanes + l);
+            s.SD[i] = residual ? pk[l].residual_displacement : pk[l].displacement;
+            s.SV[i] = residual ? pk[l].residual_velocity : pk[l].velocity;
+        }
+    });
     s.PSV = omega.cwiseProduct(s.SD);
     s.PSA = omega.cwiseProduct(s.PSV);
     return s;

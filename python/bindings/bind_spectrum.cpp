@@ -38,18 +38,20 @@ residual : bool
     m.def(
         "response_spectrum",
         [](const beamequip::ImpactLoad& load, const FloatArray& omega, double damping_ratio,
-           bool residual) {
+           bool residual, int threads) {
             const Eigen::VectorXd w = as_vector(omega, "omega", true);
             py::gil_scoped_release release;
-            return beamequip::response_spectrum(load, w, damping_ratio, residual);
+            return beamequip::response_spectrum(load, w, damping_ratio, residual, threads);
         },
-        "load"_a, "omega"_a, "damping_ratio"_a, "residual"_a = false,
+        "load"_a, "omega"_a, "damping_ratio"_a, "residual"_a = false, "threads"_a = 1,
           R"doc(
 Exact response spectrum of a piecewise-linear force history (§4).
 
 Each linear piece of p(t) is solved in closed form; the extrema inside a piece are located
 exactly (the roots of x'' in closed form, the roots of x' by bracketed Newton between them),
-and the free vibration after the load is included (its first extremum, in closed form).
+and the free vibration after the load is included (its first extremum, in closed form). A
+rigorous bound on each piece (the chord plus h²/8 max|x''|, and whether x' can change sign)
+skips the root search where the piece cannot raise the running peak.
 
 Parameters
 ----------
@@ -60,6 +62,9 @@ damping_ratio : float
     ξ in [0, 1).
 residual : bool, default False
     True: the spectrum of the free vibration after the load alone.
+threads : int, default 1
+    Threads sharing the oscillators (0: all hardware threads); the result does not depend
+    on it.
 
 Returns
 -------

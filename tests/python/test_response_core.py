@@ -352,3 +352,92 @@ def test_core_spectrum_estimate_within_5_percent_near_tuning(alpha):
     exact = s.peak_response(load, method="exact", dt=1e-4, t_end=s.default_t_end(load))
     assert s.peak_estimate(load)[0].formula == "tuned"
     assert abs(est[0] / exact[0] - 1.0) < 0.05, (est, exact)
+
+
+# ============================================================== spectrum of sampled records
+def _record(kind, rng):
+    """(t, p) of a sampled record: white noise on uniform grids (linspace and arange: a few
+    distinct sample steps after rounding), on a random grid (every step distinct, more than
+    the core tables), and a pulse with 1% noise."""
+    n = int(rng.integers(200, 1500))
+    if kind == "linspace":
+        t = np.linspace(0.0, (n - 1) * 1e-3, n)
+    elif kind == "arange":
+        t = 0.004 + np.arange(n) * 7e-4
+    else:
+        t = np.cumsum(rng.uniform(1e-4, 3e-3, n))
+    p = rng.standard_normal(n)
+    if kind == "pulse":
+        p = np.where(t - t[0] <= 0.05, 1.0, 0.0) + 0.01 * p
+    return t, p
+
+
+@pytest.mark.parametrize("kind", ["linspace", "arange", "random", "pulse"])
+@pytest.mark.parametrize("xi", [0.0, 0.05, 0.3])
+def test_spectrum_of_random_records_equals_the_full_search(kind, xi):
+    """The core's cheap test skips the root search on pieces that cannot raise the running
+    peak; the reference searches every piece. Same rule as above: round-off, and the old
+    closed form's ~eps/(omega h)^2 for omega h << 1 (the core's piece maps are summed as a
+    series there, see test_spectrum_piece_map_keeps_its_digits_for_short_pieces). The number
+    of frequencies is not a multiple of the core's lockstep group."""
+    rng = np.random.default_rng({"linspace": 1, "arange": 2, "random": 3, "pulse": 4}[kind])
+    t, p = _record(kind, rng)
+    w = np.geomspace(0.5, 5000.0, 59)
+    h = float(np.diff(t).min())
+    rtol = 1e-10 + 4 * EPS / (w * h) ** 2
+    for residual in (False, True):
+        b = ref.response_spectrum(ref.ImpactLoad.sampled(t, p, 0.0), w, xi, residual)
+        for threads in (1, 2):
+            a = core.response_spectrum(core.ImpactLoad.sampled(t, p, 0.0), w, xi, residual,
+                                       threads=threads)
+            for name in ("SD", "SV"):
+                x, y = getattr(a, name), getattr(b, name)
+                bad = np.abs(x - y) > rtol * np.abs(y)
+                assert not bad.any(), (name, residual, threads, w[bad], x[bad], y[bad])
+
+
+def test_spectrum_threads_and_single_oscillator_agree():
+    """The oscillators are independent: any thread count gives the same numbers, and a
+    spectrum entry equals the one-oscillator peaks of oscillator_peaks' path (one lane
+    instead of a group: the same operations per lane)."""
+    rng = np.random.default_rng(9)
+    t, p = _record("linspace", rng)
+    load = core.ImpactLoad.sampled(t, p, 0.0)
+    w = np.geomspace(1.0, 3000.0, 23)
+    one = core.response_spectrum(load, w, 0.05)
+    for threads in (0, 2, 3):
+        other = core.response_spectrum(load, w, 0.05, threads=threads)
+        np.testing.assert_array_equal(other.SD, one.SD)
+        np.testing.assert_array_equal(other.SV, one.SV)
+    single = np.array([core.response_spectrum(load, [wj], 0.05).SD[0] for wj in w])
+    np.testing.assert_allclose(single, one.SD, rtol=1e-14, atol=0)
+    for mod in (core, ref):
+        with pytest.raises(ValueError, match=r"threads.*-1"):
+            mod.response_spectrum(mod.ImpactLoad.sampled(t, p, 0.0), w, 0.05, threads=-1)
+
+
+def test_spectrum_piece_map_keeps_its_digits_for_short_pieces():
+    """omega h = 7e-4: the closed form of a piece adds and removes the particular part p/w^2,
+    ~(omega h)^-2 = 2e6 times the load gains, and loses 6 digits (the reference is off by
+    ~1e-9 here). The core sums the map as a series. Oracle: the closed-form recurrence in
+    long double (11 more bits, so its own loss leaves ~1e-12); undamped, the residual SD is
+    the amplitude sqrt(x^2 + (v/w)^2) of the final state."""
+    if np.finfo(np.longdouble).nmant < 63:
+        pytest.skip("long double is no wider than double here: no oracle")
+    rng = np.random.default_rng(5)
+    n = 600
+    t = np.linspace(0.0, (n - 1) * 1e-3, n)
+    p = rng.standard_normal(n)
+    w = 0.7
+    L = np.longdouble
+    lw, x, v = L(w), L(0), L(0)
+    for k in range(n - 1):
+        h = L(t[k + 1]) - L(t[k])
+        p0, s = L(p[k]), (L(p[k + 1]) - L(p[k])) / h
+        xp0, y0, u0 = p0 / lw**2, x - p0 / lw**2, v - s / lw**2
+        c, sn = np.cos(lw * h), np.sin(lw * h)
+        x = xp0 + s * h / lw**2 + y0 * c + u0 / lw * sn
+        v = s / lw**2 + u0 * c - lw * y0 * sn
+    exact = float(np.hypot(x, v / lw))
+    got = core.response_spectrum(core.ImpactLoad.sampled(t, p, 0.0), [w], 0.0, True).SD[0]
+    assert got == pytest.approx(exact, rel=1e-11)

@@ -29,16 +29,30 @@ struct OscillatorPeaks {
 OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double damping_ratio);
 
 /// A load prepared for many oscillators: its knots with the collinear interior ones merged
-/// (the same piecewise-linear function in fewer pieces).
+/// (the same piecewise-linear function in fewer pieces), each piece's slope, and the distinct
+/// piece lengths (a sampled record has a few), whose exact maps each oscillator computes once.
 class PreparedLoad {
 public:
+    /// Most distinct piece lengths tabled per oscillator (more: a map per piece).
+    static constexpr std::size_t kMaxSteps = 32;
+    /// Knot (t, p) and, for every knot but the first, the piece that ends there.
+    struct Knot {
+        double t, p;
+        double slope;  ///< (p_k - p_{k-1}) / (t_k - t_{k-1})
+        int step;      ///< index of t_k - t_{k-1} among the distinct lengths
+    };
     explicit PreparedLoad(const ImpactLoad& load);
     /// As oscillator_peaks(); with `velocity` false the velocity peaks are left 0 (cheaper).
+    /// No heap allocation.
     OscillatorPeaks peaks(double omega, double damping_ratio, bool velocity = true) const;
-    std::size_t n_pieces() const { return m_t.size() - 1; }
+    std::size_t n_pieces() const { return m_knots.size() - 1; }
+    const std::vector<Knot>& knots() const { return m_knots; }
+    /// The distinct piece lengths (Knot::step indexes them); empty if more than kMaxSteps.
+    const std::vector<double>& steps() const { return m_steps; }
 
 private:
-    std::vector<double> m_t, m_p;
+    std::vector<Knot> m_knots;
+    std::vector<double> m_steps;  // distinct piece lengths; empty: more than kMaxSteps
 };
 
 /// Response spectrum over an array of frequencies.
@@ -52,8 +66,10 @@ struct ResponseSpectrum {
     bool residual = false;  ///< true: peaks of the free vibration after the load only
 };
 
-/// SD, SV, PSV, PSA of `load` for every frequency in `omega` (non-empty, each > 0).
+/// SD, SV, PSV, PSA of `load` for every frequency in `omega` (non-empty, each > 0), the
+/// oscillators shared among `threads` threads (>= 0; 0: all hardware threads; the result does
+/// not depend on it).
 ResponseSpectrum response_spectrum(const ImpactLoad& load, const Eigen::VectorXd& omega,
-                                   double damping_ratio, bool residual = false);
+                                   double damping_ratio, bool residual = false, int threads = 1);
 
 }  // namespace beamequip

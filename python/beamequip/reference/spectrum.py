@@ -316,7 +316,7 @@ def _state_at_end(times, values, w, xi):
 
 
 def response_spectrum(
-    load: Any, omega: Any, damping_ratio: float, residual: bool = False
+    load: Any, omega: Any, damping_ratio: float, residual: bool = False, threads: int = 1
 ) -> ResponseSpectrum:
     r"""Exact response spectrum of a piecewise-linear load (unit-mass oscillator).
 
@@ -333,6 +333,9 @@ def response_spectrum(
         False (default): peaks over the whole history t >= 0, the free
         vibration after the load included. True: peaks of the free vibration
         alone (t >= t_last), the "residual spectrum".
+    threads : int, optional
+        Accepted for the core's signature (>= 0); the reference is vectorized over the
+        frequencies on one thread.
 
     Returns
     -------
@@ -358,6 +361,8 @@ def response_spectrum(
         raise ValueError(f"damping_ratio must be in [0, 1), got {_v.fmt(xi)}")
     if not isinstance(residual, (bool, np.bool_)):
         raise TypeError(f"residual must be a bool, got {residual!r}")
+    if int(threads) != threads or threads < 0:
+        raise ValueError(f"threads must be >= 0 (0: all hardware threads), got {_v.fmt(threads)}")
     x, v, sd, sv = _state_at_end(times, values, w, xi)
     sdr, svr = _free_peaks(x, v, w, xi)
     if residual:
