@@ -165,18 +165,19 @@ struct Oscillator {
         v1 = slope / w2 + e * (u0 * c - (w2 * y0 + sigma * u0) / wd * sn);
     }
     // The map. The closed form loses |x_p| / |gain| ~ (w h)^-2 of its digits to cancellation
-    // in the load gains (the particular part p/w^2 is added and taken away), so for w h < 1
-    // the map is summed as the Taylor series of the exponential and its phi-functions in the
-    // scaled state s = (w x, v), s' = S s / h + (0, p), S = h [0 w; -w -2 sigma]:
+    // in the load gains (the particular part p/w^2 is added and taken away), so for
+    // w h < 1/4 the map is summed as the Taylor series of the exponential and its
+    // phi-functions in the scaled state s = (w x, v), s' = S s / h + (0, p),
+    // S = h [0 w; -w -2 sigma]:
     //   e^S = sum T_k,  int_0^h e^{S(h-t)/h} (t/h) dt = h sum T_k / ((k+1)(k+2)),
     //   int_0^h e^{S(h-t)/h} (1 - t/h) dt = h sum T_k / (k+2),   T_k = S^k / k!,
-    // every term positive-definite in size (|S| < 2), stopped when T_k is below round-off of
-    // the smallest entry kept (~ w h). For w h >= 1 the closed form's response to unit inputs
-    // (it is linear in x, v, p0, p1) loses at most a few bits.
+    // whose terms shrink at least 4-fold each (|S| <= 2 w h < 1/2), stopped when T_k is below
+    // round-off of the smallest entry kept (~ w h). For w h >= 1/4 the closed form's response
+    // to unit inputs (it is linear in x, v, p0, p1) loses at most 4 bits.
     PieceMap map(double h) const {
         PieceMap m;
         const double w = std::sqrt(w2);
-        if (w * h < 1.0) {
+        if (w * h < 0.25) {
             const double s01 = w * h, s10 = -w * h, s11 = -2.0 * sigma * h;
             double t00 = 1.0, t01 = 0.0, t10 = 0.0, t11 = 1.0;  // T_k
             double e00 = 0.0, e01 = 0.0, e10 = 0.0, e11 = 0.0;
@@ -237,7 +238,7 @@ namespace {
 // response, in fewer pieces. A sampled pulse with a long constant or zero tail becomes a few
 // pieces. Each knot after the first carries the slope of the piece that ends there and the
 // index of its length among the distinct lengths (`steps`; left empty when there are more
-// than kMaxSteps).
+// than kMaxSteps, or too few pieces per length to pay for a map each).
 void prepare_knots(const ImpactLoad& load, std::vector<PreparedLoad::Knot>& kn,
                    std::vector<double>& steps) {
     const Eigen::VectorXd& T = load.times();
@@ -267,7 +268,8 @@ void prepare_knots(const ImpactLoad& load, std::vector<PreparedLoad::Knot>& kn,
         if (j == steps.size()) steps.push_back(h);
         kn[k].step = static_cast<int>(j);
     }
-    if (!tabled) steps.clear();
+    // A map costs about four closed-form pieces: table only when each is used more often.
+    if (!tabled || kn.size() - 1 < 8 * steps.size()) steps.clear();
 }
 
 // The cheap test of a piece: can its interior raise the running peaks? On [0, h]
@@ -351,7 +353,10 @@ void peaks_on_pieces(const std::vector<PreparedLoad::Knot>& kn, const std::vecto
     for (std::size_t j = 0; j < steps.size(); ++j) {
         for (int l = 0; l < L; ++l) maps[j].set(l, osc[l].map(steps[j]));
     }
+    // Without a table: the closed form of each piece, its exponentials kept while the piece
+    // length repeats (the old path: few pieces, or many distinct lengths).
     double own_h = -1.0;
+    A own_e = A::Zero(), own_c = A::Zero(), own_s = A::Zero(), own_hx = A::Zero(), own_hv = A::Zero();
     // At rest until the first knot; x''(t_0+) = p_0.
     A x = A::Zero(), v = A::Zero(), a = A::Constant(kn[0].p), trx = A::Zero(), trv = A::Zero();
     // The velocity test's margins are pushed below zero when velocity peaks are not wanted.
@@ -359,13 +364,31 @@ void peaks_on_pieces(const std::vector<PreparedLoad::Knot>& kn, const std::vecto
     for (std::size_t k = 1; k < kn.size(); ++k) {
         const double p0 = kn[k - 1].p, p1 = kn[k].p, slope = kn[k].slope;
         const double h = kn[k].t - kn[k - 1].t, h2_8 = 0.125 * h * h;
-        if (!tabled && h != own_h) {
-            own_h = h;
-            for (int l = 0; l < L; ++l) maps[0].set(l, osc[l].map(h));
+        A x1, v1;
+        const A* hx = &own_hx;
+        const A* hv = &own_hv;
+        if (tabled) {
+            const LaneMaps<L>& m = maps[kn[k].step];
+            x1 = m.fxx * x + m.fxv * v + (m.gx0 * p0 + m.gx1 * p1);
+            v1 = m.fvx * x + m.fvv * v + (m.gv0 * p0 + m.gv1 * p1);
+            hx = &m.hx;
+            hv = &m.hv;
+        } else {
+            if (h != own_h) {
+                own_h = h;
+                for (int l = 0; l < L; ++l) {
+                    own_e[l] = std::exp(-sg[l] * h);
+                    own_c[l] = std::cos(wd[l] * h);
+                    own_s[l] = std::sin(wd[l] * h);
+                    own_hx[l] = std::min(1.0 / wd[l], h);
+                    own_hv[l] = std::min(1.0, wd[l] * h);
+                }
+            }
+            for (int l = 0; l < L; ++l) {
+                osc[l].end_state(x[l], v[l], p0, slope, h, own_e[l], own_c[l], own_s[l], x1[l],
+                                 v1[l]);
+            }
         }
-        const LaneMaps<L>& m = maps[tabled ? kn[k].step : 0];
-        const A x1 = m.fxx * x + m.fxv * v + (m.gx0 * p0 + m.gx1 * p1);
-        const A v1 = m.fvx * x + m.fvv * v + (m.gv0 * p0 + m.gv1 * p1);
         const A a1 = p1 - two_sg * v1 - w2 * x1;  // x''(t_k): p is continuous there
         const A ax = x.abs(), ax1 = x1.abs(), av = v.abs(), av1 = v1.abs();
         const A aa = a.abs(), aa1 = a1.abs();
@@ -373,8 +396,8 @@ void peaks_on_pieces(const std::vector<PreparedLoad::Knot>& kn, const std::vecto
         trv = trv.max(av1);
         const A c3 = slope - two_sg * a - w2 * v;  // third derivative at t_{k-1}+
         const A q = (c3 + sg * a).abs();
-        const A M2 = (aa + q * m.hx) * kSafe;
-        const A M3 = (c3.abs() + (sg_wd * q + wd * aa) * m.hv) * kSafe;
+        const A M2 = (aa + q * *hx) * kSafe;
+        const A M3 = (c3.abs() + (sg_wd * q + wd * aa) * *hv) * kSafe;
         // A lane needs the search for x iff both its margins are >= 0; for the velocity alike.
         const A need_x = (h * M2 - av.max(av1)).min(ax.max(ax1) + h2_8 * M2 - trx);
         const A need_v = (h * M3 - aa.max(aa1)).min(av.max(av1) + h2_8 * M3 - trv) + no_v;

@@ -6,6 +6,7 @@ add_executable(beamequip_tests
   test_perturbation.cpp
   test_response.cpp
   test_no_alloc.cpp
+  test_spectrum.cpp
   test_sweep.cpp)
 target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main Threads::Threads)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -17,8 +18,9 @@ endif()
 include(GoogleTest)
 gtest_discover_tests(beamequip_tests)
 
-# The threaded sweep alone, for the ThreadSanitizer run in CI (builds in a fraction of the time).
-add_executable(beamequip_sweep_tests test_sweep.cpp)
+# The threaded sweep and spectrum alone, for the ThreadSanitizer run in CI (builds in a
+# fraction of the time).
+add_executable(beamequip_sweep_tests test_sweep.cpp test_spectrum.cpp)
 target_link_libraries(beamequip_sweep_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main
   Threads::Threads)
 gtest_discover_tests(beamequip_sweep_tests TEST_PREFIX "tsan.")

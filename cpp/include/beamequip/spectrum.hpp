@@ -33,7 +33,7 @@ OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double da
 /// piece lengths (a sampled record has a few), whose exact maps each oscillator computes once.
 class PreparedLoad {
 public:
-    /// Most distinct piece lengths tabled per oscillator (more: a map per piece).
+    /// Most distinct piece lengths tabled per oscillator (more: each piece on its own).
     static constexpr std::size_t kMaxSteps = 32;
     /// Knot (t, p) and, for every knot but the first, the piece that ends there.
     struct Knot {
@@ -47,7 +47,8 @@ public:
     OscillatorPeaks peaks(double omega, double damping_ratio, bool velocity = true) const;
     std::size_t n_pieces() const { return m_knots.size() - 1; }
     const std::vector<Knot>& knots() const { return m_knots; }
-    /// The distinct piece lengths (Knot::step indexes them); empty if more than kMaxSteps.
+    /// The distinct piece lengths (Knot::step indexes them); empty if there are more than
+    /// kMaxSteps or fewer than 8 pieces per length (then each piece is solved on its own).
     const std::vector<double>& steps() const { return m_steps; }
 
 private:
