@@ -117,6 +117,45 @@ void BM_ExactPeak(benchmark::State& st) {
 }
 BENCHMARK(BM_ExactPeak)->Args({1, 20})->Args({1, 200})->Unit(benchmark::kMillisecond);
 
+// Issue 12: the cost per exact step early (t in [0, 0.4] s) and late ([3.6, 4.0] s) in a
+// long window, 50 items on 60 beam modes, tuned (range(1) = 0) or detuned by alpha = 0.2
+// (range(1) = 1); range(0) = 0: early, 1: late. The loop is exact_peak's (drops included);
+// the steps before the timed window run paused.
+void BM_ExactStepEarlyLate(benchmark::State& st) {
+    const bool late = st.range(0) != 0, detuned = st.range(1) != 0;
+    const Beam b = paper_beam();
+    std::vector<Equipment> items;
+    for (int r = 0; r < 50; ++r) {
+        const int k = r + 1, j = k / 3;
+        const double x = r == 0 ? b.L() / 4 : b.L() * (2 * j + 1) / (2.0 * k);
+        items.push_back(Equipment::tuned(b, k, r == 0 ? 0.01 : 0.001, x, detuned ? 0.2 : 0.0, 0.001));
+    }
+    const System s(b, items, 60);
+    const double dt = 1e-4;
+    const int first = late ? 36000 : 0, steps = 4000;
+    for (auto _ : st) {
+        st.PauseTiming();
+        ExactPropagator p(s, pulse());
+        Eigen::VectorXd peak = Eigen::VectorXd::Zero(s.n_equipment());
+        auto step = [&](int k) {
+            p.advance_to(k * dt);
+            peak = peak.cwiseMax(p.equipment_displacement().cwiseAbs());
+            if (k % 64 == 0) p.drop_negligible_modes(peak, kModeDropTolerance);
+        };
+        for (int k = 1; k <= first; ++k) step(k);
+        st.ResumeTiming();
+        for (int k = first + 1; k <= first + steps; ++k) step(k);
+        benchmark::DoNotOptimize(peak.data());
+        st.counters["active_modes"] = p.active_modes();
+    }
+    st.counters["ns_per_step"] = benchmark::Counter(
+        steps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ExactStepEarlyLate)
+    ->ArgNames({"late", "detuned"})
+    ->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+
 void BM_ResponseSpectrum(benchmark::State& st) {
     // The 0.05 s pulse sampled on 20 000 points over 2 s, 1000 frequencies.
     const int ns = 20000, nw = 1000;

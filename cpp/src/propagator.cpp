@@ -92,21 +92,35 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
             ok = total == 2.0 * N && m_rcond > 1e-4 && lam.allFinite();
             if (ok) {
                 const int K = static_cast<int>(keep.size());
+                const int m = m_m;
                 m_lambda.resize(K);
                 m_b.resize(K);
-                m_w.resize(K);
-                m_Vu.resize(N, K);
-                m_Vv.resize(N, K);
+                m_Vur.resize(N, K);
+                m_Vui.resize(N, K);
+                m_Vvr.resize(N, K);
+                m_Vvi.resize(N, K);
+                const Eigen::MatrixXcd PhiW = Phi_over_W.cast<cd>(), PhiC = Phi.cast<cd>();
                 for (int k = 0; k < K; ++k) {
                     const int j = keep[k];
                     m_lambda[k] = lam[j];
                     m_b[k] = b[j];
-                    m_w[k] = w[k];
-                    // u = Phi W^-1 (omega eta), u' = Phi eta'
-                    m_Vu.col(k) = w[k] * (Phi_over_W.cast<cd>() * V.col(j).head(N));
-                    m_Vv.col(k) = w[k] * (Phi.cast<cd>() * V.col(j).tail(N));
+                    // u = Phi W^-1 (omega eta), u' = Phi eta'; Re(w V q) = Vr qr + Vi qi
+                    // with w V = Vr - i Vi.
+                    const Eigen::VectorXcd vu = w[k] * (PhiW * V.col(j).head(N));
+                    const Eigen::VectorXcd vv = w[k] * (PhiC * V.col(j).tail(N));
+                    m_Vur.col(k) = vu.real();
+                    m_Vui.col(k) = -vu.imag();
+                    m_Vvr.col(k) = vv.real();
+                    m_Vvi.col(k) = -vv.imag();
                 }
-                m_q = Eigen::VectorXcd::Zero(K);
+                m_Eur = m_Vur.topRows(m);
+                m_Eui = m_Vui.topRows(m);
+                m_Eabs = (m_Eur.array().square() + m_Eui.array().square()).sqrt().matrix();
+                m_qr = Eigen::VectorXd::Zero(K);
+                m_qi = Eigen::VectorXd::Zero(K);
+                m_qtmp = Eigen::VectorXd::Zero(K);
+                m_dropped = Eigen::VectorXd::Zero(m);
+                m_active = K;
             }
         }
         if (!ok && kind == PropagatorKind::modal) {
@@ -133,15 +147,18 @@ void ExactPropagator::prepare(double h, StepCache& c) const {
     c.h = h;
     if (m_modal) {
         const Eigen::Index K = m_lambda.size();
-        c.e.resize(K);
-        c.psi0.resize(K);
-        c.psi1.resize(K);
-        for (Eigen::Index k = 0; k < K; ++k) {
+        for (Eigen::VectorXd* v : {&c.er, &c.ei, &c.g0r, &c.g0i, &c.g1r, &c.g1i}) v->resize(K);
+        for (Eigen::Index k = 0; k < m_active; ++k) {  // dropped modes are never advanced again
             cd e, f0, f1;
             phi_functions(m_lambda[k] * h, e, f0, f1);
-            c.e[k] = e;
-            c.psi0[k] = f0 * h;  // int_0^h e^{lambda (h - s)} ds
-            c.psi1[k] = f1 * h;  // int_0^h e^{lambda (h - s)} (s / h) ds
+            // int_0^h e^{lambda (h - s)} ds = f0 h, int_0^h e^{lambda (h - s)} (s / h) ds = f1 h
+            const cd g0 = m_b[k] * (f0 * h), g1 = m_b[k] * (f1 * h);
+            c.er[k] = e.real();
+            c.ei[k] = e.imag();
+            c.g0r[k] = g0.real();
+            c.g0i[k] = g0.imag();
+            c.g1r[k] = g1.real();
+            c.g1i[k] = g1.imag();
         }
     } else {
         // d/ds (z, p, p') = [A B 0; 0 0 1; 0 0 0] (z, p, p'): its exponential carries the
@@ -167,7 +184,20 @@ void ExactPropagator::advance_piece(double h, double p0, double p1, bool whole_s
     StepCache& c = whole_step ? m_cache : m_piece;
     if (!(std::abs(h - c.h) <= 1e-9 * c.h)) prepare(h, c);
     if (m_modal) {
-        m_q = c.e.cwiseProduct(m_q) + m_b.cwiseProduct(p0 * c.psi0 + (p1 - p0) * c.psi1);
+        // q <- e q + g0 p0 + g1 (p1 - p0) over the active modes, in real arithmetic
+        const Eigen::Index K = m_active;
+        auto qr = m_qr.head(K).array(), qi = m_qi.head(K).array();
+        const auto er = c.er.head(K).array(), ei = c.ei.head(K).array();
+        const double d = p1 - p0;
+        if (p0 == 0.0 && d == 0.0) {  // free vibration
+            m_qtmp.head(K).array() = er * qr - ei * qi;
+            qi = er * qi + ei * qr;
+        } else {
+            m_qtmp.head(K).array() =
+                er * qr - ei * qi + c.g0r.head(K).array() * p0 + c.g1r.head(K).array() * d;
+            qi = er * qi + ei * qr + c.g0i.head(K).array() * p0 + c.g1i.head(K).array() * d;
+        }
+        qr = m_qtmp.head(K).array();
     } else {
         m_ztmp.noalias() = c.Phi * m_z;
         m_z = m_ztmp + c.Ga * p0 + c.Gb * (p1 - p0);
@@ -195,7 +225,9 @@ void ExactPropagator::advance_to(double t1) {
 
 const Eigen::VectorXd& ExactPropagator::displacement() {
     if (m_modal) {
-        m_u = (m_Vu * m_q).real();
+        const Eigen::Index K = m_active;
+        m_u.noalias() = m_Vur.leftCols(K) * m_qr.head(K);
+        m_u.noalias() += m_Vui.leftCols(K) * m_qi.head(K);
     } else {
         m_u = m_z.head(m_N);
     }
@@ -204,7 +236,9 @@ const Eigen::VectorXd& ExactPropagator::displacement() {
 
 const Eigen::VectorXd& ExactPropagator::velocity() {
     if (m_modal) {
-        m_v = (m_Vv * m_q).real();
+        const Eigen::Index K = m_active;
+        m_v.noalias() = m_Vvr.leftCols(K) * m_qr.head(K);
+        m_v.noalias() += m_Vvi.leftCols(K) * m_qi.head(K);
     } else {
         m_v = m_z.tail(m_N);
     }
@@ -213,11 +247,56 @@ const Eigen::VectorXd& ExactPropagator::velocity() {
 
 const Eigen::VectorXd& ExactPropagator::equipment_displacement() {
     if (m_modal) {
-        m_ue.noalias() = (m_Vu.topRows(m_m) * m_q).real();
+        const Eigen::Index K = m_active;
+        m_ue.noalias() = m_Eur.leftCols(K) * m_qr.head(K);
+        m_ue.noalias() += m_Eui.leftCols(K) * m_qi.head(K);
     } else {
         m_ue = m_z.head(m_m);
     }
     return m_ue;
+}
+
+void ExactPropagator::swap_modes(int i, int j) {
+    if (i == j) return;
+    std::swap(m_lambda[i], m_lambda[j]);
+    std::swap(m_b[i], m_b[j]);
+    std::swap(m_qr[i], m_qr[j]);
+    std::swap(m_qi[i], m_qi[j]);
+    for (Eigen::MatrixXd* M : {&m_Vur, &m_Vui, &m_Vvr, &m_Vvi, &m_Eur, &m_Eui, &m_Eabs}) {
+        M->col(i).swap(M->col(j));
+    }
+    for (StepCache* c : {&m_cache, &m_piece}) {
+        if (c->er.size() != m_lambda.size()) continue;  // never prepared
+        for (Eigen::VectorXd* v : {&c->er, &c->ei, &c->g0r, &c->g0i, &c->g1r, &c->g1i}) {
+            std::swap((*v)[i], (*v)[j]);
+        }
+    }
+}
+
+int ExactPropagator::drop_negligible_modes(const Eigen::VectorXd& item_scale, double tolerance) {
+    if (!m_modal || m_t < m_load.duration()) return 0;
+    if (item_scale.size() != m_m) {
+        fail("item_scale", "of length n_equipment (" + std::to_string(m_m) + ")",
+             static_cast<double>(item_scale.size()));
+    }
+    int dropped = 0;
+    for (int j = 0; j < m_active;) {
+        // p = 0 from here on: q_j(t) = q_j e^{lambda_j t}, |.| <= |q_j| when Re lambda_j <= 0.
+        const double qa = std::hypot(m_qr[j], m_qi[j]);
+        bool ok = m_lambda[j].real() <= 0.0;
+        for (int r = 0; ok && r < m_m; ++r) {
+            ok = m_dropped[r] + m_Eabs(r, j) * qa <= tolerance * item_scale[r];
+        }
+        if (!ok) {
+            ++j;
+            continue;
+        }
+        for (int r = 0; r < m_m; ++r) m_dropped[r] += m_Eabs(r, j) * qa;
+        --m_active;
+        swap_modes(j, m_active);
+        ++dropped;
+    }
+    return dropped;
 }
 
 namespace {
@@ -276,6 +355,10 @@ Eigen::VectorXd exact_peak(const System& system, const ImpactLoad& load, double 
     for (int k = 1; k <= n; ++k) {
         p.advance_to(k * dt);
         peak = peak.cwiseMax(p.equipment_displacement().cwiseAbs());
+        // Decayed modes (subnormal numbers soon after) cost as much as live ones: drop them
+        // once their whole future is below the tolerance of the running peaks. O(m N) per
+        // call, so every 64 steps.
+        if (k % 64 == 0) p.drop_negligible_modes(peak, kModeDropTolerance);
     }
     return peak;
 }

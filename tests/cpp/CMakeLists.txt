@@ -6,6 +6,7 @@ add_executable(beamequip_tests
   test_perturbation.cpp
   test_response.cpp
   test_no_alloc.cpp
+  test_propagator.cpp
   test_spectrum.cpp
   test_sweep.cpp)
 target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main Threads::Threads)

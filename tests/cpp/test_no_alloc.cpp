@@ -66,10 +66,12 @@ TEST(NoAllocation, NewmarkAndExactStepLoops) {
               0);
     ExactPropagator p(s, load);
     p.advance_to(1e-4);
+    const Eigen::VectorXd scale = Eigen::VectorXd::Ones(1);
     EXPECT_EQ(count_mallocs([&] {
                   for (int k = 2; k <= 2000; ++k) {  // across the pulse's end at 0.05 s
                       p.advance_to(k * 1e-4);
                       p.equipment_displacement();
+                      if (k % 64 == 0) p.drop_negligible_modes(scale, 1e-13);
                   }
               }),
               0);

@@ -47,15 +47,34 @@ public:
     /// Reciprocal condition estimate of the complex modal matrix V (1 = perfect).
     double modal_rcond() const { return m_rcond; }
 
+    /// Modes still propagated (all 2N state modes count their conjugate once; 0 in dense form).
+    int active_modes() const { return m_modal ? m_active : 0; }
+
+    /// Stop propagating modes whose whole future contribution to the item displacements is
+    /// negligible: once the load has ended (time() >= the last knot) every modal coordinate
+    /// evolves as q_j e^{lambda_j t} with |e^{lambda_j t}| <= 1, so dropping mode j changes
+    /// u_r by at most |V_rj q_j| for all later times. Modes are dropped (in index order)
+    /// while the sum of the dropped bounds of every item r stays within
+    /// tolerance * item_scale[r]; the sums accumulate over calls, so the item displacements
+    /// computed afterwards stay within tolerance * item_scale[r] of the exact ones (item_scale
+    /// non-decreasing between calls, e.g. the running peaks). A no-op before the load ends or
+    /// in dense form. Allocation-free. Returns the number of modes dropped by this call.
+    int drop_negligible_modes(const Eigen::VectorXd& item_scale, double tolerance);
+    /// The accumulated bound of drop_negligible_modes on |u_r - u_r(all modes)|, per item.
+    const Eigen::VectorXd& dropped_bound() const { return m_dropped; }
+
 private:
     struct StepCache {
         double h = -1.0;
-        Eigen::VectorXcd e, psi0, psi1;  // modal: e^{lambda h}, (e-1)/lambda, (e-1-lambda h)/(lambda^2 h)
+        // modal: e^{lambda h} and the load gains b psi0, b psi1 (psi0 = (e-1)/lambda,
+        // psi1 = (e-1-lambda h)/(lambda^2 h)), real and imaginary parts apart
+        Eigen::VectorXd er, ei, g0r, g0i, g1r, g1i;
         Eigen::MatrixXd Phi;             // dense: e^{A h}
         Eigen::VectorXd Ga, Gb;          // dense: load gains for p0 and the slope
     };
     void prepare(double h, StepCache& c) const;
     void advance_piece(double h, double p0, double p1, bool whole_step);
+    void swap_modes(int i, int j);
 
     const System& m_system;
     const ImpactLoad& m_load;
@@ -64,16 +83,27 @@ private:
     double m_t = 0.0;
     int m_m = 0, m_N = 0;
     // modal form: only one eigenvalue of each conjugate pair is kept (weight 2), real ones
-    // with weight 1, so Re(sum_j w_j V_j q_j) is the real state.
-    Eigen::VectorXcd m_lambda, m_b, m_q;
-    Eigen::VectorXd m_w;
-    Eigen::MatrixXcd m_Vu, m_Vv;  // displacement / velocity rows of the kept modes, weighted
+    // with weight 1, so Re(sum_j w_j V_j q_j) is the real state: with q = qr + i qi and
+    // w V = Vr - i Vi, u = Vr qr + Vi qi (the real-output kernel, half the complex product).
+    // The first m_active modes are propagated, the rest were dropped.
+    Eigen::VectorXcd m_lambda, m_b;
+    Eigen::VectorXd m_qr, m_qi;
+    Eigen::MatrixXd m_Vur, m_Vui, m_Vvr, m_Vvi;  // displacement / velocity rows, weighted
+    Eigen::MatrixXd m_Eur, m_Eui, m_Eabs;        // item rows of Vu; |w V| of the item rows
+    Eigen::VectorXd m_dropped;                   // accumulated dropped bound per item
+    Eigen::VectorXd m_qtmp;
+    int m_active = 0;
     // dense form
     Eigen::MatrixXd m_A;
     Eigen::VectorXd m_B, m_z, m_ztmp;
     StepCache m_cache, m_piece;
     Eigen::VectorXd m_u, m_v, m_ue;
 };
+
+/// Relative bound on the item peaks that exact_peak gives up to dropped decayed modes
+/// (ExactPropagator::drop_negligible_modes with the running peaks as the scale): far below
+/// what any input is known to, and it keeps the cost per step flat over long windows.
+constexpr double kModeDropTolerance = 1e-13;
 
 /// Exact time history on t_k = k dt, k = 0..floor(t_end/dt + 1e-9).
 TimeHistory exact_response(const System& system, const ImpactLoad& load, double dt, double t_end,
@@ -84,7 +114,10 @@ TimeHistory exact_response_at(const System& system, const ImpactLoad& load,
                               const Eigen::VectorXd& t,
                               PropagatorKind kind = PropagatorKind::automatic);
 
-/// Peak |u_r| of every item over the grid t_k = k dt up to t_end, without storing the history.
+/// Peak |u_r| of every item over the grid t_k = k dt up to t_end, without storing the history;
+/// modes whose remaining contribution is below kModeDropTolerance of the running peaks are
+/// dropped after the load ends, so each peak is within kModeDropTolerance (relative) of the
+/// one with every mode kept.
 Eigen::VectorXd exact_peak(const System& system, const ImpactLoad& load, double dt, double t_end,
                            PropagatorKind kind = PropagatorKind::automatic);
 

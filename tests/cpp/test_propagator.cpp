@@ -1,0 +1,91 @@
+// Exact propagator: decayed modes dropped after the load (kModeDropTolerance), the real-output
+// kernel against the full state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "beamequip/propagator.hpp"
+
+using namespace beamequip;
+
+namespace {
+// m items detuned from beam modes 1..m (alpha = 0.05), damped (xi = 0.02) so that their
+// modes decay within the window.
+System detuned_items(int m, int n) {
+    const Beam b(1.728e10, 0.3729, 120.0);
+    std::vector<Equipment> items;
+    for (int r = 0; r < m; ++r) {
+        const int k = r + 1, j = k / 3;
+        const double x = r == 0 ? b.L() / 4 : b.L() * (2 * j + 1) / (2.0 * k);
+        items.push_back(Equipment::tuned(b, k, 0.002, x, 0.05, 0.02));
+    }
+    return System(b, items, n, 0.01);
+}
+}  // namespace
+
+TEST(ExactPropagator, DroppedModesChangeThePeaksByLessThanTheTolerance) {
+    const System s = detuned_items(6, 24);
+    const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
+    const double dt = 2e-4, t_end = 3.0;
+    const int n = static_cast<int>(std::floor(t_end / dt + 1e-9));
+    // Every mode kept: the reference.
+    ExactPropagator all(s, load);
+    ASSERT_EQ(all.kind(), "modal");
+    Eigen::VectorXd ref = Eigen::VectorXd::Zero(s.n_equipment());
+    for (int k = 1; k <= n; ++k) {
+        all.advance_to(k * dt);
+        ref = ref.cwiseMax(all.equipment_displacement().cwiseAbs());
+    }
+    EXPECT_EQ(all.active_modes(), s.n_dof());  // one per conjugate pair, all underdamped
+    // The same loop with drops, as exact_peak runs it.
+    ExactPropagator some(s, load);
+    Eigen::VectorXd peak = Eigen::VectorXd::Zero(s.n_equipment());
+    for (int k = 1; k <= n; ++k) {
+        some.advance_to(k * dt);
+        peak = peak.cwiseMax(some.equipment_displacement().cwiseAbs());
+        if (k % 64 == 0) {
+            const int before = some.active_modes();
+            const int dropped = some.drop_negligible_modes(peak, kModeDropTolerance);
+            EXPECT_EQ(some.active_modes(), before - dropped);
+            if (k * dt < load.duration()) {
+                EXPECT_EQ(dropped, 0);  // never while loaded
+            }
+        }
+    }
+    // The damped modes decay by e^{-xi omega t}: most are gone by the end (not vacuous).
+    EXPECT_LT(some.active_modes(), s.n_dof() / 2);
+    const Eigen::VectorXd direct = exact_peak(s, load, dt, t_end);
+    for (int r = 0; r < s.n_equipment(); ++r) {
+        // The bound of drop_negligible_modes, and the peaks it promises.
+        EXPECT_LE(some.dropped_bound()[r], kModeDropTolerance * peak[r]) << r;
+        EXPECT_LE(std::abs(peak[r] - ref[r]), some.dropped_bound()[r] + 1e-15 * ref[r]) << r;
+        EXPECT_EQ(direct[r], peak[r]) << r;
+    }
+    EXPECT_THROW(some.drop_negligible_modes(Eigen::VectorXd::Zero(2), 1e-13),
+                 std::invalid_argument);
+}
+
+TEST(ExactPropagator, RealOutputKernelMatchesTheStateOfTheDenseForm) {
+    // The modal form's real-output products against the dense exponential: the same exact
+    // solution by different arithmetic. The two forms differ by 1.4e-10 (u) and 1.8e-10 (u')
+    // of the largest value here, with the complex-output kernel of before as with this one
+    // (measured on both): 1e-9 holds the kernel to that, not to the algorithms' agreement.
+    const System s = detuned_items(3, 10);
+    const ImpactLoad load = ImpactLoad::triangular(2.0, 0.03, 70.0);
+    ExactPropagator modal(s, load, PropagatorKind::modal), dense(s, load, PropagatorKind::dense);
+    double err_u = 0.0, err_v = 0.0, err_e = 0.0, su = 0.0, sv = 0.0;
+    for (int k = 1; k <= 800; ++k) {
+        modal.advance_to(k * 1e-4);
+        dense.advance_to(k * 1e-4);
+        const Eigen::VectorXd u = dense.displacement(), v = dense.velocity();
+        err_u = std::max(err_u, (modal.displacement() - u).cwiseAbs().maxCoeff());
+        err_v = std::max(err_v, (modal.velocity() - v).cwiseAbs().maxCoeff());
+        err_e = std::max(err_e, (modal.equipment_displacement() - u.head(3)).cwiseAbs().maxCoeff());
+        su = std::max(su, u.cwiseAbs().maxCoeff());
+        sv = std::max(sv, v.cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(err_u, 1e-9 * su);
+    EXPECT_LT(err_e, 1e-9 * su);
+    EXPECT_LT(err_v, 1e-9 * sv);
+}
