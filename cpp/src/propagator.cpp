@@ -36,6 +36,170 @@ void phi_functions(cd z, cd& e, cd& f0, cd& f1) {
     }
 }
 
+
+// The complex modes kept by the modal form: one of each conjugate pair (weight 2) and the real
+// ones (weight 1). In undamped modal coordinates eta (u = Phi eta): mode j contributes
+// Pu_j q_j to eta and Pv_j q_j to eta', with q_j' = lambda_j q_j + b_j p(t).
+struct ModalSet {
+    Eigen::VectorXcd lambda, b;
+    Eigen::MatrixXcd Pu, Pv;  // (N, K)
+    std::vector<double> weight;
+    double rcond = 0.0;  // of the eigenvector set (1 = orthogonal, 0 = defective)
+};
+
+// The general set-up: the complex eigen-solution of the 2N x 2N state matrix in the state
+// (omega eta, eta'): A_s = [0 W; -W -Phi^T C Phi] has norm ~ omega_max and, for light damping,
+// nearly orthogonal eigenvectors, so it keeps full accuracy even when the beam frequencies
+// span several decades. O((2N)^3). False if the solver fails or the modes are incomplete.
+bool general_modes(const Eigen::MatrixXd& D, const Eigen::VectorXd& W, const Eigen::VectorXd& f,
+                   ModalSet& out) {
+    const Eigen::Index N = W.size();
+    Eigen::MatrixXd As = Eigen::MatrixXd::Zero(2 * N, 2 * N);
+    As.topRightCorner(N, N) = W.asDiagonal();
+    As.bottomLeftCorner(N, N) = -Eigen::MatrixXd(W.asDiagonal());
+    As.bottomRightCorner(N, N) = -D;
+    Eigen::VectorXd Bs = Eigen::VectorXd::Zero(2 * N);
+    Bs.tail(N) = f;
+    Eigen::EigenSolver<Eigen::MatrixXd> es(As);
+    if (es.info() != Eigen::Success) return false;
+    const Eigen::MatrixXcd V = es.eigenvectors();
+    const Eigen::VectorXcd lam = es.eigenvalues();
+    Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V);
+    out.rcond = lu.rcond();
+    const Eigen::VectorXcd b = lu.solve(Bs.cast<cd>());
+    std::vector<Eigen::Index> keep;
+    double total = 0.0;
+    for (Eigen::Index j = 0; j < 2 * N; ++j) {
+        if (lam[j].imag() >= 0.0) {
+            keep.push_back(j);
+            out.weight.push_back(lam[j].imag() > 0.0 ? 2.0 : 1.0);
+            total += out.weight.back();
+        }
+    }
+    if (!(total == 2.0 * N && lam.allFinite())) return false;
+    const Eigen::Index K = static_cast<Eigen::Index>(keep.size());
+    out.lambda.resize(K);
+    out.b.resize(K);
+    out.Pu.resize(N, K);
+    out.Pv.resize(N, K);
+    const Eigen::VectorXcd w_inv = W.cwiseInverse().cast<cd>();
+    for (Eigen::Index k = 0; k < K; ++k) {
+        out.lambda[k] = lam[keep[k]];
+        out.b[k] = b[keep[k]];
+        out.Pu.col(k) = w_inv.cwiseProduct(V.col(keep[k]).head(N));  // eta = (omega eta)/omega
+        out.Pv.col(k) = V.col(keep[k]).tail(N);
+    }
+    return true;
+}
+
+// The structured set-up, for C = Zc Zc^T of rank m in modal coordinates (the dampers of the
+// items, no beam damping): eta'' + Zc Zc^T eta' + W^2 eta = f p. An eigenvalue lambda near the
+// undamped i omega_j, with d_i = lambda^2 + omega_i^2 and z_i the i-th row of Zc, satisfies
+// (matrix determinant lemma on F(lambda) = I + lambda sum_i z_i z_i^T / d_i)
+//   g_j(lambda) = d_j + lambda z_j^T A_j^-1 z_j = 0,   A_j = I + lambda sum_{i != j} z_i z_i^T / d_i,
+// analytic near i omega_j; Newton from the first-order lambda = i omega_j - |z_j|^2/2. The
+// eigenvector has eta_j = 1 and eta_i = -lambda z_i^T y / d_i (y = A_j^-1 z_j), the
+// normalization a = eta^T (2 lambda + C) eta gives b = eta^T f / a (Pu = eta / sqrt(a) and
+// b = Pu^T f, the symmetric quadratic eigenproblem's modal superposition). O(N^2 m^2) in all.
+// The result is verified (every root converged, in the upper half plane, distinct; the
+// completeness identities sum_j 2 Re(lambda_j Pu_j Pu_j^T) = I and sum_j 2 Re(Pu_j Pu_j^T) = 0
+// applied to f and to a second vector) and false is returned where it does not hold (a
+// root missed or found twice, an overdamped or nearly defective mode): then the general
+// set-up runs.
+bool structured_modes(const Eigen::MatrixXd& Zc, const Eigen::VectorXd& W,
+                      const Eigen::VectorXd& f, ModalSet& out) {
+    const Eigen::Index N = W.size(), m = Zc.cols();
+    out.lambda.resize(N);
+    out.b.resize(N);
+    out.Pu.resize(N, N);
+    out.Pv.resize(N, N);
+    out.weight.assign(static_cast<std::size_t>(N), 2.0);
+    out.rcond = 1.0;
+    const Eigen::VectorXd w2 = W.cwiseProduct(W);
+    const Eigen::MatrixXcd Zcc = Zc.cast<cd>();
+    Eigen::VectorXcd d(N), eta(N);
+    Eigen::MatrixXcd A(m, m), R(m, m), R1(m, m);
+    std::vector<Eigen::MatrixXcd> outer(static_cast<std::size_t>(N));  // z_i z_i^T
+    for (Eigen::Index i = 0; i < N; ++i) {
+        outer[i] = Zcc.row(i).transpose() * Zcc.row(i);
+    }
+    for (Eigen::Index j = 0; j < N; ++j) {
+        const Eigen::VectorXcd zj = Zcc.row(j).transpose();
+        const double zz = Zc.row(j).squaredNorm();
+        cd lam(-0.5 * zz, W[j]);
+        bool converged = zz == 0.0;  // an uncoupled mode stays undamped: exactly i omega_j
+        Eigen::VectorXcd y = Eigen::VectorXcd::Zero(m);
+        for (int it = 0; it < 50 && !converged; ++it) {
+            // A = I + lambda R, R = sum_{i != j} z_i z_i^T / d_i; R1 = dR/dlambda
+            d = (lam * lam + w2.array().cast<cd>()).matrix();
+            A.setIdentity();
+            R.setZero();
+            R1.setZero();
+            for (Eigen::Index i = 0; i < N; ++i) {
+                if (i == j) continue;
+                R += outer[i] / d[i];
+                R1 -= outer[i] * (2.0 * lam / (d[i] * d[i]));
+            }
+            A += lam * R;
+            const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(A);
+            y = lu.solve(zj);
+            const cd dj = lam * lam + w2[j];
+            const cd g = dj + lam * (zj.transpose() * y)(0);
+            // g' = 2 lambda + z^T A^-1 z - lambda z^T A^-1 (R + lambda R1) A^-1 z
+            const Eigen::VectorXcd t = (R + lam * R1) * y;
+            const cd gp = 2.0 * lam + (zj.transpose() * y)(0) - lam * (y.transpose() * t)(0);
+            const cd step = g / gp;
+            lam -= step;
+            converged = std::abs(step) <= 1e-15 * std::abs(lam);
+        }
+        if (!converged || !(lam.imag() > 0.0) || !std::isfinite(lam.real())) return false;
+        // eigenvector at the converged lambda
+        d = (lam * lam + w2.array().cast<cd>()).matrix();
+        if (zz != 0.0) {
+            A.setIdentity();
+            for (Eigen::Index i = 0; i < N; ++i) {
+                if (i != j) A += outer[i] * (lam / d[i]);
+            }
+            y = A.partialPivLu().solve(zj);
+        }
+        for (Eigen::Index i = 0; i < N; ++i) {
+            eta[i] = i == j ? cd(1.0) : -lam * (Zcc.row(i) * y)(0) / d[i];
+        }
+        const Eigen::VectorXcd Zt = Zcc.transpose() * eta;
+        const cd ee = (eta.transpose() * eta)(0);
+        const cd a = 2.0 * lam * ee + (Zt.transpose() * Zt)(0);
+        out.rcond = std::min(out.rcond, std::abs(a) / (2.0 * std::abs(lam) * eta.squaredNorm()));
+        const cd s = std::sqrt(a);
+        out.lambda[j] = lam;
+        out.Pu.col(j) = eta / s;
+        out.Pv.col(j) = lam * out.Pu.col(j);
+        out.b[j] = (out.Pu.col(j).transpose() * f.cast<cd>())(0);
+    }
+    // Distinct roots (each undamped mode gave its own) and completeness.
+    for (Eigen::Index j = 0; j < N; ++j) {
+        for (Eigen::Index k = j + 1; k < N; ++k) {
+            if (std::abs(out.lambda[j] - out.lambda[k]) <= 1e-9 * std::abs(out.lambda[j])) {
+                return false;
+            }
+        }
+    }
+    Eigen::VectorXd r2(N);
+    for (Eigen::Index i = 0; i < N; ++i) r2[i] = std::cos(1.0 + 2.0 * static_cast<double>(i));
+    const Eigen::VectorXd& r2c = r2;
+    for (const Eigen::VectorXd* r : {&f, &r2c}) {
+        const double rn = r->norm();
+        if (rn == 0.0) continue;
+        const Eigen::VectorXcd c = out.Pu.transpose() * r->cast<cd>();  // Pu_j^T r
+        const Eigen::VectorXd s0 = 2.0 * (out.Pu * c).real();
+        const Eigen::VectorXd s1 = 2.0 * (out.Pu * out.lambda.cwiseProduct(c)).real();
+        // scale of the terms of the first sum: sum_j 2 |Pu_j| |Pu_j^T r|
+        double scale = 0.0;
+        for (Eigen::Index k = 0; k < N; ++k) scale += 2.0 * out.Pu.col(k).norm() * std::abs(c[k]);
+        if (!((s1 - *r).norm() <= 1e-9 * rn) || !(s0.norm() <= 1e-9 * scale)) return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
@@ -50,85 +214,66 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
 
     m_modal = kind != PropagatorKind::dense;
     if (m_modal) {
-        // Undamped real modes first (u = Phi eta, Phi^T M Phi = I), then the state
-        // (omega eta, eta'): A_s = [0 W; -W -Phi^T C Phi] has norm ~ omega_max and, for light
-        // damping, nearly orthogonal eigenvectors, so the complex eigen-solution keeps full
-        // accuracy even when the beam frequencies span several decades.
+        // Undamped real modes first (u = Phi eta, Phi^T M Phi = I), then the complex modes
+        // of eta'' + Phi^T C Phi eta' + W^2 eta = Phi^T P p.
         const ModalResult modes = exact_modes(system);
         const Eigen::MatrixXd& Phi = modes.shapes;
         const Eigen::VectorXd& W = modes.frequencies;
-        Eigen::MatrixXd As = Eigen::MatrixXd::Zero(2 * N, 2 * N);
-        As.topRightCorner(N, N) = W.asDiagonal();
-        As.bottomLeftCorner(N, N) = -Eigen::MatrixXd(W.asDiagonal());
-        As.bottomRightCorner(N, N) = -(Phi.transpose() * system.C() * Phi);
-        Eigen::VectorXd Bs = Eigen::VectorXd::Zero(2 * N);
-        Bs.tail(N) = Phi.transpose() * P;
-        const Eigen::MatrixXd Phi_over_W = Phi * W.cwiseInverse().asDiagonal();
-        Eigen::EigenSolver<Eigen::MatrixXd> es(As);
-        bool ok = es.info() == Eigen::Success;
-        if (ok) {
-            const Eigen::MatrixXcd V = es.eigenvectors();
-            const Eigen::VectorXcd lam = es.eigenvalues();
-            Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V);
-            m_rcond = lu.rcond();
-            const Eigen::VectorXcd b = lu.solve(Bs.cast<cd>());
-            std::vector<int> keep;
-            std::vector<double> w;
-            double total = 0.0;
-            for (int j = 0; j < 2 * N; ++j) {
-                if (lam[j].imag() > 0.0) {
-                    keep.push_back(j);
-                    w.push_back(2.0);
-                    total += 2.0;
-                } else if (lam[j].imag() == 0.0) {
-                    keep.push_back(j);
-                    w.push_back(1.0);
-                    total += 1.0;
-                }
+        const Eigen::VectorXd f = Phi.transpose() * P;
+        ModalSet ms;
+        bool ok = false;
+        if (kind != PropagatorKind::modal_general && system.beam_damping_ratio() == 0.0) {
+            // C = sum_r c_r w_r w_r^T, w_r = e_r - (0, phi(x_r)) (system.cpp): rank m.
+            const int m = m_m, n = system.n_modes();
+            Eigen::MatrixXd Wc = Eigen::MatrixXd::Zero(N, m);
+            for (int r = 0; r < m; ++r) {
+                Wc(r, r) = 1.0;
+                Wc.col(r).tail(n) = -system.mode_shapes_at_items().row(r).transpose();
+                Wc.col(r) *= std::sqrt(system.equipment()[r].damping());
             }
-            // The modal form loses about eps/rcond(V): near an exceptional point (a damped
-            // tuned pair whose poles coalesce) V degenerates, and the dense exponential keeps
-            // full accuracy instead.
-            ok = total == 2.0 * N && m_rcond > 1e-4 && lam.allFinite();
-            if (ok) {
-                const int K = static_cast<int>(keep.size());
-                const int m = m_m;
-                m_lambda.resize(K);
-                m_b.resize(K);
-                m_Vur.resize(N, K);
-                m_Vui.resize(N, K);
-                m_Vvr.resize(N, K);
-                m_Vvi.resize(N, K);
-                const Eigen::MatrixXcd PhiW = Phi_over_W.cast<cd>(), PhiC = Phi.cast<cd>();
-                for (int k = 0; k < K; ++k) {
-                    const int j = keep[k];
-                    m_lambda[k] = lam[j];
-                    m_b[k] = b[j];
-                    // u = Phi W^-1 (omega eta), u' = Phi eta'; Re(w V q) = Vr qr + Vi qi
-                    // with w V = Vr - i Vi.
-                    const Eigen::VectorXcd vu = w[k] * (PhiW * V.col(j).head(N));
-                    const Eigen::VectorXcd vv = w[k] * (PhiC * V.col(j).tail(N));
-                    m_Vur.col(k) = vu.real();
-                    m_Vui.col(k) = -vu.imag();
-                    m_Vvr.col(k) = vv.real();
-                    m_Vvi.col(k) = -vv.imag();
-                }
-                m_Eur = m_Vur.topRows(m);
-                m_Eui = m_Vui.topRows(m);
-                m_Eabs = (m_Eur.array().square() + m_Eui.array().square()).sqrt().matrix();
-                m_qr = Eigen::VectorXd::Zero(K);
-                m_qi = Eigen::VectorXd::Zero(K);
-                m_qtmp = Eigen::VectorXd::Zero(K);
-                m_dropped = Eigen::VectorXd::Zero(m);
-                m_active = K;
-            }
+            ok = structured_modes(Phi.transpose() * Wc, W, f, ms) && ms.rcond > 1e-4;
+            if (ok) m_setup = "structured";
         }
-        if (!ok && kind == PropagatorKind::modal) {
+        if (!ok) {
+            ms = ModalSet();
+            ok = general_modes(Phi.transpose() * system.C() * Phi, W, f, ms);
+            if (ok) m_setup = "general";
+        }
+        m_rcond = ms.rcond;
+        // The modal form loses about eps/rcond(V): near an exceptional point (a damped
+        // tuned pair whose poles coalesce) V degenerates, and the dense exponential keeps
+        // full accuracy instead.
+        ok = ok && m_rcond > 1e-4;
+        if (ok) {
+            const int K = static_cast<int>(ms.lambda.size());
+            const int m = m_m;
+            m_lambda = ms.lambda;
+            m_b = ms.b;
+            // u = Phi eta, u' = Phi eta'; Re(w V q) = Vr qr + Vi qi with w V = Vr - i Vi.
+            const Eigen::VectorXd w =
+                Eigen::Map<const Eigen::VectorXd>(ms.weight.data(), K);
+            const Eigen::MatrixXcd Vu = (Phi.cast<cd>() * ms.Pu) * w.asDiagonal();
+            const Eigen::MatrixXcd Vv = (Phi.cast<cd>() * ms.Pv) * w.asDiagonal();
+            m_Vur = Vu.real();
+            m_Vui = -Vu.imag();
+            m_Vvr = Vv.real();
+            m_Vvi = -Vv.imag();
+            m_Eur = m_Vur.topRows(m);
+            m_Eui = m_Vui.topRows(m);
+            m_Eabs = (m_Eur.array().square() + m_Eui.array().square()).sqrt().matrix();
+            m_qr = Eigen::VectorXd::Zero(K);
+            m_qi = Eigen::VectorXd::Zero(K);
+            m_qtmp = Eigen::VectorXd::Zero(K);
+            m_dropped = Eigen::VectorXd::Zero(m);
+            m_active = K;
+        }
+        if (!ok && (kind == PropagatorKind::modal || kind == PropagatorKind::modal_general)) {
             throw std::runtime_error(
                 "exact propagator: the state matrix is (nearly) defective, rcond(V) = " +
                 format_value(m_rcond) + "; use the dense kind");
         }
         m_modal = ok;
+        if (!ok) m_setup.clear();
     }
     if (!m_modal) {
         const Eigen::VectorXd mi = system.mass_diagonal().cwiseInverse();

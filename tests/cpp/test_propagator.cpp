@@ -89,3 +89,48 @@ TEST(ExactPropagator, RealOutputKernelMatchesTheStateOfTheDenseForm) {
     EXPECT_LT(err_e, 1e-9 * su);
     EXPECT_LT(err_v, 1e-9 * sv);
 }
+
+TEST(ExactPropagator, StructuredSetupEqualsTheGeneralEigenSolve) {
+    // Undamped beam: C̄ has rank m and the complex modes come from the undamped ones by Newton
+    // on a scalar secular function per mode. The same modes as the dense 2N eigen-solve, so
+    // the same histories to the round-off of either (1e-10 of the largest value, the
+    // agreement of the modal and dense forms above).
+    const Beam b(1.728e10, 0.3729, 120.0);
+    std::vector<System> systems;
+    systems.push_back(System(b, {Equipment::tuned(b, 1, 0.01, 30.0, 0.0, 0.001)}, 20));
+    {
+        std::vector<Equipment> items;
+        for (int r = 0; r < 10; ++r) {
+            const int k = r + 1, j = k / 3;
+            const double x = r == 0 ? b.L() / 4 : b.L() * (2 * j + 1) / (2.0 * k);
+            items.push_back(Equipment::tuned(b, k, r == 0 ? 0.01 : 0.001, x, 0.03 * r, 0.002));
+        }
+        systems.push_back(System(b, items, 30));
+    }
+    // two items on one mode, one undamped, one heavily damped (xi = 0.3)
+    systems.push_back(System(b, {Equipment::tuned(b, 2, 0.005, 30.0, 0.02, 0.0),
+                                 Equipment::tuned(b, 2, 0.005, 90.0, -0.04, 0.3)}, 12));
+    const ImpactLoad load = ImpactLoad::triangular(2.0, 0.03, 70.0);
+    for (std::size_t c = 0; c < systems.size(); ++c) {
+        const System& s = systems[c];
+        ExactPropagator fast(s, load), slow(s, load, PropagatorKind::modal_general);
+        EXPECT_EQ(fast.modal_setup(), "structured") << c;
+        EXPECT_EQ(slow.modal_setup(), "general") << c;
+        double err_u = 0.0, err_v = 0.0, su = 0.0, sv = 0.0;
+        for (int k = 1; k <= 1500; ++k) {
+            fast.advance_to(k * 2e-4);
+            slow.advance_to(k * 2e-4);
+            const Eigen::VectorXd u = slow.displacement(), v = slow.velocity();
+            err_u = std::max(err_u, (fast.displacement() - u).cwiseAbs().maxCoeff());
+            err_v = std::max(err_v, (fast.velocity() - v).cwiseAbs().maxCoeff());
+            su = std::max(su, u.cwiseAbs().maxCoeff());
+            sv = std::max(sv, v.cwiseAbs().maxCoeff());
+        }
+        EXPECT_LT(err_u, 1e-10 * su) << c;
+        EXPECT_LT(err_v, 1e-10 * sv) << c;
+    }
+    // A damped beam has a full-rank C̄: the general set-up.
+    const System damped(b, {Equipment::tuned(b, 1, 0.01, 30.0, 0.0, 0.001)}, 8, 0.02);
+    EXPECT_EQ(ExactPropagator(damped, load).modal_setup(), "general");
+    EXPECT_EQ(ExactPropagator(damped, load, PropagatorKind::dense).modal_setup(), "");
+}

@@ -4,7 +4,9 @@
 ///
 /// The first-order form z = (u, u'), z' = A z + B p(t) with A = [0 I; -M^-1 K  -M^-1 C] and
 /// B = (0, M^-1 P). The equipment damping is non-classical, so real modes do not decouple the
-/// system; A is diagonalized once with complex modes, A = V diag(lambda) V^-1, and every modal
+/// system; A is diagonalized once with complex modes, A = V diag(lambda) V^-1 (with an undamped
+/// beam C̄ has rank m and the modes are found in O(N^2 m^2) from the undamped ones; otherwise
+/// by a dense O((2N)^3) eigen-solve), and every modal
 /// coordinate q_j' = lambda_j q_j + b_j p(t) is advanced by its exact recurrence over each
 /// linear piece of p (O(N) per step). If V is too ill-conditioned (a nearly defective A) the
 /// dense matrix exponential of the augmented system is used instead (O(N^2) per step).
@@ -23,7 +25,12 @@ namespace beamequip {
 enum class PropagatorKind {
     automatic,  ///< complex modal unless V is ill-conditioned (rcond < 1e-4), then dense
     modal,      ///< complex modal recurrence, O(N) per step
-    dense       ///< augmented matrix exponential, O(N^2) per step
+    dense,      ///< augmented matrix exponential, O(N^2) per step
+    /// complex modal from the general O((2N)^3) eigen-solve of the state matrix always
+    /// (automatic and modal solve the structured O(N^2 m^2) problem instead when the beam is
+    /// undamped, so that C̄ has rank m, and fall back to the general one where its checks
+    /// fail); for tests and comparisons
+    modal_general
 };
 
 /// Exact propagation from rest; the state can be advanced to any later time.
@@ -44,8 +51,12 @@ public:
     const Eigen::VectorXd& equipment_displacement();
     /// The kind actually used ("modal" or "dense").
     std::string kind() const { return m_modal ? "modal" : "dense"; }
-    /// Reciprocal condition estimate of the complex modal matrix V (1 = perfect).
+    /// Reciprocal condition estimate of the complex modal matrix V (1 = perfect; for the
+    /// structured set-up min_j |eta_j^T (2 lambda_j + C) eta_j| / (2 |lambda_j| |eta_j|^2)).
     double modal_rcond() const { return m_rcond; }
+    /// How the complex modes were found: "structured" (O(N^2 m^2), undamped beam), "general"
+    /// (dense eigen-solve of the state matrix) or "" in dense form.
+    const std::string& modal_setup() const { return m_setup; }
 
     /// Modes still propagated (all 2N state modes count their conjugate once; 0 in dense form).
     int active_modes() const { return m_modal ? m_active : 0; }
@@ -80,6 +91,7 @@ private:
     const ImpactLoad& m_load;
     bool m_modal = true;
     double m_rcond = 1.0;
+    std::string m_setup;
     double m_t = 0.0;
     int m_m = 0, m_N = 0;
     // modal form: only one eigenvalue of each conjugate pair is kept (weight 2), real ones
