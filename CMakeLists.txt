@@ -5,6 +5,8 @@ option(BEAMEQUIP_BUILD_PYTHON "Build the pybind11 extension beamequip._core" OFF
 option(BEAMEQUIP_BUILD_TESTS "Build the GoogleTest suite (ctest)" OFF)
 option(BEAMEQUIP_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(BEAMEQUIP_WERROR "Treat compiler warnings as errors" OFF)
+# Off by default: wheels and installed libraries must run on any x86-64 (or other) machine.
+option(BEAMEQUIP_NATIVE "Compile the core and everything linking it with -march=native" OFF)
 set(BEAMEQUIP_SANITIZE "" CACHE STRING "Sanitizers for the core and tests, e.g. address,undefined")
 
 set(CMAKE_CXX_STANDARD 17)
@@ -51,6 +53,10 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(beamequip_core PRIVATE -Wall -Wextra -Wpedantic)
   if(BEAMEQUIP_WERROR)
     target_compile_options(beamequip_core PRIVATE -Werror)
+  endif()
+  if(BEAMEQUIP_NATIVE)
+    # PUBLIC: Eigen's vector width and alignment must agree between the core and its users.
+    target_compile_options(beamequip_core PUBLIC -march=native)
   endif()
   if(BEAMEQUIP_SANITIZE)
     target_compile_options(beamequip_core PUBLIC -fsanitize=${BEAMEQUIP_SANITIZE}

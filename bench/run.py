@@ -1,15 +1,20 @@
 #!/usr/bin/env python
-"""Benchmarks: the C++ core against the NumPy reference, side by side in one process.
+"""Benchmarks: the C++ core against the NumPy reference and the peers, side by side in one
+process.
 
     python bench/run.py            # full run (a few minutes on 2 cores)
     python bench/run.py --quick    # under a minute: fewer repeats, smaller reference cases
-    python bench/run.py --json out.json
+    python bench/run.py --json out.json --markdown docs/performance.md \
+        --cpp-bench build/bench/cpp/beamequip_bench [--cpp-bench-native build/native/...]
 
-Each case runs the same inputs through ``beamequip`` (the core) and
-``beamequip.reference``; the table gives the median wall time of each, the speed-up
-(reference / core) and the cost per unit (per step, per oscillator-sample, per
-configuration). Where the reference is too slow to run a case in full, it runs a smaller
-instance of the same kernel and its time is scaled by the unit count (marked ``~``).
+Each case runs the same inputs through ``beamequip`` (the core) and a second implementation:
+``beamequip.reference`` (the NumPy twin) or a peer (OpenSeesPy, eqsig, SciPy ``lfilter``;
+``pip install ".[bench]"``; a missing peer is skipped with a note). The table gives the median
+wall time of each, the ratio (other / core) and the cost per unit (per step, per
+oscillator-sample, per configuration). Where the reference is too slow to run a case in
+full, it runs a smaller instance of the same kernel and its time is scaled by the unit count
+(marked ``~``). With ``--cpp-bench`` the Google Benchmark program runs in the same session
+and its medians join the report; ``--markdown`` writes docs/performance.md from it all.
 """
 
 from __future__ import annotations
@@ -106,7 +111,8 @@ def bench_perturbation(q: bool) -> list[Result]:
 
 def bench_newmark(q: bool) -> list[Result]:
     out = []
-    for m, n, steps, ref_steps in [(1, 20, 40000, 4000 if q else 40000), (10, 50, 40000, 2000 if q else 10000)]:
+    for m, n, steps, ref_steps in [(1, 20, 40000, 4000 if q else 40000), (1, 200, 40000, 400 if q else 2000),
+                                   (10, 50, 40000, 2000 if q else 10000)]:
         sc, sr = make_system(core, m, n), make_system(ref, m, n)
         lc, lr = paper.load(impl=core), paper.load(impl=ref)
         dt = 1e-4
@@ -174,7 +180,24 @@ def bench_sweep(q: bool) -> list[Result]:
                    notes=f"two threads {t1 / t2:.2f}x one thread", extra={"speedup_2_threads": t1 / t2})]
 
 
+def periods_issue12() -> np.ndarray:
+    """1000 periods 0.01-10 s, geometric (issue 12)."""
+    return np.geomspace(0.01, 10.0, 1000)
+
+
+def record_issue12(kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """20 000 samples at 1e-3 s: white noise, or the 0.05 s pulse with 1 % noise."""
+    rng = np.random.default_rng(12)
+    t = np.arange(20000) * 1e-3
+    noise = rng.standard_normal(t.size)
+    if kind == "white noise":
+        return t, noise
+    return t, np.where(t <= 0.05, 1.0, 0.0) + 0.01 * noise
+
+
 def bench_spectrum(q: bool) -> list[Result]:
+    """Response spectra of sampled records (xi = 5 %): the pulse of issue 5, and issue 12's
+    white noise and noisy pulse against eqsig, SciPy lfilter and the NumPy reference."""
     ns, nw = 20000, 1000
     t = np.linspace(0.0, 2.0, ns)
     p = np.where(t <= 0.05, 1.0, 0.0)
@@ -184,46 +207,166 @@ def bench_spectrum(q: bool) -> list[Result]:
     w_ref = np.linspace(10.0, 3000.0, nw_ref)
     c = median_time(lambda: core.response_spectrum(lc, w, 0.05), 3 if q else 5)
     r = median_time(lambda: ref.response_spectrum(lr, w_ref, 0.05), 1 if q else 3)
-    res = [Result(f"response spectrum {nw} w x {ns} samples", "oscillator-sample", ns * nw, c,
-                  ns * nw_ref, r, notes="~")]
-    # The same record with noise on every sample: no knot merges, every piece sloped.
-    rng = np.random.default_rng(1)
-    pn = p + 0.01 * rng.standard_normal(ns)
-    lcn, lrn = core.ImpactLoad.sampled(t, pn, 90.0), ref.ImpactLoad.sampled(t, pn, 90.0)
-    nw_n = 100 if q else 1000
-    cn = median_time(lambda: core.response_spectrum(lcn, w[:nw_n], 0.05), 1 if q else 3)
-    rn = median_time(lambda: ref.response_spectrum(lrn, w_ref[:10], 0.05), 1)
-    res.append(Result(f"response spectrum, noisy record, {nw_n} w x {ns}", "oscillator-sample",
-                      ns * nw_n, cn, ns * 10, rn, notes="~"))
-    try:
-        import eqsig  # noqa: F401  (optional `bench` extra)
-    except ImportError:
-        res[0].notes += " (eqsig not installed)"
-    else:
-        res.append(bench_eqsig("same pulse", t, p, w, c, lc))
-        res.append(bench_eqsig("same noisy record", t, pn, w[:nw_n], cn, lcn))
+    res = [Result(f"response spectrum {nw} w x {ns} samples of the pulse", "oscillator-sample",
+                  ns * nw, c, ns * nw_ref, r, notes="~")]
+    periods = periods_issue12()
+    wp = 2 * np.pi / periods
+    nsub = 50 if q else 200  # oscillators in the subset the slow peers run (every 1000/nsub-th)
+    sub = slice(None, None, periods.size // nsub)
+    for kind in ("white noise", "pulse + 1% noise"):
+        tk, pk = record_issue12(kind)
+        lck = core.ImpactLoad.sampled(tk, pk, 90.0)
+        rep = 1 if q else 5
+        c1 = median_time(lambda: core.response_spectrum(lck, wp, 0.05, threads=1), rep)
+        c2 = median_time(lambda: core.response_spectrum(lck, wp, 0.05, threads=2), rep)
+        units = tk.size * wp.size
+        res.append(Result(f"spectrum, {kind}, 1000 T x 20 000, 1 thread", "oscillator-sample",
+                          units, c1, extra={"group": kind}))
+        res.append(Result(f"spectrum, {kind}, 2 threads", "oscillator-sample", units, c2,
+                          units, c1, notes=f"ref column = 1 thread: {c1 / c2:.2f}x",
+                          extra={"group": kind, "speedup_2_threads": c1 / c2}))
+        sd_core = core.response_spectrum(lck, wp, 0.05).SD
+        lrk = ref.ImpactLoad.sampled(tk, pk, 90.0)
+        wr = wp[:: periods.size // (10 if q else 40)]
+        rr = median_time(lambda: ref.response_spectrum(lrk, wr, 0.05), 1)
+        res.append(Result(f"  NumPy reference, {kind}", "oscillator-sample", units, c1,
+                          tk.size * wr.size, rr, notes="~", extra={"group": kind}))
+        res.append(peer_eqsig(kind, tk, pk, periods, sub, c1, sd_core))
+        res.append(peer_lfilter(kind, tk, pk, periods, c1, sd_core, q))
     return res
 
 
-def bench_eqsig(what, t, p, w, core_s, lc) -> Result:
-    """eqsig's Nigam–Jennings spectrum of the same samples (the 'reference' column is eqsig)."""
-    import eqsig
+def peer_eqsig(kind, t, p, periods, sub, core_s, sd_core) -> Result:
+    """eqsig's pseudo_response_spectra (Nigam-Jennings at the samples) on the same record,
+    run on a subset of the periods (every k-th) and scaled per oscillator-sample."""
+    name = f"  eqsig pseudo_response_spectra, {kind}"
+    units = t.size * periods.size
+    try:
+        import eqsig
+    except ImportError:
+        return Result(name, "oscillator-sample", units, core_s, notes="skipped: eqsig not installed")
+    dt = float(t[1] - t[0])
+    ps = periods[sub]
+    e = median_time(lambda: eqsig.sdof.pseudo_response_spectra(p, dt, ps, xi=0.05), 1)
+    sd_e = np.asarray(eqsig.sdof.pseudo_response_spectra(p, dt, ps, xi=0.05)[0])
+    diff = float(np.max(np.abs(sd_e - sd_core[sub]) / sd_core[sub]))
+    return Result(name, "oscillator-sample", units, core_s, t.size * ps.size, e,
+                  notes=f"~; ref column = eqsig; largest |SD difference| {diff:.1e}",
+                  extra={"peer": "eqsig"})
 
-    dt = t[1] - t[0]
-    periods = 2 * np.pi / w
-    e = median_time(lambda: eqsig.sdof.pseudo_response_spectra(p, dt, periods, xi=0.05), 1)
-    sd_e = eqsig.sdof.pseudo_response_spectra(p, dt, periods, xi=0.05)[0]
-    sd_c = core.response_spectrum(lc, w, 0.05).SD
-    diff = float(np.max(np.abs(sd_e - sd_c) / sd_c))
-    return Result(f"eqsig pseudo_response_spectra ({what}, {w.size} w)", "oscillator-sample",
-                  t.size * w.size, core_s, t.size * w.size, e,
-                  notes=f"ref column = eqsig; largest relative SD difference {diff:.2e}")
+
+def foh_filters(periods: np.ndarray, xi: float, dt: float) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(b, a) of the exact first-order-hold recurrence x_k -> x_{k+1} of the unit-mass
+    oscillator for each period (scipy.signal.cont2discrete, method 'foh')."""
+    from scipy.signal import cont2discrete, ss2tf
+
+    out = []
+    for T in periods:
+        w = 2 * np.pi / T
+        A = np.array([[0.0, 1.0], [-w * w, -2 * xi * w]])
+        B = np.array([[0.0], [1.0]])
+        C = np.array([[1.0, 0.0]])
+        Ad, Bd, Cd, Dd, _ = cont2discrete((A, B, C, np.zeros((1, 1))), dt, method="foh")
+        b, a = ss2tf(Ad, Bd, Cd, Dd)
+        out.append((np.asarray(b).ravel(), np.asarray(a).ravel()))
+    return out
+
+
+def peer_lfilter(kind, t, p, periods, core_s, sd_core, q) -> Result:
+    """SciPy lfilter on the exact first-order-hold recurrence of every oscillator, the peak
+    read at the samples only (the filter coefficients are computed outside the timing)."""
+    name = f"  SciPy lfilter (exact FOH recurrence), {kind}"
+    units = t.size * periods.size
+    try:
+        from scipy.signal import lfilter
+    except ImportError:
+        return Result(name, "oscillator-sample", units, core_s, notes="skipped: SciPy not installed")
+    filters = foh_filters(periods, 0.05, float(t[1] - t[0]))
+
+    def run():
+        return np.array([np.abs(lfilter(b, a, p)).max() for b, a in filters])
+
+    lf = median_time(run, 1 if q else 3)
+    sd_l = run()
+    # lfilter reads the samples only: the exact peaks between samples are >= its values
+    low = float(np.max((sd_core - sd_l) / sd_core))
+    return Result(name, "oscillator-sample", units, core_s, units, lf,
+                  notes=f"ref column = lfilter; its SD is up to {low:.1e} below the exact one",
+                  extra={"peer": "lfilter"})
+
+
+def bench_opensees(q: bool) -> list[Result]:
+    """OpenSeesPy on the same problem: the paper's beam as 40 elastic beam-column elements
+    (consistent mass), the item (gamma = 0.01, xi = 0.001, tuned to mode 1) as a node with a
+    zeroLength spring-dashpot at L/4, the 0.05 s pulse at 3L/4, Newmark average acceleration,
+    dt = 1e-4, 40 000 steps; the item's peak from an EnvelopeNode recorder. The pulse ends at
+    t_d + dt/2: OpenSees applies the load of the step's end, so a pulse ending at t_d exactly
+    loses its last step (1.3 % low). A finite-element beam, not the core's 20 modes: the
+    peaks agree to the truncation of either."""
+    steps, dt = (4000 if q else 40000), 1e-4
+    name = f"OpenSeesPy Newmark, paper's item, {steps} steps"
+    sc = make_system(core, 1, 20)
+    lc = paper.load(impl=core)
+    c = median_time(lambda: sc.peak_response(lc, method="newmark", dt=dt, t_end=steps * dt), 3 if q else 7)
+    peak_core = float(sc.peak_response(lc, method="newmark", dt=dt, t_end=steps * dt)[0])
+    try:
+        import openseespy.opensees as ops
+    except ImportError:
+        return [Result(name, "step", steps, c, notes="skipped: openseespy not installed")]
+    import tempfile
+
+    item = sc.equipment[0]
+    beam = sc.beam
+
+    def run() -> float:
+        ne = 40
+        ops.wipe()
+        ops.model("basic", "-ndm", 2, "-ndf", 3)
+        for i in range(ne + 1):
+            ops.node(i + 1, beam.L * i / ne, 0.0)
+        ops.fix(1, 1, 1, 0)
+        ops.fix(ne + 1, 0, 1, 0)
+        ops.geomTransf("Linear", 1)
+        area = 1e6  # axially rigid: only bending matters
+        for i in range(ne):
+            ops.element("elasticBeamColumn", i + 1, i + 1, i + 2, area, beam.EI, 1.0, 1,
+                        "-mass", beam.rhoA, "-cMass")
+        at_item = ne // 4 + 1
+        ops.node(ne + 2, beam.L / 4, 0.0)
+        ops.fix(ne + 2, 1, 0, 1)
+        ops.mass(ne + 2, 0.0, item.mass, 0.0)
+        ops.uniaxialMaterial("Elastic", 1, item.stiffness, item.damping)
+        ops.element("zeroLength", ne + 1, at_item, ne + 2, "-mat", 1, "-dir", 2)
+        ops.timeSeries("Rectangular", 1, 0.0, 0.05 + dt / 2)
+        ops.pattern("Plain", 1, 1)
+        ops.load(3 * ne // 4 + 1, 0.0, 1.0, 0.0)
+        with tempfile.TemporaryDirectory() as d:
+            out = f"{d}/env.txt"
+            ops.recorder("EnvelopeNode", "-file", out, "-node", ne + 2, "-dof", 2, "disp")
+            ops.constraints("Plain")
+            ops.numberer("RCM")
+            ops.system("BandSPD")
+            ops.test("NormDispIncr", 1e-12, 10)
+            ops.algorithm("Linear", "-factorOnce")  # linear: factor K_eff once, as the core
+            ops.integrator("Newmark", 0.5, 0.25)
+            ops.analysis("Transient")
+            ops.analyze(steps, dt)
+            ops.wipe()
+            return float(np.loadtxt(out)[-1])
+
+    o = median_time(run, 1 if q else 3)
+    peak_o = run()
+    return [Result(name, "step", steps, c, steps, o,
+                   notes=f"ref column = OpenSeesPy; peaks: core (20 modes) {peak_core:.4e}, "
+                         f"OpenSees (40 elements) {peak_o:.4e} ({peak_o / peak_core - 1:+.3%})",
+                   extra={"peer": "opensees", "peak_core": peak_core, "peak_opensees": peak_o})]
 
 
 CASES = {
     "modes": bench_modes,
     "perturbation": bench_perturbation,
     "newmark": bench_newmark,
+    "opensees": bench_opensees,
     "exact": bench_exact,
     "spectrum": bench_spectrum,
     "peaks": bench_peaks,
@@ -240,6 +383,162 @@ def fmt_time(s: float | None) -> str:
     return f"{s / 1e-9:.3g} ns"
 
 
+def run_cpp_bench(path: str | None, repetitions: int) -> list[dict]:
+    """Run the Google Benchmark program (medians of `repetitions`); [] if not given."""
+    if not path:
+        return []
+    import subprocess
+
+    if not os.path.exists(path):
+        print(f"note: {path} not found: no C++ benchmark rows", file=sys.stderr)
+        return []
+    out = subprocess.run([path, "--benchmark_format=json", f"--benchmark_repetitions={repetitions}",
+                          "--benchmark_report_aggregates_only=true"],
+                         check=True, capture_output=True, text=True).stdout
+    rows = json.loads(out)["benchmarks"]
+    return [r for r in rows if r.get("aggregate_name") == "median"]
+
+
+def cpp_row(rows: list[dict], prefix: str) -> dict | None:
+    for r in rows:
+        if r["run_name"].startswith(prefix):
+            return r
+    return None
+
+
+def cpp_ns_per(rows: list[dict], prefix: str, counter: str) -> float | None:
+    r = cpp_row(rows, prefix)
+    return None if r is None or counter not in r else float(r[counter])
+
+
+def fmt_ns(ns: float | None) -> str:
+    return "-" if ns is None else fmt_time(ns * 1e-9)
+
+
+def machine_line(info: dict) -> str:
+    b = info["build"]
+    return (f"{info['cpus']} CPUs of `{info['cpu_model']}` ({info['machine']}), "
+            f"{info['os']}, {b['compiler']} ({b['build_type']}), Eigen {b['eigen_version']} "
+            f"({b['eigen_source']}), Python {info['python']}, NumPy {info['numpy']}, "
+            f"peers: {info['peers']}; load average at the start {info['load']}")
+
+
+def cpu_model() -> str:
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def peer_versions() -> str:
+    from importlib import metadata
+
+    out = []
+    for name in ("eqsig", "openseespy", "scipy"):
+        try:
+            out.append(f"{name} {metadata.version(name)}")
+        except metadata.PackageNotFoundError:
+            out.append(f"{name} not installed")
+    return ", ".join(out)
+
+
+def write_markdown(path: str, results: list[Result], info: dict, cpp: list[dict],
+                   cpp_native: list[dict], cmdline: str) -> None:
+    """docs/performance.md: the tables of this run and the targets of issue 12."""
+    L = ["# Performance", "",
+         f"Generated by `{cmdline}` on {info['date']}: {machine_line(info)}. "
+         "Other developers share the two cores, so the ratios of one run (both sides timed "
+         "side by side, medians) are what counts, not the absolute times.", "",
+         "## `bench/run.py`: the core and the other implementation, side by side", "",
+         "| case | unit | core / unit | other / unit | other / core |", "|---|---|---|---|---|"]
+    for r in results:
+        sp = "-" if r.speedup is None else f"{r.speedup:.3g}x"
+        note = f" ({r.notes})" if r.notes else ""
+        L.append(f"| {r.case.strip()}{note} | {r.unit} | {fmt_time(r.core_per_unit)} | "
+                 f"{fmt_time(r.ref_per_unit)} | {sp} |")
+    if cpp:
+        L += ["", "## Google Benchmark (`beamequip_bench`, medians of its repetitions)", "",
+              "| kernel | real time | CPU time | counters |", "|---|---|---|---|"]
+        for r in cpp:
+            ctr = ", ".join(f"{k} {v:.4g}" for k, v in r.items()
+                            if k in ("ns_per_step", "ns_per_oscillator_sample", "active_modes"))
+            L.append(f"| {r['run_name']} | {r['real_time']:.4g} {r['time_unit']} | "
+                     f"{r['cpu_time']:.4g} {r['time_unit']} | {ctr} |")
+    L += ["", "## The targets of issue 12", "", "| target | measured | met? |", "|---|---|---|"]
+    L += targets(results, cpp, cpp_native)
+    L += ["", "Commands: `python bench/run.py --markdown docs/performance.md --cpp-bench "
+          "build/bench/cpp/beamequip_bench --cpp-bench-native build/native/bench/cpp/beamequip_bench`"
+          " after `cmake -S . -B build -DBEAMEQUIP_BUILD_BENCH=ON && cmake --build build` and "
+          "`cmake -S . -B build/native -DBEAMEQUIP_BUILD_BENCH=ON -DBEAMEQUIP_NATIVE=ON && "
+          "cmake --build build/native`; the peers install with `pip install \".[bench]\"`.", ""]
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write("\n".join(L))
+
+
+def targets(results: list[Result], cpp: list[dict], native: list[dict]) -> list[str]:
+    """One row per target of issue 12 that this run measures."""
+    rows = []
+
+    def row(what: str, measured: str, ok: bool | None) -> None:
+        rows.append(f"| {what} | {measured} | {'-' if ok is None else ('yes' if ok else '**no**')} |")
+
+    def ns(prefix, counter="ns_per_step", src=cpp):
+        return cpp_ns_per(src, prefix, counter)
+
+    s20, d20 = ns("BM_NewmarkPeak/m:1/n:20/dense:0"), ns("BM_NewmarkPeak/m:1/n:20/dense:1")
+    s200, d200 = ns("BM_NewmarkPeak/m:1/n:200/dense:0"), ns("BM_NewmarkPeak/m:1/n:200/dense:1")
+    if s20 and d20:
+        row("Newmark structured step >= 4x the dense step, m=1 n=20",
+            f"{fmt_ns(s20)} vs {fmt_ns(d20)}: {d20 / s20:.1f}x", d20 / s20 >= 4)
+    if s200 and d200:
+        row("... >= 20x at n=200", f"{fmt_ns(s200)} vs {fmt_ns(d200)}: {d200 / s200:.1f}x",
+            d200 / s200 >= 20)
+    if s20 and s200:
+        row("... cost at n=200 <= 8x the cost at n=20", f"{s200 / s20:.1f}x", s200 / s20 <= 8)
+    by = {r.case.strip(): r for r in results}
+    for kind in ("white noise", "pulse + 1% noise"):
+        one = by.get(f"spectrum, {kind}, 1000 T x 20 000, 1 thread")
+        two = by.get(f"spectrum, {kind}, 2 threads")
+        eq = by.get(f"eqsig pseudo_response_spectra, {kind}")
+        lf = by.get(f"SciPy lfilter (exact FOH recurrence), {kind}")
+        if one is None:
+            continue
+        c = one.core_per_unit
+        if kind == "white noise":
+            row("spectrum <= 10 ns per oscillator-sample on white noise, 1 thread",
+                fmt_time(c), c <= 10e-9)
+        if two is not None:
+            sp = two.extra["speedup_2_threads"]
+            row(f"... 2 threads >= 1.8x one ({kind})", f"{sp:.2f}x", sp >= 1.8)
+        if eq is not None and eq.ref_per_unit is not None:
+            row(f"... >= 10x eqsig ({kind})", f"{eq.speedup:.1f}x", eq.speedup >= 10)
+        if lf is not None and lf.ref_per_unit is not None:
+            row(f"... no slower than 1.5x SciPy lfilter ({kind})",
+                f"core {fmt_time(c)}, lfilter {fmt_time(lf.ref_per_unit)}: "
+                f"{c / lf.ref_per_unit:.2f}x lfilter", c <= 1.5 * lf.ref_per_unit)
+    early, late = ns("BM_ExactStepEarlyLate/late:0/detuned:1"), ns("BM_ExactStepEarlyLate/late:1/detuned:1")
+    if early and late:
+        row("exact propagation: flat cost per step over a 4 s window (50 detuned items)",
+            f"{fmt_ns(early)} early, {fmt_ns(late)} late", late <= 1.2 * early)
+    g, st = cpp_row(cpp, "BM_ExactSetup/n:200/general:1"), cpp_row(cpp, "BM_ExactSetup/n:200/general:0")
+    if g and st:
+        row("exact set-up cheaper than the dense eigen-solve where the structure allows (n=200)",
+            f"{st['real_time']:.3g} vs {g['real_time']:.3g} {g['time_unit']}",
+            st["real_time"] < g["real_time"])
+    if native:
+        for prefix, counter in (("BM_NewmarkPeak/m:1/n:20/dense:0", "ns_per_step"),
+                                ("BM_ResponseSpectrumWhiteNoise/1", "ns_per_oscillator_sample")):
+            a, b = ns(prefix, counter), ns(prefix, counter, native)
+            if a and b:
+                row(f"BEAMEQUIP_NATIVE=ON (opt-in): {prefix}", f"{fmt_ns(a)} portable, "
+                    f"{fmt_ns(b)} native ({a / b:.2f}x)", None)
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     import warnings
 
@@ -249,30 +548,40 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="finish in under a minute")
     ap.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+    ap.add_argument("--markdown", metavar="FILE", help="write the report (docs/performance.md)")
+    ap.add_argument("--cpp-bench", metavar="EXE", help="the beamequip_bench program to run too")
+    ap.add_argument("--cpp-bench-native", metavar="EXE",
+                    help="the same program built with -DBEAMEQUIP_NATIVE=ON")
     ap.add_argument("--only", nargs="*", choices=sorted(CASES), help="run only these cases")
     args = ap.parse_args(argv)
     t0 = time.perf_counter()
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
     results: list[Result] = []
     for name, fn in CASES.items():
         if args.only and name not in args.only:
             continue
         results.extend(fn(args.quick))
-    head = f"{'case':46} {'unit':>17} {'core median':>12} {'core/unit':>10} {'ref/unit':>10} {'speed-up':>9}"
+    cpp = run_cpp_bench(args.cpp_bench, 3 if args.quick else 5)
+    cpp_native = run_cpp_bench(args.cpp_bench_native, 3 if args.quick else 5)
+    head = f"{'case':58} {'unit':>17} {'core median':>12} {'core/unit':>10} {'other/unit':>10} {'ratio':>9}"
     print(head)
     print("-" * len(head))
     for r in results:
         sp = "-" if r.speedup is None else f"{r.speedup:.1f}x"
-        print(f"{r.case:46} {r.unit:>17} {fmt_time(r.core_s):>12} {fmt_time(r.core_per_unit):>10} "
+        print(f"{r.case:58} {r.unit:>17} {fmt_time(r.core_s):>12} {fmt_time(r.core_per_unit):>10} "
               f"{fmt_time(r.ref_per_unit):>10} {sp:>9}  {r.notes}")
+    for r in cpp:
+        print(f"C++ {r['run_name']:70} {r['real_time']:10.4g} {r['time_unit']}")
     info = {
-        "machine": platform.machine(), "processor": platform.processor(),
-        "cpus": os.cpu_count(), "python": sys.version.split()[0], "numpy": np.__version__,
-        "build": core.build_info(), "quick": args.quick,
-        "total_s": time.perf_counter() - t0,
+        "machine": platform.machine(), "processor": platform.processor(), "cpu_model": cpu_model(),
+        "os": platform.platform(terse=True), "cpus": os.cpu_count(),
+        "python": sys.version.split()[0], "numpy": np.__version__, "peers": peer_versions(),
+        "build": core.build_info(), "quick": args.quick, "load": load,
+        "date": time.strftime("%Y-%m-%d"), "total_s": time.perf_counter() - t0,
     }
-    print(f"\n{info['cpus']} CPUs, {info['machine']}, Python {info['python']}, NumPy {info['numpy']}, "
-          f"Eigen {info['build']['eigen_version']} ({info['build']['eigen_source']}); "
-          f"{info['total_s']:.1f} s")
+    print(f"\n{machine_line(info)}; {info['total_s']:.1f} s")
+    for line in targets(results, cpp, cpp_native):
+        print(line)
     if args.json:
         rows = []
         for r in results:
@@ -280,7 +589,11 @@ def main(argv: list[str] | None = None) -> int:
             d.update(core_per_unit=r.core_per_unit, ref_per_unit=r.ref_per_unit, speedup=r.speedup)
             rows.append(d)
         with open(args.json, "w", encoding="utf-8") as fh:
-            json.dump({"info": info, "results": rows}, fh, indent=2)
+            json.dump({"info": info, "results": rows, "cpp": cpp, "cpp_native": cpp_native}, fh,
+                      indent=2)
+    if args.markdown:
+        cmd = "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:])
+        write_markdown(args.markdown, results, info, cpp, cpp_native, cmd)
     return 0
 
 

@@ -117,6 +117,21 @@ void BM_ExactPeak(benchmark::State& st) {
 }
 BENCHMARK(BM_ExactPeak)->Args({1, 20})->Args({1, 200})->Unit(benchmark::kMillisecond);
 
+// Set-up of the exact propagator, m = 1: range(1) = 0 the structured set-up (undamped beam,
+// O(N^2 m^2)), 1 the general dense eigen-solve of the 2N state matrix (the set-up before).
+void BM_ExactSetup(benchmark::State& st) {
+    const System s = make_system(1, static_cast<int>(st.range(0)));
+    const PropagatorKind kind = st.range(1) ? PropagatorKind::modal_general : PropagatorKind::automatic;
+    for (auto _ : st) {
+        ExactPropagator p(s, pulse(), kind);
+        benchmark::DoNotOptimize(p.modal_rcond());
+    }
+}
+BENCHMARK(BM_ExactSetup)
+    ->ArgNames({"n", "general"})
+    ->Args({20, 0})->Args({20, 1})->Args({200, 0})->Args({200, 1})
+    ->Unit(benchmark::kMillisecond);
+
 // Issue 12: the cost per exact step early (t in [0, 0.4] s) and late ([3.6, 4.0] s) in a
 // long window, 50 items on 60 beam modes, tuned (range(1) = 0) or detuned by alpha = 0.2
 // (range(1) = 1); range(0) = 0: early, 1: late. The loop is exact_peak's (drops included);
