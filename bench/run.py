@@ -227,7 +227,7 @@ def bench_spectrum(q: bool) -> list[Result]:
                           extra={"group": kind, "speedup_2_threads": c1 / c2}))
         sd_core = core.response_spectrum(lck, wp, 0.05).SD
         lrk = ref.ImpactLoad.sampled(tk, pk, 90.0)
-        wr = wp[:: periods.size // (10 if q else 40)]
+        wr = wp[:: periods.size // 5]  # 5 periods: the reference runs ~50 us per oscillator-sample
         rr = median_time(lambda: ref.response_spectrum(lrk, wr, 0.05), 1)
         res.append(Result(f"  NumPy reference, {kind}", "oscillator-sample", units, c1,
                           tk.size * wr.size, rr, notes="~", extra={"group": kind}))
@@ -411,8 +411,9 @@ def cpp_ns_per(rows: list[dict], prefix: str, counter: str) -> float | None:
     return None if r is None or counter not in r else float(r[counter])
 
 
-def fmt_ns(ns: float | None) -> str:
-    return "-" if ns is None else fmt_time(ns * 1e-9)
+def fmt_ns(seconds: float | None) -> str:
+    """A Google Benchmark per-unit counter (kIsIterationInvariantRate | kInvert: seconds)."""
+    return "-" if seconds is None else fmt_time(seconds)
 
 
 def machine_line(info: dict) -> str:
@@ -420,7 +421,8 @@ def machine_line(info: dict) -> str:
     return (f"{info['cpus']} CPUs of `{info['cpu_model']}` ({info['machine']}), "
             f"{info['os']}, {b['compiler']} ({b['build_type']}), Eigen {b['eigen_version']} "
             f"({b['eigen_source']}), Python {info['python']}, NumPy {info['numpy']}, "
-            f"peers: {info['peers']}; load average at the start {info['load']}")
+            f"peers: {info['peers']}; load average (1, 5, 15 min) {info['load']} at the start, "
+            f"{info['load_end']} at the end")
 
 
 def cpu_model() -> str:
@@ -578,6 +580,7 @@ def main(argv: list[str] | None = None) -> int:
         "python": sys.version.split()[0], "numpy": np.__version__, "peers": peer_versions(),
         "build": core.build_info(), "quick": args.quick, "load": load,
         "date": time.strftime("%Y-%m-%d"), "total_s": time.perf_counter() - t0,
+        "load_end": " ".join(f"{x:.2f}" for x in os.getloadavg()),
     }
     print(f"\n{machine_line(info)}; {info['total_s']:.1f} s")
     for line in targets(results, cpp, cpp_native):

@@ -1,15 +1,13 @@
 #include "beamequip/sweep.hpp"
 
 #include <algorithm>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "beamequip/advice.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/newmark.hpp"
 #include "beamequip/propagator.hpp"
 #include "beamequip/validate.hpp"
+#include "parallel.hpp"
 
 namespace beamequip {
 
@@ -128,34 +126,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& g
         if (o.progress) o.progress->fetch_add(1, std::memory_order_relaxed);
     };
 
-    unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads)
-                                     : std::max(1u, std::thread::hardware_concurrency());
-    threads = static_cast<unsigned>(std::min<std::size_t>(threads, n));
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    auto worker = [&] {
-        for (;;) {
-            const std::size_t c = next.fetch_add(1, std::memory_order_relaxed);
-            if (c >= n) return;
-            try {
-                evaluate(c);
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(error_mutex);
-                if (!error) error = std::current_exception();
-                next.store(n);  // stop handing out work
-                return;
-            }
-        }
-    };
-    if (threads <= 1) {
-        worker();
-    } else {
-        std::vector<std::thread> pool;
-        for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
-        for (auto& t : pool) t.join();
-    }
-    if (error) std::rethrow_exception(error);
+    detail::parallel_for(n, detail::pool_size(o.threads, n), 1, evaluate);
     for (auto& per : advice) {
         for (auto& msg : per) {
             if (std::find(out.advice.begin(), out.advice.end(), msg) == out.advice.end()) {
