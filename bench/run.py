@@ -222,9 +222,11 @@ def bench_spectrum(q: bool) -> list[Result]:
         units = tk.size * wp.size
         res.append(Result(f"spectrum, {kind}, 1000 T x 20 000, 1 thread", "oscillator-sample",
                           units, c1, extra={"group": kind}))
+        par = available_parallelism(kind, rep)
         res.append(Result(f"spectrum, {kind}, 2 threads", "oscillator-sample", units, c2,
-                          units, c1, notes=f"ref column = 1 thread: {c1 / c2:.2f}x",
-                          extra={"group": kind, "speedup_2_threads": c1 / c2}))
+                          units, c1, notes=f"ref column = 1 thread: {c1 / c2:.2f}x; two single-"
+                          f"threaded processes at once got {par:.2f}x the work of one",
+                          extra={"group": kind, "speedup_2_threads": c1 / c2, "parallelism": par}))
         sd_core = core.response_spectrum(lck, wp, 0.05).SD
         lrk = ref.ImpactLoad.sampled(tk, pk, 90.0)
         wr = wp[:: periods.size // 5]  # 5 periods: the reference runs ~50 us per oscillator-sample
@@ -234,6 +236,27 @@ def bench_spectrum(q: bool) -> list[Result]:
         res.append(peer_eqsig(kind, tk, pk, periods, sub, c1, sd_core))
         res.append(peer_lfilter(kind, tk, pk, periods, c1, sd_core, q))
     return res
+
+
+def _spectrum_once(args) -> float:
+    """One single-threaded core spectrum of issue 12's record, timed (for a process pool)."""
+    kind, repeats = args
+    t, p = record_issue12(kind)
+    load = core.ImpactLoad.sampled(t, p, 90.0)
+    w = 2 * np.pi / periods_issue12()
+    return median_time(lambda: core.response_spectrum(load, w, 0.05, threads=1), repeats)
+
+
+def available_parallelism(kind: str, repeats: int) -> float:
+    """How much of two cores this run gets: the work of two single-threaded processes running
+    the same spectrum at once, over the work of one alone (2.0: two free cores; 1.0: the
+    second core is busy with other developers' work). The 2-thread speed-up cannot exceed it."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    one = _spectrum_once((kind, repeats))
+    with ProcessPoolExecutor(2) as pool:
+        both = list(pool.map(_spectrum_once, [(kind, repeats)] * 2))
+    return 2.0 * one / max(both)
 
 
 def peer_eqsig(kind, t, p, periods, sub, core_s, sd_core) -> Result:
@@ -514,8 +537,9 @@ def targets(results: list[Result], cpp: list[dict], native: list[dict]) -> list[
             row("spectrum <= 10 ns per oscillator-sample on white noise, 1 thread",
                 fmt_time(c), c <= 10e-9)
         if two is not None:
-            sp = two.extra["speedup_2_threads"]
-            row(f"... 2 threads >= 1.8x one ({kind})", f"{sp:.2f}x", sp >= 1.8)
+            sp, par = two.extra["speedup_2_threads"], two.extra["parallelism"]
+            row(f"... 2 threads >= 1.8x one ({kind})",
+                f"{sp:.2f}x (the machine gave two processes {par:.2f}x one in this run)", sp >= 1.8)
         if eq is not None and eq.ref_per_unit is not None:
             row(f"... >= 10x eqsig ({kind})", f"{eq.speedup:.1f}x", eq.speedup >= 10)
         if lf is not None and lf.ref_per_unit is not None:

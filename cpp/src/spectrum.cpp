@@ -361,6 +361,9 @@ void peaks_on_pieces(const std::vector<PreparedLoad::Knot>& kn, const std::vecto
     A x = A::Zero(), v = A::Zero(), a = A::Constant(kn[0].p), trx = A::Zero(), trv = A::Zero();
     // The velocity test's margins are pushed below zero when velocity peaks are not wanted.
     const double no_v = velocity ? 0.0 : -std::numeric_limits<double>::infinity();
+    // A load of a few pieces (the pulses of the estimates) is searched piece by piece: the
+    // cheap test would cost more than it saves.
+    const bool few = kn.size() <= 4;
     for (std::size_t k = 1; k < kn.size(); ++k) {
         const double p0 = kn[k - 1].p, p1 = kn[k].p, slope = kn[k].slope;
         const double h = kn[k].t - kn[k - 1].t, h2_8 = 0.125 * h * h;
@@ -390,17 +393,25 @@ void peaks_on_pieces(const std::vector<PreparedLoad::Knot>& kn, const std::vecto
             }
         }
         const A a1 = p1 - two_sg * v1 - w2 * x1;  // x''(t_k): p is continuous there
-        const A ax = x.abs(), ax1 = x1.abs(), av = v.abs(), av1 = v1.abs();
-        const A aa = a.abs(), aa1 = a1.abs();
-        trx = trx.max(ax1);
-        trv = trv.max(av1);
-        const A c3 = slope - two_sg * a - w2 * v;  // third derivative at t_{k-1}+
-        const A q = (c3 + sg * a).abs();
-        const A M2 = (aa + q * *hx) * kSafe;
-        const A M3 = (c3.abs() + (sg_wd * q + wd * aa) * *hv) * kSafe;
-        // A lane needs the search for x iff both its margins are >= 0; for the velocity alike.
-        const A need_x = (h * M2 - av.max(av1)).min(ax.max(ax1) + h2_8 * M2 - trx);
-        const A need_v = (h * M3 - aa.max(aa1)).min(av.max(av1) + h2_8 * M3 - trv) + no_v;
+        A need_x, need_v;
+        if (few) {  // every piece to the search (its own bound still skips the hopeless ones)
+            need_x.setZero();
+            need_v.setConstant(no_v);
+        } else {
+            const A ax = x.abs(), ax1 = x1.abs(), av = v.abs(), av1 = v1.abs();
+            const A aa = a.abs(), aa1 = a1.abs();
+            const A c3 = slope - two_sg * a - w2 * v;  // third derivative at t_{k-1}+
+            const A q = (c3 + sg * a).abs();
+            const A M2 = (aa + q * *hx) * kSafe;
+            const A M3 = (c3.abs() + (sg_wd * q + wd * aa) * *hv) * kSafe;
+            // The margins of the running peaks after this piece's end values.
+            const A tx = trx.max(ax1), tv = trv.max(av1);
+            // A lane needs the search for x iff both margins are >= 0; for the velocity alike.
+            need_x = (h * M2 - av.max(av1)).min(ax.max(ax1) + h2_8 * M2 - tx);
+            need_v = (h * M3 - aa.max(aa1)).min(av.max(av1) + h2_8 * M3 - tv) + no_v;
+        }
+        trx = trx.max(x1.abs());
+        trv = trv.max(v1.abs());
         if (need_x.max(need_v).maxCoeff() >= 0.0) {
             for (int l = 0; l < L; ++l) {
                 const bool want_x = need_x[l] >= 0.0, want_v = need_v[l] >= 0.0;
