@@ -127,7 +127,8 @@ def bench_exact(q: bool) -> list[Result]:
     """Exact propagator cost per step, set-up excluded: (T(s steps) − T(1 step))/(s − 1)."""
     out = []
     dt = 1e-4
-    for n, s2, r2 in [(20, 40000, 4000), (200, 40000, 400)]:
+    # n = 200: 200 000 steps, so that the stepping (~20 ms) stands out of the set-up's noise
+    for n, s2, r2 in [(20, 40000, 4000), (200, 200000, 400)]:
         sc, sr = make_system(core, 1, n), make_system(ref, 1, n)
         lc, lr = paper.load(impl=core), paper.load(impl=ref)
         rep = 3 if q else 5
@@ -216,17 +217,25 @@ def bench_spectrum(q: bool) -> list[Result]:
     for kind in ("white noise", "pulse + 1% noise"):
         tk, pk = record_issue12(kind)
         lck = core.ImpactLoad.sampled(tk, pk, 90.0)
-        rep = 1 if q else 5
-        c1 = median_time(lambda: core.response_spectrum(lck, wp, 0.05, threads=1), rep)
-        c2 = median_time(lambda: core.response_spectrum(lck, wp, 0.05, threads=2), rep)
+        rep = 3 if q else 7
+        # 1 and 2 threads alternate, so that both see the same share of the machine; the
+        # speed-up is the median of the pairs' ratios.
+        pairs = []
+        for _ in range(rep):
+            pairs.append((median_time(lambda: core.response_spectrum(lck, wp, 0.05, threads=1), 1),
+                          median_time(lambda: core.response_spectrum(lck, wp, 0.05, threads=2), 1)))
+        c1 = statistics.median(a for a, _ in pairs)
+        c2 = statistics.median(b for _, b in pairs)
+        speedup = statistics.median(a / b for a, b in pairs)
         units = tk.size * wp.size
         res.append(Result(f"spectrum, {kind}, 1000 T x 20 000, 1 thread", "oscillator-sample",
                           units, c1, extra={"group": kind}))
-        par = available_parallelism(kind, rep)
+        par = available_parallelism(kind, 3)
         res.append(Result(f"spectrum, {kind}, 2 threads", "oscillator-sample", units, c2,
-                          units, c1, notes=f"ref column = 1 thread: {c1 / c2:.2f}x; two single-"
-                          f"threaded processes at once got {par:.2f}x the work of one",
-                          extra={"group": kind, "speedup_2_threads": c1 / c2, "parallelism": par}))
+                          units, c1, notes=f"ref column = 1 thread; median of {rep} alternating "
+                          f"pairs {speedup:.2f}x; two single-threaded processes at once got "
+                          f"{par:.2f}x the work of one",
+                          extra={"group": kind, "speedup_2_threads": speedup, "parallelism": par}))
         sd_core = core.response_spectrum(lck, wp, 0.05).SD
         lrk = ref.ImpactLoad.sampled(tk, pk, 90.0)
         wr = wp[:: periods.size // 5]  # 5 periods: the reference runs ~50 us per oscillator-sample
@@ -471,6 +480,33 @@ def peer_versions() -> str:
     return ", ".join(out)
 
 
+HOW = """## How the kernels work
+
+* Newmark (`NewmarkSolver::structured`, the default): M̄ is diagonal and C̄, K̄, K_eff are each a
+  diagonal plus sum_r s_r w_r w_r^T (w_r = e_r - φ(x_r)). A step is two element-wise passes over
+  the N unknowns, three products with the n x m matrix φᵀ and an m x m Cholesky solve (Woodbury):
+  O(mN), no allocation. The dense step (`NewmarkSolver::dense`: a dense C̄ product and two
+  triangular solves) is kept as the test oracle; the two agree to 1e-12-1e-11 relative.
+* Exact propagation: complex modes, O(N) per step in real arithmetic (real-output kernel
+  u = Vr qr + Vi qi). Once the load has ended, modes whose whole future contribution is below
+  1e-13 of the running peaks are dropped (`kModeDropTolerance`; the accumulated bound is
+  tested), so decayed modes cost nothing. With an undamped beam C̄ has rank m and the complex
+  modes follow from the undamped ones by Newton on a scalar secular function per mode,
+  O(N²m²), verified against the completeness identities, the dense O((2N)³) eigen-solve as
+  fallback; the symmetric O(N³) solve of the undamped modes (5 ms at n = 200) remains.
+* Response spectrum of sampled records: each distinct sample step gets an exact 2 x 2 map per
+  oscillator (a Taylor series for ωh < 1/4, where the closed form loses (ωh)⁻² of its digits);
+  four oscillators advance in lockstep as Eigen arrays; a rigorous test per piece (the chord
+  plus h²/8 max|x''|, and whether x' can change sign within the piece; the same for x') decides
+  which pieces need the exact root search, so white noise runs at filter speed while every
+  extremum between samples, and the free vibration after the record, are still found. Threads
+  take groups of oscillators.
+* eqsig and `lfilter` read the response at the samples only: their S_D is below the exact one
+  (by up to the differences in the table, largest at the shortest periods, where a sample step
+  is a sizeable part of a period).
+"""
+
+
 def write_markdown(path: str, results: list[Result], info: dict, cpp: list[dict],
                    cpp_native: list[dict], cmdline: str) -> None:
     """docs/performance.md: the tables of this run and the targets of issue 12."""
@@ -495,6 +531,7 @@ def write_markdown(path: str, results: list[Result], info: dict, cpp: list[dict]
                      f"{r['cpu_time']:.4g} {r['time_unit']} | {ctr} |")
     L += ["", "## The targets of issue 12", "", "| target | measured | met? |", "|---|---|---|"]
     L += targets(results, cpp, cpp_native)
+    L += ["", HOW]
     L += ["", "Commands: `python bench/run.py --markdown docs/performance.md --cpp-bench "
           "build/bench/cpp/beamequip_bench --cpp-bench-native build/native/bench/cpp/beamequip_bench`"
           " after `cmake -S . -B build -DBEAMEQUIP_BUILD_BENCH=ON && cmake --build build` and "
@@ -579,7 +616,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cpp-bench-native", metavar="EXE",
                     help="the same program built with -DBEAMEQUIP_NATIVE=ON")
     ap.add_argument("--only", nargs="*", choices=sorted(CASES), help="run only these cases")
+    ap.add_argument("--from-json", metavar="FILE",
+                    help="measure nothing: write --markdown from the JSON of an earlier run")
     args = ap.parse_args(argv)
+    if args.from_json:
+        return render_from_json(args.from_json, args.markdown)
     t0 = time.perf_counter()
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())
     results: list[Result] = []
@@ -605,6 +646,7 @@ def main(argv: list[str] | None = None) -> int:
         "build": core.build_info(), "quick": args.quick, "load": load,
         "date": time.strftime("%Y-%m-%d"), "total_s": time.perf_counter() - t0,
         "load_end": " ".join(f"{x:.2f}" for x in os.getloadavg()),
+        "cmdline": "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:]),
     }
     print(f"\n{machine_line(info)}; {info['total_s']:.1f} s")
     for line in targets(results, cpp, cpp_native):
@@ -619,8 +661,22 @@ def main(argv: list[str] | None = None) -> int:
             json.dump({"info": info, "results": rows, "cpp": cpp, "cpp_native": cpp_native}, fh,
                       indent=2)
     if args.markdown:
-        cmd = "python bench/run.py " + " ".join(argv if argv is not None else sys.argv[1:])
-        write_markdown(args.markdown, results, info, cpp, cpp_native, cmd)
+        write_markdown(args.markdown, results, info, cpp, cpp_native, info["cmdline"])
+    return 0
+
+
+def render_from_json(path: str, markdown: str | None) -> int:
+    """The report of an earlier run (its --json file) as markdown, measuring nothing."""
+    if not markdown:
+        raise SystemExit("--from-json needs --markdown FILE")
+    with open(path, encoding="utf-8") as fh:
+        data = json.load(fh)
+    fields = {f for f in Result.__dataclass_fields__}
+    results = [Result(**{k: v for k, v in row.items() if k in fields}) for row in data["results"]]
+    info = data["info"]
+    info.setdefault("load_end", "-")
+    cmd = info.get("cmdline", "python bench/run.py --json " + path)
+    write_markdown(markdown, results, info, data.get("cpp", []), data.get("cpp_native", []), cmd)
     return 0
 
 
