@@ -6,6 +6,8 @@ add_executable(beamequip_tests
   test_perturbation.cpp
   test_response.cpp
   test_no_alloc.cpp
+  test_propagator.cpp
+  test_spectrum.cpp
   test_sweep.cpp
   test_analysis.cpp
   test_envelope.cpp)
@@ -19,8 +21,9 @@ endif()
 include(GoogleTest)
 gtest_discover_tests(beamequip_tests)
 
-# The threaded sweep alone, for the ThreadSanitizer run in CI (builds in a fraction of the time).
-add_executable(beamequip_sweep_tests test_sweep.cpp)
+# The threaded sweep and spectrum alone, for the ThreadSanitizer run in CI (builds in a
+# fraction of the time).
+add_executable(beamequip_sweep_tests test_sweep.cpp test_spectrum.cpp)
 target_link_libraries(beamequip_sweep_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main
   Threads::Threads)
 gtest_discover_tests(beamequip_sweep_tests TEST_PREFIX "tsan.")
