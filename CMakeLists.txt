@@ -41,7 +41,9 @@ add_library(beamequip_core STATIC
   cpp/src/newmark.cpp
   cpp/src/propagator.cpp
   cpp/src/spectrum.cpp
+  cpp/src/pool.cpp
   cpp/src/sweep.cpp
+  cpp/src/batch.cpp
   cpp/src/advice.cpp
   cpp/src/analysis.cpp
   cpp/src/perturbation.cpp
@@ -90,7 +92,9 @@ if(BEAMEQUIP_BUILD_PYTHON)
     python/bindings/bind_spectrum.cpp
     python/bindings/bind_sweep.cpp
     python/bindings/bind_response.cpp
-    python/bindings/bind_envelope.cpp)
+    python/bindings/bind_envelope.cpp
+    python/bindings/bind_batch.cpp
+    python/bindings/bind_pickle.cpp)
   target_link_libraries(_core PRIVATE beamequip::core)
   install(TARGETS _core LIBRARY DESTINATION beamequip)
 endif()

@@ -131,6 +131,17 @@ const std::vector<std::string>& peak_methods() {
     return names;
 }
 
+void check_peak_methods(const std::vector<std::string>& methods) {
+    if (methods.empty()) fail("methods", "a non-empty list", "an empty list");
+    const auto& valid = peak_methods();
+    for (const auto& s : methods) {
+        if (std::find(valid.begin(), valid.end(), s) != valid.end()) continue;
+        std::string listed;
+        for (const auto& v : valid) listed += (listed.empty() ? "'" : ", '") + v + "'";
+        fail("methods", "a list of " + listed, "'" + s + "'");
+    }
+}
+
 Advised<PeakResponse> peak_response(const System& system, const ImpactLoad& load,
                                     const std::string& method, const AnalysisOptions& o) {
     const int m = system.n_equipment();

@@ -1,27 +1,17 @@
 #include "beamequip/sweep.hpp"
 
 #include <algorithm>
-#include <exception>
-#include <mutex>
-#include <thread>
+#include <limits>
 
 #include "beamequip/analysis.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/perturbation.hpp"
+#include "beamequip/pool.hpp"
 #include "beamequip/validate.hpp"
 
 namespace beamequip {
 
 namespace {
-
-// A method of analysis::peak_response (the same names, the same rules).
-void check_method(const std::string& s) {
-    const auto& valid = peak_methods();
-    if (std::find(valid.begin(), valid.end(), s) != valid.end()) return;
-    std::string listed;
-    for (const auto& v : valid) listed += (listed.empty() ? "'" : ", '") + v + "'";
-    fail("methods", "a list of " + listed, "'" + s + "'");
-}
 
 // The grid with every empty axis filled by the base item's own value against `mode`.
 SweepGrid filled(const SweepGrid& grid, const Equipment& e, const Beam& beam, int mode) {
@@ -53,8 +43,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
     const Equipment& swept = base.equipment()[o.item];
     if (o.mode == 0) o.mode = base.beam().nearest_mode(swept.frequency());
     const SweepGrid grid = filled(axes, swept, base.beam(), o.mode);
-    if (o.methods.empty()) fail("methods", "a non-empty list", "an empty list");
-    for (const auto& s : o.methods) check_method(s);
+    check_peak_methods(o.methods);
     const auto& estimates = estimate_methods();
     require_positive("dt", o.dt);
     require_non_negative("t_end", o.t_end);
@@ -72,13 +61,20 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
     for (double x : grid.position) (void)Equipment::tuned(base.beam(), o.mode, 0.01, x);
     for (double xi : grid.damping_ratio) require_non_negative("damping_ratio", xi);
 
-    const std::size_t n = sweep_size(grid);
+    const std::size_t total = sweep_size(grid);
+    const std::size_t end = std::min(o.end, total);
+    if (o.begin > end) {
+        fail("begin", "<= end (" + std::to_string(end) + ")", static_cast<double>(o.begin));
+    }
+    const std::size_t n = end - o.begin;
     SweepResult out;
     out.axes = grid;
     out.mode = o.mode;
     out.methods = o.methods;
-    out.peaks = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n),
-                                      static_cast<Eigen::Index>(o.methods.size()));
+    out.begin = o.begin;
+    out.peaks = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(n),
+                                          static_cast<Eigen::Index>(o.methods.size()),
+                                          std::numeric_limits<double>::quiet_NaN());
     out.formula.assign(n, "");
     out.shape = {static_cast<Eigen::Index>(grid.mass_ratio.size()),
                  static_cast<Eigen::Index>(grid.detuning.size()),
@@ -88,7 +84,8 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
     const std::size_t nA = grid.detuning.size(), nX = grid.position.size(),
                       nZ = grid.damping_ratio.size();
     std::vector<std::vector<Advice>> advice(n);  // per configuration, merged below
-    auto evaluate = [&](std::size_t c) {
+    auto evaluate = [&](std::size_t row) {
+        const std::size_t c = o.begin + row;
         const std::size_t iz = c % nZ, ix = (c / nZ) % nX, ia = (c / (nZ * nX)) % nA,
                           ig = c / (nZ * nX * nA);
         std::vector<Equipment> items = base.equipment();
@@ -100,7 +97,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
         ao.dt = o.dt;
         ao.tuning_threshold = o.tuning_threshold;
         ao.spectrum = o.spectrum;
-        std::vector<Advice>& adv = advice[c];
+        std::vector<Advice>& adv = advice[row];
         for (std::size_t j = 0; j < o.methods.size(); ++j) {
             const std::string& method = o.methods[j];
             const bool estimate =
@@ -110,9 +107,11 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
                 ao.t_end = std::max(o.t_end == 0.0 ? default_t_end(s, load) : o.t_end, o.dt);
             }
             Advised<PeakResponse> r = peak_response(s, load, method, ao);
-            out.peaks(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(j)) =
+            out.peaks(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(j)) =
                 r.result.peaks[o.item];
-            if (estimate && out.formula[c].empty()) out.formula[c] = r.result.formula[o.item];
+            if (estimate && out.formula[row].empty()) {
+                out.formula[row] = r.result.formula[o.item];
+            }
             for (auto& a : r.advice) {
                 const bool seen = std::any_of(adv.begin(), adv.end(), [&](const Advice& b) {
                     return b.message == a.message;
@@ -123,34 +122,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
         if (o.progress) o.progress->fetch_add(1, std::memory_order_relaxed);
     };
 
-    unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads)
-                                     : std::max(1u, std::thread::hardware_concurrency());
-    threads = static_cast<unsigned>(std::min<std::size_t>(threads, n));
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    auto worker = [&] {
-        for (;;) {
-            const std::size_t c = next.fetch_add(1, std::memory_order_relaxed);
-            if (c >= n) return;
-            try {
-                evaluate(c);
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(error_mutex);
-                if (!error) error = std::current_exception();
-                next.store(n);  // stop handing out work
-                return;
-            }
-        }
-    };
-    if (threads <= 1) {
-        worker();
-    } else {
-        std::vector<std::thread> pool;
-        for (unsigned k = 0; k < threads; ++k) pool.emplace_back(worker);
-        for (auto& t : pool) t.join();
-    }
-    if (error) std::rethrow_exception(error);
+    out.complete = parallel_for(n, o.threads, o.cancel, evaluate);
     for (auto& per : advice) {
         for (auto& a : per) {
             const bool seen = std::any_of(out.advice.begin(), out.advice.end(),

@@ -48,6 +48,7 @@ if TYPE_CHECKING:  # the names the core provides, for type checkers
         response_spectrum,
         truncation_tail,
     )
+    from ._montecarlo import MonteCarloInterrupted, MonteCarloResult, monte_carlo
     from ._sweep import SweepResult, sweep
 
 
@@ -92,9 +93,13 @@ _CORE_NAMES = frozenset(
     }
 )
 _SWEEP_NAMES = frozenset({"SweepResult", "sweep"})
+_MONTE_CARLO_NAMES = frozenset({"MonteCarloInterrupted", "MonteCarloResult", "monte_carlo"})
 
 __all__ = sorted(
-    _CORE_NAMES | _SWEEP_NAMES | {"AccuracyWarning", "InvalidArgumentError", "build_info"}
+    _CORE_NAMES
+    | _SWEEP_NAMES
+    | _MONTE_CARLO_NAMES
+    | {"AccuracyWarning", "InvalidArgumentError", "build_info"}
 )
 
 
@@ -104,6 +109,8 @@ def __getattr__(name: str) -> Any:
         value = getattr(importlib.import_module("._core", __name__), name)
     elif name in _SWEEP_NAMES:
         value = getattr(importlib.import_module("._sweep", __name__), name)
+    elif name in _MONTE_CARLO_NAMES:
+        value = getattr(importlib.import_module("._montecarlo", __name__), name)
     else:
         raise AttributeError(f"module 'beamequip' has no attribute {name!r}")
     globals()[name] = value

@@ -1,7 +1,7 @@
 """Type stubs of the C++ core beamequip._core (python/bindings/*.cpp); docs/api.md is the
 contract, the docstrings of the compiled module give the equations and units."""
 
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, overload
 
 import numpy as np
@@ -319,6 +319,32 @@ def sweep(
     t_end: float = 0.0,
     tuning_threshold: float = ...,
     spectrum: str = "residual_psv",
+    progress: Callable[[int, int], Any] | None = None,
+    begin: int = 0,
+    end: int | None = None,
+) -> dict[str, Any]: ...
+
+VARIATION_PARAMETERS: tuple[str, ...]
+BATCH_ADVICE_KEPT: int
+
+def check_variations(
+    base: System, load: ImpactLoad, columns: Mapping[str, ArrayLike], item: int = 0
+) -> int: ...
+def configuration(
+    base: System, load: ImpactLoad, columns: Mapping[str, ArrayLike], item: int, k: int
+) -> tuple[System, ImpactLoad]: ...
+def evaluate_batch(
+    base: System,
+    load: ImpactLoad,
+    columns: Mapping[str, ArrayLike],
+    item: int = 0,
+    methods: Sequence[str] = ("envelope",),
+    threads: int = 0,
+    dt: float = 1e-4,
+    t_end: float | None = None,
+    tuning_threshold: float = ...,
+    spectrum: str = "residual_psv",
+    first_index: int = 0,
     progress: Callable[[int, int], Any] | None = None,
 ) -> dict[str, Any]: ...
 def pole_model(

@@ -1,4 +1,5 @@
-"""Parameter sweeps of one equipment item, evaluated in the C++ core on a pool of threads."""
+"""Parameter sweeps of one equipment item, evaluated in the C++ core on a pool of threads, or
+in chunks on a Dask cluster."""
 
 from __future__ import annotations
 
@@ -11,6 +12,15 @@ import numpy as np
 
 from . import _core
 from ._errors import InvalidArgumentError
+from ._parallel import (
+    ProgressBar,
+    check_chunk_size,
+    chunk_bounds,
+    cluster_chunk_size,
+    merge_records,
+    run_cluster,
+    warn_records,
+)
 
 __all__ = ["SweepResult", "sweep"]
 
@@ -85,6 +95,8 @@ def sweep(
     tuning_threshold: float = _core.DEFAULT_TUNING_THRESHOLD,
     spectrum: str = "residual_psv",
     progress: bool = False,
+    client: Any = None,
+    chunk_size: int | None = None,
 ) -> SweepResult:
     """Peak response of one item over a grid of its parameters (e.g. the paper's Fig. 3).
 
@@ -119,10 +131,24 @@ def sweep(
         Spectrum value of the tuned estimate (see ``System.peak_estimate``).
     progress : bool
         Show a progress bar (tqdm, if installed; otherwise a line on stderr).
+    client : dask.distributed.Client, optional
+        Run the grid on this cluster: chunks of ``chunk_size`` configurations, each one call
+        of the core on a worker (on one of its threads; ``threads`` is then unused), gathered
+        as they finish. The numbers are those of a local run, bit for bit. Needs the extra
+        ``beamequip[cluster]``.
+    chunk_size : int, optional
+        Configurations per cluster task; default about four tasks per worker thread, at most
+        10 000.
 
     Returns
     -------
     SweepResult
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Ctrl-C: the pool stops within one configuration (on a cluster, the pending tasks are
+        cancelled).
     """
     n_items = base_system.n_equipment
     if isinstance(item, bool) or not isinstance(item, (int, np.integer)) or not 0 <= item < n_items:
@@ -139,64 +165,102 @@ def sweep(
     if n_threads < 1:
         raise InvalidArgumentError("threads", ">= 1", float(n_threads), shown=str(threads))
     total = max(len(g), 1) * max(len(a), 1) * max(len(x), 1) * max(len(z), 1)
-    callback = _progress_bar(total) if progress else None
+    options: dict[str, Any] = dict(
+        item=item,
+        mode=mode or 0,
+        methods=list(methods),
+        dt=dt,
+        t_end=0.0 if t_end is None else float(t_end),
+        tuning_threshold=tuning_threshold,
+        spectrum=spectrum,
+    )
+    bar = ProgressBar(total, "config", progress)
     try:
-        raw = _core.sweep(
-            base_system,
-            load,
-            g,
-            a,
-            x,
-            z,
-            item=item,
-            mode=mode or 0,
-            methods=list(methods),
-            threads=n_threads,
-            dt=dt,
-            t_end=0.0 if t_end is None else float(t_end),
-            tuning_threshold=tuning_threshold,
-            spectrum=spectrum,
-            progress=callback,
-        )
+        if client is None:
+            raw = _core.sweep(
+                base_system,
+                load,
+                g,
+                a,
+                x,
+                z,
+                threads=n_threads,
+                progress=lambda d, _t: bar.set(d),
+                **options,
+            )
+            chunks = [raw]
+        else:
+            chunks = _on_cluster(
+                client, base_system, load, (g, a, x, z), options, total, chunk_size, bar
+            )
     finally:
-        if callback is not None:
-            callback.close()
+        bar.close()
+    raw = chunks[0]
     shape = tuple(int(v) for v in raw["shape"])
-    peaks = {
-        name: np.asarray(raw["peaks"])[:, j].reshape(shape) for j, name in enumerate(raw["methods"])
-    }
-    formula = np.asarray(raw["formula"], dtype=object).reshape(shape)
+    all_peaks = np.concatenate([np.asarray(c["peaks"]) for c in chunks])
+    peaks = {name: all_peaks[:, j].reshape(shape) for j, name in enumerate(raw["methods"])}
+    formula = np.asarray(sum((list(c["formula"]) for c in chunks), []), dtype=object).reshape(shape)
     ax = [np.asarray(v, dtype=float) for v in raw["axes"]]  # empty axes filled by the core
+    _warn_grid_advice(merge_records(c["advice"] for c in chunks))
     return SweepResult(ax[0], ax[1], ax[2], ax[3], peaks, formula)
 
 
-class _progress_bar:
-    """Progress callback fed by the core's counter: tqdm if available, else stderr."""
+GRID_ADVICE_SHOWN = 5
+"""Distinct advisories of a sweep shown one by one; the rest are counted in one more."""
 
-    def __init__(self, total: int) -> None:
-        self.total = total
-        self.last = 0
-        try:
-            from tqdm import tqdm
-        except ImportError:
-            self.bar = None
-        else:
-            self.bar = tqdm(total=total, unit="config", leave=False)
 
-    def __call__(self, done: int, total: int) -> None:
-        if self.bar is not None:
-            self.bar.update(done - self.last)
-        else:
-            import sys
+def _warn_grid_advice(records: list[tuple[str, int | None, str]]) -> None:
+    """The advisories of a grid: the first few distinct ones, then a count."""
+    shown = records[:GRID_ADVICE_SHOWN]
+    if len(records) > GRID_ADVICE_SHOWN:
+        shown.append(
+            (
+                "sweep",
+                None,
+                f"{len(records) - GRID_ADVICE_SHOWN} more accuracy advisories in this sweep "
+                "(see the single-system entry points for each configuration)",
+            )
+        )
+    warn_records(shown, stacklevel=3)
 
-            sys.stderr.write(f"\r{done}/{total} configurations")
-            sys.stderr.flush()
-        self.last = done
 
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-        elif self.last:
-            import sys
+def _sweep_chunk(
+    base_system: Any,
+    load: Any,
+    axes: tuple[list[float], list[float], list[float], list[float]],
+    options: dict[str, Any],
+    begin: int,
+    end: int,
+) -> dict[str, Any]:
+    """One chunk of a grid on a cluster's worker: configurations [begin, end), one thread."""
+    g, a, x, z = axes
+    return dict(
+        _core.sweep(base_system, load, g, a, x, z, threads=1, begin=begin, end=end, **options)
+    )
 
-            sys.stderr.write("\n")
+
+def _on_cluster(
+    client: Any,
+    base_system: Any,
+    load: Any,
+    axes: tuple[list[float], list[float], list[float], list[float]],
+    options: dict[str, Any],
+    total: int,
+    chunk_size: int | None,
+    bar: ProgressBar,
+) -> list[dict[str, Any]]:
+    """The grid in chunks on a Dask cluster, in grid order; Ctrl-C cancels it and is raised."""
+    size = cluster_chunk_size(client, total) if chunk_size is None else check_chunk_size(chunk_size)
+    bounds = chunk_bounds(total, size)
+    got = run_cluster(
+        client,
+        bounds,
+        _sweep_chunk,
+        (base_system, load),
+        lambda b, e: (axes, options, b, e),
+        bar,
+        "sweep",
+    )
+    if got.interrupted:
+        raise KeyboardInterrupt
+    return [got.results[k] for k in range(len(bounds))]

@@ -1,5 +1,6 @@
 """Figures: mode shapes, time histories with the closed-form envelope, peak against detuning
-(the paper's Fig. 3), response spectra, and the paper's Figs. 2 and 4.
+(the paper's Fig. 3), response spectra, the paper's Figs. 2 and 4, and the distribution of a
+Monte Carlo run's peak.
 
 Needs matplotlib (``python -m pip install "beamequip[plot]"``); it is imported when a
 function here is first called, with the non-interactive Agg backend when there is no display.
@@ -21,6 +22,7 @@ __all__ = [
     "fig2",
     "fig4",
     "mode_shapes",
+    "monte_carlo",
     "paper_spectrum",
     "peak_vs_detuning",
     "pyplot",
@@ -653,5 +655,77 @@ def paper_spectrum(load: Any, damping_ratio: float, fundamental: float, omega: A
     ax = fig.axes[0]  # the legend below the axes, clear of the curves and the marks
     ax.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False)
     fig.set_figheight(5.3)
+    fig.tight_layout()
+    return fig
+
+
+# ------------------------------------------------------------------------- Monte Carlo
+def monte_carlo(
+    result: Any,
+    method: str | None = None,
+    units: str = "length",
+    title: str | None = None,
+    levels: Sequence[float] = (),
+) -> Any:
+    """The distribution of a Monte Carlo run's peak: a histogram (left) and the exceedance
+    curve P(peak > u) on a logarithmic axis with its 95 % Wilson band (right).
+
+    Parameters
+    ----------
+    result : MonteCarloResult
+    method : str, optional
+        The peak method shown; default the first computed.
+    units : str
+        Unit of the peak, for the axis labels.
+    levels : sequence of float
+        Limits to mark on both panels, each with its exceedance probability.
+    """
+    from ._montecarlo import wilson_interval
+
+    m = method or result.methods[0]
+    peaks = np.sort(np.asarray(result.peaks[m], dtype=float))
+    n = peaks.size
+    f, ulab = _scale(peaks, units)
+    fig, axes = _new(1, 2, figsize=(10.0, 4.2))
+    h, e = axes[0, 0], axes[0, 1]
+    h.hist(
+        peaks * f,
+        bins=max(10, min(60, int(round(2 * n ** (1 / 3))))),
+        color=_COLORS[0],
+        alpha=0.8,
+        edgecolor="white",
+        linewidth=0.4,
+    )
+    h.set_xlabel(f"peak |u| [{ulab}]")
+    h.set_ylabel("samples")
+    for q, ls in ((0.5, "--"), (0.95, "-."), (0.99, ":")):
+        v = float(np.quantile(peaks, q)) * f
+        h.axvline(v, color="k", ls=ls, lw=1.0, label=f"{100 * q:g}% quantile {v:.4g}")
+    # P(peak > u) just below each sorted peak: (n - k)/n for the k-th (0-based) smallest
+    k_above = n - np.arange(n)
+    p = k_above / n
+    lo, hi = wilson_interval(k_above, n)
+    x = peaks * f
+    e.fill_between(
+        x, lo, hi, step="post", color=_COLORS[0], alpha=0.2, lw=0, label="95% Wilson interval"
+    )
+    e.step(x, p, where="post", color=_COLORS[0], lw=1.4, label="P(peak > u)")
+    e.set_yscale("log")
+    e.set_ylim(max(0.2 / n, 1e-7), 1.3)
+    e.set_xlabel(f"u [{ulab}]")
+    e.set_ylabel("exceedance probability")
+    for k, level in enumerate(levels):
+        c = _COLORS[(k + 1) % len(_COLORS)]
+        pl, (l1, l2) = result.exceedance(level, method=m)
+        lab = f"u = {level * f:.4g}: P = {pl:.3g} [{l1:.2g}, {l2:.2g}]"
+        e.axvline(level * f, color=c, lw=1.0, ls="--", label=lab)
+        h.axvline(level * f, color=c, lw=1.0, ls="--")
+    h.legend(fontsize=8, loc="upper right", framealpha=0.95)
+    e.legend(fontsize=8, loc="lower left", framealpha=0.95)
+    e.grid(True, which="both", color="0.9", lw=0.5)
+    if title is None:
+        varied = ", ".join(result.samples) or "nothing"
+        title = f"peak of item {result.item + 1} ({m}), {n} samples; varied: {varied}"
+    fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     return fig

@@ -1,7 +1,5 @@
-#include <chrono>
-#include <exception>
-#include <future>
-#include <thread>
+#include <limits>
+#include <optional>
 
 #include "beamequip/sweep.hpp"
 #include "bindings.hpp"
@@ -16,7 +14,8 @@ void bind_sweep(py::module_& m) {
            std::vector<double> mass_ratio, std::vector<double> detuning,
            std::vector<double> position, std::vector<double> damping_ratio, int item, int mode,
            std::vector<std::string> methods, int threads, double dt, double t_end,
-           double tuning_threshold, std::string spectrum, py::object progress) {
+           double tuning_threshold, std::string spectrum, py::object progress, std::size_t begin,
+           std::optional<std::size_t> end) {
             SweepGrid grid{std::move(mass_ratio), std::move(detuning), std::move(position),
                            std::move(damping_ratio)};
             SweepOptions o;
@@ -28,37 +27,19 @@ void bind_sweep(py::module_& m) {
             o.t_end = t_end;
             o.tuning_threshold = tuning_threshold;
             o.spectrum = std::move(spectrum);
+            o.begin = begin;
+            o.end = end.value_or(std::numeric_limits<std::size_t>::max());
             std::atomic<std::size_t> done{0};
+            std::atomic<bool> cancel{false};
             o.progress = &done;
-            const std::size_t total = beamequip::sweep_size(grid);
-            beamequip::SweepResult result;
-            {
-                // The pool runs without the GIL; this thread wakes every 0.1 s to report
-                // progress to Python (and only then takes the GIL).
-                py::gil_scoped_release release;
-                auto job = std::async(std::launch::async,
-                                      [&] { return beamequip::sweep(base, load, grid, o); });
-                while (job.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) {
-                    if (!progress.is_none()) {
-                        py::gil_scoped_acquire acquire;
-                        progress(done.load(), total);
-                    }
-                }
-                result = job.get();  // rethrows an error of the sweep
-            }
-            if (!progress.is_none()) progress(done.load(), total);
-            // The advisories of the grid: the first few distinct ones, then a count.
-            constexpr std::size_t kShown = 5;
-            std::vector<beamequip::Advice> shown(
-                result.advice.begin(),
-                result.advice.begin() + std::min(result.advice.size(), kShown));
-            if (result.advice.size() > kShown) {
-                shown.push_back({"sweep", -1,
-                                 std::to_string(result.advice.size() - kShown) +
-                                     " more accuracy advisories in this sweep (see the "
-                                     "single-system entry points for each configuration)"});
-            }
-            bindings::warn_accuracy(shown);
+            o.cancel = &cancel;
+            const std::size_t size = beamequip::sweep_size(grid);
+            const std::size_t total = std::min(o.end, size) - std::min(o.begin, size);
+            // Ctrl-C stops the pool within one configuration and is raised here.
+            auto [result, interrupted] = bindings::interruptible(
+                [&] { return beamequip::sweep(base, load, grid, o); }, cancel, done, total,
+                progress);
+            if (interrupted) throw std::move(*interrupted);
             py::dict out;
             out["axes"] = py::make_tuple(result.axes.mass_ratio, result.axes.detuning,
                                          result.axes.position, result.axes.damping_ratio);
@@ -66,11 +47,16 @@ void bind_sweep(py::module_& m) {
             out["peaks"] = result.peaks;
             out["formula"] = result.formula;
             out["shape"] = result.shape;
+            out["begin"] = result.begin;
+            out["advice"] = bindings::advice_records(result.advice);
             return out;
         },
         "base"_a, "load"_a, "mass_ratio"_a, "detuning"_a, "position"_a, "damping_ratio"_a,
         "item"_a = 0, "mode"_a = 0, "methods"_a = std::vector<std::string>{"spectrum", "exact"},
-        "threads"_a = 0, "dt"_a = 1e-4, "t_end"_a = 0.0, "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
-        "spectrum"_a = "residual_psv", "progress"_a = py::none(),
-        "Low-level grid sweep in the core (see beamequip.sweep for the documented facade).");
+        "threads"_a = 0, "dt"_a = 1e-4, "t_end"_a = 0.0,
+        "tuning_threshold"_a = beamequip::kDefaultTuningThreshold, "spectrum"_a = "residual_psv",
+        "progress"_a = py::none(), "begin"_a = 0, "end"_a = py::none(),
+        "Low-level grid sweep in the core, configurations [begin, end) of the flattened grid "
+        "(see beamequip.sweep for the documented facade). The advisories come back as "
+        "(rule, item, message) records under 'advice'; Ctrl-C stops the pool and is raised.");
 }

@@ -6,7 +6,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <future>
 #include <optional>
 #include <string>
 #include <utility>
@@ -26,6 +30,8 @@ void bind_spectrum(py::module_& m);
 void bind_sweep(py::module_& m);
 void bind_response(py::module_& m);
 void bind_envelope(py::module_& m);
+void bind_batch(py::module_& m);
+void bind_pickle(py::module_& m);
 
 namespace bindings {
 
@@ -119,6 +125,53 @@ auto advised(F&& f) {
     }();
     warn_accuracy(r.advice);
     return std::move(r.result);
+}
+
+/// The advisories as data, (rule, item or None, message) tuples: what a chunk evaluated on a
+/// cluster's worker sends back for the caller to issue.
+inline py::list advice_records(const std::vector<beamequip::Advice>& advice) {
+    py::list out;
+    for (const auto& a : advice) {
+        py::object item = a.item >= 0 ? py::object(py::int_(a.item)) : py::object(py::none());
+        out.append(py::make_tuple(a.rule, item, a.message));
+    }
+    return out;
+}
+
+/// How often a long call of the core reports progress and looks for Ctrl-C.
+inline constexpr std::chrono::milliseconds kPollInterval{50};
+
+/// Run `job` (a call of the core that reads `cancel` and counts into `done`) on a thread of its
+/// own without the GIL, while this thread reports `progress(done, total)` (unless None) every
+/// kPollInterval and looks for Ctrl-C. A pending signal (PyErr_CheckSignals: its handler
+/// raises, KeyboardInterrupt for SIGINT) or an exception of `progress` sets `cancel`; the job,
+/// which checks the flag before each configuration, then stops within one configuration's
+/// time. Returns the job's result and that Python error, if any (the caller re-raises it or
+/// reports what the job completed). An error of the job itself is rethrown.
+template <class F>
+auto interruptible(F&& job, std::atomic<bool>& cancel, const std::atomic<std::size_t>& done,
+                   std::size_t total, const py::object& progress) {
+    using Result = decltype(job());
+    std::optional<py::error_already_set> error;  // destroyed with the GIL held
+    std::optional<Result> result;
+    {
+        py::gil_scoped_release release;
+        auto running = std::async(std::launch::async, std::forward<F>(job));
+        while (running.wait_for(kPollInterval) != std::future_status::ready) {
+            if (error) continue;  // cancelled: wait for the configurations in flight
+            py::gil_scoped_acquire acquire;
+            try {
+                if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+                if (!progress.is_none()) progress(done.load(), total);
+            } catch (py::error_already_set& e) {
+                error.emplace(std::move(e));
+                cancel.store(true);
+            }
+        }
+        result.emplace(running.get());  // rethrows an error of the job
+    }
+    if (!error && !progress.is_none()) progress(done.load(), total);
+    return std::make_pair(std::move(*result), std::move(error));
 }
 
 }  // namespace bindings

@@ -59,6 +59,8 @@ PYBIND11_MODULE(_core, m) {
     bind_response(m);  // before bind_system: System.peak_estimate returns PeakEstimate
     bind_envelope(m);
     bind_system(m);
+    bind_batch(m);
+    bind_pickle(m);  // after the classes it extends
     m.def(
         "build_info",
         [] {

@@ -7,6 +7,7 @@ add_executable(beamequip_tests
   test_response.cpp
   test_no_alloc.cpp
   test_sweep.cpp
+  test_batch.cpp
   test_analysis.cpp)
 target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main Threads::Threads)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -18,8 +19,8 @@ endif()
 include(GoogleTest)
 gtest_discover_tests(beamequip_tests)
 
-# The threaded sweep alone, for the ThreadSanitizer run in CI (builds in a fraction of the time).
-add_executable(beamequip_sweep_tests test_sweep.cpp)
+# The threaded sweep and batches alone, for the ThreadSanitizer run in CI (builds in a fraction of the time).
+add_executable(beamequip_sweep_tests test_sweep.cpp test_batch.cpp)
 target_link_libraries(beamequip_sweep_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main
   Threads::Threads)
 gtest_discover_tests(beamequip_sweep_tests TEST_PREFIX "tsan.")

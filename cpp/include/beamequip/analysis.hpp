@@ -79,6 +79,9 @@ struct PeakResponse {
 /// Methods of peak_response(): "newmark", "exact" (time integration over the window), then
 /// every estimate method.
 const std::vector<std::string>& peak_methods();
+/// Check a list of peak methods before any work (sweep(), evaluate_batch()): non-empty, each
+/// one of peak_methods(). \throws InvalidArgument  parameter "methods"
+void check_peak_methods(const std::vector<std::string>& methods);
 /// Peak |u_r| of every item by `method`: "newmark" (newmark_peak) and "exact" (exact_peak,
 /// sampled every dt) over [0, t_end], with time_step_advice and truncation_advice; an estimate
 /// method gives the estimates of peak_estimate() and its advice.

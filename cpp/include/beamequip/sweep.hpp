@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <atomic>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,13 @@ struct SweepOptions {
     double tuning_threshold = kDefaultTuningThreshold;  ///< tau of the tuned-pair rule
     std::string spectrum = "residual_psv";  ///< spectrum value of the tuned estimate
     std::atomic<std::size_t>* progress = nullptr;  ///< incremented once per configuration
+    /// Set by another thread to stop the sweep: no configuration starts after it is seen (the
+    /// ones running finish), and the result says which ran (SweepResult::complete).
+    const std::atomic<bool>* cancel = nullptr;
+    /// The part of the grid evaluated, [begin, end) of the flattened configurations (end is
+    /// clipped to sweep_size): a cluster runs a grid in such chunks.
+    std::size_t begin = 0;
+    std::size_t end = std::numeric_limits<std::size_t>::max();
 };
 
 /// Peaks of the swept item, flattened in C order over
@@ -45,7 +53,11 @@ struct SweepResult {
     SweepGrid axes;                     ///< the axes evaluated (empty ones filled)
     int mode = 0;                       ///< the beam mode the item was tuned to
     std::vector<std::string> methods;
-    Eigen::MatrixXd peaks;              ///< (n_configurations, n_methods) [length]
+    /// (end - begin, n_methods) [length]: row k is configuration begin + k; NaN where a
+    /// cancelled sweep did not reach
+    Eigen::MatrixXd peaks;
+    std::size_t begin = 0;              ///< the first configuration evaluated
+    bool complete = true;               ///< false when cancelled before the last configuration
     /// per configuration: the formula of the first estimate method ("srss"/"tuned" for
     /// spectrum), "" without one
     std::vector<std::string> formula;
@@ -58,10 +70,10 @@ struct SweepResult {
 /// Number of configurations of a grid.
 std::size_t sweep_size(const SweepGrid& grid);
 
-/// Evaluate the grid. Each configuration is an independent System built from `base` with item
+/// Evaluate the grid (or its configurations [options.begin, options.end)). Each configuration is an independent System built from `base` with item
 /// `options.item` replaced by Equipment::tuned(beam, mode, gamma, x, alpha, xi), evaluated by
-/// peak_response() (analysis.hpp) for every method; nothing is shared between threads but the
-/// read-only inputs.
+/// peak_response() (analysis.hpp) for every method, on the core's pool (parallel_for);
+/// nothing is shared between threads but the read-only inputs.
 /// \throws InvalidArgument on a bad grid or option (before any work starts).
 SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& grid,
                   const SweepOptions& options);
