@@ -7,6 +7,7 @@ Commands::
     beamequip respond SYSTEM.toml [--method newmark|exact|closed_form] [--csv FILE] [--plot PNG]
     beamequip peak SYSTEM.toml [--csv FILE]
     beamequip sweep SYSTEM.toml --mass-ratio ... --detuning ... [--csv FILE]
+    beamequip montecarlo SYSTEM.toml --samples N [--scheduler ADDRESS] [--out DIR]
 
 SYSTEM.toml is the input format of ``docs/toml.md``. Each command is a small function that
 calls one library function (:func:`beamequip.report.run`, :mod:`beamequip.summary`) and prints
@@ -24,12 +25,13 @@ import sys
 import time
 import warnings
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ._format import render_text, write_csv
-from .io import PEAK_METHODS, Input, InputError, input_error, relabel
+from .io import PEAK_METHODS, Input, InputError, input_error, item_label, relabel
 
 EXIT_ERROR = 2
 
@@ -253,14 +255,21 @@ def _values(text: str) -> list[float]:
     return out
 
 
-def _methods(text: str) -> list[str]:
+def _methods(text: str, valid: Sequence[str] = PEAK_METHODS) -> list[str]:
     ms = [m.strip() for m in text.split(",") if m.strip()]
     for m in ms:
-        if m not in PEAK_METHODS:
-            raise argparse.ArgumentTypeError(f"methods are {', '.join(PEAK_METHODS)}; got {m!r}")
+        if m not in valid:
+            raise argparse.ArgumentTypeError(f"methods are {', '.join(valid)}; got {m!r}")
     if not ms:
         raise argparse.ArgumentTypeError("give at least one method")
     return list(dict.fromkeys(ms))
+
+
+def _core_methods(text: str) -> list[str]:
+    """Any peak method of the core (``beamequip.PEAK_METHODS``, the envelope too)."""
+    import beamequip as be
+
+    return _methods(text, tuple(be.PEAK_METHODS))
 
 
 _SWEEP_OPTS = {
@@ -317,6 +326,112 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     _print_summary(inp, res)
     if args.csv:
         _write_csv(args.csv, res.csv_header, res.csv_rows)
+    return 0
+
+
+# ------------------------------------------------------------------------- montecarlo
+def _client(address: str | None) -> Any:
+    """A dask.distributed Client of the scheduler at ``address``, or None."""
+    if address is None:
+        return None
+    try:
+        from distributed import Client
+    except ImportError:
+        raise CommandError(
+            "--scheduler needs dask.distributed: python -m pip install 'beamequip[cluster]'"
+        ) from None
+    try:
+        return Client(address, timeout=30)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise CommandError(f"--scheduler: cannot connect to {address}: {exc}") from None
+
+
+def _montecarlo_error(inp: Input, exc: ValueError, item: int) -> Exception:
+    """A sampled value of a [vary] entry names its key and its sample; the rest as usual."""
+    from ._core import VARIATION_PARAMETERS
+
+    param = str(getattr(exc, "parameter", ""))
+    name, _, index = param.partition("[")
+    if name in VARIATION_PARAMETERS and index:
+        what = f"sample {index.rstrip(']')} must be {exc.requirement}, got {exc.shown}"  # type: ignore[attr-defined]
+        return InputError(inp.path, f"vary.{name}", what)
+    opt = _SWEEP_OPTS.get(name)
+    if opt is not None:
+        return CommandError(f"{opt}: {relabel(str(exc), inp.item_names)}")
+    return input_error(inp.path, exc, inp.item_names, default=f"equipment[{item}]")
+
+
+def _cmd_montecarlo(args: argparse.Namespace) -> int:
+    from . import summary
+
+    inp = _read(args.system)
+    m = inp.system.n_equipment
+    if m == 0:
+        raise InputError(inp.path, "equipment", "a Monte Carlo run needs an [[equipment]] item")
+    if not 1 <= args.item <= m:
+        raise CommandError(f"--item: must be in 1..{m} (the items of {inp.path}), got {args.item}")
+    if not inp.vary:
+        raise InputError(
+            inp.path,
+            "vary",
+            'missing: a [vary] table of distributions, e.g. frequency = { dist = "uniform", '
+            "low = 5.5, high = 6.5 } (docs/toml.md)",
+        )
+    client = _client(args.scheduler)
+    try:
+        res = summary.montecarlo(
+            inp,
+            args.samples,
+            item=args.item - 1,
+            methods=args.methods,
+            seed=args.seed,
+            client=client,
+            chunk_size=args.chunk_size,
+            threads=args.threads,
+            levels=args.level or (),
+            progress=_progress_wanted(args),
+        )
+    except ValueError as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise _montecarlo_error(inp, exc, args.item) from None
+    finally:
+        if client is not None:
+            client.close()
+    _print_summary(inp, res)
+    result = res.result
+    if args.out is not None:
+        out = Path(args.out)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise CommandError(f"{out}: cannot create: {exc.strerror or exc}") from None
+        _write_csv(str(out / "montecarlo.csv"), res.csv_header, res.csv_rows)
+        if result.n:
+            from . import plot
+
+            png = out / "montecarlo.png"
+            try:
+                plot.save(
+                    plot.monte_carlo(
+                        result,
+                        units=inp.units["length"],
+                        levels=args.level or (),
+                        title=f"{inp.title}: peak of "
+                        f"{item_label(result.item, inp.item_names[result.item])}, "
+                        f"{result.n} samples ({result.methods[0]})",
+                    ),
+                    png,
+                )
+            except ImportError as exc:
+                print(f"no figure: {exc}")
+            except OSError as exc:
+                raise CommandError(f"{png}: cannot write: {exc.strerror or exc}") from None
+            else:
+                print(f"wrote {png}")
+    if not result.complete:
+        print("beamequip: interrupted", file=sys.stderr)
+        return 130
     return 0
 
 
@@ -512,6 +627,60 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", metavar="FILE", help="write one row per configuration to FILE")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_sweep)
+
+    p = sub.add_parser(
+        "montecarlo",
+        formatter_class=_Formatter,
+        help="the distribution of an item's peak over uncertain parameters",
+        description="Monte Carlo: each sample is the system of the file with the item's "
+        "frequency, damping ratio, mass or position, or the load's amplitude, duration or "
+        "position drawn from the distributions of the file's [vary] table (docs/toml.md); "
+        "prints the quantiles of the item's peak and P(peak > u) with 95% Wilson intervals. "
+        "Runs on the C++ core's threads, or on a Dask cluster with --scheduler (the extra "
+        "beamequip[cluster]); the same --seed gives the same numbers on either. Ctrl-C "
+        "stops it and reports the samples completed.",
+        epilog="example: beamequip montecarlo examples/paper_montecarlo.toml --samples 100000 "
+        "--level 1.1e-5 --out mc-out",
+    )
+    p.add_argument("system", **sysarg)
+    p.add_argument("--samples", type=_positive_int, required=True, metavar="N", help="samples")
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on the Dask cluster of this scheduler (e.g. tcp://10.0.0.5:8786)",
+    )
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="write montecarlo.csv (one row per sample) and montecarlo.png to DIR",
+    )
+    p.add_argument(
+        "--item",
+        type=int,
+        default=1,
+        metavar="K",
+        help="the varied item, counted from 1 in file order (default 1)",
+    )
+    p.add_argument(
+        "--methods",
+        type=_core_methods,
+        default=["envelope"],
+        metavar="LIST",
+        help="peak methods among envelope,exact,spectrum,newmark (default envelope)",
+    )
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="seed (default 0)")
+    p.add_argument(
+        "--level",
+        type=_values,
+        metavar="VALUES",
+        help="limits u [length unit of the file] whose exceedance P(peak > u) is printed",
+    )
+    p.add_argument("--chunk-size", type=_positive_int, metavar="N", help="samples per task")
+    p.add_argument(
+        "--threads", type=_positive_int, metavar="N", help="threads here (default: all cores)"
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_montecarlo)
     return parser
 
 

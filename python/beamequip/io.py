@@ -26,6 +26,8 @@ from ._core import DEFAULT_TUNING_THRESHOLD
 
 __all__ = [
     "Analysis",
+    "DISTRIBUTIONS",
+    "Distribution",
     "Input",
     "InputError",
     "PEAK_METHODS",
@@ -133,6 +135,73 @@ def input_error(
     return InputError(path, key, relabel(what, item_names))
 
 
+DISTRIBUTIONS: dict[str, tuple[str, ...]] = {
+    "uniform": ("low", "high"),
+    "normal": ("mean", "std"),
+    "lognormal": ("median", "sigma"),
+    "truncnormal": ("mean", "std", "low", "high"),
+    "triangular": ("low", "mode", "high"),
+}
+"""The distributions of ``[vary]`` and their parameters (docs/toml.md)."""
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """One ``[vary]`` entry: ``dist`` (a key of ``DISTRIBUTIONS``) and its parameters, in the
+    file's units."""
+
+    dist: str
+    params: dict[str, float]
+
+    def problem(self) -> str:
+        """What is wrong with the parameters, or ""."""
+        p = self.params
+        if self.dist in ("uniform", "truncnormal", "triangular") and not p["low"] < p["high"]:
+            return f"low must be < high, got low = {p['low']:.6g}, high = {p['high']:.6g}"
+        if self.dist in ("normal", "truncnormal") and not p["std"] > 0:
+            return f"std must be positive, got {p['std']:.6g}"
+        if self.dist == "lognormal" and not (p["median"] > 0 and p["sigma"] > 0):
+            return (
+                f"median and sigma must be positive, got median = {p['median']:.6g}, "
+                f"sigma = {p['sigma']:.6g}"
+            )
+        if self.dist == "triangular" and not p["low"] <= p["mode"] <= p["high"]:
+            return f"mode must be in [low, high], got {p['mode']:.6g}"
+        return ""
+
+    def scaled(self, factor: float) -> Distribution:
+        """The distribution of factor × X (e.g. Hz → rad/s): every location and spread
+        parameter times ``factor`` (a lognormal's sigma is a shape: kept)."""
+        return Distribution(
+            self.dist, {k: v if k == "sigma" else v * factor for k, v in self.params.items()}
+        )
+
+    def frozen(self) -> Any:
+        """The ``scipy.stats`` frozen distribution (``rvs(size=, random_state=)``)."""
+        try:
+            from scipy import stats
+        except ImportError:
+            raise ImportError(
+                "[vary] distributions need scipy: python -m pip install 'beamequip[cluster]'"
+            ) from None
+        p = self.params
+        if self.dist == "uniform":
+            return stats.uniform(p["low"], p["high"] - p["low"])
+        if self.dist == "normal":
+            return stats.norm(p["mean"], p["std"])
+        if self.dist == "lognormal":
+            return stats.lognorm(p["sigma"], scale=p["median"])
+        if self.dist == "truncnormal":
+            a, b = ((p[k] - p["mean"]) / p["std"] for k in ("low", "high"))
+            return stats.truncnorm(a, b, loc=p["mean"], scale=p["std"])
+        c = (p["mode"] - p["low"]) / (p["high"] - p["low"])
+        return stats.triang(c, loc=p["low"], scale=p["high"] - p["low"])
+
+    def __str__(self) -> str:
+        args = ", ".join(f"{k} = {v:.6g}" for k, v in self.params.items())
+        return f"{self.dist}({args})"
+
+
 @dataclass(frozen=True)
 class Analysis:
     """The ``[analysis]`` table: how the system is analysed.
@@ -182,6 +251,8 @@ class Input:
     item_names: tuple[str, ...]
     path: Path
     raw: dict[str, Any] = field(repr=False, default_factory=dict)
+    vary: dict[str, Distribution] = field(default_factory=dict)
+    """The ``[vary]`` table (``beamequip montecarlo``): parameter → distribution."""
 
 
 # ----------------------------------------------------------------------------- reading
@@ -240,7 +311,7 @@ def parse_input(
 
 
 # ----------------------------------------------------------------------------- parser
-_TOP_KEYS = ("title", "beam", "equipment", "load", "analysis")
+_TOP_KEYS = ("title", "beam", "equipment", "load", "analysis", "vary")
 _BEAM_KEYS = ("EI", "rhoA", "L", "units", "damping_ratio")
 _PHYSICAL_KEYS = ("name", "mass", "stiffness", "frequency", "damping", "damping_ratio", "x")
 _TUNED_KEYS = ("name", "mode", "mass_ratio", "x", "detuning", "damping_ratio")
@@ -442,7 +513,8 @@ class _Parser:
             raise self.fail(
                 "analysis.t_end", f"must be >= dt ({analysis.dt:.6g}), got {analysis.t_end:.6g}"
             )
-        return Input(system, load, analysis, title, units, tuple(names), self.path, data)
+        vary = self.vary(self.table(data, "vary", required=False) or {})
+        return Input(system, load, analysis, title, units, tuple(names), self.path, data, vary)
 
     def equipment(self, e: dict[str, Any], where: str, beam: Any, be: Any) -> tuple[Any, str]:
         name = self.string(e, "name", where, default="")
@@ -610,6 +682,31 @@ class _Parser:
             if isinstance(a, bool) or not isinstance(a, (int, float)):
                 raise self.fail(f"{full}[{i}]", f"must be a number, got {_type_name(a)} {_show(a)}")
             out.append(float(a))
+        return out
+
+    def vary(self, t: dict[str, Any]) -> dict[str, Distribution]:
+        """``[vary]``: each key a parameter of ``beamequip.monte_carlo``, each value an inline
+        table ``{ dist = "...", <its parameters> }`` (``DISTRIBUTIONS``)."""
+        from ._core import VARIATION_PARAMETERS
+
+        self.check_keys(t, VARIATION_PARAMETERS, "vary")
+        out: dict[str, Distribution] = {}
+        for name, spec in t.items():
+            where = f"vary.{name}"
+            if not isinstance(spec, dict):
+                raise self.fail(
+                    where,
+                    'must be a table { dist = "uniform", low = ..., high = ... }, got '
+                    + _type_name(spec),
+                )
+            dist = self.string(spec, "dist", where, choices=tuple(DISTRIBUTIONS))
+            keys = DISTRIBUTIONS[dist]
+            self.check_keys(spec, ("dist",) + keys, where, f" for dist = '{dist}'")
+            params = {k: self.number(spec, k, where) for k in keys}
+            bad = Distribution(dist, params).problem()
+            if bad:
+                raise self.fail(where, bad)
+            out[name] = Distribution(dist, params)
         return out
 
     def analysis(self, t: dict[str, Any]) -> Analysis:

@@ -701,8 +701,9 @@ def monte_carlo(
     for q, ls in ((0.5, "--"), (0.95, "-."), (0.99, ":")):
         v = float(np.quantile(peaks, q)) * f
         h.axvline(v, color="k", ls=ls, lw=1.0, label=f"{100 * q:g}% quantile {v:.4g}")
-    # P(peak > u) just below each sorted peak: (n - k)/n for the k-th (0-based) smallest
-    k_above = n - np.arange(n)
+    # P(peak > u) for u in [x_k, x_k+1) of the sorted peaks: (n - 1 - k)/n (a step down at
+    # each peak; 1 below the smallest, 0 from the largest on)
+    k_above = n - 1 - np.arange(n)
     p = k_above / n
     lo, hi = wilson_interval(k_above, n)
     x = peaks * f

@@ -1,5 +1,5 @@
 """What each command of ``beamequip`` reports, as data: one function per command
-(:func:`modes`, :func:`respond`, :func:`peak`, :func:`sweep`) that takes an input file's
+(:func:`modes`, :func:`respond`, :func:`peak`, :func:`sweep`, :func:`montecarlo`) that takes an input file's
 :class:`~beamequip.io.Input`, calls the library, and returns a :class:`Summary` (its sections,
 the CSV table, the result for a plot). The command line renders it (``beamequip.cli``).
 
@@ -20,7 +20,7 @@ import numpy as np
 from ._format import Section, Table, fmt_err, fmt_signed
 from .io import Input, item_label
 
-__all__ = ["Summary", "describe", "modes", "peak", "respond", "sweep"]
+__all__ = ["Summary", "describe", "modes", "montecarlo", "peak", "respond", "sweep"]
 
 _FORMULAS = {"srss": "srss (Eq. 4.1.1)", "tuned": "tuned (Eq. 4.1.5)"}
 SWEEP_ROWS_SHOWN = 40
@@ -481,3 +481,150 @@ def sweep(
         + (["relative_error"] if both else [])
     )
     return Summary([Section(title, blocks)], csv_header, csv_rows, res)
+
+
+# ------------------------------------------------------------------------- montecarlo
+MC_QUANTILES: tuple[float, ...] = (0.5, 0.9, 0.95, 0.99, 0.999)
+"""Quantiles of the peak that ``beamequip montecarlo`` prints (those the samples resolve:
+at least 10 samples above the quantile)."""
+HZ_PARAMETERS = ("frequency",)
+"""[vary] parameters given in Hz in the file (as ``[[equipment]] frequency``), rad/s in the
+library."""
+
+
+def vary_distributions(inp: Input) -> dict[str, Any]:
+    """The ``[vary]`` table as ``beamequip.monte_carlo``'s ``vary``: the scipy.stats
+    distributions, frequencies converted from Hz to rad/s."""
+    return {
+        name: (d.scaled(2 * math.pi) if name in HZ_PARAMETERS else d).frozen()
+        for name, d in inp.vary.items()
+    }
+
+
+def montecarlo(
+    inp: Input,
+    samples: int,
+    item: int = 0,
+    methods: Sequence[str] = ("envelope",),
+    seed: int = 0,
+    client: Any = None,
+    chunk_size: int | None = None,
+    threads: int | None = None,
+    levels: Sequence[float] = (),
+    progress: bool = False,
+) -> Summary:
+    """The distribution of item ``item``'s peak (0-based) over the ``[vary]`` table
+    (``beamequip.monte_carlo``): quantiles, exceedance probabilities of ``levels`` with their
+    95 % Wilson intervals, the samples as the CSV table. Ctrl-C gives the summary of the
+    completed samples (``Summary.result.complete`` is False)."""
+    import os
+
+    import beamequip as be
+
+    s, ld, an = inp.system, inp.load, inp.analysis
+    vary = vary_distributions(inp)
+    t0 = time.perf_counter()
+    try:
+        res = be.monte_carlo(
+            s,
+            ld,
+            samples,
+            vary=vary,
+            item=item,
+            methods=tuple(methods),
+            seed=seed,
+            client=client,
+            chunk_size=chunk_size,
+            dt=an.dt,
+            t_end=an.t_end,
+            progress=progress,
+            threads=threads,
+            tuning_threshold=an.tuning_threshold,
+        )
+    except be.MonteCarloInterrupted as exc:
+        res = exc.result
+    elapsed = time.perf_counter() - t0
+    return montecarlo_summary(inp, res, elapsed, client, threads or os.cpu_count() or 1, levels)
+
+
+def montecarlo_summary(
+    inp: Input, res: Any, elapsed: float, client: Any, threads: int, levels: Sequence[float]
+) -> Summary:
+    """The sections and the CSV table of a :class:`~beamequip.MonteCarloResult`."""
+    L = inp.units["length"]
+    where = (
+        f"on the cluster {client.scheduler.address}"
+        if client is not None
+        else f"on {threads} threads"
+    )
+    rate = res.n / elapsed if elapsed > 0 else math.inf
+    label = item_label(res.item, inp.item_names[res.item])
+    title = (
+        f"Monte Carlo of {label}: {res.n} samples (seed {res.seed}), methods "
+        f"{', '.join(res.methods)}; computed in {elapsed:.2f} s ({rate:.4g} samples/s) {where}"
+    )
+    blocks: list[Any] = []
+    if not res.complete:
+        blocks.append(
+            f"interrupted: {res.n} of {res.requested} samples completed; the numbers below are "
+            "those of the completed samples"
+        )
+    units = {
+        "frequency": "Hz",
+        "damping_ratio": "-",
+        "mass": inp.units["mass"],
+        "position": L,
+        "load_amplitude": inp.units["force"],
+        "load_duration": "s",
+        "load_position": L,
+    }
+    shown = {
+        name: (v / (2 * math.pi) if name in HZ_PARAMETERS else v) for name, v in res.samples.items()
+    }
+    rows = []
+    for name, v in shown.items():
+        rows.append(
+            [
+                name,
+                units[name],
+                str(inp.vary[name]) if name in inp.vary else "given",
+                f"{np.mean(v):.5g}" if v.size else "-",
+                f"{np.min(v):.5g}" if v.size else "-",
+                f"{np.max(v):.5g}" if v.size else "-",
+            ]
+        )
+    if rows:
+        blocks.append(
+            Table(["parameter", "unit", "distribution", "mean", "min", "max"], rows, "lllrrr")
+        )
+    if res.n:
+        qs = [q for q in MC_QUANTILES if res.n * (1 - q) >= 10]
+        head = ["method", "mean"] + [f"{100 * q:g}%" for q in qs] + ["max"]
+        qrows = []
+        for m in res.methods:
+            v = res.peaks[m]
+            qrows.append(
+                [m, f"{np.mean(v):.5e}"]
+                + [f"{res.quantile(q, method=m):.5e}" for q in qs]
+                + [f"{np.max(v):.5e}"]
+            )
+        blocks.append(f"peak |u| of {label} [{L}]: mean, quantiles, max")
+        blocks.append(Table(head, qrows, "l" + "r" * (len(head) - 1)))
+        for m in res.methods:
+            erows = []
+            for u in levels:
+                p, (lo, hi) = res.exceedance(u, method=m)
+                erows.append([f"{u:.5g}", f"{p:.4g}", f"[{lo:.4g}, {hi:.4g}]"])
+            if erows:
+                blocks.append(f"P(peak > u), {m}, with the 95% Wilson interval:")
+                blocks.append(Table([f"u [{L}]", "P", "95% interval"], erows, "rrr"))
+    if res.advised:
+        blocks.append(f"{res.advised} samples drew accuracy advice (the warnings above)")
+    header = (
+        ["sample"]
+        + [n + ("_hz" if n in HZ_PARAMETERS else "") for n in res.samples]
+        + [f"peak_{m}" for m in res.methods]
+    )
+    cols = [res.index] + list(shown.values()) + [res.peaks[m] for m in res.methods]
+    csv_rows = [list(r) for r in zip(*[c.tolist() for c in cols], strict=True)] if res.n else []
+    return Summary([Section(title, blocks)], header, csv_rows, res)

@@ -25,7 +25,7 @@ from beamequip import cli, io, paper  # noqa: E402
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 PAPER_TOML = str(EXAMPLES / "paper.toml")
-COMMANDS = ("paper", "modes", "respond", "peak", "sweep")
+COMMANDS = ("paper", "modes", "respond", "peak", "sweep", "montecarlo")
 
 # the paper's edge cases (gamma = 0.2 against mode 2, ...) are computed on purpose
 pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")

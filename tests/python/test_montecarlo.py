@@ -330,3 +330,19 @@ def test_figure(tmp_path: Any) -> None:
     assert fig.axes[1].get_yscale() == "log"
     out = plot.save(fig, tmp_path / "mc.png")
     assert out.stat().st_size > 10_000
+
+
+def test_a_local_run_needs_neither_dask_nor_pandas() -> None:
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, beamequip, numpy as np\n"
+        "from beamequip import paper\n"
+        "r = beamequip.monte_carlo(paper.system(), paper.load(), 20,"
+        " vary={'load_amplitude': np.linspace(1, 2, 20)})\n"
+        "assert r.n == 20\n"
+        "print(sorted(m for m in ('dask', 'distributed', 'pandas', 'pyarrow') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out
