@@ -80,7 +80,7 @@ class MonteCarloInterrupted(KeyboardInterrupt):
         self.cancelled = cancelled
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class MonteCarloResult:
     """The peaks of a Monte Carlo run.
 
@@ -119,6 +119,13 @@ class MonteCarloResult:
     def n(self) -> int:
         """Samples held."""
         return int(self.index.size)
+
+    def __repr__(self) -> str:
+        state = "" if self.complete else f" of {self.requested} (interrupted)"
+        return (
+            f"MonteCarloResult(n={self.n}{state}, item={self.item}, methods={self.methods}, "
+            f"varied={list(self.samples)}, seed={self.seed})"
+        )
 
     @property
     def methods(self) -> list[str]:

@@ -34,8 +34,9 @@ __all__ = [
 ]
 
 MAX_CLUSTER_CHUNK = 10_000
-"""The largest default chunk on a cluster: one task then takes at most ~0.5 s of envelope
-estimates or ~20 s of exact peaks, so that progress and Ctrl-C stay responsive."""
+"""The largest default chunk on a cluster: one task then takes ~0.2 s of envelope estimates
+or ~10 s of exact peaks (bench/montecarlo.py), against ~5 ms of the cluster's overhead per
+task, and progress and Ctrl-C stay responsive."""
 CHUNKS_PER_WORKER_THREAD = 4
 """Default chunks per worker thread on a cluster: enough to balance uneven chunks."""
 
