@@ -285,15 +285,20 @@ _SWEEP_OPTS = {
 }
 
 
+def _check_item(inp: Input, item: int, needs: str) -> None:
+    """--item K (from 1) names an item of the file; ``needs``: "a sweep needs"."""
+    m = inp.system.n_equipment
+    if m == 0:
+        raise InputError(inp.path, "equipment", f"{needs} at least one [[equipment]] item")
+    if not 1 <= item <= m:
+        raise CommandError(f"--item: must be in 1..{m} (the items of {inp.path}), got {item}")
+
+
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from . import summary
 
     inp = _read(args.system)
-    m = inp.system.n_equipment
-    if m == 0:
-        raise InputError(inp.path, "equipment", "a sweep needs at least one [[equipment]] item")
-    if not 1 <= args.item <= m:
-        raise CommandError(f"--item: must be in 1..{m} (the items of {inp.path}), got {args.item}")
+    _check_item(inp, args.item, "a sweep needs")
     if args.mode is not None and args.mode < 1:
         raise CommandError(f"--mode: must be >= 1, got {args.mode}")
     methods = args.methods or list(inp.analysis.methods)
@@ -365,11 +370,7 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
     from . import summary
 
     inp = _read(args.system)
-    m = inp.system.n_equipment
-    if m == 0:
-        raise InputError(inp.path, "equipment", "a Monte Carlo run needs an [[equipment]] item")
-    if not 1 <= args.item <= m:
-        raise CommandError(f"--item: must be in 1..{m} (the items of {inp.path}), got {args.item}")
+    _check_item(inp, args.item, "a Monte Carlo run needs")
     if not inp.vary:
         raise InputError(
             inp.path,
