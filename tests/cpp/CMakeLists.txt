@@ -9,6 +9,7 @@ add_executable(beamequip_tests
   test_propagator.cpp
   test_spectrum.cpp
   test_sweep.cpp
+  test_batch.cpp
   test_analysis.cpp
   test_envelope.cpp)
 target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main Threads::Threads)
@@ -21,9 +22,9 @@ endif()
 include(GoogleTest)
 gtest_discover_tests(beamequip_tests)
 
-# The threaded sweep and spectrum alone, for the ThreadSanitizer run in CI (builds in a
-# fraction of the time).
-add_executable(beamequip_sweep_tests test_sweep.cpp test_spectrum.cpp)
+# The threaded sweep, spectrum and batches alone, for the ThreadSanitizer run in CI (builds in
+# a fraction of the time).
+add_executable(beamequip_sweep_tests test_sweep.cpp test_spectrum.cpp test_batch.cpp)
 target_link_libraries(beamequip_sweep_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main
   Threads::Threads)
 gtest_discover_tests(beamequip_sweep_tests TEST_PREFIX "tsan.")

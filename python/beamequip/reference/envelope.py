@@ -125,24 +125,32 @@ def _scan(
     # every local maximum within 2% of the top (cos(π/32) = 0.995 covers the sampling)
     lm = np.flatnonzero((u >= 0.98 * top) & (u >= np.roll(u, 1)) & (u >= np.roll(u, -1)))
     value, when = float(top), float(grid[best])
+    if lm.size == 0:
+        return value, when
+    # golden-section search on every bracket at once (one vectorized sum per step: an undamped
+    # beat can leave thousands of maxima within 2 %)
     g = (math.sqrt(5.0) - 1.0) / 2.0
-    for i in lm:
-        a, b = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, grid.size - 1)])
-        f = lambda x: float(abs(_sum(s, wR, t, p, np.array([x]))[0]))  # noqa: E731
-        x1, x2 = b - g * (b - a), a + g * (b - a)
-        f1, f2 = f(x1), f(x2)
-        for _ in range(40):
-            if f1 > f2:
-                b, x2, f2 = x2, x1, f1
-                x1 = b - g * (b - a)
-                f1 = f(x1)
-            else:
-                a, x1, f1 = x1, x2, f2
-                x2 = a + g * (b - a)
-                f2 = f(x2)
-        for x, fx in ((x1, f1), (x2, f2)):
-            if fx > value:
-                value, when = fx, x
+    a = grid[np.maximum(lm - 1, 0)]
+    b = grid[np.minimum(lm + 1, grid.size - 1)]
+
+    def f(x: np.ndarray) -> np.ndarray:
+        return np.abs(_sum(s, wR, t, p, x))
+
+    x1, x2 = b - g * (b - a), a + g * (b - a)
+    f1, f2 = f(x1), f(x2)
+    for _ in range(40):
+        left = f1 > f2  # the maximum lies in [a, x2]
+        b = np.where(left, x2, b)
+        a = np.where(left, a, x1)
+        x1n = np.where(left, b - g * (b - a), x2)
+        x2n = np.where(left, x1, a + g * (b - a))
+        fx = f(np.where(left, x1n, x2n))
+        f1, f2 = np.where(left, fx, f2), np.where(left, f1, fx)
+        x1, x2 = x1n, x2n
+    for x, fx in ((x1, f1), (x2, f2)):
+        k = int(np.argmax(fx))
+        if fx[k] > value:
+            value, when = float(fx[k]), float(x[k])
     return value, when
 
 
