@@ -32,7 +32,9 @@ find_package(Threads REQUIRED)  # the sweep's thread pool
 # ---- the core library: no Python anywhere below this line -------------------------------
 add_library(beamequip_core STATIC
   cpp/src/validate.cpp
+  cpp/src/structure.cpp
   cpp/src/beam.cpp
+  cpp/src/modal_structure.cpp
   cpp/src/equipment.cpp
   cpp/src/load.cpp
   cpp/src/system.cpp
@@ -83,6 +85,7 @@ if(BEAMEQUIP_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core MODULE
     python/bindings/module.cpp
+    python/bindings/bind_structure.cpp
     python/bindings/bind_model.cpp
     python/bindings/bind_load.cpp
     python/bindings/bind_system.cpp

@@ -10,7 +10,7 @@ namespace beamequip {
 
 std::vector<Advice> perturbation_advice(const System& system, double tau) {
     std::vector<Advice> out;
-    const Beam& beam = system.beam();
+    const Structure& st = system.structure();
     const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
     const Eigen::VectorXd& Om = system.beam_frequencies();
     for (int r = 0; r < system.n_equipment(); ++r) {
@@ -19,7 +19,7 @@ std::vector<Advice> perturbation_advice(const System& system, double tau) {
         double gmax = 0.0, worst = 0.0, worst_alpha = 0.0, worst_edge = 0.0;
         int imax = 0, iworst = 0;
         for (int i = 0; i < system.n_modes(); ++i) {
-            if (beam.is_node_value(i + 1, phi(r, i))) continue;
+            if (st.is_node_value(i + 1, phi(r, i))) continue;
             const double g = std::sqrt(e.mass()) * phi(r, i);
             if (g * g > gmax) {
                 gmax = g * g;
@@ -98,20 +98,19 @@ double truncation_frequency(const std::vector<Equipment>& equipment, const Impac
 }
 
 namespace {
-// The smallest n >= start with Omega_n >= needed, searched upwards from a closed-form start
-// two below the answer (Omega_n = n^2 Omega_1 up to rounding), at most 100000.
-int modes_reaching(const Beam& beam, double needed, int start) {
-    int n = std::max(start, 1);
-    const double guess = std::ceil(std::sqrt(needed / beam.frequency(1))) - 2.0;
-    if (guess > n) n = static_cast<int>(std::min(guess, 1e5));
-    while (n < 100000 && beam.frequency(n) < needed) ++n;
-    return n;
+// The smallest n >= start with Omega_n >= needed (at most the modes the structure has, and
+// at most Structure::kMaxModes).
+int modes_reaching(const Structure& structure, double needed, int start) {
+    return std::max(std::max(start, 1), structure.modes_below(needed) + 1);
 }
 }  // namespace
 
-int required_n_modes(const Beam& beam, const std::vector<Equipment>& equipment,
+int required_n_modes(const Structure& structure, const std::vector<Equipment>& equipment,
                      const ImpactLoad* load) {
-    return modes_reaching(beam, truncation_frequency(equipment, load), 1);
+    // a structure given by its modes: every mode it has (its FE model chose them)
+    if (structure.bounded()) return structure.mode_count();
+    return std::min(modes_reaching(structure, truncation_frequency(equipment, load), 1),
+                    Structure::kMaxModes);
 }
 
 double truncation_tail(int n) {
@@ -133,14 +132,20 @@ std::vector<Advice> truncation_advice(const System& system, const ImpactLoad& lo
     const double needed = truncation_frequency(system.equipment(), &load);
     const double top = system.beam_frequencies()[system.n_modes() - 1];
     if (top < needed) {
-        const int n = modes_reaching(system.beam(), needed, system.n_modes());
+        const Structure& st = system.structure();
+        const int n = std::min(modes_reaching(st, needed, system.n_modes()), Structure::kMaxModes);
+        const bool short_of_modes = st.bounded() && n > st.mode_count();
+        const std::string remedy =
+            short_of_modes ? "give the structure modes up to " + format_value(needed) +
+                                 " rad/s (it has " + std::to_string(st.mode_count()) + ")"
+                           : "use n_modes >= " + std::to_string(n);
         out.push_back({"truncation", -1,
-                       "n_modes = " + std::to_string(system.n_modes()) +
-                           " retains beam modes up to " + format_value(top) + " rad/s, below " +
-                           format_value(needed) +
+                       "n_modes = " + std::to_string(system.n_modes()) + " retains " +
+                           (st.bounded() ? "" : "beam ") + "modes up to " + format_value(top) +
+                           " rad/s, below " + format_value(needed) +
                            " rad/s = max(3x the highest item frequency, 3x 2pi/" +
-                           format_value(rise_time(load)) +
-                           " s, the load's rise time): use n_modes >= " + std::to_string(n)});
+                           format_value(rise_time(load)) + " s, the load's rise time): " +
+                           remedy});
     }
     return out;
 }

@@ -55,11 +55,11 @@ void SmallLU::solve(cd* x) const {
     }
 }
 
-Characteristic::Characteristic(const System& system, double x_p)
+Characteristic::Characteristic(const System& system, const Point& x_p)
     : m_m(system.n_equipment()), m_n(system.n_modes()) {
     m_Om = system.beam_frequencies().array();
     m_Om2 = m_Om.square();
-    m_zeta = Eigen::ArrayXd::Constant(m_n, system.beam_damping_ratio());
+    m_zeta = system.damping_ratios().array();
     m_c1 = 2.0 * m_zeta * m_Om;
     m_phi = system.mode_shapes_at_items();
     m_phip = system.load_vector(x_p).tail(m_n).array();

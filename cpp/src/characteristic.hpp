@@ -37,7 +37,7 @@ public:
     using cd = std::complex<double>;
 
     /// The data of Eq. 1.6 for a load at x_p.
-    Characteristic(const System& system, double x_p);
+    Characteristic(const System& system, const Point& x_p);
 
     /// The beam modes whose poles lie within half of |s| of s: kept explicit.
     const std::vector<int>& near(cd s);

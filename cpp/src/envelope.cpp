@@ -404,7 +404,7 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
 std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const ImpactLoad& load,
                                                 const EnvelopeOptions& options) {
     check_options(options);
-    const double x_p = load.x();
+    const Point& x_p = load.x();
     (void)system.load_vector(x_p);  // the load position is checked before any fallback below
     const Pulse P(load);
     std::vector<EnvelopeEstimate> out;

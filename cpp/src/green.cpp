@@ -80,10 +80,14 @@ void phi12(cd z, cd& p1, cd& p2) {
 namespace {
 
 // The inputs both first-order models need: the load on the beam, every mode under-damped.
-void check_closed_form(const System& system, double x_p) {
-    require_in_beam("load.x", x_p, system.beam().L());
-    const double zb = system.beam_damping_ratio();
-    if (zb >= 1.0) fail("beam_damping_ratio", "< 1 for the closed form (under-damped)", zb);
+void check_closed_form(const System& system, const Point& x_p) {
+    system.structure().check_point("load.x", x_p);
+    const Eigen::VectorXd& zeta = system.damping_ratios();
+    for (int i = 0; i < system.n_modes(); ++i) {
+        if (zeta[i] >= 1.0) {
+            fail(system.damping_parameter(i), "< 1 for the closed form (under-damped)", zeta[i]);
+        }
+    }
     for (int r = 0; r < system.n_equipment(); ++r) {
         const double xi = system.equipment()[static_cast<std::size_t>(r)].damping_ratio();
         if (xi >= 1.0) {
@@ -95,19 +99,19 @@ void check_closed_form(const System& system, double x_p) {
 
 // green_model; with want_coefficients false the poles and coefficients are left empty (the
 // SRSS terms, pair_of_item and the tuned-pair models are the same, as are the checks).
-GreenModel green_core(const System& system, double x_p, const std::vector<TunedPair>& pairs,
+GreenModel green_core(const System& system, const Point& x_p, const std::vector<TunedPair>& pairs,
                       bool want_coefficients) {
-    const Beam& beam = system.beam();
+    const Structure& st = system.structure();
     check_closed_form(system, x_p);
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
-    const double zb = system.beam_damping_ratio();
+    const Eigen::VectorXd& zeta = system.damping_ratios();  // per mode
     const Eigen::VectorXd& Om = system.beam_frequencies();
-    Eigen::VectorXd phi_p = beam.mode_shapes(n, x_p);
+    Eigen::VectorXd phi_p = st.mode_shapes(n, x_p);
     Eigen::MatrixXd phi_r = system.mode_shapes_at_items();
     for (int i = 0; i < n; ++i) {
-        if (beam.is_node_value(i + 1, phi_p[i])) phi_p[i] = 0.0;
+        if (st.is_node_value(i + 1, phi_p[i])) phi_p[i] = 0.0;
         for (int r = 0; r < m; ++r) {
-            if (beam.is_node_value(i + 1, phi_r(r, i))) phi_r(r, i) = 0.0;
+            if (st.is_node_value(i + 1, phi_r(r, i))) phi_r(r, i) = 0.0;
         }
     }
     // per item: sqrt(m_r), omega_r, xi_r, then omega_r^2 and the zeroth-order eigenvalue
@@ -192,11 +196,11 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
     for (int i = 0; i < n; ++i) {
         if (pair_of_mode[i] >= 0 || phi_p[i] == 0.0) continue;
         cd s, fac;
-        if (want_coefficients) sdof_pole(Om[i], zb, s, fac);
+        if (want_coefficients) sdof_pole(Om[i], zeta[i], s, fac);
         for (int r = 0; r < m; ++r) {
             const double row = ratio(Wrm(r, i), Om[i] * Om[i] - lam_item[r], r, i + 1) / sq[r];
             if (want_coefficients) out.coefficients(r, col) = row * phi_p[i] * fac;
-            out.srss[r].push_back({row * phi_p[i], Om[i], zb});
+            out.srss[r].push_back({row * phi_p[i], Om[i], zeta[i]});
         }
         if (want_coefficients) {
             out.coefficients(m + i, col) = phi_p[i] * fac;
@@ -242,7 +246,7 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
             rows(m + i, 1) = z * beam_comp[i];
         }
         // 2x2 damping (Eq. 3.2.4 plus the beam damping of mode l): G = diag(R, -R) + i c/(N Omega)
-        const double ce = 2.0 * xi[k] * Omg, cb = 2.0 * zb * Omg;
+        const double ce = 2.0 * xi[k] * Omg, cb = 2.0 * zeta[l] * Omg;
         const double c00 = ce + cb * z * z, c01 = ce * z - cb * z, c11 = ce * z * z + cb;
         const double sc = 1.0 / (Nn * Omg);
         const cd G00(R, c00 * sc), G01(0.0, c01 * sc), G11(-R, c11 * sc);
@@ -271,7 +275,7 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
         tm.pair = p;
         tm.theta = std::abs(disc.real());
         tm.rho = std::abs(disc.imag());
-        tm.xi = (tr / 2.0).imag();  // = xi_k + zeta_b: envelope e^{-xi_m Omega t / 2}
+        tm.xi = (tr / 2.0).imag();  // = xi_k + zeta_l: envelope e^{-xi_m Omega t / 2}
         tm.amplitude = std::abs(phi_p[l] * phi_r(k, l));
         out.tuned.push_back(tm);
         // non-dominant part of u_k from the pair: the load S (1, zeta) drives
@@ -290,11 +294,12 @@ GreenModel green_core(const System& system, double x_p, const std::vector<TunedP
 
 }  // namespace
 
-GreenModel green_model(const System& system, double x_p, const std::vector<TunedPair>& pairs) {
+GreenModel green_model(const System& system, const Point& x_p,
+                       const std::vector<TunedPair>& pairs) {
     return green_core(system, x_p, pairs, true);
 }
 
-GreenModel green_model_terms(const System& system, double x_p,
+GreenModel green_model_terms(const System& system, const Point& x_p,
                              const std::vector<TunedPair>& pairs) {
     return green_core(system, x_p, pairs, false);
 }
@@ -306,7 +311,7 @@ bool paper_model_applies(const std::vector<Cluster>& clusters) {
     return true;
 }
 
-GreenModel closed_form_model(const System& system, double x_p, double tuning_threshold,
+GreenModel closed_form_model(const System& system, const Point& x_p, double tuning_threshold,
                              bool want_coefficients) {
     const ModalResult structure = perturbation_structure(system, tuning_threshold);
     if (paper_model_applies(structure.clusters)) {

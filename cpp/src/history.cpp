@@ -8,7 +8,7 @@ TimeHistory::TimeHistory(const System& system, Eigen::Index nt, std::string meth
       velocity(nt, system.n_dof()),
       acceleration(nt, system.n_dof()),
       item_mode_shapes(system.mode_shapes_at_items()),
-      beam(system.beam()),
+      structure(system.shared_structure()),
       method(std::move(method_)) {}
 
 Eigen::MatrixXd TimeHistory::equipment_displacement() const {
@@ -21,9 +21,9 @@ Eigen::MatrixXd TimeHistory::equipment_relative_displacement() const {
     return displacement.leftCols(m) - displacement.rightCols(n) * item_mode_shapes.transpose();
 }
 
-Eigen::VectorXd TimeHistory::beam_displacement(double x) const {
+Eigen::VectorXd TimeHistory::beam_displacement(const Point& x) const {
     const Eigen::Index n = displacement.cols() - n_equipment();
-    return displacement.rightCols(n) * beam->mode_shapes(static_cast<int>(n), x);
+    return displacement.rightCols(n) * structure->mode_shapes(static_cast<int>(n), x);
 }
 
 }  // namespace beamequip

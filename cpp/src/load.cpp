@@ -8,8 +8,8 @@
 
 namespace beamequip {
 
-ImpactLoad::ImpactLoad(Eigen::VectorXd times, Eigen::VectorXd values, double x, std::string kind)
-    : m_t(std::move(times)), m_p(std::move(values)), m_x(x), m_kind(std::move(kind)) {
+ImpactLoad::ImpactLoad(Eigen::VectorXd times, Eigen::VectorXd values, Point x, std::string kind)
+    : m_t(std::move(times)), m_p(std::move(values)), m_x(std::move(x)), m_kind(std::move(kind)) {
     if (m_t.size() != m_p.size()) {
         fail("p", "of the same length as t (" + std::to_string(m_t.size()) + ")",
              static_cast<double>(m_p.size()));
@@ -26,10 +26,10 @@ ImpactLoad::ImpactLoad(Eigen::VectorXd times, Eigen::VectorXd values, double x, 
         }
     }
     require_non_negative("t[0]", m_t[0]);
-    require_finite("x", x);
+    require_point("x", m_x);
 }
 
-ImpactLoad ImpactLoad::rectangular(double amplitude, double duration, double x) {
+ImpactLoad ImpactLoad::rectangular(double amplitude, double duration, const Point& x) {
     require_finite("amplitude", amplitude);
     require_positive("duration", duration);
     Eigen::VectorXd t(2), p(2);
@@ -38,7 +38,7 @@ ImpactLoad ImpactLoad::rectangular(double amplitude, double duration, double x) 
     return ImpactLoad(t, p, x, "rectangular");
 }
 
-ImpactLoad ImpactLoad::half_sine(double amplitude, double duration, double x, int n_segments) {
+ImpactLoad ImpactLoad::half_sine(double amplitude, double duration, const Point& x, int n_segments) {
     require_finite("amplitude", amplitude);
     require_positive("duration", duration);
     if (n_segments < 1) fail("n_segments", ">= 1", static_cast<double>(n_segments));
@@ -51,7 +51,7 @@ ImpactLoad ImpactLoad::half_sine(double amplitude, double duration, double x, in
     return ImpactLoad(t, p, x, "half_sine");
 }
 
-ImpactLoad ImpactLoad::triangular(double amplitude, double duration, double x) {
+ImpactLoad ImpactLoad::triangular(double amplitude, double duration, const Point& x) {
     require_finite("amplitude", amplitude);
     require_positive("duration", duration);
     Eigen::VectorXd t(3), p(3);
@@ -61,7 +61,7 @@ ImpactLoad ImpactLoad::triangular(double amplitude, double duration, double x) {
 }
 
 ImpactLoad ImpactLoad::sampled(const Eigen::VectorXd& times, const Eigen::VectorXd& values,
-                               double x) {
+                               const Point& x) {
     return ImpactLoad(times, values, x, "sampled");
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "beamequip/beam.hpp"
 #include "beamequip/validate.hpp"
 
 namespace beamequip {
@@ -13,12 +14,14 @@ namespace {
 constexpr double kTwoPi = 2.0 * kPi;
 
 // Why the eigenvalue spread is too large, in the user's terms: the highest frequency is an
-// item's (far stiffer than the beam) or the last retained beam mode's (too many modes), and
-// the units look inconsistent when the beam's fundamental period is beyond any structure's
-// (over 100 s, or under 10 microseconds).
+// item's (far stiffer than the structure) or the last retained mode's (too many modes), and
+// the units look inconsistent when the structure's fundamental period is beyond any
+// structure's (over 100 s, or under 10 microseconds).
 std::string spread_cause(const System& system) {
-    const Beam& beam = system.beam();
-    const double W1 = beam.frequency(1), Wn = system.beam_frequencies()[system.n_modes() - 1];
+    const Structure& st = system.structure();
+    const auto* beam = dynamic_cast<const Beam*>(&st);
+    const std::string noun = beam ? "beam" : "structure";
+    const double W1 = st.frequency(1), Wn = system.beam_frequencies()[system.n_modes() - 1];
     double w_item = 0.0;
     int r_item = -1;
     for (int r = 0; r < system.n_equipment(); ++r) {
@@ -32,24 +35,24 @@ std::string spread_cause(const System& system) {
     const bool item_on_top = r_item >= 0 && w_item >= Wn;
     if (item_on_top) {
         cause = item_name(r_item) + " has the fixed-base frequency " + format_value(w_item) +
-                " rad/s, " + format_value(w_item / W1) + " times the beam's fundamental " +
+                " rad/s, " + format_value(w_item / W1) + " times the " + noun + "'s fundamental " +
                 format_value(W1) + " rad/s";
     } else {
-        cause = "the " + std::to_string(system.n_modes()) +
-                " beam modes retained span Omega_n/Omega_1 = n^2 = " +
+        // Omega_n / Omega_1 = n^2 on the simply supported beam
+        const bool n_squared = beam && beam->supports() == Supports::PinnedPinned;
+        cause = "the " + std::to_string(system.n_modes()) + (beam ? " beam" : "") +
+                " modes retained span Omega_n/Omega_1 = " + (n_squared ? "n^2 = " : "") +
                 format_value(Wn / W1);
     }
     const double period = kTwoPi / W1;
     if (period > 100.0 || period < 1e-5) {
-        cause += "; the units look inconsistent: the beam's fundamental period is " +
-                 format_value(period) +
-                 " s (EI, rhoA and L must be in one consistent system, e.g. N*m^2, kg/m and m, "
-                 "or lb*in^2, lb*s^2/in^2 and in)";
+        cause += "; the units look inconsistent: the " + noun + "'s fundamental period is " +
+                 format_value(period) + " s (" + st.units_hint() + ")";
     } else if (item_on_top) {
-        cause += ": an item that much stiffer than the beam is better modelled as a rigid mass "
-                 "on it";
+        cause += ": an item that much stiffer than the " + noun +
+                 " is better modelled as a rigid mass on it";
     } else {
-        cause += ": retain fewer beam modes";
+        cause += ": retain fewer " + std::string(beam ? "beam " : "") + "modes";
     }
     return cause;
 }

@@ -15,7 +15,7 @@ void check_newmark_options(const System& system, const ImpactLoad& load,
     require_positive("beta", o.beta);
     require_finite("gamma", o.gamma);
     if (o.gamma < 0.5) fail("gamma", ">= 0.5 (unconditionally unstable below)", o.gamma);
-    require_in_beam("load.x", load.x(), system.beam().L());
+    system.structure().check_point("load.x", load.x());
 }
 
 NewmarkStepper::NewmarkStepper(const System& system, const ImpactLoad& load,

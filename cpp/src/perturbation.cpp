@@ -114,7 +114,7 @@ struct Coupling {
 };
 
 Coupling coupling(const System& system) {
-    const Beam& beam = system.beam();
+    const Structure& st = system.structure();
     const auto& items = system.equipment();
     const int n = system.n_modes();
     const int m = static_cast<int>(items.size());
@@ -130,38 +130,38 @@ Coupling coupling(const System& system) {
     c.g = Eigen::MatrixXd::Zero(m, n);
     for (int r = 0; r < m; ++r) {
         for (int i = 0; i < n; ++i) {
-            if (beam.is_node_value(i + 1, phi(r, i))) continue;  // no coupling at a node
+            if (st.is_node_value(i + 1, phi(r, i))) continue;  // no coupling at a node
             c.g(r, i) = std::sqrt(items[r].mass()) * phi(r, i);
         }
     }
     return c;
 }
 
-// Throw if an item is tuned (rule (a)) to a beam mode above n_modes (_check_truncation).
-// Such an item is not coupled to that mode in the truncated model, so the tuned splitting
-// would be lost without a warning; the remedy is a larger n_modes.
+// Throw if an item is tuned (rule (a)) to a mode of the structure above n_modes
+// (_check_truncation). Such an item is not coupled to that mode in the truncated model, so the
+// tuned splitting would be lost without a warning; the remedy is a larger n_modes.
 void check_truncation(const System& system, const Eigen::VectorXd& omegas, double tau) {
-    const Beam& beam = system.beam();
+    const Structure& st = system.structure();
     const int n = system.n_modes();
     const auto& items = system.equipment();
     if (items.empty()) return;
-    const double W1 = beam.frequency(1);
+    const int top = std::min(st.mode_count(), Structure::kMaxModes);
     for (std::size_t r = 0; r < items.size(); ++r) {
         const Equipment& e = items[r];
         const double w = omegas[static_cast<Eigen::Index>(r)];
-        // Omega_i = i^2 Omega_1: the modes nearest to omega_r are around sqrt(omega_r/Omega_1)
-        const double c = std::sqrt(w / W1);
+        // |alpha| <= kAlphaMax = 6 - 4 sqrt(2) puts Omega_i in [omega/sqrt(2), omega sqrt(2)]:
+        // only the modes in that band (widened by 1e-9 for rounding) can be tuned
+        const int lo = std::max(n + 1, st.modes_below(w / std::sqrt(2.0) * (1.0 - 1e-9)) + 1);
+        const int hi = std::min(top, st.modes_below(w * std::sqrt(2.0) * (1.0 + 1e-9)));
         struct Found {
             int mode;
             double alpha, gamma;
         };
         std::vector<Found> found;
-        const int lo = std::max(n + 1, static_cast<int>(std::floor(c)) - 1);
-        const int hi = static_cast<int>(std::ceil(c)) + 2;  // exclusive
-        for (int i = lo; i < hi; ++i) {
-            const double phi = beam.mode_shape(i, e.x());
-            if (beam.is_node_value(i, phi)) continue;
-            const double alpha = detuning(w, W1 * i * i);
+        for (int i = lo; i <= hi; ++i) {
+            const double phi = st.mode_shape(i, e.x());
+            if (st.is_node_value(i, phi)) continue;
+            const double alpha = detuning(w, st.frequency(i));
             const double gri = std::sqrt(e.mass()) * phi;
             if (is_tuned(alpha, gri, tau)) found.push_back({i, alpha, gri * gri});
         }

@@ -142,7 +142,7 @@ void block_poles(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const Eigen
 // The model from a list of poles, with item residues R_rj = u_r(ψ_j) β_j, where the item rows
 // u_r(ψ_j) are given by `item_rows` (m × nP).
 PoleModel from_list(const PoleList& list, const Eigen::MatrixXcd& item_rows,
-                    const Eigen::VectorXd& sqrt_mass, const char* method, double x_p) {
+                    const Eigen::VectorXd& sqrt_mass, const char* method, const Point& x_p) {
     PoleModel pm;
     pm.method = method;
     pm.x_p = x_p;
@@ -165,7 +165,7 @@ PoleModel from_list(const PoleList& list, const Eigen::MatrixXcd& item_rows,
 
 }  // namespace
 
-PoleModel exact_pole_model(const System& system, double x_p) {
+PoleModel exact_pole_model(const System& system, const Point& x_p) {
     const int m = system.n_equipment(), N = system.n_dof();
     const Eigen::VectorXd P = system.load_vector(x_p);
     // As in the exact propagator: undamped modes first, then the state (W η, η').
@@ -212,7 +212,7 @@ PoleModel exact_pole_model(const System& system, double x_p) {
     return pm;
 }
 
-PoleModel first_order_pole_model(const System& system, double x_p, double tuning_threshold,
+PoleModel first_order_pole_model(const System& system, const Point& x_p, double tuning_threshold,
                                  bool all_rows) {
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
     const Eigen::VectorXd phip = system.load_vector(x_p).tail(n);
@@ -230,7 +230,7 @@ PoleModel first_order_pole_model(const System& system, double x_p, double tuning
     }
     const Eigen::ArrayXd Om = system.beam_frequencies().array();
     const Eigen::ArrayXd beamK = Om.square();
-    const Eigen::ArrayXd beamC = 2.0 * system.beam_damping_ratio() * Om;
+    const Eigen::ArrayXd beamC = 2.0 * system.damping_ratios().array() * Om;
     const Eigen::MatrixXd Wt = Fi - Y;  // w_rᵀ ψ = ψ_r − y(x_r)
     // Structured products of Eq. 1.6 (M̄ = diag(m, 1), K̄ = diag(0, Ω²) + Σ k_r w_r w_rᵀ,
     // C̄ = diag(0, 2ζΩ) + Σ c_r w_r w_rᵀ) of the `cols` mode pairs (a + j, b + j).

@@ -41,7 +41,7 @@ void phi_functions(cd z, cd& e, cd& f0, cd& f1) {
 ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
                                  PropagatorKind kind)
     : m_system(system), m_load(load), m_m(system.n_equipment()), m_N(system.n_dof()) {
-    require_in_beam("load.x", load.x(), system.beam().L());
+    system.structure().check_point("load.x", load.x());
     const int N = m_N;
     const Eigen::VectorXd P = system.load_vector(load.x());
     m_u = Eigen::VectorXd::Zero(N);

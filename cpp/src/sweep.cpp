@@ -24,13 +24,13 @@ void check_method(const std::string& s) {
 }
 
 // The grid with every empty axis filled by the base item's own value against `mode`.
-SweepGrid filled(const SweepGrid& grid, const Equipment& e, const Beam& beam, int mode) {
+SweepGrid filled(const SweepGrid& grid, const Equipment& e, const Structure& st, int mode) {
     SweepGrid g = grid;
     if (g.mass_ratio.empty()) {
-        const double phi = beam.mode_shape(mode, e.x());
+        const double phi = st.mode_shape(mode, e.x());
         g.mass_ratio = {e.mass() * phi * phi};  // gamma = g^2, g = sqrt(m) phi_l(x)
     }
-    if (g.detuning.empty()) g.detuning = {detuning(e.frequency(), beam.frequency(mode))};
+    if (g.detuning.empty()) g.detuning = {detuning(e.frequency(), st.frequency(mode))};
     if (g.position.empty()) g.position = {e.x()};
     if (g.damping_ratio.empty()) g.damping_ratio = {e.damping_ratio()};
     return g;
@@ -51,8 +51,13 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
     if (options.mode < 0) fail("mode", ">= 1 (or 0: the nearest beam mode)", options.mode);
     SweepOptions o = options;
     const Equipment& swept = base.equipment()[o.item];
-    if (o.mode == 0) o.mode = base.beam().nearest_mode(swept.frequency());
-    const SweepGrid grid = filled(axes, swept, base.beam(), o.mode);
+    const Structure& st = base.structure();
+    if (o.mode == 0) o.mode = st.nearest_mode(swept.frequency());
+    if (o.mode > st.mode_count()) {
+        fail("mode", "<= " + std::to_string(st.mode_count()) + " (the modes the structure has)",
+             static_cast<double>(o.mode));
+    }
+    const SweepGrid grid = filled(axes, swept, st, o.mode);
     if (o.methods.empty()) fail("methods", "a non-empty list", "an empty list");
     for (const auto& s : o.methods) check_method(s);
     const auto& estimates = estimate_methods();
@@ -61,7 +66,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
     if (o.t_end != 0.0 && o.t_end < o.dt) {
         fail("t_end", "0 (the default window) or >= dt (" + format_value(o.dt) + ")", o.t_end);
     }
-    require_in_beam("load.x", load.x(), base.beam().L());
+    st.check_point("load.x", load.x());
     // Every configuration's item must be constructible: check the whole grid up front so a
     // bad value is reported before threads start.
     for (double g : grid.mass_ratio) require_positive("mass_ratio", g);
@@ -69,7 +74,7 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
         require_finite("detuning", a);
         if (std::abs(a) >= 2.0) fail("detuning", "in (-2, 2)", a);
     }
-    for (double x : grid.position) (void)Equipment::tuned(base.beam(), o.mode, 0.01, x);
+    for (const Point& x : grid.position) (void)Equipment::tuned(st, o.mode, 0.01, x);
     for (double xi : grid.damping_ratio) require_non_negative("damping_ratio", xi);
 
     const std::size_t n = sweep_size(grid);
@@ -92,10 +97,11 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
         const std::size_t iz = c % nZ, ix = (c / nZ) % nX, ia = (c / (nZ * nX)) % nA,
                           ig = c / (nZ * nX * nA);
         std::vector<Equipment> items = base.equipment();
-        items[o.item] = Equipment::tuned(base.beam(), o.mode, grid.mass_ratio[ig],
+        items[o.item] = Equipment::tuned(st, o.mode, grid.mass_ratio[ig],
                                          grid.position[ix], grid.detuning[ia],
                                          grid.damping_ratio[iz]);
-        const System s(base.beam(), std::move(items), base.n_modes(), base.beam_damping_ratio());
+        const System s(base.shared_structure(), std::move(items), base.n_modes(),
+                       base.beam_damping_ratio());
         AnalysisOptions ao;
         ao.dt = o.dt;
         ao.tuning_threshold = o.tuning_threshold;

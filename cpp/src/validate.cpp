@@ -47,6 +47,11 @@ void fail_item(int item, const std::string& name, const std::string& requirement
     throw InvalidArgument(name, requirement, format_value(value), value, item);
 }
 
+void fail_item(int item, const std::string& name, const std::string& requirement,
+               const std::string& value) {
+    throw InvalidArgument(name, requirement, value, std::nullopt, item);
+}
+
 void require_finite(const std::string& name, double v) {
     if (!std::isfinite(v)) fail(name, "finite", v);
 }
@@ -57,6 +62,14 @@ void require_positive(const std::string& name, double v) {
 
 void require_non_negative(const std::string& name, double v) {
     if (!std::isfinite(v) || v < 0.0) fail(name, "non-negative and finite", v);
+}
+
+void require_point(const std::string& name, const Point& p) {
+    if (p.is_named()) {
+        if (p.name().empty()) fail(name, "a non-empty point name", "''");
+    } else {
+        require_finite(name, p.coordinate());
+    }
 }
 
 void require_in_beam(const std::string& name, double x, double length) {

@@ -1,6 +1,8 @@
-"""beamequip: equipment on a simply supported beam hit by an impact force.
+"""beamequip: equipment on a continuous structure hit by an impact force.
 
-Modal properties of the combined equipment–beam system (exact and by matrix perturbation),
+The structure is a beam (simply supported, the paper's case, or clamped or cantilevered) or
+any structure given by its modes (``ModalStructure``, e.g. from an FE model). Modal
+properties of the combined equipment–structure system (exact and by matrix perturbation),
 time histories (Newmark, exact, closed form) and peak equipment response, after
 *Modal properties and equipment response of an equipment–continuous structure system*.
 
@@ -30,14 +32,17 @@ if TYPE_CHECKING:  # the names the core provides, for type checkers
         PEAK_METHODS,
         RESPONSE_METHODS,
         STEPS_PER_PERIOD,
+        SUPPORTS,
         VALIDATED_MASS_RATIO,
         Beam,
         Cluster,
         Equipment,
         ImpactLoad,
         ModalResult,
+        ModalStructure,
         PeakEstimate,
         ResponseSpectrum,
+        Structure,
         System,
         TimeHistory,
         TunedPair,
@@ -69,14 +74,17 @@ _CORE_NAMES = frozenset(
         "PEAK_METHODS",
         "RESPONSE_METHODS",
         "STEPS_PER_PERIOD",
+        "SUPPORTS",
         "VALIDATED_MASS_RATIO",
         "Beam",
         "Cluster",
         "Equipment",
         "ImpactLoad",
         "ModalResult",
+        "ModalStructure",
         "PeakEstimate",
         "ResponseSpectrum",
+        "Structure",
         "System",
         "TimeHistory",
         "TunedPair",

@@ -29,7 +29,7 @@ exact : list of bool
     Where the pole and its residues are exact.
 method : str
     'exact' or 'perturbation'.
-x_p : float
+x_p : float or str
     The load position [length].
 )doc")
         .def_readonly("poles", &PoleModel::poles)
@@ -47,7 +47,7 @@ x_p : float
 
     m.def(
         "pole_model",
-        [](const beamequip::System& s, double x_p, const std::string& modes,
+        [](const beamequip::System& s, const beamequip::Point& x_p, const std::string& modes,
            double tuning_threshold, bool refine) {
             py::gil_scoped_release release;
             if (modes == "exact") return beamequip::exact_pole_model(s, x_p);
@@ -70,7 +70,7 @@ The pole–residue model of a system's item displacements for a load at x_p.
 Parameters
 ----------
 system : System
-x_p : float
+x_p : float or str
     Load position [length].
 modes : {'perturbation', 'exact'}
     'perturbation': the first-order model (perturbation modes, damped Rayleigh–Ritz groups);

@@ -128,8 +128,9 @@ method : str
         .def(
             "beam_displacement",
             [](const TimeHistory& h, py::object x) -> py::object {
-                if (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) {
-                    return py::cast(h.beam_displacement(x.cast<double>()));
+                if (py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x) ||
+                    py::isinstance<py::str>(x)) {
+                    return py::cast(h.beam_displacement(x.cast<beamequip::Point>()));
                 }
                 const Eigen::VectorXd xs = as_vector(x.cast<FloatArray>(), "x");
                 Eigen::MatrixXd y(h.t.size(), xs.size());
@@ -137,8 +138,8 @@ method : str
                 return py::cast(y);
             },
             "x"_a,
-            "Beam deflection y(x, t) = Σ φ_i(x) U_i(t) [length]: (nt,) for a float x, "
-            "(nt, len(x)) for an array.")
+            "Deflection of the structure y(x, t) = Σ φ_i(x) U_i(t) [length]: (nt,) at one point "
+            "(a coordinate or a point name), (nt, len(x)) for an array of coordinates.")
         .def("__repr__", [](const TimeHistory& h) {
             return "TimeHistory(method='" + h.method + "', nt=" + std::to_string(h.t.size()) +
                    ", t_end=" + fmt(h.t.size() ? h.t[h.t.size() - 1] : 0.0) +

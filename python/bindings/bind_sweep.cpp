@@ -14,7 +14,8 @@ void bind_sweep(py::module_& m) {
         "sweep",
         [](const beamequip::System& base, const beamequip::ImpactLoad& load,
            std::vector<double> mass_ratio, std::vector<double> detuning,
-           std::vector<double> position, std::vector<double> damping_ratio, int item, int mode,
+           std::vector<beamequip::Point> position, std::vector<double> damping_ratio, int item,
+           int mode,
            std::vector<std::string> methods, int threads, double dt, double t_end,
            double tuning_threshold, std::string spectrum, py::object progress) {
             SweepGrid grid{std::move(mass_ratio), std::move(detuning), std::move(position),

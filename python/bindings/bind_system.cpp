@@ -8,6 +8,8 @@
 
 using beamequip::AnalysisOptions;
 using beamequip::ImpactLoad;
+using beamequip::Point;
+using beamequip::Structure;
 using beamequip::System;
 using bindings::advised;
 
@@ -37,12 +39,14 @@ std::vector<beamequip::Equipment> as_items(py::handle equipment) {
     return items;
 }
 
-System make_system(const beamequip::Beam& beam, py::handle equipment, py::handle n_modes,
-                   double beam_damping_ratio, const ImpactLoad* load) {
+System make_system(const std::shared_ptr<Structure>& structure, py::handle equipment,
+                   py::handle n_modes, double beam_damping_ratio, const ImpactLoad* load) {
     std::vector<beamequip::Equipment> items = as_items(equipment);
-    const int n = n_modes.is_none() ? beamequip::required_n_modes(beam, items, load)
+    const int n = n_modes.is_none() ? beamequip::required_n_modes(*structure, items, load)
                                     : as_count(n_modes, "n_modes", 1);
-    return System(beam, std::move(items), n, beam_damping_ratio);
+    // the structure is immutable: the System shares the Python object's, no copy
+    return System(std::shared_ptr<const Structure>(structure), std::move(items), n,
+                  beam_damping_ratio);
 }
 
 AnalysisOptions analysis_options(double dt, std::optional<double> t_end, double tau,
@@ -59,47 +63,64 @@ AnalysisOptions analysis_options(double dt, std::optional<double> t_end, double 
 
 void bind_system(py::module_& m) {
     py::class_<System>(m, "System", R"doc(
-Beam + m equipment items in n beam modes: the M̄, C̄, K̄ of Eq. 1.6.
+A primary structure + m equipment items in n of its modes: the M̄, C̄, K̄ of Eq. 1.6.
 
 Parameters
 ----------
-beam : Beam
+structure : Beam or ModalStructure
+    The primary structure (the paper's: a simply supported Beam).
 equipment : list of Equipment
-    Items (may be empty); each x_r in [0, L].
+    Items (may be empty); each x_r a point of the structure (a coordinate in [0, L] of a
+    beam, a point name of a ModalStructure).
 n_modes : int, optional
-    Number n of beam modes retained, >= 1 (an integral float such as 20.0 is accepted).
-    Default (None): the truncation rule of the accuracy advice (W4, docs/errors.md), the
-    smallest n with Ω_n >= 3·max(ω_r) and, when ``load`` is given, Ω_n >= 3·2π/t_rise of the
-    load (``required_n_modes``). The omitted modes then respond quasi-statically; their share
-    of a static deflection is at most ``truncation_tail(n)`` (1.8% for n = 2, 0.18% for
-    n = 5, 0.0036% for n = 20).
+    Number n of modes retained, >= 1 and at most a ModalStructure's mode count (an integral
+    float such as 20.0 is accepted). Default (None): a ModalStructure keeps every mode; a
+    beam the truncation rule of the accuracy advice (W4, docs/errors.md), the smallest n
+    with Ω_n >= 3·max(ω_r) and, when ``load`` is given, Ω_n >= 3·2π/t_rise of the load
+    (``required_n_modes``). The omitted modes then respond quasi-statically; their share of
+    a static deflection is at most ``truncation_tail(n)`` (1.8% for n = 2, 0.18% for n = 5,
+    0.0036% for n = 20).
 beam_damping_ratio : float, default 0
-    Modal damping ratio of every beam mode (the paper's beam is undamped).
+    Modal damping ratio of every mode (the paper's beam is undamped); must stay 0 when the
+    structure has damping ratios of its own (a ModalStructure given ``damping_ratios``).
 load : ImpactLoad, optional
     Only read when n_modes is None: the load whose rise time the modes must resolve.
 
 Notes
 -----
 Unknowns Y = (u_1..u_m, U_1..U_n): u_r is the displacement of item r relative to the fixed
-supports, U_i the modal coordinate of beam mode i. A System never changes after construction.
+supports, U_i the modal coordinate of mode i of the structure (a "beam mode" in the paper's
+terms). A System never changes after construction.
 )doc")
-        .def(py::init([](const beamequip::Beam& beam, py::handle equipment, py::handle n_modes,
-                         double beam_damping_ratio, const ImpactLoad* load) {
-                 return make_system(beam, equipment, n_modes, beam_damping_ratio, load);
+        .def(py::init([](const std::shared_ptr<Structure>& structure, py::handle equipment,
+                         py::handle n_modes, double beam_damping_ratio, const ImpactLoad* load) {
+                 return make_system(structure, equipment, n_modes, beam_damping_ratio, load);
              }),
-             "beam"_a, "equipment"_a, "n_modes"_a = py::none(), "beam_damping_ratio"_a = 0.0,
+             "structure"_a, "equipment"_a, "n_modes"_a = py::none(), "beam_damping_ratio"_a = 0.0,
              py::kw_only(), "load"_a = py::none())
-        .def_property_readonly("beam", &System::beam)
+        .def_property_readonly(
+            "structure",
+            [](const System& s) { return std::const_pointer_cast<Structure>(s.shared_structure()); },
+            "The primary structure (a Beam or a ModalStructure).")
+        .def_property_readonly(
+            "beam",
+            [](const System& s) { return std::const_pointer_cast<Structure>(s.shared_structure()); },
+            "The primary structure (the paper's name for it; the same object as ``structure``).")
         .def_property_readonly("equipment", &System::equipment, "The items (a copy).")
         .def_property_readonly("n_modes", &System::n_modes)
         .def_property_readonly("n_equipment", &System::n_equipment)
         .def_property_readonly("n_dof", &System::n_dof)
-        .def_property_readonly("beam_damping_ratio", &System::beam_damping_ratio)
+        .def_property_readonly("beam_damping_ratio", &System::beam_damping_ratio,
+                               "The uniform modal damping ratio given (0 when the structure's own "
+                               "damping_ratios apply).")
+        .def_property_readonly("damping_ratios", &System::damping_ratios,
+                               "ζ_1..ζ_n, the damping ratio of each retained mode (n,).")
         .def_property_readonly("M", &System::M, "Mass matrix M̄ (Eq. 1.6), (N, N).")
         .def_property_readonly("C", &System::C, "Damping matrix C̄ (Eq. 1.6), (N, N).")
         .def_property_readonly("K", &System::K, "Stiffness matrix K̄ (Eq. 1.6), (N, N).")
         .def("load_vector", &System::load_vector, "x_p"_a,
-             "P/p(t) = (0, ..., 0, φ_1(x_p), ..., φ_n(x_p)) of Eq. 1.6; x_p in [0, L].")
+             "P/p(t) = (0, ..., 0, φ_1(x_p), ..., φ_n(x_p)) of Eq. 1.6; x_p a point of the "
+             "structure.")
         .def(
             "modes",
             [](const System& s, const std::string& method, double tuning_threshold) {
@@ -279,20 +300,22 @@ TimeHistory
     perturbation mode, clusters as damped Rayleigh–Ritz groups).
 )doc")
         .def("__repr__", [](const System& s) {
-            return "System(beam=" + py::repr(py::cast(s.beam())).cast<std::string>() +
+            const py::object st = py::cast(std::const_pointer_cast<Structure>(s.shared_structure()));
+            return "System(structure=" + py::repr(st).cast<std::string>() +
                    ", n_equipment=" + std::to_string(s.n_equipment()) +
                    ", n_modes=" + std::to_string(s.n_modes()) + ")";
         });
 
     m.def(
         "required_n_modes",
-        [](const beamequip::Beam& beam, py::handle equipment, const ImpactLoad* load) {
-            return beamequip::required_n_modes(beam, as_items(equipment), load);
+        [](const Structure& structure, py::handle equipment, const ImpactLoad* load) {
+            return beamequip::required_n_modes(structure, as_items(equipment), load);
         },
-        "beam"_a, "equipment"_a, "load"_a = py::none(), R"doc(
-The automatic n_modes of ``System(n_modes=None)``: the smallest n >= 1 with
+        "structure"_a, "equipment"_a, "load"_a = py::none(), R"doc(
+The automatic n_modes of ``System(n_modes=None)``. A beam: the smallest n >= 1 with
 Ω_n >= 3·max_r ω_r and, with a load, Ω_n >= 3·2π/t_rise (t_rise = max|p|/max|dp/dt| over the
-load's sloped pieces, or its length) -- the truncation rule W4 of docs/errors.md.
+load's sloped pieces, or its length) -- the truncation rule W4 of docs/errors.md. A
+ModalStructure: every mode it has.
 )doc");
     m.def("truncation_tail", &beamequip::truncation_tail, "n"_a, R"doc(
 The largest share of a static beam deflection carried by the modes above n,

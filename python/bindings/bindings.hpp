@@ -14,10 +14,35 @@
 
 #include "beamequip/advice.hpp"
 #include "beamequip/errors.hpp"
+#include "beamequip/point.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;
 
+namespace pybind11::detail {
+/// beamequip::Point <-> Python: a str is a named point (of a ModalStructure), a number a
+/// coordinate along a beam; back to Python as the same str or float.
+template <>
+struct type_caster<beamequip::Point> {
+    PYBIND11_TYPE_CASTER(beamequip::Point, const_name("float | str"));
+    bool load(handle src, bool convert) {
+        if (isinstance<str>(src)) {
+            value = beamequip::Point(src.cast<std::string>());
+            return true;
+        }
+        make_caster<double> x;
+        if (!x.load(src, convert)) return false;
+        value = beamequip::Point(cast_op<double>(x));
+        return true;
+    }
+    static handle cast(const beamequip::Point& p, return_value_policy, handle) {
+        if (p.is_named()) return str(p.name()).release();
+        return float_(p.coordinate()).release();
+    }
+};
+}  // namespace pybind11::detail
+
+void bind_structure(py::module_& m);
 void bind_model(py::module_& m);
 void bind_load(py::module_& m);
 void bind_results(py::module_& m);
@@ -37,6 +62,8 @@ inline py::handle invalid_argument_error;
 
 /// "%.6g" as in every message of the project.
 inline std::string fmt(double v) { return beamequip::format_value(v); }
+/// A point as the __repr__ of a class writes it: 60 or 'A'.
+inline std::string fmt(const beamequip::Point& p) { return p.to_string(); }
 
 /// Throw beamequip::InvalidArgument for a non-numeric value ("shape (2, 2)", "'foo'").
 [[noreturn]] inline void fail(const std::string& name, const std::string& requirement,

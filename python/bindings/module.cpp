@@ -45,6 +45,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("MAX_EIGENVALUE_SPREAD") = beamequip::kMaxEigenvalueSpread;
     m.attr("TRUNCATION_FACTOR") = beamequip::kTruncationFactor;
 
+    bind_structure(m);
     bind_model(m);
     bind_load(m);
     bind_results(m);

@@ -74,7 +74,7 @@ TEST(Analysis, PeakResponseOfAnEstimateIsItsEstimate) {
     EXPECT_EQ(pr.result.peaks[0], records[0].estimate);
     EXPECT_EQ(pr.result.formula[0], records[0].formula);
     EXPECT_EQ(pr.result.peaks[0],
-              spectrum_peak(s, load, perturbation_tuned_pairs(s, kDefaultTuningThreshold))[0]);
+              spectrum_peak(s, load, kDefaultTuningThreshold)[0]);
     // the exact peak of the analysis layer is exact_peak on the default window
     const auto ex = peak_response(s, load, "exact");
     EXPECT_EQ(ex.result.peaks[0], exact_peak(s, load, 1e-4, default_t_end(s, load))[0]);

@@ -57,7 +57,7 @@ TEST(Sweep, EqualsOneOffComputation) {
     o.t_end = 0.4;
     const SweepResult r = sweep(p.base, p.load, grid, o);
     const System s(p.beam, {Equipment::tuned(p.beam, 1, 0.01, 40.0, 0.1, 0.02)}, 8);
-    const PeakEstimate est = peak_estimate(s, p.load, perturbation_tuned_pairs(s, 3.0))[0];
+    const PeakEstimate est = peak_estimate(s, p.load, 3.0)[0];
     EXPECT_DOUBLE_EQ(r.peaks(0, 0), est.estimate);
     EXPECT_EQ(r.formula[0], est.formula);
     EXPECT_DOUBLE_EQ(r.peaks(0, 1), exact_peak(s, p.load, 1e-4, 0.4)[0]);
@@ -96,7 +96,7 @@ TEST(Sweep, AnEmptyAxisKeepsTheBaseItemsValue) {
     ASSERT_EQ(r.peaks.rows(), 1);
     EXPECT_EQ(r.shape, (std::vector<Eigen::Index>{1, 1, 1, 1}));
     const double single =
-        peak_estimate(p.base, p.load, perturbation_tuned_pairs(p.base, 3.0))[0].estimate;
+        peak_estimate(p.base, p.load, 3.0)[0].estimate;
     EXPECT_NEAR(r.peaks(0, 0), single, 1e-12 * single);
     EXPECT_EQ(p.beam.nearest_mode(p.beam.frequency(3) * 1.1), 3);
     EXPECT_EQ(p.beam.nearest_mode(1.0), 1);

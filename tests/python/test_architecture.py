@@ -309,6 +309,9 @@ def test_the_stubs_cover_the_core() -> None:
                 for n in node.body
                 if isinstance(n, ast.FunctionDef | ast.AnnAssign)
             }
+            for base in node.bases:  # inherited members (Beam(Structure))
+                if isinstance(base, ast.Name) and base.id in stub:
+                    stub[node.name] |= stub[base.id]
         elif isinstance(node, ast.FunctionDef):
             stub[node.name] = set()
         elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "beamequip/beam.hpp"
 #include "beamequip/equipment.hpp"
 #include "beamequip/load.hpp"
 #include "beamequip/modal.hpp"
@@ -46,10 +45,12 @@ double rise_time(const ImpactLoad& load);
 /// fastest change excite; the load term is left out when `load` is null).
 double truncation_frequency(const std::vector<Equipment>& equipment, const ImpactLoad* load);
 
-/// The truncation rule: the smallest n >= 1 with Omega_n >= truncation_frequency(equipment,
-/// load). The omitted modes then respond quasi-statically; their static share is at most
-/// truncation_tail(n). This is the automatic n_modes of System(n_modes=None) in Python.
-int required_n_modes(const Beam& beam, const std::vector<Equipment>& equipment,
+/// The automatic n_modes of System(n_modes=None) in Python. A structure without a bound on
+/// its modes (a Beam): the truncation rule, the smallest n >= 1 with Omega_n >=
+/// truncation_frequency(equipment, load) (at most Structure::kMaxModes); the omitted modes
+/// then respond quasi-statically, their static share at most truncation_tail(n). A structure
+/// given by its modes (a ModalStructure): every mode it has.
+int required_n_modes(const Structure& structure, const std::vector<Equipment>& equipment,
                      const ImpactLoad* load);
 
 /// The largest share of a static beam deflection the modes above n carry:
@@ -57,7 +58,8 @@ int required_n_modes(const Beam& beam, const std::vector<Equipment>& equipment,
 /// 1.8% for n = 2, 0.18% for n = 5, 0.0036% for n = 20 [-].
 double truncation_tail(int n);
 
-/// W4: beam-mode truncation: Omega_n below truncation_frequency(items, &load).
+/// W4: mode truncation: Omega_n below truncation_frequency(items, &load) (the remedy: more
+/// modes, or, when the structure has no more, modes from its FE model up to that frequency).
 std::vector<Advice> truncation_advice(const System& system, const ImpactLoad& load);
 
 }  // namespace beamequip

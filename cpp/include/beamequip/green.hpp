@@ -48,7 +48,7 @@ struct TunedPairModel {
     TunedPair pair;          ///< the pair as given
     double theta = 0.0;      ///< beat rate theta of Eq. 3.2.12 (corrected): |Re sqrt(disc)| [-]
     double rho = 0.0;        ///< decay split rho of Eq. 3.2.13 (corrected) [-]
-    double xi = 0.0;         ///< mean envelope decay xi_m (= xi_k + zeta_b): e^{-xi_m Omega t/2}
+    double xi = 0.0;         ///< mean envelope decay xi_m (= xi_k + zeta_l): e^{-xi_m Omega t/2}
     double amplitude = 0.0;  ///< |phi_l(x_p) phi_l(x_k)| [1/mass]
 };
 
@@ -67,21 +67,22 @@ struct GreenModel {
 };
 
 /// Build the first-order model (Eqs. 2.1.3–2.1.5, 3.2.3–3.2.9) for a load at x_p.
-/// Couplings at a node (Beam::is_node_value) are exactly 0.
+/// Couplings at a node (Structure::is_node_value) are exactly 0.
 /// \param pairs  the tuned pairs (of the perturbation analysis: perturbation_tuned_pairs()); only
 ///               disjoint pairs are supported (one item per mode and one mode per item).
 ///               Omega, alpha, gamma and zeta of each pair are used as given.
-/// \throws InvalidArgument  x_p outside [0, L]; a pair with item outside [0, m), mode
+/// \throws InvalidArgument  x_p not a point of the structure; a pair with item outside [0, m), mode
 ///         outside [1, n], non-finite or non-positive Omega/gamma, non-finite alpha/zeta; an
-///         over-damped item or beam (damping ratio >= 1); an item resonant with a beam mode
+///         over-damped item or mode (damping ratio >= 1); an item resonant with a beam mode
 ///         (omega_r = Omega_i, coupled) that is not in `pairs`; an item or a mode in more
 ///         than one pair (closed_form_model covers that)
-GreenModel green_model(const System& system, double x_p, const std::vector<TunedPair>& pairs);
+GreenModel green_model(const System& system, const Point& x_p,
+                       const std::vector<TunedPair>& pairs);
 
 /// green_model() without the closed-form poles and coefficients (`poles` and `coefficients`
 /// empty): the SRSS terms, pair_of_item and the tuned-pair models that peak_estimate() uses,
 /// the same values, with the same checks and errors.
-GreenModel green_model_terms(const System& system, double x_p,
+GreenModel green_model_terms(const System& system, const Point& x_p,
                              const std::vector<TunedPair>& pairs);
 
 /// true if every cluster is one item tuned to one beam mode: the paper's model applies.
@@ -94,7 +95,7 @@ bool paper_model_applies(const std::vector<Cluster>& clusters);
 /// any cluster, as damped Rayleigh–Ritz groups), `paper` false, no pairs, and per item one
 /// SRSS term per pole with the coefficient 2 omega_d |R_rj| (docs/derivation.md (Part IV) §6).
 /// \throws std::invalid_argument  as perturbation_modes and green_model
-GreenModel closed_form_model(const System& system, double x_p,
+GreenModel closed_form_model(const System& system, const Point& x_p,
                              double tuning_threshold = kDefaultTuningThreshold,
                              bool want_coefficients = true);
 

@@ -3,10 +3,11 @@
 /// A stored time history of the unknowns Y = (u_1..u_m, U_1..U_n) of Eq. 1.6.
 
 #include <Eigen/Core>
-#include <optional>
+#include <memory>
 #include <string>
 
-#include "beamequip/beam.hpp"
+#include "beamequip/point.hpp"
+#include "beamequip/structure.hpp"
 #include "beamequip/system.hpp"
 
 namespace beamequip {
@@ -22,7 +23,7 @@ struct TimeHistory {
     /// it is the exact envelope of the closed-form history. Empty for the other methods.
     Eigen::MatrixXd envelope;
     Eigen::MatrixXd item_mode_shapes;  ///< (m, n): phi_i(x_r) [1/sqrt(mass)]
-    std::optional<Beam> beam;        ///< the beam, for y(x, t)
+    std::shared_ptr<const Structure> structure;  ///< the structure, for y(x, t)
     std::string method;              ///< "newmark", "exact", "closed_form"
 
     /// Allocate a history of nt points for `system`.
@@ -34,8 +35,9 @@ struct TimeHistory {
     Eigen::MatrixXd equipment_displacement() const;
     /// u_r(t) - y(x_r, t), the stretch of each item's spring, (nt, m) [length].
     Eigen::MatrixXd equipment_relative_displacement() const;
-    /// Beam deflection y(x, t) = sum_i phi_i(x) U_i(t) at one x in [0, L], (nt,) [length].
-    Eigen::VectorXd beam_displacement(double x) const;
+    /// Deflection of the structure y(x, t) = sum_i phi_i(x) U_i(t) at one of its points (a
+    /// coordinate in [0, L] of a beam, a point name of a ModalStructure), (nt,) [length].
+    Eigen::VectorXd beam_displacement(const Point& x) const;
 };
 
 }  // namespace beamequip

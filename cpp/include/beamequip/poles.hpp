@@ -47,7 +47,7 @@ struct PoleModel {
     /// Per pole: true where the pole and its residues are exact (exact model, or refined).
     std::vector<bool> exact;
     std::string method;          ///< "exact" or "perturbation"
-    double x_p = 0.0;            ///< the load position the residues are for [length]
+    Point x_p = 0.0;             ///< the load point the residues are for
     /// (N, nP) residues of all N unknowns Y = (u, U), items first (rows 0..m-1 equal
     /// `residues`); filled only where asked for (first_order_pole_model with all_rows).
     Eigen::MatrixXcd all_residues;
@@ -61,19 +61,19 @@ struct PoleModel {
 
 /// Exact pole model from the complex eigen-solution of the state matrix in the undamped modal
 /// basis, A = [0 W; −W −Φᵀ C̄ Φ] (well scaled for beam frequencies that span decades).
-/// \throws std::invalid_argument  x_p outside the beam
+/// \throws std::invalid_argument  x_p not a point of the structure
 /// \throws std::runtime_error     the eigen-solver fails, or the state matrix is defective to
 ///         working precision (rcond of its eigenvectors below 1e-12)
-PoleModel exact_pole_model(const System& system, double x_p);
+PoleModel exact_pole_model(const System& system, const Point& x_p);
 
 /// First-order pole model: the perturbation modes (perturbation_modes(system, tau), any
 /// cluster), grouped where their damping or stiffness coupling is not negligible against their
 /// frequency gap, each group solved as a damped Rayleigh–Ritz block (Φ_gᵀ M̄ Φ_g, Φ_gᵀ C̄ Φ_g,
 /// Φ_gᵀ K̄ Φ_g), the products formed with the structure of Eq. 1.6 (diagonal + rank m).
-/// \throws std::invalid_argument  as perturbation_modes; x_p outside the beam
+/// \throws std::invalid_argument  as perturbation_modes; x_p not a point of the structure
 /// With `all_rows` also the residues of the beam-modal unknowns (all_residues): the first-order
 /// closed form of every unknown.
-PoleModel first_order_pole_model(const System& system, double x_p, double tuning_threshold,
+PoleModel first_order_pole_model(const System& system, const Point& x_p, double tuning_threshold,
                                  bool all_rows = false);
 
 /// Refine the poles `which` of a first-order model to the exact roots of the characteristic

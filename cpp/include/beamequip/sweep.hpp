@@ -12,6 +12,7 @@
 #include "beamequip/advice.hpp"
 #include "beamequip/constants.hpp"
 #include "beamequip/load.hpp"
+#include "beamequip/point.hpp"
 #include "beamequip/system.hpp"
 
 namespace beamequip {
@@ -21,14 +22,14 @@ namespace beamequip {
 struct SweepGrid {
     std::vector<double> mass_ratio;     ///< gamma of the swept item against `mode` [-]
     std::vector<double> detuning;       ///< alpha [-]
-    std::vector<double> position;       ///< x of the swept item [length]
+    std::vector<Point> position;        ///< x of the swept item: coordinates or point names
     std::vector<double> damping_ratio;  ///< xi of the swept item [-]
 };
 
 /// What to compute per configuration.
 struct SweepOptions {
     int item = 0;                    ///< index of the swept item in the base system
-    int mode = 0;                    ///< beam mode the item is tuned to; 0: the nearest
+    int mode = 0;                    ///< mode the item is tuned to; 0: the nearest in frequency
     /// any of peak_methods() (analysis.hpp): newmark, exact, spectrum
     std::vector<std::string> methods{"spectrum", "exact"};
     int threads = 0;                 ///< pool size; 0: all hardware threads
@@ -43,7 +44,7 @@ struct SweepOptions {
 /// (mass_ratio, detuning, position, damping_ratio).
 struct SweepResult {
     SweepGrid axes;                     ///< the axes evaluated (empty ones filled)
-    int mode = 0;                       ///< the beam mode the item was tuned to
+    int mode = 0;                       ///< the mode the item was tuned to
     std::vector<std::string> methods;
     Eigen::MatrixXd peaks;              ///< (n_configurations, n_methods) [length]
     /// per configuration: the formula of the first estimate method ("srss"/"tuned" for
@@ -59,7 +60,7 @@ struct SweepResult {
 std::size_t sweep_size(const SweepGrid& grid);
 
 /// Evaluate the grid. Each configuration is an independent System built from `base` with item
-/// `options.item` replaced by Equipment::tuned(beam, mode, gamma, x, alpha, xi), evaluated by
+/// `options.item` replaced by Equipment::tuned(structure, mode, gamma, x, alpha, xi), evaluated by
 /// peak_response() (analysis.hpp) for every method; nothing is shared between threads but the
 /// read-only inputs.
 /// \throws InvalidArgument on a bad grid or option (before any work starts).

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "beamequip/errors.hpp"
+#include "beamequip/point.hpp"
 
 namespace beamequip {
 
@@ -17,6 +18,9 @@ namespace beamequip {
 /// The same for a parameter of equipment item `item` (InvalidArgument::item() = item).
 [[noreturn]] void fail_item(int item, const std::string& name, const std::string& requirement,
                             double value);
+/// The same for a value that is not a number ("'A'"); item -1: no item.
+[[noreturn]] void fail_item(int item, const std::string& name, const std::string& requirement,
+                            const std::string& value);
 
 /// Require a finite value.
 void require_finite(const std::string& name, double v);
@@ -24,6 +28,9 @@ void require_finite(const std::string& name, double v);
 void require_positive(const std::string& name, double v);
 /// Require a finite value >= 0.
 void require_non_negative(const std::string& name, double v);
+/// Require a point that some structure may have: a finite coordinate or a non-empty name
+/// (whether the structure has it is Structure::check_point's rule).
+void require_point(const std::string& name, const Point& p);
 /// Require a finite value in the closed interval [0, length].
 void require_in_beam(const std::string& name, double x, double length);
 

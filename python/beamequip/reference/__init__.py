@@ -6,7 +6,8 @@ independent checks and which are ports of the core); it exists to check the core
 to benchmark it. Everything is NumPy (no SciPy), and it imports without the compiled core:
 ``import beamequip.reference`` never loads ``beamequip._core``.
 
-Public names: :class:`Beam`, :class:`Equipment`, :class:`ImpactLoad`,
+Public names: :class:`Structure`, :class:`Beam`, :class:`ModalStructure`, :data:`SUPPORTS`,
+:class:`Equipment`, :class:`ImpactLoad`,
 :class:`System`, :class:`ModalResult`, :class:`TimeHistory`,
 :func:`response_spectrum`, :class:`ResponseSpectrum`, :class:`PeakEstimate`,
 :class:`TunedPair`, :class:`Cluster`, :func:`required_n_modes`, :func:`truncation_tail`, and
@@ -25,17 +26,22 @@ from ._constants import (
     VALIDATED_MASS_RATIO,
 )
 from .analysis import ESTIMATE_METHODS, MODE_METHODS, PEAK_METHODS, RESPONSE_METHODS
-from .beam import Beam
+from .beam import SUPPORTS, Beam
 from .equipment import Equipment
 from .load import ImpactLoad
+from .modal_structure import ModalStructure
 from .perturbation import Cluster, TunedPair
 from .response import PeakEstimate
 from .results import ModalResult, TimeHistory
 from .spectrum import ResponseSpectrum, response_spectrum
+from .structure import Structure
 from .system import System
 
 __all__ = [
+    "Structure",
     "Beam",
+    "ModalStructure",
+    "SUPPORTS",
     "Equipment",
     "ImpactLoad",
     "System",

@@ -16,6 +16,7 @@ from .._warnings import AccuracyWarning
 from ._constants import STEPS_PER_PERIOD, TRUNCATION_FACTOR, VALIDATED_MASS_RATIO
 from ._validate import fail, fmt
 from .perturbation import detuning, tuning_edge
+from .structure import MAX_MODES
 
 __all__ = [
     "Advice",
@@ -44,16 +45,16 @@ def perturbation_advice(system: Any, tau: float) -> list[Advice]:
     """W1: couplings γ_ri beyond the validated range; W2: items detuned but within 1.5x of the
     tuning threshold."""
     out = []
-    beam = system.beam
+    st = system.structure
     n = system.n_modes
-    Om = beam.frequencies(n)
+    Om = st.frequencies(n)
     for r, e in enumerate(system.equipment):
         w = e.frequency
-        phi = beam.mode_shapes(n, e.x)
+        phi = st.mode_shapes(n, e.x)
         gmax, imax = 0.0, 0
         worst, iworst, worst_alpha, worst_edge = 0.0, 0, 0.0, 0.0
         for i in range(n):
-            if beam.is_node_value(i + 1, phi[i]):
+            if st.is_node_value(i + 1, phi[i]):
                 continue
             g = math.sqrt(e.mass) * phi[i]
             if g * g > gmax:
@@ -89,7 +90,7 @@ def perturbation_advice(system: Any, tau: float) -> list[Advice]:
 
 def time_step_advice(system: Any, dt: float) -> list[Advice]:
     """W3: every exact mode up to 3x max(item frequencies, Ω_1) needs 20 steps per period."""
-    w_items = float(system.beam.frequencies(1)[0])
+    w_items = float(system.structure.frequencies(1)[0])
     for e in system.equipment:
         w_items = max(w_items, e.frequency)
     limit = 2.0 * math.pi / (STEPS_PER_PERIOD * dt)
@@ -123,20 +124,20 @@ def truncation_frequency(equipment: Any, load: Any = None) -> float:
     return needed
 
 
-def _modes_reaching(beam: Any, needed: float, start: int) -> int:
-    """The smallest n >= start with Ω_n >= needed (at most 100000)."""
-    n = max(start, 1)
-    guess = math.ceil(math.sqrt(needed / float(beam.frequencies(1)[0]))) - 2
-    if guess > n:
-        n = min(guess, 100000)
-    while n < 100000 and float(beam.frequencies(n)[-1]) < needed:
-        n += 1
-    return n
+def _modes_reaching(structure: Any, needed: float, start: int) -> int:
+    """The smallest n >= start with Ω_n >= needed (past the structure's last mode when none
+    reaches it)."""
+    return max(start, 1, structure.modes_below(needed) + 1)
 
 
-def required_n_modes(beam: Any, equipment: Any, load: Any = None) -> int:
-    """The truncation rule: the smallest n with Ω_n >= :func:`truncation_frequency`."""
-    return _modes_reaching(beam, truncation_frequency(list(equipment), load), 1)
+def required_n_modes(structure: Any, equipment: Any, load: Any = None) -> int:
+    """The automatic n_modes: every mode of a ModalStructure; on a beam the truncation rule,
+    the smallest n with Ω_n >= :func:`truncation_frequency` (at most MAX_MODES)."""
+    if structure.bounded:
+        return int(structure.mode_count)
+    return min(
+        _modes_reaching(structure, truncation_frequency(list(equipment), load), 1), MAX_MODES
+    )
 
 
 def truncation_tail(n: int) -> float:
@@ -153,16 +154,21 @@ def truncation_tail(n: int) -> float:
 def truncation_advice(system: Any, load: Any) -> list[Advice]:
     """W4: Ω_n below :func:`truncation_frequency` of the items and the load."""
     needed = truncation_frequency(system.equipment, load)
-    top = float(system.beam.frequencies(system.n_modes)[-1])
+    st = system.structure
+    top = float(st.frequencies(system.n_modes)[-1])
     if top < needed:
-        n = _modes_reaching(system.beam, needed, system.n_modes)
+        n = min(_modes_reaching(st, needed, system.n_modes), MAX_MODES)
+        if st.bounded and n > st.mode_count:
+            remedy = f"give the structure modes up to {fmt(needed)} rad/s (it has {st.mode_count})"
+        else:
+            remedy = f"use n_modes >= {n}"
         return [
             Advice(
                 "truncation",
                 None,
-                f"n_modes = {system.n_modes} retains beam modes up to {fmt(top)} rad/s, below "
-                f"{fmt(needed)} rad/s = max(3x the highest item frequency, 3x 2pi/"
-                f"{fmt(rise_time(load))} s, the load's rise time): use n_modes >= {n}",
+                f"n_modes = {system.n_modes} retains {'' if st.bounded else 'beam '}modes up to "
+                f"{fmt(top)} rad/s, below {fmt(needed)} rad/s = max(3x the highest item "
+                f"frequency, 3x 2pi/{fmt(rise_time(load))} s, the load's rise time): {remedy}",
             )
         ]
     return []

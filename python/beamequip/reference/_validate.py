@@ -30,6 +30,7 @@ __all__ = [
     "nonnegative",
     "integer_at_least",
     "in_beam",
+    "point",
     "finite_array",
     "in_beam_array",
     "choice",
@@ -112,6 +113,17 @@ def in_beam(name: str, value: Any, length: float) -> float:
     if not (0.0 <= v <= length):
         fail(name, f"in [0, L] = [0, {fmt(length)}]", v)
     return v
+
+
+def point(name: str, value: Any) -> float | str:
+    """A point some structure may have: a non-empty name (a str, a point of a ModalStructure)
+    or a finite coordinate (a float, along a beam). Whether the structure has it is the
+    structure's ``check_point``."""
+    if isinstance(value, str):
+        if not value:
+            fail(name, "a non-empty point name", "''")
+        return value
+    return finite(name, value)
 
 
 def finite_array(name: str, value: Any) -> np.ndarray:

@@ -1,20 +1,79 @@
-"""The simply supported uniform Euler–Bernoulli beam (the paper's §1)."""
+"""A uniform Euler–Bernoulli beam on one of four supports (the paper's §1: pinned-pinned),
+the twin of the core's ``beam.cpp`` (the same formulas: docs/derivation.md, Part V)."""
 
 from __future__ import annotations
 
 import math
+import sys
 from typing import Any
 
 import numpy as np
 
 from . import _validate as _v
-from ._constants import NODE_TOLERANCE
+from .structure import Structure
 
-__all__ = ["Beam"]
+__all__ = ["SUPPORTS", "Beam"]
+
+SUPPORTS: tuple[str, ...] = ("pinned-pinned", "clamped-clamped", "clamped-pinned", "clamped-free")
+"""The support cases, the first-named end at x = 0."""
+
+# the asymptotic root (i + offset) pi of each case clamped at x = 0
+_OFFSET = {"clamped-clamped": 0.5, "clamped-free": -0.5, "clamped-pinned": 0.25}
 
 
-class Beam:
-    r"""Simply supported uniform Euler–Bernoulli beam.
+def _sech(z: float) -> float:
+    e = math.exp(-z)
+    return 2.0 * e / (1.0 + e * e)
+
+
+def _characteristic(supports: str, z: float) -> tuple[float, float]:
+    """f(z) and f'(z) of the characteristic equation in a form bounded for every z (cosh z
+    divided out): cos z - sech z, cos z + sech z, sin z - cos z tanh z."""
+    c, s, h, t = math.cos(z), math.sin(z), _sech(z), math.tanh(z)
+    if supports == "clamped-clamped":
+        return c - h, -s + h * t
+    if supports == "clamped-free":
+        return c + h, -s - h * t
+    return s - c * t, c + s * t - c * h * h
+
+
+def _clamped_root(supports: str, i: int) -> float:
+    """β_i L by Newton's method from the asymptotic root (within e^{-z} of it)."""
+    z = (i + _OFFSET[supports]) * math.pi
+    for _ in range(100):
+        f, df = _characteristic(supports, z)
+        dz = f / df
+        z -= dz
+        if abs(dz) <= 4.0 * sys.float_info.epsilon * z:
+            break
+    return z
+
+
+def _clamped_mode(supports: str, i: int) -> tuple[float, float, float, float]:
+    """(z, σ, a, b) of mode i clamped at x = 0: (ρA L)^{1/2} φ(x) = a e^{-βx} + b e^{-β(L-x)}
+    - cos βx + σ sin βx, with σ and b = (1 - σ) e^z / 2 written in E = e^{-z}."""
+    z = _clamped_root(supports, i)
+    E, c, s = math.exp(-z), math.cos(z), math.sin(z)
+    if supports == "clamped-free":
+        D = 1.0 + E * E + 2.0 * E * c
+        sigma = (1.0 - E * E - 2.0 * E * s) / D
+        one_minus_sigma_ez = 2.0 * (E + c + s) / D
+    else:
+        D = 1.0 - E * E - 2.0 * E * s
+        sigma = (1.0 + E * E - 2.0 * E * c) / D
+        one_minus_sigma_ez = 2.0 * (c - s - E) / D
+    return z, sigma, 0.5 * (1.0 + sigma), 0.5 * one_minus_sigma_ez
+
+
+def _clamped_value(mode: tuple[float, float, float, float], xi: Any) -> Any:
+    """(ρA L)^{1/2} φ at xi = x/L (a float or an array)."""
+    z, sigma, a, b = mode
+    bx = z * np.asarray(xi, dtype=np.float64)
+    return a * np.exp(-bx) + b * np.exp(-(z - bx)) - np.cos(bx) + sigma * np.sin(bx)
+
+
+class Beam(Structure):
+    r"""Uniform Euler–Bernoulli beam on one of four supports.
 
     Parameters
     ----------
@@ -24,33 +83,46 @@ class Beam:
         Mass per unit length [mass / length], > 0 and finite.
     L : float
         Span [length], > 0 and finite.
+    supports : {"pinned-pinned", "clamped-clamped", "clamped-pinned", "clamped-free"}
+        The supports, the first-named end at x = 0 (default: the paper's simply supported
+        beam).
 
     Notes
     -----
-    The mass-normalized modes of the paper's Eq. 1.1 are
-    :math:`\varphi_i(x) = \sqrt{2/(\rho A L)}\,\sin(i\pi x/L)` with angular
-    frequencies :math:`\Omega_i = (i\pi/L)^2\sqrt{EI/\rho A}`, so that the
-    generalized mass and stiffness below Eq. 1.2 are
-    :math:`M_{ij} = \delta_{ij}` and :math:`K_{ij} = \Omega_i^2\delta_{ij}`.
+    :math:`\Omega_i = (\beta_i L)^2/L^2\sqrt{EI/\rho A}` with :math:`\beta_i L` the i-th root
+    of the characteristic equation (pinned-pinned: :math:`i\pi`). The mass-normalized modes
+    are :math:`\varphi_i(x) = \sqrt{2/(\rho A L)}\,\sin(i\pi x/L)` (pinned-pinned) and
+    :math:`(\rho A L)^{-1/2}[\cosh\beta x - \cos\beta x - \sigma_i(\sinh\beta x -
+    \sin\beta x)]` (clamped at x = 0) in its decaying-exponential form, so that
+    :math:`M_{ij} = \delta_{ij}` and :math:`K_{ij} = \Omega_i^2\delta_{ij}` (Eq. 1.2).
     """
 
-    __slots__ = ("_EI", "_rhoA", "_L", "_amp", "_wave")
+    __slots__ = ("_EI", "_rhoA", "_L", "_amp", "_wave", "_supports")
 
-    def __init__(self, EI: float, rhoA: float, L: float) -> None:
+    def __init__(self, EI: float, rhoA: float, L: float, supports: str = "pinned-pinned") -> None:
+        if not isinstance(supports, str) or supports not in SUPPORTS:
+            listed = ", ".join(repr(v) for v in SUPPORTS)
+            shown = f"'{supports}'" if isinstance(supports, str) else repr(supports)
+            _v.fail("supports", f"one of {listed}", shown)
+        self._supports = supports
         self._EI = _v.positive("EI", EI)
         self._rhoA = _v.positive("rhoA", rhoA)
         self._L = _v.positive("L", L)
         self._amp = math.sqrt(2.0 / (self._rhoA * self._L))
-        k = math.pi / self._L
-        w1 = k * k * math.sqrt(self._EI / self._rhoA)
+        self._wave = math.sqrt(self._EI / self._rhoA)
+        w1 = self.frequency(1)
         if not (math.isfinite(w1) and w1 > 0.0 and math.isfinite(self._amp) and self._amp > 0.0):
+            omega1 = (
+                "Omega_1 = (pi/L)^2 sqrt(EI/rhoA)"
+                if supports == "pinned-pinned"
+                else "Omega_1 = (beta_1 L/L)^2 sqrt(EI/rhoA)"
+            )
             _v.fail(
                 "EI",
-                "such that Omega_1 = (pi/L)^2 sqrt(EI/rhoA) and sqrt(2/(rhoA L)) are "
-                f"positive and finite (got Omega_1 = {_v.fmt(w1)})",
+                f"such that {omega1} and sqrt(2/(rhoA L)) are positive and finite (got "
+                f"Omega_1 = {_v.fmt(w1)})",
                 self._EI,
             )
-        self._wave = math.sqrt(self._EI / self._rhoA)
 
     @property
     def EI(self) -> float:
@@ -67,8 +139,28 @@ class Beam:
         """Span [length]."""
         return self._L
 
+    @property
+    def supports(self) -> str:
+        """The support case ("pinned-pinned", ...)."""
+        return self._supports
+
+    @property
+    def mode_count(self) -> int | None:
+        """None: every mode number exists."""
+        return None
+
+    def _root(self, i: int) -> float:
+        return (
+            i * math.pi if self._supports == "pinned-pinned" else _clamped_root(self._supports, i)
+        )
+
+    def frequency(self, i: int) -> float:
+        """Ω_i = (β_i L/L)² sqrt(EI/ρA) [rad/s]."""
+        k = self._root(i) / self._L
+        return k * k * self._wave
+
     def frequencies(self, n: int) -> np.ndarray:
-        r"""Angular frequencies :math:`\Omega_i = (i\pi/L)^2\sqrt{EI/\rho A}`, i = 1..n.
+        r"""Angular frequencies :math:`\Omega_i = (\beta_i L/L)^2\sqrt{EI/\rho A}`, i = 1..n.
 
         Parameters
         ----------
@@ -81,11 +173,42 @@ class Beam:
             :math:`\Omega_1 .. \Omega_n` [rad/s].
         """
         n = _v.integer_at_least("n", n, 1)
-        i = np.arange(1, n + 1, dtype=np.float64)
-        return (i * math.pi / self._L) ** 2 * self._wave
+        if self._supports == "pinned-pinned":
+            i = np.arange(1, n + 1, dtype=np.float64)
+            return (i * math.pi / self._L) ** 2 * self._wave
+        return np.array([self.frequency(i) for i in range(1, n + 1)], dtype=np.float64)
+
+    def check_point(self, name: str, x: Any, item: int | None = None) -> float:
+        """A coordinate in [0, L]; a point name is refused."""
+        rng = f"in [0, L] = [0, {_v.fmt(self._L)}]"
+        if isinstance(x, str):
+            _v.fail(
+                name,
+                f"a coordinate {rng} (a named point needs a ModalStructure)",
+                f"'{x}'",
+                item=item,
+            )
+        v = _v.as_float(name, x)
+        if not (math.isfinite(v) and 0.0 <= v <= self._L):
+            _v.fail(name, rng, v, item=item)
+        return v
+
+    def _unit_shapes(self, n: int, xs: float) -> np.ndarray:
+        """(φ_1 .. φ_n) at one checked coordinate."""
+        if self._supports == "pinned-pinned":
+            i = np.arange(1, n + 1, dtype=np.float64)
+            return self._amp * np.sin(i * math.pi * xs / self._L)
+        scale = 1.0 / math.sqrt(self._rhoA * self._L)
+        return np.array(
+            [
+                scale * float(_clamped_value(_clamped_mode(self._supports, i), xs / self._L))
+                for i in range(1, n + 1)
+            ],
+            dtype=np.float64,
+        )
 
     def mode_shape(self, i: int, x: Any) -> float | np.ndarray:
-        r"""Mass-normalized mode :math:`\varphi_i(x) = \sqrt{2/(\rho A L)}\sin(i\pi x/L)`.
+        r"""Mass-normalized mode :math:`\varphi_i(x)`.
 
         Parameters
         ----------
@@ -101,13 +224,19 @@ class Beam:
             an array of the shape of ``x`` otherwise.
         """
         i = _v.integer_at_least("i", i, 1)
-        if np.ndim(x) == 0:
-            xs = _v.in_beam("x", x, self._L)
-            return self._amp * math.sin(i * math.pi * xs / self._L)
+        if isinstance(x, str) or np.ndim(x) == 0:
+            xs = self.check_point("x", x)
+            if self._supports == "pinned-pinned":
+                return self._amp * math.sin(i * math.pi * xs / self._L)
+            mode = _clamped_mode(self._supports, i)
+            return float(_clamped_value(mode, xs / self._L)) / math.sqrt(self._rhoA * self._L)
         xa = _v.in_beam_array("x", x, self._L)
-        return self._amp * np.sin(i * math.pi * xa / self._L)
+        if self._supports == "pinned-pinned":
+            return self._amp * np.sin(i * math.pi * xa / self._L)
+        mode = _clamped_mode(self._supports, i)
+        return _clamped_value(mode, xa / self._L) / math.sqrt(self._rhoA * self._L)
 
-    def mode_shapes(self, n: int, x: float) -> np.ndarray:
+    def mode_shapes(self, n: int, x: Any) -> np.ndarray:
         r"""All modes at one point: :math:`(\varphi_1(x), .., \varphi_n(x))`.
 
         Parameters
@@ -123,22 +252,54 @@ class Beam:
             [1/sqrt(mass)].
         """
         n = _v.integer_at_least("n", n, 1)
-        xs = _v.in_beam("x", x, self._L)
-        i = np.arange(1, n + 1, dtype=np.float64)
-        return self._amp * np.sin(i * math.pi * xs / self._L)
+        return self._unit_shapes(n, self.check_point("x", x))
 
     def mode_amplitude(self, i: int) -> float:
-        """Largest |φ_i(x)| over the span: sqrt(2/(ρA L)) for every mode [1/sqrt(mass)]."""
+        """The interior amplitude of every mode, sqrt(2/(ρA L)) [1/sqrt(mass)] (the largest
+        |φ_i| of a pinned-pinned beam)."""
         return self._amp
 
-    def is_node_value(self, i: int, phi: float) -> bool:
-        """The node test (the core's ``Beam::is_node_value``): a value φ = φ_i(x) of mode i is a
-        node when |φ| <= NODE_TOLERANCE · mode_amplitude(i), i.e. |sin(iπx/L)| <= 1e-8."""
-        return abs(phi) <= NODE_TOLERANCE * self.mode_amplitude(i)
+    def nodes(self, i: int) -> list[float]:
+        """The nodes of mode i, ascending: every x in [0, L] with φ_i(x) = 0 (the pinned and
+        clamped ends and the i - 1 interior zeros, to machine precision)."""
+        i = _v.integer_at_least("i", i, 1)
+        if self._supports == "pinned-pinned":
+            return [k * self._L / i for k in range(i + 1)]
+        mode = _clamped_mode(self._supports, i)
+        out = [0.0]
+        cells = 8 * (i + 1)
+        lo, f_lo = 0.0, 0.0
+        for k in range(1, cells):
+            xi = k / cells
+            f = float(_clamped_value(mode, xi))
+            if f == 0.0:
+                out.append(xi * self._L)
+            if k > 1 and ((f_lo < 0.0 < f) or (f < 0.0 < f_lo)):
+                a, b, fa = lo, xi, f_lo
+                for _ in range(200):
+                    mid = 0.5 * (a + b)
+                    if mid <= a or mid >= b:
+                        break
+                    fm = float(_clamped_value(mode, mid))
+                    if fm == 0.0:
+                        a = b = mid
+                        break
+                    if (fm < 0.0) == (fa < 0.0):
+                        a, fa = mid, fm
+                    else:
+                        b = mid
+                out.append(0.5 * (a + b) * self._L)
+            lo, f_lo = xi, f
+        if self._supports != "clamped-free":
+            out.append(self._L)
+        return out
 
-    def is_node(self, i: int, x: float) -> bool:
-        """True when x is a node of mode i (``is_node_value`` of φ_i(x))."""
-        return self.is_node_value(i, float(self.mode_shape(i, x)))
+    def _units_hint(self) -> str:
+        return (
+            "EI, rhoA and L must be in one consistent system, e.g. N*m^2, kg/m and m, or "
+            "lb*in^2, lb*s^2/in^2 and in"
+        )
 
     def __repr__(self) -> str:
-        return f"Beam(EI={self._EI!r}, rhoA={self._rhoA!r}, L={self._L!r})"
+        extra = "" if self._supports == "pinned-pinned" else f", supports={self._supports!r}"
+        return f"Beam(EI={self._EI!r}, rhoA={self._rhoA!r}, L={self._L!r}{extra})"

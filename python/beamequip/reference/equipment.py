@@ -1,11 +1,11 @@
-"""Equipment items: mass–spring–dashpot oscillators attached to the beam."""
+"""Equipment items: mass–spring–dashpot oscillators attached to the primary structure."""
 
 from __future__ import annotations
 
 import math
 
 from . import _validate as _v
-from .beam import Beam
+from .structure import Structure
 
 __all__ = ["Equipment"]
 
@@ -21,9 +21,10 @@ class Equipment:
         :math:`k_r` [force / length], > 0 and finite.
     damping : float
         :math:`c_r` [force · time / length], >= 0 and finite.
-    x : float
-        Attachment point :math:`x_r` [length], finite. It is checked against
-        [0, L] when a :class:`~beamequip.reference.System` is built.
+    x : float or str
+        Attachment point: a coordinate :math:`x_r` [length], finite, checked against
+        [0, L] when a :class:`~beamequip.reference.System` is built on a beam; or the
+        name of a point of a :class:`~beamequip.reference.ModalStructure`.
 
     Notes
     -----
@@ -34,11 +35,11 @@ class Equipment:
 
     __slots__ = ("_m", "_k", "_c", "_x")
 
-    def __init__(self, mass: float, stiffness: float, damping: float, x: float) -> None:
+    def __init__(self, mass: float, stiffness: float, damping: float, x: float | str) -> None:
         self._m = _v.positive("mass", mass)
         self._k = _v.positive("stiffness", stiffness)
         self._c = _v.nonnegative("damping", damping)
-        self._x = _v.finite("x", x)
+        self._x = _v.point("x", x)
 
     @property
     def mass(self) -> float:
@@ -56,8 +57,8 @@ class Equipment:
         return self._c
 
     @property
-    def x(self) -> float:
-        """Attachment point :math:`x_r` [length]."""
+    def x(self) -> float | str:
+        """Attachment point: a coordinate :math:`x_r` [length] or a point name."""
         return self._x
 
     @property
@@ -74,27 +75,28 @@ class Equipment:
 
     @staticmethod
     def tuned(
-        beam: Beam,
+        structure: Structure,
         mode: int,
         mass_ratio: float,
-        x: float,
+        x: float | str,
         detuning: float = 0.0,
         damping_ratio: float = 0.0,
     ) -> Equipment:
-        r"""An item with a given effective mass ratio and detuning to beam mode ``mode``.
+        r"""An item with a given effective mass ratio and detuning to mode ``mode``.
 
         Parameters
         ----------
-        beam : Beam
-            The beam the item will sit on.
+        structure : Beam or ModalStructure
+            The structure the item will sit on.
         mode : int
-            Beam mode l it is tuned to, >= 1.
+            Mode l it is tuned to, >= 1 and at most the structure's mode count.
         mass_ratio : float
-            Effective mass ratio
-            :math:`\gamma = (2 m/\rho A L)\sin^2(l\pi x/L)` (below Eq. 1.9,
-            with the square the OCR lost; docs/derivation.md Part I §1), > 0 and finite.
-        x : float
-            Attachment point [length] in [0, L], not at a node of mode l.
+            Effective mass ratio :math:`\gamma = m\varphi_l(x)^2` (below Eq. 1.9, with the
+            square the OCR lost; docs/derivation.md Part I §1; on the simply supported beam
+            :math:`(2 m/\rho A L)\sin^2(l\pi x/L)`), > 0 and finite.
+        x : float or str
+            A point of the structure (a coordinate in [0, L], a point name), not at a node
+            of mode l.
         detuning : float, optional
             :math:`\alpha = (\omega - \Omega_l)/\Omega` with
             :math:`\Omega = (\omega + \Omega_l)/2` (§3.1); finite, |α| < 2.
@@ -104,25 +106,31 @@ class Equipment:
         Returns
         -------
         Equipment
-            With :math:`m = \gamma\rho A L/(2\sin^2(l\pi x/L))`,
+            With :math:`m = \gamma/\varphi_l(x)^2`,
             :math:`\omega = \Omega_l (2+\alpha)/(2-\alpha)`,
             :math:`k = m\omega^2`, :math:`c = 2\xi m\omega`.
         """
-        if not isinstance(beam, Beam):
-            raise TypeError(f"beam must be a Beam, got {type(beam).__name__}")
+        if not isinstance(structure, Structure):
+            raise TypeError(
+                f"structure must be a Beam or a ModalStructure, got {type(structure).__name__}"
+            )
         mode = _v.integer_at_least("mode", mode, 1)
+        count = structure.mode_count
+        if count is not None and mode > count:
+            _v.fail("mode", f"<= {count} (the modes the structure has)", mode, shown=str(mode))
         gamma = _v.positive("mass_ratio", mass_ratio)
-        xs = _v.in_beam("x", x, beam.L)
+        xs = structure.check_point("x", x)
         alpha = _v.finite("detuning", detuning)
         if not abs(alpha) < 2.0:
             _v.fail("detuning", "in (-2, 2)", alpha)
         xi = _v.nonnegative("damping_ratio", damping_ratio)
         # at a node the item does not couple to the mode: gamma = 0 for every mass
-        if beam.is_node(mode, xs):
-            _v.fail("x", f"away from the nodes of mode {mode}", xs)
-        s = math.sin(mode * math.pi * xs / beam.L)
-        mass = gamma * beam.rhoA * beam.L / (2.0 * s * s)
-        omega_l = float(beam.frequencies(mode)[mode - 1])
+        phi = float(structure.mode_shape(mode, xs))
+        if structure.is_node_value(mode, phi):
+            shown = f"'{xs}'" if isinstance(xs, str) else None
+            _v.fail("x", f"away from the nodes of mode {mode}", xs if shown is None else shown)
+        mass = gamma / (phi * phi)  # gamma = m phi_l(x)^2
+        omega_l = structure.frequency(mode)
         omega = omega_l * (2.0 + alpha) / (2.0 - alpha)
         return Equipment(mass, mass * omega * omega, 2.0 * xi * mass * omega, xs)
 
@@ -133,7 +141,7 @@ class Equipment:
         frequency: float | None = None,
         omega: float | None = None,
         damping_ratio: float = 0.0,
-        x: float,
+        x: float | str,
     ) -> Equipment:
         r"""An item given by its mass, natural frequency and damping ratio.
 
@@ -147,8 +155,8 @@ class Equipment:
             Natural frequency ω [rad/s] (give ``frequency`` or ``omega``, not both).
         damping_ratio : float, optional
             ξ = c/(2mω), >= 0.
-        x : float
-            Attachment point [length].
+        x : float or str
+            Attachment point: a coordinate [length] or a point name.
 
         Returns
         -------

@@ -328,7 +328,7 @@ def _check(system: Any, load: Any) -> tuple[Any, ...]:
             raise TypeError(f"system must be a System, got {type(system).__name__}")
     if not (hasattr(load, "times") and hasattr(load, "values") and hasattr(load, "x")):
         raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
-    P = system.load_vector(_v.in_beam("load.x", load.x, system.beam.L))
+    P = system.load_vector(system.structure.check_point("load.x", load.x))
     M = np.asarray(system.M, dtype=np.float64)
     C = np.asarray(system.C, dtype=np.float64)
     K = np.asarray(system.K, dtype=np.float64)

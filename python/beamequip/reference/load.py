@@ -1,4 +1,4 @@
-"""Impact force histories p(t): piecewise-linear loads at one point of the beam."""
+"""Impact force histories p(t): piecewise-linear loads at one point of the structure."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ __all__ = ["ImpactLoad"]
 
 
 class ImpactLoad:
-    r"""A piecewise-linear force history :math:`p(t)` applied at ``x`` on the beam.
+    r"""A piecewise-linear force history :math:`p(t)` applied at the point ``x``.
 
     The load is defined by knots :math:`(t_k, p_k)`, ``t`` strictly
     increasing and :math:`t_0 \ge 0`; it is linear between knots and zero
@@ -27,9 +27,10 @@ class ImpactLoad:
         Knot times [time], n >= 2, finite, strictly increasing, t[0] >= 0.
     p : array_like, shape (n,)
         Knot values [force], finite.
-    x : float
-        Point of application :math:`x_p` [length], finite (checked against
-        [0, L] where the load is used on a system).
+    x : float or str
+        Point of application :math:`x_p`: a coordinate [length], finite (checked against
+        [0, L] where the load is used on a beam), or the name of a point of a
+        :class:`~beamequip.reference.ModalStructure`.
 
     Notes
     -----
@@ -40,7 +41,7 @@ class ImpactLoad:
 
     __slots__ = ("_t", "_p", "_x")
 
-    def __init__(self, t: Any, p: Any, x: float) -> None:
+    def __init__(self, t: Any, p: Any, x: float | str) -> None:
         ta = _v.finite_array("t", t)
         pa = _v.finite_array("p", p)
         if ta.ndim != 1:
@@ -63,13 +64,13 @@ class ImpactLoad:
             )
         self._t = ta
         self._p = pa
-        self._x = _v.finite("x", x)
+        self._x = _v.point("x", x)
         self._t.flags.writeable = False
         self._p.flags.writeable = False
 
     # ------------------------------------------------------------------ factories
     @staticmethod
-    def rectangular(amplitude: float, duration: float, x: float) -> ImpactLoad:
+    def rectangular(amplitude: float, duration: float, x: float | str) -> ImpactLoad:
         """Rectangular pulse: knots t = (0, duration), p = (A, A).
 
         Parameters
@@ -78,15 +79,17 @@ class ImpactLoad:
             A [force], finite (zero allowed).
         duration : float
             Pulse length [time], > 0 and finite.
-        x : float
-            Point of application [length].
+        x : float or str
+            Point of application: a coordinate [length] or a point name.
         """
         a = _v.finite("amplitude", amplitude)
         td = _v.positive("duration", duration)
         return ImpactLoad([0.0, td], [a, a], x)
 
     @staticmethod
-    def half_sine(amplitude: float, duration: float, x: float, n_segments: int = 256) -> ImpactLoad:
+    def half_sine(
+        amplitude: float, duration: float, x: float | str, n_segments: int = 256
+    ) -> ImpactLoad:
         r"""Half-sine pulse, as its piecewise-linear interpolant.
 
         Knots :math:`t_k = k\,t_d/n`, :math:`p_k = A\sin(\pi k/n)` (:math:`p_n = 0` exactly),
@@ -98,8 +101,8 @@ class ImpactLoad:
             A [force], finite.
         duration : float
             :math:`t_d` [time], > 0 and finite.
-        x : float
-            Point of application [length].
+        x : float or str
+            Point of application: a coordinate [length] or a point name.
         n_segments : int, optional
             Number of linear segments n, >= 1.
         """
@@ -113,7 +116,7 @@ class ImpactLoad:
         return ImpactLoad(t, p, x)
 
     @staticmethod
-    def triangular(amplitude: float, duration: float, x: float) -> ImpactLoad:
+    def triangular(amplitude: float, duration: float, x: float | str) -> ImpactLoad:
         """Symmetric triangular pulse: knots (0, td/2, td), p = (0, A, 0).
 
         Parameters
@@ -122,15 +125,15 @@ class ImpactLoad:
             Peak A [force], finite.
         duration : float
             td [time], > 0 and finite.
-        x : float
-            Point of application [length].
+        x : float or str
+            Point of application: a coordinate [length] or a point name.
         """
         a = _v.finite("amplitude", amplitude)
         td = _v.positive("duration", duration)
         return ImpactLoad([0.0, 0.5 * td, td], [0.0, a, 0.0], x)
 
     @staticmethod
-    def sampled(t: Any, p: Any, x: float) -> ImpactLoad:
+    def sampled(t: Any, p: Any, x: float | str) -> ImpactLoad:
         """A measured history: linear between samples, zero outside [t[0], t[-1]].
 
         Parameters
@@ -139,15 +142,15 @@ class ImpactLoad:
             Sample times [time]: length >= 2, finite, strictly increasing, t[0] >= 0.
         p : array_like
             Sample values [force], same length as ``t``, finite.
-        x : float
-            Point of application [length].
+        x : float or str
+            Point of application: a coordinate [length] or a point name.
         """
         return ImpactLoad(t, p, x)
 
     # ------------------------------------------------------------------ attributes
     @property
-    def x(self) -> float:
-        """Point of application :math:`x_p` [length]."""
+    def x(self) -> float | str:
+        """Point of application :math:`x_p`: a coordinate [length] or a point name."""
         return self._x
 
     @property

@@ -52,6 +52,7 @@ import numpy as np
 from . import _validate as _v
 from ._constants import ALPHA_MAX, DEFAULT_TUNING_THRESHOLD
 from .results import ModalResult
+from .structure import MAX_MODES
 
 __all__ = [
     "DEFAULT_TUNING_THRESHOLD",
@@ -490,44 +491,49 @@ def _check_positive(mu: np.ndarray, Pa: np.ndarray, m: int, g: np.ndarray) -> No
 # --------------------------------------------------------------------------- facade
 def _coupling(system: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """masses, omegas, Omegas and the signed g (nodes set to exactly 0) of a System."""
-    beam = system.beam
+    st = system.structure
     items = list(system.equipment)
     n = int(system.n_modes)
     m = len(items)
     masses = np.array([e.mass for e in items], dtype=np.float64)
     omegas = np.array([math.sqrt(e.stiffness / e.mass) for e in items], dtype=np.float64)
-    Omegas = np.asarray(beam.frequencies(n), dtype=np.float64)
+    Omegas = np.asarray(st.frequencies(n), dtype=np.float64)
     g = np.zeros((m, n))
     for r, e in enumerate(items):
+        phis = st.mode_shapes(n, e.x)
         for i in range(1, n + 1):
-            phi = float(beam.mode_shape(i, e.x))
-            if beam.is_node_value(i, phi):  # no coupling at a node
+            phi = float(phis[i - 1])
+            if st.is_node_value(i, phi):  # no coupling at a node
                 continue
             g[r, i - 1] = math.sqrt(e.mass) * phi
     return masses, omegas, Omegas, g
 
 
 def _check_truncation(system: Any, omegas: np.ndarray, tau: float) -> None:
-    """Raise if an item is tuned (rule (a)) to a beam mode above n_modes.
+    """Raise if an item is tuned (rule (a)) to a mode of the structure above n_modes.
 
     Such an item is not coupled to that mode in the truncated model, so the
     tuned splitting is lost without a warning; the remedy is a larger n_modes.
     """
-    beam = system.beam
+    st = system.structure
     n = int(system.n_modes)
     items = list(system.equipment)
     if not items:
         return
-    W1 = float(beam.frequencies(1)[0])
+    count = st.mode_count
+    top = MAX_MODES if count is None else min(count, MAX_MODES)
     for r, e in enumerate(items):
-        # Omega_i = i^2 Omega_1: the modes nearest to omega_r are around sqrt(omega_r/Omega_1)
-        c = math.sqrt(omegas[r] / W1)
+        # |alpha| <= ALPHA_MAX puts Omega_i in [omega/sqrt(2), omega sqrt(2)]: only the modes
+        # in that band (widened by 1e-9 for rounding) can be tuned
+        w = float(omegas[r])
+        lo = max(n + 1, st.modes_below(w / math.sqrt(2.0) * (1.0 - 1e-9)) + 1)
+        hi = min(top, st.modes_below(w * math.sqrt(2.0) * (1.0 + 1e-9)))
         found: list[tuple[int, float, float]] = []
-        for i in range(max(n + 1, int(math.floor(c)) - 1), int(math.ceil(c)) + 2):
-            phi = float(beam.mode_shape(i, e.x))
-            if beam.is_node_value(i, phi):
+        for i in range(lo, hi + 1):
+            phi = float(st.mode_shape(i, e.x))
+            if st.is_node_value(i, phi):
                 continue
-            alpha = detuning(omegas[r], W1 * i * i)
+            alpha = detuning(omegas[r], st.frequency(i))
             gri = math.sqrt(e.mass) * phi
             if is_tuned(alpha, gri, tau):  # rule (a)
                 found.append((i, alpha, gri * gri))
@@ -553,7 +559,7 @@ def perturbation_modes(
     Parameters
     ----------
     system : System
-        Only ``beam`` (``rhoA``, ``L``, ``frequencies``, ``mode_shape``),
+        Only ``structure`` (``frequencies``, ``mode_shapes``),
         ``equipment`` (``mass``, ``stiffness``, ``x``) and ``n_modes`` are read.
     tuning_threshold : float, optional
         :math:`\tau` > 0: item r and beam mode i are tuned when

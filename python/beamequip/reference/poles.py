@@ -56,7 +56,7 @@ class PoleModel:
         residues: Any,
         states: Sequence[int],
         method: str,
-        x_p: float,
+        x_p: float | str,
         shapes: Any = None,
         all_residues: Any = None,
     ) -> None:
@@ -96,7 +96,7 @@ def _dominant(system: Any, psi: np.ndarray) -> int:
     return int(np.argmax(sq * np.abs(psi)))
 
 
-def exact_pole_model(system: Any, x_p: float) -> PoleModel:
+def exact_pole_model(system: Any, x_p: float | str) -> PoleModel:
     """Exact poles and residues from the complex eigen-solution of the modal state matrix."""
     P = system.load_vector(x_p)
     modes = system.modes()
@@ -121,7 +121,7 @@ def exact_pole_model(system: Any, x_p: float) -> PoleModel:
 
 
 def first_order_pole_model(
-    system: Any, x_p: float, tuning_threshold: float, all_rows: bool = False
+    system: Any, x_p: float | str, tuning_threshold: float, all_rows: bool = False
 ) -> PoleModel:
     """The first-order model (a port of the core's ``first_order_pole_model``); with
     ``all_rows`` also the residues of the beam-modal unknowns (``all_residues``)."""
@@ -134,9 +134,9 @@ def first_order_pole_model(
     mass = np.array([e.mass for e in items], dtype=float)
     k = np.array([e.stiffness for e in items], dtype=float)
     c = np.array([e.damping for e in items], dtype=float)
-    phi = np.array([system.beam.mode_shapes(n, e.x) for e in items]).reshape(m, n)
-    Om = system.beam.frequencies(n)
-    beamK, beamC = Om**2, 2.0 * system.beam_damping_ratio * Om
+    phi = np.array([system.structure.mode_shapes(n, e.x) for e in items]).reshape(m, n)
+    Om = system.structure.frequencies(n)
+    beamK, beamC = Om**2, 2.0 * np.asarray(system.damping_ratios) * Om
     Y = phi @ Fb
     Wt = Fi - Y
 

@@ -120,27 +120,31 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
     over the unit vectors outside the vector's own block, where a unit vector
     of a pair has :math:`\lambda^{(0)} = \Omega^2` (the degenerate value).
     """
-    beam = system.beam
+    st = system.structure
     n = int(system.n_modes)
     eq = list(system.equipment)
     m = len(eq)
-    zb = float(system.beam_damping_ratio)
-    Om = np.asarray(beam.frequencies(n), dtype=np.float64)
+    zeta = np.asarray(system.damping_ratios, dtype=np.float64)  # per mode
+    Om = np.asarray(st.frequencies(n), dtype=np.float64)
     n_dof = m + n
-    phi_p = np.array(beam.mode_shapes(n, xp), dtype=np.float64)
-    phi_r = np.array([beam.mode_shapes(n, e.x) for e in eq], dtype=np.float64).reshape(m, n)
+    phi_p = np.array(st.mode_shapes(n, xp), dtype=np.float64)
+    phi_r = np.array([st.mode_shapes(n, e.x) for e in eq], dtype=np.float64).reshape(m, n)
     # couplings at a node are exactly 0 (no 0/0 at an exact resonance with a node)
     for i in range(n):
-        if beam.is_node_value(i + 1, phi_p[i]):
+        if st.is_node_value(i + 1, phi_p[i]):
             phi_p[i] = 0.0
         for r in range(m):
-            if beam.is_node_value(i + 1, phi_r[r, i]):
+            if st.is_node_value(i + 1, phi_r[r, i]):
                 phi_r[r, i] = 0.0
     mass = np.array([e.mass for e in eq], dtype=np.float64)
     w = np.array([e.frequency for e in eq], dtype=np.float64)
     xi = np.array([e.damping_ratio for e in eq], dtype=np.float64)
-    if zb >= 1.0:
-        _v.fail("beam_damping_ratio", "< 1 for the closed form (under-damped)", zb)
+    for i in np.flatnonzero(zeta >= 1.0)[:1]:
+        _v.fail(
+            system._damping_parameter(int(i)),
+            "< 1 for the closed form (under-damped)",
+            float(zeta[i]),
+        )
     for r in np.flatnonzero(xi >= 1.0)[:1]:
         _v.fail(
             f"equipment[{r}].damping_ratio",
@@ -195,14 +199,14 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
             continue
         rows = np.array([_ratio(Wrm[r, i], Om[i] ** 2 - lam_item[r], r, i + 1) for r in range(m)])
         rows = rows / sq  # (m,)
-        s, fac = _sdof_pole(Om[i], zb)
+        s, fac = _sdof_pole(Om[i], zeta[i])
         c = np.zeros(n_dof, dtype=complex)
         c[:m] = rows * phi_p[i] * fac
         c[m + i] = phi_p[i] * fac
         poles.append(s)
         coefs.append(c)
         for r in range(m):
-            srss[r].append((rows[r] * phi_p[i], Om[i], zb))
+            srss[r].append((rows[r] * phi_p[i], Om[i], zeta[i]))
 
     # --- tuned pairs (Eqs. 3.2.3-3.2.9 by residues)
     tuned = {}
@@ -233,7 +237,7 @@ def _build(system: Any, xp: float, tau: float) -> _Model:
         rows[m:, 1] += z * beam_comp
         # 2x2 damping (Eq. 3.2.4, plus beam damping of mode l) and stiffness
         ce = 2.0 * xi[k] * Omg * np.array([[1.0, z], [z, z * z]])
-        cb = 2.0 * zb * Omg * np.array([[z * z, -z], [-z, 1.0]])
+        cb = 2.0 * zeta[l] * Omg * np.array([[z * z, -z], [-z, 1.0]])
         cc = ce + cb
         G = np.diag([R, -R]).astype(complex) + 1j * cc / (N * Omg)
         tr = G[0, 0] + G[1, 1]
@@ -411,7 +415,7 @@ def _check(system: Any, load: Any) -> float:
         raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
     if not hasattr(system, "equipment"):
         raise TypeError(f"system must be a System, got {type(system).__name__}")
-    return _v.in_beam("load.x", load.x, system.beam.L)
+    return system.structure.check_point("load.x", load.x)
 
 
 def closed_form_response(

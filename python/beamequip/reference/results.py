@@ -108,12 +108,12 @@ class TimeHistory:
         [length, length/time, length/time²; modal coordinates U_i in
         length · sqrt(mass)].
     system : System
-        The system that produced it (gives the beam, m and the item positions).
+        The system that produced it (gives the structure, m and the item positions).
     method : str
         How it was computed ("newmark", ...).
     """
 
-    __slots__ = ("_t", "_d", "_v", "_a", "_beam", "_m", "_n", "_phi_r", "_method")
+    __slots__ = ("_t", "_d", "_v", "_a", "_structure", "_m", "_n", "_phi_r", "_method")
 
     def __init__(
         self,
@@ -128,12 +128,12 @@ class TimeHistory:
         self._d = _readonly(displacement)
         self._v = _readonly(velocity)
         self._a = _readonly(acceleration)
-        self._beam = system.beam
+        self._structure = system.structure
         self._m = system.n_equipment
         self._n = system.n_modes
         # phi_i(x_r), shape (m, n)
         self._phi_r = np.array(
-            [self._beam.mode_shapes(self._n, e.x) for e in system.equipment]
+            [self._structure.mode_shapes(self._n, e.x) for e in system.equipment]
         ).reshape(self._m, self._n)
         self._method = str(method)
 
@@ -188,28 +188,27 @@ class TimeHistory:
         return u - y
 
     def beam_displacement(self, x: Any) -> np.ndarray:
-        r"""Beam deflection :math:`y(x,t) = \sum_{i=1}^n \varphi_i(x) U_i(t)` (Eq. 1.1).
+        r"""Deflection of the structure :math:`y(x,t) = \sum_{i=1}^n \varphi_i(x) U_i(t)`
+        (Eq. 1.1).
 
         Parameters
         ----------
-        x : float or array_like
-            Position(s) [length] in [0, L].
+        x : float, str or array_like
+            A point of the structure (a coordinate in [0, L] of a beam, a point name of a
+            ModalStructure), or an array of coordinates.
 
         Returns
         -------
         ndarray
             [length]; shape (nt,) for scalar ``x``, (nt, len(x)) for an array.
         """
-        L = self._beam.L
         modal = self._d[:, self._m :]
-        i = np.arange(1, self._n + 1, dtype=np.float64)
-        amp = math.sqrt(2.0 / (self._beam.rhoA * L))
-        if np.ndim(x) == 0:
-            xs = _v.in_beam("x", x, L)
-            return modal @ (amp * np.sin(i * math.pi * xs / L))
-        xa = _v.in_beam_array("x", x, L).reshape(-1)
-        phi = amp * np.sin(i[:, None] * math.pi * xa[None, :] / L)  # (n, len(x))
-        return modal @ phi
+        st = self._structure
+        if isinstance(x, str) or np.ndim(x) == 0:
+            return modal @ st.mode_shapes(self._n, x)
+        xa = _v.finite_array("x", x).reshape(-1)
+        phi = np.array([st.mode_shapes(self._n, float(v)) for v in xa]).reshape(xa.size, self._n)
+        return modal @ phi.T  # (nt, len(x))
 
     def __repr__(self) -> str:
         return (

@@ -1,4 +1,4 @@
-"""The combined beam–equipment system of Eq. 1.6 and its exact analyses."""
+"""The combined structure–equipment system of Eq. 1.6 and its exact analyses."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ from .equipment import Equipment
 from .load import ImpactLoad
 from .newmark import n_steps_for
 from .results import ModalResult, TimeHistory
+from .structure import Structure
 
 __all__ = ["System"]
 
@@ -36,9 +37,11 @@ def _format_beyond(value: float, limit: float) -> str:
 
 def _spread_cause(system: System) -> str:
     """Why the eigenvalue spread is too large, in the user's terms (the core's spread_cause)."""
-    beam = system.beam
-    W1 = float(beam.frequencies(1)[0])
-    Wn = float(beam.frequencies(system.n_modes)[-1])
+    st = system.structure
+    beam = st if isinstance(st, Beam) else None
+    noun = "beam" if beam is not None else "structure"
+    W1 = st.frequency(1)
+    Wn = float(st.frequencies(system.n_modes)[-1])
     w_item, r_item = 0.0, -1
     for r, e in enumerate(system.equipment):
         if e.frequency > w_item:
@@ -47,45 +50,48 @@ def _spread_cause(system: System) -> str:
     if item_on_top:
         cause = (
             f"equipment[{r_item}] has the fixed-base frequency {_v.fmt(w_item)} rad/s, "
-            f"{_v.fmt(w_item / W1)} times the beam's fundamental {_v.fmt(W1)} rad/s"
+            f"{_v.fmt(w_item / W1)} times the {noun}'s fundamental {_v.fmt(W1)} rad/s"
         )
     else:
+        n_squared = beam is not None and beam.supports == "pinned-pinned"  # Omega_n/Omega_1 = n^2
         cause = (
-            f"the {system.n_modes} beam modes retained span Omega_n/Omega_1 = n^2 = "
-            f"{_v.fmt(Wn / W1)}"
+            f"the {system.n_modes}{' beam' if beam is not None else ''} modes retained span "
+            f"Omega_n/Omega_1 = {'n^2 = ' if n_squared else ''}{_v.fmt(Wn / W1)}"
         )
     period = 2.0 * math.pi / W1
     if period > 100.0 or period < 1e-5:
         cause += (
-            f"; the units look inconsistent: the beam's fundamental period is "
-            f"{_v.fmt(period)} s (EI, rhoA and L must be in one consistent system, e.g. "
-            "N*m^2, kg/m and m, or lb*in^2, lb*s^2/in^2 and in)"
+            f"; the units look inconsistent: the {noun}'s fundamental period is "
+            f"{_v.fmt(period)} s ({st._units_hint()})"
         )
     elif item_on_top:
         cause += (
-            ": an item that much stiffer than the beam is better modelled as a rigid mass on it"
+            f": an item that much stiffer than the {noun} is better modelled as a rigid mass on it"
         )
     else:
-        cause += ": retain fewer beam modes"
+        cause += f": retain fewer {'beam ' if beam is not None else ''}modes"
     return cause
 
 
 class System:
-    r"""A simply supported beam carrying m equipment items, in n beam modes.
+    r"""A primary structure (a Beam, a ModalStructure) carrying m equipment items, in n of
+    its modes.
 
     Parameters
     ----------
-    beam : Beam
-        The beam.
+    structure : Beam or ModalStructure
+        The primary structure (the paper's: a simply supported Beam).
     equipment : iterable of Equipment
-        The items (may be empty); each item's x must lie in [0, L].
+        The items (may be empty); each item's x a point of the structure (in [0, L] on a
+        beam, a point name of a ModalStructure).
     n_modes : int, optional
-        Number n of beam modes kept, >= 1; None (default): the truncation rule
+        Number n of modes kept, >= 1 and at most a ModalStructure's mode count; None
+        (default): every mode of a ModalStructure, the truncation rule on a beam
         (:func:`~beamequip.reference._advice.required_n_modes` of the items and, if given,
         ``load``), as in the core.
     beam_damping_ratio : float, optional
-        Modal damping ratio :math:`\zeta_b` of every beam mode, >= 0 and finite
-        (the paper's beam is undamped: 0).
+        Modal damping ratio :math:`\zeta_b` of every mode, >= 0 and finite (the paper's
+        beam is undamped: 0); must be 0 when the structure has damping ratios of its own.
     load : ImpactLoad, optional
         Only read when ``n_modes`` is None.
 
@@ -100,23 +106,38 @@ class System:
     * :math:`\bar K_{rr} = k_r`, :math:`\bar K_{r,m+i} = \bar K_{m+i,r} = -k_r\varphi_i(x_r)`,
       :math:`\bar K_{m+i,m+j} = \Omega_i^2\delta_{ij} + \sum_r k_r\varphi_i(x_r)\varphi_j(x_r)`;
     * :math:`\bar C`: the same pattern with :math:`c_r`, plus
-      :math:`2\zeta_b\Omega_i\delta_{ij}` in the beam block;
+      :math:`2\zeta_i\Omega_i\delta_{ij}` in the beam block (:math:`\zeta_i` the
+      structure's own damping ratios, else :math:`\zeta_b` for every mode);
     * :math:`P = (0, p(t)\varphi_i(x_p))^T`.
     """
 
-    __slots__ = ("_beam", "_eq", "_n", "_zb", "_M", "_C", "_K", "_phi_r", "_modes")
+    __slots__ = (
+        "_structure",
+        "_eq",
+        "_n",
+        "_zb",
+        "_zeta",
+        "_own_damping",
+        "_M",
+        "_C",
+        "_K",
+        "_phi_r",
+        "_modes",
+    )
 
     def __init__(
         self,
-        beam: Beam,
+        structure: Structure,
         equipment: Iterable[Equipment],
         n_modes: int | None = None,
         beam_damping_ratio: float = 0.0,
         *,
         load: ImpactLoad | None = None,
     ) -> None:
-        if not isinstance(beam, Beam):
-            raise TypeError(f"beam must be a Beam, got {type(beam).__name__}")
+        if not isinstance(structure, Structure):
+            raise TypeError(
+                f"structure must be a Beam or a ModalStructure, got {type(structure).__name__}"
+            )
         if isinstance(equipment, Equipment):
             raise TypeError(
                 "equipment must be a list of Equipment, got a single Equipment (write [item])"
@@ -130,17 +151,30 @@ class System:
             if not isinstance(e, Equipment):
                 raise TypeError(f"equipment[{r}] must be an Equipment, got {type(e).__name__}")
         if n_modes is None:
-            n = _advice.required_n_modes(beam, items, load)
+            n = _advice.required_n_modes(structure, items, load)
         else:
             n = _v.integer_at_least("n_modes", n_modes, 1)
+        count = structure.mode_count
+        if count is not None and n > count:
+            _v.fail("n_modes", f"<= {count} (the modes the structure has)", n, shown=str(n))
         zb = _v.nonnegative("beam_damping_ratio", beam_damping_ratio)
         for r, e in enumerate(items):
-            if not (0.0 <= e.x <= beam.L):
-                _v.fail(f"equipment[{r}].x", f"in [0, L] = [0, {_v.fmt(beam.L)}]", e.x, item=r)
-        self._beam = beam
+            structure.check_point(f"equipment[{r}].x", e.x, item=r)
+        own = structure._damping_ratios(n)
+        if own is not None and zb != 0.0:
+            _v.fail(
+                "beam_damping_ratio",
+                "0 when the structure has damping ratios of its own (its damping_ratios apply)",
+                zb,
+            )
+        zeta = np.full(n, zb) if own is None else np.asarray(own, dtype=np.float64)
+        zeta.flags.writeable = False
+        self._structure = structure
         self._eq = items
         self._n = n
         self._zb = zb
+        self._zeta = zeta
+        self._own_damping = own is not None
         self._modes: ModalResult | None = None
         self._assemble()
 
@@ -149,8 +183,8 @@ class System:
         """Build M̄, C̄, K̄ of Eq. 1.6."""
         m, n = len(self._eq), self._n
         N = m + n
-        omega = self._beam.frequencies(n)
-        phi_r = np.array([self._beam.mode_shapes(n, e.x) for e in self._eq]).reshape(m, n)
+        omega = self._structure.frequencies(n)
+        phi_r = np.array([self._structure.mode_shapes(n, e.x) for e in self._eq]).reshape(m, n)
         k = np.array([e.stiffness for e in self._eq], dtype=np.float64)
         c = np.array([e.damping for e in self._eq], dtype=np.float64)
         mass = np.array([e.mass for e in self._eq], dtype=np.float64)
@@ -172,7 +206,7 @@ class System:
             return A
 
         K = pattern(k, omega * omega)
-        C = pattern(c, 2.0 * self._zb * omega)
+        C = pattern(c, 2.0 * self._zeta * omega)
         for arr in (M, C, K):
             arr.flags.writeable = False
         self._M, self._C, self._K = M, C, K
@@ -181,9 +215,14 @@ class System:
 
     # ------------------------------------------------------------------ attributes
     @property
-    def beam(self) -> Beam:
-        """The beam."""
-        return self._beam
+    def structure(self) -> Structure:
+        """The primary structure (a Beam or a ModalStructure)."""
+        return self._structure
+
+    @property
+    def beam(self) -> Structure:
+        """The primary structure (the paper's name for it; the same object as ``structure``)."""
+        return self._structure
 
     @property
     def equipment(self) -> list[Equipment]:
@@ -207,8 +246,17 @@ class System:
 
     @property
     def beam_damping_ratio(self) -> float:
-        """Modal damping ratio of the beam."""
+        """The uniform modal damping ratio given (0 when the structure's own apply)."""
         return self._zb
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        """ζ_1..ζ_n, the damping ratio of each retained mode (n,), read-only."""
+        return self._zeta
+
+    def _damping_parameter(self, i: int) -> str:
+        """The parameter mode i's damping ratio was given as (for messages)."""
+        return f"damping_ratios[{i}]" if self._own_damping else "beam_damping_ratio"
 
     @property
     def M(self) -> np.ndarray:
@@ -225,22 +273,22 @@ class System:
         """Stiffness matrix :math:`\\bar K` of Eq. 1.6, (N, N), read-only."""
         return self._K
 
-    def load_vector(self, x_p: float) -> np.ndarray:
+    def load_vector(self, x_p: float | str) -> np.ndarray:
         r"""The vector :math:`P/p(t) = (0..0, \varphi_1(x_p)..\varphi_n(x_p))` of Eq. 1.6.
 
         Parameters
         ----------
-        x_p : float
-            Load position [length] in [0, L].
+        x_p : float or str
+            Load point: a coordinate in [0, L] of a beam, a point name of a ModalStructure.
 
         Returns
         -------
         ndarray, shape (N,)
             [1/sqrt(mass)] in the beam entries.
         """
-        xs = _v.in_beam("x_p", x_p, self._beam.L)
+        xs = self._structure.check_point("x_p", x_p)
         P = np.zeros(self.n_dof)
-        P[self.n_equipment :] = self._beam.mode_shapes(self._n, xs)
+        P[self.n_equipment :] = self._structure.mode_shapes(self._n, xs)
         return P
 
     # ------------------------------------------------------------------ modes
@@ -340,7 +388,7 @@ class System:
     ) -> tuple[float, float, float, float, int, np.ndarray]:
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
-        xp = _v.in_beam("load.x", load.x, self._beam.L)
+        xp = self._structure.check_point("load.x", load.x)
         dtv = _v.positive("dt", dt)
         te = _v.finite("t_end", t_end)
         if not te >= dtv:
@@ -497,6 +545,6 @@ class System:
 
     def __repr__(self) -> str:
         return (
-            f"System(beam={self._beam!r}, n_equipment={self.n_equipment}, "
+            f"System(structure={self._structure!r}, n_equipment={self.n_equipment}, "
             f"n_modes={self._n}, beam_damping_ratio={self._zb!r})"
         )
