@@ -44,7 +44,10 @@ ModalStructure::ModalStructure(Eigen::VectorXd frequencies, std::vector<NamedSha
         m_names.push_back(name);
         m_shapes.row(static_cast<Eigen::Index>(k)) = phi.transpose();
     }
-    m_amp = m_shapes.cwiseAbs().colwise().maxCoeff().transpose();
+    // one scale for every mode: mass-normalized modes of one structure share an order of
+    // magnitude, and a mode that is 1e-8 of it at a point does not couple there (per mode, a
+    // mode that happens to be still at every point given would have no scale at all)
+    m_amp = m_shapes.cwiseAbs().maxCoeff();
     if (m_zeta) {
         if (m_zeta->size() != n) {
             fail("damping_ratios",
@@ -82,7 +85,7 @@ Eigen::VectorXd ModalStructure::mode_shapes(int n, const Point& p) const {
 
 double ModalStructure::mode_amplitude(int i) const {
     require_mode("i", i);
-    return m_amp[i - 1];
+    return m_amp;
 }
 
 std::optional<Eigen::VectorXd> ModalStructure::damping_ratios(int n) const {

@@ -22,7 +22,8 @@ class SweepResult:
     Attributes
     ----------
     mass_ratio, detuning, position, damping_ratio : ndarray
-        The grid axes (γ [-], α [-], x [length], ξ [-]).
+        The grid axes (γ [-], α [-], x, ξ [-]); ``position`` holds coordinates [length]
+        (floats) on a beam, point names (an object array of str) on a ModalStructure.
     peaks : dict[str, ndarray]
         Per method ("spectrum", "exact", "newmark") the peak |u| of the item [length], shaped
         (n_mass_ratio, n_detuning, n_position, n_damping_ratio).
@@ -46,7 +47,7 @@ class SweepResult:
             rec: dict[str, Any] = {
                 "mass_ratio": float(self.mass_ratio[ig]),
                 "detuning": float(self.detuning[ia]),
-                "position": float(self.position[ix]),
+                "position": _point(self.position[ix]),
                 "damping_ratio": float(self.damping_ratio[iz]),
             }
             for name, arr in self.peaks.items():
@@ -69,12 +70,27 @@ def _axis(name: str, values: float | Iterable[float] | None) -> list[float]:
     return [float(v) for v in arr]
 
 
+def _point(v: Any) -> float | str:
+    """A position as a float (a coordinate) or a str (a point name)."""
+    return v if isinstance(v, str) else float(v)
+
+
+def _positions(values: float | str | Iterable[float | str] | None) -> list[float | str]:
+    """The position axis: coordinates along a beam or point names of a ModalStructure."""
+    if values is None:
+        return []
+    items = [values] if isinstance(values, str) or np.ndim(values) == 0 else list(values)  # type: ignore[arg-type]
+    if not items:
+        raise InvalidArgumentError("position", "a point or a non-empty sequence", "an empty list")
+    return [_point(v) for v in items]
+
+
 def sweep(
     base_system: Any,
     load: Any,
     mass_ratio: float | Iterable[float] | None = None,
     detuning: float | Iterable[float] | None = None,
-    position: float | Iterable[float] | None = None,
+    position: float | str | Iterable[float | str] | None = None,
     damping_ratio: float | Iterable[float] | None = None,
     methods: Sequence[str] = ("spectrum", "exact"),
     item: int = 0,
@@ -89,7 +105,7 @@ def sweep(
     """Peak response of one item over a grid of its parameters (e.g. the paper's Fig. 3).
 
     Every combination of the four axes is a separate System: ``base_system`` with item
-    ``item`` replaced by ``Equipment.tuned(beam, mode, mass_ratio, position, detuning,
+    ``item`` replaced by ``Equipment.tuned(structure, mode, mass_ratio, position, detuning,
     damping_ratio)``. The grid runs in the C++ core on ``threads`` threads with the GIL
     released.
 
@@ -98,15 +114,17 @@ def sweep(
     base_system : System
     load : ImpactLoad
     mass_ratio, detuning, position, damping_ratio : float or sequence, optional
-        The axes (γ against ``mode``, α, x [length], ξ). An axis left out keeps the base
-        item's own value.
+        The axes (γ against ``mode``, α, x, ξ). ``position``: coordinates along a beam
+        [length] or point names of a ModalStructure. An axis left out keeps the base item's
+        own value.
     methods : sequence of {"spectrum", "exact", "newmark"}
         "spectrum": the estimate of §4 (SRSS, Eq. 4.1.1, or the tuned Eq. 4.1.5);
         "exact": exact state-space peak sampled every ``dt``; "newmark": Newmark at ``dt``.
     item : int
         Index of the swept item in ``base_system.equipment``.
     mode : int, optional
-        Beam mode the item is tuned to; default: the mode nearest to its frequency.
+        Mode of the structure the item is tuned to; default: the mode nearest to its
+        frequency.
     threads : int, optional
         Pool size; default: every core (``os.cpu_count()``).
     dt : float
@@ -133,7 +151,7 @@ def sweep(
         raise InvalidArgumentError("mode", "an integer >= 1", repr(mode))
     g = _axis("mass_ratio", mass_ratio)
     a = _axis("detuning", detuning)
-    x = _axis("position", position)
+    x = _positions(position)
     z = _axis("damping_ratio", damping_ratio)
     n_threads = (os.cpu_count() or 1) if threads is None else int(threads)
     if n_threads < 1:
@@ -166,8 +184,17 @@ def sweep(
         name: np.asarray(raw["peaks"])[:, j].reshape(shape) for j, name in enumerate(raw["methods"])
     }
     formula = np.asarray(raw["formula"], dtype=object).reshape(shape)
-    ax = [np.asarray(v, dtype=float) for v in raw["axes"]]  # empty axes filled by the core
-    return SweepResult(ax[0], ax[1], ax[2], ax[3], peaks, formula)
+    g_ax, a_ax, x_ax, z_ax = raw["axes"]  # empty axes filled by the core
+    named = any(isinstance(v, str) for v in x_ax)
+    pos = np.asarray(list(x_ax), dtype=object if named else float)
+    return SweepResult(
+        np.asarray(g_ax, dtype=float),
+        np.asarray(a_ax, dtype=float),
+        pos,
+        np.asarray(z_ax, dtype=float),
+        peaks,
+        formula,
+    )
 
 
 class _progress_bar:

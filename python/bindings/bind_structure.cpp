@@ -72,15 +72,21 @@ directly: a ``Beam`` or a ``ModalStructure`` is one.
             },
             "n"_a, "x"_a, "(φ_1(x), ..., φ_n(x)) at one point x.")
         .def(
+            "mode_amplitude",
+            [](const Structure& s, py::handle i) { return s.mode_amplitude(as_count(i, "i", 1)); },
+            "i"_a,
+            "The scale of mode i the node test measures against [1/sqrt(mass)]: sqrt(2/(ρA L)) "
+            "on a beam, the largest |φ| over the modes and points of a ModalStructure.")
+        .def(
             "is_node",
             [](const Structure& s, py::handle i, const Point& x) {
                 return s.is_node(as_count(i, "i", 1), x);
             },
             "i"_a, "x"_a,
             "True when x is a node of mode i: |φ_i(x)| <= NODE_TOLERANCE (1e-8) times the mode's "
-            "amplitude (sqrt(2/(ρA L)) on a beam, the largest |φ_i| over the points of a "
-            "ModalStructure), where an item does not couple to the mode (the project's one "
-            "node test).")
+            "amplitude (sqrt(2/(ρA L)) on a beam, the largest |φ| over the modes and points "
+            "of a ModalStructure), where an item does not couple to the mode (the project's "
+            "one node test).")
         .def(
             "nearest_mode",
             [](const Structure& s, double omega) { return s.nearest_mode(omega); }, "omega"_a,
@@ -157,7 +163,7 @@ Notes
 -----
 Items and loads attach to a point by name: ``Equipment(..., x="A")``,
 ``ImpactLoad.rectangular(..., x="P")``. ``System(structure, items)`` keeps every mode by
-default. The node test measures |φ_i| against the largest |φ_i| over the points.
+default. The node test measures |φ_i| against the largest |φ| over every mode and point.
 )doc")
         .def(py::init([](const FloatArray& frequencies, py::handle points,
                          std::optional<FloatArray> damping_ratios) {

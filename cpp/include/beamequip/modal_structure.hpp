@@ -41,8 +41,9 @@ public:
     /// phi_i at the named point p.
     double mode_shape(int i, const Point& p) const override;
     Eigen::VectorXd mode_shapes(int n, const Point& p) const override;
-    /// The largest |phi_i| over the structure's points (0 when mode i is still at all of them:
-    /// then every point is a node of it).
+    /// The largest |phi| over every mode and point given, the same for every mode (the modes
+    /// of one structure, mass-normalized, share an order of magnitude; a mode still at every
+    /// point given has no scale of its own).
     double mode_amplitude(int i) const override;
     std::optional<Eigen::VectorXd> damping_ratios(int n) const override;
     /// One of the point names; a coordinate is refused ("x must be one of the points ...").
@@ -64,7 +65,7 @@ private:
     std::vector<std::string> m_names;
     std::unordered_map<std::string, int> m_index;
     Eigen::MatrixXd m_shapes;
-    Eigen::VectorXd m_amp;
+    double m_amp = 0.0;
     std::optional<Eigen::VectorXd> m_zeta;
 };
 

@@ -43,8 +43,8 @@ public:
     /// (phi_1(p), ..., phi_n(p)) [1/sqrt(mass)]; n in [1, mode_count()].
     virtual Eigen::VectorXd mode_shapes(int n, const Point& p) const = 0;
     /// The scale of mode i that the node test measures a value against [1/sqrt(mass)]: a
-    /// beam's interior amplitude sqrt(2/(rhoA L)), a ModalStructure's largest |phi_i| over
-    /// its points.
+    /// beam's interior amplitude sqrt(2/(rhoA L)), a ModalStructure's largest |phi| over its
+    /// modes and points.
     virtual double mode_amplitude(int i) const = 0;
     /// The structure's own modal damping ratios zeta_1..zeta_n [-], or nothing when it has
     /// none (a Beam: the System's uniform beam_damping_ratio applies).

@@ -101,7 +101,9 @@ class ModalStructure(Structure):
         self._names = names
         self._index = {name: k for k, name in enumerate(names)}
         self._shapes = shapes_arr
-        self._amp = np.abs(shapes_arr).max(axis=0)
+        # one scale for every mode (the core's): mass-normalized modes of one structure share
+        # an order of magnitude; a mode still at every point given has no scale of its own
+        self._amp = float(np.abs(shapes_arr).max())
         self._zeta = zeta
 
     # ---------------------------------------------------------------- attributes
@@ -146,8 +148,9 @@ class ModalStructure(Structure):
         return self._shapes[self._index[self.check_point("x", x)], :n].copy()
 
     def mode_amplitude(self, i: int) -> float:
-        """The largest |φ_i| over the points (0: every point is a node of mode i)."""
-        return float(self._amp[self._require_mode("i", i) - 1])
+        """The largest |φ| over every mode and point given (the same for every mode)."""
+        self._require_mode("i", i)
+        return self._amp
 
     def _damping_ratios(self, n: int) -> np.ndarray | None:
         return None if self._zeta is None else self._zeta[:n].copy()
