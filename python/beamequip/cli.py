@@ -253,6 +253,22 @@ def _values(text: str) -> list[float]:
     return out
 
 
+def _positions(text: str) -> list[float | str]:
+    """Like :func:`_values`, and a part that is not a number is a point's name (of a modal
+    structure): ``A,B,P`` or ``10:110:11``."""
+    out: list[float | str] = []
+    for part in text.split(","):
+        name = part.strip()
+        if name and ":" not in name:
+            try:
+                float(name)
+            except ValueError:
+                out.append(name)
+                continue
+        out += _values(part)
+    return out
+
+
 def _methods(text: str) -> list[str]:
     ms = [m.strip() for m in text.split(",") if m.strip()]
     for m in ms:
@@ -352,9 +368,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="beamequip",
         formatter_class=_Formatter,
-        description="Equipment on a simply supported beam hit by an impact force: modes, time "
-        "histories and peak responses, with the estimates of the paper beside "
-        "exact solutions.",
+        description="Equipment on a beam (simply supported, clamped, a cantilever) or on any "
+        "structure given by its modes, hit by an impact force: modes, time histories and peak "
+        "responses, with the estimates of the paper beside exact solutions.",
         epilog="Start with `beamequip paper`. Input files: docs/toml.md; examples/*.toml.\n"
         "`beamequip COMMAND --help` explains each command.",
     )
@@ -464,7 +480,7 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=_Formatter,
         help="peaks over a grid of one item's parameters",
         description="Peak response of one item over a grid: every combination of the values "
-        "given replaces the item by Equipment.tuned(beam, mode, mass_ratio, position, "
+        "given replaces the item by Equipment.tuned(structure, mode, mass_ratio, position, "
         "detuning, damping_ratio). An axis left out keeps the item's own value. The "
         "grid runs on threads in the C++ core, with a progress bar.\n\n"
         "VALUES: a list 0.001,0.01,0.1 or a range start:stop:num (numpy.linspace), "
@@ -482,9 +498,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--detuning", type=_values, metavar="VALUES", help="detunings α (|α| < 2)")
     p.add_argument(
         "--position",
-        type=_values,
+        type=_positions,
         metavar="VALUES",
-        help="item positions x [length unit of the file]",
+        help="item positions x [length unit of the file], or point names of a modal structure",
     )
     p.add_argument("--damping-ratio", type=_values, metavar="VALUES", help="item damping ratios ξ")
     p.add_argument(

@@ -87,6 +87,7 @@ _CORE_KEYS: dict[str, str] = {
     "EI": "beam.EI",
     "rhoA": "beam.rhoA",
     "L": "beam.L",
+    "supports": "beam.supports",
     "K": "beam",
     "beam_damping_ratio": "beam.damping_ratio",
     "n_modes": "analysis.n_modes",
@@ -240,8 +241,10 @@ def parse_input(
 
 
 # ----------------------------------------------------------------------------- parser
-_TOP_KEYS = ("title", "beam", "equipment", "load", "analysis")
-_BEAM_KEYS = ("EI", "rhoA", "L", "units", "damping_ratio")
+_TOP_KEYS = ("title", "beam", "structure", "equipment", "load", "analysis")
+_BEAM_KEYS = ("EI", "rhoA", "L", "supports", "units", "damping_ratio")
+_STRUCTURE_KINDS = ("beam", "modal")
+_MODAL_KEYS = ("kind", "file", "units", "damping_ratio")
 _PHYSICAL_KEYS = ("name", "mass", "stiffness", "frequency", "damping", "damping_ratio", "x")
 _TUNED_KEYS = ("name", "mode", "mass_ratio", "x", "detuning", "damping_ratio")
 _LOAD_KEYS = {
@@ -282,6 +285,7 @@ class _Parser:
         self.path = path
         self.base = base
         self.names: list[str] = []  # the item names read so far
+        self.where = "beam"  # the table of the structure: [beam] or [structure]
 
     # -- helpers
     def fail(self, key: str, what: str) -> InputError:
@@ -396,26 +400,7 @@ class _Parser:
 
         self.check_keys(data, _TOP_KEYS, "", " at the top level")
         title = self.string(data, "title", "", default=self.path.stem)
-        beam_t = self.table(data, "beam")
-        assert beam_t is not None
-        self.check_keys(beam_t, _BEAM_KEYS, "beam")
-        positive = (lambda v: v > 0), "positive"
-        EI = self.number(beam_t, "EI", "beam", check=positive[0], requirement=positive[1])
-        rhoA = self.number(beam_t, "rhoA", "beam", check=positive[0], requirement=positive[1])
-        L = self.number(beam_t, "L", "beam", check=positive[0], requirement=positive[1])
-        zb = self.number(
-            beam_t,
-            "damping_ratio",
-            "beam",
-            default=0.0,
-            check=lambda v: 0 <= v < 1,
-            requirement="in [0, 1)",
-        )
-        units_label = self.string(beam_t, "units", "beam", default="")
-        units = _units(units_label)
-        beam = self.core(
-            {"EI": "beam.EI", "rhoA": "beam.rhoA", "L": "beam.L"}, "beam", be.Beam, EI, rhoA, L
-        )
+        beam, zb, units = self.structure(data, be)
 
         analysis = self.analysis(self.table(data, "analysis", required=False) or {})
 
@@ -435,22 +420,93 @@ class _Parser:
 
         load_t = self.table(data, "load")
         assert load_t is not None
-        load = self.load(load_t, L, be)
+        load = self.load(load_t, beam, be)
 
-        system = self.core({}, "equipment", be.System, beam, items, analysis.n_modes, zb, load=load)
+        system = self.core(
+            {"beam_damping_ratio": f"{self.where}.damping_ratio"},
+            "equipment",
+            be.System,
+            beam,
+            items,
+            analysis.n_modes,
+            zb,
+            load=load,
+        )
         if analysis.t_end is not None and analysis.t_end < analysis.dt:
             raise self.fail(
                 "analysis.t_end", f"must be >= dt ({analysis.dt:.6g}), got {analysis.t_end:.6g}"
             )
         return Input(system, load, analysis, title, units, tuple(names), self.path, data)
 
+    def structure(self, data: dict[str, Any], be: Any) -> tuple[Any, float, dict[str, str]]:
+        """The primary structure: ``[beam]`` (a beam), or ``[structure]`` with ``kind`` "beam"
+        (the same keys) or "modal" (modal data from a CSV or NPZ file); its uniform damping
+        ratio and the unit labels."""
+        if "beam" in data and "structure" in data:
+            raise self.fail("structure", "give [beam] or [structure], not both")
+        where = "structure" if "structure" in data else "beam"
+        self.where = where
+        t = self.table(data, where)
+        assert t is not None
+        kind = self.string(t, "kind", where, default="beam", choices=_STRUCTURE_KINDS)
+        if where == "beam" and "kind" in t:
+            raise self.fail("beam.kind", "unknown key (kind belongs to a [structure] table)")
+        zb = self.number(
+            t,
+            "damping_ratio",
+            where,
+            default=0.0,
+            check=lambda v: 0 <= v < 1,
+            requirement="in [0, 1)",
+        )
+        units = _units(self.string(t, "units", where, default=""))
+        if kind == "modal":
+            self.check_keys(t, _MODAL_KEYS, where, " for kind = 'modal'")
+            return self.modal(t, where, be), zb, units
+        allowed = _BEAM_KEYS + (("kind",) if where == "structure" else ())
+        self.check_keys(t, allowed, where)
+        positive = (lambda v: v > 0), "positive"
+        EI = self.number(t, "EI", where, check=positive[0], requirement=positive[1])
+        rhoA = self.number(t, "rhoA", where, check=positive[0], requirement=positive[1])
+        L = self.number(t, "L", where, check=positive[0], requirement=positive[1])
+        supports = self.string(t, "supports", where, default="pinned-pinned", choices=be.SUPPORTS)
+        keys = {k: f"{where}.{k}" for k in ("EI", "rhoA", "L", "supports")}
+        return self.core(keys, where, be.Beam, EI, rhoA, L, supports), zb, units
+
+    def modal(self, t: dict[str, Any], where: str, be: Any) -> Any:
+        """A ModalStructure from ``file`` (CSV or NPZ, relative to the input file)."""
+        from .modal_data import read_modal_data
+
+        name = self.string(t, "file", where)
+        path = (self.base / name) if not Path(name).is_absolute() else Path(name)
+        key = f"{where}.file"
+        try:
+            w, points, zeta = read_modal_data(path)
+        except OSError as exc:
+            raise self.fail(key, f"cannot read {name}: {exc.strerror or exc}") from None
+        except ValueError as exc:
+            raise self.fail(key, f"{name}: {exc}") from None
+        try:
+            return be.ModalStructure(w, points, zeta)
+        except ValueError as exc:
+            raise self.fail(key, f"{name}: {exc}") from None
+
+    def point(self, t: dict[str, Any], where: str, structure: Any) -> Any:
+        """``x`` of an item or of the load: a coordinate in [0, L] along a beam, the name of
+        one of the points of a modal structure."""
+        if not hasattr(structure, "L"):
+            names = list(structure.points)
+            x = self.string(t, "x", where, choices=names)
+            return x
+        L = structure.L
+        return self.number(
+            t, "x", where, check=lambda v: 0 <= v <= L, requirement=f"in [0, L] = [0, {L:.6g}]"
+        )
+
     def equipment(self, e: dict[str, Any], where: str, beam: Any, be: Any) -> tuple[Any, str]:
         name = self.string(e, "name", where, default="")
         tuned = "mode" in e or "mass_ratio" in e
-        L = beam.L
-        x = self.number(
-            e, "x", where, check=lambda v: 0 <= v <= L, requirement=f"in [0, L] = [0, {L:.6g}]"
-        )
+        x = self.point(e, where, beam)
         keys = {
             n: f"{where}.{n}"
             for n in (
@@ -544,12 +600,10 @@ class _Parser:
                 item = self.core(keys, where, be.Equipment, mass, k, c, x)
         return item, name
 
-    def load(self, t: dict[str, Any], L: float, be: Any) -> Any:
+    def load(self, t: dict[str, Any], structure: Any, be: Any) -> Any:
         kind = self.string(t, "kind", "load", choices=LOAD_KINDS)
         self.check_keys(t, _LOAD_KEYS[kind], "load", f" for kind = '{kind}'")
-        x = self.number(
-            t, "x", "load", check=lambda v: 0 <= v <= L, requirement=f"in [0, L] = [0, {L:.6g}]"
-        )
+        x = self.point(t, "load", structure)
         keys = {
             "amplitude": "load.amplitude",
             "duration": "load.duration",

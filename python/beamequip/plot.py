@@ -131,13 +131,26 @@ def mode_shapes(
     if modes is None:
         modes = system.modes()
     which = list(range(1, min(n, system.n_dof) + 1)) if which is None else list(which)
-    beam = system.beam
+    st = system.structure
     items = list(system.equipment)
     m = len(items)
     names = list(item_names) if item_names else [f"item {r + 1}" for r in range(m)]
-    x = np.linspace(0.0, beam.L, x_points)
-    phi = np.array([beam.mode_shape(i, x) for i in range(1, system.n_modes + 1)])  # (n, nx)
-    phi_items = np.array([beam.mode_shapes(system.n_modes, e.x) for e in items]).reshape(m, -1)
+    n = system.n_modes
+    if hasattr(st, "L"):  # a beam: its deflection along the span, the supported ends marked
+        x = np.linspace(0.0, st.L, x_points)
+        phi = np.array([st.mode_shape(i, x) for i in range(1, n + 1)])  # (n, nx)
+        x_items = [float(e.x) for e in items]
+        ends = zip((0.0, st.L), st.supports.split("-"), strict=True)
+        supports = [xe for xe, kind in ends if kind != "free"]
+        span = (-0.02 * st.L, 1.02 * st.L)
+    else:  # a structure given by its modes: its deflection at its points, in their order
+        points = list(st.points)
+        x = np.arange(len(points), dtype=float)
+        phi = np.array([st.mode_shapes(n, p) for p in points]).T  # (n, n_points)
+        x_items = [float(points.index(e.x)) for e in items]
+        supports = []
+        span = (-0.5, len(points) - 0.5)
+    phi_items = np.array([st.mode_shapes(n, e.x) for e in items]).reshape(m, -1)
     mass = np.diag(np.asarray(system.M))
     fig, axes = _new(len(which), 1, figsize=(7.5, 2.1 * len(which) + 0.9), sharex=True)
     for row, j in enumerate(which):
@@ -150,13 +163,22 @@ def mode_shapes(
         ke = mass * psi**2
         item_share = float(ke[:m].sum() / ke.sum()) if ke.sum() > 0 else 0.0
         ax.axhline(0.0, color="0.75", lw=0.8, zorder=0)
-        ax.plot(x, y / top, color="k", lw=1.8, label="beam deflection y(x)" if row == 0 else None)
+        ax.plot(
+            x,
+            y / top,
+            color="k",
+            lw=1.8,
+            marker="" if hasattr(st, "L") else "s",
+            label=("beam deflection y(x)" if hasattr(st, "L") else "deflection y at the points")
+            if row == 0
+            else None,
+        )
         ymax = float(np.max(np.abs(y)))
-        for r, e in enumerate(items):
+        for r, xr in enumerate(x_items):
             c = _COLORS[r % len(_COLORS)]
-            ax.plot([e.x, e.x], [yb[r] / top, u[r] / top], color=c, lw=1.2, ls=":")
+            ax.plot([xr, xr], [yb[r] / top, u[r] / top], color=c, lw=1.2, ls=":")
             ax.plot(
-                [e.x],
+                [xr],
                 [u[r] / top],
                 marker="o",
                 ms=8,
@@ -170,7 +192,7 @@ def mode_shapes(
                 txt = "y ≈ 0 (node)"
             ax.annotate(
                 txt,
-                (e.x, 0.5 * (yb[r] + u[r]) / top),
+                (xr, 0.5 * (yb[r] + u[r]) / top),
                 xytext=(7, 0),
                 textcoords="offset points",
                 fontsize=8,
@@ -179,13 +201,13 @@ def mode_shapes(
                 bbox={"fc": "white", "ec": "none", "alpha": 0.7, "pad": 0.5},
             )
         ax.plot(
-            [0, beam.L],
-            [0, 0],
+            supports,
+            [0.0] * len(supports),
             ls="none",
             marker="^",
             ms=9,
             color="0.35",
-            label="supports" if row == 0 else None,
+            label="supports" if row == 0 and supports else None,
         )
         w = float(modes.frequencies[j - 1])
         ax.set_ylim(-1.3, 1.3)
@@ -202,8 +224,12 @@ def mode_shapes(
             fontsize=9,
             pad=3,
         )
-    axes[-1, 0].set_xlabel(f"position along the beam x [{units}]")
-    axes[-1, 0].set_xlim(-0.02 * beam.L, 1.02 * beam.L)
+    if hasattr(st, "L"):
+        axes[-1, 0].set_xlabel(f"position along the beam x [{units}]")
+    else:
+        axes[-1, 0].set_xticks(x, list(st.points))
+        axes[-1, 0].set_xlabel("point of the structure")
+    axes[-1, 0].set_xlim(*span)
     handles, labels = axes[0, 0].get_legend_handles_labels()
     axes[-1, 0].annotate(
         "one scale per mode: the largest of max|y| and |u| is 1; u/y: the item's "

@@ -41,32 +41,65 @@ def _cell(inp: Input, r: int) -> str:
     return item_label(r, inp.item_names[r]).removeprefix("item ")
 
 
+def point(x: float | str, unit: str = "") -> str:
+    """A position as the reports print it: a coordinate (%.4g, with its unit if given), or a
+    point's name."""
+    if isinstance(x, str):
+        return x
+    return f"{x:.4g} {unit}" if unit else f"{x:.4g}"
+
+
+def _structure_line(inp: Input) -> str:
+    """The structure in one line: a beam's EI, ρA, L (and supports), or a modal structure's
+    modes and points; Ω1 and the modal damping."""
+    s, b, u = inp.system, inp.system.structure, inp.units
+    W1 = float(b.frequencies(1)[0])
+    if hasattr(b, "L"):
+        supports = "" if b.supports == "pinned-pinned" else f" ({b.supports})"
+        head = (
+            f"  beam{supports}: EI = {b.EI:.6g} {u['EI']}, ρA = {b.rhoA:.6g} {u['rhoA']}, "
+            f"L = {b.L:.6g} {u['length']}"
+        )
+    else:
+        file = inp.raw.get("structure", {}).get("file", "")
+        head = f"  structure: {b.mode_count} modes at the points {', '.join(b.points)}" + (
+            f" (from {file})" if file else ""
+        )
+    zeta = np.asarray(s.damping_ratios)
+    damping = ""
+    if hasattr(b, "L"):
+        damping = f", beam damping ζ = {s.beam_damping_ratio:g}" if s.beam_damping_ratio else ""
+    elif zeta.size and zeta.max() > 0:
+        damping = (
+            f", modal damping ζ = {zeta[0]:g}"
+            if zeta.min() == zeta.max()
+            else f", modal damping ζ = {zeta.min():g} .. {zeta.max():g}"
+        )
+    return f"{head}; Ω1 = {W1:.5g} rad/s ({W1 / (2 * math.pi):.4g} Hz){damping}"
+
+
 def describe(inp: Input) -> str:
-    """The input in a few lines: the beam, each item, the load and the beam modes retained."""
+    """The input in a few lines: the structure, each item, the load and the modes retained."""
     import beamequip as be
 
-    s, b, u = inp.system, inp.system.beam, inp.units
-    W1 = float(b.frequencies(1)[0])
-    lines = [
-        inp.title,
-        f"  beam: EI = {b.EI:.6g} {u['EI']}, ρA = {b.rhoA:.6g} {u['rhoA']}, "
-        f"L = {b.L:.6g} {u['length']}; Ω1 = {W1:.5g} rad/s ({W1 / (2 * math.pi):.4g} Hz)"
-        + (f", beam damping ζ = {s.beam_damping_ratio:g}" if s.beam_damping_ratio else ""),
-    ]
+    s, b, u = inp.system, inp.system.structure, inp.units
+    lines = [inp.title, _structure_line(inp)]
     for r, e in enumerate(s.equipment):
         lines.append(
             f"  {item_label(r, inp.item_names[r])}: m = {e.mass:.4g} {u['mass']}, "
             f"f = {e.frequency / (2 * math.pi):.4g} Hz, ξ = {e.damping_ratio:.3g}, "
-            f"x = {e.x:.4g} {u['length']}"
+            f"x = {point(e.x, u['length'])}"
         )
     ld = inp.load
     kind = str(inp.raw.get("load", {}).get("kind", "load")).replace("_", "-")
     lines.append(
-        f"  load: {kind} at x = {ld.x:.4g} {u['length']}, duration {ld.duration:.4g} s, "
+        f"  load: {kind} at x = {point(ld.x, u['length'])}, duration {ld.duration:.4g} s, "
         f"peak {np.max(np.abs(ld.values)):.4g} {u['force']}"
     )
     n = s.n_modes
-    if inp.analysis.n_modes is None:
+    if inp.analysis.n_modes is None and b.mode_count is not None:
+        lines.append(f"  {n} modes (every mode of the structure)")
+    elif inp.analysis.n_modes is None:
         top = float(b.frequencies(n)[-1])
         lines.append(
             f"  {n} beam modes (automatic: Ω{n} = {top:.5g} rad/s reaches 3 × the "
@@ -263,7 +296,7 @@ def respond(inp: Input, method: str = "exact") -> Summary:
         rows.append(
             [
                 _cell(inp, r),
-                f"{e.x:.4g}",
+                point(e.x),
                 f"{abs(u[k, r]):.5e}",
                 f"{t[k]:.4f}",
                 f"{abs(rel[kr, r]):.5e}",
@@ -441,7 +474,7 @@ def sweep(
         row = [
             f"{r['mass_ratio']:.4g}",
             fmt_signed(r["detuning"], ".4g"),
-            f"{r['position']:.4g}",
+            point(r["position"]),
             f"{r['damping_ratio']:.4g}",
         ] + [f"{r[m]:.4e}" for m in methods]
         crow = [r["mass_ratio"], r["detuning"], r["position"], r["damping_ratio"]] + [
@@ -465,7 +498,7 @@ def sweep(
         blocks.append(
             f"largest |estimate/exact − 1|: {fmt_err(errs[k])} at γ = "
             f"{recs[k]['mass_ratio']:.4g}, α = {fmt_signed(recs[k]['detuning'], '.4g')}, "
-            f"x = {recs[k]['position']:.4g}, ξ = {recs[k]['damping_ratio']:.4g} "
+            f"x = {point(recs[k]['position'])}, ξ = {recs[k]['damping_ratio']:.4g} "
             f"({recs[k]['formula']})"
         )
     n_threads = threads or os.cpu_count() or 1
