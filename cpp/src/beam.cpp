@@ -240,6 +240,12 @@ std::vector<double> Beam::nodes(int i) const {
     return out;
 }
 
+double Beam::tuned_mass(int l, const Point& x, double mass_ratio) const {
+    if (m_supports != Supports::PinnedPinned) return Structure::tuned_mass(l, x, mass_ratio);
+    const double s = std::sin(l * kPi * coordinate("x", x) / m_L);
+    return mass_ratio * m_rhoA * m_L / (2.0 * s * s);
+}
+
 std::shared_ptr<const Structure> Beam::clone() const { return std::make_shared<Beam>(*this); }
 
 std::string Beam::units_hint() const {

@@ -33,7 +33,7 @@ Equipment Equipment::tuned(const Structure& structure, int mode, double mass_rat
         if (x.is_named()) fail("x", where, x.to_string());
         fail("x", where, x.coordinate());
     }
-    const double mass = mass_ratio / (phi * phi);  // gamma = m phi_l(x)^2
+    const double mass = structure.tuned_mass(mode, x, mass_ratio);  // gamma = m phi_l(x)^2
     const double omega = structure.frequency(mode) * (2.0 + detuning) / (2.0 - detuning);
     return Equipment(mass, mass * omega * omega, 2.0 * damping_ratio * mass * omega, x);
 }

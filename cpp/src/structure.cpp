@@ -34,6 +34,11 @@ std::string Structure::units_hint() const {
            "mass unit";
 }
 
+double Structure::tuned_mass(int l, const Point& p, double mass_ratio) const {
+    const double phi = mode_shape(l, p);
+    return mass_ratio / (phi * phi);
+}
+
 int Structure::modes_below(double omega) const {
     // frequencies ascend in i: the largest i with Omega_i < omega by bisection on [0, top]
     const int top = std::min(mode_count(), kMaxModes);

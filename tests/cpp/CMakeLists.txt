@@ -7,7 +7,8 @@ add_executable(beamequip_tests
   test_response.cpp
   test_no_alloc.cpp
   test_sweep.cpp
-  test_analysis.cpp)
+  test_analysis.cpp
+  test_structure.cpp)
 target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main Threads::Threads)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(beamequip_tests PRIVATE -Wall -Wextra -Wpedantic)

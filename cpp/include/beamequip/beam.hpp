@@ -76,6 +76,9 @@ public:
     double mode_amplitude(int /*i*/) const override { return m_amp; }
     /// A coordinate in [0, L]; a named point is refused ("x must be a coordinate ...").
     void check_point(const std::string& name, const Point& p, int item = -1) const override;
+    /// gamma / phi_l(x)^2; on the simply supported beam in the paper's form
+    /// gamma rhoA L / (2 sin^2(l pi x / L)) (the same number, to the last bit of the paper's).
+    double tuned_mass(int l, const Point& x, double mass_ratio) const override;
     std::shared_ptr<const Structure> clone() const override;
     std::string units_hint() const override;
     /// The nodes of mode i, ascending: every x in [0, L] with phi_i(x) = 0 (the pinned and

@@ -58,6 +58,9 @@ public:
     /// What a consistent set of units means for this structure, for the messages that
     /// suspect inconsistent units ("EI, rhoA and L must be in one consistent system, ...").
     virtual std::string units_hint() const;
+    /// The mass m that has the effective mass ratio gamma = m phi_l(p)^2 against mode l at p
+    /// (Equipment::tuned): gamma / phi_l(p)^2 [mass]; p must not be a node of mode l.
+    virtual double tuned_mass(int l, const Point& p, double mass_ratio) const;
     /// The number of modes i with Omega_i < omega, at most mode_count() (for a Beam at most
     /// kMaxModes) — the one search of modes by frequency (the automatic n_modes, the nearest
     /// mode, the truncation check of the perturbation analysis).

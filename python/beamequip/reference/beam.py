@@ -294,6 +294,13 @@ class Beam(Structure):
             out.append(self._L)
         return out
 
+    def _tuned_mass(self, l: int, x: Any, mass_ratio: float) -> float:
+        """γ/φ_l(x)²; on the simply supported beam in the paper's form γρAL/(2 sin²(lπx/L))."""
+        if self._supports != "pinned-pinned":
+            return super()._tuned_mass(l, x, mass_ratio)
+        s = math.sin(l * math.pi * self.check_point("x", x) / self._L)
+        return mass_ratio * self._rhoA * self._L / (2.0 * s * s)
+
     def _units_hint(self) -> str:
         return (
             "EI, rhoA and L must be in one consistent system, e.g. N*m^2, kg/m and m, or "

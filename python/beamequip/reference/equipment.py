@@ -129,7 +129,7 @@ class Equipment:
         if structure.is_node_value(mode, phi):
             shown = f"'{xs}'" if isinstance(xs, str) else None
             _v.fail("x", f"away from the nodes of mode {mode}", xs if shown is None else shown)
-        mass = gamma / (phi * phi)  # gamma = m phi_l(x)^2
+        mass = structure._tuned_mass(mode, xs, gamma)  # gamma = m phi_l(x)^2
         omega_l = structure.frequency(mode)
         omega = omega_l * (2.0 + alpha) / (2.0 - alpha)
         return Equipment(mass, mass * omega * omega, 2.0 * xi * mass * omega, xs)

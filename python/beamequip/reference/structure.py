@@ -95,6 +95,12 @@ class Structure:
         i = _v.integer_at_least("i", i, 1)
         return self.is_node_value(i, float(self.mode_shape(i, x)))
 
+    def _tuned_mass(self, l: int, x: Any, mass_ratio: float) -> float:
+        """The mass with the effective mass ratio γ = m φ_l(x)² against mode l at x (the
+        core's ``tuned_mass``)."""
+        phi = float(self.mode_shape(l, x))
+        return mass_ratio / (phi * phi)
+
     def modes_below(self, omega: float) -> int:
         """The number of modes with Ω_i < omega (at most the mode count, at most MAX_MODES),
         by bisection: the one search of modes by frequency."""
