@@ -18,7 +18,8 @@ Equipment Equipment::tuned(const Structure& structure, int mode, double mass_rat
                            const Point& x, double detuning, double damping_ratio) {
     if (mode < 1) fail("mode", ">= 1", static_cast<double>(mode));
     if (mode > structure.mode_count()) {
-        fail("mode", "<= " + std::to_string(structure.mode_count()) + " (the modes the structure has)",
+        fail("mode",
+             "<= " + std::to_string(structure.mode_count()) + " (the modes the structure has)",
              static_cast<double>(mode));
     }
     require_positive("mass_ratio", mass_ratio);

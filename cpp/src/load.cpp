@@ -38,7 +38,8 @@ ImpactLoad ImpactLoad::rectangular(double amplitude, double duration, const Poin
     return ImpactLoad(t, p, x, "rectangular");
 }
 
-ImpactLoad ImpactLoad::half_sine(double amplitude, double duration, const Point& x, int n_segments) {
+ImpactLoad ImpactLoad::half_sine(double amplitude, double duration, const Point& x,
+                                 int n_segments) {
     require_finite("amplitude", amplitude);
     require_positive("duration", duration);
     if (n_segments < 1) fail("n_segments", ">= 1", static_cast<double>(n_segments));

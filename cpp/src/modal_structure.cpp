@@ -54,7 +54,9 @@ ModalStructure::ModalStructure(Eigen::VectorXd frequencies, std::vector<NamedSha
                  "of length " + std::to_string(n) + " (one value per frequency)",
                  "length " + std::to_string(m_zeta->size()));
         }
-        for (Eigen::Index i = 0; i < n; ++i) require_non_negative(at("damping_ratios", i), (*m_zeta)[i]);
+        for (Eigen::Index i = 0; i < n; ++i) {
+            require_non_negative(at("damping_ratios", i), (*m_zeta)[i]);
+        }
     }
 }
 

@@ -16,7 +16,8 @@ knot, linear in between (a nonzero first or last value is a jump). Build one wit
                     "p(t) = amplitude [force] for 0 <= t <= duration [s], else 0; at the point x.")
         .def_static(
             "half_sine",
-            [](double amplitude, double duration, const beamequip::Point& x, py::handle n_segments) {
+            [](double amplitude, double duration, const beamequip::Point& x,
+               py::handle n_segments) {
                 return ImpactLoad::half_sine(amplitude, duration, x,
                                              as_count(n_segments, "n_segments", 1));
             },

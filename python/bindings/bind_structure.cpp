@@ -16,7 +16,8 @@ namespace {
 // phi_i at x: a float for a point (a coordinate or a name), an array for an array of
 // coordinates (a beam's positions).
 py::object mode_shape_at(const Structure& s, int i, const py::object& x) {
-    if (py::isinstance<py::str>(x) || py::isinstance<py::float_>(x) || py::isinstance<py::int_>(x)) {
+    if (py::isinstance<py::str>(x) || py::isinstance<py::float_>(x) ||
+        py::isinstance<py::int_>(x)) {
         return py::float_(s.mode_shape(i, x.cast<Point>()));
     }
     return py::vectorize([&s, i](double xx) { return s.mode_shape(i, xx); })(x.cast<FloatArray>());
@@ -129,14 +130,16 @@ its stiffness diag(Ω_i²) (Eq. 1.2).
         .def(
             "frequencies",
             [](const Beam& b, py::handle n) { return b.frequencies(as_count(n, "n", 1)); }, "n"_a,
-            "Natural frequencies Ω_1..Ω_n [rad/s] of the bare beam, Ω_i = (β_i L/L)² sqrt(EI/ρA).")
+            "Natural frequencies Ω_1..Ω_n [rad/s] of the bare beam, "
+            "Ω_i = (β_i L/L)² sqrt(EI/ρA).")
         .def(
             "nodes", [](const Beam& b, py::handle i) { return b.nodes(as_count(i, "i", 1)); },
             "i"_a,
             "The nodes of mode i, ascending: every x in [0, L] with φ_i(x) = 0 (the pinned and "
             "clamped ends and the i − 1 interior zeros, to machine precision).")
         .def("__repr__", [](const Beam& b) {
-            std::string s = "Beam(EI=" + fmt(b.EI()) + ", rhoA=" + fmt(b.rhoA()) + ", L=" + fmt(b.L());
+            std::string s =
+                "Beam(EI=" + fmt(b.EI()) + ", rhoA=" + fmt(b.rhoA()) + ", L=" + fmt(b.L());
             if (b.supports() != beamequip::Supports::PinnedPinned) {
                 s += ", supports='" + beamequip::supports_name(b.supports()) + "'";
             }
@@ -171,7 +174,8 @@ default. The node test measures |φ_i| against the largest |φ| over every mode 
                  std::vector<ModalStructure::NamedShapes> pts = as_points(points);
                  std::optional<Eigen::VectorXd> z;
                  if (damping_ratios) z = as_vector(*damping_ratios, "damping_ratios");
-                 return std::make_shared<ModalStructure>(std::move(w), std::move(pts), std::move(z));
+                 return std::make_shared<ModalStructure>(std::move(w), std::move(pts),
+                                                         std::move(z));
              }),
              "frequencies"_a, "points"_a, "damping_ratios"_a = py::none())
         .def(

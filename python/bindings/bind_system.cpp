@@ -49,6 +49,11 @@ System make_system(const std::shared_ptr<Structure>& structure, py::handle equip
                   beam_damping_ratio);
 }
 
+// The system's structure for Python (immutable: shared, not copied).
+std::shared_ptr<Structure> shared_structure(const System& s) {
+    return std::const_pointer_cast<Structure>(s.shared_structure());
+}
+
 AnalysisOptions analysis_options(double dt, std::optional<double> t_end, double tau,
                                  std::string spectrum = "residual_psv") {
     AnalysisOptions o;
@@ -98,13 +103,10 @@ terms). A System never changes after construction.
              }),
              "structure"_a, "equipment"_a, "n_modes"_a = py::none(), "beam_damping_ratio"_a = 0.0,
              py::kw_only(), "load"_a = py::none())
+        .def_property_readonly("structure", &shared_structure,
+                               "The primary structure (a Beam or a ModalStructure).")
         .def_property_readonly(
-            "structure",
-            [](const System& s) { return std::const_pointer_cast<Structure>(s.shared_structure()); },
-            "The primary structure (a Beam or a ModalStructure).")
-        .def_property_readonly(
-            "beam",
-            [](const System& s) { return std::const_pointer_cast<Structure>(s.shared_structure()); },
+            "beam", &shared_structure,
             "The primary structure (the paper's name for it; the same object as ``structure``).")
         .def_property_readonly("equipment", &System::equipment, "The items (a copy).")
         .def_property_readonly("n_modes", &System::n_modes)
@@ -300,7 +302,7 @@ TimeHistory
     perturbation mode, clusters as damped Rayleigh–Ritz groups).
 )doc")
         .def("__repr__", [](const System& s) {
-            const py::object st = py::cast(std::const_pointer_cast<Structure>(s.shared_structure()));
+            const py::object st = py::cast(shared_structure(s));
             return "System(structure=" + py::repr(st).cast<std::string>() +
                    ", n_equipment=" + std::to_string(s.n_equipment()) +
                    ", n_modes=" + std::to_string(s.n_modes()) + ")";

@@ -63,7 +63,9 @@ public:
     }
     double mode_amplitude(int) const override { return 0.5; }
     void check_point(const std::string& name, const Point& p, int = -1) const override {
-        if (!p.is_named() || p.name() != "deck") throw InvalidArgument(name, "'deck'", p.to_string());
+        if (!p.is_named() || p.name() != "deck") {
+            throw InvalidArgument(name, "'deck'", p.to_string());
+        }
     }
     std::shared_ptr<const Structure> clone() const override {
         return std::make_shared<TwoModes>(*this);
