@@ -66,7 +66,7 @@ class PoleModel:
         self.residues = np.asarray(residues, dtype=complex).reshape(-1, len(order))[:, order]
         self.states = [int(states[k]) for k in order]
         self.method = method
-        self.x_p = float(x_p)
+        self.x_p: float | str = x_p if isinstance(x_p, str) else float(x_p)  # a point
         exact = method == "exact"
         self.first_order_error = np.zeros(order.size) if exact else np.full(order.size, -1.0)
         self.exact = [exact] * order.size
@@ -88,7 +88,8 @@ class PoleModel:
         return float(-self.poles[j].real / abs(self.poles[j]))
 
     def __repr__(self) -> str:
-        return f"PoleModel(method={self.method!r}, n_poles={len(self)}, x_p={_v.fmt(self.x_p)})"
+        x_p = f"'{self.x_p}'" if isinstance(self.x_p, str) else _v.fmt(self.x_p)
+        return f"PoleModel(method={self.method!r}, n_poles={len(self)}, x_p={x_p})"
 
 
 def _dominant(system: Any, psi: np.ndarray) -> int:
