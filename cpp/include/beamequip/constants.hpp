@@ -9,8 +9,9 @@ namespace beamequip {
 /// pi, to the precision of a double.
 constexpr double kPi = 3.14159265358979323846;
 
-/// |sin(i pi x / L)| at or below this counts as a node of mode i: no coupling there. The one
-/// rule is Beam::is_node; every test of a node goes through it.
+/// |phi_i| at or below this times the mode's amplitude counts as a node of mode i (on the simply
+/// supported beam |sin(i pi x / L)| <= 1e-8): no coupling there. The one rule is
+/// Structure::is_node; every test of a node goes through it.
 constexpr double kNodeTolerance = 1e-8;
 
 /// Default tuning threshold tau: item r and beam mode i are tuned when

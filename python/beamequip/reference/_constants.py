@@ -20,7 +20,8 @@ PI: float = math.pi
 """π to the precision of a double."""
 
 NODE_TOLERANCE: float = 1e-8
-"""|sin(iπx/L)| at or below this counts as a node of mode i: no coupling (``Beam.is_node``)."""
+"""|φ_i| at or below this times the mode's amplitude (|sin(iπx/L)| on the simply supported
+beam) counts as a node of mode i: no coupling (``Structure.is_node``)."""
 
 DEFAULT_TUNING_THRESHOLD: float = 3.0
 r"""Default :math:`\tau`: item and mode are tuned when :math:`|\alpha| \le 3\gamma^{1/2}`.
