@@ -83,11 +83,11 @@ double load_amplitude(const ImpactLoad& load) {
     return p[k];
 }
 
-Equipment placed(const Equipment& item, double x) {
+Equipment placed(const Equipment& item, const Point& x) {
     return Equipment(item.mass(), item.stiffness(), item.damping(), x);
 }
 
-ImpactLoad placed(const ImpactLoad& load, double x) {
+ImpactLoad placed(const ImpactLoad& load, const Point& x) {
     return ImpactLoad(load.times(), load.values(), x, load.kind());
 }
 
@@ -99,7 +99,7 @@ void check_variations(const System& base, const ImpactLoad& load, const Variatio
              static_cast<double>(item));
     }
     const std::size_t n = batch_size(v);
-    const double L = base.beam().L();
+    const Structure& st = base.structure();  // varied positions are coordinates along a beam
     for (std::size_t k = 0; k < n; ++k) {
         const std::size_t s = first_index + k;
         if (!v.frequency.empty()) require_positive(indexed("frequency", s), v.frequency[k]);
@@ -107,7 +107,7 @@ void check_variations(const System& base, const ImpactLoad& load, const Variatio
             require_non_negative(indexed("damping_ratio", s), v.damping_ratio[k]);
         }
         if (!v.mass.empty()) require_positive(indexed("mass", s), v.mass[k]);
-        if (!v.position.empty()) require_in_beam(indexed("position", s), v.position[k], L);
+        if (!v.position.empty()) st.check_point(indexed("position", s), v.position[k]);
         if (!v.load_amplitude.empty()) {
             require_finite(indexed("load_amplitude", s), v.load_amplitude[k]);
         }
@@ -115,21 +115,21 @@ void check_variations(const System& base, const ImpactLoad& load, const Variatio
             require_positive(indexed("load_duration", s), v.load_duration[k]);
         }
         if (!v.load_position.empty()) {
-            require_in_beam(indexed("load_position", s), v.load_position[k], L);
+            st.check_point(indexed("load_position", s), v.load_position[k]);
         }
     }
     if (!v.load_amplitude.empty() && load_amplitude(load) == 0.0) {
         fail("load_amplitude", "varied only for a load that is not zero everywhere",
              "a load of amplitude 0");
     }
-    if (v.load_position.empty()) require_in_beam("load.x", load.x(), L);
+    if (v.load_position.empty()) st.check_point("load.x", load.x());
 }
 
 std::pair<System, ImpactLoad> configuration(const System& base, const ImpactLoad& load,
                                             const Variations& v, int item, std::size_t k) {
     std::vector<Equipment> items = base.equipment();
     const Equipment& e = items[static_cast<std::size_t>(item)];
-    const double x = value_or(v.position, k, e.x());
+    const Point x = v.position.empty() ? e.x() : Point(v.position[k]);
     if (item_varies(v)) {
         items[static_cast<std::size_t>(item)] = Equipment::from_frequency(
             value_or(v.mass, k, e.mass()), value_or(v.frequency, k, e.frequency()),
@@ -137,7 +137,7 @@ std::pair<System, ImpactLoad> configuration(const System& base, const ImpactLoad
     } else if (!v.position.empty()) {
         items[static_cast<std::size_t>(item)] = placed(e, x);
     }
-    System s(base.beam(), std::move(items), base.n_modes(), base.beam_damping_ratio());
+    System s(base.shared_structure(), std::move(items), base.n_modes(), base.beam_damping_ratio());
 
     Eigen::VectorXd t = load.times(), p = load.values();
     if (!v.load_amplitude.empty()) p *= v.load_amplitude[k] / load_amplitude(load);

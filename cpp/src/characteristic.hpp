@@ -36,9 +36,9 @@ class Characteristic {
 public:
     using cd = std::complex<double>;
 
-    /// The data of Eq. 1.6 for a load at x_p; with `undamped` every damping (items and beam)
-    /// left out, so that the roots are the undamped natural frequencies i omega_j.
-    Characteristic(const System& system, double x_p, bool undamped = false);
+    /// The data of Eq. 1.6 for a load at x_p; with `undamped` every damping (items and
+    /// structure) left out, so that the roots are the undamped natural frequencies i omega_j.
+    Characteristic(const System& system, const Point& x_p, bool undamped = false);
 
     /// The beam modes whose poles lie within half of |s| of s: kept explicit.
     const std::vector<int>& near(cd s);

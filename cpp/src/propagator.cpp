@@ -205,7 +205,7 @@ bool structured_modes(const Eigen::MatrixXd& Zc, const Eigen::VectorXd& W,
 ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
                                  PropagatorKind kind)
     : m_system(system), m_load(load), m_m(system.n_equipment()), m_N(system.n_dof()) {
-    require_in_beam("load.x", load.x(), system.beam().L());
+    system.structure().check_point("load.x", load.x());
     const int N = m_N;
     const Eigen::VectorXd P = system.load_vector(load.x());
     m_u = Eigen::VectorXd::Zero(N);

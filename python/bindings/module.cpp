@@ -53,6 +53,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("FIRST_ORDER_MARGIN") = beamequip::kFirstOrderMargin;
     m.attr("PARTICIPATION") = beamequip::kParticipation;
 
+    bind_structure(m);
     bind_model(m);
     bind_load(m);
     bind_results(m);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "beamequip/beam.hpp"
 #include "beamequip/analysis.hpp"
 #include "beamequip/errors.hpp"
 #include "beamequip/green.hpp"

@@ -6,6 +6,7 @@
 #include <complex>
 #include <vector>
 
+#include "beamequip/beam.hpp"
 #include "beamequip/analysis.hpp"
 #include "beamequip/envelope.hpp"
 #include "beamequip/modal.hpp"

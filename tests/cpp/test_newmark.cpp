@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "beamequip/beam.hpp"
 #include "beamequip/newmark.hpp"
 #include "paper.hpp"
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "beamequip/beam.hpp"
 #include "beamequip/propagator.hpp"
 
 using namespace beamequip;

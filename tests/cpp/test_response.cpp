@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "beamequip/beam.hpp"
 #include "beamequip/green.hpp"
 #include "beamequip/peak.hpp"
 #include "beamequip/propagator.hpp"

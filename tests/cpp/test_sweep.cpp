@@ -3,6 +3,7 @@
 
 #include <atomic>
 
+#include "beamequip/beam.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/newmark.hpp"
 #include "beamequip/peak.hpp"

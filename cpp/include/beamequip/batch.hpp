@@ -53,9 +53,9 @@ double load_amplitude(const ImpactLoad& load);
 
 /// An item moved to the point x of the structure (today a coordinate along the beam [length]);
 /// mass, stiffness and damping kept.
-Equipment placed(const Equipment& item, double x);
+Equipment placed(const Equipment& item, const Point& x);
 /// A load moved to the point x of the structure (today a coordinate along the beam [length]).
-ImpactLoad placed(const ImpactLoad& load, double x);
+ImpactLoad placed(const ImpactLoad& load, const Point& x);
 
 /// Check every value of a batch before any work: the columns' lengths, each value (a bad one is
 /// named with its configuration's index, offset by `first_index`: "mass[17] must be positive
