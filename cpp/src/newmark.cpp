@@ -44,9 +44,8 @@ NewmarkStepper::NewmarkStepper(const System& system, const ImpactLoad& load,
         // G = S^-1 + W^T D^-1 W, symmetric positive definite.
         m_phiT = system.mode_shapes_at_items().transpose();
         const Eigen::VectorXd& W = system.beam_frequencies();
-        const double zeta = system.beam_damping_ratio();
         m_cdiag = Eigen::VectorXd::Zero(N);
-        m_cdiag.tail(m_n) = 2.0 * zeta * W;
+        m_cdiag.tail(m_n) = 2.0 * system.damping_ratios().cwiseProduct(W);  // 2 zeta_i Omega_i
         Eigen::VectorXd deff = m_c_u * m_mdiag;
         deff.tail(m_n) += W.cwiseProduct(W) + m_d_u * m_cdiag.tail(m_n);
         m_inv_deff = deff.cwiseInverse();

@@ -222,8 +222,9 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
         const Eigen::VectorXd f = Phi.transpose() * P;
         ModalSet ms;
         bool ok = false;
-        if (kind != PropagatorKind::modal_general && system.beam_damping_ratio() == 0.0) {
-            // C = sum_r c_r w_r w_r^T, w_r = e_r - (0, phi(x_r)) (system.cpp): rank m.
+        if (kind != PropagatorKind::modal_general && system.damping_ratios().isZero(0.0)) {
+            // An undamped structure: C = sum_r c_r w_r w_r^T, w_r = e_r - (0, phi(x_r))
+            // (system.cpp): rank m.
             const int m = m_m, n = system.n_modes();
             Eigen::MatrixXd Wc = Eigen::MatrixXd::Zero(N, m);
             for (int r = 0; r < m; ++r) {

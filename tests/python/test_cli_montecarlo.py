@@ -5,9 +5,11 @@ from __future__ import annotations
 import csv
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -185,7 +187,6 @@ def test_ctrl_c_reports_the_completed_samples(tmp_path: Path) -> None:
             "400000",
             "--methods",
             "exact",
-            "--no-progress",
             "--out",
             str(tmp_path),
         ],
@@ -194,10 +195,21 @@ def test_ctrl_c_reports_the_completed_samples(tmp_path: Path) -> None:
         text=True,
         env=env,
     )
-    time.sleep(3.0)  # started and computing (400 000 exact peaks take minutes)
+    # interrupt once the progress bar (stderr) shows samples completed, not after a fixed
+    # sleep: a loaded machine may still be importing (400 000 exact peaks take minutes)
+    seen: list[str] = []
+    reader = threading.Thread(target=lambda: seen.extend(iter(lambda: proc.stderr.read(1), "")))
+    reader.start()
+    deadline = time.monotonic() + 120.0
+    while not re.search(r"(^|[\r\s])[1-9]\d*/400000", "".join(seen)):
+        assert proc.poll() is None and time.monotonic() < deadline, "".join(seen)
+        time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
     t0 = time.perf_counter()
-    out, err = proc.communicate(timeout=60)
+    out = proc.stdout.read()
+    proc.wait(timeout=60)
+    reader.join(timeout=60)
+    err = "".join(seen)
     assert proc.returncode == 130, (out, err)
     assert time.perf_counter() - t0 < 10  # the summary, a CSV and a figure of the completed
     assert "interrupted:" in out and "of 400000 samples completed" in out

@@ -454,18 +454,14 @@ def test_the_sweep_over_named_points(core: ModuleType) -> None:
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
-def test_envelope_estimate_on_a_modal_structure(impl: ModuleType, case: Any) -> None:
+def test_envelope_records_on_a_modal_structure(impl: ModuleType, case: Any) -> None:
     """The envelope estimate (issue 10), written in Omega_i, zeta_i and the shapes at the item
-    and load points, gives the Beam's numbers on the ModalStructure of its modes. (Once it is
-    a peak method, test_modal_structure_reproduces_the_beam covers it with the others.)"""
-    if "envelope" in impl.PEAK_METHODS:
-        pytest.skip("the envelope is a peak method: covered by the reproduction test")
-    if impl.__name__ == "beamequip.reference":
-        from beamequip.reference.envelope import envelope_estimate
-    else:
-        from beamequip._core import envelope_estimate
+    and load points, gives the Beam's records on the ModalStructure of its modes: estimate,
+    bound and time (its peaks are in test_modal_structure_reproduces_the_beam)."""
     sb, sm, lb, lm = _pair(impl, case)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", AccuracyWarning)
-        eb, em = envelope_estimate(sb, lb), envelope_estimate(sm, lm)
-    _close([e.estimate for e in eb], [e.estimate for e in em])
+        eb = sb.peak_estimate(lb, method="envelope")
+        em = sm.peak_estimate(lm, method="envelope")
+    for key in ("estimate", "bound", "time"):
+        _close([getattr(e, key) for e in eb], [getattr(e, key) for e in em])
