@@ -254,7 +254,7 @@ def _warn_grid_advice(records: list[tuple[str, int | None, str]]) -> None:
 def _sweep_chunk(
     base_system: Any,
     load: Any,
-    axes: tuple[list[float], list[float], list[float], list[float]],
+    axes: tuple[list[float], list[float], list[float | str], list[float]],
     options: dict[str, Any],
     begin: int,
     end: int,
@@ -270,7 +270,7 @@ def _on_cluster(
     client: Any,
     base_system: Any,
     load: Any,
-    axes: tuple[list[float], list[float], list[float], list[float]],
+    axes: tuple[list[float], list[float], list[float | str], list[float]],
     options: dict[str, Any],
     total: int,
     chunk_size: int | None,
