@@ -28,6 +28,13 @@ print(
     f"estimate {estimate.estimate:.5e} in ({estimate.formula}, "
     f"{estimate.estimate / exact[0] - 1:+.2%})"
 )
+# The envelope estimate: the modes summed with their phases (docs/derivation.md Part IV), with
+# an upper bound of the exact peak beside it.
+env = system.peak_estimate(pulse, method="envelope")[0]
+print(
+    f"envelope estimate {env.estimate:.5e} in ({env.estimate / exact[0] - 1:+.2%}) at "
+    f"t = {env.time:.4f} s, bound {env.bound:.5e} in"
+)
 
 # The same system from the input file of the command line (docs/toml.md).
 from beamequip.io import load_system  # noqa: E402

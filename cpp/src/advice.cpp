@@ -150,6 +150,24 @@ std::vector<Advice> truncation_advice(const System& system, const ImpactLoad& lo
     return out;
 }
 
+namespace {
+
+// W7: the peak lies within half a period of the dominant pole (largest |share|) from t_end, so
+// that a crest after t_end could be larger (a beat cut while it rises peaks at a crest before
+// the end, not at the end itself).
+bool peaks_at_the_window_end(const EnvelopeEstimate& e) {
+    if (!(e.estimate > 0.0)) return false;
+    double half_period = 0.0;
+    if (e.shares.size() > 0) {
+        Eigen::Index j = 0;
+        e.shares.cwiseAbs().maxCoeff(&j);
+        half_period = kPi / e.frequencies[j];
+    }
+    return e.t_end - e.time <= std::max(half_period, 1e-9 * e.t_end);
+}
+
+}  // namespace
+
 std::vector<Advice> envelope_advice(const std::vector<EnvelopeEstimate>& estimates) {
     std::vector<Advice> out;
     for (const EnvelopeEstimate& e : estimates) {
@@ -168,10 +186,11 @@ std::vector<Advice> envelope_advice(const std::vector<EnvelopeEstimate>& estimat
                                "% of its estimate; lower the tolerance, or compare with "
                                "method='exact'"});
         }
-        if (e.estimate > 0.0 && e.time >= e.t_end * (1.0 - 1e-9)) {
+        if (peaks_at_the_window_end(e)) {
             out.push_back({"window", e.item,
-                           item_name(e.item) + ": the envelope estimate peaks at the end of the "
-                           "window, t_end = " + format_value(e.t_end) +
+                           item_name(e.item) + ": the envelope estimate peaks within half a "
+                           "period of its dominant pole from the end of the window, t_end = " +
+                               format_value(e.t_end) +
                                " s; the response may still rise after it (a longer t_end may "
                                "give a larger peak)"});
         }

@@ -12,9 +12,12 @@ import warnings
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from .._warnings import AccuracyWarning
 from ._constants import (
     ENVELOPE_WARNING,
+    PI,
     SPECTRUM_GUARD,
     STEPS_PER_PERIOD,
     TRUNCATION_FACTOR,
@@ -182,9 +185,20 @@ def truncation_advice(system: Any, load: Any) -> list[Advice]:
     return []
 
 
+def _peaks_at_the_window_end(e: Any) -> bool:
+    """W7: the peak within half a period of the dominant pole (largest |share|) from t_end."""
+    if not e.estimate > 0.0:
+        return False
+    half_period = 0.0
+    if len(e.shares):
+        j = int(np.argmax(np.abs(e.shares)))
+        half_period = PI / float(e.frequencies[j])
+    return bool(e.t_end - e.time <= max(half_period, 1e-9 * e.t_end))
+
+
 def envelope_advice(estimates: Any) -> list[Advice]:
-    """W5: an unrefined summed pole, or neglected poles beyond 10 % of the estimate; W7: the
-    peak at the end of the window."""
+    """W5: an unrefined summed pole, or neglected poles beyond ENVELOPE_WARNING of the
+    estimate; W7: the peak within half a period of the end of the window."""
     out = []
     for e in estimates:
         r = e.item
@@ -208,14 +222,14 @@ def envelope_advice(estimates: Any) -> list[Advice]:
                     "tolerance, or compare with method='exact'",
                 )
             )
-        if e.estimate > 0.0 and e.time >= e.t_end * (1.0 - 1e-9):
+        if _peaks_at_the_window_end(e):
             out.append(
                 Advice(
                     "window",
                     r,
-                    f"equipment[{r}]: the envelope estimate peaks at the end of the window, "
-                    f"t_end = {fmt(e.t_end)} s; the response may still rise after it (a longer "
-                    "t_end may give a larger peak)",
+                    f"equipment[{r}]: the envelope estimate peaks within half a period of its "
+                    f"dominant pole from the end of the window, t_end = {fmt(e.t_end)} s; the "
+                    "response may still rise after it (a longer t_end may give a larger peak)",
                 )
             )
     return out
