@@ -2,6 +2,7 @@
 // pulse at 3L/4. Prints the exact modes, the Newmark peak, the exact peak and the spectrum
 // estimate of the item, through the analysis layer (analysis.hpp), with its accuracy advice.
 #include <beamequip/analysis.hpp>
+#include <beamequip/beam.hpp>
 
 #include <cstdio>
 
