@@ -492,6 +492,8 @@ def estimate_errors(
         (axes[0, 2], envelope_errors, f"envelope, ±{100 * zoom:g} %", _COLORS[1], 100.0 * zoom),
     ):
         e = 100.0 * np.asarray(errs, dtype=float)
+        total = e.size  # NaN: no estimate (refused); counted, not drawn
+        e = e[np.isfinite(e)]
         low, high = int(np.count_nonzero(e < -span)), int(np.count_nonzero(e > span))
         if span > 10.0:
             ax.axvspan(-10.0, 10.0, color="#e8f0f9", zorder=0, label="±10 %")
@@ -514,7 +516,7 @@ def estimate_errors(
                     fontsize=8,
                 )
         within = int(np.count_nonzero(np.abs(e) <= 10.0))
-        head = f"{name}: {within}/{e.size} within ±10 %" if span > 10.0 else name
+        head = f"{name}: {within}/{total} within ±10 %" if span > 10.0 else name
         ax.set_title(head, fontsize=10)
         ax.set_xlabel("estimate/exact − 1 [%]")
     axes[0, 0].set_ylabel("items")

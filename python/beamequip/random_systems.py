@@ -128,9 +128,13 @@ def compare_estimates(count: int, seed: int = 0) -> list[dict[str, Any]]:
     against the exact peak (:func:`exact_peaks`): one row per item, with ``system`` (its
     index), ``item``, ``kind`` (tuned<l>/detuned/cluster), ``description``, ``exact``,
     ``spectrum`` (§4) with its ``formula``, ``envelope`` and ``bound`` [length], and the errors
-    ``spectrum_error``, ``envelope_error`` (estimate/exact − 1) and ``bound_ratio``."""
+    ``spectrum_error``, ``envelope_error`` (estimate/exact − 1) and ``bound_ratio``. Where the
+    perturbation analysis refuses a system (an item coupled too strongly for first order), §4
+    has no estimate: ``spectrum`` and ``spectrum_error`` are NaN and ``formula`` "refused"
+    (the envelope estimate takes the exact modes there)."""
     import warnings
 
+    from ._errors import InvalidArgumentError
     from ._warnings import AccuracyWarning
 
     rows = []
@@ -138,9 +142,13 @@ def compare_estimates(count: int, seed: int = 0) -> list[dict[str, Any]]:
         ex = exact_peaks(case)
         with warnings.catch_warnings():  # the errors are the point here, not the advice
             warnings.simplefilter("ignore", AccuracyWarning)
-            spec = case.system.peak_estimate(case.load)
+            try:
+                spec: list[Any] = list(case.system.peak_estimate(case.load))
+            except InvalidArgumentError:  # the perturbation analysis refuses the system
+                spec = [None] * len(ex)
             env = case.system.peak_estimate(case.load, method="envelope")
         for r, (x, s, e) in enumerate(zip(ex, spec, env, strict=True)):
+            s_est = math.nan if s is None else s.estimate
             rows.append(
                 {
                     "system": k,
@@ -148,11 +156,11 @@ def compare_estimates(count: int, seed: int = 0) -> list[dict[str, Any]]:
                     "kind": case.items[r],
                     "description": case.description,
                     "exact": float(x),
-                    "spectrum": s.estimate,
-                    "formula": s.formula,
+                    "spectrum": s_est,
+                    "formula": "refused" if s is None else s.formula,
                     "envelope": e.estimate,
                     "bound": e.bound,
-                    "spectrum_error": s.estimate / x - 1.0,
+                    "spectrum_error": s_est / x - 1.0,
                     "envelope_error": e.estimate / x - 1.0,
                     "bound_ratio": e.bound / x,
                 }

@@ -172,16 +172,21 @@ def _fig3_stats(d: dict[str, Any]) -> dict[str, Any]:
 
 
 def error_distribution(errors: Any) -> dict[str, Any]:
-    """min / median / max of relative errors and how many lie outside ±5 %, ±10 %, below −10 %."""
+    """min / median / max of relative errors and how many lie outside ±5 %, ±10 %, below −10 %.
+    A NaN is an estimate that could not be formed (``refused``): outside both bands, left out of
+    min / median / max."""
     e = np.asarray(errors, dtype=float)
+    ok = e[np.isfinite(e)]
+    refused = int(e.size - ok.size)
     return {
         "n": int(e.size),
-        "min": float(e.min()) if e.size else math.nan,
-        "median": float(np.median(e)) if e.size else math.nan,
-        "max": float(e.max()) if e.size else math.nan,
-        "outside_5": int(np.count_nonzero(np.abs(e) > 0.05)),
-        "outside_10": int(np.count_nonzero(np.abs(e) > 0.10)),
-        "below_10": int(np.count_nonzero(e < -0.10)),
+        "refused": refused,
+        "min": float(ok.min()) if ok.size else math.nan,
+        "median": float(np.median(ok)) if ok.size else math.nan,
+        "max": float(ok.max()) if ok.size else math.nan,
+        "outside_5": int(np.count_nonzero(np.abs(ok) > 0.05)) + refused,
+        "outside_10": int(np.count_nonzero(np.abs(ok) > 0.10)) + refused,
+        "below_10": int(np.count_nonzero(ok < -0.10)),
     }
 
 
@@ -249,7 +254,7 @@ def summary_rows(res: PaperResults) -> list[tuple[str, str, str]]:
     if res.random:
         n_sys = len({r["system"] for r in res.random})
         for key, name in (("spectrum_error", "§4 estimate"), ("envelope_error", "envelope")):
-            worst = max(res.random, key=lambda r: abs(r[key]))
+            worst = max(res.random, key=lambda r: abs(r[key]) if math.isfinite(r[key]) else -1.0)
             out.append(
                 (
                     f"random systems: {name} vs exact ({len(res.random)} items, {n_sys} systems)",
@@ -593,7 +598,15 @@ def _random_section(res: PaperResults) -> Section:
             f"The envelope's bound is at or above the exact peak for "
             f"{int(np.count_nonzero(ratios >= 1.0))}/{ratios.size} items (bound/exact: min "
             f"{ratios.min():.3f}, median {np.median(ratios):.3f}, max {ratios.max():.3f}). "
-            "Items: " + ", ".join(f"{v} {k}" for k, v in sorted(kinds.items())) + ".",
+            "Items: "
+            + ", ".join(f"{v} {k}" for k, v in sorted(kinds.items()))
+            + "."
+            + (
+                f" §4 has no estimate for {refused} items (the perturbation analysis refuses "
+                "their systems: counted outside both bands)."
+                if (refused := error_distribution([r["spectrum_error"] for r in rows])["refused"])
+                else ""
+            ),
             Figure("random_errors", "error histograms of the two estimates"),
         ],
         intro=f"{n_sys} systems of `beamequip.random_systems.realistic_systems({n_sys}, seed="

@@ -261,3 +261,20 @@ def test_explicit_window():
     e = estimate(s, PULSE, t_end=0.1)[0]
     assert e.t_end == 0.1 and e.time <= 0.1
     assert e.estimate == pytest.approx(exact(s, PULSE, t_end=0.1)[0], rel=ERR)
+
+
+def test_where_the_paper_formula_is_refused_the_envelope_still_estimates():
+    """A strongly coupled cluster (seed 3 has one) makes the perturbation analysis, and so §4,
+    refuse the system; the envelope estimate takes the exact modes there and stays within ERR.
+    The report counts such items outside both bands and leaves them out of min/median/max."""
+    from beamequip.report import error_distribution
+
+    rows = rsys.compare_estimates(60, seed=3)
+    refused = [r for r in rows if r["formula"] == "refused"]
+    assert refused
+    for r in refused:
+        assert math.isnan(r["spectrum"]) and math.isnan(r["spectrum_error"])
+        assert abs(r["envelope_error"]) <= ERR and r["bound_ratio"] >= 1.0
+    d = error_distribution([r["spectrum_error"] for r in rows])
+    assert d["refused"] == len(refused) and math.isfinite(d["min"]) and math.isfinite(d["max"])
+    assert d["outside_10"] >= len(refused)
