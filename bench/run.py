@@ -214,6 +214,35 @@ def bench_peaks(q: bool) -> list[Result]:
     ]
 
 
+def bench_envelope(q: bool) -> list[Result]:
+    """The envelope estimate beside "exact" and "spectrum" from Python on the paper's system
+    (m = 1, n = 20, the item's damping ratio 0.02), in one run: peak_response by each method,
+    and peak_estimate(method="envelope") with its bound (every pole refined); the twin's
+    envelope as the reference."""
+    sc = paper.system(1, 0.01, 0.0, 0.02)
+    sr = paper.system(1, 0.01, 0.0, 0.02, impl=ref)
+    lc, lr = paper.load(), paper.load(impl=ref)
+    rep = 5 if q else 15
+    env = median_time(lambda: sc.peak_response(lc, method="envelope"), rep, 0.3)
+    env_r = median_time(lambda: sr.peak_response(lr, method="envelope"), 3 if q else 5)
+    spec = median_time(lambda: sc.peak_response(lc, method="spectrum"), rep, 0.3)
+    bound = median_time(lambda: sc.peak_estimate(lc, method="envelope"), rep, 0.3)
+    ex = median_time(lambda: sc.peak_response(lc, method="exact", dt=1e-4), rep)
+    return [
+        Result(
+            "peak_response envelope (paper, m=1 n=20)",
+            "config",
+            1,
+            env,
+            1,
+            env_r,
+            notes=f"exact/envelope: {ex / env:.0f}x; spectrum (with its envelope guard): "
+            f"{spec / env:.2f}x envelope; with the bound: {bound / env:.1f}x envelope",
+            extra={"exact_s": ex, "spectrum_s": spec, "envelope_bound_s": bound},
+        ),
+    ]
+
+
 def bench_sweep(q: bool) -> list[Result]:
     """Fig. 3 sweep (spectrum + exact) on one and two threads."""
     s = make_system(core, 1, 20)
@@ -535,6 +564,7 @@ CASES = {
     "exact": bench_exact,
     "spectrum": bench_spectrum,
     "peaks": bench_peaks,
+    "envelope": bench_envelope,
     "sweep": bench_sweep,
 }
 

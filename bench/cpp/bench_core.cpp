@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include "beamequip/beam.hpp"
+#include "beamequip/envelope.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/peak.hpp"
 #include "beamequip/perturbation.hpp"
@@ -67,6 +69,27 @@ void BM_SpectrumPeak(benchmark::State& st) {
     }
 }
 BENCHMARK(BM_SpectrumPeak)->Args({1, 20})->Args({10, 50});
+
+// The two estimates without a time history (issues 10 and 12), over items m and modes n: the
+// envelope estimate (Part IV of docs/derivation.md: the peaks only, no bound, as
+// peak_response(method="envelope")) and the §4 estimate (spectrum_peak). Their cost should
+// grow linearly in m and n.
+void BM_EnvelopeEstimate(benchmark::State& st) {
+    const System s = make_system(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
+    EnvelopeOptions o;
+    o.bound = false;
+    for (auto _ : st) benchmark::DoNotOptimize(envelope_peak(s, pulse(), o).data());
+}
+void BM_SpectrumEstimate(benchmark::State& st) {
+    const System s = make_system(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
+    for (auto _ : st) benchmark::DoNotOptimize(spectrum_peak(s, pulse(), 3.0).data());
+}
+#define BEAMEQUIP_ESTIMATE_SIZES                                                              \
+    ArgNames({"m", "n"})->Args({1, 20})->Args({3, 20})->Args({10, 20})->Args({1, 50})        \
+        ->Args({1, 100})->Args({3, 100})->Unit(benchmark::kMicrosecond)
+BENCHMARK(BM_EnvelopeEstimate)->BEAMEQUIP_ESTIMATE_SIZES;
+BENCHMARK(BM_SpectrumEstimate)->BEAMEQUIP_ESTIMATE_SIZES;
+#undef BEAMEQUIP_ESTIMATE_SIZES
 
 // Newmark peak over 40 000 steps; range(2) = 1 for the dense step (the test oracle, the
 // kernel of issue 5), 0 for the structured O(mN) step (issue 12).

@@ -167,13 +167,14 @@ double Beam::coordinate(const char* name, const Point& p) const {
 }
 
 void Beam::check_point(const std::string& name, const Point& p, int item) const {
-    const std::string range = "in [0, L] = [0, " + format_value(m_L) + "]";
+    // the message is built only when the check fails (the check runs on every analysis call)
+    const auto range = [&] { return "in [0, L] = [0, " + format_value(m_L) + "]"; };
     if (p.is_named()) {
-        fail_item(item, name, "a coordinate " + range + " (a named point needs a ModalStructure)",
+        fail_item(item, name, "a coordinate " + range() + " (a named point needs a ModalStructure)",
                   p.to_string());
     }
     const double x = p.coordinate();
-    if (!std::isfinite(x) || x < 0.0 || x > m_L) fail_item(item, name, range, x);
+    if (!std::isfinite(x) || x < 0.0 || x > m_L) fail_item(item, name, range(), x);
 }
 
 double Beam::mode_shape(int i, const Point& p) const {

@@ -56,13 +56,17 @@ void SmallLU::solve(cd* x) const {
 }
 
 Characteristic::Characteristic(const System& system, const Point& x_p, bool undamped)
+    : Characteristic(system, Eigen::VectorXd(system.load_vector(x_p).tail(system.n_modes())),
+                     undamped) {}
+
+Characteristic::Characteristic(const System& system, const Eigen::VectorXd& phi_p, bool undamped)
     : m_m(system.n_equipment()), m_n(system.n_modes()) {
     m_Om = system.beam_frequencies().array();
     m_Om2 = m_Om.square();
     m_zeta = undamped ? Eigen::ArrayXd::Zero(m_n) : Eigen::ArrayXd(system.damping_ratios().array());
     m_c1 = 2.0 * m_zeta * m_Om;
     m_phi = system.mode_shapes_at_items();
-    m_phip = system.load_vector(x_p).tail(m_n).array();
+    m_phip = phi_p.array();
     m_mass = system.mass_diagonal().head(m_m).array();
     m_k.resize(m_m);
     m_c.resize(m_m);
@@ -70,8 +74,28 @@ Characteristic::Characteristic(const System& system, const Point& x_p, bool unda
         m_k[r] = system.equipment()[static_cast<std::size_t>(r)].stiffness();
         m_c[r] = undamped ? 0.0 : system.equipment()[static_cast<std::size_t>(r)].damping();
     }
+    set_poles();
+}
+
+Characteristic Characteristic::undamped() const {
+    Characteristic out = *this;
+    out.m_zeta.setZero();
+    out.m_c1.setZero();
+    out.m_c.setZero();
+    out.m_L.clear();
+    out.set_poles();
+    return out;
+}
+
+void Characteristic::set_poles() {
     m_kept.assign(static_cast<std::size_t>(m_n), 0);
-    for (Eigen::ArrayXd* a : {&m_wre, &m_wim, &m_pre, &m_pim, &m_re, &m_im, &m_d2}) a->resize(m_n);
+    m_w.assign(4 * static_cast<std::size_t>(m_n), 0.0);
+    m_si.resize(static_cast<std::size_t>(m_n));
+    for (int i = 0; i < m_n; ++i) {
+        const double z = m_zeta[i], Om = m_Om[i];
+        m_si[static_cast<std::size_t>(i)] =
+            z < 1.0 ? cd(-z * Om, Om * std::sqrt(1.0 - z * z)) : cd(-z * Om, 0.0);
+    }
 }
 
 const std::vector<int>& Characteristic::near(cd s) {
@@ -79,9 +103,7 @@ const std::vector<int>& Characteristic::near(cd s) {
     m_L.clear();
     const double radius2 = 0.25 * std::norm(s);  // within half of |s|
     for (int i = 0; i < m_n; ++i) {
-        const double z = m_zeta[i], Om = m_Om[i];
-        const cd si = z < 1.0 ? cd(-z * Om, Om * std::sqrt(1.0 - z * z)) : cd(-z * Om, 0.0);
-        if (std::norm(si - s) < radius2) {
+        if (std::norm(m_si[static_cast<std::size_t>(i)] - s) < radius2) {
             m_L.push_back(i);
             m_kept[static_cast<std::size_t>(i)] = 1;
         }
@@ -91,21 +113,26 @@ const std::vector<int>& Characteristic::near(cd s) {
 
 void Characteristic::eval(cd s) {
     const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
-    // 1/D_i and d(1/D_i)/ds = −D_i'/D_i² of every beam mode, in real arithmetic (vectorized,
-    // into preallocated scratch)
+    // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of every beam mode not kept, in one pass of real
+    // arithmetic (D = s² + c1 s + Ω², D' = 2s + c1)
     const cd s2 = s * s;
     const double sre = s.real(), sim = s.imag();
-    m_re = s2.real() + m_c1 * sre + m_Om2;
-    m_im = s2.imag() + m_c1 * sim;
-    m_d2 = m_re.square() + m_im.square();
-    m_wre = m_re / m_d2;
-    m_wim = -m_im / m_d2;
-    // D' = 2s + c1; w² = 1/D²; d(1/D)/ds = −D' w²
-    m_re = m_wre.square() - m_wim.square();  // Re w²
-    m_im = 2.0 * m_wre * m_wim;             // Im w²
-    m_pre = -((2.0 * sre + m_c1) * m_re - 2.0 * sim * m_im);
-    m_pim = -((2.0 * sre + m_c1) * m_im + 2.0 * sim * m_re);
-    for (int i : m_L) m_wre[i] = m_wim[i] = m_pre[i] = m_pim[i] = 0.0;
+    double* wre = m_w.data();
+    double* wim = wre + m_n;
+    double* pre = wim + m_n;
+    double* pim = pre + m_n;
+    for (int i = 0; i < m_n; ++i) {
+        const double dre = s2.real() + m_c1[i] * sre + m_Om2[i], dim = s2.imag() + m_c1[i] * sim;
+        const double d2 = dre * dre + dim * dim;
+        const double ar = dre / d2, ai = -dim / d2;               // 1/D
+        const double qr = ar * ar - ai * ai, qi = 2.0 * ar * ai;  // 1/D²
+        const double er = 2.0 * sre + m_c1[i], ei = 2.0 * sim;    // D'
+        const bool kept = m_kept[static_cast<std::size_t>(i)] != 0;
+        wre[i] = kept ? 0.0 : ar;
+        wim[i] = kept ? 0.0 : ai;
+        pre[i] = kept ? 0.0 : -(er * qr - ei * qi);
+        pim[i] = kept ? 0.0 : -(er * qi + ei * qr);
+    }
 
     if (m_A.rows() != K) {
         m_A.resize(K, K);
@@ -122,14 +149,26 @@ void Characteristic::eval(cd s) {
         for (int r = 0; r < m; ++r) m_A(a, nl + r) = m_A(nl + r, a) = m_phi(r, i);
     }
     for (int r = 0; r < m; ++r) {
-        const auto pr = m_phi.row(r).transpose().array();
-        m_b[nl + r] = -cd((pr * m_phip * m_wre).sum(), (pr * m_phip * m_wim).sum());
+        const double* pr = m_phi.row(r).data();  // row-major: the modes of item r contiguous
+        double br = 0.0, bi = 0.0;
+        for (int i = 0; i < m_n; ++i) {
+            const double f = pr[i] * m_phip[i];
+            br += f * wre[i];
+            bi += f * wim[i];
+        }
+        m_b[nl + r] = -cd(br, bi);
         for (int q = r; q < m; ++q) {
-            const auto pq = pr * m_phi.row(q).transpose().array();
-            const cd g((pq * m_wre).sum(), (pq * m_wim).sum());
-            const cd gp((pq * m_pre).sum(), (pq * m_pim).sum());
-            m_A(nl + r, nl + q) = m_A(nl + q, nl + r) = g;
-            m_Ap(nl + r, nl + q) = m_Ap(nl + q, nl + r) = gp;
+            const double* pq = m_phi.row(q).data();
+            double gr = 0.0, gi = 0.0, hr = 0.0, hi = 0.0;
+            for (int i = 0; i < m_n; ++i) {
+                const double f = pr[i] * pq[i];
+                gr += f * wre[i];
+                gi += f * wim[i];
+                hr += f * pre[i];
+                hi += f * pim[i];
+            }
+            m_A(nl + r, nl + q) = m_A(nl + q, nl + r) = cd(gr, gi);
+            m_Ap(nl + r, nl + q) = m_Ap(nl + q, nl + r) = cd(hr, hi);
         }
         const cd ik = inv(m_k[r] + m_c[r] * s), is2 = inv(s2) / m_mass[r];
         m_A(nl + r, nl + r) += ik + is2;

@@ -39,6 +39,11 @@ public:
     /// The data of Eq. 1.6 for a load at x_p; with `undamped` every damping (items and
     /// structure) left out, so that the roots are the undamped natural frequencies i omega_j.
     Characteristic(const System& system, const Point& x_p, bool undamped = false);
+    /// The same, with the load's mode shapes phi_i(x_p) (n) already at hand (x_p checked).
+    Characteristic(const System& system, const Eigen::VectorXd& phi_p, bool undamped = false);
+
+    /// The same data with every damping left out (the undamped natural frequencies).
+    Characteristic undamped() const;
 
     /// The beam modes whose poles lie within half of |s| of s: kept explicit.
     const std::vector<int>& near(cd s);
@@ -61,14 +66,17 @@ public:
     const Eigen::MatrixXcd& derivative() const { return m_Ap; }
 
 private:
+    void set_poles();  // m_si, and the scratch sized, from the damping
     int m_m = 0, m_n = 0;
     Eigen::ArrayXd m_Om2, m_c1, m_zeta, m_Om, m_phip;  // per beam mode
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m_phi;  // (m, n) φ_i(x_r)
     Eigen::ArrayXd m_mass, m_k, m_c;                   // per item
+    std::vector<cd> m_si;                              // the beam poles, for near()
     std::vector<int> m_L;
     std::vector<char> m_kept;
-    // scratch, sized once per L
-    Eigen::ArrayXd m_wre, m_wim, m_pre, m_pim, m_re, m_im, m_d2;
+    // scratch, sized once: Re, Im of 1/D_i, then of d(1/D_i)/ds, of every beam mode (n each,
+    // 0 for the kept ones)
+    std::vector<double> m_w;
     Eigen::MatrixXcd m_A, m_Ap;
     Eigen::VectorXcd m_b, m_v;
     SmallLU m_lu;

@@ -283,12 +283,15 @@ double default_t_end_of(const System& system, double duration) {
     return beat_window(exact_modes(system).frequencies, duration);
 }
 
-double window(const System& system, const PoleModel& model, double duration) {
+double window(const System& system, const PoleModel& model, double duration,
+              const detail::Characteristic* ch) {
     Eigen::VectorXd w = model.undamped_frequencies;
     if (model.method == "exact") return beat_window(w, duration);
     const Eigen::Index n = w.size();
     std::vector<char> exact(static_cast<std::size_t>(n), 0);
-    detail::Characteristic ch0(system, model.x_p, true);
+    // the damped characteristic's data with the damping left out (no second set-up)
+    detail::Characteristic ch0 =
+        ch ? ch->undamped() : detail::Characteristic(system, model.x_p, true);
     std::vector<Eigen::Index> idx(static_cast<std::size_t>(n));
     for (Eigen::Index guard = 0; guard <= n; ++guard) {
         std::iota(idx.begin(), idx.end(), Eigen::Index{0});
@@ -338,7 +341,7 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
     if (nP == 0) return true;
 
     std::vector<Eigen::Index> order(static_cast<std::size_t>(nP));
-    const double t_end = options.t_end > 0.0 ? options.t_end : window(system, model, P.duration());
+    const double t_end = options.t_end > 0.0 ? options.t_end : window(system, model, P.duration(), ch);
 
     std::vector<cd> qk;
     std::vector<double> c(static_cast<std::size_t>(nP));
@@ -492,14 +495,15 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
                                                 const EnvelopeOptions& options) {
     check_options(options);
     const Point& x_p = load.x();
-    (void)system.load_vector(x_p);  // the load position is checked before any fallback below
+    // the load position is checked before any fallback below
+    const Eigen::VectorXd phi_p = system.load_vector(x_p).tail(system.n_modes());
     const Pulse P(load);
     std::vector<EnvelopeEstimate> out;
     if (options.modes != "exact") {
         std::string fallback;
         try {
             PoleModel model = first_order_pole_model(system, x_p, options.tuning_threshold);
-            detail::Characteristic ch(system, x_p);
+            detail::Characteristic ch(system, phi_p);
             if (estimate_with(system, model, &ch, P, options, "", out)) return out;
             // a first-order pole that matters was too far from its exact root to be refined
             // (a strongly coupled cluster)

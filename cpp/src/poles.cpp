@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <type_traits>
 
 #include "beamequip/constants.hpp"
 #include "beamequip/modal.hpp"
@@ -80,18 +81,25 @@ struct PoleList {
     std::vector<cd> betas;
 };
 
-void block_poles(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const Eigen::MatrixXd& K,
-                 const Eigen::VectorXd& b, const Eigen::MatrixXd& F, PoleList& out) {
+// Kk: the block's size at compile time (2, the tuned pair: no heap allocation in the
+// eigen-solve), or Eigen::Dynamic; the same operations either way.
+template <int Kk>
+void block_poles(const Eigen::Matrix<double, Kk, Kk>& M, const Eigen::Matrix<double, Kk, Kk>& C,
+                 const Eigen::Matrix<double, Kk, Kk>& K, const Eigen::Matrix<double, Kk, 1>& b,
+                 const Eigen::Matrix<double, Eigen::Dynamic, Kk>& F, PoleList& out) {
+    constexpr int S = Kk == Eigen::Dynamic ? Eigen::Dynamic : 2 * Kk;
+    using MatS = Eigen::Matrix<double, S, S>;
+    using VecS = Eigen::Matrix<double, S, 1>;
     const Eigen::Index k = M.rows();
     if (k == 1) {
         // closed form of M s² + C s + K = 0
-        const double Mm = M(0, 0), Cc = C(0, 0), Kk = K(0, 0);
-        const double disc = Cc * Cc - 4.0 * Mm * Kk;
+        const double Mm = M(0, 0), Cc = C(0, 0), Kk0 = K(0, 0);
+        const double disc = Cc * Cc - 4.0 * Mm * Kk0;
         if (disc < 0.0) {
             const cd s(-Cc / (2.0 * Mm), std::sqrt(-disc) / (2.0 * Mm));
             out.poles.push_back(s);
             out.weights.push_back(2.0);
-            out.shapes.push_back(F.col(0).cast<cd>());
+            out.shapes.push_back(F.col(0).template cast<cd>());
             out.betas.push_back(b[0] / (Mm * cd(0.0, 2.0 * s.imag())));
         } else {
             const double q = std::sqrt(disc);
@@ -100,7 +108,7 @@ void block_poles(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const Eigen
                 const double so = sj == s1 ? s2 : s1;
                 out.poles.emplace_back(sj, 0.0);
                 out.weights.push_back(1.0);
-                out.shapes.push_back(F.col(0).cast<cd>());
+                out.shapes.push_back(F.col(0).template cast<cd>());
                 out.betas.emplace_back(b[0] / (Mm * (sj - so)), 0.0);
             }
         }
@@ -108,27 +116,35 @@ void block_poles(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const Eigen
     }
     // the state (w̄ y, ẏ), w̄² the mean of the block's eigenvalues: both halves of the state
     // matrix of one size, so that the eigen-solver keeps its digits at high frequencies
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * k, 2 * k);
-    const Eigen::LLT<Eigen::MatrixXd> Ml(M);
+    MatS A = MatS::Zero(2 * k, 2 * k);
+    const Eigen::LLT<Eigen::Matrix<double, Kk, Kk>> Ml(M);
     const double wbar = std::sqrt(std::max((K.diagonal().array() / M.diagonal().array()).mean(), 1e-300));
-    A.topRightCorner(k, k) = wbar * Eigen::MatrixXd::Identity(k, k);
+    A.topRightCorner(k, k).setIdentity();
+    A.topRightCorner(k, k) *= wbar;
     A.bottomLeftCorner(k, k) = -Ml.solve(K) / wbar;
     A.bottomRightCorner(k, k) = -Ml.solve(C);
-    Eigen::VectorXd B = Eigen::VectorXd::Zero(2 * k);
+    VecS B = VecS::Zero(2 * k);
     B.tail(k) = Ml.solve(b);
-    Eigen::EigenSolver<Eigen::MatrixXd> es(A);
+    Eigen::EigenSolver<MatS> es(A);
     if (es.info() != Eigen::Success) {
         throw std::runtime_error("first-order pole model: the eigen-solver of a Ritz block failed");
     }
-    const Eigen::MatrixXcd V = es.eigenvectors();
-    const Eigen::VectorXcd lam = es.eigenvalues();
-    const Eigen::VectorXcd beta = V.partialPivLu().solve(B.cast<cd>());
+    const Eigen::Matrix<cd, S, S> V = es.eigenvectors();
+    const Eigen::Matrix<cd, S, 1> lam = es.eigenvalues();
+    const Eigen::Matrix<cd, S, 1> beta = V.partialPivLu().solve(B.template cast<cd>());
+    const Eigen::Index N = F.rows();
     for (Eigen::Index j = 0; j < 2 * k; ++j) {
         const bool real = lam[j].imag() == 0.0;
         if (!(lam[j].imag() > 0.0) && !real) continue;
         out.poles.push_back(real ? cd(lam[j].real(), 0.0) : lam[j]);
         out.weights.push_back(real ? 1.0 : 2.0);
-        out.shapes.push_back(F.cast<cd>() * (V.col(j).head(k) / wbar));
+        // ψ = F y (F real): its real and imaginary parts as two real products
+        const Eigen::Matrix<double, Kk, 1> yr = V.col(j).head(k).real() / wbar;
+        const Eigen::Matrix<double, Kk, 1> yi = V.col(j).head(k).imag() / wbar;
+        Eigen::VectorXcd psi(N);
+        psi.real() = F * yr;
+        psi.imag() = F * yi;
+        out.shapes.push_back(std::move(psi));
         out.betas.push_back(beta[j]);
     }
 }
@@ -230,38 +246,32 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
     const Eigen::MatrixXd Wt = Fi - Y;  // w_rᵀ ψ = ψ_r − y(x_r)
     // Structured products of Eq. 1.6 (M̄ = diag(m, 1), K̄ = diag(0, Ω²) + Σ k_r w_r w_rᵀ,
     // C̄ = diag(0, 2ζΩ) + Σ c_r w_r w_rᵀ) of the `cols` mode pairs (a + j, b + j).
+    auto prod = [&](Eigen::Index a, Eigen::Index b, double& Mab, double& Cab, double& Kab) {
+        const double* fa = Fb.col(a).data();
+        const double* fb = Fb.col(b).data();
+        double mm = 0.0, kk = 0.0, cc = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const double f = fa[i] * fb[i];
+            mm += f;
+            kk += beamK[i] * f;
+            cc += beamC[i] * f;
+        }
+        for (int r = 0; r < m; ++r) {
+            const double w = Wt(r, a) * Wt(r, b);
+            mm += mass[r] * Fi(r, a) * Fi(r, b);
+            kk += k[r] * w;
+            cc += c[r] * w;
+        }
+        Mab = mm;
+        Kab = kk;
+        Cab = cc;
+    };
     auto products = [&](Eigen::Index a, Eigen::Index b, Eigen::Index cols, Eigen::ArrayXd& Mab,
                         Eigen::ArrayXd& Cab, Eigen::ArrayXd& Kab) {
         Mab.resize(cols);
         Cab.resize(cols);
         Kab.resize(cols);
-        for (Eigen::Index j = 0; j < cols; ++j) {
-            const double* fa = Fb.col(a + j).data();
-            const double* fb = Fb.col(b + j).data();
-            double mm = 0.0, kk = 0.0, cc = 0.0;
-            for (int i = 0; i < n; ++i) {
-                const double f = fa[i] * fb[i];
-                mm += f;
-                kk += beamK[i] * f;
-                cc += beamC[i] * f;
-            }
-            for (int r = 0; r < m; ++r) {
-                const double w = Wt(r, a + j) * Wt(r, b + j);
-                mm += mass[r] * Fi(r, a + j) * Fi(r, b + j);
-                kk += k[r] * w;
-                cc += c[r] * w;
-            }
-            Mab[j] = mm;
-            Kab[j] = kk;
-            Cab[j] = cc;
-        }
-    };
-    auto prod = [&](int a, int b, double& Mab, double& Cab, double& Kab) {
-        Eigen::ArrayXd M1, C1, K1;
-        products(a, b, 1, M1, C1, K1);
-        Mab = M1[0];
-        Cab = C1[0];
-        Kab = K1[0];
+        for (Eigen::Index j = 0; j < cols; ++j) prod(a + j, b + j, Mab[j], Cab[j], Kab[j]);
     };
     // Rayleigh quotients; then the Ritz groups: consecutive modes (in the perturbation's
     // ascending order) whose coupling is not negligible against their eigenvalue gap, and
@@ -287,10 +297,11 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
     }
     std::vector<int> owner(static_cast<std::size_t>(N), -1);  // state -> first mode it takes part in
     for (int j = 0; j < N; ++j) {
-        const Eigen::ArrayXd part = sqrt_mass.array() * F.col(j).array().abs();
-        const double peak = part.maxCoeff();
+        const double* fj = F.col(j).data();
+        double peak = 0.0;  // the largest |M̄^{1/2} ψ| entry
+        for (int p = 0; p < N; ++p) peak = std::max(peak, sqrt_mass[p] * std::abs(fj[p]));
         for (int p = 0; p < N; ++p) {
-            if (!(part[p] >= kParticipation * peak)) continue;
+            if (!(sqrt_mass[p] * std::abs(fj[p]) >= kParticipation * peak)) continue;
             if (owner[static_cast<std::size_t>(p)] < 0) {
                 owner[static_cast<std::size_t>(p)] = j;
             } else {
@@ -309,6 +320,9 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
     std::vector<int> states, groups;
     int group = -1;  // the Ritz group of the poles pushed (-1: a single mode)
     poles.reserve(static_cast<std::size_t>(N));
+    weights.reserve(static_cast<std::size_t>(N));
+    states.reserve(static_cast<std::size_t>(N));
+    groups.reserve(static_cast<std::size_t>(N));
     Eigen::MatrixXcd R(all_rows ? N : m, N);  // residues (item rows, and beam rows if asked)
     auto push = [&](cd s, double w, int state) {
         const Eigen::Index j = static_cast<Eigen::Index>(poles.size());
@@ -329,13 +343,15 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
     // would magnify the first-order pole's error. So does an item resonant to round-off.
     auto item_row = [&](int r, cd s, cd psi_r, cd y_r, double peak) {
         const cd kap = k[r] + c[r] * s, den = mass[r] * s * s + kap;
-        const double near = std::abs(den) / std::abs(kap);
+        const double near = std::sqrt(std::norm(den) / std::norm(kap));  // |den| / |kap|
         const bool participant = std::sqrt(mass[r]) * std::abs(psi_r) >= kParticipation * peak;
         if ((participant && near < kResonant) || near <= 1e-12) return psi_r;
         return kap * y_r / den;
     };
     // the largest |M̄^{1/2} ψ| entry of a mode
     auto peak_of = [&](const auto& psi) { return (sqrt_mass.array() * psi.array().abs()).maxCoeff(); };
+    PoleList list;          // a group's poles (reused)
+    Eigen::VectorXcd y(m);  // y(x_r) of a group's mode
     for (int g = 0; g < ritz.count(); ++g) {
         const int kg = ritz.size_of(g);
         const int* members = ritz.of(g);
@@ -363,26 +379,39 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
             continue;
         }
         // a group: the damped Rayleigh–Ritz block (Φ_gᵀ M̄ Φ_g, Φ_gᵀ C̄ Φ_g, Φ_gᵀ K̄ Φ_g)
-        Eigen::MatrixXd Mg(kg, kg), Cg(kg, kg), Kg(kg, kg), Fg(N, kg);
-        Eigen::VectorXd bg(kg);
-        for (int a = 0; a < kg; ++a) {
-            const int ja = members[a];
-            Fg.col(a) = F.col(ja);
-            bg[a] = Fb.col(ja).dot(phip);
-            for (int b = a; b < kg; ++b) {
-                prod(ja, members[b], Mg(a, b), Cg(a, b), Kg(a, b));
-                Mg(b, a) = Mg(a, b);
-                Cg(b, a) = Cg(a, b);
-                Kg(b, a) = Kg(a, b);
+        list.poles.clear();
+        list.weights.clear();
+        list.shapes.clear();
+        list.betas.clear();
+        auto solve_block = [&](auto kind) {
+            constexpr int Kk = decltype(kind)::value;
+            Eigen::Matrix<double, Kk, Kk> Mg(kg, kg), Cg(kg, kg), Kg(kg, kg);
+            Eigen::Matrix<double, Eigen::Dynamic, Kk> Fg(N, kg);
+            Eigen::Matrix<double, Kk, 1> bg(kg);
+            for (int a = 0; a < kg; ++a) {
+                const int ja = members[a];
+                Fg.col(a) = F.col(ja);
+                bg[a] = Fb.col(ja).dot(phip);
+                for (int b = a; b < kg; ++b) {
+                    prod(ja, members[b], Mg(a, b), Cg(a, b), Kg(a, b));
+                    Mg(b, a) = Mg(a, b);
+                    Cg(b, a) = Cg(a, b);
+                    Kg(b, a) = Kg(a, b);
+                }
             }
+            block_poles<Kk>(Mg, Cg, Kg, bg, Fg, list);
+        };
+        if (kg == 2) {
+            solve_block(std::integral_constant<int, 2>{});
+        } else {
+            solve_block(std::integral_constant<int, Eigen::Dynamic>{});
         }
-        PoleList list;
-        block_poles(Mg, Cg, Kg, bg, Fg, list);
         for (std::size_t q = 0; q < list.poles.size(); ++q) {
             const Eigen::VectorXcd& psi = list.shapes[q];
             const cd s = list.poles[q];
             const Eigen::Index col = push(s, list.weights[q], dominant_state(sqrt_mass, psi));
-            const Eigen::VectorXcd y = phi.cast<cd>() * psi.tail(n);
+            y.real() = phi * psi.tail(n).real();  // y(x_r) of the mode, phi real
+            y.imag() = phi * psi.tail(n).imag();
             const double peak = peak_of(psi);
             for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, psi[r], y[r], peak) * list.betas[q];
             if (all_rows) R.col(col).tail(n) = psi.tail(n) * list.betas[q];
@@ -416,11 +445,11 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
         // The root belongs to this seed when it is nearer to it than half the distance to
         // any other pole of the model (their roots lie near their own seeds); Newton's steps
         // are kept within that radius.
-        double gap = HUGE_VAL;
+        double gap2 = HUGE_VAL;  // the squared distance to the nearest other pole
         for (Eigen::Index q = 0; q < nP; ++q) {
-            if (q != j) gap = std::min(gap, std::abs(model.poles[q] - seed));
+            if (q != j) gap2 = std::min(gap2, std::norm(model.poles[q] - seed));
         }
-        const double radius = std::min(0.5 * gap, 0.5 * std::abs(seed));
+        const double radius = std::min(0.5 * std::sqrt(gap2), 0.5 * std::abs(seed));
         deflate.clear();
         cd s;
         bool ok = false;
@@ -429,7 +458,7 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
             ok = std::abs(s - seed) < radius;
             for (Eigen::Index q = 0; q < nP && ok; ++q) {
                 if (q == j || !model.exact[static_cast<std::size_t>(q)]) continue;
-                if (std::abs(model.poles[q] - s) <= kSameRoot * std::abs(s)) ok = false;
+                if (std::norm(model.poles[q] - s) <= kSameRoot * kSameRoot * std::norm(s)) ok = false;
             }
             if (!ok) deflate.push_back(s);  // another pole's root: divide it out and retry
         }
