@@ -12,6 +12,12 @@ using cd = std::complex<double>;
 // 1/z without the C99 Annex G special cases of complex division (z finite, nonzero here)
 cd inv(cd z) { return std::conj(z) / std::norm(z); }
 
+// a b without the Annex G checks of complex multiplication (every value finite here; a NaN,
+// should one arise, propagates all the same): the innermost operation of the LU
+inline cd mul(cd a, cd b) {
+    return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
 }  // namespace
 
 bool SmallLU::factor(const Eigen::MatrixXcd& A) {
@@ -33,9 +39,9 @@ bool SmallLU::factor(const Eigen::MatrixXcd& A) {
         if (p != c) lu.row(p).swap(lu.row(c));
         const cd d = inv(lu(c, c));
         for (int r = c + 1; r < K; ++r) {
-            const cd f = lu(r, c) * d;
+            const cd f = mul(lu(r, c), d);
             lu(r, c) = f;
-            for (int q = c + 1; q < K; ++q) lu(r, q) -= f * lu(c, q);
+            for (int q = c + 1; q < K; ++q) lu(r, q) -= mul(f, lu(c, q));
         }
     }
     return true;
@@ -47,11 +53,11 @@ void SmallLU::solve(cd* x) const {
         if (p != c) std::swap(x[c], x[p]);
     }
     for (int r = 1; r < K; ++r) {
-        for (int q = 0; q < r; ++q) x[r] -= lu(r, q) * x[q];
+        for (int q = 0; q < r; ++q) x[r] -= mul(lu(r, q), x[q]);
     }
     for (int r = K - 1; r >= 0; --r) {
-        for (int q = r + 1; q < K; ++q) x[r] -= lu(r, q) * x[q];
-        x[r] *= inv(lu(r, r));
+        for (int q = r + 1; q < K; ++q) x[r] -= mul(lu(r, q), x[q]);
+        x[r] = mul(x[r], inv(lu(r, r)));
     }
 }
 

@@ -233,7 +233,8 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
     const auto Fi = F.topRows(m);
     const auto Fb = F.bottomRows(n);
     const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
-    const Eigen::MatrixXd Y = phi * Fb;  // y(x_r) of every mode (m, N)
+    // y(x_r) of every mode (m, N); coefficient-wise: at these sizes a blocked product costs more
+    const Eigen::MatrixXd Y = phi.lazyProduct(Fb);
     const Eigen::ArrayXd mass = system.mass_diagonal().head(m).array();
     Eigen::ArrayXd k(m), c(m);
     for (int r = 0; r < m; ++r) {
@@ -296,10 +297,22 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
         }
     }
     std::vector<int> owner(static_cast<std::size_t>(N), -1);  // state -> first mode it takes part in
+    // per mode: its largest |M̄^{1/2} ψ| entry and where it is (dominant_state), found once
+    std::vector<double> mode_peak(static_cast<std::size_t>(N));
+    std::vector<int> mode_state(static_cast<std::size_t>(N));
     for (int j = 0; j < N; ++j) {
         const double* fj = F.col(j).data();
-        double peak = 0.0;  // the largest |M̄^{1/2} ψ| entry
-        for (int p = 0; p < N; ++p) peak = std::max(peak, sqrt_mass[p] * std::abs(fj[p]));
+        double peak = sqrt_mass[0] * std::abs(fj[0]);
+        int at = 0;
+        for (int p = 1; p < N; ++p) {
+            const double v = sqrt_mass[p] * std::abs(fj[p]);
+            if (v > peak) {
+                peak = v;
+                at = p;
+            }
+        }
+        mode_peak[static_cast<std::size_t>(j)] = peak;
+        mode_state[static_cast<std::size_t>(j)] = at;
         for (int p = 0; p < N; ++p) {
             if (!(sqrt_mass[p] * std::abs(fj[p]) >= kParticipation * peak)) continue;
             if (owner[static_cast<std::size_t>(p)] < 0) {
@@ -346,7 +359,7 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
         const double near = std::sqrt(std::norm(den) / std::norm(kap));  // |den| / |kap|
         const bool participant = std::sqrt(mass[r]) * std::abs(psi_r) >= kParticipation * peak;
         if ((participant && near < kResonant) || near <= 1e-12) return psi_r;
-        return kap * y_r / den;
+        return kap * y_r * (std::conj(den) / std::norm(den));  // den != 0 here
     };
     // the largest |M̄^{1/2} ψ| entry of a mode
     auto peak_of = [&](const auto& psi) { return (sqrt_mass.array() * psi.array().abs()).maxCoeff(); };
@@ -361,9 +374,9 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
             const int j = members[0];
             const double bj = Fb.col(j).dot(phip);
             const double disc = Cd[j] * Cd[j] - 4.0 * Md[j] * Kd[j];
-            const int state = dominant_state(sqrt_mass, F.col(j));
+            const int state = mode_state[static_cast<std::size_t>(j)];
             auto fill = [&](Eigen::Index col, cd s, cd beta) {
-                const double peak = peak_of(F.col(j));
+                const double peak = mode_peak[static_cast<std::size_t>(j)];
                 for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, Fi(r, j), Y(r, j), peak) * beta;
                 if (all_rows) R.col(col).tail(n) = Fb.col(j).cast<cd>() * beta;
             };
