@@ -12,12 +12,6 @@ using cd = std::complex<double>;
 // 1/z without the C99 Annex G special cases of complex division (z finite, nonzero here)
 cd inv(cd z) { return std::conj(z) / std::norm(z); }
 
-// a b without the Annex G checks of complex multiplication (every value finite here; a NaN,
-// should one arise, propagates all the same): the innermost operation of the LU
-inline cd mul(cd a, cd b) {
-    return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
-}
-
 }  // namespace
 
 bool SmallLU::factor(const Eigen::MatrixXcd& A) {

@@ -21,6 +21,17 @@
 
 namespace beamequip::detail {
 
+/// a b without the C99 Annex G checks of std::complex multiplication (the same value for
+/// finite operands; a NaN, should one arise, propagates all the same): the innermost operation
+/// of the small LU and of the envelope's recurrences.
+inline std::complex<double> mul(std::complex<double> a, std::complex<double> b) {
+    return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+/// Re(a b), the same way.
+inline double mul_re(std::complex<double> a, std::complex<double> b) {
+    return a.real() * b.real() - a.imag() * b.imag();
+}
+
 /// LU with partial pivoting of a small complex matrix, allocation-free once sized.
 struct SmallLU {
     Eigen::MatrixXcd lu;

@@ -171,8 +171,8 @@ Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
             const double pa = P.p[k] + sl * (i * hh), t = P.t[k] + (i + 1) * hh;
             double u = 0.0;
             for (std::size_t j = 0; j < K; ++j) {
-                q[j] = e[j] * q[j] + pa * g1[j] + sl * g2[j];
-                u += (T.wR[j] * q[j]).real();
+                q[j] = detail::mul(e[j], q[j]) + pa * g1[j] + sl * g2[j];
+                u += detail::mul_re(T.wR[j], q[j]);
             }
             if (t > stop + 1e-12 * stop) {
                 done = true;  // the window ends inside the pulse: the last sample is refined below
@@ -196,7 +196,7 @@ Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
             double u = 0.0;
             if (i < nsteps) {
                 for (std::size_t j = 0; j < K; ++j) {
-                    z[j] *= E[j];
+                    z[j] = detail::mul(z[j], E[j]);
                     u += z[j].real();
                 }
                 sample(td + i * h, u);
