@@ -743,7 +743,8 @@ def write_markdown(
 
 
 def targets(results: list[Result], cpp: list[dict], native: list[dict]) -> list[str]:
-    """One row per target of issue 12 that this run measures."""
+    """One row per target of issue 12 (and the cost targets of issue 10) that this run
+    measures."""
     rows = []
 
     def row(what: str, measured: str, ok: bool | None) -> None:
@@ -820,6 +821,40 @@ def targets(results: list[Result], cpp: list[dict], native: list[dict]) -> list[
             "exact set-up cheaper than the dense eigen-solve where the structure allows (n=200)",
             f"{st['real_time']:.3g} vs {g['real_time']:.3g} {g['time_unit']}",
             st["real_time"] < g["real_time"],
+        )
+
+    def seconds(prefix: str) -> float | None:
+        r = cpp_row(cpp, prefix)
+        if r is None:
+            return None
+        return r["real_time"] * {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[r["time_unit"]]
+
+    sp1, en1 = seconds("BM_SpectrumEstimate/m:1/n:20"), seconds("BM_EnvelopeEstimate/m:1/n:20")
+    if sp1:
+        row("§4 estimate <= 1.5 us in C++, paper's system", fmt_time(sp1), sp1 <= 1.5e-6)
+    if sp1 and en1:
+        row(
+            "... the envelope estimate within 2x of it (C++)",
+            f"{fmt_time(en1)}: {en1 / sp1:.1f}x",
+            en1 <= 2 * sp1,
+        )
+    env = by.get("peak_response envelope (paper, m=1 n=20)")
+    if env is not None:
+        row(
+            "issue 10: envelope <= 10 us from Python, paper's system",
+            fmt_time(env.core_per_unit),
+            env.core_per_unit <= 10e-6,
+        )
+        ratio = env.extra["exact_s"] / env.core_per_unit
+        row("issue 10: ... >= 100x faster than method='exact'", f"{ratio:.0f}x", ratio >= 100)
+    grid = [(m, n, seconds(f"BM_EnvelopeEstimate/m:{m}/n:{n}")) for m, n in ((1, 20), (10, 20))]
+    grid += [(1, 100, seconds("BM_EnvelopeEstimate/m:1/n:100"))]
+    if all(t for _, _, t in grid):
+        (_, _, t1), (_, _, t10), (_, _, t100) = grid
+        row(
+            "issue 10: ... linear in items and modes (C++; m 1 -> 10, n 20 -> 100)",
+            f"m x10: {t10 / t1:.1f}x the time, n x5: {t100 / t1:.1f}x",
+            t10 / t1 <= 10 * 1.5 and t100 / t1 <= 5 * 1.5,
         )
     if native:
         for prefix, counter in (
