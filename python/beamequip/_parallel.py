@@ -80,6 +80,7 @@ class ProgressBar:
 
     def __init__(self, total: int, unit: str, enabled: bool = True) -> None:
         self.total = total
+        self.unit = unit
         self.done = 0
         self.enabled = enabled
         self.bar: Any = None
@@ -99,7 +100,7 @@ class ProgressBar:
         if self.bar is not None:
             self.bar.update(done - self.done)
         else:
-            sys.stderr.write(f"\r{done}/{self.total}")
+            sys.stderr.write(f"\r{done}/{self.total} {self.unit}")
             sys.stderr.flush()
         self.done = done
 
