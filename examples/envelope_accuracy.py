@@ -6,12 +6,16 @@ says how) and sets the §4 estimate and the envelope estimate of every item besi
 peak. Printed: min / median / max of estimate/exact − 1, the count outside ±5 % and ±10 %,
 below −10 %, and whether the envelope's bound is at or above the exact peak.
 
-Run: ``python examples/envelope_accuracy.py [--systems 60] [--seeds 1 2 3]``.
+Run: ``python examples/envelope_accuracy.py [--systems 60] [--seeds 1 2 3]``. With
+``--fig3 DIR`` (the output of ``beamequip paper --out DIR``) it prints the same distribution of
+both estimates over each Fig. 3 sweep (fig3a.csv, fig3b.csv, fig3c.csv) as well.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
+from pathlib import Path
 
 import numpy as np
 
@@ -33,7 +37,17 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--systems", type=int, default=60, help="systems per seed")
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument(
+        "--fig3", metavar="DIR", help="also the Fig. 3 sweeps of beamequip paper --out DIR"
+    )
     args = ap.parse_args()
+    if args.fig3:
+        for letter in "abc":
+            with open(Path(args.fig3) / f"fig3{letter}.csv", encoding="utf-8") as fh:
+                sweep = list(csv.DictReader(fh))
+            print(f"Fig. 3{letter}: gamma = {sweep[0]['gamma']}, {len(sweep)} detunings")
+            print(summary("§4", np.array([float(r["relative_error"]) for r in sweep])))
+            print(summary("envelope", np.array([float(r["envelope_error"]) for r in sweep])))
     rows = []
     for seed in args.seeds:
         rows += [dict(r, seed=seed) for r in compare_estimates(args.systems, seed)]

@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(beamequip_bench bench_core.cpp)
 target_link_libraries(beamequip_bench PRIVATE beamequip::core benchmark::benchmark)
+add_executable(beamequip_profile envelope_profile.cpp)
+target_link_libraries(beamequip_profile PRIVATE beamequip::core)

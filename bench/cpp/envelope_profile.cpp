@@ -1,0 +1,33 @@
+// The envelope estimate (and §4) called N times on the paper's system, for instruction counts:
+//   valgrind --tool=callgrind build/dev/bench/cpp/beamequip_profile env 301
+//   valgrind --tool=callgrind build/dev/bench/cpp/beamequip_profile env 1
+// per call = (Ir of 301 calls − Ir of 1 call) / 300; callgrind_annotate --inclusive=yes splits it
+// by function (docs/performance.md, the last section). Modes: env (peak_response envelope),
+// envb (peak_estimate envelope, with the bound), spec (peak_response spectrum, with its guard).
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "beamequip/analysis.hpp"
+#include "beamequip/beam.hpp"
+
+int main(int argc, char** argv) {
+    using namespace beamequip;
+    const std::string what = argc > 1 ? argv[1] : "env";
+    const int calls = argc > 2 ? std::atoi(argv[2]) : 301;
+    const Beam beam(1.728e10, 0.3729, 120.0);  // the paper's beam (§5.2)
+    // one item at L/4 tuned to mode 1, gamma = 0.01, damping ratio 0.02 (bench/run.py's case)
+    const System s(beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.02)}, 20);
+    const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
+    double sum = 0.0;
+    for (int k = 0; k < calls; ++k) {
+        if (what == "envb") {
+            const auto r = peak_estimate(s, load, "envelope");
+            sum += std::get<std::vector<EnvelopeEstimate>>(r.result)[0].bound;
+        } else {
+            sum += peak_response(s, load, what == "spec" ? "spectrum" : "envelope").result.peaks[0];
+        }
+    }
+    std::printf("%s: %d calls, mean %.9g\n", what.c_str(), calls, sum / calls);
+    return 0;
+}
