@@ -562,8 +562,12 @@ def _random_section(res: PaperResults) -> Section:
     rows = res.random
     n_sys = len({r["system"] for r in rows})
     table = []
+    dist = {
+        key: error_distribution([r[key] for r in rows])
+        for key in ("spectrum_error", "envelope_error")
+    }
     for key, name in (("spectrum_error", "§4 estimate"), ("envelope_error", "envelope")):
-        d = error_distribution([r[key] for r in rows])
+        d = dist[key]
         table.append(
             [
                 name,
@@ -602,9 +606,9 @@ def _random_section(res: PaperResults) -> Section:
             + ", ".join(f"{v} {k}" for k, v in sorted(kinds.items()))
             + "."
             + (
-                f" §4 has no estimate for {refused} items (the perturbation analysis refuses "
-                "their systems: counted outside both bands)."
-                if (refused := error_distribution([r["spectrum_error"] for r in rows])["refused"])
+                f" §4 has no estimate for {dist['spectrum_error']['refused']} items (the "
+                "perturbation analysis refuses their systems: counted outside both bands)."
+                if dist["spectrum_error"]["refused"]
                 else ""
             ),
             Figure("random_errors", "error histograms of the two estimates"),
