@@ -53,6 +53,7 @@ add_library(beamequip_core STATIC
   cpp/src/green.cpp
   cpp/src/peak.cpp
   cpp/src/poles.cpp
+  cpp/src/ritz_pair.cpp
   cpp/src/characteristic.cpp
   cpp/src/envelope.cpp
   cpp/src/build_info.cpp)

@@ -16,30 +16,14 @@
 #include "beamequip/newmark.hpp"
 #include "beamequip/propagator.hpp"
 #include "beamequip/spectrum.hpp"
+#include "bench_systems.hpp"
 
 using namespace beamequip;
+using beamequip::bench::make_system;
+using beamequip::bench::paper_beam;
+using beamequip::bench::pulse;
 
 namespace {
-
-Beam paper_beam() { return Beam(1.728e10, 0.3729, 120.0); }
-
-// m items, item r tuned to beam mode r + 1 at one of its antinodes (gamma 0.001 but for item 0:
-// the pairs stay disjoint); item 0 is the paper's item at L/4 tuned to mode 1, gamma 0.01.
-System make_system(int m, int n) {
-    const Beam b = paper_beam();
-    std::vector<Equipment> items;
-    for (int r = 0; r < m; ++r) {
-        const int k = r + 1, j = k / 3;
-        const double x = r == 0 ? b.L() / 4 : b.L() * (2 * j + 1) / (2.0 * k);
-        items.push_back(Equipment::tuned(b, k, r == 0 ? 0.01 : 0.001, x, 0.0, 0.001));
-    }
-    return System(b, items, n);
-}
-
-const ImpactLoad& pulse() {
-    static const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
-    return load;
-}
 
 void BM_AssembleAndExactModes(benchmark::State& st) {
     const int m = static_cast<int>(st.range(0)), n = static_cast<int>(st.range(1));

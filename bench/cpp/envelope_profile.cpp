@@ -3,19 +3,34 @@
 //   valgrind --tool=callgrind build/dev/bench/cpp/beamequip_profile env 1
 // per call = (Ir of 301 calls − Ir of 1 call) / 300; callgrind_annotate --inclusive=yes splits it
 // by function (docs/performance.md, the last section). Modes: env (peak_response envelope),
-// envb (peak_estimate envelope, with the bound), spec (peak_response spectrum, with its guard).
+// envb (peak_estimate envelope, with the bound), spec (peak_response spectrum, with its guard),
+// and grid M N: envelope_peak without the bound on BM_EnvelopeEstimate's system of M items
+// and N modes (bench_systems.hpp), for the scaling in items and modes, e.g.
+//   valgrind --tool=callgrind build/dev/bench/cpp/beamequip_profile grid 6 10 20   (and 1 ...)
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include "beamequip/analysis.hpp"
 #include "beamequip/beam.hpp"
+#include "beamequip/envelope.hpp"
+#include "bench_systems.hpp"
 
 int main(int argc, char** argv) {
     using namespace beamequip;
     const std::string what = argc > 1 ? argv[1] : "env";
     const int calls = argc > 2 ? std::atoi(argv[2]) : 301;
-    const Beam beam(1.728e10, 0.3729, 120.0);  // the paper's beam (§5.2)
+    if (what == "grid") {
+        const int m = argc > 3 ? std::atoi(argv[3]) : 1, n = argc > 4 ? std::atoi(argv[4]) : 20;
+        const System s = bench::make_system(m, n);
+        EnvelopeOptions o;
+        o.bound = false;
+        double sum = 0.0;
+        for (int k = 0; k < calls; ++k) sum += envelope_peak(s, bench::pulse(), o)[0];
+        std::printf("grid m=%d n=%d: %d calls, mean %.9g\n", m, n, calls, sum / calls);
+        return 0;
+    }
+    const Beam beam = bench::paper_beam();
     // one item at L/4 tuned to mode 1, gamma = 0.01, damping ratio 0.02 (bench/run.py's case)
     const System s(beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.02)}, 20);
     const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);

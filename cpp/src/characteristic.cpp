@@ -111,7 +111,7 @@ const std::vector<int>& Characteristic::near(cd s) {
     return m_L;
 }
 
-void Characteristic::eval(cd s) {
+void Characteristic::eval(cd s, bool derivative) {
     const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
     // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of every beam mode not kept, in one pass of real
     // arithmetic (D = s² + c1 s + Ω², D' = 2s + c1)
@@ -136,15 +136,16 @@ void Characteristic::eval(cd s) {
 
     if (m_A.rows() != K) {
         m_A.resize(K, K);
-        m_Ap.resize(K, K);
         m_b.resize(K);
+        m_diag_p.resize(K);
     }
+    if (derivative && m_Ap.rows() != K) m_Ap.resize(K, K);
     m_A.setZero();
-    m_Ap.setZero();
+    if (derivative) m_Ap.setZero();
     for (int a = 0; a < nl; ++a) {
         const int i = m_L[static_cast<std::size_t>(a)];
         m_A(a, a) = -(s2 + m_c1[i] * s + m_Om2[i]);
-        m_Ap(a, a) = -(2.0 * s + m_c1[i]);
+        m_diag_p[a] = -(2.0 * s + m_c1[i]);
         m_b[a] = -m_phip[i];
         for (int r = 0; r < m; ++r) m_A(a, nl + r) = m_A(nl + r, a) = m_phi(r, i);
     }
@@ -159,24 +160,113 @@ void Characteristic::eval(cd s) {
         m_b[nl + r] = -cd(br, bi);
         for (int q = r; q < m; ++q) {
             const double* pq = m_phi.row(q).data();
-            double gr = 0.0, gi = 0.0, hr = 0.0, hi = 0.0;
-            for (int i = 0; i < m_n; ++i) {
-                const double f = pr[i] * pq[i];
-                gr += f * wre[i];
-                gi += f * wim[i];
-                hr += f * pre[i];
-                hi += f * pim[i];
+            double gr = 0.0, gi = 0.0;
+            if (derivative) {
+                double hr = 0.0, hi = 0.0;
+                for (int i = 0; i < m_n; ++i) {
+                    const double f = pr[i] * pq[i];
+                    gr += f * wre[i];
+                    gi += f * wim[i];
+                    hr += f * pre[i];
+                    hi += f * pim[i];
+                }
+                m_Ap(nl + r, nl + q) = m_Ap(nl + q, nl + r) = cd(hr, hi);
+            } else {
+                for (int i = 0; i < m_n; ++i) {
+                    const double f = pr[i] * pq[i];
+                    gr += f * wre[i];
+                    gi += f * wim[i];
+                }
             }
             m_A(nl + r, nl + q) = m_A(nl + q, nl + r) = cd(gr, gi);
-            m_Ap(nl + r, nl + q) = m_Ap(nl + q, nl + r) = cd(hr, hi);
         }
         const cd ik = inv(m_k[r] + m_c[r] * s), is2 = inv(s2) / m_mass[r];
         m_A(nl + r, nl + r) += ik + is2;
-        m_Ap(nl + r, nl + r) += -m_c[r] * ik * ik - 2.0 * is2 * inv(s);
+        m_diag_p[nl + r] = -m_c[r] * ik * ik - 2.0 * is2 * inv(s);
+    }
+    if (derivative) {
+        for (int k = 0; k < K; ++k) m_Ap(k, k) += m_diag_p[k];
     }
 }
 
+std::complex<double> Characteristic::derivative_form(const Eigen::VectorXcd& v) const {
+    // A' = diag(m_diag_p) + Σ_{i∉L} d(1/D_i)/ds φ_i φ_iᵀ on the item block (the coupling
+    // Φ_L is constant): vᵀA'v in O(mn), without forming A'
+    const int m = m_m, nl = static_cast<int>(m_L.size());
+    cd out = 0.0;
+    for (int k = 0; k < nl + m; ++k) out += mul(m_diag_p[k], mul(v[k], v[k]));
+    const double* pre = m_w.data() + 2 * static_cast<std::size_t>(m_n);
+    const double* pim = pre + m_n;
+    double sr = 0.0, si = 0.0;
+    for (int i = 0; i < m_n; ++i) {
+        if (m_kept[static_cast<std::size_t>(i)]) continue;
+        double yr = 0.0, yi = 0.0;  // y = φ_iᵀ v over the items (φ real)
+        for (int r = 0; r < m; ++r) {
+            yr += m_phi(r, i) * v[nl + r].real();
+            yi += m_phi(r, i) * v[nl + r].imag();
+        }
+        const double zr = yr * yr - yi * yi, zi = 2.0 * yr * yi;  // y²
+        sr += pre[i] * zr - pim[i] * zi;
+        si += pre[i] * zi + pim[i] * zr;
+    }
+    return out + cd(sr, si);
+}
+
 bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s) {
+    // Newton on the eigenvalue of A(s) nearest zero first where A is larger than 2 x 2: one
+    // factorization per step and O(K²) besides, where the trace of A⁻¹A' costs K solves (O(K³):
+    // the cost that grows with the number of items; at K <= 2 the trace is the cheaper, its
+    // two solves against the eigenvector's start). With roots to deflate, or should it not
+    // settle within max_step of the seed, Newton on det A decides as before.
+    if (deflate.empty() && static_cast<int>(near(seed).size()) + m_m > 2 &&
+        eigen_root(seed, max_step, s) &&
+        std::norm(s - seed) < max_step * max_step) {
+        return true;
+    }
+    return det_root(seed, deflate, max_step, s);
+}
+
+bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
+    near(seed);
+    s = seed;
+    const int K = static_cast<int>(m_L.size()) + m_m;
+    m_v.resize(K);
+    m_u.resize(K);
+    for (int k = 0; k < K; ++k) m_v[k] = cd(1.0, 0.1 * (k + 1));  // no structure of its own
+    for (int it = 0; it < 50; ++it) {
+        eval(s, false);
+        if (!m_lu.factor(m_A)) {  // A singular at s: s is a root
+            m_root = s;
+            return true;
+        }
+        // inverse iteration towards the null vector v (twice at the seed, from the generic
+        // start); then with u the vector before the last solve, A v = u / |A⁻¹u|
+        double scale = 1.0;
+        for (int pass = 0; pass < (it == 0 ? 2 : 1); ++pass) {
+            m_u = m_v;
+            m_lu.solve(m_v.data());
+            scale = m_v.norm();
+            if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+            m_v /= scale;
+        }
+        // the eigenvalue's Newton step, A complex symmetric (vᵀ is the left vector):
+        // delta = −vᵀA v / vᵀA'v
+        const cd num = (m_v.transpose() * m_u).value() / scale;
+        const cd den = derivative_form(m_v);
+        if (!(std::norm(den) > 0.0) || !std::isfinite(std::norm(num))) return false;
+        cd delta = -num * inv(den);
+        const double len = std::sqrt(std::norm(delta));
+        if (len > max_step) delta *= max_step / len;
+        s += delta;
+        if (std::norm(delta) <= 1e-20 * std::norm(s)) {  // as det_root
+            m_root = s;
+            return true;
+        }
+    }
+    return false;
+}
+
+bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s) {
     near(seed);
     s = seed;
     for (int it = 0; it < 50; ++it) {
@@ -219,10 +309,10 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
     // A is singular at the root to round-off: inverse iteration there gives its null vector
     // (should a pivot come out exactly zero, a point 1e-12 |s| off the root serves as well)
     cd s = m_root;
-    eval(s);
+    eval(s, false);
     if (!m_lu.factor(m_A)) {
         s *= 1.0 + 1e-12;
-        eval(s);
+        eval(s, false);
         m_lu.factor(m_A);
     }
     m_v.resize(K);
@@ -231,7 +321,7 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
         m_lu.solve(m_v.data());
         m_v /= m_v.norm();
     }
-    const cd den = (m_v.transpose() * m_Ap * m_v).value();
+    const cd den = derivative_form(m_v);
     const cd vb = (m_v.transpose() * m_b).value();
     R.resize(m);
     const cd f = vb * inv(s * s * den);

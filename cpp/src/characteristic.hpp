@@ -59,12 +59,18 @@ public:
     /// The beam modes whose poles lie within half of |s| of s: kept explicit.
     const std::vector<int>& near(cd s);
 
-    /// A(s), A'(s) and the right-hand side b(s) per unit p, for the modes L = near(seed).
-    void eval(cd s);
+    /// A(s), the right-hand side b(s) per unit p and, with `derivative`, A'(s), for the modes
+    /// L = near(seed).
+    void eval(cd s, bool derivative = true);
 
-    /// Newton's method on det A(s) from `seed`, with the roots `deflate` divided out and each
-    /// step at most `max_step` long. Returns false if it does not converge; on success `s` is
-    /// the root and residues() gives the residues there.
+    /// vᵀ A'(s) v at the s of the last eval() (with or without `derivative`), in O(mn).
+    cd derivative_form(const Eigen::VectorXcd& v) const;
+
+    /// A root of det A(s) near `seed` by Newton's method, each step at most `max_step` long:
+    /// on the eigenvalue of A nearest zero (O(K²) a step besides the factorization), or on
+    /// det A itself with the roots `deflate` divided out (given any, or where the first does
+    /// not settle within max_step of the seed). Returns false if it does not converge; on
+    /// success `s` is the root and residues() gives the residues there.
     bool root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
 
     /// The residues of the m item displacements at the root found by the last root() call
@@ -77,6 +83,10 @@ public:
     const Eigen::MatrixXcd& derivative() const { return m_Ap; }
 
 private:
+    /// Newton on the eigenvalue of A(s) nearest zero, its null vector by inverse iteration.
+    bool eigen_root(cd seed, double max_step, cd& s);
+    /// Newton on det A(s), (det A)'/det A = tr(A⁻¹A'), with the roots `deflate` divided out.
+    bool det_root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
     void set_poles();  // m_si, and the scratch sized, from the damping
     int m_m = 0, m_n = 0;
     Eigen::ArrayXd m_Om2, m_c1, m_zeta, m_Om, m_phip;  // per beam mode
@@ -89,7 +99,7 @@ private:
     // 0 for the kept ones)
     std::vector<double> m_w;
     Eigen::MatrixXcd m_A, m_Ap;
-    Eigen::VectorXcd m_b, m_v;
+    Eigen::VectorXcd m_b, m_v, m_u, m_diag_p;  // m_diag_p: the diagonal part of A'
     SmallLU m_lu;
     cd m_root = 0.0;  // the root the last root() call found
 };

@@ -15,6 +15,7 @@
 #include "beamequip/perturbation.hpp"
 #include "beamequip/validate.hpp"
 #include "characteristic.hpp"
+#include "ritz_pair.hpp"
 #include "union_find.hpp"
 
 namespace beamequip {
@@ -410,6 +411,21 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
                     Mg(b, a) = Mg(a, b);
                     Cg(b, a) = Cg(a, b);
                     Kg(b, a) = Kg(a, b);
+                }
+            }
+            if constexpr (Kk == 2) {
+                detail::PairPoles pp;
+                if (detail::pair_poles(Mg, Cg, Kg, bg, pp)) {
+                    for (int q = 0; q < 2; ++q) {
+                        Eigen::VectorXcd psi(N);
+                        psi.real() = Fg * pp.y[q].real();
+                        psi.imag() = Fg * pp.y[q].imag();
+                        list.poles.push_back(pp.s[q]);
+                        list.weights.push_back(2.0);
+                        list.shapes.push_back(std::move(psi));
+                        list.betas.push_back(pp.beta[q]);
+                    }
+                    return;
                 }
             }
             block_poles<Kk>(Mg, Cg, Kg, bg, Fg, list);

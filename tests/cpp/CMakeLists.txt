@@ -12,8 +12,11 @@ add_executable(beamequip_tests
   test_batch.cpp
   test_analysis.cpp
   test_envelope.cpp
+  test_ritz_pair.cpp
   test_structure.cpp)
 target_link_libraries(beamequip_tests PRIVATE beamequip::core GTest::gtest GTest::gtest_main Threads::Threads)
+# test_ritz_pair.cpp tests internal helpers of cpp/src (not installed)
+target_include_directories(beamequip_tests PRIVATE ${PROJECT_SOURCE_DIR}/cpp/src)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(beamequip_tests PRIVATE -Wall -Wextra -Wpedantic)
   if(BEAMEQUIP_WERROR)

@@ -1,0 +1,157 @@
+// The internal root finders of the envelope estimate against dense eigen-solutions: the tuned
+// pair's Ritz block in closed form (ritz_pair.hpp), and the refined poles of systems with many
+// items (Newton on the eigenvalue of the characteristic matrix nearest zero, characteristic.hpp).
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <complex>
+#include <random>
+#include <vector>
+
+#include "beamequip/poles.hpp"
+#include "paper.hpp"
+#include "ritz_pair.hpp"
+
+using namespace beamequip;
+using cd = std::complex<double>;
+
+namespace {
+
+// The block's poles (Im s > 0) and residues y β of P(s)⁻¹ b by the 4×4 state matrix of the
+// state (w̄ y, ẏ), w̄² the mean of the block's eigenvalues (both halves of one size, as the
+// production path scales it, so that the eigen-solver keeps its digits).
+void dense_pair(const Eigen::Matrix2d& M, const Eigen::Matrix2d& C, const Eigen::Matrix2d& K,
+                const Eigen::Vector2d& b, std::vector<cd>& poles, std::vector<Eigen::Vector2cd>& res) {
+    const Eigen::Matrix2d Mi = M.inverse();
+    const double wbar = std::sqrt(0.5 * (K(0, 0) / M(0, 0) + K(1, 1) / M(1, 1)));
+    Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+    A.topRightCorner<2, 2>() = wbar * Eigen::Matrix2d::Identity();
+    A.bottomLeftCorner<2, 2>() = -Mi * K / wbar;
+    A.bottomRightCorner<2, 2>() = -Mi * C;
+    Eigen::Vector4d B = Eigen::Vector4d::Zero();
+    B.tail<2>() = Mi * b;
+    Eigen::EigenSolver<Eigen::Matrix4d> es(A);
+    const Eigen::Matrix4cd V = es.eigenvectors();
+    const Eigen::Vector4cd beta = V.partialPivLu().solve(B.cast<cd>());
+    for (int j = 0; j < 4; ++j) {
+        if (es.eigenvalues()[j].imag() <= 0.0) continue;
+        poles.push_back(es.eigenvalues()[j]);
+        res.push_back(V.col(j).head<2>() / wbar * beta[j]);
+    }
+}
+
+}  // namespace
+
+TEST(RitzPair, ClosedFormEqualsTheEigenSolverOnRandomBlocks) {
+    // 400 seeded blocks like the first-order model's tuned pairs: frequencies within a factor
+    // 1.6, coupling up to 30 % of the mean stiffness, damping ratios 0.01 % to 10 %. Their two
+    // poles are at least 2 % apart, so both methods carry about eps / 0.02 ~ 1e-14 of relative
+    // error (measured: 5e-15 on the poles, 4e-14 of the largest residue): 1e-12 has margin.
+    std::mt19937_64 rng(20261220);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int solved = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        const double w1 = 10.0 + 1000.0 * u(rng), w2 = w1 * (1.0 + 0.6 * u(rng));
+        Eigen::Matrix2d M, K, C;
+        const double m01 = 0.2 * (u(rng) - 0.5);
+        M << 1.0 + 0.1 * u(rng), m01, m01, 1.0 + 0.1 * u(rng);
+        const double k01 = 0.3 * (u(rng) - 0.5) * w1 * w2;
+        K << w1 * w1, k01, k01, w2 * w2;
+        const double z1 = std::pow(10.0, -4.0 + 3.0 * u(rng)), z2 = std::pow(10.0, -4.0 + 3.0 * u(rng));
+        const double c01 = (u(rng) - 0.5) * std::sqrt(z1 * z2 * w1 * w2);
+        C << 2.0 * z1 * w1, c01, c01, 2.0 * z2 * w2;
+        const Eigen::Vector2d b(u(rng) - 0.5, u(rng) - 0.5);
+        std::vector<cd> poles;
+        std::vector<Eigen::Vector2cd> res;
+        dense_pair(M, C, K, b, poles, res);
+        detail::PairPoles pp;
+        if (!detail::pair_poles(M, C, K, b, pp)) continue;  // the eigen-solver decides there
+        ++solved;
+        ASSERT_EQ(poles.size(), 2u);
+        double scale = 0.0;
+        for (const auto& r : res) scale = std::max(scale, r.cwiseAbs().maxCoeff());
+        for (int q = 0; q < 2; ++q) {
+            std::size_t k = 0;
+            for (std::size_t j = 1; j < poles.size(); ++j) {
+                if (std::abs(poles[j] - pp.s[q]) < std::abs(poles[k] - pp.s[q])) k = j;
+            }
+            EXPECT_LT(std::abs(poles[k] - pp.s[q]), 1e-12 * std::abs(poles[k])) << trial;
+            EXPECT_LT((res[k] - pp.y[q] * pp.beta[q]).cwiseAbs().maxCoeff(), 1e-12 * scale) << trial;
+        }
+        EXPECT_GT(std::abs(pp.s[0] - pp.s[1]), 0.0);
+    }
+    // the closed form takes (nearly) every such block: the eigen-solver is the exception
+    EXPECT_GE(solved, 390) << solved;
+}
+
+TEST(RitzPair, DeclinesDoubleAndOverdampedRoots) {
+    const Eigen::Matrix2d M = Eigen::Matrix2d::Identity();
+    const Eigen::Vector2d b(1.0, 0.5);
+    detail::PairPoles pp;
+    // two equal uncoupled modes: a double root, left to the eigen-solver
+    Eigen::Matrix2d K = 100.0 * Eigen::Matrix2d::Identity();
+    Eigen::Matrix2d C = 0.2 * Eigen::Matrix2d::Identity();
+    EXPECT_FALSE(detail::pair_poles(M, C, K, b, pp));
+    // an over-damped mode: real roots
+    K << 100.0, 1.0, 1.0, 150.0;
+    C << 50.0, 0.0, 0.0, 0.2;
+    EXPECT_FALSE(detail::pair_poles(M, C, K, b, pp));
+    // a mode of zero or negative stiffness
+    K << -1.0, 0.0, 0.0, 100.0;
+    C = 0.1 * Eigen::Matrix2d::Identity();
+    EXPECT_FALSE(detail::pair_poles(M, C, K, b, pp));
+}
+
+TEST(Poles, RefinedPolesOfManyItemsAreExact) {
+    // 12 seeded systems of 4 to 6 items (characteristic matrices larger than 2 x 2: Newton on
+    // the eigenvalue nearest zero) at random places, tuned to random modes or detuned, with
+    // beam damping: every refined pole equals the dense eigen-solution's to 1e-10 and every
+    // residue to 1e-9 of the item's largest, as in RefinedFirstOrderModelIsTheExactOne
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const Beam b = paper::beam();
+    int checked = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+        std::vector<Equipment> items;
+        const int m = 4 + trial % 3;
+        for (int r = 0; r < m; ++r) {
+            const double x = b.L() * (0.07 + 0.86 * u(rng));
+            const int mode = 1 + static_cast<int>(3 * u(rng));
+            if (std::abs(std::sin(mode * paper::kPi * x / b.L())) < 0.3) {
+                const double w = b.frequency(1) * (0.4 + 6.0 * u(rng)), mass = 0.05 * u(rng) + 0.01;
+                items.emplace_back(mass, mass * w * w, 2.0 * 0.01 * mass * w, x);
+            } else {
+                items.push_back(Equipment::tuned(b, mode, 0.001 + 0.01 * u(rng), x,
+                                                 0.05 * (u(rng) - 0.5), 0.001 + 0.03 * u(rng)));
+            }
+        }
+        const System s(b, items, 20, 0.01 * u(rng));
+        const Point xp = b.L() * (0.1 + 0.8 * u(rng));
+        PoleModel fo;
+        try {
+            fo = first_order_pole_model(s, xp, kDefaultTuningThreshold);
+        } catch (const std::invalid_argument&) {
+            continue;  // too strongly coupled for first order: the exact model is taken there
+        }
+        const PoleModel ex = exact_pole_model(s, xp);
+        ASSERT_EQ(fo.size(), ex.size());
+        std::vector<Eigen::Index> all(static_cast<std::size_t>(fo.size()));
+        for (Eigen::Index j = 0; j < fo.size(); ++j) all[static_cast<std::size_t>(j)] = j;
+        if (!refine_poles(s, fo, all)) continue;  // a cluster too far off: the exact model
+        ++checked;
+        for (Eigen::Index j = 0; j < fo.size(); ++j) {
+            Eigen::Index k = 0;
+            (ex.poles.array() - fo.poles[j]).abs().minCoeff(&k);
+            EXPECT_LT(std::abs(ex.poles[k] - fo.poles[j]), 1e-10 * std::abs(ex.poles[k]))
+                << trial << " " << j;
+            for (int r = 0; r < m; ++r) {
+                const double scale = ex.residues.row(r).cwiseAbs().maxCoeff();
+                EXPECT_LT(std::abs(ex.residues(r, k) - fo.residues(r, j)), 1e-9 * scale)
+                    << trial << " " << j << " " << r;
+            }
+        }
+    }
+    EXPECT_GE(checked, 8) << checked;  // most systems take this path, not a fallback
+}
