@@ -517,14 +517,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="S",
         help="time step of Newmark and the exact peaks [s] (default 1e-4)",
     )
-    p.add_argument(
-        "--threads",
-        type=_positive_int,
-        default=None,
-        metavar="N",
-        help="threads for the Fig. 3 sweeps (default: all cores)",
-    )
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_run_arguments(p, "threads for the Fig. 3 sweeps (default: all cores)")
     p.set_defaults(func=_cmd_paper)
 
     sysarg: dict[str, Any] = {"metavar": "SYSTEM.toml", "help": "input file (docs/toml.md)"}
@@ -638,11 +631,8 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="LIST",
         help="peak methods among spectrum,exact,newmark (default [analysis] methods)",
     )
-    p.add_argument(
-        "--threads", type=_positive_int, metavar="N", help="threads (default: all cores)"
-    )
     p.add_argument("--csv", metavar="FILE", help="write one row per configuration to FILE")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_run_arguments(p, "threads (default: all cores)")
     p.set_defaults(func=_cmd_sweep)
 
     p = sub.add_parser(
@@ -693,12 +683,15 @@ def build_parser() -> argparse.ArgumentParser:
         help="limits u [length unit of the file] whose exceedance P(peak > u) is printed",
     )
     p.add_argument("--chunk-size", type=_positive_int, metavar="N", help="samples per task")
-    p.add_argument(
-        "--threads", type=_positive_int, metavar="N", help="threads here (default: all cores)"
-    )
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _add_run_arguments(p, "threads here (default: all cores)")
     p.set_defaults(func=_cmd_montecarlo)
     return parser
+
+
+def _add_run_arguments(p: argparse.ArgumentParser, threads_help: str) -> None:
+    """--threads N and --no-progress, the options of every command that runs the core's pool."""
+    p.add_argument("--threads", type=_positive_int, default=None, metavar="N", help=threads_help)
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def _positive_float(text: str) -> float:
