@@ -90,6 +90,7 @@ Characteristic Characteristic::undamped() const {
 void Characteristic::set_poles() {
     m_kept.assign(static_cast<std::size_t>(m_n), 0);
     m_w.assign(4 * static_cast<std::size_t>(m_n), 0.0);
+    m_y.assign(2 * static_cast<std::size_t>(m_n), 0.0);
     m_si.resize(static_cast<std::size_t>(m_n));
     for (int i = 0; i < m_n; ++i) {
         const double z = m_zeta[i], Om = m_Om[i];
@@ -123,8 +124,8 @@ void Characteristic::eval(cd s, bool derivative) {
     double* pim = pre + m_n;
     for (int i = 0; i < m_n; ++i) {
         const double dre = s2.real() + m_c1[i] * sre + m_Om2[i], dim = s2.imag() + m_c1[i] * sim;
-        const double d2 = dre * dre + dim * dim;
-        const double ar = dre / d2, ai = -dim / d2;               // 1/D
+        const double id2 = 1.0 / (dre * dre + dim * dim);
+        const double ar = dre * id2, ai = -dim * id2;             // 1/D
         const double qr = ar * ar - ai * ai, qi = 2.0 * ar * ai;  // 1/D²
         const double er = 2.0 * sre + m_c1[i], ei = 2.0 * sim;    // D'
         const bool kept = m_kept[static_cast<std::size_t>(i)] != 0;
@@ -192,20 +193,27 @@ void Characteristic::eval(cd s, bool derivative) {
 std::complex<double> Characteristic::derivative_form(const Eigen::VectorXcd& v) const {
     // A' = diag(m_diag_p) + Σ_{i∉L} d(1/D_i)/ds φ_i φ_iᵀ on the item block (the coupling
     // Φ_L is constant): vᵀA'v in O(mn), without forming A'
-    const int m = m_m, nl = static_cast<int>(m_L.size());
+    const int m = m_m, nl = static_cast<int>(m_L.size()), n = m_n;
     cd out = 0.0;
     for (int k = 0; k < nl + m; ++k) out += mul(m_diag_p[k], mul(v[k], v[k]));
-    const double* pre = m_w.data() + 2 * static_cast<std::size_t>(m_n);
-    const double* pim = pre + m_n;
-    double sr = 0.0, si = 0.0;
-    for (int i = 0; i < m_n; ++i) {
-        if (m_kept[static_cast<std::size_t>(i)]) continue;
-        double yr = 0.0, yi = 0.0;  // y = φ_iᵀ v over the items (φ real)
-        for (int r = 0; r < m; ++r) {
-            yr += m_phi(r, i) * v[nl + r].real();
-            yi += m_phi(r, i) * v[nl + r].imag();
+    const double* pre = m_w.data() + 2 * static_cast<std::size_t>(n);
+    const double* pim = pre + n;
+    // y_i = φ_iᵀ v over the items, item by item along the contiguous rows of φ (row-major)
+    double* yr = m_y.data();
+    double* yi = yr + n;
+    std::fill(m_y.begin(), m_y.end(), 0.0);
+    for (int r = 0; r < m; ++r) {
+        const double* pr = m_phi.row(r).data();
+        const double vr = v[nl + r].real(), vi = v[nl + r].imag();
+        for (int i = 0; i < n; ++i) {
+            yr[i] += pr[i] * vr;
+            yi[i] += pr[i] * vi;
         }
-        const double zr = yr * yr - yi * yi, zi = 2.0 * yr * yi;  // y²
+    }
+    // Σ (1/D_i)' y_i², the kept modes' (1/D_i)' being 0
+    double sr = 0.0, si = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const double zr = yr[i] * yr[i] - yi[i] * yi[i], zi = 2.0 * yr[i] * yi[i];
         sr += pre[i] * zr - pim[i] * zi;
         si += pre[i] * zi + pim[i] * zr;
     }

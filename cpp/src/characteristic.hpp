@@ -98,6 +98,7 @@ private:
     // scratch, sized once: Re, Im of 1/D_i, then of d(1/D_i)/ds, of every beam mode (n each,
     // 0 for the kept ones)
     std::vector<double> m_w;
+    mutable std::vector<double> m_y;  // scratch of derivative_form: Re, Im of φ_iᵀ v (n each)
     Eigen::MatrixXcd m_A, m_Ap;
     Eigen::VectorXcd m_b, m_v, m_u, m_diag_p;  // m_diag_p: the diagonal part of A'
     SmallLU m_lu;
