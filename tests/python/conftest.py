@@ -1,4 +1,4 @@
-"""Shared fixtures: the implementations under test.
+"""Shared fixtures: the implementations under test, and a run's progress as an event.
 
 ``impl`` runs a test once per implementation of the API in ``docs/api.md``:
 
@@ -10,7 +10,10 @@
 from __future__ import annotations
 
 import importlib
+import threading
+from collections.abc import Callable
 from types import ModuleType
+from typing import Any
 
 import pytest
 
@@ -48,3 +51,30 @@ def impl(request: pytest.FixtureRequest) -> ModuleType:
     if request.param == "reference":
         return _reference
     return request.getfixturevalue("core")
+
+
+@pytest.fixture
+def progress_event(monkeypatch: pytest.MonkeyPatch) -> Callable[[int], threading.Event]:
+    """``progress_event(n)``: an event set once a run of the core's pool (local or on a
+    cluster) reports ``n`` configurations done. A test that sends Ctrl-C after it lands inside
+    the run on a machine of any speed, where a fixed delay from the call can fall before the
+    first sample on a loaded one."""
+    from beamequip import _parallel
+
+    original = _parallel.ProgressBar.set
+    watched: list[tuple[int, threading.Event]] = []
+
+    def set_and_watch(self: Any, done: int) -> None:
+        original(self, done)
+        for at_least, event in watched:
+            if done >= at_least:
+                event.set()
+
+    monkeypatch.setattr(_parallel.ProgressBar, "set", set_and_watch)
+
+    def make(at_least: int) -> threading.Event:
+        event = threading.Event()
+        watched.append((at_least, event))
+        return event
+
+    return make

@@ -101,29 +101,19 @@ def test_an_error_on_a_worker_reaches_the_caller(client: Any) -> None:
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT delivery to the own process")
 def test_ctrl_c_cancels_the_pending_tasks_and_keeps_the_finished_chunks(
-    client: Any, monkeypatch: pytest.MonkeyPatch
+    client: Any, progress_event: Any
 ) -> None:
     s, ld = paper.system(n_modes=10), paper.load()
     sent: list[float] = []
-    seen = threading.Event()  # set once 100 samples are gathered (the run's progress reports)
+    seen = progress_event(100)  # set once 100 samples are gathered
 
     def fire() -> None:
         seen.wait(60)
         sent.append(time.perf_counter())
         os.kill(os.getpid(), signal.SIGINT)
 
-    from beamequip import _parallel
-
-    original = _parallel.ProgressBar.set
-
-    def set_and_watch(self: Any, done: int) -> None:
-        original(self, done)
-        if done >= 100:
-            seen.set()
-
     t = threading.Thread(target=fire, daemon=True)
     t.start()
-    monkeypatch.setattr(_parallel.ProgressBar, "set", set_and_watch)
     # 400 chunks of 50 exact peaks (~0.1 s each): ~20 s on two workers
     with pytest.raises(beamequip.MonteCarloInterrupted) as info:
         beamequip.monte_carlo(

@@ -189,8 +189,8 @@ def test_quantile_and_exceedance_of_arrays() -> None:
 def _interrupt_after(
     seconds: float, started: threading.Event | None = None
 ) -> tuple[threading.Thread, list[float]]:
-    """SIGINT to this process (Ctrl-C) `seconds` after `started` is set (at once without
-    one); the time it was sent."""
+    """SIGINT to this process (Ctrl-C) `seconds` after `started` is set (after the call
+    without one); the time it was sent."""
     sent: list[float] = []
 
     def fire() -> None:
@@ -207,29 +207,11 @@ def _interrupt_after(
     return t, sent
 
 
-def _event_on_first_progress(monkeypatch: pytest.MonkeyPatch) -> threading.Event:
-    """An event set when the local pool first reports a finished configuration: Ctrl-C sent
-    after it falls inside the run on a machine of any speed (a fixed delay from the call's
-    start fell before the first sample on a loaded CI machine)."""
-    from beamequip import _parallel
-
-    started = threading.Event()
-    original = _parallel.ProgressBar.set
-
-    def set_and_signal(self: Any, done: int) -> None:
-        if done > 0:
-            started.set()
-        original(self, done)
-
-    monkeypatch.setattr(_parallel.ProgressBar, "set", set_and_signal)
-    return started
-
-
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT delivery to the own process")
-def test_ctrl_c_stops_a_long_local_run_within_a_second(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_ctrl_c_stops_a_long_local_run_within_a_second(progress_event: Any) -> None:
     s, ld = _base()
     # 40 000 exact peaks take ~30 s on two threads: Ctrl-C 0.2 s after the first finished
-    t, sent = _interrupt_after(0.2, _event_on_first_progress(monkeypatch))
+    t, sent = _interrupt_after(0.2, progress_event(1))
     with pytest.raises(beamequip.MonteCarloInterrupted) as info:
         beamequip.monte_carlo(
             s,
