@@ -64,12 +64,16 @@ Eigen::VectorXd ModalResult::periods() const {
 
 void normalize_signs(const Eigen::VectorXd& mass_diagonal, Eigen::MatrixXd& shapes) {
     const Eigen::VectorXd sqrt_m = mass_diagonal.cwiseSqrt();
+    const Eigen::Index N = shapes.rows();
     for (Eigen::Index j = 0; j < shapes.cols(); ++j) {
-        const Eigen::VectorXd v = sqrt_m.cwiseProduct(shapes.col(j)).cwiseAbs();
-        const double vmax = v.maxCoeff();
+        // the first entry of |M^{1/2} psi| within 1e-12 of its largest sets the sign (no
+        // temporary per column: this runs once per mode of every pole model)
+        const double* psi = shapes.col(j).data();
+        double vmax = 0.0;
+        for (Eigen::Index k = 0; k < N; ++k) vmax = std::max(vmax, std::abs(sqrt_m[k] * psi[k]));
         Eigen::Index k = 0;
-        while (v[k] < vmax * (1.0 - 1e-12)) ++k;
-        if (sqrt_m[k] * shapes(k, j) < 0.0) shapes.col(j) *= -1.0;
+        while (std::abs(sqrt_m[k] * psi[k]) < vmax * (1.0 - 1e-12)) ++k;
+        if (sqrt_m[k] * psi[k] < 0.0) shapes.col(j) *= -1.0;
     }
 }
 
