@@ -226,21 +226,23 @@ bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_st
     // the cost that grows with the number of items; at K <= 2 the trace is the cheaper, its
     // two solves against the eigenvector's start). With roots to deflate, or should it not
     // settle within max_step of the seed, Newton on det A decides as before.
-    if (deflate.empty() && static_cast<int>(near(seed).size()) + m_m > 2 &&
-        eigen_root(seed, max_step, s) &&
-        std::norm(s - seed) < max_step * max_step) {
+    near(seed);  // the kept modes L, for both
+    if (deflate.empty() && static_cast<int>(m_L.size()) + m_m > 2 &&
+        eigen_root(seed, max_step, s) && std::norm(s - seed) < max_step * max_step) {
         return true;
     }
     return det_root(seed, deflate, max_step, s);
 }
 
-bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
-    near(seed);
-    s = seed;
+void Characteristic::start_vector() {
     const int K = static_cast<int>(m_L.size()) + m_m;
     m_v.resize(K);
-    m_u.resize(K);
     for (int k = 0; k < K; ++k) m_v[k] = cd(1.0, 0.1 * (k + 1));  // no structure of its own
+}
+
+bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
+    s = seed;
+    start_vector();
     for (int it = 0; it < 50; ++it) {
         eval(s, false);
         if (!m_lu.factor(m_A)) {  // A singular at s: s is a root
@@ -275,7 +277,6 @@ bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
 }
 
 bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s) {
-    near(seed);
     s = seed;
     for (int it = 0; it < 50; ++it) {
         eval(s);
@@ -313,7 +314,7 @@ bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double ma
 }
 
 void Characteristic::residues(Eigen::VectorXcd& R) {
-    const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
+    const int m = m_m, nl = static_cast<int>(m_L.size());
     // A is singular at the root to round-off: inverse iteration there gives its null vector
     // (should a pivot come out exactly zero, a point 1e-12 |s| off the root serves as well)
     cd s = m_root;
@@ -323,8 +324,7 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
         eval(s, false);
         m_lu.factor(m_A);
     }
-    m_v.resize(K);
-    for (int k = 0; k < K; ++k) m_v[k] = cd(1.0, 0.1 * (k + 1));
+    start_vector();
     for (int it = 0; it < 2; ++it) {
         m_lu.solve(m_v.data());
         m_v /= m_v.norm();

@@ -83,10 +83,14 @@ public:
     const Eigen::MatrixXcd& derivative() const { return m_Ap; }
 
 private:
-    /// Newton on the eigenvalue of A(s) nearest zero, its null vector by inverse iteration.
+    /// Newton on the eigenvalue of A(s) nearest zero, its null vector by inverse iteration
+    /// (the kept modes L = near(seed) set by the caller, root()).
     bool eigen_root(cd seed, double max_step, cd& s);
-    /// Newton on det A(s), (det A)'/det A = tr(A⁻¹A'), with the roots `deflate` divided out.
+    /// Newton on det A(s), (det A)'/det A = tr(A⁻¹A'), with the roots `deflate` divided out
+    /// (L set by root()).
     bool det_root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
+    /// m_v sized to A and set to the generic start of inverse iteration.
+    void start_vector();
     void set_poles();  // m_si, and the scratch sized, from the damping
     int m_m = 0, m_n = 0;
     Eigen::ArrayXd m_Om2, m_c1, m_zeta, m_Om, m_phip;  // per beam mode

@@ -82,8 +82,24 @@ struct PoleList {
     std::vector<cd> betas;
 };
 
-// Kk: the block's size at compile time (2, the tuned pair: no heap allocation in the
-// eigen-solve), or Eigen::Dynamic; the same operations either way.
+// Append the pole s (weight w) with the physical shape ψ = F y (F real: the real and imaginary
+// parts of y as two real products) and load factor β.
+template <int Kk, class Vec>
+void append_pole(PoleList& out, cd s, double w, const Eigen::Matrix<double, Eigen::Dynamic, Kk>& F,
+                 const Vec& y, cd beta) {
+    const Eigen::Matrix<double, Kk, 1> yr = y.real(), yi = y.imag();
+    Eigen::VectorXcd psi(F.rows());
+    psi.real() = F * yr;
+    psi.imag() = F * yi;
+    out.poles.push_back(s);
+    out.weights.push_back(w);
+    out.shapes.push_back(std::move(psi));
+    out.betas.push_back(beta);
+}
+
+// Kk: the block's size at compile time (2, the tuned pair: solved in closed form where
+// pair_poles applies, else no heap allocation in the eigen-solve), or Eigen::Dynamic; the same
+// operations either way.
 template <int Kk>
 void block_poles(const Eigen::Matrix<double, Kk, Kk>& M, const Eigen::Matrix<double, Kk, Kk>& C,
                  const Eigen::Matrix<double, Kk, Kk>& K, const Eigen::Matrix<double, Kk, 1>& b,
@@ -115,6 +131,13 @@ void block_poles(const Eigen::Matrix<double, Kk, Kk>& M, const Eigen::Matrix<dou
         }
         return;
     }
+    if constexpr (Kk == 2) {
+        detail::PairPoles pp;
+        if (detail::pair_poles(M, C, K, b, pp)) {
+            for (int q = 0; q < 2; ++q) append_pole<Kk>(out, pp.s[q], 2.0, F, pp.y[q], pp.beta[q]);
+            return;
+        }
+    }
     // the state (w̄ y, ẏ), w̄² the mean of the block's eigenvalues: both halves of the state
     // matrix of one size, so that the eigen-solver keeps its digits at high frequencies
     MatS A = MatS::Zero(2 * k, 2 * k);
@@ -133,20 +156,11 @@ void block_poles(const Eigen::Matrix<double, Kk, Kk>& M, const Eigen::Matrix<dou
     const Eigen::Matrix<cd, S, S> V = es.eigenvectors();
     const Eigen::Matrix<cd, S, 1> lam = es.eigenvalues();
     const Eigen::Matrix<cd, S, 1> beta = V.partialPivLu().solve(B.template cast<cd>());
-    const Eigen::Index N = F.rows();
     for (Eigen::Index j = 0; j < 2 * k; ++j) {
         const bool real = lam[j].imag() == 0.0;
         if (!(lam[j].imag() > 0.0) && !real) continue;
-        out.poles.push_back(real ? cd(lam[j].real(), 0.0) : lam[j]);
-        out.weights.push_back(real ? 1.0 : 2.0);
-        // ψ = F y (F real): its real and imaginary parts as two real products
-        const Eigen::Matrix<double, Kk, 1> yr = V.col(j).head(k).real() / wbar;
-        const Eigen::Matrix<double, Kk, 1> yi = V.col(j).head(k).imag() / wbar;
-        Eigen::VectorXcd psi(N);
-        psi.real() = F * yr;
-        psi.imag() = F * yi;
-        out.shapes.push_back(std::move(psi));
-        out.betas.push_back(beta[j]);
+        const Eigen::Matrix<cd, Kk, 1> y = V.col(j).head(k) / wbar;
+        append_pole<Kk>(out, real ? cd(lam[j].real(), 0.0) : lam[j], real ? 1.0 : 2.0, F, y, beta[j]);
     }
 }
 
@@ -411,21 +425,6 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
                     Mg(b, a) = Mg(a, b);
                     Cg(b, a) = Cg(a, b);
                     Kg(b, a) = Kg(a, b);
-                }
-            }
-            if constexpr (Kk == 2) {
-                detail::PairPoles pp;
-                if (detail::pair_poles(Mg, Cg, Kg, bg, pp)) {
-                    for (int q = 0; q < 2; ++q) {
-                        Eigen::VectorXcd psi(N);
-                        psi.real() = Fg * pp.y[q].real();
-                        psi.imag() = Fg * pp.y[q].imag();
-                        list.poles.push_back(pp.s[q]);
-                        list.weights.push_back(2.0);
-                        list.shapes.push_back(std::move(psi));
-                        list.betas.push_back(pp.beta[q]);
-                    }
-                    return;
                 }
             }
             block_poles<Kk>(Mg, Cg, Kg, bg, Fg, list);

@@ -7,6 +7,18 @@ namespace beamequip::detail {
 
 using cd = std::complex<double>;
 
+namespace {
+
+// A null vector of the singular symmetric 2×2 [p00 p01; p01 p11]: from the row of the larger
+// diagonal entry, (−p01, p00) or (p11, −p01).
+template <class T>
+Eigen::Matrix<T, 2, 1> null_vector(T p00, T p01, T p11) {
+    if (std::abs(p11) > std::abs(p00)) return {p11, -p01};
+    return {-p01, p00};
+}
+
+}  // namespace
+
 bool pair_poles(const Eigen::Matrix2d& M, const Eigen::Matrix2d& C, const Eigen::Matrix2d& K,
                 const Eigen::Vector2d& b, PairPoles& out) {
     // det P(s) = a4 s⁴ + a3 s³ + a2 s² + a1 s + a0
@@ -25,11 +37,9 @@ bool pair_poles(const Eigen::Matrix2d& M, const Eigen::Matrix2d& C, const Eigen:
     const double lam[2] = {a0 / q, q / a4};
     cd roots[2];
     for (int k = 0; k < 2; ++k) {
-        // the undamped mode y = (−(K01 − λM01), K00 − λM00) (or the other row), its damping
-        const double p00 = K(0, 0) - lam[k] * M(0, 0), p01 = K(0, 1) - lam[k] * M(0, 1),
-                     p11 = K(1, 1) - lam[k] * M(1, 1);
-        Eigen::Vector2d y(-p01, p00);
-        if (std::abs(p11) + std::abs(p01) > std::abs(p00) + std::abs(p01)) y = {p11, -p01};
+        // the undamped mode y, the null vector of K − λM, and its damping
+        const Eigen::Vector2d y = null_vector(K(0, 0) - lam[k] * M(0, 0), K(0, 1) - lam[k] * M(0, 1),
+                                              K(1, 1) - lam[k] * M(1, 1));
         const double my = y.dot(M * y), cy = y.dot(C * y);
         if (!(my > 0.0) || !(lam[k] > 0.0)) return false;
         const double w = std::sqrt(lam[k]);
@@ -54,11 +64,9 @@ bool pair_poles(const Eigen::Matrix2d& M, const Eigen::Matrix2d& C, const Eigen:
     if (std::abs(roots[0] - roots[1]) <= 1e-6 * std::abs(roots[0])) return false;
     for (int k = 0; k < 2; ++k) {
         const cd s = roots[k];
-        const cd p00 = (M(0, 0) * s + C(0, 0)) * s + K(0, 0);
-        const cd p01 = (M(0, 1) * s + C(0, 1)) * s + K(0, 1);
-        const cd p11 = (M(1, 1) * s + C(1, 1)) * s + K(1, 1);
-        Eigen::Vector2cd y(-p01, p00);
-        if (std::norm(p11) + std::norm(p01) > std::norm(p00) + std::norm(p01)) y = {p11, -p01};
+        const Eigen::Vector2cd y = null_vector((M(0, 0) * s + C(0, 0)) * s + K(0, 0),
+                                               (M(0, 1) * s + C(0, 1)) * s + K(0, 1),
+                                               (M(1, 1) * s + C(1, 1)) * s + K(1, 1));
         const Eigen::Matrix2cd dP = 2.0 * s * M.cast<cd>() + C.cast<cd>();
         const cd den = (y.transpose() * dP * y).value();
         if (!(std::norm(den) > 0.0)) return false;
