@@ -48,7 +48,7 @@ TEST(RitzPair, ClosedFormEqualsTheEigenSolverOnRandomBlocks) {
     // 400 seeded blocks like the first-order model's tuned pairs: frequencies within a factor
     // 1.6, coupling up to 30 % of the mean stiffness, damping ratios 0.01 % to 10 %. Their two
     // poles are at least 2 % apart, so both methods carry about eps / 0.02 ~ 1e-14 of relative
-    // error (measured: 5e-15 on the poles, 4e-14 of the largest residue): 1e-12 has margin.
+    // error: 1e-12 has margin.
     std::mt19937_64 rng(20261220);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     int solved = 0;
