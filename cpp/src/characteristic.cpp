@@ -9,8 +9,30 @@ namespace {
 
 using cd = std::complex<double>;
 
+// The beam modes whose poles lie within kKeptRadius |s| of s are kept as unknowns of A(s)
+// (near()), clearing the near poles of G from det A. A root's Newton steps stay within half the
+// gap to its neighbouring poles, far inside this radius, so a beam pole outside it is far from
+// the path; the radius sets K = |L| + m, and the LU of each step costs O(K³).
+constexpr double kKeptRadius = 0.25;
+
 // 1/z without the C99 Annex G special cases of complex division (z finite, nonzero here)
 cd inv(cd z) { return std::conj(z) / std::norm(z); }
+
+// When a Newton iteration on s has converged. `step2` is |delta|² of the step just taken (s
+// already updated), `prev2` that of the step before it (0 if none, or if it was clipped), and
+// `clipped` whether this one was. A step of relative size 1e-10 leaves an error of the order
+// of its square, far below the round-off of s. Earlier, once Newton is quadratic near a simple
+// root (e_{k+1} ~ C e_k², the steps being the errors, C ~ |delta_k|/|delta_{k-1}|²), the error
+// left after delta_k is ~ |delta_k|³/|delta_{k-1}|²: below 1e-14 |s| the step that would
+// measure it is not taken (the contraction condition keeps the estimate in the quadratic
+// regime).
+bool converged(double step2, double prev2, bool clipped, cd s) {
+    const double s2 = std::norm(s);
+    if (step2 <= 1e-20 * s2) return true;
+    if (clipped || !(prev2 > 0.0) || step2 > 1e-4 * prev2) return false;
+    const double r = step2 / s2, r1 = prev2 / s2;  // relative, squared
+    return r * r * r <= 1e-28 * r1 * r1;
+}
 
 }  // namespace
 
@@ -18,11 +40,15 @@ bool SmallLU::factor(const Eigen::MatrixXcd& A) {
     K = static_cast<int>(A.rows());
     lu = A;
     piv.resize(static_cast<std::size_t>(K));
+    // column-major: the updates run down the contiguous columns; every entry gets the same
+    // operations in the same order (c ascending) as in the row-wise loop
+    cd* a = lu.data();
+    const auto at = [a, K = K](int r, int c) -> cd& { return a[static_cast<std::size_t>(c) * K + r]; };
     for (int c = 0; c < K; ++c) {
         int p = c;
-        double best = std::norm(lu(c, c));
+        double best = std::norm(at(c, c));
         for (int r = c + 1; r < K; ++r) {
-            const double v = std::norm(lu(r, c));
+            const double v = std::norm(at(r, c));
             if (v > best) {
                 best = v;
                 p = r;
@@ -30,12 +56,16 @@ bool SmallLU::factor(const Eigen::MatrixXcd& A) {
         }
         piv[static_cast<std::size_t>(c)] = p;
         if (!(best > 0.0) || !std::isfinite(best)) return false;
-        if (p != c) lu.row(p).swap(lu.row(c));
-        const cd d = inv(lu(c, c));
-        for (int r = c + 1; r < K; ++r) {
-            const cd f = mul(lu(r, c), d);
-            lu(r, c) = f;
-            for (int q = c + 1; q < K; ++q) lu(r, q) -= mul(f, lu(c, q));
+        if (p != c) {
+            for (int q = 0; q < K; ++q) std::swap(at(p, q), at(c, q));
+        }
+        const cd d = inv(at(c, c));
+        cd* col = &at(0, c);
+        for (int r = c + 1; r < K; ++r) col[r] = mul(col[r], d);
+        for (int q = c + 1; q < K; ++q) {
+            cd* dst = &at(0, q);
+            const cd u = dst[c];
+            for (int r = c + 1; r < K; ++r) dst[r] -= mul(col[r], u);
         }
     }
     return true;
@@ -46,12 +76,16 @@ void SmallLU::solve(cd* x) const {
         const int p = piv[static_cast<std::size_t>(c)];
         if (p != c) std::swap(x[c], x[p]);
     }
-    for (int r = 1; r < K; ++r) {
-        for (int q = 0; q < r; ++q) x[r] -= mul(lu(r, q), x[q]);
+    const cd* a = lu.data();
+    // forward, by columns: x[r] still takes its updates in ascending q
+    for (int q = 0; q + 1 < K; ++q) {
+        const cd* col = a + static_cast<std::size_t>(q) * K;
+        const cd xq = x[q];
+        for (int r = q + 1; r < K; ++r) x[r] -= mul(col[r], xq);
     }
     for (int r = K - 1; r >= 0; --r) {
-        for (int q = r + 1; q < K; ++q) x[r] -= mul(lu(r, q), x[q]);
-        x[r] = mul(x[r], inv(lu(r, r)));
+        for (int q = r + 1; q < K; ++q) x[r] -= mul(a[static_cast<std::size_t>(q) * K + r], x[q]);
+        x[r] = mul(x[r], inv(a[static_cast<std::size_t>(r) * K + r]));
     }
 }
 
@@ -102,7 +136,7 @@ void Characteristic::set_poles() {
 const std::vector<int>& Characteristic::near(cd s) {
     for (int i : m_L) m_kept[static_cast<std::size_t>(i)] = 0;
     m_L.clear();
-    const double radius2 = 0.25 * std::norm(s);  // within half of |s|
+    const double radius2 = kKeptRadius * kKeptRadius * std::norm(s);
     for (int i = 0; i < m_n; ++i) {
         if (std::norm(m_si[static_cast<std::size_t>(i)] - s) < radius2) {
             m_L.push_back(i);
@@ -242,6 +276,7 @@ void Characteristic::start_vector() {
 
 bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
     s = seed;
+    double prev2 = 0.0;  // |delta|² of the previous step (0: none, or clipped)
     start_vector();
     for (int it = 0; it < 50; ++it) {
         eval(s, false);
@@ -266,18 +301,21 @@ bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
         if (!(std::norm(den) > 0.0) || !std::isfinite(std::norm(num))) return false;
         cd delta = -num * inv(den);
         const double len = std::sqrt(std::norm(delta));
-        if (len > max_step) delta *= max_step / len;
+        const bool clipped = len > max_step;
+        if (clipped) delta *= max_step / len;
         s += delta;
-        if (std::norm(delta) <= 1e-20 * std::norm(s)) {  // as det_root
+        if (converged(std::norm(delta), prev2, clipped, s)) {
             m_root = s;
             return true;
         }
+        prev2 = clipped ? 0.0 : std::norm(delta);
     }
     return false;
 }
 
 bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s) {
     s = seed;
+    double prev2 = 0.0;  // |delta|² of the previous step (0: none, or clipped)
     for (int it = 0; it < 50; ++it) {
         eval(s);
         if (!m_lu.factor(m_A)) {  // A singular at s: s is a root
@@ -301,14 +339,14 @@ bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double ma
         cd delta = -inv(g);
         // a step longer than max_step would leave the seed's own root for a neighbour's
         const double len = std::sqrt(std::norm(delta));
-        if (len > max_step) delta *= max_step / len;
+        const bool clipped = len > max_step;
+        if (clipped) delta *= max_step / len;
         s += delta;
-        // Newton converges quadratically: after a step of relative size 1e-10 the error is of
-        // the order of its square, far below the round-off of s
-        if (std::norm(delta) <= 1e-20 * std::norm(s)) {
+        if (converged(std::norm(delta), prev2, clipped, s)) {
             m_root = s;
             return true;
         }
+        prev2 = clipped ? 0.0 : std::norm(delta);
     }
     return false;
 }

@@ -56,7 +56,7 @@ public:
     /// The same data with every damping left out (the undamped natural frequencies).
     Characteristic undamped() const;
 
-    /// The beam modes whose poles lie within half of |s| of s: kept explicit.
+    /// The beam modes whose poles lie within a quarter of |s| of s (kKeptRadius): kept explicit.
     const std::vector<int>& near(cd s);
 
     /// A(s), the right-hand side b(s) per unit p and, with `derivative`, A'(s), for the modes

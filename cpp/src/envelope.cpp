@@ -223,9 +223,11 @@ Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
     for (const auto& c : cand) {
         if (c.first < floor) continue;
         double t = c.second;
+        bool moved = false;  // t stepped to and not yet evaluated
         for (int it = 0; it < 3; ++it) {
             double u, du, d2u;
             ev.at(t, u, du, d2u);
+            moved = false;
             if (std::abs(u) > best.value) best = {std::abs(u), t};
             if (d2u == 0.0 || u * d2u >= 0.0) break;  // not near a maximum of |u|
             double step = -du / d2u;
@@ -233,10 +235,13 @@ Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
             const double tn = std::max(0.0, std::min(t_end, t + step));
             if (std::abs(tn - t) <= 1e-13 * std::max(1.0, t)) break;
             t = tn;
+            moved = true;
         }
-        double u, du, d2u;
-        ev.at(t, u, du, d2u);
-        if (std::abs(u) > best.value) best = {std::abs(u), t};
+        if (moved) {  // the last Newton step's end
+            double u, du, d2u;
+            ev.at(t, u, du, d2u);
+            if (std::abs(u) > best.value) best = {std::abs(u), t};
+        }
     }
     return best;
 }
