@@ -49,8 +49,9 @@ double exact_peak_of(const System& s, const ImpactLoad& load, int item, double t
 TEST(Poles, RefinedFirstOrderModelIsTheExactOne) {
     // Newton on the reduced characteristic matrix against the dense eigen-solution: every pole
     // to 1e-10 (the dense solver's own error, eps ||A|| ~ eps Omega_20, is 1e-13 of the lowest
-    // pole; Newton stops once a step is below 1e-10 |s|), every residue to 1e-9 of the item's
-    // largest (inverse iteration at the root)
+    // pole; Newton stops once a step is below 1e-10 |s|, or once its quadratic estimate of the
+    // error left is below 1e-14 |s|), every residue to 1e-9 of the item's largest (inverse
+    // iteration at the root)
     const System s = cluster_system();
     const PoleModel ex = exact_pole_model(s, paper::kXp);
     PoleModel fo = first_order_pole_model(s, paper::kXp, kDefaultTuningThreshold);

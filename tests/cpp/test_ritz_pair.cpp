@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -104,18 +105,22 @@ TEST(RitzPair, DeclinesDoubleAndOverdampedRoots) {
     EXPECT_FALSE(detail::pair_poles(M, C, K, b, pp));
 }
 
-TEST(Poles, RefinedPolesOfManyItemsAreExact) {
-    // 12 seeded systems of 4 to 6 items (characteristic matrices larger than 2 x 2: Newton on
-    // the eigenvalue nearest zero) at random places, tuned to random modes or detuned, with
-    // beam damping: every refined pole equals the dense eigen-solution's to 1e-10 and every
-    // residue to 1e-9 of the item's largest, as in RefinedFirstOrderModelIsTheExactOne
-    std::mt19937_64 rng(7);
+namespace {
+
+// `trials` seeded systems of m_min to m_min + 2 items at random places, tuned to random modes
+// or detuned, with beam damping, refined from the first-order model: every refined pole equals
+// the dense eigen-solution's to 1e-10 and every residue to 1e-9 of the item's largest, as in
+// RefinedFirstOrderModelIsTheExactOne (Newton's stopping rule leaves an error far below both:
+// a step below 1e-10 |s|, or an estimated 1e-14 |s| in the quadratic regime). Returns how many
+// systems were checked (the others fall back to the exact model).
+int check_refined_random_systems(int m_min, int trials, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const Beam b = paper::beam();
     int checked = 0;
-    for (int trial = 0; trial < 12; ++trial) {
+    for (int trial = 0; trial < trials; ++trial) {
         std::vector<Equipment> items;
-        const int m = 4 + trial % 3;
+        const int m = m_min + trial % 3;
         for (int r = 0; r < m; ++r) {
             const double x = b.L() * (0.07 + 0.86 * u(rng));
             const int mode = 1 + static_cast<int>(3 * u(rng));
@@ -136,7 +141,8 @@ TEST(Poles, RefinedPolesOfManyItemsAreExact) {
             continue;  // too strongly coupled for first order: the exact model is taken there
         }
         const PoleModel ex = exact_pole_model(s, xp);
-        ASSERT_EQ(fo.size(), ex.size());
+        EXPECT_EQ(fo.size(), ex.size());
+        if (fo.size() != ex.size()) continue;
         std::vector<Eigen::Index> all(static_cast<std::size_t>(fo.size()));
         for (Eigen::Index j = 0; j < fo.size(); ++j) all[static_cast<std::size_t>(j)] = j;
         if (!refine_poles(s, fo, all)) continue;  // a cluster too far off: the exact model
@@ -153,5 +159,20 @@ TEST(Poles, RefinedPolesOfManyItemsAreExact) {
             }
         }
     }
+    return checked;
+}
+
+}  // namespace
+
+TEST(Poles, RefinedPolesOfManyItemsAreExact) {
+    // 4 to 6 items: characteristic matrices larger than 2 x 2 (Newton on the eigenvalue nearest
+    // zero)
+    const int checked = check_refined_random_systems(4, 12, 7);
     EXPECT_GE(checked, 8) << checked;  // most systems take this path, not a fallback
+}
+
+TEST(Poles, RefinedPolesOfFewItemsAreExact) {
+    // 1 to 3 items: near the low modes the matrix is 2 x 2 or smaller (Newton on det A)
+    const int checked = check_refined_random_systems(1, 30, 11);
+    EXPECT_GE(checked, 20) << checked;
 }
