@@ -96,9 +96,9 @@ struct Evaluator {
             if (p0 == 0.0 && sl == 0.0) {
                 q = std::exp(z) * qk[static_cast<std::size_t>(k) * K + j];
             } else {
-                cd f1, f2;
-                phi12(z, f1, f2);
-                q = std::exp(z) * qk[static_cast<std::size_t>(k) * K + j] + p0 * tau * f1 +
+                cd ez, f1, f2;
+                phi12(z, ez, f1, f2);
+                q = ez * qk[static_cast<std::size_t>(k) * K + j] + p0 * tau * f1 +
                     sl * tau * tau * f2;
             }
             const cd dq = s * q + pt;       // q' = s q + p
@@ -160,8 +160,7 @@ Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
             for (std::size_t j = 0; j < K; ++j) {
                 const cd z = T.s[j] * hh;
                 cd f1, f2;
-                phi12(z, f1, f2);
-                e[j] = std::exp(z);
+                phi12(z, e[j], f1, f2);
                 g1[j] = hh * f1;
                 g2[j] = hh * hh * f2;
             }

@@ -59,7 +59,8 @@ void check_pair(const TunedPair& p, int k, int m, int n) {
 
 }  // namespace
 
-void phi12(cd z, cd& p1, cd& p2) {
+void phi12(cd z, cd& ez, cd& p1, cd& p2) {
+    ez = std::exp(z);
     if (std::abs(z) < 1.0) {
         // Horner on sum z^k/(k+1)! and sum z^k/(k+2)!, 21 terms: remainder < 1/22! ~ 1e-21.
         cd t1 = 0.0, t2 = 0.0;
@@ -71,7 +72,6 @@ void phi12(cd z, cd& p1, cd& p2) {
         p2 = t2 / 2.0;
     } else {
         // no cancellation for |z| >= 1
-        const cd ez = std::exp(z);
         p1 = (ez - 1.0) / z;
         p2 = (ez - 1.0 - z) / (z * z);
     }
@@ -371,9 +371,9 @@ TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
         const double hk = tk[k + 1] - tk[k], p0 = pk[k], sl = (pk[k + 1] - pk[k]) / hk;
         for (Eigen::Index j = 0; j < nP; ++j) {
             const cd z = g.poles[j] * hk;
-            cd p1, p2;
-            phi12(z, p1, p2);
-            qk(j, k + 1) = std::exp(z) * qk(j, k) + p0 * hk * p1 + sl * hk * hk * p2;
+            cd ez, p1, p2;
+            phi12(z, ez, p1, p2);
+            qk(j, k + 1) = ez * qk(j, k) + p0 * hk * p1 + sl * hk * hk * p2;
         }
     }
     // q_j at the output times: zero up to the first knot, the piece's formula inside, the free
@@ -398,9 +398,9 @@ TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
             const double tau = ti - tk[k], p0 = pk[k], sl = (pk[k1] - pk[k]) / (tk[k1] - tk[k]);
             for (Eigen::Index j = 0; j < nP; ++j) {
                 const cd z = g.poles[j] * tau;
-                cd p1, p2;
-                phi12(z, p1, p2);
-                Q(j, i) = std::exp(z) * qk(j, k) + p0 * tau * p1 + sl * tau * tau * p2;
+                cd ez, p1, p2;
+                phi12(z, ez, p1, p2);
+                Q(j, i) = ez * qk(j, k) + p0 * tau * p1 + sl * tau * tau * p2;
             }
         }
     }

@@ -101,14 +101,14 @@ TEST(Poles, ModelReproducesTheExactHistory) {
             double u = 0.0;
             for (Eigen::Index j = 0; j < pm.size(); ++j) {
                 const std::complex<double> sj = pm.poles[j];
-                std::complex<double> q = 0.0, p1, p2;
+                std::complex<double> q = 0.0, ez, p1, p2;
                 const Eigen::VectorXd& tk = load.times();
                 const Eigen::VectorXd& pk = load.values();
                 for (Eigen::Index i = 0; i + 1 < tk.size() && tk[i] < t[k]; ++i) {
                     const double hh = std::min(tk[i + 1], t[k]) - tk[i];
                     const double sl = (pk[i + 1] - pk[i]) / (tk[i + 1] - tk[i]);
-                    phi12(sj * hh, p1, p2);
-                    q = std::exp(sj * hh) * q + pk[i] * hh * p1 + sl * hh * hh * p2;
+                    phi12(sj * hh, ez, p1, p2);
+                    q = ez * q + pk[i] * hh * p1 + sl * hh * hh * p2;
                 }
                 if (t[k] > load.duration()) q *= std::exp(sj * (t[k] - load.duration()));
                 u += pm.weights[j] * (pm.residues(r, j) * q).real();

@@ -111,7 +111,9 @@ TimeHistory closed_form_response(const System& system, const ImpactLoad& load,
                                  const Eigen::VectorXd& t,
                                  double tuning_threshold = kDefaultTuningThreshold);
 
-/// phi_1(z) = (e^z - 1)/z and phi_2(z) = (e^z - 1 - z)/z^2 (Taylor series for |z| < 1).
-void phi12(std::complex<double> z, std::complex<double>& p1, std::complex<double>& p2);
+/// e^z, phi_1(z) = (e^z - 1)/z and phi_2(z) = (e^z - 1 - z)/z^2 (Taylor series for |z| < 1):
+/// the three coefficients of a linear piece's exact step, with one exponential for all three.
+void phi12(std::complex<double> z, std::complex<double>& ez, std::complex<double>& p1,
+           std::complex<double>& p2);
 
 }  // namespace beamequip
