@@ -17,6 +17,18 @@ constexpr double kKeptRadius = 0.25;
 
 // 1/z without the C99 Annex G special cases of complex division (z finite, nonzero here)
 cd inv(cd z) { return std::conj(z) / std::norm(z); }
+double inv(double x) { return 1.0 / x; }
+
+// A, and A' where asked, K x K and zero (a resize to the same size keeps the storage)
+template <class Mat>
+void reset(Mat& A, Mat& Ap, Eigen::Index K, bool derivative) {
+    A.resize(K, K);
+    A.setZero();
+    if (derivative) {
+        Ap.resize(K, K);
+        Ap.setZero();
+    }
+}
 
 // When a Newton iteration on s has converged. `step2` is |delta|² of the step just taken (s
 // already updated), `prev2` that of the step before it (0 if none, or if it was clipped), and
@@ -36,14 +48,15 @@ bool converged(double step2, double prev2, bool clipped, cd s) {
 
 }  // namespace
 
-bool SmallLU::factor(const Eigen::MatrixXcd& A) {
+template <class Scalar>
+bool SmallLUOf<Scalar>::factor(const Matrix& A) {
     K = static_cast<int>(A.rows());
     lu = A;
     piv.resize(static_cast<std::size_t>(K));
     // column-major: the updates run down the contiguous columns; every entry gets the same
     // operations in the same order (c ascending) as in the row-wise loop
-    cd* a = lu.data();
-    const auto at = [a, K = K](int r, int c) -> cd& { return a[static_cast<std::size_t>(c) * K + r]; };
+    Scalar* a = lu.data();
+    const auto at = [a, K = K](int r, int c) -> Scalar& { return a[static_cast<std::size_t>(c) * K + r]; };
     for (int c = 0; c < K; ++c) {
         int p = c;
         double best = std::norm(at(c, c));
@@ -59,28 +72,29 @@ bool SmallLU::factor(const Eigen::MatrixXcd& A) {
         if (p != c) {
             for (int q = 0; q < K; ++q) std::swap(at(p, q), at(c, q));
         }
-        const cd d = inv(at(c, c));
-        cd* col = &at(0, c);
+        const Scalar d = inv(at(c, c));
+        Scalar* col = &at(0, c);
         for (int r = c + 1; r < K; ++r) col[r] = mul(col[r], d);
         for (int q = c + 1; q < K; ++q) {
-            cd* dst = &at(0, q);
-            const cd u = dst[c];
+            Scalar* dst = &at(0, q);
+            const Scalar u = dst[c];
             for (int r = c + 1; r < K; ++r) dst[r] -= mul(col[r], u);
         }
     }
     return true;
 }
 
-void SmallLU::solve(cd* x) const {
+template <class Scalar>
+void SmallLUOf<Scalar>::solve(Scalar* x) const {
     for (int c = 0; c < K; ++c) {
         const int p = piv[static_cast<std::size_t>(c)];
         if (p != c) std::swap(x[c], x[p]);
     }
-    const cd* a = lu.data();
+    const Scalar* a = lu.data();
     // forward, by columns: x[r] still takes its updates in ascending q
     for (int q = 0; q + 1 < K; ++q) {
-        const cd* col = a + static_cast<std::size_t>(q) * K;
-        const cd xq = x[q];
+        const Scalar* col = a + static_cast<std::size_t>(q) * K;
+        const Scalar xq = x[q];
         for (int r = q + 1; r < K; ++r) x[r] -= mul(col[r], xq);
     }
     for (int r = K - 1; r >= 0; --r) {
@@ -88,6 +102,9 @@ void SmallLU::solve(cd* x) const {
         x[r] = mul(x[r], inv(a[static_cast<std::size_t>(r) * K + r]));
     }
 }
+
+template struct SmallLUOf<std::complex<double>>;
+template struct SmallLUOf<double>;
 
 Characteristic::Characteristic(const System& system, const Point& x_p, bool undamped)
     : Characteristic(system, Eigen::VectorXd(system.load_vector(x_p).tail(system.n_modes())),
@@ -169,14 +186,9 @@ void Characteristic::eval(cd s, bool derivative) {
         pim[i] = kept ? 0.0 : -(er * qi + ei * qr);
     }
 
-    if (m_A.rows() != K) {
-        m_A.resize(K, K);
-        m_b.resize(K);
-        m_diag_p.resize(K);
-    }
-    if (derivative && m_Ap.rows() != K) m_Ap.resize(K, K);
-    m_A.setZero();
-    if (derivative) m_Ap.setZero();
+    m_b.resize(K);
+    m_diag_p.resize(K);
+    reset(m_A, m_Ap, K, derivative);
     for (int a = 0; a < nl; ++a) {
         const int i = m_L[static_cast<std::size_t>(a)];
         m_A(a, a) = -(s2 + m_c1[i] * s + m_Om2[i]);
@@ -323,14 +335,8 @@ bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double ma
             return true;
         }
         // (det A)'/det A = tr(A⁻¹ A'), column by column
-        const int K = static_cast<int>(m_A.rows());
-        cd g = 0.0;
-        m_v.resize(K);
-        for (int c = 0; c < K; ++c) {
-            for (int r = 0; r < K; ++r) m_v[r] = m_Ap(r, c);
-            m_lu.solve(m_v.data());
-            g += m_v[c];
-        }
+        m_v.resize(m_A.rows());
+        cd g = m_lu.trace_of_solve(m_Ap, m_v.data());
         for (const cd& d : deflate) g -= inv(s - d);
         if (!std::isfinite(g.real()) || !std::isfinite(g.imag())) {
             m_root = s;
@@ -347,6 +353,116 @@ bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double ma
             return true;
         }
         prev2 = clipped ? 0.0 : std::norm(delta);
+    }
+    return false;
+}
+
+void Characteristic::eval_undamped(double w, bool derivative) {
+    // s = iω with every damping zero: D_i = Ω_i² − ω², 1/κ_r = 1/k_r, 1/(m_r s²) = −1/(m_r ω²),
+    // all real; d/dω of 1/D_i is 2ω/D_i²
+    const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
+    const double w2 = w * w;
+    double* g = m_w.data();
+    double* gp = g + m_n;
+    for (int i = 0; i < m_n; ++i) {
+        const double id = 1.0 / (m_Om2[i] - w2);
+        const bool kept = m_kept[static_cast<std::size_t>(i)] != 0;
+        g[i] = kept ? 0.0 : id;
+        gp[i] = kept ? 0.0 : 2.0 * w * id * id;
+    }
+    m_diag_pr.resize(K);
+    reset(m_Ar, m_Apr, K, derivative);
+    for (int a = 0; a < nl; ++a) {
+        const int i = m_L[static_cast<std::size_t>(a)];
+        m_Ar(a, a) = w2 - m_Om2[i];
+        m_diag_pr[a] = 2.0 * w;
+        for (int r = 0; r < m; ++r) m_Ar(a, nl + r) = m_Ar(nl + r, a) = m_phi(r, i);
+    }
+    for (int r = 0; r < m; ++r) {
+        const double* pr = m_phi.row(r).data();
+        for (int q = r; q < m; ++q) {
+            const double* pq = m_phi.row(q).data();
+            double G = 0.0, Gp = 0.0;
+            for (int i = 0; i < m_n; ++i) {
+                const double f = pr[i] * pq[i];
+                G += f * g[i];
+                Gp += f * gp[i];
+            }
+            m_Ar(nl + r, nl + q) = m_Ar(nl + q, nl + r) = G;
+            if (derivative) m_Apr(nl + r, nl + q) = m_Apr(nl + q, nl + r) = Gp;
+        }
+        const double iw2 = 1.0 / (m_mass[r] * w2);
+        m_Ar(nl + r, nl + r) += 1.0 / m_k[r] - iw2;
+        m_diag_pr[nl + r] = 2.0 * iw2 / w;
+    }
+    if (derivative) {
+        for (int k = 0; k < K; ++k) m_Apr(k, k) += m_diag_pr[k];
+    }
+}
+
+bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
+    near(cd(0.0, w_seed));
+    const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
+    auto finish = [&](double root) {
+        w = root;
+        m_root = cd(0.0, root);
+        return true;
+    };
+    // Newton on the eigenvalue of A nearest zero (K > 2), as eigen_root: v by inverse
+    // iteration, the step −vᵀA v / vᵀA'v, vᵀA'v in O(mn)
+    if (K > 2) {
+        bool ok = false;
+        double x = w_seed, prev2 = 0.0;
+        m_vr.resize(K);
+        for (int k = 0; k < K; ++k) m_vr[k] = 1.0 + 0.1 * (k + 1);  // no structure of its own
+        for (int it = 0; it < 50 && !ok; ++it) {
+            eval_undamped(x, false);
+            if (!m_lur.factor(m_Ar)) return finish(x);  // A singular at x: x is a root
+            double scale = 1.0;
+            bool bad = false;
+            for (int pass = 0; pass < (it == 0 ? 2 : 1); ++pass) {
+                m_ur = m_vr;
+                m_lur.solve(m_vr.data());
+                scale = m_vr.norm();
+                if (!(scale > 0.0) || !std::isfinite(scale)) bad = true;
+                if (bad) break;
+                m_vr /= scale;
+            }
+            if (bad) break;
+            const double num = m_vr.dot(m_ur) / scale;
+            double den = 0.0;
+            for (int k = 0; k < K; ++k) den += m_diag_pr[k] * m_vr[k] * m_vr[k];
+            const double* gp = m_w.data() + m_n;
+            for (int i = 0; i < m_n; ++i) {
+                if (gp[i] == 0.0) continue;
+                double y = 0.0;
+                for (int r = 0; r < m; ++r) y += m_phi(r, i) * m_vr[nl + r];
+                den += gp[i] * y * y;
+            }
+            if (!(std::abs(den) > 0.0) || !std::isfinite(num)) break;
+            double delta = -num / den;
+            const bool clipped = std::abs(delta) > max_step;
+            if (clipped) delta = delta > 0.0 ? max_step : -max_step;
+            x += delta;
+            if (converged(delta * delta, prev2, clipped, cd(0.0, x))) ok = true;
+            prev2 = clipped ? 0.0 : delta * delta;
+        }
+        if (ok && std::abs(x - w_seed) < max_step) return finish(x);
+    }
+    // Newton on det A: (det A)'/det A = tr(A⁻¹ A'), as det_root
+    double x = w_seed, prev2 = 0.0;
+    for (int it = 0; it < 50; ++it) {
+        eval_undamped(x, true);
+        if (!m_lur.factor(m_Ar)) return finish(x);
+        m_vr.resize(K);
+        const double gsum = m_lur.trace_of_solve(m_Apr, m_vr.data());  // (det A)'/det A
+        if (!std::isfinite(gsum)) return finish(x);
+        double delta = -1.0 / gsum;
+        const bool clipped = std::abs(delta) > max_step;
+        if (clipped) delta = delta > 0.0 ? max_step : -max_step;
+        x += delta;
+        if (converged(delta * delta, prev2, clipped, cd(0.0, x))) return finish(x);
+        prev2 = clipped ? 0.0 : delta * delta;
     }
     return false;
 }

@@ -32,16 +32,32 @@ inline double mul_re(std::complex<double> a, std::complex<double> b) {
     return a.real() * b.real() - a.imag() * b.imag();
 }
 
-/// LU with partial pivoting of a small complex matrix, allocation-free once sized.
-struct SmallLU {
-    Eigen::MatrixXcd lu;
+/// a b for real operands, beside mul() for complex ones (SmallLUOf is written once for both).
+inline double mul(double a, double b) { return a * b; }
+
+/// LU with partial pivoting of a small real or complex matrix, allocation-free once sized.
+template <class Scalar>
+struct SmallLUOf {
+    using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+    Matrix lu;
     std::vector<int> piv;
     int K = 0;
     /// Factor A; false if a pivot is exactly zero (A singular) or not finite.
-    bool factor(const Eigen::MatrixXcd& A);
+    bool factor(const Matrix& A);
     /// Solve A x = b in place (x holds b on entry).
-    void solve(std::complex<double>* x) const;
+    void solve(Scalar* x) const;
+    /// tr(A⁻¹ B) of the factored A, column by column (`work`: K entries of scratch).
+    Scalar trace_of_solve(const Matrix& B, Scalar* work) const {
+        Scalar t = 0.0;
+        for (int c = 0; c < K; ++c) {
+            for (int r = 0; r < K; ++r) work[r] = B(r, c);
+            solve(work);
+            t += work[c];
+        }
+        return t;
+    }
 };
+using SmallLU = SmallLUOf<std::complex<double>>;
 
 class Characteristic {
 public:
@@ -73,6 +89,14 @@ public:
     /// success `s` is the root and residues() gives the residues there.
     bool root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
 
+    /// For the undamped data only (undamped(), or built with `undamped`): a root s = iω of
+    /// det A near i w_seed, by Newton's method on the real ω, on which A(iω) is real
+    /// symmetric (a quarter of the complex arithmetic); the same kept modes, the same two paths
+    /// (the eigenvalue nearest zero where A is larger than 2 x 2, else det A) and the same
+    /// stopping rule as root(), each step at most `max_step` long. Returns false if it does
+    /// not converge; on success `w` is the frequency [rad/s].
+    bool undamped_root(double w_seed, double max_step, double& w);
+
     /// The residues of the m item displacements at the root found by the last root() call
     /// (one more evaluation and factorization there):
     /// R_r = −v_f[r] (vᵀ b)/(m_r s² vᵀ A' v), v the null vector of A(s) (into R, size m).
@@ -91,6 +115,9 @@ private:
     bool det_root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
     /// m_v sized to A and set to the generic start of inverse iteration.
     void start_vector();
+    /// A(iω) into m_Ar and, with `derivative`, dA/dω into m_Apr (undamped data, the kept
+    /// modes L set by the caller); the item-block part of dA/dω per beam mode into m_w.
+    void eval_undamped(double w, bool derivative);
     void set_poles();  // m_si, and the scratch sized, from the damping
     int m_m = 0, m_n = 0;
     Eigen::ArrayXd m_Om2, m_c1, m_zeta, m_Om, m_phip;  // per beam mode
@@ -106,6 +133,9 @@ private:
     Eigen::MatrixXcd m_A, m_Ap;
     Eigen::VectorXcd m_b, m_v, m_u, m_diag_p;  // m_diag_p: the diagonal part of A'
     SmallLU m_lu;
+    Eigen::MatrixXd m_Ar, m_Apr;  // undamped_root(): A(iω), dA/dω
+    Eigen::VectorXd m_vr, m_ur, m_diag_pr;
+    SmallLUOf<double> m_lur;
     cd m_root = 0.0;  // the root the last root() call found
 };
 

@@ -322,11 +322,11 @@ double window(const System& system, const PoleModel& model, double duration,
             for (Eigen::Index q = 0; q < n; ++q) {
                 if (q != j) near = std::min(near, 0.5 * std::abs(w[q] - w[j]));
             }
-            cd s;
-            const bool ok = near > 0.0 && ch0.root(cd(0.0, w[j]), {}, near, s) &&
-                            std::abs(s.imag() - w[j]) < near;
+            double wr = 0.0;
+            const bool ok = near > 0.0 && ch0.undamped_root(w[j], near, wr) &&
+                            std::abs(wr - w[j]) < near;
             if (!ok) return default_t_end_of(system, duration);
-            w[j] = std::abs(s.imag());
+            w[j] = std::abs(wr);
             exact[static_cast<std::size_t>(j)] = 1;
         }
     }

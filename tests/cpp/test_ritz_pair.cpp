@@ -11,7 +11,10 @@
 #include <random>
 #include <vector>
 
+#include "beamequip/envelope.hpp"
+#include "beamequip/modal.hpp"
 #include "beamequip/poles.hpp"
+#include "characteristic.hpp"
 #include "paper.hpp"
 #include "ritz_pair.hpp"
 
@@ -107,6 +110,26 @@ TEST(RitzPair, DeclinesDoubleAndOverdampedRoots) {
 
 namespace {
 
+// m items on the paper's beam at random places, each tuned to one of modes 1-3 or (near a node
+// of that mode) detuned, with item and beam damping; 20 modes.
+System random_system(std::mt19937_64& rng, int m) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const Beam b = paper::beam();
+    std::vector<Equipment> items;
+    for (int r = 0; r < m; ++r) {
+        const double x = b.L() * (0.07 + 0.86 * u(rng));
+        const int mode = 1 + static_cast<int>(3 * u(rng));
+        if (std::abs(std::sin(mode * paper::kPi * x / b.L())) < 0.3) {
+            const double w = b.frequency(1) * (0.4 + 6.0 * u(rng)), mass = 0.05 * u(rng) + 0.01;
+            items.emplace_back(mass, mass * w * w, 2.0 * 0.01 * mass * w, x);
+        } else {
+            items.push_back(Equipment::tuned(b, mode, 0.001 + 0.01 * u(rng), x,
+                                             0.05 * (u(rng) - 0.5), 0.001 + 0.03 * u(rng)));
+        }
+    }
+    return System(b, items, 20, 0.01 * u(rng));
+}
+
 // `trials` seeded systems of m_min to m_min + 2 items at random places, tuned to random modes
 // or detuned, with beam damping, refined from the first-order model: every refined pole equals
 // the dense eigen-solution's to 1e-10 and every residue to 1e-9 of the item's largest, as in
@@ -116,24 +139,11 @@ namespace {
 int check_refined_random_systems(int m_min, int trials, std::uint64_t seed) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    const Beam b = paper::beam();
     int checked = 0;
     for (int trial = 0; trial < trials; ++trial) {
-        std::vector<Equipment> items;
         const int m = m_min + trial % 3;
-        for (int r = 0; r < m; ++r) {
-            const double x = b.L() * (0.07 + 0.86 * u(rng));
-            const int mode = 1 + static_cast<int>(3 * u(rng));
-            if (std::abs(std::sin(mode * paper::kPi * x / b.L())) < 0.3) {
-                const double w = b.frequency(1) * (0.4 + 6.0 * u(rng)), mass = 0.05 * u(rng) + 0.01;
-                items.emplace_back(mass, mass * w * w, 2.0 * 0.01 * mass * w, x);
-            } else {
-                items.push_back(Equipment::tuned(b, mode, 0.001 + 0.01 * u(rng), x,
-                                                 0.05 * (u(rng) - 0.5), 0.001 + 0.03 * u(rng)));
-            }
-        }
-        const System s(b, items, 20, 0.01 * u(rng));
-        const Point xp = b.L() * (0.1 + 0.8 * u(rng));
+        const System s = random_system(rng, m);
+        const Point xp = paper::beam().L() * (0.1 + 0.8 * u(rng));
         PoleModel fo;
         try {
             fo = first_order_pole_model(s, xp, kDefaultTuningThreshold);
@@ -175,4 +185,59 @@ TEST(Poles, RefinedPolesOfFewItemsAreExact) {
     // 1 to 3 items: near the low modes the matrix is 2 x 2 or smaller (Newton on det A)
     const int checked = check_refined_random_systems(1, 30, 11);
     EXPECT_GE(checked, 20) << checked;
+}
+
+TEST(Poles, UndampedRootsAreTheExactFrequencies) {
+    // Characteristic::undamped_root (real arithmetic on A(iω)) from a seed 1e-3 off each exact
+    // undamped frequency of the lowest six (exact_modes, the dense symmetric eigen-solution),
+    // on 24 seeded systems of 1 to 6 items: both of its paths (det A where A is 2 x 2 or
+    // smaller, the eigenvalue nearest zero above). Tolerance 1e-9 relative: the dense solver's
+    // own error in ω_j is about eps (Ω_20/ω_j)², 2e-11 for the lowest, and Newton's stopping
+    // rule leaves 1e-14.
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int large = 0, small = 0;
+    for (int trial = 0; trial < 24; ++trial) {
+        const int m = 1 + trial % 6;
+        const System s = random_system(rng, m);
+        const Eigen::VectorXd w = exact_modes(s).frequencies;
+        detail::Characteristic ch(s, paper::beam().L() * (0.1 + 0.8 * u(rng)), true);
+        for (Eigen::Index j = 0; j < 6; ++j) {
+            double gap = 0.5 * w[j];
+            for (Eigen::Index q = 0; q < w.size(); ++q) {
+                if (q != j) gap = std::min(gap, 0.5 * std::abs(w[q] - w[j]));
+            }
+            const double seed = w[j] * (1.0 + 1e-3 * (u(rng) - 0.5));
+            if (std::abs(seed - w[j]) > 0.5 * gap) continue;  // a root too close to the next
+            double root = 0.0;
+            ASSERT_TRUE(ch.undamped_root(seed, gap, root)) << trial << " " << j;
+            EXPECT_LT(std::abs(root - w[j]), 1e-9 * w[j]) << trial << " " << j;
+            (static_cast<int>(ch.near(cd(0.0, seed)).size()) + m > 2 ? large : small) += 1;
+        }
+    }
+    EXPECT_GE(large, 40);  // both paths taken
+    EXPECT_GE(small, 10);
+}
+
+TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnRandomSystems) {
+    // the window from the undamped roots (undamped_root, seeded by the first-order model)
+    // equals default_t_end's from the exact modes, to round-off, on 12 seeded systems
+    std::mt19937_64 rng(29);
+    const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
+    int checked = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+        const System s = random_system(rng, 1 + trial % 4);
+        EnvelopeOptions o;
+        o.bound = false;
+        std::vector<EnvelopeEstimate> e;
+        try {
+            e = envelope_estimate(s, load, o);
+        } catch (const std::invalid_argument&) {
+            continue;
+        }
+        if (e[0].modes != "perturbation") continue;  // the exact model's window is exact anyway
+        ++checked;
+        EXPECT_NEAR(e[0].t_end / default_t_end(s, load), 1.0, 1e-9) << trial;
+    }
+    EXPECT_GE(checked, 8);
 }
