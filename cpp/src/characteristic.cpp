@@ -106,15 +106,14 @@ void SmallLUOf<Scalar>::solve(Scalar* x) const {
 template struct SmallLUOf<std::complex<double>>;
 template struct SmallLUOf<double>;
 
-Characteristic::Characteristic(const System& system, const Point& x_p, bool undamped)
-    : Characteristic(system, Eigen::VectorXd(system.load_vector(x_p).tail(system.n_modes())),
-                     undamped) {}
+Characteristic::Characteristic(const System& system, const Point& x_p)
+    : Characteristic(system, Eigen::VectorXd(system.load_vector(x_p).tail(system.n_modes()))) {}
 
-Characteristic::Characteristic(const System& system, const Eigen::VectorXd& phi_p, bool undamped)
+Characteristic::Characteristic(const System& system, const Eigen::VectorXd& phi_p)
     : m_m(system.n_equipment()), m_n(system.n_modes()) {
     m_Om = system.beam_frequencies().array();
     m_Om2 = m_Om.square();
-    m_zeta = undamped ? Eigen::ArrayXd::Zero(m_n) : Eigen::ArrayXd(system.damping_ratios().array());
+    m_zeta = system.damping_ratios().array();
     m_c1 = 2.0 * m_zeta * m_Om;
     m_phi = system.mode_shapes_at_items();
     m_phip = phi_p.array();
@@ -123,19 +122,9 @@ Characteristic::Characteristic(const System& system, const Eigen::VectorXd& phi_
     m_c.resize(m_m);
     for (int r = 0; r < m_m; ++r) {
         m_k[r] = system.equipment()[static_cast<std::size_t>(r)].stiffness();
-        m_c[r] = undamped ? 0.0 : system.equipment()[static_cast<std::size_t>(r)].damping();
+        m_c[r] = system.equipment()[static_cast<std::size_t>(r)].damping();
     }
     set_poles();
-}
-
-Characteristic Characteristic::undamped() const {
-    Characteristic out = *this;
-    out.m_zeta.setZero();
-    out.m_c1.setZero();
-    out.m_c.setZero();
-    out.m_L.clear();
-    out.set_poles();
-    return out;
 }
 
 void Characteristic::set_poles() {
@@ -151,16 +140,21 @@ void Characteristic::set_poles() {
 }
 
 const std::vector<int>& Characteristic::near(cd s) {
+    keep_near(s, false);
+    return m_L;
+}
+
+void Characteristic::keep_near(cd s, bool undamped) {
     for (int i : m_L) m_kept[static_cast<std::size_t>(i)] = 0;
     m_L.clear();
     const double radius2 = kKeptRadius * kKeptRadius * std::norm(s);
     for (int i = 0; i < m_n; ++i) {
-        if (std::norm(m_si[static_cast<std::size_t>(i)] - s) < radius2) {
+        const cd si = undamped ? cd(0.0, m_Om[i]) : m_si[static_cast<std::size_t>(i)];
+        if (std::norm(si - s) < radius2) {
             m_L.push_back(i);
             m_kept[static_cast<std::size_t>(i)] = 1;
         }
     }
-    return m_L;
 }
 
 void Characteristic::eval(cd s, bool derivative) {
@@ -401,11 +395,10 @@ void Characteristic::eval_undamped(double w, bool derivative) {
 }
 
 bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
-    near(cd(0.0, w_seed));
+    keep_near(cd(0.0, w_seed), true);
     const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
     auto finish = [&](double root) {
         w = root;
-        m_root = cd(0.0, root);
         return true;
     };
     // Newton on the eigenvalue of A nearest zero (K > 2), as eigen_root: v by inverse

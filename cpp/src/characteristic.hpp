@@ -63,14 +63,10 @@ class Characteristic {
 public:
     using cd = std::complex<double>;
 
-    /// The data of Eq. 1.6 for a load at x_p; with `undamped` every damping (items and
-    /// structure) left out, so that the roots are the undamped natural frequencies i omega_j.
-    Characteristic(const System& system, const Point& x_p, bool undamped = false);
+    /// The data of Eq. 1.6 for a load at x_p.
+    Characteristic(const System& system, const Point& x_p);
     /// The same, with the load's mode shapes phi_i(x_p) (n) already at hand (x_p checked).
-    Characteristic(const System& system, const Eigen::VectorXd& phi_p, bool undamped = false);
-
-    /// The same data with every damping left out (the undamped natural frequencies).
-    Characteristic undamped() const;
+    Characteristic(const System& system, const Eigen::VectorXd& phi_p);
 
     /// The beam modes whose poles lie within a quarter of |s| of s (kKeptRadius): kept explicit.
     const std::vector<int>& near(cd s);
@@ -89,12 +85,13 @@ public:
     /// success `s` is the root and residues() gives the residues there.
     bool root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
 
-    /// For the undamped data only (undamped(), or built with `undamped`): a root s = iω of
-    /// det A near i w_seed, by Newton's method on the real ω, on which A(iω) is real
-    /// symmetric (a quarter of the complex arithmetic); the same kept modes, the same two paths
-    /// (the eigenvalue nearest zero where A is larger than 2 x 2, else det A) and the same
-    /// stopping rule as root(), each step at most `max_step` long. Returns false if it does
-    /// not converge; on success `w` is the frequency [rad/s].
+    /// A root s = iω near i w_seed of det A with every damping (items and structure) left
+    /// out: an undamped natural frequency ω. By Newton's method on the real ω, on which A(iω)
+    /// is then real symmetric (a quarter of the complex arithmetic), with the beam modes near
+    /// i w_seed kept, the same two paths (the eigenvalue nearest zero where A is larger than
+    /// 2 x 2, else det A) and the same stopping rule as root(), each step at most `max_step`
+    /// long. Returns false if it does not converge; on success `w` is the frequency [rad/s].
+    /// residues() is undefined after it until the next root().
     bool undamped_root(double w_seed, double max_step, double& w);
 
     /// The residues of the m item displacements at the root found by the last root() call
@@ -115,8 +112,11 @@ private:
     bool det_root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
     /// m_v sized to A and set to the generic start of inverse iteration.
     void start_vector();
-    /// A(iω) into m_Ar and, with `derivative`, dA/dω into m_Apr (undamped data, the kept
-    /// modes L set by the caller); the item-block part of dA/dω per beam mode into m_w.
+    /// The kept modes L: the beam modes whose poles (the damped ones, or with `undamped` the
+    /// undamped ±iΩ_i) lie within a quarter of |s| of s.
+    void keep_near(cd s, bool undamped);
+    /// A(iω) with every damping left out into m_Ar and, with `derivative`, dA/dω into m_Apr
+    /// (the kept modes L set by the caller); 1/D_i and its ω-derivative per beam mode into m_w.
     void eval_undamped(double w, bool derivative);
     void set_poles();  // m_si, and the scratch sized, from the damping
     int m_m = 0, m_n = 0;

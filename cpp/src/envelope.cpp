@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include "beamequip/constants.hpp"
@@ -288,14 +289,15 @@ double default_t_end_of(const System& system, double duration) {
 }
 
 double window(const System& system, const PoleModel& model, double duration,
-              const detail::Characteristic* ch) {
+              detail::Characteristic* ch) {
     Eigen::VectorXd w = model.undamped_frequencies;
     if (model.method == "exact") return beat_window(w, duration);
     const Eigen::Index n = w.size();
     std::vector<char> exact(static_cast<std::size_t>(n), 0);
-    // the damped characteristic's data with the damping left out (no second set-up)
-    detail::Characteristic ch0 =
-        ch ? ch->undamped() : detail::Characteristic(system, model.x_p, true);
+    // the damped characteristic's data, its damping left out by undamped_root (no second
+    // set-up)
+    std::optional<detail::Characteristic> own;
+    if (!ch) ch = &own.emplace(system, model.x_p);
     std::vector<Eigen::Index> idx(static_cast<std::size_t>(n));
     for (Eigen::Index guard = 0; guard <= n; ++guard) {
         std::iota(idx.begin(), idx.end(), Eigen::Index{0});
@@ -323,7 +325,7 @@ double window(const System& system, const PoleModel& model, double duration,
                 if (q != j) near = std::min(near, 0.5 * std::abs(w[q] - w[j]));
             }
             double wr = 0.0;
-            const bool ok = near > 0.0 && ch0.undamped_root(w[j], near, wr) &&
+            const bool ok = near > 0.0 && ch->undamped_root(w[j], near, wr) &&
                             std::abs(wr - w[j]) < near;
             if (!ok) return default_t_end_of(system, duration);
             w[j] = std::abs(wr);

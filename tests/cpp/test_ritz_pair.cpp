@@ -201,7 +201,7 @@ TEST(Poles, UndampedRootsAreTheExactFrequencies) {
         const int m = 1 + trial % 6;
         const System s = random_system(rng, m);
         const Eigen::VectorXd w = exact_modes(s).frequencies;
-        detail::Characteristic ch(s, paper::beam().L() * (0.1 + 0.8 * u(rng)), true);
+        detail::Characteristic ch(s, paper::beam().L() * (0.1 + 0.8 * u(rng)));
         for (Eigen::Index j = 0; j < 6; ++j) {
             double gap = 0.5 * w[j];
             for (Eigen::Index q = 0; q < w.size(); ++q) {
@@ -212,6 +212,8 @@ TEST(Poles, UndampedRootsAreTheExactFrequencies) {
             double root = 0.0;
             ASSERT_TRUE(ch.undamped_root(seed, gap, root)) << trial << " " << j;
             EXPECT_LT(std::abs(root - w[j]), 1e-9 * w[j]) << trial << " " << j;
+            // the kept modes: those near i seed (the damping shifts their poles by O(zeta^2),
+            // far less than the radius)
             (static_cast<int>(ch.near(cd(0.0, seed)).size()) + m > 2 ? large : small) += 1;
         }
     }
