@@ -738,8 +738,27 @@ def write_markdown(
         'cmake --build build/native`; the peers install with `pip install ".[bench]"`.',
         "",
     ]
+    # the sections written by hand after KEEP_MARKER (the Monte Carlo run, the instruction
+    # counts) are carried over from the file this run replaces
+    kept = kept_sections(path)
+    if kept:
+        L += [kept]
     with open(path, "w", encoding="utf-8") as fh:
         fh.write("\n".join(L))
+
+
+KEEP_MARKER = "<!-- bench/run.py keeps everything below this line when it rewrites the file -->"
+
+
+def kept_sections(path: str) -> str:
+    """The marker line and all that follows it in the file at `path` ("" if none)."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+    except FileNotFoundError:
+        return ""
+    at = text.find(KEEP_MARKER)
+    return "" if at < 0 else text[at:].rstrip("\n") + "\n"
 
 
 def targets(results: list[Result], cpp: list[dict], native: list[dict]) -> list[str]:
