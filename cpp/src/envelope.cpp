@@ -130,13 +130,26 @@ Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
     Peak best;
     // local maxima of the sampled |u|: (value, time)
     std::vector<std::pair<double, double>> cand;
-    double u1 = 0.0, u2 = 0.0, t1 = 0.0;  // the previous two samples |u|, time of the last
+    // the previous two samples |u| and their times
+    double u1 = 0.0, u2 = 0.0, t1 = 0.0, t2 = 0.0;
     auto sample = [&](double t, double u) {
         const double a = std::abs(u);
-        if (u1 >= u2 && u1 >= a && u1 > 0.0) cand.emplace_back(u1, t1);
+        if (u1 >= u2 && u1 >= a && u1 > 0.0) {
+            // Newton starts from the vertex of the parabola through the three samples (kept
+            // between its neighbours): a step or two closer to the maximum than the sample
+            const double d0 = t1 - t2, d2 = t1 - t;
+            const double den = d0 * (u1 - a) - d2 * (u1 - u2);
+            double tc = t1;
+            if (den != 0.0 && d0 > 0.0) {
+                tc = t1 - 0.5 * (d0 * d0 * (u1 - a) - d2 * d2 * (u1 - u2)) / den;
+                tc = std::max(t2, std::min(t, tc));
+            }
+            cand.emplace_back(u1, tc);
+        }
         if (a > best.value) best = {a, t};
         u2 = u1;
         u1 = a;
+        t2 = t1;
         t1 = t;
         if (cand.size() > 4 * kMaxCandidates) {
             std::partial_sort(cand.begin(), cand.begin() + kMaxCandidates, cand.end(),
