@@ -56,7 +56,9 @@ bool SmallLUOf<Scalar>::factor(const Matrix& A) {
     // column-major: the updates run down the contiguous columns; every entry gets the same
     // operations in the same order (c ascending) as in the row-wise loop
     Scalar* a = lu.data();
-    const auto at = [a, K = K](int r, int c) -> Scalar& { return a[static_cast<std::size_t>(c) * K + r]; };
+    const auto at = [a, K = K](int r, int c) -> Scalar& {
+        return a[static_cast<std::size_t>(c) * K + r];
+    };
     for (int c = 0; c < K; ++c) {
         int p = c;
         double best = std::norm(at(c, c));
