@@ -30,20 +30,34 @@ void reset(Mat& A, Mat& Ap, Eigen::Index K, bool derivative) {
     }
 }
 
-// When a Newton iteration on s has converged. `step2` is |delta|² of the step just taken (s
-// already updated), `prev2` that of the step before it (0 if none, or if it was clipped), and
-// `clipped` whether this one was. A step of relative size 1e-10 leaves an error of the order
+// When a Newton iteration on s has converged. `step2` is |delta|² of the step just taken, s2
+// the |s|² it reached, `prev2` |delta|² of the step before it (0 if none, or if it was
+// clipped), and `clipped` whether this one was. A step of relative size 1e-10 leaves an error of the order
 // of its square, far below the round-off of s. Earlier, once Newton is quadratic near a simple
 // root (e_{k+1} ~ C e_k², the steps being the errors, C ~ |delta_k|/|delta_{k-1}|²), the error
 // left after delta_k is ~ |delta_k|³/|delta_{k-1}|²: below 1e-14 |s| the step that would
 // measure it is not taken (the contraction condition keeps the estimate in the quadratic
 // regime).
-bool converged(double step2, double prev2, bool clipped, cd s) {
-    const double s2 = std::norm(s);
+bool converged(double step2, double prev2, bool clipped, double s2) {
     if (step2 <= 1e-20 * s2) return true;
     if (clipped || !(prev2 > 0.0) || step2 > 1e-4 * prev2) return false;
     const double r = step2 / s2, r1 = prev2 / s2;  // relative, squared
     return r * r * r <= 1e-28 * r1 * r1;
+}
+
+// One Newton step of every loop below, real (on ω) or complex (on s): `delta` cut to
+// `max_step` (a longer step would leave the seed's own root for a neighbour's), x += delta,
+// prev2 carried to the next step (0 after a cut one). True when the iteration has converged.
+template <class T>
+bool newton_step(T& x, T delta, double max_step, double& prev2) {
+    const double len = std::sqrt(std::norm(delta));
+    const bool clipped = len > max_step;
+    if (clipped) delta *= max_step / len;
+    x += delta;
+    const double step2 = std::norm(delta);
+    const bool done = converged(step2, prev2, clipped, std::norm(x));
+    prev2 = clipped ? 0.0 : step2;
+    return done;
 }
 
 }  // namespace
@@ -307,16 +321,10 @@ bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
         const cd num = (m_v.transpose() * m_u).value() / scale;
         const cd den = derivative_form(m_v);
         if (!(std::norm(den) > 0.0) || !std::isfinite(std::norm(num))) return false;
-        cd delta = -num * inv(den);
-        const double len = std::sqrt(std::norm(delta));
-        const bool clipped = len > max_step;
-        if (clipped) delta *= max_step / len;
-        s += delta;
-        if (converged(std::norm(delta), prev2, clipped, s)) {
+        if (newton_step(s, cd(-num * inv(den)), max_step, prev2)) {
             m_root = s;
             return true;
         }
-        prev2 = clipped ? 0.0 : std::norm(delta);
     }
     return false;
 }
@@ -338,17 +346,10 @@ bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double ma
             m_root = s;
             return true;
         }
-        cd delta = -inv(g);
-        // a step longer than max_step would leave the seed's own root for a neighbour's
-        const double len = std::sqrt(std::norm(delta));
-        const bool clipped = len > max_step;
-        if (clipped) delta *= max_step / len;
-        s += delta;
-        if (converged(std::norm(delta), prev2, clipped, s)) {
+        if (newton_step(s, cd(-inv(g)), max_step, prev2)) {
             m_root = s;
             return true;
         }
-        prev2 = clipped ? 0.0 : std::norm(delta);
     }
     return false;
 }
@@ -435,12 +436,7 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
                 den += gp[i] * y * y;
             }
             if (!(std::abs(den) > 0.0) || !std::isfinite(num)) break;
-            double delta = -num / den;
-            const bool clipped = std::abs(delta) > max_step;
-            if (clipped) delta = delta > 0.0 ? max_step : -max_step;
-            x += delta;
-            if (converged(delta * delta, prev2, clipped, cd(0.0, x))) ok = true;
-            prev2 = clipped ? 0.0 : delta * delta;
+            ok = newton_step(x, -num / den, max_step, prev2);
         }
         if (ok && std::abs(x - w_seed) < max_step) return finish(x);
     }
@@ -452,12 +448,7 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
         m_vr.resize(K);
         const double gsum = m_lur.trace_of_solve(m_Apr, m_vr.data());  // (det A)'/det A
         if (!std::isfinite(gsum)) return finish(x);
-        double delta = -1.0 / gsum;
-        const bool clipped = std::abs(delta) > max_step;
-        if (clipped) delta = delta > 0.0 ? max_step : -max_step;
-        x += delta;
-        if (converged(delta * delta, prev2, clipped, cd(0.0, x))) return finish(x);
-        prev2 = clipped ? 0.0 : delta * delta;
+        if (newton_step(x, -1.0 / gsum, max_step, prev2)) return finish(x);
     }
     return false;
 }
