@@ -4,6 +4,7 @@
 // per call = (Ir of 301 calls − Ir of 1 call) / 300; callgrind_annotate --inclusive=yes splits it
 // by function (docs/performance.md, the last section). Modes: env (peak_response envelope),
 // envb (peak_estimate envelope, with the bound), spec (peak_response spectrum, with its guard),
+// sec4 (spectrum_peak: the §4 formula alone, BM_SpectrumEstimate's call),
 // and grid M N: envelope_peak without the bound on BM_EnvelopeEstimate's system of M items
 // and N modes (bench_systems.hpp), for the scaling in items and modes, e.g.
 //   valgrind --tool=callgrind build/dev/bench/cpp/beamequip_profile grid 6 10 20   (and 1 ...)
@@ -14,6 +15,7 @@
 #include "beamequip/analysis.hpp"
 #include "beamequip/beam.hpp"
 #include "beamequip/envelope.hpp"
+#include "beamequip/peak.hpp"
 #include "bench_systems.hpp"
 
 int main(int argc, char** argv) {
@@ -36,7 +38,9 @@ int main(int argc, char** argv) {
     const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
     double sum = 0.0;
     for (int k = 0; k < calls; ++k) {
-        if (what == "envb") {
+        if (what == "sec4") {
+            sum += spectrum_peak(s, load, kDefaultTuningThreshold)[0];
+        } else if (what == "envb") {
             const auto r = peak_estimate(s, load, "envelope");
             sum += std::get<std::vector<EnvelopeEstimate>>(r.result)[0].bound;
         } else {

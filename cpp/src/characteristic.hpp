@@ -142,8 +142,14 @@ private:
 }  // namespace beamequip::detail
 
 namespace beamequip {
+// The pole model's entry points (poles.hpp) for a caller that holds the characteristic's inputs.
 struct PoleModel;
 /// refine_poles() (poles.hpp) with a characteristic matrix prepared by the caller.
 bool refine_poles(detail::Characteristic& ch, PoleModel& model,
                   const std::vector<Eigen::Index>& which);
+/// first_order_pole_model() (poles.hpp) with the load's mode shapes phi_p = φ_i(x_p) (n)
+/// computed by the caller, who also builds the characteristic matrix from them.
+PoleModel first_order_pole_model(const System& system, const Point& x_p,
+                                 const Eigen::VectorXd& phi_p, double tuning_threshold,
+                                 bool all_rows);
 }  // namespace beamequip

@@ -521,7 +521,8 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
     if (options.modes != "exact") {
         std::string fallback;
         try {
-            PoleModel model = first_order_pole_model(system, x_p, options.tuning_threshold);
+            PoleModel model = first_order_pole_model(system, x_p, phi_p, options.tuning_threshold,
+                                                     false);
             detail::Characteristic ch(system, phi_p);
             if (estimate_with(system, model, &ch, P, options, "", out)) return out;
             // a first-order pole that matters was too far from its exact root to be refined

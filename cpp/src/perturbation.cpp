@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "beamequip/validate.hpp"
+#include "perturbation_detail.hpp"
 #include "union_find.hpp"
 
 namespace beamequip {
@@ -545,9 +546,9 @@ void solve_clusters(const Core& core, double tau, std::vector<int>& parent, bool
 
 // ------------------------------------------------------------ step 3: assembling the modes
 // Frequencies ascending, shapes back in Y = (u, U) with the sign convention of ModalResult
-// (_assemble_modes).
+// (_assemble_modes), or with the signs the clusters' solves gave them (signed false).
 void assemble_modes(const System& system, const Coupling& cpl, const SolvedModes& solved,
-                    ModalResult& out) {
+                    bool signed_shapes, ModalResult& out) {
     const int m = static_cast<int>(cpl.omegas.size());
     const int N = static_cast<int>(solved.lam.size());
     // ascending eigenvalues; ties keep the column order (a stable sort)
@@ -565,8 +566,8 @@ void assemble_modes(const System& system, const Coupling& cpl, const SolvedModes
         for (int r = 0; r < m; ++r) psi[r] *= inv_sqrt_mass[r];  // Eq. 1.8
         out.frequencies[j] = std::sqrt(solved.lam[order[j]]);
     }
-    normalize_signs(system.mass_diagonal(), out.shapes);  // the sign convention of ModalResult
-
+    // the sign convention of ModalResult
+    if (signed_shapes) normalize_signs(system.mass_diagonal(), out.shapes);
 }
 
 // The clusters of more than one state, in the order of their first state.
@@ -588,9 +589,13 @@ std::vector<Cluster> cluster_list(const Groups& clusters, int m) {
     return out;
 }
 
-// perturbation_modes; with want_shapes false only the tuned pairs and the clusters are
-// returned (the same checks and errors; the mode shapes are not assembled).
-ModalResult perturbation_core(const System& system, double tuning_threshold, bool want_shapes) {
+// What perturbation_core assembles besides the tuned pairs and the clusters.
+enum class Shapes { none, any_sign, signed_ };
+
+// perturbation_modes; with Shapes::none only the tuned pairs and the clusters are returned (the
+// same checks and errors; the mode shapes are not assembled).
+ModalResult perturbation_core(const System& system, double tuning_threshold, Shapes shapes) {
+    const bool want_shapes = shapes != Shapes::none;
     require_positive("tuning_threshold", tuning_threshold);
     const double tau = tuning_threshold;
     const Coupling cpl = coupling(system);
@@ -608,7 +613,7 @@ ModalResult perturbation_core(const System& system, double tuning_threshold, boo
     });
     out.tuned_pairs = std::move(pairs);
     out.clusters = cluster_list(solved.clusters, static_cast<int>(cpl.omegas.size()));
-    if (want_shapes) assemble_modes(system, cpl, solved, out);
+    if (want_shapes) assemble_modes(system, cpl, solved, shapes == Shapes::signed_, out);
     return out;
 }
 
@@ -635,15 +640,21 @@ TunedPair tuned_pair(int item, int mode, double omega, double Omega_l, double g)
 }
 
 ModalResult perturbation_modes(const System& system, double tuning_threshold) {
-    return perturbation_core(system, tuning_threshold, true);
+    return perturbation_core(system, tuning_threshold, Shapes::signed_);
 }
 
 std::vector<TunedPair> perturbation_tuned_pairs(const System& system, double tuning_threshold) {
-    return perturbation_core(system, tuning_threshold, false).tuned_pairs;
+    return perturbation_core(system, tuning_threshold, Shapes::none).tuned_pairs;
 }
 
 ModalResult perturbation_structure(const System& system, double tuning_threshold) {
-    return perturbation_core(system, tuning_threshold, false);
+    return perturbation_core(system, tuning_threshold, Shapes::none);
 }
+
+namespace detail {
+ModalResult perturbation_modes_any_sign(const System& system, double tuning_threshold) {
+    return perturbation_core(system, tuning_threshold, Shapes::any_sign);
+}
+}  // namespace detail
 
 }  // namespace beamequip

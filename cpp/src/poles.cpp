@@ -15,6 +15,7 @@
 #include "beamequip/perturbation.hpp"
 #include "beamequip/validate.hpp"
 #include "characteristic.hpp"
+#include "perturbation_detail.hpp"
 #include "ritz_pair.hpp"
 #include "union_find.hpp"
 
@@ -241,15 +242,52 @@ PoleModel exact_pole_model(const System& system, const Point& x_p) {
 
 PoleModel first_order_pole_model(const System& system, const Point& x_p, double tuning_threshold,
                                  bool all_rows) {
+    const Eigen::VectorXd phip = system.load_vector(x_p).tail(system.n_modes());
+    return first_order_pole_model(system, x_p, phip, tuning_threshold, all_rows);
+}
+
+PoleModel first_order_pole_model(const System& system, const Point& x_p, const Eigen::VectorXd& phip,
+                                 double tuning_threshold, bool all_rows) {
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
-    const Eigen::VectorXd phip = system.load_vector(x_p).tail(n);
-    const ModalResult pm = perturbation_modes(system, tuning_threshold);
+    const ModalResult pm = detail::perturbation_modes_any_sign(system, tuning_threshold);
     const Eigen::MatrixXd& F = pm.shapes;
     const auto Fi = F.topRows(m);
     const auto Fb = F.bottomRows(n);
     const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
-    // y(x_r) of every mode (m, N); coefficient-wise: at these sizes a blocked product costs more
-    const Eigen::MatrixXd Y = phi.lazyProduct(Fb);
+    // The beam entries of each mode that are not 0, ascending (support[start[j]..start[j+1])):
+    // a beam mode outside every cluster has one (the items couple beam modes only at second
+    // order), an item's mode all n. Every product over beam entries below runs over one
+    // column's support: the terms it skips are exact zeros, so the sums are the dense ones.
+    std::vector<int> start(static_cast<std::size_t>(N) + 1), support;
+    support.reserve(static_cast<std::size_t>(N) * static_cast<std::size_t>(m + 1) + static_cast<std::size_t>(n));
+    for (int j = 0; j < N; ++j) {
+        start[static_cast<std::size_t>(j)] = static_cast<int>(support.size());
+        const double* fj = Fb.col(j).data();
+        for (int i = 0; i < n; ++i) {
+            if (fj[i] != 0.0) support.push_back(i);
+        }
+    }
+    start[static_cast<std::size_t>(N)] = static_cast<int>(support.size());
+    auto support_of = [&](Eigen::Index j, const int*& first, const int*& last) {
+        first = support.data() + start[static_cast<std::size_t>(j)];
+        last = support.data() + start[static_cast<std::size_t>(j) + 1];
+    };
+    // y(x_r) of every mode (m, N), and the load factor φ(x_p)ᵀ ψ_b of every mode
+    Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(m, N);
+    Eigen::VectorXd load_factor = Eigen::VectorXd::Zero(N);
+    for (int j = 0; j < N; ++j) {
+        const int *first, *last;
+        support_of(j, first, last);
+        const double* fj = Fb.col(j).data();
+        double b = 0.0;
+        for (const int* i = first; i != last; ++i) b += fj[*i] * phip[*i];
+        load_factor[j] = b;
+        for (int r = 0; r < m; ++r) {
+            double y = 0.0;
+            for (const int* i = first; i != last; ++i) y += phi(r, *i) * fj[*i];
+            Y(r, j) = y;
+        }
+    }
     const Eigen::ArrayXd mass = system.mass_diagonal().head(m).array();
     Eigen::ArrayXd k(m), c(m);
     for (int r = 0; r < m; ++r) {
@@ -266,7 +304,15 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
         const double* fa = Fb.col(a).data();
         const double* fb = Fb.col(b).data();
         double mm = 0.0, kk = 0.0, cc = 0.0;
-        for (int i = 0; i < n; ++i) {
+        const int *first, *last, *first_b, *last_b;
+        support_of(a, first, last);
+        support_of(b, first_b, last_b);
+        if (last_b - first_b < last - first) {
+            first = first_b;
+            last = last_b;
+        }
+        for (const int* it = first; it != last; ++it) {
+            const int i = *it;
             const double f = fa[i] * fb[i];
             mm += f;
             kk += beamK[i] * f;
@@ -316,26 +362,38 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
     std::vector<double> mode_peak(static_cast<std::size_t>(N));
     std::vector<int> mode_state(static_cast<std::size_t>(N));
     for (int j = 0; j < N; ++j) {
+        // the entries of the mode that are not 0, in ascending order: its m item entries, then
+        // its beam support (the first largest entry wins, as in dominant_state)
         const double* fj = F.col(j).data();
-        double peak = sqrt_mass[0] * std::abs(fj[0]);
+        const int *first, *last;
+        support_of(j, first, last);
+        auto for_entries = [&](auto&& f) {
+            for (int p = 0; p < m; ++p) f(p);
+            for (const int* i = first; i != last; ++i) f(m + *i);
+        };
+        double peak = -1.0;
         int at = 0;
-        for (int p = 1; p < N; ++p) {
+        for_entries([&](int p) {
             const double v = sqrt_mass[p] * std::abs(fj[p]);
             if (v > peak) {
                 peak = v;
                 at = p;
             }
+        });
+        if (!(peak > 0.0)) {  // no entry that is not 0: as the dense scan, state 0
+            peak = 0.0;
+            at = 0;
         }
         mode_peak[static_cast<std::size_t>(j)] = peak;
         mode_state[static_cast<std::size_t>(j)] = at;
-        for (int p = 0; p < N; ++p) {
-            if (!(sqrt_mass[p] * std::abs(fj[p]) >= kParticipation * peak)) continue;
+        for_entries([&](int p) {
+            if (!(sqrt_mass[p] * std::abs(fj[p]) >= kParticipation * peak)) return;
             if (owner[static_cast<std::size_t>(p)] < 0) {
                 owner[static_cast<std::size_t>(p)] = j;
             } else {
                 detail::unite(parent, owner[static_cast<std::size_t>(p)], j);
             }
-        }
+        });
     }
     detail::Groups ritz;
     detail::groups_of(parent, ritz);
@@ -387,7 +445,7 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
         if (kg == 1) {
             // a single mode: the closed form of M s² + C s + K = 0
             const int j = members[0];
-            const double bj = Fb.col(j).dot(phip);
+            const double bj = load_factor[j];
             const double disc = Cd[j] * Cd[j] - 4.0 * Md[j] * Kd[j];
             const int state = mode_state[static_cast<std::size_t>(j)];
             auto fill = [&](Eigen::Index col, cd s, cd beta) {
@@ -419,7 +477,7 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
             for (int a = 0; a < kg; ++a) {
                 const int ja = members[a];
                 Fg.col(a) = F.col(ja);
-                bg[a] = Fb.col(ja).dot(phip);
+                bg[a] = load_factor[ja];
                 for (int b = a; b < kg; ++b) {
                     prod(ja, members[b], Mg(a, b), Cg(a, b), Kg(a, b));
                     Mg(b, a) = Mg(a, b);

@@ -13,9 +13,11 @@
 
 #include "beamequip/envelope.hpp"
 #include "beamequip/modal.hpp"
+#include "beamequip/perturbation.hpp"
 #include "beamequip/poles.hpp"
 #include "characteristic.hpp"
 #include "paper.hpp"
+#include "perturbation_detail.hpp"
 #include "ritz_pair.hpp"
 
 using namespace beamequip;
@@ -242,4 +244,95 @@ TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnRandomSystems) {
         EXPECT_NEAR(e[0].t_end / default_t_end(s, load), 1.0, 1e-9) << trial;
     }
     EXPECT_GE(checked, 8);
+}
+
+TEST(Poles, PerturbationShapesOfAnySignAreThePerturbationModes) {
+    // the pole model's perturbation modes skip only the sign convention: every frequency is
+    // the same and every shape the same or negated, exactly (a negation is exact)
+    std::mt19937_64 rng(31);
+    int checked = 0;
+    for (int trial = 0; trial < 24; ++trial) {
+        const System s = random_system(rng, 1 + trial % 6);
+        ModalResult signed_modes;
+        try {
+            signed_modes = perturbation_modes(s, kDefaultTuningThreshold);
+        } catch (const std::invalid_argument&) {
+            continue;
+        }
+        const ModalResult any = detail::perturbation_modes_any_sign(s, kDefaultTuningThreshold);
+        ++checked;
+        ASSERT_EQ(any.frequencies, signed_modes.frequencies) << trial;
+        for (Eigen::Index j = 0; j < any.shapes.cols(); ++j) {
+            const bool same = any.shapes.col(j) == signed_modes.shapes.col(j);
+            const bool negated = any.shapes.col(j) == -signed_modes.shapes.col(j);
+            EXPECT_TRUE(same || negated) << trial << " " << j;
+        }
+    }
+    EXPECT_GE(checked, 18);
+}
+
+TEST(Poles, FirstOrderPolesOfSingleModesAreTheirDenseRayleighQuotients) {
+    // A pole of its own (no Ritz group) is the root of ψᵀM̄ψ s² + ψᵀC̄ψ s + ψᵀK̄ψ = 0 of its
+    // perturbation mode ψ, with beam residues ψ_b (ψᵀP)/(ψᵀM̄ψ (s − s̄)) and item residues
+    // either the cluster row ψ_r β or the item's own equation κ_r y_r/(m_r s² + κ_r) β,
+    // y_r = Σ_i φ_i(x_r) ψ_i. Here every product is formed with the dense matrices of Eq. 1.6
+    // (System::M, C, K), independently of the model's structured ones that skip the zero beam
+    // entries. Both sides are a few dozen operations on numbers of one scale: 1e-12 relative.
+    std::mt19937_64 rng(37);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int poles = 0;
+    for (int trial = 0; trial < 24; ++trial) {
+        const System s = random_system(rng, 1 + trial % 6);
+        const Point xp = paper::beam().L() * (0.1 + 0.8 * u(rng));
+        PoleModel fo;
+        ModalResult pm;
+        try {
+            fo = first_order_pole_model(s, xp, kDefaultTuningThreshold, true);
+            pm = perturbation_modes(s, kDefaultTuningThreshold);
+        } catch (const std::invalid_argument&) {
+            continue;
+        }
+        const int m = s.n_equipment(), n = s.n_modes(), N = m + n;
+        const Eigen::VectorXd P = s.load_vector(xp);
+        std::vector<cd> dense(static_cast<std::size_t>(N));
+        for (int j = 0; j < N; ++j) {
+            const Eigen::VectorXd psi = pm.shapes.col(j);
+            const double Md = psi.dot(s.M() * psi), Cd = psi.dot(s.C() * psi), Kd = psi.dot(s.K() * psi);
+            dense[static_cast<std::size_t>(j)] =
+                cd(-Cd / (2.0 * Md), std::sqrt(std::max(0.0, 4.0 * Md * Kd - Cd * Cd)) / (2.0 * Md));
+        }
+        for (Eigen::Index p = 0; p < fo.size(); ++p) {
+            if (fo.groups[static_cast<std::size_t>(p)] != -1 || fo.weights[p] != 2.0) continue;
+            const cd sp = fo.poles[p];
+            int j = 0;
+            for (int q = 1; q < N; ++q) {
+                if (std::abs(dense[static_cast<std::size_t>(q)] - sp) <
+                    std::abs(dense[static_cast<std::size_t>(j)] - sp)) {
+                    j = q;
+                }
+            }
+            ++poles;
+            EXPECT_LT(std::abs(dense[static_cast<std::size_t>(j)] - sp), 1e-12 * std::abs(sp))
+                << trial << " " << p;
+            const Eigen::VectorXd psi = pm.shapes.col(j);
+            const double Md = psi.dot(s.M() * psi);
+            const cd beta = psi.dot(P) / (Md * cd(0.0, 2.0 * sp.imag()));
+            const Eigen::VectorXcd beam = psi.tail(n).cast<cd>() * beta;
+            const double scale = beam.cwiseAbs().maxCoeff();
+            EXPECT_LT((fo.all_residues.col(p).tail(n) - beam).cwiseAbs().maxCoeff(), 1e-12 * scale)
+                << trial << " " << p;
+            const Eigen::VectorXd y = s.mode_shapes_at_items() * psi.tail(n);
+            for (int r = 0; r < m; ++r) {
+                const Equipment& e = s.equipment()[static_cast<std::size_t>(r)];
+                const cd kap = e.stiffness() + e.damping() * sp;
+                const cd own = kap * y[r] / (e.mass() * sp * sp + kap) * beta;
+                const cd row = psi[r] * beta;
+                const cd got = fo.residues(r, p);
+                const double tol = 1e-12 * std::max(std::abs(own), std::abs(row));
+                EXPECT_TRUE(std::abs(got - own) <= tol || std::abs(got - row) <= tol)
+                    << trial << " " << p << " " << r;
+            }
+        }
+    }
+    EXPECT_GE(poles, 300);
 }
