@@ -125,8 +125,15 @@ template struct SmallLUOf<double>;
 Characteristic::Characteristic(const System& system, const Point& x_p)
     : Characteristic(system, Eigen::VectorXd(system.load_vector(x_p).tail(system.n_modes()))) {}
 
-Characteristic::Characteristic(const System& system, const Eigen::VectorXd& phi_p)
-    : m_m(system.n_equipment()), m_n(system.n_modes()) {
+Characteristic::Characteristic(const System& system, const Eigen::VectorXd& phi_p) {
+    assign(system, phi_p);
+}
+
+void Characteristic::assign(const System& system, const Eigen::VectorXd& phi_p) {
+    m_m = system.n_equipment();
+    m_n = system.n_modes();
+    m_L.clear();  // set_poles() clears the flags of every mode
+    m_root = 0.0;
     m_Om = system.beam_frequencies().array();
     m_Om2 = m_Om.square();
     m_zeta = system.damping_ratios().array();

@@ -67,6 +67,9 @@ public:
     Characteristic(const System& system, const Point& x_p);
     /// The same, with the load's mode shapes phi_i(x_p) (n) already at hand (x_p checked).
     Characteristic(const System& system, const Eigen::VectorXd& phi_p);
+    /// Prepare for another system and load, as the constructor does, in this object's storage:
+    /// a characteristic kept between calls allocates nothing more for systems of one size.
+    void assign(const System& system, const Eigen::VectorXd& phi_p);
 
     /// The beam modes whose poles lie within a quarter of |s| of s (kKeptRadius): kept explicit.
     const std::vector<int>& near(cd s);

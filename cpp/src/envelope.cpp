@@ -117,8 +117,16 @@ struct Peak {
     double value = 0.0, time = 0.0;
 };
 
+// The search's buffers: the knot values qk of every q_j (read again by the Evaluator after
+// the search), the recurrences' state and coefficients, the candidates.
+struct SearchBuffers {
+    std::vector<cd> qk, q, e, g1, g2, z, E;
+    std::vector<std::pair<double, double>> cand;  // local maxima of the sampled |u|: (value, time)
+};
+
 // The maximum of |u| over [0, t_end] for the summed poles (Part IV §3).
-Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
+Peak search(const Terms& T, const Pulse& P, double t_end, SearchBuffers& B) {
+    std::vector<cd>& qk = B.qk;
     const std::size_t K = T.s.size();
     const Eigen::Index nk = P.t.size();
     double wmax = 0.0;
@@ -128,8 +136,8 @@ Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
     const double td = P.duration();
 
     Peak best;
-    // local maxima of the sampled |u|: (value, time)
-    std::vector<std::pair<double, double>> cand;
+    auto& cand = B.cand;
+    cand.clear();
     // the previous two samples |u| and their times
     double u1 = 0.0, u2 = 0.0, t1 = 0.0, t2 = 0.0;
     auto sample = [&](double t, double u) {
@@ -160,7 +168,11 @@ Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
 
     // --- during the pulse: the exact recurrence, each piece in equal sub-steps <= h
     qk.assign(static_cast<std::size_t>(nk) * K, 0.0);
-    std::vector<cd> q(K, 0.0), e(K), g1(K), g2(K);
+    std::vector<cd>&q = B.q, &e = B.e, &g1 = B.g1, &g2 = B.g2;
+    q.assign(K, 0.0);
+    e.resize(K);
+    g1.resize(K);
+    g2.resize(K);
     double cached = -1.0;
     bool done = false;
     for (Eigen::Index k = 0; k + 1 < nk && !done; ++k) {
@@ -199,7 +211,9 @@ Peak search(const Terms& T, const Pulse& P, double t_end, std::vector<cd>& qk) {
 
     // --- after the pulse: free phasors z_j = wR_j Q_j e^{s_j tau}
     if (!done && t_end > td) {
-        std::vector<cd> z(K), E(K);
+        std::vector<cd>&z = B.z, &E = B.E;
+        z.resize(K);
+        E.resize(K);
         for (std::size_t j = 0; j < K; ++j) {
             z[j] = T.wR[j] * q[j];
             E[j] = std::exp(T.s[j] * h);
@@ -275,9 +289,10 @@ void check_options(const EnvelopeOptions& o) {
 
 namespace {
 
-// The poles `which` and every other pole of their Ritz groups.
-std::vector<Eigen::Index> with_groups(const PoleModel& model, const std::vector<Eigen::Index>& which) {
-    std::vector<Eigen::Index> out = which;
+// The poles `which` and every other pole of their Ritz groups, into `out`.
+void with_groups(const PoleModel& model, const std::vector<Eigen::Index>& which,
+                 std::vector<Eigen::Index>& out) {
+    out = which;
     for (Eigen::Index j : which) {
         const int g = model.groups[static_cast<std::size_t>(j)];
         if (g < 0) continue;
@@ -288,7 +303,6 @@ std::vector<Eigen::Index> with_groups(const PoleModel& model, const std::vector<
             }
         }
     }
-    return out;
 }
 
 // The default window: the rule of default_t_end, beat_window, on the undamped exact natural
@@ -348,23 +362,57 @@ double window(const System& system, const PoleModel& model, double duration,
     return beat_window(w, duration);
 }
 
+// The buffers of one estimate, kept per thread from call to call (workspace()): a repeated
+// estimate of systems of one size reuses them, and the characteristic's matrices, instead of
+// allocating them again.
+struct Workspace {
+    std::optional<detail::Characteristic> characteristic;
+    SearchBuffers search;
+    Terms T;
+    std::vector<Eigen::Index> order, summed, refine, doubtful, all;
+    std::vector<std::vector<Eigen::Index>> summed_sets;
+    std::vector<double> c;
+    std::vector<cd> parts;
+    std::vector<std::size_t> idx, dom;
+    std::vector<char> in_sum;
+
+    // The characteristic of `system` for a load with mode shapes phi_p, in the storage of the
+    // previous one.
+    detail::Characteristic& characteristic_of(const System& system, const Eigen::VectorXd& phi_p) {
+        if (characteristic) {
+            characteristic->assign(system, phi_p);
+        } else {
+            characteristic.emplace(system, phi_p);
+        }
+        return *characteristic;
+    }
+};
+
+Workspace& workspace() {
+    thread_local Workspace ws;
+    return ws;
+}
+
 // The estimates with a given model; false if a pole that matters could not be refined (the
 // caller then takes the exact model).
 bool estimate_with(const System& system, PoleModel& model, detail::Characteristic* ch,
                    const Pulse& P, const EnvelopeOptions& options, const std::string& fallback,
-                   std::vector<EnvelopeEstimate>& out) {
+                   Workspace& ws, std::vector<EnvelopeEstimate>& out) {
     const Eigen::Index nP = model.size();
     const int m = system.n_equipment();
     out.assign(static_cast<std::size_t>(m), EnvelopeEstimate{});
     for (int r = 0; r < m; ++r) out[static_cast<std::size_t>(r)].item = r;
     if (nP == 0) return true;
 
-    std::vector<Eigen::Index> order(static_cast<std::size_t>(nP));
+    std::vector<Eigen::Index>& order = ws.order;
+    order.resize(static_cast<std::size_t>(nP));
     const double t_end = options.t_end > 0.0 ? options.t_end : window(system, model, P.duration(), ch);
 
-    std::vector<cd> qk;
-    std::vector<double> c(static_cast<std::size_t>(nP));
-    std::vector<std::vector<Eigen::Index>> summed_sets(static_cast<std::size_t>(m));
+    std::vector<double>& c = ws.c;
+    c.assign(static_cast<std::size_t>(nP), 0.0);
+    std::vector<std::vector<Eigen::Index>>& summed_sets = ws.summed_sets;
+    summed_sets.resize(static_cast<std::size_t>(m));
+    for (auto& set : summed_sets) set.clear();
     for (int r = 0; r < m; ++r) {
         EnvelopeEstimate& e = out[static_cast<std::size_t>(r)];
         e.t_end = t_end;
@@ -390,14 +438,16 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
         double rest = total, acc = 0.0;
         while (k < order.size() && (acc < 0.5 * total || k < 2)) acc += c[static_cast<std::size_t>(order[k++])];
         Peak pk;
-        Terms T;
+        Terms& T = ws.T;
+        std::vector<Eigen::Index>& summed = ws.summed;
         for (;;) {
-            std::vector<Eigen::Index> summed(order.begin(), order.begin() + static_cast<long>(k));
+            summed.assign(order.begin(), order.begin() + static_cast<long>(k));
             if (ch) {
                 // with the poles of their Ritz groups: a group's poles share their first-order
                 // errors, and a dark member (two items nearly in anti-phase) can be badly
                 // under-ranked by its first-order residue
-                const std::vector<Eigen::Index> refine = with_groups(model, summed);
+                std::vector<Eigen::Index>& refine = ws.refine;
+                with_groups(model, summed, refine);
                 if (!refine_poles(*ch, model, refine)) return false;
                 for (Eigen::Index j : refine) c[static_cast<std::size_t>(j)] = contribution(j);
             }
@@ -410,14 +460,15 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
                 T.s.push_back(model.poles[j]);
                 T.wR.push_back(model.weights[j] * model.residues(r, j));
             }
-            pk = search(T, P, t_end, qk);
+            pk = search(T, P, t_end, ws.search);
             if (k == order.size()) break;
             // First-order residues are not to be trusted with the decision (they range from
             // 0.3 to 18 times the exact ones): every pole left out that could carry more than
             // tolerance / kFirstOrderMargin of the estimate is refined first, and the rest is
             // judged with its exact residues.
             if (ch) {
-                std::vector<Eigen::Index> doubtful;
+                std::vector<Eigen::Index>& doubtful = ws.doubtful;
+                doubtful.clear();
                 for (std::size_t q = k; q < order.size(); ++q) {
                     const Eigen::Index j = order[q];
                     if (!model.exact[static_cast<std::size_t>(j)] &&
@@ -455,16 +506,18 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
             e.first_order_error = std::max(e.first_order_error, model.first_order_error[j]);
         }
         // the dominant poles at the peak
-        const Evaluator ev{T, P, qk, T.s.size()};
+        const Evaluator ev{T, P, ws.search.qk, T.s.size()};
         double u, du, d2u;
-        std::vector<cd> parts;
+        std::vector<cd>& parts = ws.parts;
         ev.at(pk.time, u, du, d2u, &parts);
-        std::vector<std::size_t> idx(parts.size());
+        std::vector<std::size_t>& idx = ws.idx;
+        idx.resize(parts.size());
         std::iota(idx.begin(), idx.end(), std::size_t{0});
         std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
             return std::abs(parts[a].real()) > std::abs(parts[b].real());
         });
-        std::vector<std::size_t> dom;
+        std::vector<std::size_t>& dom = ws.dom;
+        dom.clear();
         for (std::size_t q : idx) {
             if (dom.empty() || std::abs(parts[q].real()) >= kDominantShare * std::abs(u)) dom.push_back(q);
         }
@@ -486,11 +539,13 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
     // then counted with their exact residues too.
     if (!options.bound) return true;
     if (ch) {
-        std::vector<Eigen::Index> all(static_cast<std::size_t>(nP));
+        std::vector<Eigen::Index>& all = ws.all;
+        all.resize(static_cast<std::size_t>(nP));
         std::iota(all.begin(), all.end(), Eigen::Index{0});
         if (!refine_poles(*ch, model, all)) return false;
     }
-    std::vector<char> in_sum(static_cast<std::size_t>(nP));
+    std::vector<char>& in_sum = ws.in_sum;
+    in_sum.resize(static_cast<std::size_t>(nP));
     for (int r = 0; r < m; ++r) {
         EnvelopeEstimate& e = out[static_cast<std::size_t>(r)];
         std::fill(in_sum.begin(), in_sum.end(), 0);
@@ -517,14 +572,15 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
     // the load position is checked before any fallback below
     const Eigen::VectorXd phi_p = system.load_vector(x_p).tail(system.n_modes());
     const Pulse P(load);
+    Workspace& ws = workspace();
     std::vector<EnvelopeEstimate> out;
     if (options.modes != "exact") {
         std::string fallback;
         try {
             PoleModel model = first_order_pole_model(system, x_p, phi_p, options.tuning_threshold,
                                                      false);
-            detail::Characteristic ch(system, phi_p);
-            if (estimate_with(system, model, &ch, P, options, "", out)) return out;
+            detail::Characteristic& ch = ws.characteristic_of(system, phi_p);
+            if (estimate_with(system, model, &ch, P, options, "", ws, out)) return out;
             // a first-order pole that matters was too far from its exact root to be refined
             // (a strongly coupled cluster)
             fallback = "a first-order pole that carries the peak is too far off its exact root "
@@ -535,11 +591,11 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             fallback = err.what();
         }
         PoleModel exact = exact_pole_model(system, x_p);
-        estimate_with(system, exact, nullptr, P, options, fallback, out);
+        estimate_with(system, exact, nullptr, P, options, fallback, ws, out);
         return out;
     }
     PoleModel exact = exact_pole_model(system, x_p);
-    estimate_with(system, exact, nullptr, P, options, "", out);
+    estimate_with(system, exact, nullptr, P, options, "", ws, out);
     return out;
 }
 
