@@ -32,7 +32,9 @@ using cd = std::complex<double>;
 template <class Vec>
 int dominant_state(const Eigen::VectorXd& sqrt_mass, const Vec& psi) {
     Eigen::Index k = 0;
-    (sqrt_mass.array() * psi.array().abs()).maxCoeff(&k);
+    // |ψ_p| as sqrt(|ψ_p|²): no hypot call per entry (its overflow guard is not needed at
+    // mode-shape scales)
+    (sqrt_mass.array() * psi.array().abs2().sqrt()).maxCoeff(&k);
     return static_cast<int>(k);
 }
 
@@ -430,12 +432,15 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, const E
     auto item_row = [&](int r, cd s, cd psi_r, cd y_r, double peak) {
         const cd kap = k[r] + c[r] * s, den = mass[r] * s * s + kap;
         const double near = std::sqrt(std::norm(den) / std::norm(kap));  // |den| / |kap|
-        const bool participant = std::sqrt(mass[r]) * std::abs(psi_r) >= kParticipation * peak;
+        const bool participant =
+            std::sqrt(mass[r] * std::norm(psi_r)) >= kParticipation * peak;
         if ((participant && near < kResonant) || near <= 1e-12) return psi_r;
         return kap * y_r * (std::conj(den) / std::norm(den));  // den != 0 here
     };
     // the largest |M̄^{1/2} ψ| entry of a mode
-    auto peak_of = [&](const auto& psi) { return (sqrt_mass.array() * psi.array().abs()).maxCoeff(); };
+    auto peak_of = [&](const auto& psi) {
+        return (sqrt_mass.array() * psi.array().abs2().sqrt()).maxCoeff();
+    };
     PoleList list;          // a group's poles (reused)
     Eigen::VectorXcd y(m);  // y(x_r) of a group's mode
     for (int g = 0; g < ritz.count(); ++g) {
