@@ -260,16 +260,19 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, const E
     // a beam mode outside every cluster has one (the items couple beam modes only at second
     // order), an item's mode all n. Every product over beam entries below runs over one
     // column's support: the terms it skips are exact zeros, so the sums are the dense ones.
-    std::vector<int> start(static_cast<std::size_t>(N) + 1), support;
-    support.reserve(static_cast<std::size_t>(N) * static_cast<std::size_t>(m + 1) + static_cast<std::size_t>(n));
+    std::vector<int> start(static_cast<std::size_t>(N) + 1);
+    Eigen::VectorXi support(static_cast<Eigen::Index>(N) * n);  // not initialized: written below
+    int nnz = 0;
+    int* entry = support.data();
     for (int j = 0; j < N; ++j) {
-        start[static_cast<std::size_t>(j)] = static_cast<int>(support.size());
+        start[static_cast<std::size_t>(j)] = nnz;
         const double* fj = Fb.col(j).data();
         for (int i = 0; i < n; ++i) {
-            if (fj[i] != 0.0) support.push_back(i);
+            entry[nnz] = i;  // kept where the entry is not 0 (no branch per entry)
+            nnz += fj[i] != 0.0;
         }
     }
-    start[static_cast<std::size_t>(N)] = static_cast<int>(support.size());
+    start[static_cast<std::size_t>(N)] = nnz;
     auto support_of = [&](Eigen::Index j, const int*& first, const int*& last) {
         first = support.data() + start[static_cast<std::size_t>(j)];
         last = support.data() + start[static_cast<std::size_t>(j) + 1];
