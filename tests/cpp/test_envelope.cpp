@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <thread>
 #include <vector>
 
 #include "beamequip/beam.hpp"
@@ -217,4 +218,56 @@ TEST(Envelope, AnalysisLayerGivesEstimatesAndAdvice) {
     for (const Advice& a : loose.advice) w5 = w5 || a.rule == "envelope";
     const EnvelopeEstimate& e = std::get<std::vector<EnvelopeEstimate>>(loose.result)[0];
     EXPECT_EQ(w5, e.neglected > kEnvelopeWarning * e.estimate);
+}
+
+TEST(Envelope, RepeatedCallsOnOneThreadCarryNoState) {
+    // The estimate keeps its buffers and characteristic matrix per thread from call to call
+    // (envelope.cpp, Workspace). Each case is first computed alone, on a thread of its own (a
+    // fresh workspace); then all of them on this thread, in one order and in the reverse order:
+    // systems of different sizes and loads, with and without the bound, one that falls back to
+    // the exact model. Every result must be the fresh one, bit for bit (the same operations on
+    // the same inputs; only the storage is reused).
+    const Beam b = paper::beam();
+    std::vector<System> systems;
+    systems.push_back(cluster_system());
+    systems.push_back(paper::system(0.01, 0.0, 0.02, 20));
+    systems.push_back(paper::system(0.002, 0.05, 0.01, 30));
+    systems.push_back(System(b, {Equipment::tuned(b, 1, 1.5, 60.0, 0.0, 0.01)}, 10));
+    systems.push_back(System(b,
+                             {Equipment::tuned(b, 2, 0.004, 40.0, 0.0, 0.005),
+                              Equipment::tuned(b, 3, 0.003, 100.0, 0.02, 0.02)},
+                             12, 0.02));
+    const std::vector<ImpactLoad> loads = {paper::pulse(),
+                                           ImpactLoad::half_sine(2.0, 0.2, 70.0)};
+    struct Case {
+        std::size_t system, load;
+        bool bound;
+    };
+    std::vector<Case> cases;
+    for (std::size_t k = 0; k < systems.size(); ++k) {
+        for (std::size_t l = 0; l < loads.size(); ++l) cases.push_back({k, l, (k + l) % 2 == 0});
+    }
+    auto run = [&](const Case& c) {
+        EnvelopeOptions o;
+        o.bound = c.bound;
+        return envelope_estimate(systems[c.system], loads[c.load], o);
+    };
+    std::vector<std::vector<EnvelopeEstimate>> fresh(cases.size());
+    for (std::size_t q = 0; q < cases.size(); ++q) {
+        std::thread([&, q] { fresh[q] = run(cases[q]); }).join();
+    }
+    auto check = [&](std::size_t q, const char* pass) {
+        const std::vector<EnvelopeEstimate> e = run(cases[q]);
+        ASSERT_EQ(e.size(), fresh[q].size());
+        for (std::size_t r = 0; r < e.size(); ++r) {
+            EXPECT_EQ(e[r].estimate, fresh[q][r].estimate) << pass << " " << q << " " << r;
+            EXPECT_EQ(e[r].bound, fresh[q][r].bound) << pass << " " << q << " " << r;
+            EXPECT_EQ(e[r].time, fresh[q][r].time) << pass << " " << q << " " << r;
+            EXPECT_EQ(e[r].n_poles, fresh[q][r].n_poles) << pass << " " << q << " " << r;
+            EXPECT_EQ(e[r].modes, fresh[q][r].modes) << pass << " " << q << " " << r;
+        }
+    };
+    for (std::size_t q = 0; q < cases.size(); ++q) check(q, "forward");
+    for (std::size_t q = cases.size(); q-- > 0;) check(q, "reverse");
+    EXPECT_EQ(fresh[6][0].modes, "exact");  // the strongly coupled item: the exact model
 }
