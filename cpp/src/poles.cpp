@@ -248,8 +248,9 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
     return first_order_pole_model(system, x_p, phip, tuning_threshold, all_rows);
 }
 
-PoleModel first_order_pole_model(const System& system, const Point& x_p, const Eigen::VectorXd& phip,
-                                 double tuning_threshold, bool all_rows) {
+PoleModel first_order_pole_model(const System& system, const Point& x_p,
+                                 const Eigen::VectorXd& phip, double tuning_threshold,
+                                 bool all_rows) {
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
     const ModalResult pm = detail::perturbation_modes_any_sign(system, tuning_threshold);
     const Eigen::MatrixXd& F = pm.shapes;

@@ -297,9 +297,10 @@ TEST(Poles, FirstOrderPolesOfSingleModesAreTheirDenseRayleighQuotients) {
         std::vector<cd> dense(static_cast<std::size_t>(N));
         for (int j = 0; j < N; ++j) {
             const Eigen::VectorXd psi = pm.shapes.col(j);
-            const double Md = psi.dot(s.M() * psi), Cd = psi.dot(s.C() * psi), Kd = psi.dot(s.K() * psi);
-            dense[static_cast<std::size_t>(j)] =
-                cd(-Cd / (2.0 * Md), std::sqrt(std::max(0.0, 4.0 * Md * Kd - Cd * Cd)) / (2.0 * Md));
+            const double Md = psi.dot(s.M() * psi), Cd = psi.dot(s.C() * psi);
+            const double Kd = psi.dot(s.K() * psi);
+            const double im = std::sqrt(std::max(0.0, 4.0 * Md * Kd - Cd * Cd)) / (2.0 * Md);
+            dense[static_cast<std::size_t>(j)] = cd(-Cd / (2.0 * Md), im);
         }
         for (Eigen::Index p = 0; p < fo.size(); ++p) {
             if (fo.groups[static_cast<std::size_t>(p)] != -1 || fo.weights[p] != 2.0) continue;
