@@ -168,7 +168,10 @@ Peak search(const Terms& T, const Pulse& P, double t_end, SearchBuffers& B) {
 
     // --- during the pulse: the exact recurrence, each piece in equal sub-steps <= h
     qk.assign(static_cast<std::size_t>(nk) * K, 0.0);
-    std::vector<cd>&q = B.q, &e = B.e, &g1 = B.g1, &g2 = B.g2;
+    std::vector<cd>& q = B.q;
+    std::vector<cd>& e = B.e;
+    std::vector<cd>& g1 = B.g1;
+    std::vector<cd>& g2 = B.g2;
     q.assign(K, 0.0);
     e.resize(K);
     g1.resize(K);
@@ -211,7 +214,8 @@ Peak search(const Terms& T, const Pulse& P, double t_end, SearchBuffers& B) {
 
     // --- after the pulse: free phasors z_j = wR_j Q_j e^{s_j tau}
     if (!done && t_end > td) {
-        std::vector<cd>&z = B.z, &E = B.E;
+        std::vector<cd>& z = B.z;
+        std::vector<cd>& E = B.E;
         z.resize(K);
         E.resize(K);
         for (std::size_t j = 0; j < K; ++j) {
