@@ -81,6 +81,9 @@ inline const std::vector<std::string>& envelope_modes() {
 
 /// Envelope estimate of every item (in item order). The default window is beat_window() of
 /// the model's frequencies |s_j|, the rule of default_t_end().
+/// Safe to call from several threads at once. Each thread keeps its own buffers and
+/// characteristic matrix from one call to the next (sized by the largest system it has seen,
+/// freed when the thread ends), so repeated calls on systems of one size do not allocate them.
 /// \throws std::invalid_argument  a bad option (modes, t_end < 0, tolerance outside (0, 1),
 ///         tuning_threshold), the load outside the beam, and as the pole models
 std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const ImpactLoad& load,
