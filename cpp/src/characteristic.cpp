@@ -32,11 +32,11 @@ void reset(Mat& A, Mat& Ap, Eigen::Index K, bool derivative) {
 
 // When a Newton iteration on s has converged. `step2` is |delta|² of the step just taken, s2
 // the |s|² it reached, `prev2` |delta|² of the step before it (0 if none, or if it was
-// clipped), and `clipped` whether this one was. A step of relative size 1e-10 leaves an error of the order
-// of its square, far below the round-off of s. Earlier, once Newton is quadratic near a simple
-// root (e_{k+1} ~ C e_k², the steps being the errors, C ~ |delta_k|/|delta_{k-1}|²), the error
-// left after delta_k is ~ |delta_k|³/|delta_{k-1}|²: below 1e-14 |s| the step that would
-// measure it is not taken (the contraction condition keeps the estimate in the quadratic
+// clipped), and `clipped` whether this one was. A step of relative size 1e-10 leaves an error
+// of the order of its square, far below the round-off of s. Earlier, once Newton is quadratic
+// near a simple root (e_{k+1} ~ C e_k², the steps being the errors, C ~ |delta_k|/|delta_{k-1}|²),
+// the error left after delta_k is ~ |delta_k|³/|delta_{k-1}|²: below 1e-14 |s| the step that
+// would measure it is not taken (the contraction condition keeps the estimate in the quadratic
 // regime).
 bool converged(double step2, double prev2, bool clipped, double s2) {
     if (step2 <= 1e-20 * s2) return true;

@@ -278,9 +278,10 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
         first = support.data() + start[static_cast<std::size_t>(j)];
         last = support.data() + start[static_cast<std::size_t>(j) + 1];
     };
-    // y(x_r) of every mode (m, N), and the load factor φ(x_p)ᵀ ψ_b of every mode
-    Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(m, N);
-    Eigen::VectorXd load_factor = Eigen::VectorXd::Zero(N);
+    // y(x_r) of every mode (m, N), and the load factor φ(x_p)ᵀ ψ_b of every mode (every entry
+    // written below)
+    Eigen::MatrixXd Y(m, N);
+    Eigen::VectorXd load_factor(N);
     for (int j = 0; j < N; ++j) {
         const int *first, *last;
         support_of(j, first, last);
