@@ -185,18 +185,23 @@ double Beam::mode_shape(int i, const Point& p) const {
 }
 
 Eigen::VectorXd Beam::mode_shapes(int n, const Point& p) const {
+    Eigen::VectorXd phi;
+    mode_shapes_into(n, p, phi);
+    return phi;
+}
+
+void Beam::mode_shapes_into(int n, const Point& p, Eigen::VectorXd& phi) const {
     require_mode("n", n);
     const double x = coordinate("x", p);
-    Eigen::VectorXd phi(n);
+    phi.resize(n);
     if (m_supports == Supports::PinnedPinned) {
         for (int i = 0; i < n; ++i) phi[i] = m_amp * std::sin((i + 1) * kPi * x / m_L);
-        return phi;
+        return;
     }
     const double scale = 1.0 / std::sqrt(m_rhoA * m_L);
     for (int i = 0; i < n; ++i) {
         phi[i] = scale * clamped_value(clamped_mode(m_supports, i + 1), x / m_L);
     }
-    return phi;
 }
 
 std::vector<double> Beam::nodes(int i) const {

@@ -19,7 +19,7 @@ constexpr double kKeptRadius = 0.25;
 cd inv(cd z) { return std::conj(z) / std::norm(z); }
 double inv(double x) { return 1.0 / x; }
 
-// A, and A' where asked, K x K and zero (a resize to the same size keeps the storage)
+// A, and A' where asked, K x K and zero (Reusable: no allocation within the largest K so far)
 template <class Mat>
 void reset(Mat& A, Mat& Ap, Eigen::Index K, bool derivative) {
     A.resize(K, K);
@@ -65,7 +65,8 @@ bool newton_step(T& x, T delta, double max_step, double& prev2) {
 template <class Scalar>
 bool SmallLUOf<Scalar>::factor(const Matrix& A) {
     K = static_cast<int>(A.rows());
-    lu = A;
+    lu.resize(K, K);
+    lu.map() = A.map();
     piv.resize(static_cast<std::size_t>(K));
     // column-major: the updates run down the contiguous columns; every entry gets the same
     // operations in the same order (c ascending) as in the row-wise loop
@@ -253,7 +254,8 @@ void Characteristic::eval(cd s, bool derivative) {
     }
 }
 
-std::complex<double> Characteristic::derivative_form(const Eigen::VectorXcd& v) const {
+std::complex<double> Characteristic::derivative_form(
+    const Eigen::Ref<const Eigen::VectorXcd>& v) const {
     // A' = diag(m_diag_p) + Σ_{i∉L} d(1/D_i)/ds φ_i φ_iᵀ on the item block (the coupling
     // Φ_L is constant): vᵀA'v in O(mn), without forming A'
     const int m = m_m, nl = static_cast<int>(m_L.size()), n = m_n;
@@ -317,16 +319,17 @@ bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
         // start); then with u the vector before the last solve, A v = u / |A⁻¹u|
         double scale = 1.0;
         for (int pass = 0; pass < (it == 0 ? 2 : 1); ++pass) {
-            m_u = m_v;
+            m_u.resize(m_v.rows());
+            m_u.map() = m_v.map();
             m_lu.solve(m_v.data());
-            scale = m_v.norm();
+            scale = m_v.map().norm();
             if (!(scale > 0.0) || !std::isfinite(scale)) return false;
-            m_v /= scale;
+            m_v.map() /= scale;
         }
         // the eigenvalue's Newton step, A complex symmetric (vᵀ is the left vector):
         // delta = −vᵀA v / vᵀA'v
-        const cd num = (m_v.transpose() * m_u).value() / scale;
-        const cd den = derivative_form(m_v);
+        const cd num = (m_v.map().transpose() * m_u.map()).value() / scale;
+        const cd den = derivative_form(m_v.map());
         if (!(std::norm(den) > 0.0) || !std::isfinite(std::norm(num))) return false;
         if (newton_step(s, cd(-num * inv(den)), max_step, prev2)) {
             m_root = s;
@@ -424,15 +427,16 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
             double scale = 1.0;
             bool bad = false;
             for (int pass = 0; pass < (it == 0 ? 2 : 1); ++pass) {
-                m_ur = m_vr;
+                m_ur.resize(K);
+                m_ur.map() = m_vr.map();
                 m_lur.solve(m_vr.data());
-                scale = m_vr.norm();
+                scale = m_vr.map().norm();
                 if (!(scale > 0.0) || !std::isfinite(scale)) bad = true;
                 if (bad) break;
-                m_vr /= scale;
+                m_vr.map() /= scale;
             }
             if (bad) break;
-            const double num = m_vr.dot(m_ur) / scale;
+            const double num = m_vr.map().dot(m_ur.map()) / scale;
             double den = 0.0;
             for (int k = 0; k < K; ++k) den += m_diag_pr[k] * m_vr[k] * m_vr[k];
             const double* gp = m_w.data() + m_n;
@@ -474,10 +478,10 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
     start_vector();
     for (int it = 0; it < 2; ++it) {
         m_lu.solve(m_v.data());
-        m_v /= m_v.norm();
+        m_v.map() /= m_v.map().norm();
     }
-    const cd den = derivative_form(m_v);
-    const cd vb = (m_v.transpose() * m_b).value();
+    const cd den = derivative_form(m_v.map());
+    const cd vb = (m_v.map().transpose() * m_b.map()).value();
     R.resize(m);
     const cd f = vb * inv(s * s * den);
     for (int r = 0; r < m; ++r) R[r] = -m_v[nl + r] * f / m_mass[r];

@@ -15,6 +15,8 @@
 
 #include <Eigen/Core>
 #include <complex>
+#include <cstddef>
+#include <new>
 #include <vector>
 
 #include "beamequip/system.hpp"
@@ -35,10 +37,50 @@ inline double mul_re(std::complex<double> a, std::complex<double> b) {
 /// a b for real operands, beside mul() for complex ones (SmallLUOf is written once for both).
 inline double mul(double a, double b) { return a * b; }
 
+/// A dynamic matrix or column vector (Plain: its Eigen type) whose storage keeps its capacity
+/// when it is resized: the entries live in a std::vector, seen through an Eigen::Map that
+/// resize() re-seats. An Eigen matrix frees and allocates again at every change of size, and
+/// the characteristic's size K = |L| + m changes from pole to pole. Not copyable (the map
+/// would point into the other's storage).
+template <class Plain>
+class Reusable {
+public:
+    using Scalar = typename Plain::Scalar;
+    using Map = Eigen::Map<Plain>;
+
+    Reusable() = default;
+    Reusable(const Reusable&) = delete;
+    Reusable& operator=(const Reusable&) = delete;
+
+    /// rows x cols, entries unspecified; no allocation within the largest size so far.
+    void resize(Eigen::Index rows, Eigen::Index cols) {
+        const auto need = static_cast<std::size_t>(rows * cols);
+        if (m_storage.size() < need) m_storage.resize(need);
+        new (&m_map) Map(m_storage.data(), rows, cols);  // re-seating a Map, as Eigen documents
+    }
+    /// A column vector of `size` entries.
+    void resize(Eigen::Index size) { resize(size, 1); }
+    void setZero() { m_map.setZero(); }
+
+    Map& map() { return m_map; }
+    const Map& map() const { return m_map; }
+    Scalar& operator()(Eigen::Index r, Eigen::Index c) { return m_map(r, c); }
+    Scalar operator()(Eigen::Index r, Eigen::Index c) const { return m_map(r, c); }
+    Scalar& operator[](Eigen::Index i) { return m_map[i]; }
+    Scalar operator[](Eigen::Index i) const { return m_map[i]; }
+    Scalar* data() { return m_map.data(); }
+    const Scalar* data() const { return m_map.data(); }
+    Eigen::Index rows() const { return m_map.rows(); }
+
+private:
+    std::vector<Scalar> m_storage;
+    Map m_map{nullptr, 0, Plain::ColsAtCompileTime == 1 ? 1 : 0};
+};
+
 /// LU with partial pivoting of a small real or complex matrix, allocation-free once sized.
 template <class Scalar>
 struct SmallLUOf {
-    using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+    using Matrix = Reusable<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>;
     Matrix lu;
     std::vector<int> piv;
     int K = 0;
@@ -79,7 +121,7 @@ public:
     void eval(cd s, bool derivative = true);
 
     /// vᵀ A'(s) v at the s of the last eval() (with or without `derivative`), in O(mn).
-    cd derivative_form(const Eigen::VectorXcd& v) const;
+    cd derivative_form(const Eigen::Ref<const Eigen::VectorXcd>& v) const;
 
     /// A root of det A(s) near `seed` by Newton's method, each step at most `max_step` long:
     /// on the eigenvalue of A nearest zero (O(K²) a step besides the factorization), or on
@@ -103,8 +145,6 @@ public:
     void residues(Eigen::VectorXcd& R);
 
     int n_items() const { return m_m; }
-    const Eigen::MatrixXcd& matrix() const { return m_A; }
-    const Eigen::MatrixXcd& derivative() const { return m_Ap; }
 
 private:
     /// Newton on the eigenvalue of A(s) nearest zero, its null vector by inverse iteration
@@ -133,11 +173,12 @@ private:
     // 0 for the kept ones)
     std::vector<double> m_w;
     mutable std::vector<double> m_y;  // scratch of derivative_form: Re, Im of φ_iᵀ v (n each)
-    Eigen::MatrixXcd m_A, m_Ap;
-    Eigen::VectorXcd m_b, m_v, m_u, m_diag_p;  // m_diag_p: the diagonal part of A'
+    // of size K, kept from pole to pole
+    Reusable<Eigen::MatrixXcd> m_A, m_Ap;
+    Reusable<Eigen::VectorXcd> m_b, m_v, m_u, m_diag_p;  // m_diag_p: the diagonal part of A'
     SmallLU m_lu;
-    Eigen::MatrixXd m_Ar, m_Apr;  // undamped_root(): A(iω), dA/dω
-    Eigen::VectorXd m_vr, m_ur, m_diag_pr;
+    Reusable<Eigen::MatrixXd> m_Ar, m_Apr;  // undamped_root(): A(iω), dA/dω
+    Reusable<Eigen::VectorXd> m_vr, m_ur, m_diag_pr;
     SmallLUOf<double> m_lur;
     cd m_root = 0.0;  // the root the last root() call found
 };
@@ -150,9 +191,11 @@ struct PoleModel;
 /// refine_poles() (poles.hpp) with a characteristic matrix prepared by the caller.
 bool refine_poles(detail::Characteristic& ch, PoleModel& model,
                   const std::vector<Eigen::Index>& which);
-/// first_order_pole_model() (poles.hpp) with the load's mode shapes phi_p = φ_i(x_p) (n)
-/// computed by the caller, who also builds the characteristic matrix from them.
-PoleModel first_order_pole_model(const System& system, const Point& x_p,
-                                 const Eigen::VectorXd& phi_p, double tuning_threshold,
-                                 bool all_rows);
+/// first_order_pole_model() (poles.hpp) into `out`, with the load's mode shapes
+/// phi_p = φ_i(x_p) (n) computed by the caller, who also builds the characteristic matrix from
+/// them. Every member of `out` is written, in its own storage; the model's other buffers are
+/// kept per thread, so a repeated call for a system of one size allocates nothing (but in the
+/// block eigen-solve of a Ritz group of more than two modes).
+void first_order_pole_model(const System& system, const Point& x_p, const Eigen::VectorXd& phi_p,
+                            double tuning_threshold, bool all_rows, PoleModel& out);
 }  // namespace beamequip

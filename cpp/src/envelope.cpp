@@ -14,6 +14,8 @@
 #include "beamequip/modal.hpp"  // beat_window
 #include "beamequip/validate.hpp"
 #include "characteristic.hpp"
+#include "modal_detail.hpp"
+#include "stable_sort.hpp"
 
 namespace beamequip {
 
@@ -319,21 +321,33 @@ double default_t_end_of(const System& system, double duration) {
     return beat_window(exact_modes(system).frequencies, duration);
 }
 
+// The buffers of window().
+struct WindowBuffers {
+    Eigen::VectorXd w;
+    std::vector<char> exact;
+    std::vector<Eigen::Index> idx, merge, todo;
+};
+
 double window(const System& system, const PoleModel& model, double duration,
-              detail::Characteristic* ch) {
-    Eigen::VectorXd w = model.undamped_frequencies;
-    if (model.method == "exact") return beat_window(w, duration);
+              detail::Characteristic* ch, WindowBuffers& buf) {
+    Eigen::VectorXd& w = buf.w;
+    w = model.undamped_frequencies;
+    if (model.method == "exact") return detail::beat_window_in_place(w, duration);
     const Eigen::Index n = w.size();
-    std::vector<char> exact(static_cast<std::size_t>(n), 0);
+    std::vector<char>& exact = buf.exact;
+    exact.assign(static_cast<std::size_t>(n), 0);
     // the damped characteristic's data, its damping left out by undamped_root (no second
     // set-up)
     std::optional<detail::Characteristic> own;
     if (!ch) ch = &own.emplace(system, model.x_p);
-    std::vector<Eigen::Index> idx(static_cast<std::size_t>(n));
+    std::vector<Eigen::Index>& idx = buf.idx;
+    idx.resize(static_cast<std::size_t>(n));
     for (Eigen::Index guard = 0; guard <= n; ++guard) {
         std::iota(idx.begin(), idx.end(), Eigen::Index{0});
-        std::stable_sort(idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return w[a] < w[b]; });
-        std::vector<Eigen::Index> todo;
+        detail::stable_sort(idx.begin(), idx.end(),
+                            [&](Eigen::Index a, Eigen::Index b) { return w[a] < w[b]; }, buf.merge);
+        std::vector<Eigen::Index>& todo = buf.todo;
+        todo.clear();
         if (!exact[static_cast<std::size_t>(idx[0])]) todo.push_back(idx[0]);
         double gap = HUGE_VAL;
         std::size_t close = 0;
@@ -349,7 +363,7 @@ double window(const System& system, const PoleModel& model, double duration,
                 if (!exact[static_cast<std::size_t>(j)]) todo.push_back(j);
             }
         }
-        if (todo.empty()) return beat_window(w, duration);
+        if (todo.empty()) return detail::beat_window_in_place(w, duration);
         for (Eigen::Index j : todo) {
             double near = 0.5 * w[j];
             for (Eigen::Index q = 0; q < n; ++q) {
@@ -363,7 +377,7 @@ double window(const System& system, const PoleModel& model, double duration,
             exact[static_cast<std::size_t>(j)] = 1;
         }
     }
-    return beat_window(w, duration);
+    return detail::beat_window_in_place(w, duration);
 }
 
 // The buffers of one estimate, kept per thread from call to call (workspace()): a repeated
@@ -371,13 +385,16 @@ double window(const System& system, const PoleModel& model, double duration,
 // allocating them again.
 struct Workspace {
     std::optional<detail::Characteristic> characteristic;
+    PoleModel model;
+    Eigen::VectorXd phi_p;  // the load's mode shapes φ_i(x_p)
+    WindowBuffers window;
     SearchBuffers search;
     Terms T;
-    std::vector<Eigen::Index> order, summed, refine, doubtful, all;
+    std::vector<Eigen::Index> order, summed, refine, doubtful, all, merge;
     std::vector<std::vector<Eigen::Index>> summed_sets;
     std::vector<double> c;
     std::vector<cd> parts;
-    std::vector<std::size_t> idx, dom;
+    std::vector<std::size_t> idx, dom, merge_idx;
     std::vector<char> in_sum;
 
     // The characteristic of `system` for a load with mode shapes phi_p, in the storage of the
@@ -410,7 +427,9 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
 
     std::vector<Eigen::Index>& order = ws.order;
     order.resize(static_cast<std::size_t>(nP));
-    const double t_end = options.t_end > 0.0 ? options.t_end : window(system, model, P.duration(), ch);
+    const double t_end = options.t_end > 0.0
+                             ? options.t_end
+                             : window(system, model, P.duration(), ch, ws.window);
 
     std::vector<double>& c = ws.c;
     c.assign(static_cast<std::size_t>(nP), 0.0);
@@ -429,9 +448,12 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
         };
         std::iota(order.begin(), order.end(), Eigen::Index{0});
         for (Eigen::Index j = 0; j < nP; ++j) c[static_cast<std::size_t>(j)] = contribution(j);
-        std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
-            return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
-        });
+        detail::stable_sort(
+            order.begin(), order.end(),
+            [&](Eigen::Index a, Eigen::Index b) {
+                return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
+            },
+            ws.merge);
         double total = 0.0;
         for (double v : c) total += v;
         if (total == 0.0) continue;  // nothing reaches the item (zero load, or every node)
@@ -490,10 +512,12 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
             for (std::size_t q = k; q < order.size(); ++q) rest += c[static_cast<std::size_t>(order[q])];
             if (rest <= options.tolerance * pk.value) break;
             // re-rank what is left out, and add poles until the rest is below the tolerance
-            std::stable_sort(order.begin() + static_cast<long>(k), order.end(),
-                             [&](Eigen::Index a, Eigen::Index b) {
-                                 return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
-                             });
+            detail::stable_sort(
+                order.begin() + static_cast<long>(k), order.end(),
+                [&](Eigen::Index a, Eigen::Index b) {
+                    return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
+                },
+                ws.merge);
             while (k < order.size() && rest > options.tolerance * pk.value) {
                 rest -= c[static_cast<std::size_t>(order[k++])];
             }
@@ -517,9 +541,12 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
         std::vector<std::size_t>& idx = ws.idx;
         idx.resize(parts.size());
         std::iota(idx.begin(), idx.end(), std::size_t{0});
-        std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
-            return std::abs(parts[a].real()) > std::abs(parts[b].real());
-        });
+        detail::stable_sort(
+            idx.begin(), idx.end(),
+            [&](std::size_t a, std::size_t b) {
+                return std::abs(parts[a].real()) > std::abs(parts[b].real());
+            },
+            ws.merge_idx);
         std::vector<std::size_t>& dom = ws.dom;
         dom.clear();
         for (std::size_t q : idx) {
@@ -573,16 +600,17 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
                                                 const EnvelopeOptions& options) {
     check_options(options);
     const Point& x_p = load.x();
-    // the load position is checked before any fallback below
-    const Eigen::VectorXd phi_p = system.load_vector(x_p).tail(system.n_modes());
-    const Pulse P(load);
     Workspace& ws = workspace();
+    // the load position is checked before any fallback below
+    Eigen::VectorXd& phi_p = ws.phi_p;
+    system.load_shapes(x_p, phi_p);
+    const Pulse P(load);
     std::vector<EnvelopeEstimate> out;
     if (options.modes != "exact") {
         std::string fallback;
         try {
-            PoleModel model = first_order_pole_model(system, x_p, phi_p, options.tuning_threshold,
-                                                     false);
+            PoleModel& model = ws.model;
+            first_order_pole_model(system, x_p, phi_p, options.tuning_threshold, false, model);
             detail::Characteristic& ch = ws.characteristic_of(system, phi_p);
             if (estimate_with(system, model, &ch, P, options, "", ws, out)) return out;
             // a first-order pole that matters was too far from its exact root to be refined

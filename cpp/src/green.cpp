@@ -7,6 +7,8 @@
 
 #include "beamequip/poles.hpp"
 #include "beamequip/validate.hpp"
+#include "green_detail.hpp"
+#include "perturbation_detail.hpp"
 
 namespace beamequip {
 
@@ -97,17 +99,27 @@ void check_closed_form(const System& system, const Point& x_p) {
     }
 }
 
-// green_model; with want_coefficients false the poles and coefficients are left empty (the
-// SRSS terms, pair_of_item and the tuned-pair models are the same, as are the checks).
-GreenModel green_core(const System& system, const Point& x_p, const std::vector<TunedPair>& pairs,
-                      bool want_coefficients) {
+// The buffers of green_core.
+struct GreenBuffers {
+    Eigen::VectorXd phi_p, lam, comp, beam_comp;
+    Eigen::MatrixXd phi_r, item, Wrm, rows;
+    std::vector<int> pair_of_mode;
+};
+
+// green_model into `out` (every member written, in its own storage); with want_coefficients
+// false the poles and coefficients are left empty (the SRSS terms, pair_of_item and the
+// tuned-pair models are the same, as are the checks).
+void green_core(const System& system, const Point& x_p, const std::vector<TunedPair>& pairs,
+                bool want_coefficients, GreenBuffers& buf, GreenModel& out) {
     const Structure& st = system.structure();
     check_closed_form(system, x_p);
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
     const Eigen::VectorXd& zeta = system.damping_ratios();  // per mode
     const Eigen::VectorXd& Om = system.beam_frequencies();
-    Eigen::VectorXd phi_p = st.mode_shapes(n, x_p);
-    Eigen::MatrixXd phi_r = system.mode_shapes_at_items();
+    Eigen::VectorXd& phi_p = buf.phi_p;
+    st.mode_shapes_into(n, x_p, phi_p);
+    Eigen::MatrixXd& phi_r = buf.phi_r;
+    phi_r = system.mode_shapes_at_items();
     for (int i = 0; i < n; ++i) {
         if (st.is_node_value(i + 1, phi_p[i])) phi_p[i] = 0.0;
         for (int r = 0; r < m; ++r) {
@@ -115,7 +127,8 @@ GreenModel green_core(const System& system, const Point& x_p, const std::vector<
         }
     }
     // per item: sqrt(m_r), omega_r, xi_r, then omega_r^2 and the zeroth-order eigenvalue
-    Eigen::MatrixXd item(m, 3);
+    Eigen::MatrixXd& item = buf.item;
+    item.resize(m, 3);
     auto sq = item.col(0), w = item.col(1), xi = item.col(2);
     for (int r = 0; r < m; ++r) {
         const Equipment& e = system.equipment()[r];
@@ -124,15 +137,17 @@ GreenModel green_core(const System& system, const Point& x_p, const std::vector<
         xi[r] = e.damping_ratio();
     }
     // W_{r, m+i} = -omega_r^2 g_ri, g_ri = sqrt(m_r) phi_i(x_r) (Eq. 1.12)
-    Eigen::MatrixXd Wrm(m, n);
+    Eigen::MatrixXd& Wrm = buf.Wrm;
+    Wrm.resize(m, n);
     for (int r = 0; r < m; ++r) {
         for (int i = 0; i < n; ++i) Wrm(r, i) = -(w[r] * w[r]) * (sq[r] * phi_r(r, i));
     }
 
-    GreenModel out;
+    out.paper = true;
     out.pairs = pairs;
     out.pair_of_item.assign(m, -1);
-    std::vector<int> pair_of_mode(n, -1);
+    std::vector<int>& pair_of_mode = buf.pair_of_mode;
+    pair_of_mode.assign(n, -1);
     for (int k = 0; k < static_cast<int>(pairs.size()); ++k) {
         const TunedPair& p = pairs[k];
         check_pair(p, k, m, n);
@@ -147,7 +162,8 @@ GreenModel green_core(const System& system, const Point& x_p, const std::vector<
         pair_of_mode[p.mode - 1] = k;
     }
     // zeroth-order eigenvalues; a unit vector of a pair has the degenerate value Omega^2
-    Eigen::VectorXd lam(N);
+    Eigen::VectorXd& lam = buf.lam;
+    lam.resize(N);
     auto lam_item = lam.head(m), lam_mode = lam.tail(n);
     lam_item = w.cwiseProduct(w);
     lam_mode = Om.cwiseProduct(Om);
@@ -164,15 +180,22 @@ GreenModel green_core(const System& system, const Point& x_p, const std::vector<
     for (int i = 0; i < n; ++i) nP += pair_of_mode[i] < 0 && phi_p[i] != 0.0;
     if (want_coefficients) {
         out.poles.resize(nP);
-        out.coefficients = Eigen::MatrixXcd::Zero(N, nP);
+        out.coefficients.setZero(N, nP);
+    } else {
+        out.poles.resize(0);
+        out.coefficients.resize(0, 0);
     }
     Eigen::Index col = 0;
     out.srss.resize(m);
-    for (auto& v : out.srss) v.reserve(static_cast<std::size_t>(n + 2 + 2 * n_pairs));
+    for (auto& v : out.srss) {
+        v.clear();
+        v.reserve(static_cast<std::size_t>(n + 2 + 2 * n_pairs));
+    }
 
     // --- detuned equipment modes (Eqs. 2.1.3-2.1.5, 2.2.1-2.2.2): the beam modes' first-order
     // components all feed ONE modal load D_r (the SRSS of Eq. 4.1.1 must square the sum)
-    Eigen::VectorXd comp(n);  // beam rows of psi_r: W_{m+i,r}/(omega_r^2 - lambda0_i)
+    Eigen::VectorXd& comp = buf.comp;  // beam rows of psi_r: W_{m+i,r}/(omega_r^2 - lambda0_i)
+    comp.resize(n);
     for (int r = 0; r < m; ++r) {
         if (out.pair_of_item[r] >= 0) continue;
         double D = 0.0;
@@ -210,8 +233,11 @@ GreenModel green_core(const System& system, const Point& x_p, const std::vector<
     }
 
     // --- tuned pairs (Eqs. 3.2.3-3.2.9 by residues)
-    Eigen::VectorXd beam_comp(n);
-    Eigen::MatrixXd rows(N, 2);
+    Eigen::VectorXd& beam_comp = buf.beam_comp;
+    beam_comp.resize(n);
+    Eigen::MatrixXd& rows = buf.rows;
+    rows.resize(N, 2);
+    out.tuned.clear();
     out.tuned.reserve(pairs.size());
     for (const TunedPair& p : pairs) {
         const int k = p.item, l = p.mode - 1;
@@ -289,6 +315,13 @@ GreenModel green_core(const System& system, const Point& x_p, const std::vector<
             }
         }
     }
+}
+
+GreenModel green_core(const System& system, const Point& x_p, const std::vector<TunedPair>& pairs,
+                      bool want_coefficients) {
+    GreenBuffers buf;
+    GreenModel out;
+    green_core(system, x_p, pairs, want_coefficients, buf, out);
     return out;
 }
 
@@ -313,9 +346,20 @@ bool paper_model_applies(const std::vector<Cluster>& clusters) {
 
 GreenModel closed_form_model(const System& system, const Point& x_p, double tuning_threshold,
                              bool want_coefficients) {
-    const ModalResult structure = perturbation_structure(system, tuning_threshold);
+    GreenModel out;
+    detail::closed_form_model(system, x_p, tuning_threshold, want_coefficients, out);
+    return out;
+}
+
+void detail::closed_form_model(const System& system, const Point& x_p, double tuning_threshold,
+                               bool want_coefficients, GreenModel& out) {
+    // kept per thread, so that a repeated model of the paper's kind allocates nothing
+    thread_local ModalResult structure;
+    thread_local GreenBuffers buf;
+    detail::perturbation_structure(system, tuning_threshold, structure);
     if (paper_model_applies(structure.clusters)) {
-        return green_core(system, x_p, structure.tuned_pairs, want_coefficients);
+        green_core(system, x_p, structure.tuned_pairs, want_coefficients, buf, out);
+        return;
     }
     // The general first-order model: the perturbation modes of every cluster as damped
     // Rayleigh-Ritz groups (poles.hpp), each pole a term of the modal sum and, for the
@@ -323,7 +367,7 @@ GreenModel closed_form_model(const System& system, const Point& x_p, double tuni
     check_closed_form(system, x_p);
     const PoleModel pm = first_order_pole_model(system, x_p, tuning_threshold, want_coefficients);
     const int m = system.n_equipment();
-    GreenModel out;
+    out = GreenModel{};
     out.paper = false;
     out.pair_of_item.assign(static_cast<std::size_t>(m), -1);
     out.srss.resize(static_cast<std::size_t>(m));
@@ -340,7 +384,6 @@ GreenModel closed_form_model(const System& system, const Point& x_p, double tuni
         out.poles = pm.poles;
         out.coefficients = pm.all_residues * (0.5 * pm.weights).asDiagonal();
     }
-    return out;
 }
 
 TimeHistory closed_form_response(const System& system, const ImpactLoad& load,

@@ -7,6 +7,7 @@
 
 #include "beamequip/beam.hpp"
 #include "beamequip/validate.hpp"
+#include "modal_detail.hpp"
 
 namespace beamequip {
 
@@ -115,6 +116,10 @@ double default_t_end(const System& system, const ImpactLoad& load) {
 
 double beat_window(const Eigen::VectorXd& frequencies, double duration) {
     Eigen::VectorXd w = frequencies;
+    return detail::beat_window_in_place(w, duration);
+}
+
+double detail::beat_window_in_place(Eigen::VectorXd& w, double duration) {
     std::sort(w.data(), w.data() + w.size());
     const double t1 = kTwoPi / w[0];
     double window = 10.0 * t1;

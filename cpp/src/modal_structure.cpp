@@ -81,8 +81,14 @@ double ModalStructure::mode_shape(int i, const Point& p) const {
 }
 
 Eigen::VectorXd ModalStructure::mode_shapes(int n, const Point& p) const {
+    Eigen::VectorXd phi;
+    mode_shapes_into(n, p, phi);
+    return phi;
+}
+
+void ModalStructure::mode_shapes_into(int n, const Point& p, Eigen::VectorXd& out) const {
     require_mode("n", n);
-    return m_shapes.row(index_of("x", p)).head(n).transpose();
+    out = m_shapes.row(index_of("x", p)).head(n).transpose();
 }
 
 double ModalStructure::mode_amplitude(int i) const {

@@ -5,6 +5,7 @@
 
 #include "beamequip/spectrum.hpp"
 #include "beamequip/validate.hpp"
+#include "green_detail.hpp"
 
 namespace beamequip {
 
@@ -76,8 +77,12 @@ void estimate_all(const System& system, const ImpactLoad& load, double tuning_th
                   const std::string& spectrum, std::vector<PeakEstimate>* details, double* est) {
     bool residual = false, pseudo = false;
     parse_spectrum(spectrum, residual, pseudo);
-    const GreenModel g = closed_form_model(system, load.x(), tuning_threshold, false);
-    const PreparedLoad prepared(load);
+    // kept per thread, so that a repeated estimate of a system of one size allocates nothing
+    // (but its result) for the paper's model
+    thread_local GreenModel g;
+    detail::closed_form_model(system, load.x(), tuning_threshold, false, g);
+    thread_local PreparedLoad prepared(load);  // the first load of the thread, then each one
+    prepared.assign(load);
     const int m = system.n_equipment();
     if (details) details->reserve(static_cast<std::size_t>(m));
     for (int r = 0; r < m; ++r) {

@@ -16,6 +16,7 @@
 
 #include "beamequip/validate.hpp"
 #include "perturbation_detail.hpp"
+#include "stable_sort.hpp"
 #include "union_find.hpp"
 
 namespace beamequip {
@@ -74,12 +75,11 @@ struct Coupling {
     Eigen::MatrixXd g;       // signed g_ri = sqrt(m_r) phi_i(x_r) (m, n); exact 0 at nodes
 };
 
-Coupling coupling(const System& system) {
+void coupling(const System& system, Coupling& c) {
     const Structure& st = system.structure();
     const auto& items = system.equipment();
     const int n = system.n_modes();
     const int m = static_cast<int>(items.size());
-    Coupling c;
     c.masses.resize(m);
     c.omegas.resize(m);
     for (int r = 0; r < m; ++r) {
@@ -88,14 +88,13 @@ Coupling coupling(const System& system) {
     }
     c.Omegas = system.beam_frequencies();
     const Eigen::MatrixXd& phi = system.mode_shapes_at_items();  // phi_i(x_r)
-    c.g = Eigen::MatrixXd::Zero(m, n);
+    c.g.setZero(m, n);
     for (int r = 0; r < m; ++r) {
         for (int i = 0; i < n; ++i) {
             if (st.is_node_value(i + 1, phi(r, i))) continue;  // no coupling at a node
             c.g(r, i) = std::sqrt(items[r].mass()) * phi(r, i);
         }
     }
-    return c;
 }
 
 // Throw if an item is tuned (rule (a)) to a mode of the structure above n_modes
@@ -175,8 +174,7 @@ struct Core {
     }
 };
 
-Core make_core(const Coupling& cpl) {
-    Core core;
+void make_core(const Coupling& cpl, Core& core) {
     const int m = core.m = static_cast<int>(cpl.omegas.size());
     const int n = core.n = static_cast<int>(cpl.Omegas.size());
     core.N = m + n;
@@ -190,7 +188,6 @@ Core make_core(const Coupling& cpl) {
     for (int r = 0; r < m; ++r) {
         for (int i = 0; i < n; ++i) core.Wg(r, i) = -(cpl.omegas[r] * cpl.omegas[r]) * cpl.g(r, i);
     }
-    return core;
 }
 
 // A cluster eigenvalue <= 0: the coupling is too large for the method (_check_positive).
@@ -370,9 +367,9 @@ void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, do
 
 // ------------------------------------------------------------ step 1: forming the clusters
 // Rules (a) and (b) of perturbation.hpp as unions in `parent` (_form_clusters); the rule-(a)
-// pairs in the order found (by item, then mode).
-std::vector<TunedPair> form_clusters(const Core& core, const Coupling& cpl, double tau,
-                                     std::vector<int>& parent) {
+// pairs in the order found (by item, then mode) in `pairs`; `tuned` is a buffer.
+void form_clusters(const Core& core, const Coupling& cpl, double tau, std::vector<int>& parent,
+                   std::vector<TunedPair>& pairs, std::vector<char>& tuned) {
     const int m = core.m, n = core.n;
     const Eigen::VectorXd& omegas = cpl.omegas;
     const Eigen::VectorXd& Omegas = cpl.Omegas;
@@ -381,8 +378,8 @@ std::vector<TunedPair> form_clusters(const Core& core, const Coupling& cpl, doub
     std::iota(parent.begin(), parent.end(), 0);
 
     // (a) item r tuned to beam mode i (§3.1)
-    std::vector<TunedPair> pairs;
-    std::vector<char> tuned(static_cast<std::size_t>(m) * n, 0);  // tuned[r * n + i]
+    pairs.clear();
+    tuned.assign(static_cast<std::size_t>(m) * n, 0);  // tuned[r * n + i]
     for (int r = 0; r < m; ++r) {
         for (int i = 0; i < n; ++i) {
             if (g(r, i) == 0.0) continue;
@@ -414,7 +411,6 @@ std::vector<TunedPair> form_clusters(const Core& core, const Coupling& cpl, doub
             }
         }
     }
-    return pairs;
 }
 
 // ------------------------------------------------------------ step 2: solving the clusters
@@ -424,6 +420,11 @@ struct SolvedModes {
     Eigen::VectorXd lam;
     Eigen::MatrixXd Psi;
     Groups clusters;
+    // buffers of solve_clusters
+    std::vector<char> inP;
+    std::vector<int> Q;
+    Eigen::VectorXd num, muX;
+    Eigen::MatrixXd CX;
 };
 
 // Solve every cluster (_solve_clusters). An outside state that rule (a), applied to a cluster
@@ -444,14 +445,16 @@ void solve_clusters(const Core& core, double tau, std::vector<int>& parent, bool
         lam.resize(N);
         Psi.resize(N, N);
     }
-    std::vector<char> inP(N);
-    std::vector<int> Q;
+    std::vector<char>& inP = out.inP;
+    inP.resize(N);
+    std::vector<int>& Q = out.Q;
     Q.reserve(N);
-    Eigen::VectorXd num(N);
+    Eigen::VectorXd& num = out.num;
+    num.resize(N);
     Eigen::Vector2d mu2;
     Eigen::Matrix2d C2;
-    Eigen::VectorXd muX;
-    Eigen::MatrixXd CX;
+    Eigen::VectorXd& muX = out.muX;
+    Eigen::MatrixXd& CX = out.CX;
     bool merged = false;
     int col = 0;
     // guard (c): rule (a) between the outside state q and a cluster mode (eigenvalue mu_a,
@@ -546,19 +549,21 @@ void solve_clusters(const Core& core, double tau, std::vector<int>& parent, bool
 
 // ------------------------------------------------------------ step 3: assembling the modes
 // Frequencies ascending, shapes back in Y = (u, U) with the sign convention of ModalResult
-// (_assemble_modes), or with the signs the clusters' solves gave them (signed false).
+// (_assemble_modes), or with the signs the clusters' solves gave them (signed false). `order`,
+// `sort_buffer` and `inv_sqrt_mass` are buffers.
 void assemble_modes(const System& system, const Coupling& cpl, const SolvedModes& solved,
-                    bool signed_shapes, ModalResult& out) {
+                    bool signed_shapes, ModalResult& out, std::vector<int>& order,
+                    std::vector<int>& sort_buffer, Eigen::VectorXd& inv_sqrt_mass) {
     const int m = static_cast<int>(cpl.omegas.size());
     const int N = static_cast<int>(solved.lam.size());
     // ascending eigenvalues; ties keep the column order (a stable sort)
-    std::vector<int> order(N);
+    order.resize(static_cast<std::size_t>(N));
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return solved.lam[a] < solved.lam[b]; });
+    detail::stable_sort(order.begin(), order.end(),
+                        [&](int a, int b) { return solved.lam[a] < solved.lam[b]; }, sort_buffer);
     out.frequencies.resize(N);
     out.shapes.resize(N, N);
-    Eigen::VectorXd inv_sqrt_mass(m);
+    inv_sqrt_mass.resize(m);
     for (int r = 0; r < m; ++r) inv_sqrt_mass[r] = 1.0 / std::sqrt(cpl.masses[r]);
     for (int j = 0; j < N; ++j) {
         auto psi = out.shapes.col(j);
@@ -570,13 +575,17 @@ void assemble_modes(const System& system, const Coupling& cpl, const SolvedModes
     if (signed_shapes) normalize_signs(system.mass_diagonal(), out.shapes);
 }
 
-// The clusters of more than one state, in the order of their first state.
-std::vector<Cluster> cluster_list(const Groups& clusters, int m) {
-    std::vector<Cluster> out;
+// The clusters of more than one state, in the order of their first state, in `out` (its
+// clusters' storage reused).
+void cluster_list(const Groups& clusters, int m, std::vector<Cluster>& out) {
+    std::size_t nc = 0;
     for (int c = 0; c < clusters.count(); ++c) {
         if (clusters.size_of(c) < 2) continue;
         const int* P = clusters.of(c);
-        Cluster cl;
+        if (out.size() <= nc) out.resize(nc + 1);
+        Cluster& cl = out[nc++];
+        cl.items.clear();
+        cl.modes.clear();
         for (int a = 0; a < clusters.size_of(c); ++a) {
             if (P[a] < m) {
                 cl.items.push_back(P[a]);
@@ -584,36 +593,68 @@ std::vector<Cluster> cluster_list(const Groups& clusters, int m) {
                 cl.modes.push_back(P[a] - m + 1);
             }
         }
-        out.push_back(std::move(cl));
     }
-    return out;
+    out.resize(nc);
 }
 
 // What perturbation_core assembles besides the tuned pairs and the clusters.
 enum class Shapes { none, any_sign, signed_ };
 
-// perturbation_modes; with Shapes::none only the tuned pairs and the clusters are returned (the
-// same checks and errors; the mode shapes are not assembled).
-ModalResult perturbation_core(const System& system, double tuning_threshold, Shapes shapes) {
+// The buffers of one analysis, kept per thread from call to call (workspace()): an analysis of
+// a system of the size of the last one allocates nothing for them (the general block of a
+// cluster of more than two states still allocates in its eigen-solve).
+struct Workspace {
+    Coupling cpl;
+    Core core;
+    std::vector<int> parent, order, order_buffer;
+    std::vector<TunedPair> pairs_buffer;
+    std::vector<char> tuned;
+    SolvedModes solved;
+    Eigen::VectorXd inv_sqrt_mass;
+};
+
+Workspace& workspace() {
+    thread_local Workspace ws;
+    return ws;
+}
+
+// perturbation_modes into `out`, whose storage is reused (every member is written); with
+// Shapes::none only the tuned pairs and the clusters (the same checks and errors; the mode
+// shapes are not assembled, and out's are emptied).
+void perturbation_core(const System& system, double tuning_threshold, Shapes shapes,
+                       ModalResult& out) {
     const bool want_shapes = shapes != Shapes::none;
     require_positive("tuning_threshold", tuning_threshold);
     const double tau = tuning_threshold;
-    const Coupling cpl = coupling(system);
+    Workspace& ws = workspace();
+    const Coupling& cpl = ws.cpl;
+    coupling(system, ws.cpl);
     check_truncation(system, cpl.omegas, tau);
-    const Core core = make_core(cpl);
-    std::vector<int> parent;
-    std::vector<TunedPair> pairs = form_clusters(core, cpl, tau, parent);
-    SolvedModes solved;
-    solve_clusters(core, tau, parent, want_shapes, solved);
+    const Core& core = ws.core;
+    make_core(cpl, ws.core);
+    std::vector<TunedPair>& pairs = out.tuned_pairs;
+    form_clusters(core, cpl, tau, ws.parent, pairs, ws.tuned);
+    solve_clusters(core, tau, ws.parent, want_shapes, ws.solved);
 
-    ModalResult out;
     out.method = "perturbation";
-    std::stable_sort(pairs.begin(), pairs.end(), [](const TunedPair& a, const TunedPair& b) {
-        return a.item != b.item ? a.item < b.item : a.mode < b.mode;
-    });
-    out.tuned_pairs = std::move(pairs);
-    out.clusters = cluster_list(solved.clusters, static_cast<int>(cpl.omegas.size()));
-    if (want_shapes) assemble_modes(system, cpl, solved, shapes == Shapes::signed_, out);
+    detail::stable_sort(pairs.begin(), pairs.end(),
+                        [](const TunedPair& a, const TunedPair& b) {
+                            return a.item != b.item ? a.item < b.item : a.mode < b.mode;
+                        },
+                        ws.pairs_buffer);
+    cluster_list(ws.solved.clusters, static_cast<int>(cpl.omegas.size()), out.clusters);
+    if (want_shapes) {
+        assemble_modes(system, cpl, ws.solved, shapes == Shapes::signed_, out, ws.order,
+                       ws.order_buffer, ws.inv_sqrt_mass);
+    } else {
+        out.frequencies.resize(0);
+        out.shapes.resize(0, 0);
+    }
+}
+
+ModalResult perturbation_core(const System& system, double tuning_threshold, Shapes shapes) {
+    ModalResult out;
+    perturbation_core(system, tuning_threshold, shapes, out);
     return out;
 }
 
@@ -652,8 +693,13 @@ ModalResult perturbation_structure(const System& system, double tuning_threshold
 }
 
 namespace detail {
-ModalResult perturbation_modes_any_sign(const System& system, double tuning_threshold) {
-    return perturbation_core(system, tuning_threshold, Shapes::any_sign);
+void perturbation_modes_any_sign(const System& system, double tuning_threshold,
+                                 ModalResult& out) {
+    perturbation_core(system, tuning_threshold, Shapes::any_sign, out);
+}
+
+void perturbation_structure(const System& system, double tuning_threshold, ModalResult& out) {
+    perturbation_core(system, tuning_threshold, Shapes::none, out);
 }
 }  // namespace detail
 

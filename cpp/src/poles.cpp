@@ -17,6 +17,7 @@
 #include "characteristic.hpp"
 #include "perturbation_detail.hpp"
 #include "ritz_pair.hpp"
+#include "stable_sort.hpp"
 #include "union_find.hpp"
 
 namespace beamequip {
@@ -38,21 +39,26 @@ int dominant_state(const Eigen::VectorXd& sqrt_mass, const Vec& psi) {
     return static_cast<int>(k);
 }
 
-// Sort the poles by frequency (Im s, then Re s) and drop nothing.
-void sort_model(PoleModel& pm) {
+// The buffers of sort_model.
+struct SortBuffers {
+    std::vector<Eigen::Index> order, merge;
+    PoleModel sorted;  // the permuted members, exchanged with the model's
+};
+
+// Sort the poles by frequency (Im s, then Re s) and drop nothing. The permuted members are
+// written into `buf.sorted` and exchanged with the model's, so both keep their storage.
+void sort_model(PoleModel& pm, SortBuffers& buf) {
     const Eigen::Index nP = pm.poles.size();
-    std::vector<Eigen::Index> order(static_cast<std::size_t>(nP));
+    std::vector<Eigen::Index>& order = buf.order;
+    order.resize(static_cast<std::size_t>(nP));
     std::iota(order.begin(), order.end(), Eigen::Index{0});
     auto less = [&](Eigen::Index a, Eigen::Index b) {
         const double fa = std::norm(pm.poles[a]), fb = std::norm(pm.poles[b]);
         return fa < fb || (fa == fb && pm.poles[a].imag() < pm.poles[b].imag());
     };
     if (std::is_sorted(order.begin(), order.end(), less)) return;
-    std::stable_sort(order.begin(), order.end(), less);
-    PoleModel out;
-    out.method = pm.method;
-    out.x_p = pm.x_p;
-    out.undamped_frequencies = pm.undamped_frequencies;
+    detail::stable_sort(order.begin(), order.end(), less, buf.merge);
+    PoleModel& out = buf.sorted;
     out.poles.resize(nP);
     out.weights.resize(nP);
     out.residues.resize(pm.residues.rows(), nP);
@@ -72,41 +78,68 @@ void sort_model(PoleModel& pm) {
         out.exact[static_cast<std::size_t>(j)] = pm.exact[static_cast<std::size_t>(o)];
         out.groups[static_cast<std::size_t>(j)] = pm.groups[static_cast<std::size_t>(o)];
     }
-    pm = std::move(out);
+    pm.poles.swap(out.poles);
+    pm.weights.swap(out.weights);
+    pm.residues.swap(out.residues);
+    pm.all_residues.swap(out.all_residues);
+    pm.first_order_error.swap(out.first_order_error);
+    pm.states.swap(out.states);
+    pm.exact.swap(out.exact);
+    pm.groups.swap(out.groups);
 }
 
-// Append the poles of the damped block M ÿ + C ẏ + K y = b p (k generalized coordinates y,
-// physical shape F y): complex ones with weight 2 (Im > 0 kept), real ones with weight 1, each
-// with its physical mode shape ψ = F y (N) and modal load factor β (u = Σ w Re[ψ β q]).
+// Poles, each with its physical mode shape ψ (N) and modal load factor β (u = Σ w Re[ψ β q]).
+// clear() keeps the shapes' storage for the next poles.
 struct PoleList {
     std::vector<cd> poles;
     std::vector<double> weights;
-    std::vector<Eigen::VectorXcd> shapes;
+    std::vector<Eigen::VectorXcd> shapes;  // shapes[0, size()) are the poles'; the rest spare
     std::vector<cd> betas;
+
+    std::size_t size() const { return poles.size(); }
+    void clear() {
+        poles.clear();
+        weights.clear();
+        betas.clear();
+    }
+    // Append the pole s (weight w, load factor β); returns its shape, of N entries, to be
+    // written by the caller.
+    Eigen::VectorXcd& add(cd s, double w, cd beta, Eigen::Index N) {
+        poles.push_back(s);
+        weights.push_back(w);
+        betas.push_back(beta);
+        if (shapes.size() < poles.size()) shapes.emplace_back();
+        Eigen::VectorXcd& psi = shapes[poles.size() - 1];
+        psi.resize(N);
+        return psi;
+    }
 };
 
 // Append the pole s (weight w) with the physical shape ψ = F y (F real: the real and imaginary
 // parts of y as two real products) and load factor β.
-template <int Kk, class Vec>
-void append_pole(PoleList& out, cd s, double w, const Eigen::Matrix<double, Eigen::Dynamic, Kk>& F,
-                 const Vec& y, cd beta) {
-    const Eigen::Matrix<double, Kk, 1> yr = y.real(), yi = y.imag();
-    Eigen::VectorXcd psi(F.rows());
-    psi.real() = F * yr;
-    psi.imag() = F * yi;
-    out.poles.push_back(s);
-    out.weights.push_back(w);
-    out.shapes.push_back(std::move(psi));
-    out.betas.push_back(beta);
+template <class Vec>
+void append_pole(PoleList& out, cd s, double w, const Eigen::MatrixXd& F, const Vec& y, cd beta) {
+    Eigen::VectorXcd& psi = out.add(s, w, beta, F.rows());
+    // ψ_p = Σ_a F(p, a) y_a, summed in the order of a (no temporary for the product)
+    for (Eigen::Index p = 0; p < F.rows(); ++p) {
+        double re = 0.0, im = 0.0;
+        for (Eigen::Index a = 0; a < F.cols(); ++a) {
+            re += F(p, a) * y[a].real();
+            im += F(p, a) * y[a].imag();
+        }
+        psi[p] = cd(re, im);
+    }
 }
 
+// Append the poles of the damped block M ÿ + C ẏ + K y = b p (k generalized coordinates y,
+// physical shape F y): complex ones with weight 2 (Im > 0 kept), real ones with weight 1.
 // Kk: the block's size at compile time (2, the tuned pair: solved in closed form where
 // pair_poles applies, else no heap allocation in the eigen-solve), or Eigen::Dynamic; the same
 // operations either way.
 template <int Kk>
 void block_poles(const Eigen::Matrix<double, Kk, Kk>& M, const Eigen::Matrix<double, Kk, Kk>& C,
                  const Eigen::Matrix<double, Kk, Kk>& K, const Eigen::Matrix<double, Kk, 1>& b,
-                 const Eigen::Matrix<double, Eigen::Dynamic, Kk>& F, PoleList& out) {
+                 const Eigen::MatrixXd& F, PoleList& out) {
     constexpr int S = Kk == Eigen::Dynamic ? Eigen::Dynamic : 2 * Kk;
     using MatS = Eigen::Matrix<double, S, S>;
     using VecS = Eigen::Matrix<double, S, 1>;
@@ -117,19 +150,15 @@ void block_poles(const Eigen::Matrix<double, Kk, Kk>& M, const Eigen::Matrix<dou
         const double disc = Cc * Cc - 4.0 * Mm * Kk0;
         if (disc < 0.0) {
             const cd s(-Cc / (2.0 * Mm), std::sqrt(-disc) / (2.0 * Mm));
-            out.poles.push_back(s);
-            out.weights.push_back(2.0);
-            out.shapes.push_back(F.col(0).template cast<cd>());
-            out.betas.push_back(b[0] / (Mm * cd(0.0, 2.0 * s.imag())));
+            out.add(s, 2.0, b[0] / (Mm * cd(0.0, 2.0 * s.imag())), F.rows()) =
+                F.col(0).template cast<cd>();
         } else {
             const double q = std::sqrt(disc);
             const double s1 = (-Cc + q) / (2.0 * Mm), s2 = (-Cc - q) / (2.0 * Mm);
             for (double sj : {s1, s2}) {
                 const double so = sj == s1 ? s2 : s1;
-                out.poles.emplace_back(sj, 0.0);
-                out.weights.push_back(1.0);
-                out.shapes.push_back(F.col(0).template cast<cd>());
-                out.betas.emplace_back(b[0] / (Mm * (sj - so)), 0.0);
+                out.add(cd(sj, 0.0), 1.0, cd(b[0] / (Mm * (sj - so)), 0.0), F.rows()) =
+                    F.col(0).template cast<cd>();
             }
         }
         return;
@@ -137,7 +166,7 @@ void block_poles(const Eigen::Matrix<double, Kk, Kk>& M, const Eigen::Matrix<dou
     if constexpr (Kk == 2) {
         detail::PairPoles pp;
         if (detail::pair_poles(M, C, K, b, pp)) {
-            for (int q = 0; q < 2; ++q) append_pole<Kk>(out, pp.s[q], 2.0, F, pp.y[q], pp.beta[q]);
+            for (int q = 0; q < 2; ++q) append_pole(out, pp.s[q], 2.0, F, pp.y[q], pp.beta[q]);
             return;
         }
     }
@@ -163,7 +192,7 @@ void block_poles(const Eigen::Matrix<double, Kk, Kk>& M, const Eigen::Matrix<dou
         const bool real = lam[j].imag() == 0.0;
         if (!(lam[j].imag() > 0.0) && !real) continue;
         const Eigen::Matrix<cd, Kk, 1> y = V.col(j).head(k) / wbar;
-        append_pole<Kk>(out, real ? cd(lam[j].real(), 0.0) : lam[j], real ? 1.0 : 2.0, F, y, beta[j]);
+        append_pole(out, real ? cd(lam[j].real(), 0.0) : lam[j], real ? 1.0 : 2.0, F, y, beta[j]);
     }
 }
 
@@ -174,7 +203,7 @@ PoleModel from_list(const PoleList& list, const Eigen::MatrixXcd& item_rows,
     PoleModel pm;
     pm.method = method;
     pm.x_p = x_p;
-    const Eigen::Index nP = static_cast<Eigen::Index>(list.poles.size());
+    const Eigen::Index nP = static_cast<Eigen::Index>(list.size());
     pm.poles.resize(nP);
     pm.weights.resize(nP);
     pm.residues.resize(item_rows.rows(), nP);
@@ -227,33 +256,62 @@ PoleModel exact_pole_model(const System& system, const Point& x_p) {
     for (Eigen::Index j = 0; j < 2 * N; ++j) {
         const bool real = lam[j].imag() == 0.0;
         if (!(lam[j].imag() > 0.0) && !real) continue;
-        list.poles.push_back(real ? cd(lam[j].real(), 0.0) : lam[j]);
-        list.weights.push_back(real ? 1.0 : 2.0);
-        list.shapes.push_back(shape.col(j));
-        list.betas.push_back(b[j]);
+        list.add(real ? cd(lam[j].real(), 0.0) : lam[j], real ? 1.0 : 2.0, b[j], N) = shape.col(j);
     }
-    Eigen::MatrixXcd rows(m, static_cast<Eigen::Index>(list.shapes.size()));
+    Eigen::MatrixXcd rows(m, static_cast<Eigen::Index>(list.size()));
     for (Eigen::Index j = 0; j < rows.cols(); ++j) rows.col(j) = list.shapes[static_cast<std::size_t>(j)].head(m);
     PoleModel pm = from_list(list, rows, sqrt_mass, "exact", x_p);
     pm.undamped_frequencies = W;
     pm.first_order_error.setZero();
     pm.exact.assign(pm.exact.size(), true);
-    sort_model(pm);
+    SortBuffers sort_buffers;
+    sort_model(pm, sort_buffers);
     return pm;
 }
 
 PoleModel first_order_pole_model(const System& system, const Point& x_p, double tuning_threshold,
                                  bool all_rows) {
     const Eigen::VectorXd phip = system.load_vector(x_p).tail(system.n_modes());
-    return first_order_pole_model(system, x_p, phip, tuning_threshold, all_rows);
+    PoleModel out;
+    first_order_pole_model(system, x_p, phip, tuning_threshold, all_rows, out);
+    return out;
 }
 
-PoleModel first_order_pole_model(const System& system, const Point& x_p,
-                                 const Eigen::VectorXd& phip, double tuning_threshold,
-                                 bool all_rows) {
+namespace {
+
+// The buffers of the first-order pole model, kept per thread from call to call
+// (model_workspace()).
+struct ModelWorkspace {
+    ModalResult modes;
+    std::vector<int> start, parent, owner, mode_state;
+    Eigen::VectorXi support;
+    Eigen::MatrixXd Y, Wt, Fg;
+    Eigen::VectorXd load_factor, sqrt_mass;
+    Eigen::ArrayXd k, c, beamK, beamC, Md, Cd, Kd, Mo, Co, Ko, lam;
+    std::vector<double> mode_peak;
+    detail::Groups ritz;
+    std::vector<cd> poles;
+    std::vector<double> weights;
+    std::vector<int> states, groups;
+    Eigen::MatrixXcd R;
+    PoleList list;
+    Eigen::VectorXcd y;
+    SortBuffers sort;
+};
+
+ModelWorkspace& model_workspace() {
+    thread_local ModelWorkspace ws;
+    return ws;
+}
+
+}  // namespace
+
+void first_order_pole_model(const System& system, const Point& x_p, const Eigen::VectorXd& phip,
+                            double tuning_threshold, bool all_rows, PoleModel& out) {
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
-    const ModalResult pm = detail::perturbation_modes_any_sign(system, tuning_threshold);
-    const Eigen::MatrixXd& F = pm.shapes;
+    ModelWorkspace& ws = model_workspace();
+    detail::perturbation_modes_any_sign(system, tuning_threshold, ws.modes);
+    const Eigen::MatrixXd& F = ws.modes.shapes;
     const auto Fi = F.topRows(m);
     const auto Fb = F.bottomRows(n);
     const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
@@ -261,8 +319,10 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
     // a beam mode outside every cluster has one (the items couple beam modes only at second
     // order), an item's mode all n. Every product over beam entries below runs over one
     // column's support: the terms it skips are exact zeros, so the sums are the dense ones.
-    std::vector<int> start(static_cast<std::size_t>(N) + 1);
-    Eigen::VectorXi support(static_cast<Eigen::Index>(N) * n);  // not initialized: written below
+    std::vector<int>& start = ws.start;
+    start.resize(static_cast<std::size_t>(N) + 1);
+    Eigen::VectorXi& support = ws.support;
+    support.resize(static_cast<Eigen::Index>(N) * n);  // not initialized: written below
     int nnz = 0;
     int* entry = support.data();
     for (int j = 0; j < N; ++j) {
@@ -280,8 +340,10 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
     };
     // y(x_r) of every mode (m, N), and the load factor φ(x_p)ᵀ ψ_b of every mode (every entry
     // written below)
-    Eigen::MatrixXd Y(m, N);
-    Eigen::VectorXd load_factor(N);
+    Eigen::MatrixXd& Y = ws.Y;
+    Y.resize(m, N);
+    Eigen::VectorXd& load_factor = ws.load_factor;
+    load_factor.resize(N);
     for (int j = 0; j < N; ++j) {
         const int *first, *last;
         support_of(j, first, last);
@@ -295,16 +357,21 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
             Y(r, j) = y;
         }
     }
-    const Eigen::ArrayXd mass = system.mass_diagonal().head(m).array();
-    Eigen::ArrayXd k(m), c(m);
+    const auto mass = system.mass_diagonal().head(m).array();
+    Eigen::ArrayXd &k = ws.k, &c = ws.c;
+    k.resize(m);
+    c.resize(m);
     for (int r = 0; r < m; ++r) {
         k[r] = system.equipment()[static_cast<std::size_t>(r)].stiffness();
         c[r] = system.equipment()[static_cast<std::size_t>(r)].damping();
     }
-    const Eigen::ArrayXd Om = system.beam_frequencies().array();
-    const Eigen::ArrayXd beamK = Om.square();
-    const Eigen::ArrayXd beamC = 2.0 * system.damping_ratios().array() * Om;
-    const Eigen::MatrixXd Wt = Fi - Y;  // w_rᵀ ψ = ψ_r − y(x_r)
+    const auto Om = system.beam_frequencies().array();
+    Eigen::ArrayXd& beamK = ws.beamK;
+    beamK = Om.square();
+    Eigen::ArrayXd& beamC = ws.beamC;
+    beamC = 2.0 * system.damping_ratios().array() * Om;
+    Eigen::MatrixXd& Wt = ws.Wt;
+    Wt = Fi - Y;  // w_rᵀ ψ = ψ_r − y(x_r)
     // Structured products of Eq. 1.6 (M̄ = diag(m, 1), K̄ = diag(0, Ω²) + Σ k_r w_r w_rᵀ,
     // C̄ = diag(0, 2ζΩ) + Σ c_r w_r w_rᵀ) of the `cols` mode pairs (a + j, b + j).
     auto prod = [&](Eigen::Index a, Eigen::Index b, double& Mab, double& Cab, double& Kab) {
@@ -346,11 +413,14 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
     // ascending order) whose coupling is not negligible against their eigenvalue gap, and
     // modes that share a participating state (the modes of one perturbation cluster: a tuned
     // pair, or items nearly in anti-phase, whose dark member the group's solve keeps honest)
-    Eigen::ArrayXd Md, Cd, Kd, Mo, Co, Ko;
+    Eigen::ArrayXd &Md = ws.Md, &Cd = ws.Cd, &Kd = ws.Kd, &Mo = ws.Mo, &Co = ws.Co, &Ko = ws.Ko;
     products(0, 0, N, Md, Cd, Kd);
-    const Eigen::ArrayXd lam = Kd / Md;
-    const Eigen::VectorXd sqrt_mass = system.mass_diagonal().cwiseSqrt();
-    std::vector<int> parent(static_cast<std::size_t>(N));
+    Eigen::ArrayXd& lam = ws.lam;
+    lam = Kd / Md;
+    Eigen::VectorXd& sqrt_mass = ws.sqrt_mass;
+    sqrt_mass = system.mass_diagonal().cwiseSqrt();
+    std::vector<int>& parent = ws.parent;
+    parent.resize(static_cast<std::size_t>(N));
     std::iota(parent.begin(), parent.end(), 0);
     if (N > 1) {
         products(0, 1, N - 1, Mo, Co, Ko);
@@ -364,10 +434,13 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
             if (coupled) detail::unite(parent, q - 1, q);
         }
     }
-    std::vector<int> owner(static_cast<std::size_t>(N), -1);  // state -> first mode it takes part in
+    std::vector<int>& owner = ws.owner;  // state -> first mode it takes part in
+    owner.assign(static_cast<std::size_t>(N), -1);
     // per mode: its largest |M̄^{1/2} ψ| entry and where it is (dominant_state), found once
-    std::vector<double> mode_peak(static_cast<std::size_t>(N));
-    std::vector<int> mode_state(static_cast<std::size_t>(N));
+    std::vector<double>& mode_peak = ws.mode_peak;
+    mode_peak.resize(static_cast<std::size_t>(N));
+    std::vector<int>& mode_state = ws.mode_state;
+    mode_state.resize(static_cast<std::size_t>(N));
     for (int j = 0; j < N; ++j) {
         // the entries of the mode that are not 0, in ascending order: its m item entries, then
         // its beam support (the first largest entry wins, as in dominant_state)
@@ -402,21 +475,25 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
             }
         });
     }
-    detail::Groups ritz;
+    detail::Groups& ritz = ws.ritz;
     detail::groups_of(parent, ritz);
 
-    PoleModel out;
     out.method = "perturbation";
     out.x_p = x_p;
-    std::vector<cd> poles;
-    std::vector<double> weights;
-    std::vector<int> states, groups;
+    std::vector<cd>& poles = ws.poles;
+    std::vector<double>& weights = ws.weights;
+    std::vector<int>&states = ws.states, &groups = ws.groups;
+    poles.clear();
+    weights.clear();
+    states.clear();
+    groups.clear();
     int group = -1;  // the Ritz group of the poles pushed (-1: a single mode)
     poles.reserve(static_cast<std::size_t>(N));
     weights.reserve(static_cast<std::size_t>(N));
     states.reserve(static_cast<std::size_t>(N));
     groups.reserve(static_cast<std::size_t>(N));
-    Eigen::MatrixXcd R(all_rows ? N : m, N);  // residues (item rows, and beam rows if asked)
+    Eigen::MatrixXcd& R = ws.R;  // residues (item rows, and beam rows if asked)
+    R.resize(all_rows ? N : m, N);
     auto push = [&](cd s, double w, int state) {
         const Eigen::Index j = static_cast<Eigen::Index>(poles.size());
         if (j >= R.cols()) R.conservativeResize(Eigen::NoChange, 2 * R.cols());
@@ -446,8 +523,9 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
     auto peak_of = [&](const auto& psi) {
         return (sqrt_mass.array() * psi.array().abs2().sqrt()).maxCoeff();
     };
-    PoleList list;          // a group's poles (reused)
-    Eigen::VectorXcd y(m);  // y(x_r) of a group's mode
+    PoleList& list = ws.list;  // a group's poles
+    Eigen::VectorXcd& y = ws.y;  // y(x_r) of a group's mode
+    y.resize(m);
     for (int g = 0; g < ritz.count(); ++g) {
         const int kg = ritz.size_of(g);
         const int* members = ritz.of(g);
@@ -475,14 +553,12 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
             continue;
         }
         // a group: the damped Rayleigh–Ritz block (Φ_gᵀ M̄ Φ_g, Φ_gᵀ C̄ Φ_g, Φ_gᵀ K̄ Φ_g)
-        list.poles.clear();
-        list.weights.clear();
-        list.shapes.clear();
-        list.betas.clear();
+        list.clear();
         auto solve_block = [&](auto kind) {
             constexpr int Kk = decltype(kind)::value;
             Eigen::Matrix<double, Kk, Kk> Mg(kg, kg), Cg(kg, kg), Kg(kg, kg);
-            Eigen::Matrix<double, Eigen::Dynamic, Kk> Fg(N, kg);
+            Eigen::MatrixXd& Fg = ws.Fg;
+            Fg.resize(N, kg);
             Eigen::Matrix<double, Kk, 1> bg(kg);
             for (int a = 0; a < kg; ++a) {
                 const int ja = members[a];
@@ -502,12 +578,18 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
         } else {
             solve_block(std::integral_constant<int, Eigen::Dynamic>{});
         }
-        for (std::size_t q = 0; q < list.poles.size(); ++q) {
+        for (std::size_t q = 0; q < list.size(); ++q) {
             const Eigen::VectorXcd& psi = list.shapes[q];
             const cd s = list.poles[q];
             const Eigen::Index col = push(s, list.weights[q], dominant_state(sqrt_mass, psi));
-            y.real() = phi * psi.tail(n).real();  // y(x_r) of the mode, phi real
-            y.imag() = phi * psi.tail(n).imag();
+            for (int r = 0; r < m; ++r) {  // y(x_r) of the mode, phi real
+                double re = 0.0, im = 0.0;
+                for (int i = 0; i < n; ++i) {
+                    re += phi(r, i) * psi[m + i].real();
+                    im += phi(r, i) * psi[m + i].imag();
+                }
+                y[r] = cd(re, im);
+            }
             const double peak = peak_of(psi);
             for (int r = 0; r < m; ++r) R(r, col) = item_row(r, s, psi[r], y[r], peak) * list.betas[q];
             if (all_rows) R.col(col).tail(n) = psi.tail(n) * list.betas[q];
@@ -517,7 +599,11 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
     out.poles = Eigen::Map<const Eigen::VectorXcd>(poles.data(), nP);
     out.weights = Eigen::Map<const Eigen::VectorXd>(weights.data(), nP);
     out.residues = R.topLeftCorner(m, nP);
-    if (all_rows) out.all_residues = R.leftCols(nP);
+    if (all_rows) {
+        out.all_residues = R.leftCols(nP);
+    } else {
+        out.all_residues.resize(0, 0);
+    }
     out.states = states;
     out.groups = groups;
     out.first_order_error = Eigen::VectorXd::Constant(nP, -1.0);
@@ -525,15 +611,15 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p,
     out.undamped_frequencies = lam.sqrt().matrix();
     std::sort(out.undamped_frequencies.data(),
               out.undamped_frequencies.data() + out.undamped_frequencies.size());
-    sort_model(out);
-    return out;
+    sort_model(out, ws.sort);
 }
 
 bool refine_poles(detail::Characteristic& ch, PoleModel& model,
                   const std::vector<Eigen::Index>& which) {
     bool all = true;
-    Eigen::VectorXcd R;
-    std::vector<cd> deflate;
+    // kept per thread, so that a repeated refinement allocates nothing
+    thread_local Eigen::VectorXcd R;
+    thread_local std::vector<cd> deflate;
     const Eigen::Index nP = model.size();
     for (Eigen::Index j : which) {
         if (model.exact[static_cast<std::size_t>(j)]) continue;

@@ -448,6 +448,8 @@ OscillatorPeaks oscillator_peaks(const ImpactLoad& load, double omega, double xi
 
 PreparedLoad::PreparedLoad(const ImpactLoad& load) { prepare_knots(load, m_knots, m_steps); }
 
+void PreparedLoad::assign(const ImpactLoad& load) { prepare_knots(load, m_knots, m_steps); }
+
 OscillatorPeaks PreparedLoad::peaks(double omega, double xi, bool velocity) const {
     check_oscillator(omega, xi);
     OscillatorPeaks out;

@@ -25,6 +25,10 @@ Eigen::VectorXd Structure::frequencies(int n) const {
     return w;
 }
 
+void Structure::mode_shapes_into(int n, const Point& p, Eigen::VectorXd& out) const {
+    out = mode_shapes(n, p);
+}
+
 std::optional<Eigen::VectorXd> Structure::damping_ratios(int /*n*/) const {
     return std::nullopt;
 }

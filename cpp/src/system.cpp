@@ -79,10 +79,16 @@ std::string System::damping_parameter(int i) const {
 }
 
 Eigen::VectorXd System::load_vector(const Point& x_p) const {
-    m_structure->check_point("x_p", x_p);
     Eigen::VectorXd P = Eigen::VectorXd::Zero(n_dof());
-    P.tail(m_n) = m_structure->mode_shapes(m_n, x_p);
+    Eigen::VectorXd phi;
+    load_shapes(x_p, phi);
+    P.tail(m_n) = phi;
     return P;
+}
+
+void System::load_shapes(const Point& x_p, Eigen::VectorXd& out) const {
+    m_structure->check_point("x_p", x_p);
+    m_structure->mode_shapes_into(m_n, x_p, out);
 }
 
 }  // namespace beamequip

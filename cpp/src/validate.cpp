@@ -52,29 +52,29 @@ void fail_item(int item, const std::string& name, const std::string& requirement
     throw InvalidArgument(name, requirement, value, std::nullopt, item);
 }
 
-void require_finite(const std::string& name, double v) {
-    if (!std::isfinite(v)) fail(name, "finite", v);
+void require_finite(std::string_view name, double v) {
+    if (!std::isfinite(v)) fail(std::string(name), "finite", v);
 }
 
-void require_positive(const std::string& name, double v) {
-    if (!std::isfinite(v) || !(v > 0.0)) fail(name, "positive and finite", v);
+void require_positive(std::string_view name, double v) {
+    if (!std::isfinite(v) || !(v > 0.0)) fail(std::string(name), "positive and finite", v);
 }
 
-void require_non_negative(const std::string& name, double v) {
-    if (!std::isfinite(v) || v < 0.0) fail(name, "non-negative and finite", v);
+void require_non_negative(std::string_view name, double v) {
+    if (!std::isfinite(v) || v < 0.0) fail(std::string(name), "non-negative and finite", v);
 }
 
-void require_point(const std::string& name, const Point& p) {
+void require_point(std::string_view name, const Point& p) {
     if (p.is_named()) {
-        if (p.name().empty()) fail(name, "a non-empty point name", "''");
+        if (p.name().empty()) fail(std::string(name), "a non-empty point name", "''");
     } else {
         require_finite(name, p.coordinate());
     }
 }
 
-void require_in_beam(const std::string& name, double x, double length) {
+void require_in_beam(std::string_view name, double x, double length) {
     if (!std::isfinite(x) || x < 0.0 || x > length) {
-        fail(name, "in [0, L] = [0, " + format_value(length) + "]", x);
+        fail(std::string(name), "in [0, L] = [0, " + format_value(length) + "]", x);
     }
 }
 

@@ -5,7 +5,9 @@
 #include <atomic>
 #include <cstddef>
 
+#include "beamequip/envelope.hpp"
 #include "beamequip/newmark.hpp"
+#include "beamequip/peak.hpp"
 #include "beamequip/propagator.hpp"
 #include "paper.hpp"
 
@@ -75,4 +77,81 @@ TEST(NoAllocation, NewmarkAndExactStepLoops) {
                   }
               }),
               0);
+}
+
+namespace {
+// The systems of the estimates' tests: the paper's tuned pair, detuned, and three items on
+// three modes (clusters and Ritz groups of at most two states).
+std::vector<System> estimate_systems() {
+    using paper::item;
+    return {
+        paper::system(0.01, 0.0, 0.02, 20),
+        paper::system(0.01, 0.4, 0.02, 20),
+        System(paper::beam(),
+               {item(0.01, 0.0, 0.02, 1, paper::kL / 4), item(0.005, 0.3, 0.01, 2, paper::kL / 3),
+                item(0.02, -0.2, 0.03, 3, 0.6 * paper::kL)},
+               20),
+    };
+}
+std::vector<ImpactLoad> estimate_loads() { return {paper::pulse(), paper::pulse(1.0, 0.004)}; }
+
+// The heap blocks an envelope estimate's result owns: the vector, and each record's non-empty
+// arrays (its strings are short enough to be kept in place: no fallback message here).
+long result_blocks(const std::vector<EnvelopeEstimate>& est) {
+    long blocks = est.empty() ? 0 : 1;
+    for (const EnvelopeEstimate& e : est) {
+        blocks += e.frequencies.size() > 0;
+        blocks += e.damping_ratios.size() > 0;
+        blocks += e.shares.size() > 0;
+        blocks += !e.states.empty();
+        EXPECT_TRUE(e.fallback.empty());
+    }
+    return blocks;
+}
+}  // namespace
+
+// A repeated envelope estimate of one system allocates only its result: the perturbation
+// analysis, the pole model, the refinement, the window and the search keep their buffers per
+// thread (systems whose clusters and Ritz groups have at most two states; a larger block
+// allocates in its eigen-solve).
+TEST(NoAllocation, RepeatedEnvelopeEstimateAllocatesOnlyItsResult) {
+#ifndef BEAMEQUIP_COUNT_MALLOC
+    GTEST_SKIP() << "malloc cannot be counted in this build";
+#endif
+    int cases = 0;
+    for (const System& s : estimate_systems()) {
+        for (const ImpactLoad& load : estimate_loads()) {
+            for (bool bound : {false, true}) {
+                EnvelopeOptions o;
+                o.bound = bound;
+                const auto first = envelope_estimate(s, load, o);  // the buffers grow here
+                ASSERT_EQ(first.front().modes, "perturbation");
+                std::vector<EnvelopeEstimate> again;
+                const long mallocs = count_mallocs([&] { again = envelope_estimate(s, load, o); });
+                EXPECT_EQ(mallocs, result_blocks(again)) << cases;
+                EXPECT_EQ(again.front().estimate, first.front().estimate) << cases;
+                ++cases;
+            }
+        }
+    }
+    EXPECT_EQ(cases, 12);
+}
+
+// A repeated §4 estimate of one system allocates only its result (the peaks): the perturbation
+// analysis, the closed-form model and the prepared load keep their storage per thread.
+TEST(NoAllocation, RepeatedSpectrumEstimateAllocatesOnlyItsResult) {
+#ifndef BEAMEQUIP_COUNT_MALLOC
+    GTEST_SKIP() << "malloc cannot be counted in this build";
+#endif
+    int cases = 0;
+    for (const System& s : estimate_systems()) {
+        for (const ImpactLoad& load : estimate_loads()) {
+            const Eigen::VectorXd first = spectrum_peak(s, load);  // the buffers grow here
+            Eigen::VectorXd again;
+            EXPECT_EQ(count_mallocs([&] { again = spectrum_peak(s, load); }), 1) << cases;
+            EXPECT_EQ(again, first) << cases;
+            ++cases;
+        }
+    }
+    EXPECT_EQ(cases, 6);
 }

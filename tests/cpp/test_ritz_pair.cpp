@@ -19,6 +19,7 @@
 #include "paper.hpp"
 #include "perturbation_detail.hpp"
 #include "ritz_pair.hpp"
+#include "stable_sort.hpp"
 
 using namespace beamequip;
 using cd = std::complex<double>;
@@ -259,7 +260,8 @@ TEST(Poles, PerturbationShapesOfAnySignAreThePerturbationModes) {
         } catch (const std::invalid_argument&) {
             continue;
         }
-        const ModalResult any = detail::perturbation_modes_any_sign(s, kDefaultTuningThreshold);
+        ModalResult any;
+        detail::perturbation_modes_any_sign(s, kDefaultTuningThreshold, any);
         ++checked;
         ASSERT_EQ(any.frequencies, signed_modes.frequencies) << trial;
         for (Eigen::Index j = 0; j < any.shapes.cols(); ++j) {
@@ -336,4 +338,28 @@ TEST(Poles, FirstOrderPolesOfSingleModesAreTheirDenseRayleighQuotients) {
         }
     }
     EXPECT_GE(poles, 300);
+}
+
+// detail::stable_sort gives std::stable_sort's order: 400 seeded arrays of 0 to 300 keys with
+// many ties (each element carries its position, so that any instability shows), one buffer
+// reused throughout.
+TEST(Internal, StableSortIsTheStandardStableSort) {
+    std::mt19937_64 rng(20261222);
+    std::vector<std::pair<int, int>> buffer;
+    for (int trial = 0; trial < 400; ++trial) {
+        const int n = static_cast<int>(rng() % 301);
+        const int keys = 1 + static_cast<int>(rng() % 12);
+        std::vector<std::pair<int, int>> a(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) {
+            a[static_cast<std::size_t>(i)] = {static_cast<int>(rng() % keys), i};
+        }
+        if (trial % 5 == 0) std::sort(a.begin(), a.end());  // already sorted runs
+        auto expected = a;
+        const auto by_key = [](const std::pair<int, int>& x, const std::pair<int, int>& y) {
+            return x.first > y.first;
+        };
+        std::stable_sort(expected.begin(), expected.end(), by_key);
+        detail::stable_sort(a.begin(), a.end(), by_key, buffer);
+        ASSERT_EQ(a, expected) << trial;
+    }
 }

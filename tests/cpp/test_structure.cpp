@@ -147,6 +147,38 @@ TEST(Structure, AStructureOfTheCallersOwn) {
               "equipment[0].x");
 }
 
+// mode_shapes_into writes what mode_shapes returns, exactly, whatever `out` held (a Beam of every
+// support and a ModalStructure write in place, a structure of the caller's own through the
+// default), and checks the same
+TEST(Structure, ModeShapesIntoAreTheModeShapes) {
+    std::vector<std::unique_ptr<Structure>> structures;
+    for (Supports sp : {Supports::PinnedPinned, Supports::ClampedClamped, Supports::ClampedPinned,
+                        Supports::ClampedFree}) {
+        structures.push_back(std::make_unique<Beam>(paper::kEI, paper::kRhoA, paper::kL, sp));
+    }
+    const Beam b(paper::kEI, paper::kRhoA, paper::kL, Supports::ClampedClamped);
+    structures.push_back(std::make_unique<ModalStructure>(modal_of(b, 8, {30.0, 90.0})));
+    structures.push_back(std::make_unique<TwoModes>());
+    const std::vector<Point> points[3] = {{0.0, 17.5, 60.0, paper::kL}, {"P0", "P1"}, {"deck"}};
+    int checked = 0;
+    for (std::size_t k = 0; k < structures.size(); ++k) {
+        const Structure& st = *structures[k];
+        const int n = std::min(st.mode_count(), 8);
+        for (const Point& p : points[k < 4 ? 0 : k - 3]) {
+            Eigen::VectorXd out = Eigen::VectorXd::Constant(3, 7.0);  // another size, other values
+            st.mode_shapes_into(n, p, out);
+            EXPECT_EQ(out, st.mode_shapes(n, p)) << k;
+            st.mode_shapes_into(n, p, out);  // and in its own storage
+            EXPECT_EQ(out, st.mode_shapes(n, p)) << k;
+            ++checked;
+        }
+        Eigen::VectorXd out;
+        const Point bad = k < 4 ? Point(2.0 * paper::kL) : Point("nowhere");
+        EXPECT_EQ(parameter_of([&] { st.mode_shapes_into(n, bad, out); }), "x") << k;
+    }
+    EXPECT_EQ(checked, 4 * 4 + 2 + 1);
+}
+
 TEST(Structure, ErrorsNameTheirParameter) {
     using NS = ModalStructure::NamedShapes;
     const Eigen::Vector2d w(10.0, 20.0), phi(0.1, 0.2);

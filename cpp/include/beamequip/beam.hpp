@@ -70,6 +70,7 @@ public:
     double mode_shape(int i, const Point& x) const override;
     /// (phi_1(x), ..., phi_n(x)) at one coordinate x in [0, L].
     Eigen::VectorXd mode_shapes(int n, const Point& x) const override;
+    void mode_shapes_into(int n, const Point& x, Eigen::VectorXd& out) const override;
     /// The interior amplitude of every mode, sqrt(2/(rhoA L)) [1/sqrt(mass)] (the largest
     /// |phi_i| of a pinned-pinned beam; the other supports' modes approach it away from the
     /// ends, a free end reaches sqrt(2) times it).

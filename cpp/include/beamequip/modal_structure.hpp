@@ -41,6 +41,7 @@ public:
     /// phi_i at the named point p.
     double mode_shape(int i, const Point& p) const override;
     Eigen::VectorXd mode_shapes(int n, const Point& p) const override;
+    void mode_shapes_into(int n, const Point& p, Eigen::VectorXd& out) const override;
     /// The largest |phi| over every mode and point given, the same for every mode (the modes
     /// of one structure, mass-normalized, share an order of magnitude; a mode still at every
     /// point given has no scale of its own).

@@ -42,6 +42,9 @@ public:
         int step;      ///< index of t_k - t_{k-1} among the distinct lengths
     };
     explicit PreparedLoad(const ImpactLoad& load);
+    /// Prepare another load, as the constructor does, in this object's storage (no allocation
+    /// for a load of no more knots than the last).
+    void assign(const ImpactLoad& load);
     /// As oscillator_peaks(); with `velocity` false the velocity peaks are left 0 (cheaper).
     /// No heap allocation.
     OscillatorPeaks peaks(double omega, double damping_ratio, bool velocity = true) const;

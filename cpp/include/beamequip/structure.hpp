@@ -42,6 +42,9 @@ public:
     virtual double mode_shape(int i, const Point& p) const = 0;
     /// (phi_1(p), ..., phi_n(p)) [1/sqrt(mass)]; n in [1, mode_count()].
     virtual Eigen::VectorXd mode_shapes(int n, const Point& p) const = 0;
+    /// mode_shapes(n, p) into `out`, in its storage when it has n entries already (the
+    /// default copies the result of mode_shapes; Beam and ModalStructure write in place).
+    virtual void mode_shapes_into(int n, const Point& p, Eigen::VectorXd& out) const;
     /// The scale of mode i that the node test measures a value against [1/sqrt(mass)]: a
     /// beam's interior amplitude sqrt(2/(rhoA L)), a ModalStructure's largest |phi| over its
     /// modes and points.

@@ -70,6 +70,9 @@ public:
     /// P / p(t) = (0, ..., 0, phi_1(x_p), ..., phi_n(x_p)) (Eq. 1.6); x_p a point of the
     /// structure (parameter "x_p").
     Eigen::VectorXd load_vector(const Point& x_p) const;
+    /// The load's mode shapes phi_i(x_p), i = 1..n (the beam rows of load_vector), into `out`
+    /// (its storage reused); the same check of x_p.
+    void load_shapes(const Point& x_p, Eigen::VectorXd& out) const;
 
 private:
     void assemble();

@@ -4,6 +4,7 @@
 /// InvalidArgument (errors.hpp) with the message "<name> must be <requirement>, got <value>".
 
 #include <string>
+#include <string_view>
 
 #include "beamequip/errors.hpp"
 #include "beamequip/point.hpp"
@@ -22,17 +23,17 @@ namespace beamequip {
 [[noreturn]] void fail_item(int item, const std::string& name, const std::string& requirement,
                             const std::string& value);
 
-/// Require a finite value.
-void require_finite(const std::string& name, double v);
+/// Require a finite value. (The name is a view: a check that passes builds no string.)
+void require_finite(std::string_view name, double v);
 /// Require a finite value > 0.
-void require_positive(const std::string& name, double v);
+void require_positive(std::string_view name, double v);
 /// Require a finite value >= 0.
-void require_non_negative(const std::string& name, double v);
+void require_non_negative(std::string_view name, double v);
 /// Require a point that some structure may have: a finite coordinate or a non-empty name
 /// (whether the structure has it is Structure::check_point's rule).
-void require_point(const std::string& name, const Point& p);
+void require_point(std::string_view name, const Point& p);
 /// Require a finite value in the closed interval [0, length].
-void require_in_beam(const std::string& name, double x, double length);
+void require_in_beam(std::string_view name, double x, double length);
 
 /// value formatted so that it reads differently from `limit` (more digits than %.6g when the
 /// two would print alike): "1.0000004e+12" beside a limit of 1e12, not "1e+12".
