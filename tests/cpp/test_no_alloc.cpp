@@ -95,6 +95,19 @@ std::vector<System> estimate_systems() {
 }
 std::vector<ImpactLoad> estimate_loads() { return {paper::pulse(), paper::pulse(1.0, 0.004)}; }
 
+// f(system, load) for each of those systems under two loads; returns how many cases ran.
+template <class F>
+int for_each_case(F&& f) {
+    int cases = 0;
+    for (const System& s : estimate_systems()) {
+        for (const ImpactLoad& load : estimate_loads()) {
+            f(s, load, cases);
+            ++cases;
+        }
+    }
+    return cases;
+}
+
 // The heap blocks an envelope estimate's result owns: the vector, and each record's non-empty
 // arrays (its strings are short enough to be kept in place: no fallback message here).
 long result_blocks(const std::vector<EnvelopeEstimate>& est) {
@@ -118,23 +131,19 @@ TEST(NoAllocation, RepeatedEnvelopeEstimateAllocatesOnlyItsResult) {
 #ifndef BEAMEQUIP_COUNT_MALLOC
     GTEST_SKIP() << "malloc cannot be counted in this build";
 #endif
-    int cases = 0;
-    for (const System& s : estimate_systems()) {
-        for (const ImpactLoad& load : estimate_loads()) {
-            for (bool bound : {false, true}) {
-                EnvelopeOptions o;
-                o.bound = bound;
-                const auto first = envelope_estimate(s, load, o);  // the buffers grow here
-                ASSERT_EQ(first.front().modes, "perturbation");
-                std::vector<EnvelopeEstimate> again;
-                const long mallocs = count_mallocs([&] { again = envelope_estimate(s, load, o); });
-                EXPECT_EQ(mallocs, result_blocks(again)) << cases;
-                EXPECT_EQ(again.front().estimate, first.front().estimate) << cases;
-                ++cases;
-            }
+    const int cases = for_each_case([](const System& s, const ImpactLoad& load, int k) {
+        for (bool bound : {false, true}) {
+            EnvelopeOptions o;
+            o.bound = bound;
+            const auto first = envelope_estimate(s, load, o);  // the buffers grow here
+            ASSERT_EQ(first.front().modes, "perturbation");
+            std::vector<EnvelopeEstimate> again;
+            const long mallocs = count_mallocs([&] { again = envelope_estimate(s, load, o); });
+            EXPECT_EQ(mallocs, result_blocks(again)) << k << " " << bound;
+            EXPECT_EQ(again.front().estimate, first.front().estimate) << k << " " << bound;
         }
-    }
-    EXPECT_EQ(cases, 12);
+    });
+    EXPECT_EQ(cases, 6);
 }
 
 // A repeated §4 estimate of one system allocates only its result (the peaks): the perturbation
@@ -143,15 +152,11 @@ TEST(NoAllocation, RepeatedSpectrumEstimateAllocatesOnlyItsResult) {
 #ifndef BEAMEQUIP_COUNT_MALLOC
     GTEST_SKIP() << "malloc cannot be counted in this build";
 #endif
-    int cases = 0;
-    for (const System& s : estimate_systems()) {
-        for (const ImpactLoad& load : estimate_loads()) {
-            const Eigen::VectorXd first = spectrum_peak(s, load);  // the buffers grow here
-            Eigen::VectorXd again;
-            EXPECT_EQ(count_mallocs([&] { again = spectrum_peak(s, load); }), 1) << cases;
-            EXPECT_EQ(again, first) << cases;
-            ++cases;
-        }
-    }
+    const int cases = for_each_case([](const System& s, const ImpactLoad& load, int k) {
+        const Eigen::VectorXd first = spectrum_peak(s, load);  // the buffers grow here
+        Eigen::VectorXd again;
+        EXPECT_EQ(count_mallocs([&] { again = spectrum_peak(s, load); }), 1) << k;
+        EXPECT_EQ(again, first) << k;
+    });
     EXPECT_EQ(cases, 6);
 }
