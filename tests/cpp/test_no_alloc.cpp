@@ -1,5 +1,7 @@
-// The step loops allocate nothing: malloc is counted while stepping (glibc only; skipped under
-// sanitizers, which interpose malloc themselves).
+// The step loops and the repeated estimates allocate nothing but their results: allocations are
+// counted while they run. With glibc, malloc itself is wrapped; under AddressSanitizer, which
+// interposes malloc, its allocator's hooks count instead (every allocation, operator new
+// included, goes through them). Skipped under ThreadSanitizer.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -11,17 +13,38 @@
 #include "beamequip/propagator.hpp"
 #include "paper.hpp"
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#if defined(__SANITIZE_ADDRESS__)
+// the sanitizer runtime's interface (sanitizer/allocator_interface.h, not always installed)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void*, std::size_t),
+    void (*free_hook)(const volatile void*));
 #define BEAMEQUIP_COUNT_MALLOC 1
+#define BEAMEQUIP_COUNT_BY_HOOKS 1
+#elif defined(__GLIBC__) && !defined(__SANITIZE_THREAD__)
+#define BEAMEQUIP_COUNT_MALLOC 1
+#endif
+
+#ifdef BEAMEQUIP_COUNT_MALLOC
 namespace {
 std::atomic<long> g_mallocs{0};
 std::atomic<bool> g_counting{false};
+void count_one() {
+    if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
+}
 }  // namespace
+#ifdef BEAMEQUIP_COUNT_BY_HOOKS
+namespace {
+void on_malloc(const volatile void*, std::size_t) { count_one(); }
+void on_free(const volatile void*) {}
+const int g_hooks = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
+}  // namespace
+#else
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* malloc(std::size_t n) {
-    if (g_counting.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
+    count_one();
     return __libc_malloc(n);
 }
+#endif
 #endif
 
 using namespace beamequip;
