@@ -446,14 +446,13 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
             return model.weights[j] * std::sqrt(std::norm(model.residues(r, j))) *
                    P.modal_bound(model.poles[j]);
         };
+        // the larger contribution first (a stable sort: ties keep their order)
+        const auto larger = [&](Eigen::Index a, Eigen::Index b) {
+            return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
+        };
         std::iota(order.begin(), order.end(), Eigen::Index{0});
         for (Eigen::Index j = 0; j < nP; ++j) c[static_cast<std::size_t>(j)] = contribution(j);
-        detail::stable_sort(
-            order.begin(), order.end(),
-            [&](Eigen::Index a, Eigen::Index b) {
-                return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
-            },
-            ws.merge);
+        detail::stable_sort(order.begin(), order.end(), larger, ws.merge);
         double total = 0.0;
         for (double v : c) total += v;
         if (total == 0.0) continue;  // nothing reaches the item (zero load, or every node)
@@ -512,12 +511,7 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
             for (std::size_t q = k; q < order.size(); ++q) rest += c[static_cast<std::size_t>(order[q])];
             if (rest <= options.tolerance * pk.value) break;
             // re-rank what is left out, and add poles until the rest is below the tolerance
-            detail::stable_sort(
-                order.begin() + static_cast<long>(k), order.end(),
-                [&](Eigen::Index a, Eigen::Index b) {
-                    return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
-                },
-                ws.merge);
+            detail::stable_sort(order.begin() + static_cast<long>(k), order.end(), larger, ws.merge);
             while (k < order.size() && rest > options.tolerance * pk.value) {
                 rest -= c[static_cast<std::size_t>(order[k++])];
             }

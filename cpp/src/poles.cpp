@@ -292,7 +292,6 @@ struct ModelWorkspace {
     detail::Groups ritz;
     std::vector<cd> poles;
     std::vector<double> weights;
-    std::vector<int> states, groups;
     Eigen::MatrixXcd R;
     PoleList list;
     Eigen::VectorXcd y;
@@ -482,7 +481,8 @@ void first_order_pole_model(const System& system, const Point& x_p, const Eigen:
     out.x_p = x_p;
     std::vector<cd>& poles = ws.poles;
     std::vector<double>& weights = ws.weights;
-    std::vector<int>&states = ws.states, &groups = ws.groups;
+    std::vector<int>& states = out.states;  // written in place
+    std::vector<int>& groups = out.groups;
     poles.clear();
     weights.clear();
     states.clear();
@@ -604,8 +604,6 @@ void first_order_pole_model(const System& system, const Point& x_p, const Eigen:
     } else {
         out.all_residues.resize(0, 0);
     }
-    out.states = states;
-    out.groups = groups;
     out.first_order_error = Eigen::VectorXd::Constant(nP, -1.0);
     out.exact.assign(static_cast<std::size_t>(nP), false);
     out.undamped_frequencies = lam.sqrt().matrix();
