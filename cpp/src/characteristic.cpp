@@ -152,7 +152,6 @@ void Characteristic::assign(const System& system, const Eigen::VectorXd& phi_p) 
 }
 
 void Characteristic::set_poles() {
-    m_kept.assign(static_cast<std::size_t>(m_n), 0);
     m_w.assign(4 * static_cast<std::size_t>(m_n), 0.0);
     m_y.assign(2 * static_cast<std::size_t>(m_n), 0.0);
     m_si.resize(static_cast<std::size_t>(m_n));
@@ -169,15 +168,11 @@ const std::vector<int>& Characteristic::near(cd s) {
 }
 
 void Characteristic::keep_near(cd s, bool undamped) {
-    for (int i : m_L) m_kept[static_cast<std::size_t>(i)] = 0;
     m_L.clear();
     const double radius2 = kKeptRadius * kKeptRadius * std::norm(s);
     for (int i = 0; i < m_n; ++i) {
         const cd si = undamped ? cd(0.0, m_Om[i]) : m_si[static_cast<std::size_t>(i)];
-        if (std::norm(si - s) < radius2) {
-            m_L.push_back(i);
-            m_kept[static_cast<std::size_t>(i)] = 1;
-        }
+        if (std::norm(si - s) < radius2) m_L.push_back(i);
     }
 }
 
@@ -197,12 +192,14 @@ void Characteristic::eval(cd s, bool derivative) {
         const double ar = dre * id2, ai = -dim * id2;             // 1/D
         const double qr = ar * ar - ai * ai, qi = 2.0 * ar * ai;  // 1/D²
         const double er = 2.0 * sre + m_c1[i], ei = 2.0 * sim;    // D'
-        const bool kept = m_kept[static_cast<std::size_t>(i)] != 0;
-        wre[i] = kept ? 0.0 : ar;
-        wim[i] = kept ? 0.0 : ai;
-        pre[i] = kept ? 0.0 : -(er * qr - ei * qi);
-        pim[i] = kept ? 0.0 : -(er * qi + ei * qr);
+        wre[i] = ar;
+        wim[i] = ai;
+        pre[i] = -(er * qr - ei * qi);
+        pim[i] = -(er * qi + ei * qr);
     }
+    // the kept modes are unknowns of A, not part of G: zeroed after the loop, which then has
+    // no branch (a kept D_i may be 0 at s, its entries inf or NaN till here)
+    for (int i : m_L) wre[i] = wim[i] = pre[i] = pim[i] = 0.0;
 
     m_b.resize(K);
     m_diag_p.resize(K);
@@ -373,10 +370,10 @@ void Characteristic::eval_undamped(double w, bool derivative) {
     double* gp = g + m_n;
     for (int i = 0; i < m_n; ++i) {
         const double id = 1.0 / (m_Om2[i] - w2);
-        const bool kept = m_kept[static_cast<std::size_t>(i)] != 0;
-        g[i] = kept ? 0.0 : id;
-        gp[i] = kept ? 0.0 : 2.0 * w * id * id;
+        g[i] = id;
+        gp[i] = 2.0 * w * id * id;
     }
+    for (int i : m_L) g[i] = gp[i] = 0.0;  // the kept modes, as in eval()
     m_diag_pr.resize(K);
     reset(m_Ar, m_Apr, K, derivative);
     for (int a = 0; a < nl; ++a) {

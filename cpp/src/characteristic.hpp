@@ -14,6 +14,7 @@
 // their poles from G). Only Ω_i, ζ_i and φ_i at the item and load points enter.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <complex>
 #include <cstddef>
 #include <new>
@@ -36,6 +37,14 @@ inline double mul_re(std::complex<double> a, std::complex<double> b) {
 
 /// a b for real operands, beside mul() for complex ones (SmallLUOf is written once for both).
 inline double mul(double a, double b) { return a * b; }
+
+/// e^z as e^{Re z} (cos Im z, sin Im z), for finite z of moderate size (Re z ≤ 0 in the
+/// envelope's recurrences): the value of std::exp there, without the special cases of C99
+/// Annex G that make its call several times dearer than its two real functions.
+inline std::complex<double> exp_finite(std::complex<double> z) {
+    const double r = std::exp(z.real());
+    return {r * std::cos(z.imag()), r * std::sin(z.imag())};
+}
 
 /// A dynamic matrix or column vector (Plain: its Eigen type) whose storage keeps its capacity
 /// when it is resized: the entries live in a std::vector, seen through an Eigen::Map that
@@ -168,7 +177,6 @@ private:
     Eigen::ArrayXd m_mass, m_k, m_c;                   // per item
     std::vector<cd> m_si;                              // the beam poles, for near()
     std::vector<int> m_L;
-    std::vector<char> m_kept;
     // scratch, sized once: Re, Im of 1/D_i, then of d(1/D_i)/ds, of every beam mode (n each,
     // 0 for the kept ones)
     std::vector<double> m_w;

@@ -30,6 +30,9 @@ constexpr double kTwoPi = 6.28318530717958647692;
 constexpr double kSamplesPerPeriod = 8.0;
 constexpr double kCandidate = 0.9;
 constexpr std::size_t kMaxCandidates = 8;
+// A candidate's Newton step, in units of the sampling step h, below which the quadratic model
+// gives its maximum (see search()).
+constexpr double kQuadraticStep = 1e-5;
 
 // The load as the recurrences use it: knots, ∫|p| and the total variation including the jumps
 // from and to zero at the ends (Part IV §4).
@@ -97,7 +100,7 @@ struct Evaluator {
             const cd z = s * tau;
             cd q;
             if (p0 == 0.0 && sl == 0.0) {
-                q = std::exp(z) * qk[static_cast<std::size_t>(k) * K + j];
+                q = detail::exp_finite(z) * qk[static_cast<std::size_t>(k) * K + j];
             } else {
                 cd ez, f1, f2;
                 phi12(z, ez, f1, f2);
@@ -222,7 +225,7 @@ Peak search(const Terms& T, const Pulse& P, double t_end, SearchBuffers& B) {
         E.resize(K);
         for (std::size_t j = 0; j < K; ++j) {
             z[j] = T.wR[j] * q[j];
-            E[j] = std::exp(T.s[j] * h);
+            E[j] = detail::exp_finite(T.s[j] * h);
         }
         const long nsteps = static_cast<long>(std::ceil((t_end - td) / h - 1e-9));
         for (long i = 1; i <= nsteps; ++i) {
@@ -235,7 +238,7 @@ Peak search(const Terms& T, const Pulse& P, double t_end, SearchBuffers& B) {
                 sample(td + i * h, u);
             } else {  // the last sample exactly at t_end
                 const double tau = t_end - td - (i - 1) * h;
-                for (std::size_t j = 0; j < K; ++j) u += (z[j] * std::exp(T.s[j] * tau)).real();
+                for (std::size_t j = 0; j < K; ++j) u += detail::mul_re(z[j], detail::exp_finite(T.s[j] * tau));
                 sample(t_end, u);
             }
             // |u(t')| <= Σ |z_j(t')| <= Σ |z_j(t)| for t' >= t (Re s_j <= 0): stop when even this
@@ -267,6 +270,14 @@ Peak search(const Terms& T, const Pulse& P, double t_end, SearchBuffers& B) {
             step = std::max(-h, std::min(h, step));
             const double tn = std::max(0.0, std::min(t_end, t + step));
             if (std::abs(tn - t) <= 1e-13 * std::max(1.0, t)) break;
+            // A step below 1e-5 h after the pulse (u a sum of damped phasors, analytic there):
+            // ω_max |step| < 1e-5, so the quadratic model's maximum u − u'²/(2u'') at t + step
+            // is the true one to a relative (ω_max |step|)³ ≈ 1e-15, without another evaluation.
+            if (std::abs(step) <= kQuadraticStep * h && t > td && tn == t + step) {
+                const double top = std::abs(u - 0.5 * du * du / d2u);
+                if (top > best.value) best = {top, tn};
+                break;
+            }
             t = tn;
             moved = true;
         }
@@ -360,7 +371,8 @@ double window(const System& system, const PoleModel& model, double duration,
         }
         if (close > 0) {
             for (Eigen::Index j : {idx[close - 1], idx[close]}) {
-                if (!exact[static_cast<std::size_t>(j)]) todo.push_back(j);
+                // the lowest is often one of the closest pair: refined once
+                if (!exact[static_cast<std::size_t>(j)] && j != idx[0]) todo.push_back(j);
             }
         }
         if (todo.empty()) return detail::beat_window_in_place(w, duration);

@@ -26,8 +26,10 @@ namespace {
 
 using cd = std::complex<double>;
 
-
-
+// The modal load factor β = b / (M (s − s̄)) = b / (2 i M Im s) of a complex pole s of a single
+// mode M s² + C s + K = 0 (load factor b), as −i b / (2 M Im s): the value of the complex
+// division, without its call.
+cd single_mode_beta(double b, double M, cd s) { return {0.0, -b / (M * (2.0 * s.imag()))}; }
 
 // The unperturbed state a (complex) mode shape is mostly made of: argmax |M̄^{1/2} ψ|.
 template <class Vec>
@@ -150,7 +152,7 @@ void block_poles(const Eigen::Matrix<double, Kk, Kk>& M, const Eigen::Matrix<dou
         const double disc = Cc * Cc - 4.0 * Mm * Kk0;
         if (disc < 0.0) {
             const cd s(-Cc / (2.0 * Mm), std::sqrt(-disc) / (2.0 * Mm));
-            out.add(s, 2.0, b[0] / (Mm * cd(0.0, 2.0 * s.imag())), F.rows()) =
+            out.add(s, 2.0, single_mode_beta(b[0], Mm, s), F.rows()) =
                 F.col(0).template cast<cd>();
         } else {
             const double q = std::sqrt(disc);
@@ -543,7 +545,7 @@ void first_order_pole_model(const System& system, const Point& x_p, const Eigen:
             };
             if (disc < 0.0) {
                 const cd s(-Cd[j] / (2.0 * Md[j]), std::sqrt(-disc) / (2.0 * Md[j]));
-                fill(push(s, 2.0, state), s, bj / (Md[j] * cd(0.0, 2.0 * s.imag())));
+                fill(push(s, 2.0, state), s, single_mode_beta(bj, Md[j], s));
             } else {
                 const double q = std::sqrt(disc);
                 const double s1 = (-Cd[j] + q) / (2.0 * Md[j]), s2 = (-Cd[j] - q) / (2.0 * Md[j]);
