@@ -19,6 +19,39 @@ constexpr double kKeptRadius = 0.25;
 cd inv(cd z) { return std::conj(z) / std::norm(z); }
 double inv(double x) { return 1.0 / x; }
 
+// 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of n beam modes at s, in real arithmetic
+// (D = s² + c1 s + Ω², D' = 2s + c1): re, im of the one into (wre, wim), of the other into
+// (pre, pim). The arrays do not overlap (restrict), so that the loop is vectorized.
+void inverse_d(int n, const double* __restrict c1, const double* __restrict Om2, cd s,
+               double* __restrict wre, double* __restrict wim, double* __restrict pre,
+               double* __restrict pim) {
+    const double sre = s.real(), sim = s.imag();
+    const double s2re = sre * sre - sim * sim, s2im = 2.0 * sre * sim;
+    for (int i = 0; i < n; ++i) {
+        const double dre = s2re + c1[i] * sre + Om2[i], dim = s2im + c1[i] * sim;
+        const double id2 = 1.0 / (dre * dre + dim * dim);
+        const double ar = dre * id2, ai = -dim * id2;             // 1/D
+        const double qr = ar * ar - ai * ai, qi = 2.0 * ar * ai;  // 1/D²
+        const double er = 2.0 * sre + c1[i], ei = 2.0 * sim;      // D'
+        wre[i] = ar;
+        wim[i] = ai;
+        pre[i] = -(er * qr - ei * qi);
+        pim[i] = -(er * qi + ei * qr);
+    }
+}
+
+// The same at s = iω with every damping zero: 1/D_i = 1/(Ω_i² − ω²) into g, its ω-derivative
+// 2ω/D_i² into gp.
+void inverse_d_undamped(int n, const double* __restrict Om2, double w, double* __restrict g,
+                        double* __restrict gp) {
+    const double w2 = w * w;
+    for (int i = 0; i < n; ++i) {
+        const double id = 1.0 / (Om2[i] - w2);
+        g[i] = id;
+        gp[i] = 2.0 * w * id * id;
+    }
+}
+
 // A, and A' where asked, K x K and zero (Reusable: no allocation within the largest K so far)
 template <class Mat>
 void reset(Mat& A, Mat& Ap, Eigen::Index K, bool derivative) {
@@ -181,22 +214,11 @@ void Characteristic::eval(cd s, bool derivative) {
     // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of every beam mode not kept, in one pass of real
     // arithmetic (D = s² + c1 s + Ω², D' = 2s + c1)
     const cd s2 = s * s;
-    const double sre = s.real(), sim = s.imag();
     double* wre = m_w.data();
     double* wim = wre + m_n;
     double* pre = wim + m_n;
     double* pim = pre + m_n;
-    for (int i = 0; i < m_n; ++i) {
-        const double dre = s2.real() + m_c1[i] * sre + m_Om2[i], dim = s2.imag() + m_c1[i] * sim;
-        const double id2 = 1.0 / (dre * dre + dim * dim);
-        const double ar = dre * id2, ai = -dim * id2;             // 1/D
-        const double qr = ar * ar - ai * ai, qi = 2.0 * ar * ai;  // 1/D²
-        const double er = 2.0 * sre + m_c1[i], ei = 2.0 * sim;    // D'
-        wre[i] = ar;
-        wim[i] = ai;
-        pre[i] = -(er * qr - ei * qi);
-        pim[i] = -(er * qi + ei * qr);
-    }
+    inverse_d(m_n, m_c1.data(), m_Om2.data(), s, wre, wim, pre, pim);
     // the kept modes are unknowns of A, not part of G: zeroed after the loop, which then has
     // no branch (a kept D_i may be 0 at s, its entries inf or NaN till here)
     for (int i : m_L) wre[i] = wim[i] = pre[i] = pim[i] = 0.0;
@@ -368,11 +390,7 @@ void Characteristic::eval_undamped(double w, bool derivative) {
     const double w2 = w * w;
     double* g = m_w.data();
     double* gp = g + m_n;
-    for (int i = 0; i < m_n; ++i) {
-        const double id = 1.0 / (m_Om2[i] - w2);
-        g[i] = id;
-        gp[i] = 2.0 * w * id * id;
-    }
+    inverse_d_undamped(m_n, m_Om2.data(), w, g, gp);
     for (int i : m_L) g[i] = gp[i] = 0.0;  // the kept modes, as in eval()
     m_diag_pr.resize(K);
     reset(m_Ar, m_Apr, K, derivative);
