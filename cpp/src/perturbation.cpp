@@ -210,12 +210,31 @@ void check_positive(const Vec& mu, const int* Pa, int k, int m, const Eigen::Mat
     for (int r : items) {
         for (int i : modes) gam = std::max(gam, g(r, i - 1) * g(r, i - 1));
     }
+    // The block's eigenvalues carry the second-order coupling through the states outside it: a
+    // heavy item outside, on the block's beam modes, can make one negative while the block's own
+    // gamma is small. The largest gamma on those modes is then the one reported.
+    int culprit = items.empty() ? -1 : items.front();
+    bool outside = false;
+    for (int r = 0; r < m; ++r) {
+        if (std::find(items.begin(), items.end(), r) != items.end()) continue;
+        for (int i : modes) {
+            if (g(r, i - 1) * g(r, i - 1) > gam) {
+                gam = g(r, i - 1) * g(r, i - 1);
+                culprit = r;
+                outside = true;
+            }
+        }
+    }
+    const std::string through =
+        outside ? " from its coupling through equipment " + int_list({culprit}) +
+                      " on the same modes"
+                : "";
     throw InvalidArgument("gamma",
                           "small for method='perturbation' (the first-order block of equipment " +
                               int_list(items) + " and beam modes " + int_list(modes) +
-                              " has the eigenvalue " + format_value(mu.minCoeff()) +
-                              " <= 0; use method='exact')",
-                          format_value(gam), gam, items.empty() ? -1 : items.front());
+                              " has the eigenvalue " + format_value(mu.minCoeff()) + " <= 0" +
+                              through + "; use method='exact')",
+                          format_value(gam), gam, culprit);
 }
 
 // Symmetric eigen-decomposition, eigenvalues ascending (numpy.linalg.eigh).

@@ -199,6 +199,21 @@ TEST(Perturbation, BadInputThrows) {
                                 "block of equipment [0] and beam modes [1] has the eigenvalue "))
         << gm;
     EXPECT_TRUE(gm.size() > 7 && gm.substr(gm.size() - 7) == "got 1.5") << gm;
+    // a light item's block turned negative through a heavy one outside it (mass 1.2 of the
+    // modal mass at 1.6 Omega_2) on the same mode: the heavy item and its gamma are named
+    const double heavy = 1.2 * b.rhoA() * kL / 2, W2 = b.frequency(2);
+    const System outside(b,
+                         {Equipment::tuned(b, 2, 0.0015, kL / 4, 0.0, 0.01),
+                          Equipment(heavy, heavy * (1.6 * W2) * (1.6 * W2), 0.0, 0.2 * kL)},
+                         5);
+    const std::string go = error_of([&] { perturbation_modes(outside); });
+    EXPECT_NE(go.find("block of equipment [0] and beam modes [2] has the eigenvalue "),
+              std::string::npos)
+        << go;
+    EXPECT_NE(go.find(" from its coupling through equipment [1] on the same modes;"),
+              std::string::npos)
+        << go;
+    EXPECT_TRUE(go.size() > 11 && go.substr(go.size() - 11) == "got 1.08541") << go;
     // tuned_pair
     EXPECT_EQ(error_of([] { tuned_pair(0, 2, 100.0, 100.0, 0.0); }),
               "g must be nonzero (equipment[0] at a node of beam mode 2 has gamma = 0 and zeta "

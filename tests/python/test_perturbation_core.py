@@ -365,6 +365,30 @@ def test_error_gamma_too_large(core):
     assert "equipment [0, 1] and beam modes [1]" in msg
 
 
+def test_error_gamma_too_large_outside_the_block(core):
+    """A light item tuned to mode 2 whose block turns negative through a heavy item (mass 1.2
+    of the modal mass, at 1.6 Ω₂, so outside the block) on the same mode: the error names the
+    heavy item and its gamma, not the light item's 0.0015."""
+    b = ref.Beam(EI, RHOA, L)
+    W2 = b.frequencies(2)[1]
+    heavy = 1.2 * RHOA * L / 2
+    items = [
+        ref.Equipment.tuned(b, 2, 0.0015, L / 4, 0.0, 0.01),
+        ref.Equipment(heavy, heavy * (1.6 * W2) ** 2, 0.0, 0.2 * L),
+    ]
+    msg = _same_error(core, items, 5)
+    assert "block of equipment [0] and beam modes [2]" in msg
+    assert "through equipment [1] on the same modes" in msg
+    # gamma of the heavy item on mode 2: its mass ratio times phi_2(0.2 L)^2 (Eq. 1.8 scaling)
+    gamma = heavy / (RHOA * L / 2) * math.sin(2 * math.pi * 0.2) ** 2
+    assert msg.endswith("got " + f"{gamma:.6g}")
+    rs, cs = systems(core, items, 5)
+    for s in (rs, cs):
+        with pytest.raises(ValueError) as err:
+            s.modes(method="perturbation")
+        assert err.value.item == 1
+
+
 @pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf"), -float("inf")])
 def test_error_bad_tuning_threshold(core, bad):
     b = ref.Beam(EI, RHOA, L)

@@ -478,13 +478,26 @@ def _check_positive(mu: np.ndarray, Pa: np.ndarray, m: int, g: np.ndarray) -> No
     items = [int(p) for p in Pa if p < m]
     modes = [int(p) - m + 1 for p in Pa if p >= m]
     gam = max((float(g[r, i - 1]) ** 2 for r in items for i in modes), default=0.0)
+    # the block's eigenvalues carry the second-order coupling through the states outside it:
+    # a heavy item outside, on the block's beam modes, can make one negative while the
+    # block's own gamma is small; the largest gamma on those modes is then the one reported
+    culprit = items[0] if items else None
+    through = ""
+    for r in range(m):
+        if r in items:
+            continue
+        for i in modes:
+            if float(g[r, i - 1]) ** 2 > gam:
+                gam = float(g[r, i - 1]) ** 2
+                culprit = r
+                through = f" from its coupling through equipment {[r]} on the same modes"
     _v.fail(
         "gamma",
         "small for method='perturbation' (the first-order block of "
         f"equipment {items} and beam modes {modes} has the eigenvalue "
-        f"{_v.fmt(float(mu.min()))} <= 0; use method='exact')",
+        f"{_v.fmt(float(mu.min()))} <= 0{through}; use method='exact')",
         gam,
-        item=items[0] if items else None,
+        item=culprit,
     )
 
 
