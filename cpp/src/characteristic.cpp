@@ -15,10 +15,6 @@ using cd = std::complex<double>;
 // the path; the radius sets K = |L| + m, and the LU of each step costs O(K³).
 constexpr double kKeptRadius = 0.25;
 
-// 1/z without the C99 Annex G special cases of complex division (z finite, nonzero here)
-cd inv(cd z) { return std::conj(z) / std::norm(z); }
-double inv(double x) { return 1.0 / x; }
-
 // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of n beam modes at s, in real arithmetic
 // (D = s² + c1 s + Ω², D' = 2s + c1): re, im of the one into (wre, wim), of the other into
 // (pre, pim). The arrays do not overlap (restrict), so that the loop is vectorized.

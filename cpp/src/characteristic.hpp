@@ -38,6 +38,11 @@ inline double mul_re(std::complex<double> a, std::complex<double> b) {
 /// a b for real operands, beside mul() for complex ones (SmallLUOf is written once for both).
 inline double mul(double a, double b) { return a * b; }
 
+/// 1/z without the C99 Annex G special cases of complex division (z finite and nonzero where
+/// it is used); the real overload beside it for code written once for both.
+inline std::complex<double> inv(std::complex<double> z) { return std::conj(z) / std::norm(z); }
+inline double inv(double x) { return 1.0 / x; }
+
 /// e^z as e^{Re z} (cos Im z, sin Im z), for finite z of moderate size (Re z ≤ 0 in the
 /// envelope's recurrences): the value of std::exp there, without the special cases of C99
 /// Annex G that make its call several times dearer than its two real functions.

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "characteristic.hpp"  // inv, mul
+
 namespace beamequip::detail {
 
 using cd = std::complex<double>;
@@ -48,13 +50,13 @@ bool pair_poles(const Eigen::Matrix2d& M, const Eigen::Matrix2d& C, const Eigen:
         for (int it = 0; it < 40 && !converged; ++it) {
             const cd p = (((a4 * s + a3) * s + a2) * s + a1) * s + a0;
             const cd dp = ((4.0 * a4 * s + 3.0 * a3) * s + 2.0 * a2) * s + a1;
-            cd g = dp / p;  // (log det)'
-            if (k == 1) g -= 1.0 / (s - roots[0]) + 1.0 / (s - std::conj(roots[0]));
+            cd g = mul(dp, inv(p));  // (log det)'
+            if (k == 1) g -= inv(s - roots[0]) + inv(s - std::conj(roots[0]));
             if (!std::isfinite(g.real()) || !std::isfinite(g.imag())) {
                 converged = p == 0.0;  // exactly on the root
                 break;
             }
-            const cd delta = -1.0 / g;
+            const cd delta = -inv(g);
             s += delta;
             converged = std::norm(delta) <= 1e-28 * std::norm(s);
         }
