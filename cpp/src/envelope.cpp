@@ -238,7 +238,9 @@ Peak search(const Terms& T, const Pulse& P, double t_end, SearchBuffers& B) {
                 sample(td + i * h, u);
             } else {  // the last sample exactly at t_end
                 const double tau = t_end - td - (i - 1) * h;
-                for (std::size_t j = 0; j < K; ++j) u += detail::mul_re(z[j], detail::exp_finite(T.s[j] * tau));
+                for (std::size_t j = 0; j < K; ++j) {
+                    u += detail::mul_re(z[j], detail::exp_finite(T.s[j] * tau));
+                }
                 sample(t_end, u);
             }
             // |u(t')| <= Σ |z_j(t')| <= Σ |z_j(t)| for t' >= t (Re s_j <= 0): stop when even this
