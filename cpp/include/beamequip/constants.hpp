@@ -71,12 +71,11 @@ constexpr double kGroupCoupling = 0.1;
 constexpr double kResonant = 0.3;
 
 /// A pole left out of the envelope's sum is made exact before it is judged negligible when its
-/// first-order bound exceeds tolerance / kFirstOrderMargin of the estimate. A single beam
-/// mode's first-order residue was measured as low as 0.22 of the exact one on random systems,
-/// so 8 covers it. A Ritz group's member (as low as 0.10) and another item's mode seen from an
-/// item (a second-order residue, far lower still) it does not always cover: the margin then left
-/// out 0.35 % to 1.1 % of the item's largest modal term, in 9 of 66 000 pole–item pairs
-/// (docs/performance.md, the envelope's refinement).
+/// first-order bound exceeds tolerance / kFirstOrderMargin of the estimate. First-order
+/// residues can be off by more than 8 (up to 58 times too small for a single beam mode, 2543
+/// for another item's mode): on random systems the margin then left a pole out that carries
+/// 0.35 % to 1.09 % of the item's largest modal term, in 9 of 66 183 pole–item pairs, the
+/// estimate's error staying within 0.5 % (bench/envelope_checks.py margin; docs/performance.md).
 constexpr double kFirstOrderMargin = 8.0;
 
 /// An item takes part in a mode when its mass-weighted entry |m_r^{1/2} psi_r| is at least this

@@ -1,0 +1,111 @@
+#!/usr/bin/env python
+"""Two checks of the envelope estimate on seeded random realistic systems
+(``beamequip.random_systems``), the numbers docs/performance.md quotes:
+
+    python bench/envelope_checks.py errors --seeds 1001-1010     # ~10 s
+    python bench/envelope_checks.py margin --seeds 100-119       # ~10 s
+
+``errors``: estimate/exact − 1 of the envelope estimate of every item, and bound/exact
+(``compare_estimates``, 60 systems a seed).
+
+``margin``: what kFirstOrderMargin covers. Each pole of the first-order model
+(``pole_model(system, load.x)``) against the same pole refined to its exact root
+(``refine=True``): the ratio exact/first-order of |residue| where the exact w|R| is at least
+1e-3 of the item's largest, by kind of pole; and the pole–item pairs the margin would leave
+out (first-order w|R| times 8 below 1 % of the item's largest) while the exact one is above
+0.3 % of it, with the envelope's error on those items.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from beamequip import _core
+from beamequip.random_systems import compare_estimates, exact_peaks, realistic_systems
+
+COUNT = 60  # systems a seed
+FIRST_ORDER_MARGIN = 8.0  # kFirstOrderMargin (constants.hpp), the margin under test
+TOLERANCE = 0.01  # the envelope's default tolerance
+
+
+def _seeds(text: str) -> list[int]:
+    lo, _, hi = text.partition("-")
+    return list(range(int(lo), int(hi or lo) + 1))
+
+
+def errors(seeds: list[int]) -> None:
+    rows = [r for s in seeds for r in compare_estimates(COUNT, s)]
+    err = np.array([r["envelope_error"] for r in rows])
+    ratio = np.array([r["bound_ratio"] for r in rows])
+    print(f"{len(rows)} items of {COUNT * len(seeds)} systems (seeds {seeds[0]}-{seeds[-1]})")
+    print(
+        f"envelope error: min {err.min():+.3%}, median {np.median(err):+.2e}, max {err.max():+.3%}"
+    )
+    print(f"|error| > 5 %: {(abs(err) > 0.05).sum()}, > 10 %: {(abs(err) > 0.10).sum()}")
+    print(f"bound/exact: min {ratio.min():.4f}; below 1: {(ratio < 1.0).sum()}")
+
+
+def margin(seeds: list[int]) -> None:
+    kinds: dict[str, list[float]] = {}
+    left_out: list[tuple[Any, int]] = []  # (case, item) with at least one such pair
+    shares: list[float] = []  # the exact term / the item's largest, of those pairs
+    accepted = pairs = risky = 0
+    for seed in seeds:
+        for case in realistic_systems(COUNT, seed):
+            try:
+                first = _core.pole_model(case.system, case.load.x, "perturbation", 3.0, False)
+                exact = _core.pole_model(case.system, case.load.x, "perturbation", 3.0, True)
+            except ValueError:  # the perturbation analysis refuses the system
+                continue
+            accepted += 1
+            w = np.asarray(exact.weights)
+            for r in range(case.system.n_equipment):
+                cf = w * np.abs(np.asarray(first.residues)[r])
+                ce = w * np.abs(np.asarray(exact.residues)[r])
+                scale = ce.max()
+                before = risky
+                for j in range(len(w)):
+                    pairs += 1
+                    if ce[j] >= 1e-3 * scale and cf[j] > 0.0:
+                        kind = ("single" if first.groups[j] < 0 else "Ritz group") + (
+                            " beam mode"
+                            if first.states[j] >= case.system.n_equipment
+                            else " item mode"
+                        )
+                        kinds.setdefault(kind, []).append(ce[j] / cf[j])
+                    if cf[j] * FIRST_ORDER_MARGIN < TOLERANCE * scale < ce[j] / 0.3:
+                        risky += 1
+                        shares.append(ce[j] / scale)
+                if risky > before:
+                    left_out.append((case, r))
+    print(f"{accepted} of {COUNT * len(seeds)} systems accepted, {pairs} pole-item pairs")
+    for kind, q in sorted(kinds.items()):
+        print(
+            f"{kind:22s} exact/first-order |residue|: {min(q):.3f} to {max(q):.4g} ({len(q)} poles)"
+        )
+    print(
+        f"pairs the margin leaves out with the exact term above 0.3 % of the item's largest: "
+        f"{risky}, on {len(left_out)} items"
+        + (f" (the exact term {min(shares):.2%} to {max(shares):.2%} of it)" if shares else "")
+    )
+    errs = []
+    for case, r in left_out:
+        est = case.system.peak_response(case.load, method="envelope")[r]
+        errs.append(est / exact_peaks(case)[r] - 1.0)
+    if errs:
+        print(f"  the envelope's error on those items: {min(errs):+.3%} to {max(errs):+.3%}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("check", choices=["errors", "margin"])
+    ap.add_argument("--seeds", default="1001-1010", help="a seed or a range lo-hi")
+    a = ap.parse_args()
+    (errors if a.check == "errors" else margin)(_seeds(a.seeds))
+
+
+if __name__ == "__main__":
+    main()
