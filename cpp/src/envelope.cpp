@@ -62,6 +62,12 @@ struct Pulse {
     }
 };
 
+// What pole j can contribute to item r: w_j |R_rj| max_t |q_j(t)| (Part IV §4), bounded.
+double pole_bound(const PoleModel& model, const Pulse& P, int r, Eigen::Index j) {
+    return model.weights[j] * std::sqrt(std::norm(model.residues(r, j))) *
+           P.modal_bound(model.poles[j]);
+}
+
 // The summed poles of one item: weighted residues wR_j = w_j R_rj, so u = Re Σ wR_j q_j.
 struct Terms {
     std::vector<cd> s, wR;
@@ -456,10 +462,7 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
         e.modes = model.method;
         e.fallback = fallback;
         // rank the poles by what they can contribute
-        auto contribution = [&](Eigen::Index j) {
-            return model.weights[j] * std::sqrt(std::norm(model.residues(r, j))) *
-                   P.modal_bound(model.poles[j]);
-        };
+        auto contribution = [&](Eigen::Index j) { return pole_bound(model, P, r, j); };
         // the larger contribution first (a stable sort: ties keep their order)
         const auto larger = [&](Eigen::Index a, Eigen::Index b) {
             return c[static_cast<std::size_t>(a)] > c[static_cast<std::size_t>(b)];
@@ -591,8 +594,7 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
         for (Eigen::Index j : summed_sets[static_cast<std::size_t>(r)]) in_sum[static_cast<std::size_t>(j)] = 1;
         double bound = 0.0, left = 0.0;
         for (Eigen::Index j = 0; j < nP; ++j) {
-            const double cj = model.weights[j] * std::sqrt(std::norm(model.residues(r, j))) *
-                              P.modal_bound(model.poles[j]);
+            const double cj = pole_bound(model, P, r, j);
             bound += cj;
             if (!in_sum[static_cast<std::size_t>(j)]) left += cj;
         }

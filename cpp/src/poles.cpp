@@ -273,7 +273,8 @@ PoleModel exact_pole_model(const System& system, const Point& x_p) {
 
 PoleModel first_order_pole_model(const System& system, const Point& x_p, double tuning_threshold,
                                  bool all_rows) {
-    const Eigen::VectorXd phip = system.load_vector(x_p).tail(system.n_modes());
+    Eigen::VectorXd phip;
+    system.load_shapes(x_p, phip);
     PoleModel out;
     first_order_pole_model(system, x_p, phip, tuning_threshold, all_rows, out);
     return out;
