@@ -105,6 +105,11 @@ if(BEAMEQUIP_BUILD_PYTHON)
     python/bindings/bind_batch.cpp
     python/bindings/bind_pickle.cpp)
   target_link_libraries(_core PRIVATE beamequip::core)
+  # Linked into the extension, the core's symbols stay inside it (as the bindings' do): its
+  # calls between translation units then bind directly instead of through the PLT, and
+  # nothing of it is exported for another library to interpose.
+  set_target_properties(beamequip_core PROPERTIES
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   install(TARGETS _core LIBRARY DESTINATION beamequip)
 endif()
 

@@ -15,6 +15,7 @@
 #include "beamequip/validate.hpp"
 #include "characteristic.hpp"
 #include "modal_detail.hpp"
+#include "per_thread.hpp"
 #include "stable_sort.hpp"
 
 namespace beamequip {
@@ -429,10 +430,7 @@ struct Workspace {
     }
 };
 
-Workspace& workspace() {
-    thread_local Workspace ws;
-    return ws;
-}
+Workspace& workspace() { return detail::per_thread<Workspace>(); }
 
 // The estimates with a given model; false if a pole that matters could not be refined (the
 // caller then takes the exact model).

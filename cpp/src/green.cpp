@@ -8,6 +8,7 @@
 #include "beamequip/poles.hpp"
 #include "beamequip/validate.hpp"
 #include "green_detail.hpp"
+#include "per_thread.hpp"
 #include "perturbation_detail.hpp"
 
 namespace beamequip {
@@ -104,6 +105,12 @@ struct GreenBuffers {
     Eigen::VectorXd phi_p, lam, comp, beam_comp;
     Eigen::MatrixXd phi_r, item, Wrm, rows;
     std::vector<int> pair_of_mode;
+};
+
+// The buffers of closed_form_model: the perturbation's structure and green_core's.
+struct ClosedFormBuffers {
+    ModalResult structure;
+    GreenBuffers buf;
 };
 
 // green_model into `out` (every member written, in its own storage); with want_coefficients
@@ -354,8 +361,9 @@ GreenModel closed_form_model(const System& system, const Point& x_p, double tuni
 void detail::closed_form_model(const System& system, const Point& x_p, double tuning_threshold,
                                bool want_coefficients, GreenModel& out) {
     // kept per thread, so that a repeated model of the paper's kind allocates nothing
-    thread_local ModalResult structure;
-    thread_local GreenBuffers buf;
+    ClosedFormBuffers& kept = detail::per_thread<ClosedFormBuffers>();
+    ModalResult& structure = kept.structure;
+    GreenBuffers& buf = kept.buf;
     detail::perturbation_structure(system, tuning_threshold, structure);
     if (paper_model_applies(structure.clusters)) {
         green_core(system, x_p, structure.tuned_pairs, want_coefficients, buf, out);

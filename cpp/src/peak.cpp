@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "beamequip/spectrum.hpp"
 #include "beamequip/validate.hpp"
 #include "green_detail.hpp"
+#include "per_thread.hpp"
 
 namespace beamequip {
 
@@ -72,6 +74,12 @@ double srss_of(const std::vector<SrssTerm>& terms, const PreparedLoad& load, Pea
     return scale * std::sqrt(ssq);
 }
 
+// The buffers of estimate_all: the §4 model and the prepared load (of the last call's load).
+struct EstimateBuffers {
+    GreenModel model;
+    std::optional<PreparedLoad> prepared;
+};
+
 // The estimates of every item into est (m); with details, the full PeakEstimate of each.
 void estimate_all(const System& system, const ImpactLoad& load, double tuning_threshold,
                   const std::string& spectrum, std::vector<PeakEstimate>* details, double* est) {
@@ -79,10 +87,15 @@ void estimate_all(const System& system, const ImpactLoad& load, double tuning_th
     parse_spectrum(spectrum, residual, pseudo);
     // kept per thread, so that a repeated estimate of a system of one size allocates nothing
     // (but its result) for the paper's model
-    thread_local GreenModel g;
+    EstimateBuffers& kept = detail::per_thread<EstimateBuffers>();
+    GreenModel& g = kept.model;
     detail::closed_form_model(system, load.x(), tuning_threshold, false, g);
-    thread_local PreparedLoad prepared(load);  // the first load of the thread, then each one
-    prepared.assign(load);
+    if (kept.prepared) {
+        kept.prepared->assign(load);
+    } else {
+        kept.prepared.emplace(load);  // the first load of the thread
+    }
+    const PreparedLoad& prepared = *kept.prepared;
     const int m = system.n_equipment();
     if (details) details->reserve(static_cast<std::size_t>(m));
     for (int r = 0; r < m; ++r) {

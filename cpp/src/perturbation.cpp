@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "beamequip/validate.hpp"
+#include "per_thread.hpp"
 #include "perturbation_detail.hpp"
 #include "stable_sort.hpp"
 #include "union_find.hpp"
@@ -632,10 +633,7 @@ struct Workspace {
     Eigen::VectorXd inv_sqrt_mass;
 };
 
-Workspace& workspace() {
-    thread_local Workspace ws;
-    return ws;
-}
+Workspace& workspace() { return detail::per_thread<Workspace>(); }
 
 // perturbation_modes into `out`, whose storage is reused (every member is written); with
 // Shapes::none only the tuned pairs and the clusters (the same checks and errors; the mode

@@ -15,6 +15,7 @@
 #include "beamequip/perturbation.hpp"
 #include "beamequip/validate.hpp"
 #include "characteristic.hpp"
+#include "per_thread.hpp"
 #include "perturbation_detail.hpp"
 #include "ritz_pair.hpp"
 #include "stable_sort.hpp"
@@ -301,10 +302,13 @@ struct ModelWorkspace {
     SortBuffers sort;
 };
 
-ModelWorkspace& model_workspace() {
-    thread_local ModelWorkspace ws;
-    return ws;
-}
+// The buffers of refine_poles.
+struct RefineBuffers {
+    Eigen::VectorXcd R;
+    std::vector<cd> deflate;
+};
+
+ModelWorkspace& model_workspace() { return detail::per_thread<ModelWorkspace>(); }
 
 }  // namespace
 
@@ -619,8 +623,9 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
                   const std::vector<Eigen::Index>& which) {
     bool all = true;
     // kept per thread, so that a repeated refinement allocates nothing
-    thread_local Eigen::VectorXcd R;
-    thread_local std::vector<cd> deflate;
+    RefineBuffers& buf = detail::per_thread<RefineBuffers>();
+    Eigen::VectorXcd& R = buf.R;
+    std::vector<cd>& deflate = buf.deflate;
     const Eigen::Index nP = model.size();
     for (Eigen::Index j : which) {
         if (model.exact[static_cast<std::size_t>(j)]) continue;
