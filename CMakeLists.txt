@@ -110,6 +110,11 @@ if(BEAMEQUIP_BUILD_PYTHON)
   # nothing of it is exported for another library to interpose.
   set_target_properties(beamequip_core PROPERTIES
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT _beamequip_ipo OUTPUT _beamequip_ipo_log LANGUAGES CXX)
+  if(_beamequip_ipo)
+    set_target_properties(beamequip_core _core PROPERTIES INTERPROCEDURAL_OPTIMIZATION ON)
+  endif()
   install(TARGETS _core LIBRARY DESTINATION beamequip)
 endif()
 
