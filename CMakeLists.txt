@@ -105,15 +105,19 @@ if(BEAMEQUIP_BUILD_PYTHON)
     python/bindings/bind_batch.cpp
     python/bindings/bind_pickle.cpp)
   target_link_libraries(_core PRIVATE beamequip::core)
-  # Linked into the extension, the core's symbols stay inside it (as the bindings' do): its
-  # calls between translation units then bind directly instead of through the PLT, and
-  # nothing of it is exported for another library to interpose.
-  set_target_properties(beamequip_core PROPERTIES
-    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  include(CheckIPOSupported)
-  check_ipo_supported(RESULT _beamequip_ipo OUTPUT _beamequip_ipo_log LANGUAGES CXX)
-  if(_beamequip_ipo)
-    set_target_properties(beamequip_core _core PROPERTIES INTERPROCEDURAL_OPTIMIZATION ON)
+  if(SKBUILD)
+    # Built by pip, the core is linked into the extension and not installed for C++ users
+    # (below). Its symbols then stay inside the extension, as the bindings' do: calls between
+    # its sources bind directly instead of through the PLT, and nothing of it is exported for
+    # another library to interpose. With link-time optimization (where the compiler has it)
+    # those calls can be inlined as well.
+    set_target_properties(beamequip_core PROPERTIES
+      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+    include(CheckIPOSupported)
+    check_ipo_supported(RESULT _beamequip_ipo OUTPUT _beamequip_ipo_log LANGUAGES CXX)
+    if(_beamequip_ipo)
+      set_target_properties(beamequip_core _core PROPERTIES INTERPROCEDURAL_OPTIMIZATION ON)
+    endif()
   endif()
   install(TARGETS _core LIBRARY DESTINATION beamequip)
 endif()
