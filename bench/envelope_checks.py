@@ -1,9 +1,10 @@
 #!/usr/bin/env python
-"""Two checks of the envelope estimate on seeded random realistic systems
+"""Checks of the envelope estimate on seeded random realistic systems
 (``beamequip.random_systems``), the numbers docs/performance.md quotes:
 
     python bench/envelope_checks.py errors --seeds 1001-1010     # ~10 s
     python bench/envelope_checks.py margin --seeds 100-119       # ~10 s
+    python bench/envelope_checks.py records --seeds 500-519 --out A.npy [--against B.npy]
 
 ``errors``: estimate/exact − 1 of the envelope estimate of every item, and bound/exact
 (``compare_estimates``, 60 systems a seed).
@@ -14,6 +15,11 @@
 1e-3 of the item's largest, by kind of pole; and the pole–item pairs the margin would leave
 out (first-order w|R| times 8 below 1 % of the item's largest) while the exact one is above
 0.3 % of it, with the envelope's error on those items.
+
+``records``: the estimate, bound and time of every ``peak_estimate(method="envelope")`` record
+of those systems and of the paper's system at γ = 0.001, 0.01, 0.1 over 21 detunings, saved to
+``--out`` (.npy); with ``--against`` an earlier file, the largest relative difference of each
+column. Run before and after a change that should not move the estimates (a speed-up).
 """
 
 from __future__ import annotations
@@ -23,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from beamequip import _core
+from beamequip import _core, paper
 from beamequip.random_systems import compare_estimates, exact_peaks, realistic_systems
 
 COUNT = 60  # systems a seed
@@ -99,12 +105,42 @@ def margin(seeds: list[int]) -> None:
         print(f"  the envelope's error on those items: {min(errs):+.3%} to {max(errs):+.3%}")
 
 
+def records(seeds: list[int], out: str, against: str | None) -> None:
+    cases = [(c.system, c.load) for s in seeds for c in realistic_systems(COUNT, s)]
+    cases += [
+        (paper.system(1, gamma, alpha), paper.load())
+        for gamma in (0.001, 0.01, 0.1)
+        for alpha in np.linspace(-0.3, 0.3, 21)
+    ]
+    rows = [
+        (e.estimate, e.bound, e.time)
+        for system, load in cases
+        for e in system.peak_estimate(load, method="envelope")
+    ]
+    table = np.array(rows)
+    np.save(out, table)
+    print(f"{len(rows)} records of {len(cases)} systems written to {out}")
+    if against:
+        old = np.load(against)
+        if old.shape != table.shape:
+            print(f"not comparable: {old.shape} records against {table.shape}")
+            return
+        rel = np.abs(table - old) / np.maximum(np.abs(old), np.finfo(float).tiny)
+        for name, col in zip(("estimate", "bound", "time"), rel.T, strict=True):
+            print(f"{name}: largest relative difference {col.max():.3g}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("check", choices=["errors", "margin"])
+    ap.add_argument("check", choices=["errors", "margin", "records"])
     ap.add_argument("--seeds", default="1001-1010", help="a seed or a range lo-hi")
+    ap.add_argument("--out", default="envelope_records.npy", help="records: the file to write")
+    ap.add_argument("--against", help="records: an earlier file to compare with")
     a = ap.parse_args()
-    (errors if a.check == "errors" else margin)(_seeds(a.seeds))
+    if a.check == "records":
+        records(_seeds(a.seeds), a.out, a.against)
+    else:
+        (errors if a.check == "errors" else margin)(_seeds(a.seeds))
 
 
 if __name__ == "__main__":
