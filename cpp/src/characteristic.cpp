@@ -152,16 +152,8 @@ void SmallLUOf<Scalar>::solve(Scalar* x) const {
 template struct SmallLUOf<std::complex<double>>;
 template struct SmallLUOf<double>;
 
-namespace {
-Eigen::VectorXd load_shapes_of(const System& system, const Point& x_p) {
-    Eigen::VectorXd phi_p;
-    system.load_shapes(x_p, phi_p);
-    return phi_p;
-}
-}  // namespace
-
 Characteristic::Characteristic(const System& system, const Point& x_p)
-    : Characteristic(system, load_shapes_of(system, x_p)) {}
+    : Characteristic(system, system.load_shapes(x_p)) {}
 
 Characteristic::Characteristic(const System& system, const Eigen::VectorXd& phi_p) {
     assign(system, phi_p);

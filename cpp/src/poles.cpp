@@ -274,10 +274,8 @@ PoleModel exact_pole_model(const System& system, const Point& x_p) {
 
 PoleModel first_order_pole_model(const System& system, const Point& x_p, double tuning_threshold,
                                  bool all_rows) {
-    Eigen::VectorXd phip;
-    system.load_shapes(x_p, phip);
     PoleModel out;
-    first_order_pole_model(system, x_p, phip, tuning_threshold, all_rows, out);
+    first_order_pole_model(system, x_p, system.load_shapes(x_p), tuning_threshold, all_rows, out);
     return out;
 }
 

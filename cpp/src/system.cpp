@@ -80,10 +80,14 @@ std::string System::damping_parameter(int i) const {
 
 Eigen::VectorXd System::load_vector(const Point& x_p) const {
     Eigen::VectorXd P = Eigen::VectorXd::Zero(n_dof());
+    P.tail(m_n) = load_shapes(x_p);
+    return P;
+}
+
+Eigen::VectorXd System::load_shapes(const Point& x_p) const {
     Eigen::VectorXd phi;
     load_shapes(x_p, phi);
-    P.tail(m_n) = phi;
-    return P;
+    return phi;
 }
 
 void System::load_shapes(const Point& x_p, Eigen::VectorXd& out) const {

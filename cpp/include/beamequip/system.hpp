@@ -73,6 +73,8 @@ public:
     /// The load's mode shapes phi_i(x_p), i = 1..n (the beam rows of load_vector), into `out`
     /// (its storage reused); the same check of x_p.
     void load_shapes(const Point& x_p, Eigen::VectorXd& out) const;
+    /// load_shapes(x_p, out) into a new vector.
+    Eigen::VectorXd load_shapes(const Point& x_p) const;
 
 private:
     void assemble();
