@@ -4,6 +4,7 @@
 #include "beamequip/analysis.hpp"
 #include "beamequip/modal.hpp"
 #include "beamequip/system.hpp"
+#include "arguments.hpp"
 #include "bindings.hpp"
 
 using beamequip::AnalysisOptions;
@@ -71,7 +72,7 @@ AnalysisOptions analysis_options(double dt, std::optional<double> t_end, double 
 }  // namespace
 
 void bind_system(py::module_& m) {
-    py::class_<System>(m, "System", R"doc(
+    auto cls = py::class_<System>(m, "System", R"doc(
 A primary structure + m equipment items in n of its modes: the M̄, C̄, K̄ of Eq. 1.6.
 
 Parameters
@@ -202,19 +203,26 @@ acceleration jumps with the load between steps, so jumps of the load lose no imp
 Returns
 -------
 TimeHistory
-)doc")
-        .def(
-            "peak_response",
-            [](const System& s, const ImpactLoad& load, const std::string& method, double dt,
-               std::optional<double> t_end, double tuning_threshold, const std::string& modes,
-               double tolerance) {
-                const AnalysisOptions o = analysis_options(dt, t_end, tuning_threshold,
-                                                           "residual_psv", modes, tolerance);
-                return advised([&] { return beamequip::peak_response(s, load, method, o); }).peaks;
-            },
-            "load"_a, "method"_a = "newmark", "dt"_a = 1e-4, "t_end"_a = py::none(),
-            "tuning_threshold"_a = beamequip::kDefaultTuningThreshold, py::kw_only(),
-            "modes"_a = "perturbation", "tolerance"_a = beamequip::kEnvelopeTolerance, R"doc(
+)doc");
+
+    // The two hot methods take their arguments through bindings::Parameters (arguments.hpp):
+    // a call with a keyword costs pybind11 about 1k instructions for each declared parameter.
+    // Their docstrings start with the signature Parameters writes, in place of pybind11's.
+    {
+        py::options options;
+        options.disable_function_signatures();
+        static const auto* const peak_response_args = new bindings::Parameters(
+            "System.peak_response",
+            {{"load", "ImpactLoad", {}},
+             {"method", "str", py::str("newmark")},
+             {"dt", "float", py::float_(1e-4)},
+             {"t_end", "float | None", py::none()},
+             {"tuning_threshold", "float", py::float_(beamequip::kDefaultTuningThreshold)},
+             {"modes", "str", py::str("perturbation")},
+             {"tolerance", "float", py::float_(beamequip::kEnvelopeTolerance)}},
+            5, "numpy.ndarray[numpy.float64]");
+        static const std::string peak_response_doc = peak_response_args->signature() + R"doc(
+
 Peak |u_r| of every item [length], in the order the items were given.
 
 Parameters
@@ -243,20 +251,32 @@ tolerance : float, keyword-only, default 0.01
 Returns
 -------
 ndarray (m,)
-)doc")
-        .def(
-            "peak_estimate",
-            [](const System& s, const ImpactLoad& load, double tuning_threshold,
-               const std::string& spectrum, const std::string& method, const std::string& modes,
-               std::optional<double> t_end, double tolerance) {
-                const AnalysisOptions o = analysis_options(1e-4, t_end, tuning_threshold,
-                                                           spectrum, modes, tolerance);
-                return advised([&] { return beamequip::peak_estimate(s, load, method, o); });
+)doc";
+        cls.def(
+            "peak_response",
+            [](const System& s, const py::args& args, const py::kwargs& kwargs) {
+                const bindings::Parameters& P = *peak_response_args;
+                const auto a = P.bind<7>(args, kwargs);
+                const ImpactLoad& load = P.get<const ImpactLoad&>(a, 0);
+                const std::string method = P.get<std::string>(a, 1);
+                const AnalysisOptions o = analysis_options(
+                    P.get<double>(a, 2), P.get<std::optional<double>>(a, 3), P.get<double>(a, 4),
+                    "residual_psv", P.get<std::string>(a, 5), P.get<double>(a, 6));
+                return advised([&] { return beamequip::peak_response(s, load, method, o); }).peaks;
             },
-            "load"_a, "tuning_threshold"_a = beamequip::kDefaultTuningThreshold,
-            "spectrum"_a = "residual_psv", "method"_a = "spectrum", py::kw_only(),
-            "modes"_a = "perturbation", "t_end"_a = py::none(),
-            "tolerance"_a = beamequip::kEnvelopeTolerance, R"doc(
+            peak_response_doc.c_str());
+        static const auto* const peak_estimate_args = new bindings::Parameters(
+            "System.peak_estimate",
+            {{"load", "ImpactLoad", {}},
+             {"tuning_threshold", "float", py::float_(beamequip::kDefaultTuningThreshold)},
+             {"spectrum", "str", py::str("residual_psv")},
+             {"method", "str", py::str("spectrum")},
+             {"modes", "str", py::str("perturbation")},
+             {"t_end", "float | None", py::none()},
+             {"tolerance", "float", py::float_(beamequip::kEnvelopeTolerance)}},
+            4, "list[PeakEstimate] | list[EnvelopeEstimate]");
+        static const std::string peak_estimate_doc = peak_estimate_args->signature() + R"doc(
+
 Peak displacement of every item, estimated without a time history.
 
 method='spectrum' (default), the paper's estimate (§4) from the response spectrum of the
@@ -303,8 +323,22 @@ list of PeakEstimate ('spectrum') or list of EnvelopeEstimate ('envelope')
     One per item, in item order. 'spectrum' on systems with a cluster beyond one item tuned
     to one beam mode (two items on one mode, items tuned to each other), for which the paper
     gives no formula: 'modal_srss', the SRSS over the poles of the general first-order model.
-)doc")
-        .def(
+)doc";
+        cls.def(
+            "peak_estimate",
+            [](const System& s, const py::args& args, const py::kwargs& kwargs) {
+                const bindings::Parameters& P = *peak_estimate_args;
+                const auto a = P.bind<7>(args, kwargs);
+                const ImpactLoad& load = P.get<const ImpactLoad&>(a, 0);
+                const std::string method = P.get<std::string>(a, 3);
+                const AnalysisOptions o = analysis_options(
+                    1e-4, P.get<std::optional<double>>(a, 5), P.get<double>(a, 1),
+                    P.get<std::string>(a, 2), P.get<std::string>(a, 4), P.get<double>(a, 6));
+                return advised([&] { return beamequip::peak_estimate(s, load, method, o); });
+            },
+            peak_estimate_doc.c_str());
+    }
+    cls.def(
             "response",
             [](const System& s, const ImpactLoad& load, const FloatArray& t_array,
                const std::string& method, double tuning_threshold) {
