@@ -15,6 +15,22 @@ using cd = std::complex<double>;
 // the path; the radius sets K = |L| + m, and the LU of each step costs O(K³).
 constexpr double kKeptRadius = 0.25;
 
+// frozen_root: at most kFrozenSteps steps; where a change of the null vector is more than
+// kFrozenRate of the one before, the shift is too far from the root and A is factored again at
+// the current s (at most kFrozenFactorizations times in all; eigen_root factors at every step).
+// Converged once a step is below 1e-14 |s| and the null vector's direction changes by at most
+// kFrozenNull (the round-off of inverse iteration itself: an error of the residues of that
+// order).
+constexpr int kFrozenSteps = 24;
+constexpr double kFrozenRate = 0.25;
+constexpr double kFrozenNull = 1e-13;
+constexpr int kFrozenFactorizations = 3;
+// frozen_root is taken from kFrozenItems items on. A step of eigen_root costs O(m²n + K³) (A
+// and its LU), one of frozen_root O(mn + K²), but frozen_root takes a step or two more: on
+// the C++ benchmark's systems (bench_systems.hpp) the instructions of a call changed by +4.6 %
+// (m = 3), +0.3 % (5), −2.6 % (6), −5 % (7) and −17 % (10) with it taken from m = 1.
+constexpr int kFrozenItems = 6;
+
 // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of n beam modes at s, in real arithmetic
 // (D = s² + c1 s + Ω², D' = 2s + c1): re, im of the one into (wre, wim), of the other into
 // (pre, pim). The arrays do not overlap (restrict), so that the loop is vectorized.
@@ -205,7 +221,7 @@ void Characteristic::keep_near(cd s, bool undamped) {
     }
 }
 
-void Characteristic::eval(cd s, bool derivative) {
+void Characteristic::weights(cd s) {
     const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
     // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of every beam mode not kept, in one pass of real
     // arithmetic (D = s² + c1 s + Ω², D' = 2s + c1)
@@ -218,14 +234,84 @@ void Characteristic::eval(cd s, bool derivative) {
     // the kept modes are unknowns of A, not part of G: zeroed after the loop, which then has
     // no branch (a kept D_i may be 0 at s, its entries inf or NaN till here)
     for (int i : m_L) wre[i] = wim[i] = pre[i] = pim[i] = 0.0;
+    m_diag.resize(K);
+    m_diag_p.resize(K);
+    for (int a = 0; a < nl; ++a) {
+        const int i = m_L[static_cast<std::size_t>(a)];
+        m_diag[a] = -(s2 + m_c1[i] * s + m_Om2[i]);
+        m_diag_p[a] = -(2.0 * s + m_c1[i]);
+    }
+    for (int r = 0; r < m; ++r) {
+        const cd ik = inv(m_k[r] + m_c[r] * s), is2 = inv(s2) / m_mass[r];
+        m_diag[nl + r] = ik + is2;
+        m_diag_p[nl + r] = -m_c[r] * ik * ik - 2.0 * is2 * inv(s);
+    }
+}
+
+std::complex<double> Characteristic::apply(const cd* v, cd* out) const {
+    const int m = m_m, nl = static_cast<int>(m_L.size()), n = m_n;
+    const double* __restrict wre = m_w.data();
+    const double* __restrict wim = wre + n;
+    const double* __restrict pre = wim + n;
+    const double* __restrict pim = pre + n;
+    // y_i = φ_iᵀ v over the items (one pass along the contiguous rows of φ), then z_i = y_i/D_i;
+    // vᵀA'v's sum Σ (1/D_i)' y_i² as derivative_form has it
+    double* __restrict yr = m_y.data();
+    double* __restrict yi = yr + n;
+    std::fill(m_y.begin(), m_y.end(), 0.0);
+    for (int r = 0; r < m; ++r) {
+        const double* __restrict pr = m_phi.row(r).data();
+        const double vr = v[nl + r].real(), vi = v[nl + r].imag();
+        for (int i = 0; i < n; ++i) {
+            yr[i] += pr[i] * vr;
+            yi[i] += pr[i] * vi;
+        }
+    }
+    double sr = 0.0, si = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const double a = yr[i], b = yi[i];
+        const double zr = a * a - b * b, zi = 2.0 * a * b;
+        sr += pre[i] * zr - pim[i] * zi;
+        si += pre[i] * zi + pim[i] * zr;
+        yr[i] = a * wre[i] - b * wim[i];
+        yi[i] = a * wim[i] + b * wre[i];
+    }
+    cd form(sr, si);
+    for (int k = 0; k < nl + m; ++k) form += mul(m_diag_p[k], mul(v[k], v[k]));
+    // A v: the kept modes' rows, then the items' (G v = Σ_i φ_i z_i, and the coupling to L)
+    for (int a = 0; a < nl; ++a) {
+        const int i = m_L[static_cast<std::size_t>(a)];
+        cd acc = mul(m_diag[a], v[a]);
+        for (int r = 0; r < m; ++r) acc += m_phi(r, i) * v[nl + r];
+        out[a] = acc;
+    }
+    for (int r = 0; r < m; ++r) {
+        const double* __restrict pr = m_phi.row(r).data();
+        double gr = 0.0, gi = 0.0;
+        for (int i = 0; i < n; ++i) {
+            gr += pr[i] * yr[i];
+            gi += pr[i] * yi[i];
+        }
+        cd acc = mul(m_diag[nl + r], v[nl + r]) + cd(gr, gi);
+        for (int a = 0; a < nl; ++a) acc += pr[m_L[static_cast<std::size_t>(a)]] * v[a];
+        out[nl + r] = acc;
+    }
+    return form;
+}
+
+void Characteristic::eval(cd s, bool derivative) {
+    const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
+    weights(s);
+    const double* wre = m_w.data();
+    const double* wim = wre + m_n;
+    const double* pre = wim + m_n;
+    const double* pim = pre + m_n;
 
     m_b.resize(K);
-    m_diag_p.resize(K);
     reset(m_A, m_Ap, K, derivative);
     for (int a = 0; a < nl; ++a) {
         const int i = m_L[static_cast<std::size_t>(a)];
-        m_A(a, a) = -(s2 + m_c1[i] * s + m_Om2[i]);
-        m_diag_p[a] = -(2.0 * s + m_c1[i]);
+        m_A(a, a) = m_diag[a];
         m_b[a] = -m_phip[i];
         for (int r = 0; r < m; ++r) m_A(a, nl + r) = m_A(nl + r, a) = m_phi(r, i);
     }
@@ -260,9 +346,7 @@ void Characteristic::eval(cd s, bool derivative) {
             }
             m_A(nl + r, nl + q) = m_A(nl + q, nl + r) = cd(gr, gi);
         }
-        const cd ik = inv(m_k[r] + m_c[r] * s), is2 = inv(s2) / m_mass[r];
-        m_A(nl + r, nl + r) += ik + is2;
-        m_diag_p[nl + r] = -m_c[r] * ik * ik - 2.0 * is2 * inv(s);
+        m_A(nl + r, nl + r) += m_diag[nl + r];
     }
     if (derivative) {
         for (int k = 0; k < K; ++k) m_Ap(k, k) += m_diag_p[k];
@@ -306,10 +390,17 @@ bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_st
     // the cost that grows with the number of items; at K <= 2 the trace is the cheaper, its
     // two solves against the eigenvector's start). With roots to deflate, or should it not
     // settle within max_step of the seed, Newton on det A decides as before.
-    near(seed);  // the kept modes L, for both
-    if (deflate.empty() && static_cast<int>(m_L.size()) + m_m > 2 &&
-        eigen_root(seed, max_step, s) && std::norm(s - seed) < max_step * max_step) {
-        return true;
+    near(seed);  // the kept modes L, for all three
+    m_null_ready = false;
+    if (deflate.empty() && static_cast<int>(m_L.size()) + m_m > 2) {
+        if (m_m >= kFrozenItems && frozen_root(seed, max_step, s) &&
+            std::norm(s - seed) < max_step * max_step) {
+            return true;
+        }
+        m_null_ready = false;
+        if (eigen_root(seed, max_step, s) && std::norm(s - seed) < max_step * max_step) {
+            return true;
+        }
     }
     return det_root(seed, deflate, max_step, s);
 }
@@ -350,6 +441,75 @@ bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
             m_root = s;
             return true;
         }
+    }
+    return false;
+}
+
+bool Characteristic::frozen_root(cd seed, double max_step, cd& s) {
+    const int K = static_cast<int>(m_L.size()) + m_m;
+    s = seed;
+    eval(s, false);
+    if (!m_lu.factor(m_A)) return false;  // A singular at the seed: eigen_root decides
+    int factorizations = 1;
+    bool fresh = true;  // A factored at s: v is updated by inverse iteration
+    start_vector();
+    m_u.resize(K);
+    m_r.resize(K);
+    double prev_change = HUGE_VAL;
+    for (int it = 0; it < kFrozenSteps; ++it) {
+        const bool inverse = fresh;
+        if (fresh) {
+            // inverse iteration at the shift (twice from the generic start); weights() is at s
+            for (int pass = 0; pass < (it == 0 ? 2 : 1); ++pass) {
+                m_lu.solve(m_v.data());
+                const double nv = m_v.map().norm();
+                if (!(nv > 0.0) || !std::isfinite(nv)) return false;
+                m_v.map() /= nv;
+            }
+            fresh = false;
+        } else {
+            weights(s);
+        }
+        // r = A(s)v: Newton's step on vᵀA(s)v = 0, and the residual of v
+        const cd den = apply(m_v.data(), m_r.data());
+        const cd num = (m_v.map().transpose() * m_r.map()).value();
+        if (!(std::norm(den) > 0.0) || !std::isfinite(std::norm(num))) return false;
+        const cd delta = -num * inv(den);
+        const double len = std::sqrt(std::norm(delta));
+        if (!(len <= max_step)) return false;  // far from the root: eigen_root's clipped steps
+        // the residual step v − A(σ)⁻¹A(s)v (σ the shift of the LU; where A was just factored
+        // at s, inverse iteration has taken its place), and the change of v's direction (the
+        // part of the correction off v: v's scale and phase are free)
+        double change = HUGE_VAL;
+        if (!inverse) {
+            m_lu.solve(m_r.data());
+            const cd along = (m_v.map().adjoint() * m_r.map()).value();
+            m_u.map() = m_r.map() - along * m_v.map();
+            m_v.map() -= m_r.map();
+            const double nv = m_v.map().norm();
+            if (!(nv > 0.0) || !std::isfinite(nv)) return false;
+            m_v.map() /= nv;
+            change = m_u.map().norm() / nv;
+        }
+        s += delta;
+        // linear convergence at the rate change/prev_change: what is left of v's error after
+        // this step is about rate x change (no rate before two residual steps)
+        const double left =
+            prev_change < HUGE_VAL ? change * std::min(1.0, change / prev_change) : change;
+        if (len <= 1e-14 * std::abs(s) && left <= kFrozenNull) {
+            m_root = s;
+            m_null_ready = true;
+            return true;
+        }
+        if (change > kFrozenRate * prev_change) {
+            // slow: the shift is too far from the root; factor again, at s
+            if (++factorizations > kFrozenFactorizations) return false;
+            eval(s, false);
+            if (!m_lu.factor(m_A)) return false;
+            fresh = true;
+            change = HUGE_VAL;
+        }
+        prev_change = change;
     }
     return false;
 }
@@ -477,9 +637,32 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
 
 void Characteristic::residues(Eigen::VectorXcd& R) {
     const int m = m_m, nl = static_cast<int>(m_L.size());
+    cd s = m_root;
+    if (m_null_ready) {
+        // frozen_root's null vector: vᵀA'v and vᵀb at the root in O(mn), no factorization
+        weights(s);
+        const cd den = derivative_form(m_v.map());
+        const double* wre = m_w.data();
+        const double* wim = wre + m_n;
+        cd vb = 0.0;
+        for (int a = 0; a < nl; ++a) vb -= m_phip[m_L[static_cast<std::size_t>(a)]] * m_v[a];
+        for (int r = 0; r < m; ++r) {
+            const double* pr = m_phi.row(r).data();
+            double br = 0.0, bi = 0.0;
+            for (int i = 0; i < m_n; ++i) {
+                const double f = pr[i] * m_phip[i];
+                br += f * wre[i];
+                bi += f * wim[i];
+            }
+            vb -= mul(cd(br, bi), m_v[nl + r]);
+        }
+        R.resize(m);
+        const cd f = vb * inv(s * s * den);
+        for (int r = 0; r < m; ++r) R[r] = -m_v[nl + r] * f / m_mass[r];
+        return;
+    }
     // A is singular at the root to round-off: inverse iteration there gives its null vector
     // (should a pivot come out exactly zero, a point 1e-12 |s| off the root serves as well)
-    cd s = m_root;
     eval(s, false);
     if (!m_lu.factor(m_A)) {
         s *= 1.0 + 1e-12;

@@ -138,7 +138,8 @@ public:
     cd derivative_form(const Eigen::Ref<const Eigen::VectorXcd>& v) const;
 
     /// A root of det A(s) near `seed` by Newton's method, each step at most `max_step` long:
-    /// on the eigenvalue of A nearest zero (O(K²) a step besides the factorization), or on
+    /// on the eigenvalue of A nearest zero (with A factored once where that converges fast,
+    /// frozen_root; else O(K²) a step besides the factorization), or on
     /// det A itself with the roots `deflate` divided out (given any, or where the first does
     /// not settle within max_step of the seed). Returns false if it does not converge; on
     /// success `s` is the root and residues() gives the residues there.
@@ -167,6 +168,19 @@ private:
     /// Newton on det A(s), (det A)'/det A = tr(A⁻¹A'), with the roots `deflate` divided out
     /// (L set by root()).
     bool det_root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
+    /// eigen_root with A factored once, at the seed (residual inverse iteration): after the
+    /// first step, each takes vᵀA(s)v and vᵀA'(s)v in O(mn) and updates the null vector v by
+    /// v − A(seed)⁻¹A(s)v, an O(mn + K²) step for eigen_root's O(m²n + K³). Its convergence is
+    /// linear, at the rate |s − seed| / (the distance to the next root); false where it is not
+    /// fast (the caller then runs eigen_root), or a step would leave max_step. On success m_v is
+    /// the null vector at the root, which residues() then takes without another factorization.
+    bool frozen_root(cd seed, double max_step, cd& s);
+    /// 1/D_i and d(1/D_i)/ds (into m_w, 0 for the kept modes), the diagonal of A (m_diag) and
+    /// that of A' (m_diag_p) at s: all A(s)v and vᵀA'(s)v need, in O(n + K).
+    void weights(cd s);
+    /// out = A(s) v (K entries each) at the s of the last weights(), without forming A, and
+    /// vᵀA'(s)v (derivative_form) from the same sums: O(mn).
+    cd apply(const cd* v, cd* out) const;
     /// m_v sized to A and set to the generic start of inverse iteration.
     void start_vector();
     /// The kept modes L: the beam modes whose poles (the damped ones, or with `undamped` the
@@ -189,11 +203,13 @@ private:
     // of size K, kept from pole to pole
     Reusable<Eigen::MatrixXcd> m_A, m_Ap;
     Reusable<Eigen::VectorXcd> m_b, m_v, m_u, m_diag_p;  // m_diag_p: the diagonal part of A'
+    Reusable<Eigen::VectorXcd> m_diag, m_r;               // the diagonal part of A; scratch
     SmallLU m_lu;
     Reusable<Eigen::MatrixXd> m_Ar, m_Apr;  // undamped_root(): A(iω), dA/dω
     Reusable<Eigen::VectorXd> m_vr, m_ur, m_diag_pr;
     SmallLUOf<double> m_lur;
     cd m_root = 0.0;  // the root the last root() call found
+    bool m_null_ready = false;  // m_v is the null vector at m_root (frozen_root found it)
 };
 
 }  // namespace beamequip::detail

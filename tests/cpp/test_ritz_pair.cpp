@@ -184,6 +184,13 @@ TEST(Poles, RefinedPolesOfManyItemsAreExact) {
     EXPECT_GE(checked, 8) << checked;  // most systems take this path, not a fallback
 }
 
+TEST(Poles, RefinedPolesOfSixToEightItemsAreExact) {
+    // 6 to 8 items: Newton on the eigenvalue nearest zero with the matrix factored once per
+    // root where that converges fast (Characteristic::frozen_root, from 6 items on)
+    const int checked = check_refined_random_systems(6, 12, 13);
+    EXPECT_GE(checked, 8) << checked;
+}
+
 TEST(Poles, RefinedPolesOfFewItemsAreExact) {
     // 1 to 3 items: near the low modes the matrix is 2 x 2 or smaller (Newton on det A)
     const int checked = check_refined_random_systems(1, 30, 11);
