@@ -34,9 +34,12 @@ constexpr int kFrozenItems = 6;
 // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of n beam modes at s, in real arithmetic
 // (D = s² + c1 s + Ω², D' = 2s + c1): re, im of the one into (wre, wim), of the other into
 // (pre, pim). The arrays do not overlap (restrict), so that the loop is vectorized.
-void inverse_d(int n, const double* __restrict c1, const double* __restrict Om2, cd s,
-               double* __restrict wre, double* __restrict wim, double* __restrict pre,
-               double* __restrict pim) {
+// (Inlined into weights(), itself inlined where it is called: as a call of its own it costs the
+// refinement of the paper's system 1 % more instructions.)
+[[gnu::always_inline]] inline void inverse_d(int n, const double* __restrict c1,
+                                             const double* __restrict Om2, cd s,
+                                             double* __restrict wre, double* __restrict wim,
+                                             double* __restrict pre, double* __restrict pim) {
     const double sre = s.real(), sim = s.imag();
     const double s2re = sre * sre - sim * sim, s2im = 2.0 * sre * sim;
     for (int i = 0; i < n; ++i) {
@@ -221,7 +224,7 @@ void Characteristic::keep_near(cd s, bool undamped) {
     }
 }
 
-void Characteristic::weights(cd s) {
+[[gnu::always_inline]] inline void Characteristic::weights(cd s) {
     const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
     // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of every beam mode not kept, in one pass of real
     // arithmetic (D = s² + c1 s + Ω², D' = 2s + c1)
@@ -250,34 +253,17 @@ void Characteristic::weights(cd s) {
 
 std::complex<double> Characteristic::apply(const cd* v, cd* out) const {
     const int m = m_m, nl = static_cast<int>(m_L.size()), n = m_n;
+    const cd form = form_and_project(v);
+    // z_i = y_i / D_i in place (the kept modes' 1/D_i being 0)
     const double* __restrict wre = m_w.data();
     const double* __restrict wim = wre + n;
-    const double* __restrict pre = wim + n;
-    const double* __restrict pim = pre + n;
-    // y_i = φ_iᵀ v over the items (one pass along the contiguous rows of φ), then z_i = y_i/D_i;
-    // vᵀA'v's sum Σ (1/D_i)' y_i² as derivative_form has it
     double* __restrict yr = m_y.data();
     double* __restrict yi = yr + n;
-    std::fill(m_y.begin(), m_y.end(), 0.0);
-    for (int r = 0; r < m; ++r) {
-        const double* __restrict pr = m_phi.row(r).data();
-        const double vr = v[nl + r].real(), vi = v[nl + r].imag();
-        for (int i = 0; i < n; ++i) {
-            yr[i] += pr[i] * vr;
-            yi[i] += pr[i] * vi;
-        }
-    }
-    double sr = 0.0, si = 0.0;
     for (int i = 0; i < n; ++i) {
         const double a = yr[i], b = yi[i];
-        const double zr = a * a - b * b, zi = 2.0 * a * b;
-        sr += pre[i] * zr - pim[i] * zi;
-        si += pre[i] * zi + pim[i] * zr;
         yr[i] = a * wre[i] - b * wim[i];
         yi[i] = a * wim[i] + b * wre[i];
     }
-    cd form(sr, si);
-    for (int k = 0; k < nl + m; ++k) form += mul(m_diag_p[k], mul(v[k], v[k]));
     // A v: the kept modes' rows, then the items' (G v = Σ_i φ_i z_i, and the coupling to L)
     for (int a = 0; a < nl; ++a) {
         const int i = m_L[static_cast<std::size_t>(a)];
@@ -299,22 +285,12 @@ std::complex<double> Characteristic::apply(const cd* v, cd* out) const {
     return form;
 }
 
-void Characteristic::eval(cd s, bool derivative) {
-    const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
-    weights(s);
+[[gnu::always_inline]] inline void Characteristic::load_column() {
+    const int m = m_m, nl = static_cast<int>(m_L.size());
     const double* wre = m_w.data();
     const double* wim = wre + m_n;
-    const double* pre = wim + m_n;
-    const double* pim = pre + m_n;
-
-    m_b.resize(K);
-    reset(m_A, m_Ap, K, derivative);
-    for (int a = 0; a < nl; ++a) {
-        const int i = m_L[static_cast<std::size_t>(a)];
-        m_A(a, a) = m_diag[a];
-        m_b[a] = -m_phip[i];
-        for (int r = 0; r < m; ++r) m_A(a, nl + r) = m_A(nl + r, a) = m_phi(r, i);
-    }
+    m_b.resize(nl + m);
+    for (int a = 0; a < nl; ++a) m_b[a] = -m_phip[m_L[static_cast<std::size_t>(a)]];
     for (int r = 0; r < m; ++r) {
         const double* pr = m_phi.row(r).data();  // row-major: the modes of item r contiguous
         double br = 0.0, bi = 0.0;
@@ -324,6 +300,26 @@ void Characteristic::eval(cd s, bool derivative) {
             bi += f * wim[i];
         }
         m_b[nl + r] = -cd(br, bi);
+    }
+}
+
+void Characteristic::eval(cd s, bool derivative) {
+    const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
+    weights(s);
+    const double* wre = m_w.data();
+    const double* wim = wre + m_n;
+    const double* pre = wim + m_n;
+    const double* pim = pre + m_n;
+
+    load_column();
+    reset(m_A, m_Ap, K, derivative);
+    for (int a = 0; a < nl; ++a) {
+        const int i = m_L[static_cast<std::size_t>(a)];
+        m_A(a, a) = m_diag[a];
+        for (int r = 0; r < m; ++r) m_A(a, nl + r) = m_A(nl + r, a) = m_phi(r, i);
+    }
+    for (int r = 0; r < m; ++r) {
+        const double* pr = m_phi.row(r).data();  // row-major: the modes of item r contiguous
         for (int q = r; q < m; ++q) {
             const double* pq = m_phi.row(q).data();
             double gr = 0.0, gi = 0.0;
@@ -355,6 +351,10 @@ void Characteristic::eval(cd s, bool derivative) {
 
 std::complex<double> Characteristic::derivative_form(
     const Eigen::Ref<const Eigen::VectorXcd>& v) const {
+    return form_and_project(v.data());
+}
+
+std::complex<double> Characteristic::form_and_project(const cd* v) const {
     // A' = diag(m_diag_p) + Σ_{i∉L} d(1/D_i)/ds φ_i φ_iᵀ on the item block (the coupling
     // Φ_L is constant): vᵀA'v in O(mn), without forming A'
     const int m = m_m, nl = static_cast<int>(m_L.size()), n = m_n;
@@ -641,21 +641,9 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
     if (m_null_ready) {
         // frozen_root's null vector: vᵀA'v and vᵀb at the root in O(mn), no factorization
         weights(s);
+        load_column();
         const cd den = derivative_form(m_v.map());
-        const double* wre = m_w.data();
-        const double* wim = wre + m_n;
-        cd vb = 0.0;
-        for (int a = 0; a < nl; ++a) vb -= m_phip[m_L[static_cast<std::size_t>(a)]] * m_v[a];
-        for (int r = 0; r < m; ++r) {
-            const double* pr = m_phi.row(r).data();
-            double br = 0.0, bi = 0.0;
-            for (int i = 0; i < m_n; ++i) {
-                const double f = pr[i] * m_phip[i];
-                br += f * wre[i];
-                bi += f * wim[i];
-            }
-            vb -= mul(cd(br, bi), m_v[nl + r]);
-        }
+        const cd vb = (m_v.map().transpose() * m_b.map()).value();
         R.resize(m);
         const cd f = vb * inv(s * s * den);
         for (int r = 0; r < m; ++r) R[r] = -m_v[nl + r] * f / m_mass[r];

@@ -181,6 +181,10 @@ private:
     /// out = A(s) v (K entries each) at the s of the last weights(), without forming A, and
     /// vᵀA'(s)v (derivative_form) from the same sums: O(mn).
     cd apply(const cd* v, cd* out) const;
+    /// derivative_form of v (K entries), leaving y_i = φ_iᵀ v (over the items) in m_y.
+    cd form_and_project(const cd* v) const;
+    /// b(s), the right-hand side per unit p, into m_b at the s of the last weights(): O(mn).
+    void load_column();
     /// m_v sized to A and set to the generic start of inverse iteration.
     void start_vector();
     /// The kept modes L: the beam modes whose poles (the damped ones, or with `undamped` the
