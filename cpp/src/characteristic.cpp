@@ -27,8 +27,8 @@ constexpr double kFrozenNull = 1e-13;
 constexpr int kFrozenFactorizations = 3;
 // frozen_root is taken from kFrozenItems items on. A step of eigen_root costs O(m²n + K³) (A
 // and its LU), one of frozen_root O(mn + K²), but frozen_root takes a step or two more: on
-// the C++ benchmark's systems (bench_systems.hpp) the instructions of a call changed by +4.6 %
-// (m = 3), +0.3 % (5), −2.6 % (6), −5 % (7) and −17 % (10) with it taken from m = 1.
+// the C++ benchmark's systems (bench_systems.hpp) the instructions of a call changed by +3.9 %
+// (m = 3), −0.6 % (5), −3.4 % (6), −5.9 % (7) and −17.9 % (10) with it taken from m = 1.
 constexpr int kFrozenItems = 6;
 
 // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of n beam modes at s, in real arithmetic
