@@ -111,9 +111,13 @@ void check_truncation(const System& system, const Eigen::VectorXd& omegas, doubl
         const Equipment& e = items[r];
         const double w = omegas[static_cast<Eigen::Index>(r)];
         // |alpha| <= kAlphaMax = 6 - 4 sqrt(2) puts Omega_i in [omega/sqrt(2), omega sqrt(2)]:
-        // only the modes in that band (widened by 1e-9 for rounding) can be tuned
+        // only the modes in that band (widened by 1e-9 for rounding) can be tuned. Where the
+        // first mode above n_modes lies above the band, none can (the common case, decided
+        // without the two bisections of modes_below)
+        const double w_hi = w * std::sqrt(2.0) * (1.0 + 1e-9);
+        if (n >= top || !(st.frequency(n + 1) < w_hi)) continue;
         const int lo = std::max(n + 1, st.modes_below(w / std::sqrt(2.0) * (1.0 - 1e-9)) + 1);
-        const int hi = std::min(top, st.modes_below(w * std::sqrt(2.0) * (1.0 + 1e-9)));
+        const int hi = std::min(top, st.modes_below(w_hi));
         struct Found {
             int mode;
             double alpha, gamma;

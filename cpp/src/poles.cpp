@@ -635,13 +635,14 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
         for (Eigen::Index q = 0; q < nP; ++q) {
             if (q != j) gap2 = std::min(gap2, std::norm(model.poles[q] - seed));
         }
-        const double radius = std::min(0.5 * std::sqrt(gap2), 0.5 * std::abs(seed));
+        // |z| as sqrt(|z|²) here and below: the value of std::abs without its hypot call
+        const double radius = std::min(0.5 * std::sqrt(gap2), 0.5 * std::sqrt(std::norm(seed)));
         deflate.clear();
         cd s;
         bool ok = false;
         for (int attempt = 0; attempt < 3 && !ok; ++attempt) {
             if (!ch.root(seed, deflate, radius, s)) break;
-            ok = std::abs(s - seed) < radius;
+            ok = std::norm(s - seed) < radius * radius;
             for (Eigen::Index q = 0; q < nP && ok; ++q) {
                 if (q == j || !model.exact[static_cast<std::size_t>(q)]) continue;
                 if (std::norm(model.poles[q] - s) <= kSameRoot * kSameRoot * std::norm(s)) ok = false;
@@ -658,7 +659,7 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
             R = R.real().cast<cd>();
         }
         model.residues.col(j) = R;
-        model.first_order_error[j] = std::abs(s - seed) / std::abs(s);
+        model.first_order_error[j] = std::sqrt(std::norm(s - seed) / std::norm(s));
         model.poles[j] = s;
         model.exact[static_cast<std::size_t>(j)] = true;
     }

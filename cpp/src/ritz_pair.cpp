@@ -15,7 +15,7 @@ namespace {
 // diagonal entry, (−p01, p00) or (p11, −p01).
 template <class T>
 Eigen::Matrix<T, 2, 1> null_vector(T p00, T p01, T p11) {
-    if (std::abs(p11) > std::abs(p00)) return {p11, -p01};
+    if (std::norm(p11) > std::norm(p00)) return {p11, -p01};  // |·|² (no hypot call)
     return {-p01, p00};
 }
 
@@ -60,10 +60,10 @@ bool pair_poles(const Eigen::Matrix2d& M, const Eigen::Matrix2d& C, const Eigen:
             s += delta;
             converged = std::norm(delta) <= 1e-28 * std::norm(s);
         }
-        if (!converged || !(s.imag() > 1e-6 * std::abs(s))) return false;
+        if (!converged || !(s.imag() > 1e-6 * std::sqrt(std::norm(s)))) return false;
         roots[k] = s;
     }
-    if (std::abs(roots[0] - roots[1]) <= 1e-6 * std::abs(roots[0])) return false;
+    if (std::norm(roots[0] - roots[1]) <= 1e-12 * std::norm(roots[0])) return false;
     for (int k = 0; k < 2; ++k) {
         const cd s = roots[k];
         const Eigen::Vector2cd y = null_vector((M(0, 0) * s + C(0, 0)) * s + K(0, 0),

@@ -24,6 +24,7 @@
 ///    its exact residue, O(m² n) per pole.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <complex>
 #include <string>
 #include <vector>
@@ -60,9 +61,9 @@ struct PoleModel {
 
     Eigen::Index size() const { return poles.size(); }
     /// Undamped-equivalent natural frequency |s_j| [rad/s].
-    double frequency(Eigen::Index j) const { return std::abs(poles[j]); }
+    double frequency(Eigen::Index j) const { return std::sqrt(std::norm(poles[j])); }
     /// Damping ratio −Re s_j / |s_j| [-].
-    double damping_ratio(Eigen::Index j) const { return -poles[j].real() / std::abs(poles[j]); }
+    double damping_ratio(Eigen::Index j) const { return -poles[j].real() / frequency(j); }
 };
 
 /// Exact pole model from the complex eigen-solution of the state matrix in the undamped modal
