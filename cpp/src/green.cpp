@@ -7,6 +7,7 @@
 
 #include "beamequip/poles.hpp"
 #include "beamequip/validate.hpp"
+#include "characteristic.hpp"  // mul, inv
 #include "green_detail.hpp"
 #include "per_thread.hpp"
 #include "perturbation_detail.hpp"
@@ -62,21 +63,40 @@ void check_pair(const TunedPair& p, int k, int m, int n) {
 
 }  // namespace
 
+namespace {
+
+// 1/(k + 2) and 1/(k + 3), k = 0..20: phi12's Horner sums multiply by them where they divided
+// (a division's latency is several multiplications', and each step waits for the last).
+struct HornerReciprocals {
+    double r2[21]{}, r3[21]{};
+    constexpr HornerReciprocals() {
+        for (int k = 0; k < 21; ++k) {
+            r2[k] = 1.0 / (k + 2);
+            r3[k] = 1.0 / (k + 3);
+        }
+    }
+};
+constexpr HornerReciprocals kHorner{};
+
+}  // namespace
+
 void phi12(cd z, cd& ez, cd& p1, cd& p2) {
     ez = std::exp(z);
-    if (std::abs(z) < 1.0) {
+    if (std::norm(z) < 1.0) {  // |z| < 1
         // Horner on sum z^k/(k+1)! and sum z^k/(k+2)!, 21 terms: remainder < 1/22! ~ 1e-21.
         cd t1 = 0.0, t2 = 0.0;
         for (int k = 20; k >= 0; --k) {
-            t1 = t1 * z / static_cast<double>(k + 2) + 1.0;
-            t2 = t2 * z / static_cast<double>(k + 3) + 1.0;
+            t1 = detail::mul(t1, z) * kHorner.r2[k] + 1.0;
+            t2 = detail::mul(t2, z) * kHorner.r3[k] + 1.0;
         }
         p1 = t1;
-        p2 = t2 / 2.0;
+        p2 = 0.5 * t2;
     } else {
-        // no cancellation for |z| >= 1
-        p1 = (ez - 1.0) / z;
-        p2 = (ez - 1.0 - z) / (z * z);
+        // no cancellation for |z| >= 1; 1/z once (z != 0 here), its products in place of two
+        // complex divisions
+        const cd iz = detail::inv(z);
+        p1 = detail::mul(ez - 1.0, iz);
+        p2 = detail::mul(ez - 1.0 - z, detail::mul(iz, iz));
     }
 }
 
