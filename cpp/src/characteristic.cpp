@@ -411,6 +411,18 @@ void Characteristic::start_vector() {
     for (int k = 0; k < K; ++k) m_v[k] = cd(1.0, 0.1 * (k + 1));  // no structure of its own
 }
 
+bool Characteristic::inverse_iteration(int passes, double& scale) {
+    for (int pass = 0; pass < passes; ++pass) {
+        m_u.resize(m_v.rows());
+        m_u.map() = m_v.map();
+        m_lu.solve(m_v.data());
+        scale = m_v.map().norm();
+        if (!(scale > 0.0) || !std::isfinite(scale)) return false;
+        m_v.map() /= scale;
+    }
+    return true;
+}
+
 bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
     s = seed;
     double prev2 = 0.0;  // |delta|² of the previous step (0: none, or clipped)
@@ -424,14 +436,7 @@ bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
         // inverse iteration towards the null vector v (twice at the seed, from the generic
         // start); then with u the vector before the last solve, A v = u / |A⁻¹u|
         double scale = 1.0;
-        for (int pass = 0; pass < (it == 0 ? 2 : 1); ++pass) {
-            m_u.resize(m_v.rows());
-            m_u.map() = m_v.map();
-            m_lu.solve(m_v.data());
-            scale = m_v.map().norm();
-            if (!(scale > 0.0) || !std::isfinite(scale)) return false;
-            m_v.map() /= scale;
-        }
+        if (!inverse_iteration(it == 0 ? 2 : 1, scale)) return false;
         // the eigenvalue's Newton step, A complex symmetric (vᵀ is the left vector):
         // delta = −vᵀA v / vᵀA'v
         const cd num = (m_v.map().transpose() * m_u.map()).value() / scale;
@@ -460,12 +465,8 @@ bool Characteristic::frozen_root(cd seed, double max_step, cd& s) {
         const bool inverse = fresh;
         if (fresh) {
             // inverse iteration at the shift (twice from the generic start); weights() is at s
-            for (int pass = 0; pass < (it == 0 ? 2 : 1); ++pass) {
-                m_lu.solve(m_v.data());
-                const double nv = m_v.map().norm();
-                if (!(nv > 0.0) || !std::isfinite(nv)) return false;
-                m_v.map() /= nv;
-            }
+            double scale = 1.0;
+            if (!inverse_iteration(it == 0 ? 2 : 1, scale)) return false;
             fresh = false;
         } else {
             weights(s);

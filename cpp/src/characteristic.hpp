@@ -187,6 +187,9 @@ private:
     void load_column();
     /// m_v sized to A and set to the generic start of inverse iteration.
     void start_vector();
+    /// `passes` steps of inverse iteration on m_lu: m_v ← A⁻¹m_v / |A⁻¹m_v|, m_u the vector
+    /// before the last solve and `scale` its |A⁻¹u|; false where a norm is 0 or not finite.
+    bool inverse_iteration(int passes, double& scale);
     /// The kept modes L: the beam modes whose poles (the damped ones, or with `undamped` the
     /// undamped ±iΩ_i) lie within a quarter of |s| of s.
     void keep_near(cd s, bool undamped);

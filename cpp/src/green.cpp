@@ -61,10 +61,6 @@ void check_pair(const TunedPair& p, int k, int m, int n) {
     require_finite(base + ".zeta", p.zeta);
 }
 
-}  // namespace
-
-namespace {
-
 // 1/(k + 2) and 1/(k + 3), k = 0..20: phi12's Horner sums multiply by them where they divided
 // (a division's latency is several multiplications', and each step waits for the last).
 struct HornerReciprocals {
