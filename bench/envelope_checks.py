@@ -14,7 +14,8 @@
 (``refine=True``): the ratio exact/first-order of |residue| where the exact w|R| is at least
 1e-3 of the item's largest, by kind of pole; and the pole–item pairs the margin would leave
 out (first-order w|R| times 8 below 1 % of the item's largest) while the exact one is above
-0.3 % of it, with the envelope's error on those items.
+0.3 % of it, with the envelope's error on those items. Only beam modes' poles count there:
+the poles of item modes are refined whatever their first-order bound.
 
 ``records``: the estimate, bound and time of every ``peak_estimate(method="envelope")`` record
 of those systems and of the paper's system at γ = 0.001, 0.01, 0.1 over 21 detunings, saved to
@@ -82,7 +83,9 @@ def margin(seeds: list[int]) -> None:
                             else " item mode"
                         )
                         kinds.setdefault(kind, []).append(ce[j] / cf[j])
-                    if cf[j] * FIRST_ORDER_MARGIN < TOLERANCE * scale < ce[j] / 0.3:
+                    # the poles of item modes are refined whatever their first-order bound
+                    beam_pole = first.states[j] >= case.system.n_equipment
+                    if beam_pole and cf[j] * FIRST_ORDER_MARGIN < TOLERANCE * scale < ce[j] / 0.3:
                         risky += 1
                         shares.append(ce[j] / scale)
                 if risky > before:

@@ -504,14 +504,18 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
             if (k == order.size()) break;
             // First-order residues are not to be trusted with the decision (they range from
             // 0.3 to 18 times the exact ones): every pole left out that could carry more than
-            // tolerance / kFirstOrderMargin of the estimate is refined first, and the rest is
-            // judged with its exact residues.
+            // tolerance / kFirstOrderMargin of the estimate is refined first, and so is every
+            // pole of an item's mode, whatever its first-order bound: an item's mode reaches
+            // the other items through the beam only at second order, and its own item through
+            // first-order beam rows that a nearby split mode can make far too small (up to
+            // thousands of times, Part IV §3). The rest is judged with its exact residues.
             if (ch) {
                 std::vector<Eigen::Index>& doubtful = ws.doubtful;
                 doubtful.clear();
                 for (std::size_t q = k; q < order.size(); ++q) {
                     const Eigen::Index j = order[q];
-                    if (!model.exact[static_cast<std::size_t>(j)] &&
+                    if (model.exact[static_cast<std::size_t>(j)]) continue;
+                    if (model.states[static_cast<std::size_t>(j)] < m ||
                         c[static_cast<std::size_t>(j)] * kFirstOrderMargin >
                             options.tolerance * pk.value) {
                         doubtful.push_back(j);

@@ -153,6 +153,90 @@ def test_items_tuned_to_each_other():
         assert e.estimate == pytest.approx(ex[r], rel=ERR)
 
 
+# Three systems of a wider random stress set (1 to 6 items, gamma up to 0.5, clusters of equal
+# frequencies, items near nodes; 20 060 systems) on the floor beam (random_systems.FLOOR_BEAM):
+# (n_modes, zeta_b, pulse, t_d [s], x_p [m], the item, items as (mass, stiffness, damping, x)).
+# Each has a pole of an item's mode whose first-order residue at that item is 82 to 2015 times
+# too small; with the margin alone it was left out, and the estimates were -8.0 %, -6.7 % and
+# -5.6 % (Part IV §3: every pole of an item's mode is now refined before it is judged).
+ITEM_MODE_CASES = [
+    (
+        20,
+        0.04207503341524227,
+        "half_sine",
+        0.002191238212125779,
+        4.530331169138717,
+        1,
+        [
+            (0.58194177685634, 72663.92012664999, 4.789215679889528, 4.5247714839905235),
+            (0.22971313895821735, 28683.036422426434, 5.922629556793132, 0.17275579274681513),
+            (0.11125951044950362, 13918.40327628757, 1.8172595250443502, 0.9654136127123669),
+            (1.3298083895076893, 168109.7284293463, 43.51121222093299, 1.5767292303876945),
+            (22.96143180779173, 2882391.1526602693, 21.20126184943261, 1.4472895179197247),
+            (0.18148701974031126, 23004.748554875787, 0.23007812390188576, 1.9621897415272906),
+        ],
+    ),
+    (
+        40,
+        0.0,
+        "rectangular",
+        0.09996104908236027,
+        5.763404183003985,
+        0,
+        [
+            (8.272824470935483, 938809.0696193472, 20.271002610847074, 0.2207806951359545),
+            (1.8303791667402138, 1704.046601903203, 0.14971347163091253, 1.416032703531784),
+            (12.007803621998626, 1386502.1732797252, 128.51835328988733, 0.8023393636448655),
+            (199.0190374291388, 22980083.336307205, 2219.969900907072, 2.4500285399939488),
+            (2813.6203806063318, 319292684.2651082, 23276.068772698156, 0.22636613173047482),
+            (1.2561203495395261, 1169.42306387062, 6.606263011430264, 1.9432803338484839),
+        ],
+    ),
+    (
+        40,
+        0.04853351663722315,
+        "half_sine",
+        0.00997163424982919,
+        1.944918198952423,
+        1,
+        [
+            (15.175306425881741, 109777.7913051341, 9.251350875541705, 3.8815305120047436),
+            (0.12149726207057515, 878.908188435728, 0.01161619926632997, 3.9351859850096407),
+            (47.189594880531246, 36187541.52406158, 2983.1641433307313, 1.4773986884029877),
+        ],
+    ),
+]
+
+
+def _floor_case(case):
+    n_modes, zeta_b, kind, td, xp, r, items = case
+    fb = rsys.FLOOR_BEAM
+    beam = be.Beam(fb["EI"], fb["rhoA"], fb["L"])
+    s = be.System(beam, [be.Equipment(*i) for i in items], n_modes, zeta_b)
+    return s, getattr(be.ImpactLoad, kind)(1.0, td, xp), r
+
+
+@pytest.mark.parametrize("case", ITEM_MODE_CASES, ids=["six-equal", "near-node", "same-mode"])
+def test_item_mode_poles_are_refined_before_they_are_judged(case):
+    s, load, r = _floor_case(case)
+    e = estimate(s, load)[r]
+    ex = exact(s, load)[r]
+    assert e.estimate == pytest.approx(ex, rel=ERR)
+    assert e.neglected <= 2 * TOLERANCE * e.estimate  # the premise of ERR
+    assert e.bound >= ex
+
+
+def test_twin_refines_item_mode_poles_too():
+    """The twin applies the same rule: the near-node case (its dense scan takes 20 s on the
+    six-item one)."""
+    s, load, r = _floor_case(ITEM_MODE_CASES[1])
+    e = estimate(s, load)[r]
+    rs, rl = to_reference(s, load)
+    er = rs.peak_estimate(rl, method="envelope")[r]
+    assert er.n_poles == e.n_poles
+    assert er.estimate == pytest.approx(e.estimate, rel=1e-6)  # as test_core_and_twin_agree
+
+
 def test_long_pulse_peak_during_the_pulse():
     """A slow load: the peak is the quasi-static response during the pulse."""
     T1 = 2 * math.pi / BEAM.frequencies(1)[0]

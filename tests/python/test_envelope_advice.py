@@ -57,7 +57,7 @@ def test_w5_fires_exactly_when_the_left_out_poles_may_carry_too_much(impl: Modul
             lambda: s.peak_estimate(load, method="envelope", tolerance=tolerance)
         )
         assert fired == (rec.neglected > impl.ENVELOPE_WARNING * rec.estimate or not rec.refined)
-    # the default tolerance (1 %) keeps the neglected bound below the warning level (5 %)
+    # the default tolerance (1 %) keeps the neglected bound below the warning level (10 %)
     assert not fired
 
 

@@ -70,12 +70,13 @@ constexpr double kGroupCoupling = 0.1;
 /// item's row of the mode follows from the beam's rows by the item's own equation (Part IV §2).
 constexpr double kResonant = 0.3;
 
-/// A pole left out of the envelope's sum is made exact before it is judged negligible when its
-/// first-order bound exceeds tolerance / kFirstOrderMargin of the estimate. First-order
-/// residues can be off by more than 8 (up to 58 times too small for a single beam mode, 2543
-/// for another item's mode): on random systems the margin then left a pole out that carries
-/// 0.35 % to 1.09 % of the item's largest modal term, in 9 of 66 183 pole–item pairs, the
-/// estimate's error staying within 0.5 % (bench/envelope_checks.py margin; docs/performance.md).
+/// A pole of a beam mode left out of the envelope's sum is made exact before it is judged
+/// negligible when its first-order bound exceeds tolerance / kFirstOrderMargin of the estimate
+/// (a pole of an item's mode always is: its first-order residues were up to 2543 times too
+/// small, Part IV §3). A beam mode's first-order residues can be off by more than 8 (up to 58
+/// times too small): on random systems the margin then left such a pole out carrying 0.35 % to
+/// 0.91 % of the item's largest modal term, in 3 of 66 183 pole–item pairs, the estimate's
+/// error staying within 0.23 % (bench/envelope_checks.py margin; docs/performance.md).
 constexpr double kFirstOrderMargin = 8.0;
 
 /// An item takes part in a mode when its mass-weighted entry |m_r^{1/2} psi_r| is at least this

@@ -74,8 +74,8 @@ RESONANT: float = 0.3
 """An item is at resonance with a pole s when |m s² + κ(s)| < 0.3 |κ(s)|."""
 
 FIRST_ORDER_MARGIN: float = 8.0
-"""A pole left out of the sum is made exact first when its first-order bound exceeds
-tolerance/8 of the estimate (first-order residues measured down to 0.31 of exact)."""
+"""A beam mode's pole left out of the sum is made exact first when its first-order bound exceeds
+tolerance/8 of the estimate (an item mode's pole always is; Part IV §3)."""
 
 PARTICIPATION: float = 0.3
 """An item takes part in a mode when |m_r^½ ψ_r| is at least 0.3 of the mode's largest entry."""

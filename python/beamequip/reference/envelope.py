@@ -249,12 +249,15 @@ def _estimate_with(
             if k == nP:
                 break
             # first-order residues do not decide what is negligible: the poles left out that
-            # could carry more than tolerance/FIRST_ORDER_MARGIN of it are made exact first
+            # could carry more than tolerance/FIRST_ORDER_MARGIN of it are made exact first, and
+            # every pole of an item's mode (state < m), whose first-order residues can be
+            # thousands of times too small (Part IV §3)
             if exact is not None:
                 doubtful = [
                     j
                     for j in order[k:]
-                    if not model.exact[j] and c[j] * FIRST_ORDER_MARGIN > tol * value
+                    if not model.exact[j]
+                    and (model.states[j] < m or c[j] * FIRST_ORDER_MARGIN > tol * value)
                 ]
                 if doubtful:
                     if not refine(model, doubtful, exact):
