@@ -75,6 +75,19 @@ BENCHMARK(BM_EnvelopeEstimate)->BEAMEQUIP_ESTIMATE_SIZES;
 BENCHMARK(BM_SpectrumEstimate)->BEAMEQUIP_ESTIMATE_SIZES;
 #undef BEAMEQUIP_ESTIMATE_SIZES
 
+// The envelope estimate on the band family (make_band_system: m detuned items log-spaced over
+// 0.5 to 5 Ω₁, n = 20): the scaling in items with the items' frequencies kept in one band. In
+// make_system's family item r is also (r + 1)² times faster than item 0, and its search spans
+// as many more periods of the pulse.
+void BM_EnvelopeEstimateBand(benchmark::State& st) {
+    const System s = bench::make_band_system(static_cast<int>(st.range(0)), 20);
+    EnvelopeOptions o;
+    o.bound = false;
+    for (auto _ : st) benchmark::DoNotOptimize(envelope_peak(s, pulse(), o).data());
+}
+BENCHMARK(BM_EnvelopeEstimateBand)
+    ->ArgNames({"m"})->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
+
 // Newmark peak over 40 000 steps; range(2) = 1 for the dense step (the test oracle, the
 // kernel of issue 5), 0 for the structured O(mN) step (issue 12).
 void BM_NewmarkPeak(benchmark::State& st) {

@@ -6,7 +6,8 @@
 // envb (peak_estimate envelope, with the bound), spec (peak_response spectrum, with its guard),
 // sec4 (spectrum_peak: the §4 formula alone, BM_SpectrumEstimate's call),
 // and grid M N: envelope_peak without the bound on BM_EnvelopeEstimate's system of M items
-// and N modes (bench_systems.hpp), for the scaling in items and modes, e.g.
+// and N modes (bench_systems.hpp), for the scaling in items and modes, and band M N: the same on
+// BM_EnvelopeEstimateBand's system (make_band_system: M items in one frequency band), e.g.
 //   valgrind --tool=callgrind build/dev/bench/cpp/beamequip_profile grid 6 10 20   (and 1 ...)
 #include <cstdio>
 #include <cstdlib>
@@ -22,14 +23,14 @@ int main(int argc, char** argv) {
     using namespace beamequip;
     const std::string what = argc > 1 ? argv[1] : "env";
     const int calls = argc > 2 ? std::atoi(argv[2]) : 301;
-    if (what == "grid") {
+    if (what == "grid" || what == "band") {
         const int m = argc > 3 ? std::atoi(argv[3]) : 1, n = argc > 4 ? std::atoi(argv[4]) : 20;
-        const System s = bench::make_system(m, n);
+        const System s = what == "grid" ? bench::make_system(m, n) : bench::make_band_system(m, n);
         EnvelopeOptions o;
         o.bound = false;
         double sum = 0.0;
         for (int k = 0; k < calls; ++k) sum += envelope_peak(s, bench::pulse(), o)[0];
-        std::printf("grid m=%d n=%d: %d calls, mean %.9g\n", m, n, calls, sum / calls);
+        std::printf("%s m=%d n=%d: %d calls, mean %.9g\n", what.c_str(), m, n, calls, sum / calls);
         return 0;
     }
     const Beam beam = bench::paper_beam();
