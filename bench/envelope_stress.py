@@ -53,20 +53,11 @@ def _item(mass: float, w: float, xi: float, x: float) -> dict[str, float]:
 
 
 def _tuned(
-    spec: dict[str, float],
-    Om: list[float],
-    mode: int,
-    gamma: float,
-    x: float,
-    alpha: float,
-    xi: float,
+    beam: Any, mode: int, gamma: float, x: float, alpha: float, xi: float
 ) -> dict[str, float]:
-    """Equipment.tuned's definitions (docs/api.md), as explicit numbers."""
-    L, rhoA = spec["L"], spec["rhoA"]
-    s = math.sin(mode * math.pi * x / L)
-    return _item(
-        gamma * rhoA * L / (2.0 * s * s), Om[mode - 1] * (2.0 + alpha) / (2.0 - alpha), xi, x
-    )
+    """Equipment.tuned's item, as explicit numbers."""
+    e = be.Equipment.tuned(beam, mode, gamma, x, alpha, xi)
+    return {"mass": e.mass, "stiffness": e.stiffness, "damping": e.damping, "x": x}
 
 
 def _position(rng: np.random.Generator, L: float, mode: int, near_node: bool) -> float:
@@ -106,7 +97,8 @@ def random_system(rng: np.random.Generator) -> dict[str, Any]:
     name = "paper" if rng.random() < 0.5 else "floor"
     spec = BEAMS[name]
     L = spec["L"]
-    Om = [float(w) for w in be.Beam(spec["EI"], spec["rhoA"], L).frequencies(5)]
+    beam = be.Beam(spec["EI"], spec["rhoA"], L)
+    Om = [float(w) for w in beam.frequencies(5)]
     T1 = 2.0 * math.pi / Om[0]
     zb = 0.0 if rng.random() < 0.2 else rng.uniform(0.0, 0.05)
     n_modes = N_MODES[int(rng.integers(0, 4))]
@@ -142,7 +134,7 @@ def random_system(rng: np.random.Generator) -> dict[str, Any]:
                 x = xp
             else:
                 x = _position(rng, L, mode, rng.random() < 0.25)
-            items.append(_tuned(spec, Om, mode, gamma, x, alpha, xi))
+            items.append(_tuned(beam, mode, gamma, x, alpha, xi))
             modes.append(mode)
         else:
             w = Om[0] * _log_uniform(rng, 0.05, 50.0)
@@ -161,7 +153,8 @@ def odd_systems(rng: np.random.Generator) -> list[dict[str, Any]]:
         name = ("paper", "floor")[v % 2]
         spec = BEAMS[name]
         L = spec["L"]
-        Om = [float(w) for w in be.Beam(spec["EI"], spec["rhoA"], L).frequencies(5)]
+        beam = be.Beam(spec["EI"], spec["rhoA"], L)
+        Om = [float(w) for w in beam.frequencies(5)]
         T1 = 2.0 * math.pi / Om[0]
         kind = KINDS[(v // 2) % 3]
         td = T1 * _log_uniform(rng, 0.02, 5.0)
@@ -174,13 +167,13 @@ def odd_systems(rng: np.random.Generator) -> list[dict[str, Any]]:
         M = spec["rhoA"] * L
         if case == 0:  # an undamped item on a damped beam
             zb = rng.uniform(0.005, 0.05)
-            items = [_tuned(spec, Om, mode, gamma, x, rng.uniform(-0.05, 0.05), 0.0)]
+            items = [_tuned(beam, mode, gamma, x, rng.uniform(-0.05, 0.05), 0.0)]
             if v % 4 == 0:
-                items.append(_tuned(spec, Om, 1, 0.01, 0.5 * L, 0.0, 0.02))
+                items.append(_tuned(beam, 1, 0.01, 0.5 * L, 0.0, 0.02))
             label = "undamped item"
         elif case == 1:  # no damping at all
             zb = 0.0
-            items = [_tuned(spec, Om, mode, gamma, x, rng.uniform(-0.05, 0.05), 0.0)]
+            items = [_tuned(beam, mode, gamma, x, rng.uniform(-0.05, 0.05), 0.0)]
             if v % 4 == 1:
                 w = Om[0] * _log_uniform(rng, 0.3, 10.0)
                 items.append(_item(0.01 * M, w, 0.0, rng.uniform(0.05, 0.95) * L))
@@ -188,7 +181,7 @@ def odd_systems(rng: np.random.Generator) -> list[dict[str, Any]]:
         elif case == 2:  # two identical items at one point
             zb = rng.uniform(0.0, 0.03)
             it = _tuned(
-                spec, Om, mode, gamma, x, rng.uniform(-0.05, 0.05), _log_uniform(rng, 1e-3, 0.05)
+                beam, mode, gamma, x, rng.uniform(-0.05, 0.05), _log_uniform(rng, 1e-3, 0.05)
             )
             items = [dict(it), dict(it)]
             label = "identical pair"
@@ -198,7 +191,7 @@ def odd_systems(rng: np.random.Generator) -> list[dict[str, Any]]:
             w = (50.0 if case == 3 else 0.05) * Om[0]
             items = [_item(mass, w, _log_uniform(rng, 1e-3, 0.05), rng.uniform(0.05, 0.95) * L)]
             if v % 4 == (3 if case == 3 else 0):
-                items.append(_tuned(spec, Om, mode, gamma, x, 0.0, 0.02))
+                items.append(_tuned(beam, mode, gamma, x, 0.0, 0.02))
             label = "stiff item" if case == 3 else "soft item"
         desc = f"{label}: {name} n={n_modes} zb={zb:.4f} {kind} td/T1={td / T1:.4g}"
         out.append(_described(name, n_modes, zb, kind, td, xp, items, desc))

@@ -397,7 +397,6 @@ bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_st
             std::norm(s - seed) < max_step * max_step) {
             return true;
         }
-        m_null_ready = false;
         if (eigen_root(seed, max_step, s) && std::norm(s - seed) < max_step * max_step) {
             return true;
         }
@@ -640,29 +639,24 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
     const int m = m_m, nl = static_cast<int>(m_L.size());
     cd s = m_root;
     if (m_null_ready) {
-        // frozen_root's null vector: vᵀA'v and vᵀb at the root in O(mn), no factorization
+        // frozen_root's null vector: b at the root in O(mn), no factorization
         weights(s);
         load_column();
-        const cd den = derivative_form(m_v.map());
-        const cd vb = (m_v.map().transpose() * m_b.map()).value();
-        R.resize(m);
-        const cd f = vb * inv(s * s * den);
-        for (int r = 0; r < m; ++r) R[r] = -m_v[nl + r] * f / m_mass[r];
-        return;
-    }
-    // A is singular at the root to round-off: inverse iteration there gives its null vector
-    // (should a pivot come out exactly zero, a point 1e-12 |s| off the root serves as well)
-    eval(s, false);
-    if (!m_lu.factor(m_A)) {
-        s *= 1.0 + 1e-12;
+    } else {
+        // A is singular at the root to round-off: inverse iteration there gives its null
+        // vector (should a pivot come out exactly zero, a point 1e-12 |s| off the root serves
+        // as well)
         eval(s, false);
-        m_lu.factor(m_A);
+        if (!m_lu.factor(m_A)) {
+            s *= 1.0 + 1e-12;
+            eval(s, false);
+            m_lu.factor(m_A);
+        }
+        start_vector();
+        double scale = 1.0;
+        inverse_iteration(2, scale);  // a zero or non-finite norm leaves R not finite, as before
     }
-    start_vector();
-    for (int it = 0; it < 2; ++it) {
-        m_lu.solve(m_v.data());
-        m_v.map() /= m_v.map().norm();
-    }
+    // Eq. IV.3
     const cd den = derivative_form(m_v.map());
     const cd vb = (m_v.map().transpose() * m_b.map()).value();
     R.resize(m);

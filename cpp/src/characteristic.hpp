@@ -155,7 +155,8 @@ public:
     bool undamped_root(double w_seed, double max_step, double& w);
 
     /// The residues of the m item displacements at the root found by the last root() call
-    /// (one more evaluation and factorization there):
+    /// (one more evaluation and factorization there, but after frozen_root, whose null vector it
+    /// takes):
     /// R_r = −v_f[r] (vᵀ b)/(m_r s² vᵀ A' v), v the null vector of A(s) (into R, size m).
     void residues(Eigen::VectorXcd& R);
 
