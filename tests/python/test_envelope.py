@@ -156,8 +156,8 @@ def test_items_tuned_to_each_other():
 # Three systems of a wider random stress set (1 to 6 items, gamma up to 0.5, clusters of equal
 # frequencies, items near nodes; 20 060 systems) on the floor beam (random_systems.FLOOR_BEAM):
 # (n_modes, zeta_b, pulse, t_d [s], x_p [m], the item, items as (mass, stiffness, damping, x)).
-# Each has a pole of an item's mode whose first-order residue at that item is 82 to 2015 times
-# too small; with the margin alone it was left out, and the estimates were -8.0 %, -6.7 % and
+# Each has a pole of an item's mode whose first-order residue at that item is far too small for
+# the margin; with the margin alone it was left out, and the estimates were -8.0 %, -6.7 % and
 # -5.6 % (Part IV §3: every pole of an item's mode is now refined before it is judged).
 ITEM_MODE_CASES = [
     (
