@@ -86,7 +86,8 @@ void BM_EnvelopeEstimateBand(benchmark::State& st) {
     for (auto _ : st) benchmark::DoNotOptimize(envelope_peak(s, pulse(), o).data());
 }
 BENCHMARK(BM_EnvelopeEstimateBand)
-    ->ArgNames({"m"})->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
+    ->ArgNames({"m"})->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64)
+    ->Unit(benchmark::kMicrosecond);
 
 // Newmark peak over 40 000 steps; range(2) = 1 for the dense step (the test oracle, the
 // kernel of issue 5), 0 for the structured O(mN) step (issue 12).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace beamequip::detail {
 
@@ -30,6 +31,17 @@ constexpr int kFrozenFactorizations = 3;
 // the C++ benchmark's systems (bench_systems.hpp) the instructions of a call changed by +3.9 %
 // (m = 3), −0.6 % (5), −3.4 % (6), −5.9 % (7) and −17.9 % (10) with it taken from m = 1.
 constexpr int kFrozenItems = 6;
+// frozen_root's shift is the block of factor_block() where the items left out of it couple to
+// one another by at most kBlockCoupling (the bound on the norm of their scaled coupling, and so
+// on the rate of the residual iteration in their rows): the rate stays below kFrozenRate, and
+// about a digit is gained a step.
+constexpr double kBlockCoupling = 0.1;
+// factor_block() is tried from kBlockItems items on: below that the LU of A is cheap and its
+// exact shift converges in fewer steps. On the C++ benchmark's systems (bench_systems.hpp;
+// instructions of a call, beamequip_profile), the block from 6 items on changed them by +7.8 %
+// (band family, m = 8), −1.5 % (10), +9.7 % (grid family, m = 8), +6.3 % (10); from 12 on, by
+// −7.6 % (band, m = 12), −20 % (16), −49 % (32), −76 % (64) and −11 % (grid, m = 16).
+constexpr int kBlockItems = 12;
 
 // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of n beam modes at s, in real arithmetic
 // (D = s² + c1 s + Ω², D' = 2s + c1): re, im of the one into (wre, wim), of the other into
@@ -183,6 +195,7 @@ void Characteristic::assign(const System& system, const Eigen::VectorXd& phi_p) 
     m_n = system.n_modes();
     m_L.clear();  // set_poles() clears the flags of every mode
     m_root = 0.0;
+    m_block_roots = 0;
     m_Om = system.beam_frequencies().array();
     m_Om2 = m_Om.square();
     m_zeta = system.damping_ratios().array();
@@ -392,11 +405,14 @@ bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_st
     // settle within max_step of the seed, Newton on det A decides as before.
     near(seed);  // the kept modes L, for all three
     m_null_ready = false;
+    m_block = false;
     if (deflate.empty() && static_cast<int>(m_L.size()) + m_m > 2) {
         if (m_m >= kFrozenItems && frozen_root(seed, max_step, s) &&
             std::norm(s - seed) < max_step * max_step) {
             return true;
         }
+        m_block = false;  // eigen_root and det_root factor A itself
+        m_null_ready = false;
         if (eigen_root(seed, max_step, s) && std::norm(s - seed) < max_step * max_step) {
             return true;
         }
@@ -414,12 +430,124 @@ bool Characteristic::inverse_iteration(int passes, double& scale) {
     for (int pass = 0; pass < passes; ++pass) {
         m_u.resize(m_v.rows());
         m_u.map() = m_v.map();
-        m_lu.solve(m_v.data());
+        shift_solve(m_v.data());
         scale = m_v.map().norm();
         if (!(scale > 0.0) || !std::isfinite(scale)) return false;
         m_v.map() /= scale;
     }
     return true;
+}
+
+bool Characteristic::factor_block() {
+    const int m = m_m, nl = static_cast<int>(m_L.size()), n = m_n;
+    const double* wre = m_w.data();
+    const double* wim = wre + n;
+    m_wabs.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) m_wabs[i] = std::sqrt(wre[i] * wre[i] + wim[i] * wim[i]);
+    // per item: A_rr = (1/κ_r + 1/(m_r s²)) + G_rr, and Σ_i φ_i(x_r)² |1/D_i| / |A_rr|, its
+    // coupling through G to the others in the scaled norm
+    m_inv_t.resize(static_cast<std::size_t>(m));
+    m_ratio.resize(static_cast<std::size_t>(m));
+    double total = 0.0;
+    for (int r = 0; r < m; ++r) {
+        const double* pr = m_phi.row(r).data();
+        double gr = 0.0, gi = 0.0, ga = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const double f = pr[i] * pr[i];
+            gr += f * wre[i];
+            gi += f * wim[i];
+            ga += f * m_wabs[i];
+        }
+        const cd t = m_diag[nl + r] + cd(gr, gi);
+        const double t2 = std::norm(t);
+        if (!(t2 > 0.0) || !std::isfinite(t2)) return false;  // an item at resonance to round-off
+        m_inv_t[static_cast<std::size_t>(r)] = std::conj(t) / t2;
+        const double ratio = ga / std::sqrt(t2);
+        m_ratio[static_cast<std::size_t>(r)] = ratio;
+        total += ratio;
+    }
+    // the block: the most strongly coupled items first, until those left out are weakly coupled
+    m_rank.resize(static_cast<std::size_t>(m));
+    std::iota(m_rank.begin(), m_rank.end(), 0);
+    std::sort(m_rank.begin(), m_rank.end(), [&](int a, int b) {
+        const double ra = m_ratio[static_cast<std::size_t>(a)];
+        const double rb = m_ratio[static_cast<std::size_t>(b)];
+        return ra > rb || (ra == rb && a < b);  // ties by index: the same block on any platform
+    });
+    m_block_items.clear();
+    m_in_block.assign(static_cast<std::size_t>(m), 0);
+    for (int q = 0; q < m && total > kBlockCoupling; ++q) {
+        const int r = m_rank[static_cast<std::size_t>(q)];
+        if (2 * (static_cast<int>(m_block_items.size()) + 1) > m) return false;
+        m_block_items.push_back(r);
+        m_in_block[static_cast<std::size_t>(r)] = 1;
+        total -= m_ratio[static_cast<std::size_t>(r)];
+    }
+    std::sort(m_block_items.begin(), m_block_items.end());
+    const int nb = static_cast<int>(m_block_items.size()), Kb = nl + nb;
+    m_P.resize(Kb, Kb);
+    m_P.setZero();
+    // the kept modes' rows, with the items outside the block eliminated into them:
+    // −D_a δ_ab − Σ_k φ_{k,i_a} φ_{k,i_b} / A_kk
+    for (int a = 0; a < nl; ++a) m_P(a, a) = m_diag[a];
+    for (int r = 0; r < m; ++r) {
+        if (m_in_block[static_cast<std::size_t>(r)]) continue;
+        const cd it = m_inv_t[static_cast<std::size_t>(r)];
+        for (int a = 0; a < nl; ++a) {
+            const cd fa = m_phi(r, m_L[static_cast<std::size_t>(a)]) * it;
+            for (int b = 0; b < nl; ++b) {
+                m_P(a, b) -= fa * m_phi(r, m_L[static_cast<std::size_t>(b)]);
+            }
+        }
+    }
+    // the block's items: their coupling to the kept modes, and G among them
+    for (int j = 0; j < nb; ++j) {
+        const int r = m_block_items[static_cast<std::size_t>(j)];
+        const double* pr = m_phi.row(r).data();
+        for (int a = 0; a < nl; ++a) {
+            m_P(a, nl + j) = m_P(nl + j, a) = pr[m_L[static_cast<std::size_t>(a)]];
+        }
+        m_P(nl + j, nl + j) = inv(m_inv_t[static_cast<std::size_t>(r)]);
+        for (int l = j + 1; l < nb; ++l) {
+            const double* pq = m_phi.row(m_block_items[static_cast<std::size_t>(l)]).data();
+            double gr = 0.0, gi = 0.0;
+            for (int i = 0; i < n; ++i) {
+                const double f = pr[i] * pq[i];
+                gr += f * wre[i];
+                gi += f * wim[i];
+            }
+            m_P(nl + j, nl + l) = m_P(nl + l, nl + j) = cd(gr, gi);
+        }
+    }
+    return m_lu.factor(m_P);
+}
+
+void Characteristic::solve_block(cd* x) const {
+    const int m = m_m, nl = static_cast<int>(m_L.size());
+    const int nb = static_cast<int>(m_block_items.size());
+    // the items outside the block: q_k = x_k / A_kk, and their part of the kept modes' rows
+    for (int r = 0; r < m; ++r) {
+        if (m_in_block[static_cast<std::size_t>(r)]) continue;
+        const cd q = mul(x[nl + r], m_inv_t[static_cast<std::size_t>(r)]);
+        x[nl + r] = q;
+        for (int a = 0; a < nl; ++a) x[a] -= m_phi(r, m_L[static_cast<std::size_t>(a)]) * q;
+    }
+    // the block
+    m_xb.resize(nl + nb);
+    cd* y = m_xb.data();
+    for (int a = 0; a < nl; ++a) y[a] = x[a];
+    for (int j = 0; j < nb; ++j) y[nl + j] = x[nl + m_block_items[static_cast<std::size_t>(j)]];
+    m_lu.solve(y);
+    for (int a = 0; a < nl; ++a) x[a] = y[a];
+    for (int j = 0; j < nb; ++j) x[nl + m_block_items[static_cast<std::size_t>(j)]] = y[nl + j];
+    // back to the items outside: x_k = q_k − Σ_a φ_{k,i_a} x_a / A_kk
+    if (nl == 0) return;
+    for (int r = 0; r < m; ++r) {
+        if (m_in_block[static_cast<std::size_t>(r)]) continue;
+        cd acc = 0.0;
+        for (int a = 0; a < nl; ++a) acc += m_phi(r, m_L[static_cast<std::size_t>(a)]) * y[a];
+        x[nl + r] -= mul(acc, m_inv_t[static_cast<std::size_t>(r)]);
+    }
 }
 
 bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
@@ -452,9 +580,15 @@ bool Characteristic::eigen_root(cd seed, double max_step, cd& s) {
 bool Characteristic::frozen_root(cd seed, double max_step, cd& s) {
     const int K = static_cast<int>(m_L.size()) + m_m;
     s = seed;
-    eval(s, false);
-    if (!m_lu.factor(m_A)) return false;  // A singular at the seed: eigen_root decides
+    // the shift: the block where the items outside it couple weakly (no A formed), else A
+    weights(s);
+    m_block = m_block_allowed && m_m >= kBlockItems && factor_block();
+    if (!m_block) {
+        eval(s, false);
+        if (!m_lu.factor(m_A)) return false;  // A singular at the seed: eigen_root decides
+    }
     int factorizations = 1;
+    bool block_again = false;  // the block factored again at a later s
     bool fresh = true;  // A factored at s: v is updated by inverse iteration
     start_vector();
     m_u.resize(K);
@@ -482,7 +616,19 @@ bool Characteristic::frozen_root(cd seed, double max_step, cd& s) {
         // part of the correction off v: v's scale and phase are free)
         double change = HUGE_VAL;
         if (!inverse) {
-            m_lu.solve(m_r.data());
+            shift_solve(m_r.data());
+            if (m_block) {
+                // Olsen's correction: P⁻¹r less its part along P⁻¹v, so that the correction
+                // has no component along v (vᵀ correction = 0). The block tilts its own
+                // near-null direction off v by the coupling it leaves out, and the residual
+                // step alone would amplify that tilt by 1/|P's smallest eigenvalue|.
+                m_u.map() = m_v.map();
+                shift_solve(m_u.data());
+                const cd vt = (m_v.map().transpose() * m_u.map()).value();
+                if (!(std::norm(vt) > 0.0) || !std::isfinite(std::norm(vt))) return false;
+                const cd eps = (m_v.map().transpose() * m_r.map()).value() * inv(vt);
+                m_r.map() -= eps * m_u.map();
+            }
             const cd along = (m_v.map().adjoint() * m_r.map()).value();
             m_u.map() = m_r.map() - along * m_v.map();
             m_v.map() -= m_r.map();
@@ -499,14 +645,23 @@ bool Characteristic::frozen_root(cd seed, double max_step, cd& s) {
         if (len <= 1e-14 * std::abs(s) && left <= kFrozenNull) {
             m_root = s;
             m_null_ready = true;
+            if (m_block) ++m_block_roots;
             return true;
         }
         if (change > kFrozenRate * prev_change) {
-            // slow: the shift is too far from the root; factor again, at s
+            // slow: the shift is too far from the root (or, for the block, the items outside
+            // it couple too strongly); factor again, at s: the block once more (v kept: inverse
+            // iteration on the block would tilt it again), then A
             if (++factorizations > kFrozenFactorizations) return false;
-            eval(s, false);
-            if (!m_lu.factor(m_A)) return false;
-            fresh = true;
+            weights(s);
+            if (m_block && !block_again && factor_block()) {
+                block_again = true;
+            } else {
+                m_block = false;
+                eval(s, false);
+                if (!m_lu.factor(m_A)) return false;
+                fresh = true;
+            }
             change = HUGE_VAL;
         }
         prev_change = change;
@@ -646,6 +801,7 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
         // A is singular at the root to round-off: inverse iteration there gives its null
         // vector (should a pivot come out exactly zero, a point 1e-12 |s| off the root serves
         // as well)
+        m_block = false;
         eval(s, false);
         if (!m_lu.factor(m_A)) {
             s *= 1.0 + 1e-12;

@@ -161,6 +161,11 @@ public:
     void residues(Eigen::VectorXcd& R);
 
     int n_items() const { return m_m; }
+    /// Whether frozen_root may take the block shift of factor_block() (default true; false
+    /// leaves it the LU of A, the reference the block path is tested against).
+    void allow_block_shift(bool allowed) { m_block_allowed = allowed; }
+    /// How many roots since the set-up were found with the block shift of factor_block().
+    int block_roots() const { return m_block_roots; }
 
 private:
     /// Newton on the eigenvalue of A(s) nearest zero, its null vector by inverse iteration
@@ -175,6 +180,8 @@ private:
     /// linear, at the rate |s − seed| / (the distance to the next root); false where it is not
     /// fast (the caller then runs eigen_root), or a step would leave max_step. On success m_v is
     /// the null vector at the root, which residues() then takes without another factorization.
+    /// From kBlockItems items on, the shift is the block of factor_block() where it can be (no
+    /// A formed: O(mn) a step in all), each step with Olsen's correction.
     bool frozen_root(cd seed, double max_step, cd& s);
     /// 1/D_i and d(1/D_i)/ds (into m_w, 0 for the kept modes), the diagonal of A (m_diag) and
     /// that of A' (m_diag_p) at s: all A(s)v and vᵀA'(s)v need, in O(n + K).
@@ -188,6 +195,25 @@ private:
     void load_column();
     /// m_v sized to A and set to the generic start of inverse iteration.
     void start_vector();
+    /// frozen_root's shift without A: at the s of the last weights(), the kept modes L and the
+    /// items whose coupling through G to the other items is not small (the block) as a dense
+    /// matrix, every other item by its diagonal entry of A alone, eliminated into the kept
+    /// modes' rows (an arrowhead). The items are taken into the block by the largest
+    /// Σ_i φ_i(x_r)² |1/D_i| / |A_rr| first, until the sum over those left out, which bounds
+    /// the coupling among them (the trace of a positive semi-definite matrix bounds its norm),
+    /// is at most kBlockCoupling. False where the block would hold more than half the items
+    /// (the LU of A is then the cheaper shift). O(mn + K_b³), K_b = |L| + block items.
+    bool factor_block();
+    /// x ← P⁻¹x for the shift of factor_block() (K entries), O(|L| m + K_b²).
+    void solve_block(cd* x) const;
+    /// x ← (the shift)⁻¹ x: the LU of A, or the block of factor_block() where m_block is set.
+    void shift_solve(cd* x) const {
+        if (m_block) {
+            solve_block(x);
+        } else {
+            m_lu.solve(x);
+        }
+    }
     /// `passes` steps of inverse iteration on m_lu: m_v ← A⁻¹m_v / |A⁻¹m_v|, m_u the vector
     /// before the last solve and `scale` its |A⁻¹u|; false where a norm is 0 or not finite.
     bool inverse_iteration(int passes, double& scale);
@@ -216,6 +242,18 @@ private:
     Reusable<Eigen::MatrixXd> m_Ar, m_Apr;  // undamped_root(): A(iω), dA/dω
     Reusable<Eigen::VectorXd> m_vr, m_ur, m_diag_pr;
     SmallLUOf<double> m_lur;
+    // factor_block(): the block's items, per item its diagonal entry 1/A_rr of A at the shift
+    // and whether it is in the block; the block's matrix (its LU in m_lu); scratch
+    std::vector<int> m_block_items;
+    std::vector<cd> m_inv_t;
+    std::vector<char> m_in_block;
+    std::vector<double> m_ratio, m_wabs;
+    std::vector<int> m_rank;
+    Reusable<Eigen::MatrixXcd> m_P;
+    mutable Reusable<Eigen::VectorXcd> m_xb;
+    bool m_block = false;  // frozen_root's shift is the block (shift_solve)
+    int m_block_roots = 0;
+    bool m_block_allowed = true;
     cd m_root = 0.0;  // the root the last root() call found
     bool m_null_ready = false;  // m_v is the null vector at m_root (frozen_root found it)
 };

@@ -191,6 +191,62 @@ TEST(Poles, RefinedPolesOfSixToEightItemsAreExact) {
     EXPECT_GE(checked, 8) << checked;
 }
 
+TEST(Poles, BlockShiftGivesTheRootsOfTheFactoredShift) {
+    // 12 to 14 and 28 to 30 items: frozen_root's shift is the block of factor_block() (the
+    // items coupled most strongly, the others by their diagonal, with Olsen's correction) where
+    // the items left out couple weakly. Its roots and residues are those of the same iteration
+    // on the LU of A (validated against the dense eigen-solution above): the two stop by the
+    // same rule (a step below 1e-14 |s|, the null vector's direction settled to 1e-13), so they
+    // agree to some 1e-13 of |s| and of the item's largest residue; 1e-11 leaves a hundredfold
+    // margin for the conditioning of clusters. The poles are also the dense eigen-solution's to
+    // 1e-10 |s|, as above.
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int checked = 0, block_roots = 0;
+    for (int trial = 0; trial < 9; ++trial) {
+        const int m = trial < 6 ? 12 + trial % 3 : 28 + trial % 3;
+        const System s = random_system(rng, m);
+        const Point xp = paper::beam().L() * (0.1 + 0.8 * u(rng));
+        PoleModel block;
+        try {
+            block = first_order_pole_model(s, xp, kDefaultTuningThreshold);
+        } catch (const std::invalid_argument&) {
+            continue;  // too strongly coupled for first order: the exact model is taken there
+        }
+        PoleModel lu = block;
+        std::vector<Eigen::Index> all(static_cast<std::size_t>(block.size()));
+        for (Eigen::Index j = 0; j < block.size(); ++j) all[static_cast<std::size_t>(j)] = j;
+        detail::Characteristic with_block(s, xp), with_lu(s, xp);
+        with_lu.allow_block_shift(false);
+        const bool ok_block = refine_poles(with_block, block, all);
+        const bool ok_lu = refine_poles(with_lu, lu, all);
+        EXPECT_EQ(ok_block, ok_lu) << trial;
+        EXPECT_EQ(with_lu.block_roots(), 0);
+        if (!ok_block || !ok_lu) continue;
+        block_roots += with_block.block_roots();
+        ++checked;
+        const PoleModel ex = exact_pole_model(s, xp);
+        ASSERT_EQ(ex.size(), block.size());
+        for (Eigen::Index j = 0; j < block.size(); ++j) {
+            EXPECT_LT(std::abs(block.poles[j] - lu.poles[j]), 1e-11 * std::abs(lu.poles[j]))
+                << trial << " " << j;
+            Eigen::Index k = 0;
+            (ex.poles.array() - block.poles[j]).abs().minCoeff(&k);
+            EXPECT_LT(std::abs(ex.poles[k] - block.poles[j]), 1e-10 * std::abs(ex.poles[k]))
+                << trial << " " << j;
+        }
+        for (int r = 0; r < m; ++r) {
+            const double scale = lu.residues.row(r).cwiseAbs().maxCoeff();
+            for (Eigen::Index j = 0; j < block.size(); ++j) {
+                EXPECT_LT(std::abs(block.residues(r, j) - lu.residues(r, j)), 1e-11 * scale)
+                    << trial << " " << j << " " << r;
+            }
+        }
+    }
+    EXPECT_GE(checked, 6) << checked;
+    EXPECT_GE(block_roots, 100) << block_roots;  // the block path is taken (282 of the roots)
+}
+
 TEST(Poles, RefinedPolesOfFewItemsAreExact) {
     // 1 to 3 items: near the low modes the matrix is 2 x 2 or smaller (Newton on det A)
     const int checked = check_refined_random_systems(1, 30, 11);
