@@ -153,6 +153,45 @@ def test_items_tuned_to_each_other():
         assert e.estimate == pytest.approx(ex[r], rel=ERR)
 
 
+def _many_items(seed):
+    """12 to 16 items, detuned over 0.5 to 6 Omega_1 or tuned to modes 1 to 4 (detuning up to
+    +-5 %), 1 to 5 % of the beam's mass in all, at random places; a rectangular or half-sine
+    pulse of t_d/T_1 from 0.1 to 2 at a random point."""
+    rng = np.random.default_rng(seed)
+    m = int(rng.integers(12, 17))
+    w1 = BEAM.frequencies(1)[0]
+    beam_mass = BEAM.rhoA * BEAM.L
+    share = rng.uniform(0.01, 0.05) * beam_mass / m
+    items = []
+    for _ in range(m):
+        x = BEAM.L * rng.uniform(0.05, 0.95)
+        mass = share * rng.uniform(0.5, 1.5)
+        zeta = rng.uniform(0.005, 0.03)
+        if rng.uniform() < 0.5:
+            w = w1 * math.exp(rng.uniform(math.log(0.5), math.log(6.0)))
+        else:
+            w = BEAM.frequencies(4)[int(rng.integers(0, 4))] * (1.0 + rng.uniform(-0.05, 0.05))
+        items.append(be.Equipment(mass, mass * w * w, 2.0 * zeta * mass * w, x))
+    t_d = rng.uniform(0.1, 2.0) * 2.0 * math.pi / w1
+    x_p = BEAM.L * rng.uniform(0.1, 0.9)
+    load = (be.ImpactLoad.rectangular if rng.uniform() < 0.5 else be.ImpactLoad.half_sine)(
+        1.0, t_d, x_p
+    )
+    return be.System(BEAM, items, 20, rng.uniform(0.0, 0.02)), load
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_many_items_within_error_of_exact(seed):
+    """From twelve items on, the refinement's shift is the block preconditioner (Part IV §2):
+    its roots are exact all the same, so the estimate keeps the suite's error."""
+    s, load = _many_items(seed)
+    assert s.n_equipment >= 12
+    ex = exact(s, load)
+    for r, e in enumerate(estimate(s, load)):
+        assert e.estimate == pytest.approx(ex[r], rel=ERR), (seed, r)
+        assert e.bound >= ex[r], (seed, r)
+
+
 # Three systems of a wider random stress set (1 to 6 items, gamma up to 0.5, clusters of equal
 # frequencies, items near nodes; 20 060 systems) on the floor beam (random_systems.FLOOR_BEAM):
 # (n_modes, zeta_b, pulse, t_d [s], x_p [m], the item, items as (mass, stiffness, damping, x)).
