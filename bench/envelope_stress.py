@@ -4,10 +4,11 @@ exact peak (docs/derivation.md Part IV §5 quotes it):
 
     python bench/envelope_stress.py --count 20000        # ~35 min on one core
     python bench/envelope_stress.py --count 300 --csv rows.csv
+    python bench/envelope_stress.py --count 300 --items 12 40   # the block shift's range
 
 Each random system: the paper's or the floor beam, n = 5, 10, 20 or 40 modes, beam damping 0
 (one in five) or uniform in [0, 5 %]; a rectangular, half-sine or triangular pulse of duration
-log-uniform in [0.02, 5] T₁ at x_p uniform in [0.02, 0.98] L; 1 to 6 items of damping ratio
+log-uniform in [0.02, 5] T₁ at x_p uniform in [0.02, 0.98] L; 1 to 6 items (``--items``) of damping ratio
 log-uniform in [0.05 %, 10 %]. In one system of three (a cluster) each later item is, three
 times in four, a copy of an earlier item's frequency (exactly, three times in ten, else within
 ±1 %): half the time, where that item is tuned to a beam mode, on the same mode at another
@@ -92,8 +93,11 @@ def _described(
     }
 
 
-def random_system(rng: np.random.Generator) -> dict[str, Any]:
-    """One random system of the module's text, as explicit numbers."""
+def random_system(
+    rng: np.random.Generator, items_range: tuple[int, int] = (1, 6)
+) -> dict[str, Any]:
+    """One random system of the module's text, as explicit numbers, of items_range[0] to
+    items_range[1] items."""
     name = "paper" if rng.random() < 0.5 else "floor"
     spec = BEAMS[name]
     L = spec["L"]
@@ -105,7 +109,7 @@ def random_system(rng: np.random.Generator) -> dict[str, Any]:
     kind = KINDS[int(rng.integers(0, 3))]
     td = T1 * _log_uniform(rng, 0.02, 5.0)
     xp = rng.uniform(0.02, 0.98) * L
-    m = int(rng.integers(1, 7))
+    m = int(rng.integers(items_range[0], items_range[1] + 1))
     cluster = rng.random() < 0.35
     items: list[dict[str, float]] = []
     modes: list[int | None] = []  # the beam mode an item is tuned to, if any
@@ -212,9 +216,19 @@ def main() -> None:
     ap.add_argument("--count", type=int, default=20000, help="random systems (then 60 odd ones)")
     ap.add_argument("--seed", type=int, default=SEED)
     ap.add_argument("--csv", help="write one row per item to this file")
+    ap.add_argument(
+        "--items",
+        type=int,
+        nargs=2,
+        default=(1, 6),
+        metavar=("LO", "HI"),
+        help="items per random system, LO to HI (default 1 6)",
+    )
     a = ap.parse_args()
+    if not 1 <= a.items[0] <= a.items[1]:
+        ap.error(f"--items must be 1 <= LO <= HI, got {a.items[0]} {a.items[1]}")
     rng = np.random.default_rng(a.seed)
-    systems = [random_system(rng) for _ in range(a.count)]
+    systems = [random_system(rng, (a.items[0], a.items[1])) for _ in range(a.count)]
     systems += odd_systems(np.random.default_rng(a.seed + 1))
     rows = []
     t0 = time.perf_counter()

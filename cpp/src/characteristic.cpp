@@ -40,8 +40,14 @@ constexpr double kBlockCoupling = 0.1;
 // exact shift converges in fewer steps. On the C++ benchmark's systems (bench_systems.hpp;
 // instructions of a call, beamequip_profile), the block from 6 items on changed them by +7.8 %
 // (band family, m = 8), −1.5 % (10), +9.7 % (grid family, m = 8), +6.3 % (10); from 12 on, by
-// −7.6 % (band, m = 12), −20 % (16), −49 % (32), −76 % (64) and −11 % (grid, m = 16).
+// −7.6 % (band, m = 12), −20 % (16), −49 % (32), −76 % (64) and −11 % (grid, m = 16), the
+// window's undamped roots still by their own LU (kUndampedBlockItems).
 constexpr int kBlockItems = 12;
+// undamped_root takes frozen_root with the damping zeroed (complex arithmetic, the block shift)
+// from kUndampedBlockItems items on; its own real iteration is the cheaper below that (band
+// family: +1.7 % at m = 12 with it from twelve items on; −0.7 % at 16, −6.8 % at 32, −13 % at
+// 64).
+constexpr int kUndampedBlockItems = 16;
 
 // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of n beam modes at s, in real arithmetic
 // (D = s² + c1 s + Ω², D' = 2s + c1): re, im of the one into (wre, wim), of the other into
@@ -118,6 +124,22 @@ bool newton_step(T& x, T delta, double max_step, double& prev2) {
     const bool done = converged(step2, prev2, clipped, std::norm(x));
     prev2 = clipped ? 0.0 : step2;
     return done;
+}
+
+// (det A)'/det A = tr(A⁻¹A') of a 1 x 1 or 2 x 2 symmetric A (column-major a, its derivative
+// ap) in closed form: a'/a, or (a₀₀'a₁₁ + a₀₀a₁₁' − 2a₁₀a₁₀')/(a₀₀a₁₁ − a₁₀²). False where
+// det A is exactly zero (A singular: its s is a root), as the LU's zero pivot was.
+template <class Scalar>
+bool small_log_det_derivative(int K, const Scalar* a, const Scalar* ap, Scalar& g) {
+    if (K == 1) {
+        if (a[0] == Scalar(0)) return false;
+        g = ap[0] * inv(a[0]);
+        return true;
+    }
+    const Scalar det = mul(a[0], a[3]) - mul(a[1], a[1]);
+    if (det == Scalar(0)) return false;
+    g = (mul(ap[0], a[3]) + mul(a[0], ap[3]) - 2.0 * mul(a[1], ap[1])) * inv(det);
+    return true;
 }
 
 }  // namespace
@@ -200,6 +222,8 @@ void Characteristic::assign(const System& system, const Eigen::VectorXd& phi_p) 
     m_Om2 = m_Om.square();
     m_zeta = system.damping_ratios().array();
     m_c1 = 2.0 * m_zeta * m_Om;
+    m_no_damping_n = Eigen::ArrayXd::Zero(m_n);
+    m_no_damping_m = Eigen::ArrayXd::Zero(m_m);
     m_phi = system.mode_shapes_at_items();
     m_phip = phi_p.array();
     m_mass = system.mass_diagonal().head(m_m).array();
@@ -581,8 +605,11 @@ bool Characteristic::frozen_root(cd seed, double max_step, cd& s) {
     const int K = static_cast<int>(m_L.size()) + m_m;
     s = seed;
     // the shift: the block where the items outside it couple weakly (no A formed), else A
-    weights(s);
-    m_block = m_block_allowed && m_m >= kBlockItems && factor_block();
+    m_block = m_block_allowed && m_m >= kBlockItems;
+    if (m_block) {
+        weights(s);
+        m_block = factor_block();
+    }
     if (!m_block) {
         eval(s, false);
         if (!m_lu.factor(m_A)) return false;  // A singular at the seed: eigen_root decides
@@ -653,8 +680,12 @@ bool Characteristic::frozen_root(cd seed, double max_step, cd& s) {
             // it couple too strongly); factor again, at s: the block once more (v kept: inverse
             // iteration on the block would tilt it again), then A
             if (++factorizations > kFrozenFactorizations) return false;
-            weights(s);
-            if (m_block && !block_again && factor_block()) {
+            bool again = false;
+            if (m_block && !block_again) {
+                weights(s);
+                again = factor_block();
+            }
+            if (again) {
                 block_again = true;
             } else {
                 m_block = false;
@@ -672,15 +703,22 @@ bool Characteristic::frozen_root(cd seed, double max_step, cd& s) {
 bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s) {
     s = seed;
     double prev2 = 0.0;  // |delta|² of the previous step (0: none, or clipped)
+    const int K = static_cast<int>(m_L.size()) + m_m;
     for (int it = 0; it < 50; ++it) {
         eval(s);
-        if (!m_lu.factor(m_A)) {  // A singular at s: s is a root
+        // (det A)'/det A = tr(A⁻¹ A'): in closed form up to 2 x 2, else column by column
+        cd g = 0.0;
+        bool regular = true;
+        if (K <= 2) {
+            regular = small_log_det_derivative(K, m_A.data(), m_Ap.data(), g);
+        } else if ((regular = m_lu.factor(m_A))) {
+            m_v.resize(K);
+            g = m_lu.trace_of_solve(m_Ap, m_v.data());
+        }
+        if (!regular) {  // A singular at s: s is a root
             m_root = s;
             return true;
         }
-        // (det A)'/det A = tr(A⁻¹ A'), column by column
-        m_v.resize(m_A.rows());
-        cd g = m_lu.trace_of_solve(m_Ap, m_v.data());
         for (const cd& d : deflate) g -= inv(s - d);
         if (!std::isfinite(g.real()) || !std::isfinite(g.imag())) {
             m_root = s;
@@ -734,6 +772,26 @@ void Characteristic::eval_undamped(double w, bool derivative) {
 }
 
 bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
+    if (m_block_allowed && m_m >= kUndampedBlockItems) {
+        // frozen_root on A(s) with every damping zero: A(iω) is then real and its root s = iω
+        // (complex arithmetic, but no LU of A where the block serves: O(mn) a step, against
+        // O(m²n + K³) for each step below)
+        // the zero arrays of assign() in place of the damping, which they hold meanwhile
+        m_c1.swap(m_no_damping_n);
+        m_c.swap(m_no_damping_m);
+        keep_near(cd(0.0, w_seed), true);
+        cd s = 0.0;
+        m_block = false;
+        const bool ok = frozen_root(cd(0.0, w_seed), max_step, s);
+        m_c1.swap(m_no_damping_n);
+        m_c.swap(m_no_damping_m);
+        m_block = false;
+        m_null_ready = false;  // residues() is for the damped roots of root()
+        if (ok && std::norm(s - cd(0.0, w_seed)) < max_step * max_step) {
+            w = s.imag();
+            return true;
+        }
+    }
     keep_near(cd(0.0, w_seed), true);
     const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
     auto finish = [&](double root) {
@@ -781,9 +839,14 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
     double x = w_seed, prev2 = 0.0;
     for (int it = 0; it < 50; ++it) {
         eval_undamped(x, true);
-        if (!m_lur.factor(m_Ar)) return finish(x);
-        m_vr.resize(K);
-        const double gsum = m_lur.trace_of_solve(m_Apr, m_vr.data());  // (det A)'/det A
+        double gsum = 0.0;  // (det A)'/det A, in closed form up to 2 x 2
+        if (K <= 2) {
+            if (!small_log_det_derivative(K, m_Ar.data(), m_Apr.data(), gsum)) return finish(x);
+        } else {
+            if (!m_lur.factor(m_Ar)) return finish(x);
+            m_vr.resize(K);
+            gsum = m_lur.trace_of_solve(m_Apr, m_vr.data());
+        }
         if (!std::isfinite(gsum)) return finish(x);
         if (newton_step(x, -1.0 / gsum, max_step, prev2)) return finish(x);
     }
@@ -803,14 +866,29 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
         // as well)
         m_block = false;
         eval(s, false);
-        if (!m_lu.factor(m_A)) {
-            s *= 1.0 + 1e-12;
-            eval(s, false);
-            m_lu.factor(m_A);
+        const int K = static_cast<int>(m_A.rows());
+        // up to 2 x 2 the null vector in closed form: (a₁₀, −a₀₀) or (a₁₁, −a₁₀), the one
+        // from the larger row (each is orthogonal to its row, and to the other row to det A)
+        const cd* a = m_A.data();
+        const double n0 = K == 2 ? std::norm(a[0]) + std::norm(a[1]) : 0.0;
+        const double n1 = K == 2 ? std::norm(a[1]) + std::norm(a[3]) : 0.0;
+        if (K == 1) {
+            m_v.resize(1);
+            m_v[0] = 1.0;
+        } else if (K == 2 && std::max(n0, n1) > 0.0) {
+            m_v.resize(2);
+            m_v[0] = n0 >= n1 ? a[1] : a[3];
+            m_v[1] = n0 >= n1 ? -a[0] : -a[1];
+        } else {
+            if (!m_lu.factor(m_A)) {
+                s *= 1.0 + 1e-12;
+                eval(s, false);
+                m_lu.factor(m_A);
+            }
+            start_vector();
+            double scale = 1.0;
+            inverse_iteration(2, scale);  // a zero or non-finite norm leaves R not finite
         }
-        start_vector();
-        double scale = 1.0;
-        inverse_iteration(2, scale);  // a zero or non-finite norm leaves R not finite, as before
     }
     // Eq. IV.3
     const cd den = derivative_form(m_v.map());

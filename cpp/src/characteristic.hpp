@@ -151,7 +151,8 @@ public:
     /// i w_seed kept, the same two paths (the eigenvalue nearest zero where A is larger than
     /// 2 x 2, else det A) and the same stopping rule as root(), each step at most `max_step`
     /// long. Returns false if it does not converge; on success `w` is the frequency [rad/s].
-    /// residues() is undefined after it until the next root().
+    /// residues() is undefined after it until the next root(). From kUndampedBlockItems items on
+    /// it is frozen_root with every damping zero (the block shift, A(iω) real, the root iω) first.
     bool undamped_root(double w_seed, double max_step, double& w);
 
     /// The residues of the m item displacements at the root found by the last root() call
@@ -228,6 +229,8 @@ private:
     Eigen::ArrayXd m_Om2, m_c1, m_zeta, m_Om, m_phip;  // per beam mode
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> m_phi;  // (m, n) φ_i(x_r)
     Eigen::ArrayXd m_mass, m_k, m_c;                   // per item
+    // zeros (n, m), swapped with m_c1 and m_c while undamped_root uses frozen_root
+    Eigen::ArrayXd m_no_damping_n, m_no_damping_m;
     std::vector<cd> m_si;                              // the beam poles, for near()
     std::vector<int> m_L;
     // scratch, sized once: Re, Im of 1/D_i, then of d(1/D_i)/ds, of every beam mode (n each,

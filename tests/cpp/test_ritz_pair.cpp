@@ -287,6 +287,42 @@ TEST(Poles, UndampedRootsAreTheExactFrequencies) {
     EXPECT_GE(small, 10);
 }
 
+TEST(Poles, UndampedRootsOfManyItemsAreTheExactFrequencies) {
+    // From sixteen items on, undamped_root is frozen_root with the damping zeroed (the block
+    // shift, complex arithmetic on the real A(iω)): the same roots as the real path and as the
+    // dense solution, on 6 seeded systems of 16 to 18 and 28 to 30 items; tolerances as above
+    // (the dense solver's error, 1e-9; the two iterations' stopping rules, 1e-12 between them)
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int checked = 0, block_roots = 0;
+    for (int trial = 0; trial < 6; ++trial) {
+        const int m = trial < 4 ? 16 + trial % 3 : 28 + trial % 3;
+        const System s = random_system(rng, m);
+        const Eigen::VectorXd w = exact_modes(s).frequencies;
+        const Point xp = paper::beam().L() * (0.1 + 0.8 * u(rng));
+        detail::Characteristic with_block(s, xp), real_path(s, xp);
+        real_path.allow_block_shift(false);
+        for (Eigen::Index j = 0; j < 8; ++j) {
+            double gap = 0.5 * w[j];
+            for (Eigen::Index q = 0; q < w.size(); ++q) {
+                if (q != j) gap = std::min(gap, 0.5 * std::abs(w[q] - w[j]));
+            }
+            const double seed = w[j] * (1.0 + 1e-3 * (u(rng) - 0.5));
+            if (std::abs(seed - w[j]) > 0.5 * gap) continue;  // a root too close to the next
+            double a = 0.0, b = 0.0;
+            ASSERT_TRUE(with_block.undamped_root(seed, gap, a)) << trial << " " << j;
+            ASSERT_TRUE(real_path.undamped_root(seed, gap, b)) << trial << " " << j;
+            EXPECT_LT(std::abs(a - w[j]), 1e-9 * w[j]) << trial << " " << j;
+            EXPECT_LT(std::abs(a - b), 1e-12 * w[j]) << trial << " " << j;
+            ++checked;
+        }
+        block_roots += with_block.block_roots();
+        EXPECT_EQ(real_path.block_roots(), 0);
+    }
+    EXPECT_GE(checked, 24) << checked;
+    EXPECT_GE(block_roots, 36) << block_roots;  // the block path is taken (44 of 47 roots)
+}
+
 TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnRandomSystems) {
     // the window from the undamped roots (undamped_root, seeded by the first-order model)
     // equals default_t_end's from the exact modes, to round-off, on 12 seeded systems
