@@ -133,6 +133,38 @@ System random_system(std::mt19937_64& rng, int m) {
     return System(b, items, 20, 0.01 * u(rng));
 }
 
+// The first-order pole model of s for a load at xp, false where the perturbation analysis
+// refuses the system (too strongly coupled for first order: the exact model is taken there).
+bool first_order_model(const System& s, const Point& xp, PoleModel& out) {
+    try {
+        out = first_order_pole_model(s, xp, kDefaultTuningThreshold);
+    } catch (const std::invalid_argument&) {
+        return false;
+    }
+    return true;
+}
+
+// Every pole of a model, to refine them all.
+std::vector<Eigen::Index> all_poles(const PoleModel& model) {
+    std::vector<Eigen::Index> all(static_cast<std::size_t>(model.size()));
+    for (Eigen::Index j = 0; j < model.size(); ++j) all[static_cast<std::size_t>(j)] = j;
+    return all;
+}
+
+// A seed 1e-3 off the exact undamped frequency w[j] (one draw from rng) and the step limit
+// `gap`: half the distance to the nearest other frequency, at most w[j]/2. False where the
+// seed lies farther from w[j] than half the gap (a root too close to the next).
+bool undamped_seed(const Eigen::VectorXd& w, Eigen::Index j, std::mt19937_64& rng, double& seed,
+                   double& gap) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    gap = 0.5 * w[j];
+    for (Eigen::Index q = 0; q < w.size(); ++q) {
+        if (q != j) gap = std::min(gap, 0.5 * std::abs(w[q] - w[j]));
+    }
+    seed = w[j] * (1.0 + 1e-3 * (u(rng) - 0.5));
+    return std::abs(seed - w[j]) <= 0.5 * gap;
+}
+
 // `trials` seeded systems of m_min to m_min + 2 items at random places, tuned to random modes
 // or detuned, with beam damping, refined from the first-order model: every refined pole equals
 // the dense eigen-solution's to 1e-10 and every residue to 1e-9 of the item's largest, as in
@@ -148,17 +180,12 @@ int check_refined_random_systems(int m_min, int trials, std::uint64_t seed) {
         const System s = random_system(rng, m);
         const Point xp = paper::beam().L() * (0.1 + 0.8 * u(rng));
         PoleModel fo;
-        try {
-            fo = first_order_pole_model(s, xp, kDefaultTuningThreshold);
-        } catch (const std::invalid_argument&) {
-            continue;  // too strongly coupled for first order: the exact model is taken there
-        }
+        if (!first_order_model(s, xp, fo)) continue;
         const PoleModel ex = exact_pole_model(s, xp);
         EXPECT_EQ(fo.size(), ex.size());
         if (fo.size() != ex.size()) continue;
-        std::vector<Eigen::Index> all(static_cast<std::size_t>(fo.size()));
-        for (Eigen::Index j = 0; j < fo.size(); ++j) all[static_cast<std::size_t>(j)] = j;
-        if (!refine_poles(s, fo, all)) continue;  // a cluster too far off: the exact model
+        // a cluster too far off: the exact model is taken there
+        if (!refine_poles(s, fo, all_poles(fo))) continue;
         ++checked;
         for (Eigen::Index j = 0; j < fo.size(); ++j) {
             Eigen::Index k = 0;
@@ -208,14 +235,9 @@ TEST(Poles, BlockShiftGivesTheRootsOfTheFactoredShift) {
         const System s = random_system(rng, m);
         const Point xp = paper::beam().L() * (0.1 + 0.8 * u(rng));
         PoleModel block;
-        try {
-            block = first_order_pole_model(s, xp, kDefaultTuningThreshold);
-        } catch (const std::invalid_argument&) {
-            continue;  // too strongly coupled for first order: the exact model is taken there
-        }
+        if (!first_order_model(s, xp, block)) continue;
         PoleModel lu = block;
-        std::vector<Eigen::Index> all(static_cast<std::size_t>(block.size()));
-        for (Eigen::Index j = 0; j < block.size(); ++j) all[static_cast<std::size_t>(j)] = j;
+        const std::vector<Eigen::Index> all = all_poles(block);
         detail::Characteristic with_block(s, xp), with_lu(s, xp);
         with_lu.allow_block_shift(false);
         const bool ok_block = refine_poles(with_block, block, all);
@@ -269,12 +291,8 @@ TEST(Poles, UndampedRootsAreTheExactFrequencies) {
         const Eigen::VectorXd w = exact_modes(s).frequencies;
         detail::Characteristic ch(s, paper::beam().L() * (0.1 + 0.8 * u(rng)));
         for (Eigen::Index j = 0; j < 6; ++j) {
-            double gap = 0.5 * w[j];
-            for (Eigen::Index q = 0; q < w.size(); ++q) {
-                if (q != j) gap = std::min(gap, 0.5 * std::abs(w[q] - w[j]));
-            }
-            const double seed = w[j] * (1.0 + 1e-3 * (u(rng) - 0.5));
-            if (std::abs(seed - w[j]) > 0.5 * gap) continue;  // a root too close to the next
+            double seed = 0.0, gap = 0.0;
+            if (!undamped_seed(w, j, rng, seed, gap)) continue;
             double root = 0.0;
             ASSERT_TRUE(ch.undamped_root(seed, gap, root)) << trial << " " << j;
             EXPECT_LT(std::abs(root - w[j]), 1e-9 * w[j]) << trial << " " << j;
@@ -303,12 +321,8 @@ TEST(Poles, UndampedRootsOfManyItemsAreTheExactFrequencies) {
         detail::Characteristic with_block(s, xp), real_path(s, xp);
         real_path.allow_block_shift(false);
         for (Eigen::Index j = 0; j < 8; ++j) {
-            double gap = 0.5 * w[j];
-            for (Eigen::Index q = 0; q < w.size(); ++q) {
-                if (q != j) gap = std::min(gap, 0.5 * std::abs(w[q] - w[j]));
-            }
-            const double seed = w[j] * (1.0 + 1e-3 * (u(rng) - 0.5));
-            if (std::abs(seed - w[j]) > 0.5 * gap) continue;  // a root too close to the next
+            double seed = 0.0, gap = 0.0;
+            if (!undamped_seed(w, j, rng, seed, gap)) continue;
             double a = 0.0, b = 0.0;
             ASSERT_TRUE(with_block.undamped_root(seed, gap, a)) << trial << " " << j;
             ASSERT_TRUE(real_path.undamped_root(seed, gap, b)) << trial << " " << j;
