@@ -162,8 +162,9 @@ public:
     void residues(Eigen::VectorXcd& R);
 
     int n_items() const { return m_m; }
-    /// Whether frozen_root may take the block shift of factor_block() (default true; false
-    /// leaves it the LU of A, the reference the block path is tested against).
+    /// Whether frozen_root and undamped_root may take the block shift of factor_block()
+    /// (default true; false leaves them the LU of A, the reference the block path is tested
+    /// against).
     void allow_block_shift(bool allowed) { m_block_allowed = allowed; }
     /// How many roots since the set-up were found with the block shift of factor_block().
     int block_roots() const { return m_block_roots; }
@@ -215,8 +216,9 @@ private:
             m_lu.solve(x);
         }
     }
-    /// `passes` steps of inverse iteration on m_lu: m_v ← A⁻¹m_v / |A⁻¹m_v|, m_u the vector
-    /// before the last solve and `scale` its |A⁻¹u|; false where a norm is 0 or not finite.
+    /// `passes` steps of inverse iteration on the shift (shift_solve: the LU of A, or the
+    /// block): m_v ← A⁻¹m_v / |A⁻¹m_v|, m_u the vector before the last solve and `scale` its
+    /// |A⁻¹u|; false where a norm is 0 or not finite.
     bool inverse_iteration(int passes, double& scale);
     /// The kept modes L: the beam modes whose poles (the damped ones, or with `undamped` the
     /// undamped ±iΩ_i) lie within a quarter of |s| of s.
