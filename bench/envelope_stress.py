@@ -8,8 +8,8 @@ exact peak (docs/derivation.md Part IV §5 quotes it):
 
 Each random system: the paper's or the floor beam, n = 5, 10, 20 or 40 modes, beam damping 0
 (one in five) or uniform in [0, 5 %]; a rectangular, half-sine or triangular pulse of duration
-log-uniform in [0.02, 5] T₁ at x_p uniform in [0.02, 0.98] L; 1 to 6 items (``--items``) of damping ratio
-log-uniform in [0.05 %, 10 %]. In one system of three (a cluster) each later item is, three
+log-uniform in [0.02, 5] T₁ at x_p uniform in [0.02, 0.98] L; 1 to 6 items (``--items``) of
+damping ratio log-uniform in [0.05 %, 10 %]. In one system of three (a cluster) each later item is, three
 times in four, a copy of an earlier item's frequency (exactly, three times in ten, else within
 ±1 %): half the time, where that item is tuned to a beam mode, on the same mode at another
 position with its own γ, else of a mass within a factor e of its mass, anywhere. The other

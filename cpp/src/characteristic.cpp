@@ -32,9 +32,9 @@ constexpr int kFrozenFactorizations = 3;
 // (m = 3), −0.6 % (5), −3.4 % (6), −5.9 % (7) and −17.9 % (10) with it taken from m = 1.
 constexpr int kFrozenItems = 6;
 // frozen_root's shift is the block of factor_block() where the items left out of it couple to
-// one another by at most kBlockCoupling (the bound on the norm of their scaled coupling, and so
-// on the rate of the residual iteration in their rows): the rate stays below kFrozenRate, and
-// about a digit is gained a step.
+// one another by at most kBlockCoupling (the trace bound on the norm of their scaled coupling
+// G_ff; its off-diagonal part, which the block leaves out, is at most twice that): the rate of
+// the residual iteration in their rows, at most 0.2, stays below kFrozenRate.
 constexpr double kBlockCoupling = 0.1;
 // factor_block() is tried from kBlockItems items on: below that the LU of A is cheap and its
 // exact shift converges in fewer steps. On the C++ benchmark's systems (bench_systems.hpp;

@@ -202,8 +202,9 @@ private:
     /// matrix, every other item by its diagonal entry of A alone, eliminated into the kept
     /// modes' rows (an arrowhead). The items are taken into the block by the largest
     /// Σ_i φ_i(x_r)² |1/D_i| / |A_rr| first, until the sum over those left out, which bounds
-    /// the coupling among them (the trace of a positive semi-definite matrix bounds its norm),
-    /// is at most kBlockCoupling. False where the block would hold more than half the items
+    /// the coupling among them (the trace of a positive semi-definite matrix bounds its norm;
+    /// the coupling left out, G less its diagonal, is at most twice it), is at most
+    /// kBlockCoupling. False where the block would hold more than half the items
     /// (the LU of A is then the cheaper shift). O(mn + K_b³), K_b = |L| + block items.
     bool factor_block();
     /// x ← P⁻¹x for the shift of factor_block() (K entries), O(|L| m + K_b²).
