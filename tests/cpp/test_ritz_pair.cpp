@@ -226,7 +226,10 @@ TEST(Poles, BlockShiftGivesTheRootsOfTheFactoredShift) {
     // same rule (a step below 1e-14 |s|, the null vector's direction settled to 1e-13), so they
     // agree to some 1e-13 of |s| and of the item's largest residue; 1e-11 leaves a hundredfold
     // margin for the conditioning of clusters. The poles are also the dense eigen-solution's to
-    // 1e-10 |s|, as above.
+    // 1e-10 |s|, as above. The residues are held to the LU path, not to the dense solution: on
+    // one of these systems (a cluster near mode 2) both paths, alike to 1e-13, differ from the
+    // dense residues by slightly more than the 1e-9 used above, so at this size the dense
+    // solver's own error is of that order.
     std::mt19937_64 rng(17);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     int checked = 0, block_roots = 0;
