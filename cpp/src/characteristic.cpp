@@ -781,7 +781,6 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
         m_c.swap(m_no_damping_m);
         keep_near(cd(0.0, w_seed), true);
         cd s = 0.0;
-        m_block = false;
         const bool ok = frozen_root(cd(0.0, w_seed), max_step, s);
         m_c1.swap(m_no_damping_n);
         m_c.swap(m_no_damping_m);

@@ -269,7 +269,7 @@ TEST(Poles, BlockShiftGivesTheRootsOfTheFactoredShift) {
         }
     }
     EXPECT_GE(checked, 6) << checked;
-    EXPECT_GE(block_roots, 100) << block_roots;  // the block path is taken (282 of the roots)
+    EXPECT_GE(block_roots, 100) << block_roots;  // the block path is taken, not only the LU
 }
 
 TEST(Poles, RefinedPolesOfFewItemsAreExact) {
@@ -337,7 +337,7 @@ TEST(Poles, UndampedRootsOfManyItemsAreTheExactFrequencies) {
         EXPECT_EQ(real_path.block_roots(), 0);
     }
     EXPECT_GE(checked, 24) << checked;
-    EXPECT_GE(block_roots, 36) << block_roots;  // the block path is taken (44 of 47 roots)
+    EXPECT_GE(block_roots, 36) << block_roots;  // the block path is taken, not only the LU
 }
 
 TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnRandomSystems) {
