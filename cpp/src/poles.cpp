@@ -304,6 +304,8 @@ struct ModelWorkspace {
 struct RefineBuffers {
     Eigen::VectorXcd R;
     std::vector<cd> deflate;
+    std::vector<Eigen::Index> missed;  // the poles the first pass did not refine
+    std::vector<char> in_set;          // the set S of the second pass
 };
 
 ModelWorkspace& model_workspace() { return detail::per_thread<ModelWorkspace>(); }
@@ -619,40 +621,31 @@ void first_order_pole_model(const System& system, const Point& x_p, const Eigen:
 
 bool refine_poles(detail::Characteristic& ch, PoleModel& model,
                   const std::vector<Eigen::Index>& which) {
-    bool all = true;
     // kept per thread, so that a repeated refinement allocates nothing
     RefineBuffers& buf = detail::per_thread<RefineBuffers>();
     Eigen::VectorXcd& R = buf.R;
     std::vector<cd>& deflate = buf.deflate;
+    std::vector<Eigen::Index>& missed = buf.missed;
+    missed.clear();
     const Eigen::Index nP = model.size();
-    for (Eigen::Index j : which) {
-        if (model.exact[static_cast<std::size_t>(j)]) continue;
+    // Pole j's root: a root nearer to the seed than `radius` that no other pole has taken
+    // (its roots divided out and the search repeated up to `attempts` times). Stored, true if
+    // found.
+    auto refine = [&](Eigen::Index j, double radius, int attempts) {
         const cd seed = model.poles[j];
-        // The root belongs to this seed when it is nearer to it than half the distance to
-        // any other pole of the model (their roots lie near their own seeds); Newton's steps
-        // are kept within that radius.
-        double gap2 = HUGE_VAL;  // the squared distance to the nearest other pole
-        for (Eigen::Index q = 0; q < nP; ++q) {
-            if (q != j) gap2 = std::min(gap2, std::norm(model.poles[q] - seed));
-        }
-        // |z| as sqrt(|z|²) here and below: the value of std::abs without its hypot call
-        const double radius = std::min(0.5 * std::sqrt(gap2), 0.5 * std::sqrt(std::norm(seed)));
-        deflate.clear();
         cd s;
         bool ok = false;
-        for (int attempt = 0; attempt < 3 && !ok; ++attempt) {
+        for (int attempt = 0; attempt < attempts && !ok; ++attempt) {
             if (!ch.root(seed, deflate, radius, s)) break;
             ok = std::norm(s - seed) < radius * radius;
             for (Eigen::Index q = 0; q < nP && ok; ++q) {
                 if (q == j || !model.exact[static_cast<std::size_t>(q)]) continue;
-                if (std::norm(model.poles[q] - s) <= kSameRoot * kSameRoot * std::norm(s)) ok = false;
+                if (std::norm(model.poles[q] - s) <= kSameRoot * kSameRoot * std::norm(s))
+                    ok = false;
             }
             if (!ok) deflate.push_back(s);  // another pole's root: divide it out and retry
         }
-        if (!ok) {
-            all = false;
-            continue;
-        }
+        if (!ok) return false;
         ch.residues(R);
         if (model.weights[j] == 1.0) {  // a real pole stays real
             s = cd(s.real(), 0.0);
@@ -662,6 +655,93 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
         model.first_order_error[j] = std::sqrt(std::norm(s - seed) / std::norm(s));
         model.poles[j] = s;
         model.exact[static_cast<std::size_t>(j)] = true;
+        return true;
+    };
+    // |z| as sqrt(|z|²) here and below: the value of std::abs without its hypot call
+    for (Eigen::Index j : which) {
+        if (model.exact[static_cast<std::size_t>(j)]) continue;
+        // The root belongs to this seed when it is nearer to it than half the distance to
+        // any other pole of the model (their roots lie near their own seeds); Newton's steps
+        // are kept within that radius.
+        const cd seed = model.poles[j];
+        double gap2 = HUGE_VAL;  // the squared distance to the nearest other pole
+        for (Eigen::Index q = 0; q < nP; ++q) {
+            if (q != j) gap2 = std::min(gap2, std::norm(model.poles[q] - seed));
+        }
+        deflate.clear();
+        if (!refine(j, std::min(0.5 * std::sqrt(gap2), 0.5 * std::sqrt(std::norm(seed))), 3)) {
+            missed.push_back(j);
+        }
+    }
+    // The poles of a Ritz group couple beyond their spacing (two nearly repeated modes of a
+    // structure that one item couples), so a member's first-order error can exceed half the
+    // distance to a group-mate, and its root lie nearer to the mate's seed; where the
+    // grouping left out a pole that couples as strongly, the same holds across groups. The
+    // roots of such a set S of poles still lie near S, away from the poles outside it. So
+    // where a pole found no root above, S starts as its group (or the pole alone) and grows
+    // by the group of the nearest pole outside it (up to kRefineRegions times): every pole of
+    // S not yet exact (the missed one first, the others in order) takes any root nearer to
+    // its seed than half the distance to the nearest pole outside S, with the roots that
+    // poles of S have taken divided out. S's roots go to S's poles one each, and a pole
+    // outside S keeps its own disc (of at most half its distance to any pole of S), as the
+    // poles went to their roots one each before.
+    bool all = true;
+    std::vector<char>& in_set = buf.in_set;
+    in_set.assign(static_cast<std::size_t>(nP), 0);
+    auto group_of = [&](Eigen::Index q) { return model.groups[static_cast<std::size_t>(q)]; };
+    auto add_group = [&](Eigen::Index q) {  // q and its Ritz group into S
+        in_set[static_cast<std::size_t>(q)] = 1;
+        if (group_of(q) < 0) return;
+        for (Eigen::Index p = 0; p < nP; ++p) {
+            if (group_of(p) == group_of(q)) in_set[static_cast<std::size_t>(p)] = 1;
+        }
+    };
+    for (Eigen::Index j : missed) {
+        if (model.exact[static_cast<std::size_t>(j)]) continue;  // taken in an earlier set
+        std::fill(in_set.begin(), in_set.end(), 0);
+        add_group(j);
+        bool found = false;
+        for (int region = 0; region < kRefineRegions && !found; ++region) {
+            // S grows by the group of the nearest pole outside it (a pole alone is the first
+            // pass's set: it grows at once)
+            if (region > 0 || group_of(j) < 0) {
+                Eigen::Index nearest = -1;
+                double d2 = HUGE_VAL;
+                for (Eigen::Index q = 0; q < nP; ++q) {
+                    if (in_set[static_cast<std::size_t>(q)]) continue;
+                    const double e2 = std::norm(model.poles[q] - model.poles[j]);
+                    if (e2 < d2) {
+                        d2 = e2;
+                        nearest = q;
+                    }
+                }
+                if (nearest < 0) break;  // S is every pole: no larger set
+                add_group(nearest);
+            }
+            int members = 0;
+            for (char c : in_set) members += c;
+            found = true;
+            for (Eigen::Index step = -1; step < nP && found; ++step) {
+                const Eigen::Index p = step < 0 ? j : step;
+                if (!in_set[static_cast<std::size_t>(p)] ||
+                    model.exact[static_cast<std::size_t>(p)])
+                    continue;
+                const cd seed = model.poles[p];
+                double gap2 = HUGE_VAL;  // the squared distance to the nearest pole outside S
+                deflate.clear();
+                for (Eigen::Index q = 0; q < nP; ++q) {
+                    if (q == p) continue;
+                    if (!in_set[static_cast<std::size_t>(q)]) {
+                        gap2 = std::min(gap2, std::norm(model.poles[q] - seed));
+                    } else if (model.exact[static_cast<std::size_t>(q)]) {
+                        deflate.push_back(model.poles[q]);
+                    }
+                }
+                found = refine(p, std::min(0.5 * std::sqrt(gap2), 0.5 * std::sqrt(std::norm(seed))),
+                               2 + members);
+            }
+        }
+        if (!found) all = false;
     }
     return all;
 }

@@ -27,6 +27,7 @@ GROUP_COUPLING: float
 RESONANT: float
 DOMINANT_SHARE: float
 FIRST_ORDER_MARGIN: float
+REFINE_REGIONS: int
 PARTICIPATION: float
 MODE_METHODS: tuple[str, ...]
 PEAK_METHODS: tuple[str, ...]

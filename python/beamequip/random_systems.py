@@ -14,6 +14,9 @@ triangular pulse:
   each item at least 0.3 of its mode's peak amplitude away from a node;
 * loads: duration log-uniform in [0.05, 3] T₁, position uniform in [0.05, 0.95] L.
 
+``modal_systems`` gives structures by their modal data instead, as an FE model's eigen-solution
+would (see its text): many modes, in nearly repeated pairs, with several items on the low ones.
+
 ``exact_peaks`` gives the reference: the exact state-space solution sampled at
 dt = min(1e-4 s, T/200) for the shortest period T among the items and the fundamental, which
 puts the sampling error of a peak below 1 − cos(π/200) = 1.2e-4.
@@ -27,7 +30,14 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Case", "realistic_systems", "exact_peaks", "reference_dt", "compare_estimates"]
+__all__ = [
+    "Case",
+    "realistic_systems",
+    "modal_systems",
+    "exact_peaks",
+    "reference_dt",
+    "compare_estimates",
+]
 
 PAPER_BEAM = {"EI": 1.728e10, "rhoA": 0.3729, "L": 120.0, "n_modes": 20}
 FLOOR_BEAM = {"EI": 1.698e7, "rhoA": 159.0, "L": 6.0, "n_modes": 30}
@@ -110,9 +120,77 @@ def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]
     return out
 
 
+def modal_systems(
+    count: int,
+    seed: int = 0,
+    n_modes: tuple[int, int] = (60, 120),
+    items: tuple[int, int] = (2, 8),
+    impl: Any = None,
+) -> list[Case]:
+    """``count`` random structures given by modal data, with items, the same for the same seed.
+
+    Each structure has n modes (n uniform in ``n_modes``), in nearly repeated pairs as a
+    symmetric floor or plate has them: n/2 frequencies uniform in [1, 60] Ω₁ (Ω₁ = 2π·5
+    rad/s), each with a partner 1e-4 to 2e-2 (log-uniform) above it; modal damping uniform
+    in [0, 2 %]. The mass-normalized shapes at the m + 1 points are independent standard
+    normal values. The m items (m uniform in ``items``), one at each of the first m points,
+    are each within ±5 % of one of the ten lowest modes, mass log-uniform in [0.002, 0.02]
+    (mass ratios about as large) and damping ratio log-uniform in [0.1 %, 5 %]. The load, at
+    the last point, is a rectangular, half-sine or triangular pulse with t_d log-uniform in
+    [0.05, 2] T₁. Each item couples several modes at once, across pairs: the first-order
+    poles of such a pair can be off by more than their spacing.
+
+    Parameters
+    ----------
+    count : int
+        Number of systems, >= 1.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+    n_modes, items : (int, int)
+        The ranges (inclusive) of n and m; n even, >= 20, m >= 1.
+    impl : module, optional
+        ``beamequip`` (default) or ``beamequip.reference``: whose classes to build.
+    """
+    if impl is None:
+        import beamequip as impl
+    if int(count) != count or count < 1:
+        raise ValueError(f"count must be an integer >= 1, got {count!r}")
+    if n_modes[0] < 20 or n_modes[0] > n_modes[1]:
+        raise ValueError(f"n_modes must be a range (lo, hi) with 20 <= lo <= hi, got {n_modes!r}")
+    if items[0] < 1 or items[0] > items[1]:
+        raise ValueError(f"items must be a range (lo, hi) with 1 <= lo <= hi, got {items!r}")
+    rng = np.random.default_rng(seed)
+    w1 = 2.0 * math.pi * 5.0
+    out = []
+    for _ in range(int(count)):
+        half = int(rng.integers(n_modes[0] // 2, n_modes[1] // 2 + 1))
+        base = np.sort(rng.uniform(1.0, 60.0, half)) * w1
+        split = np.exp(rng.uniform(math.log(1e-4), math.log(2e-2), half))
+        w = np.sort(np.concatenate([base, base * (1.0 + split)]))
+        zeta = np.full(w.size, rng.uniform(0.0, 0.02))
+        m = int(rng.integers(items[0], items[1] + 1))
+        shapes = rng.normal(size=(m + 1, w.size))
+        points = {f"p{k}": shapes[k] for k in range(m + 1)}
+        structure = impl.ModalStructure(w, points, damping_ratios=zeta)
+        equipment = []
+        for r in range(m):
+            wr = w[int(rng.integers(0, 10))] * (1.0 + rng.uniform(-0.05, 0.05))
+            mass = _log_uniform(rng, 0.002, 0.02)
+            xi = _log_uniform(rng, 0.001, 0.05)
+            equipment.append(impl.Equipment(mass, mass * wr * wr, 2.0 * xi * mass * wr, f"p{r}"))
+        system = impl.System(structure, equipment, w.size)
+        T1 = 2.0 * math.pi / w[0]
+        td = T1 * _log_uniform(rng, 0.05, 2.0)
+        kind = KINDS[int(rng.integers(0, 3))]
+        load = getattr(impl.ImpactLoad, kind)(1.0, td, f"p{m}")
+        desc = f"modal data, n={w.size}, zeta={zeta[0]:.3f}, {m} items, {kind} t_d/T1={td / T1:.2f}"
+        out.append(Case(system, load, ("modal",) * m, desc))
+    return out
+
+
 def reference_dt(system: Any) -> float:
     """min(1e-4 s, T/200), T the shortest period among the items and the fundamental [s]."""
-    w = max([e.frequency for e in system.equipment] + [float(system.beam.frequencies(1)[0])])
+    w = max([e.frequency for e in system.equipment] + [float(system.structure.frequencies(1)[0])])
     return min(1e-4, 2.0 * math.pi / w / 200.0)
 
 

@@ -52,6 +52,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("DOMINANT_SHARE") = beamequip::kDominantShare;
     m.attr("FIRST_ORDER_MARGIN") = beamequip::kFirstOrderMargin;
     m.attr("PARTICIPATION") = beamequip::kParticipation;
+    m.attr("REFINE_REGIONS") = beamequip::kRefineRegions;
 
     bind_structure(m);
     bind_model(m);

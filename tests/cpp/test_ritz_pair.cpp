@@ -5,14 +5,17 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "beamequip/envelope.hpp"
 #include "beamequip/modal.hpp"
+#include "beamequip/modal_structure.hpp"
 #include "beamequip/perturbation.hpp"
 #include "beamequip/poles.hpp"
 #include "characteristic.hpp"
@@ -216,6 +219,94 @@ TEST(Poles, RefinedPolesOfSixToEightItemsAreExact) {
     // root where that converges fast (Characteristic::frozen_root, from 6 items on)
     const int checked = check_refined_random_systems(6, 12, 13);
     EXPECT_GE(checked, 8) << checked;
+}
+
+namespace {
+
+// A structure by modal data with n modes in nearly repeated pairs (a symmetric floor's): n/2
+// frequencies uniform in [1, 60] x 2π·5 rad/s, each with a partner 1e-4 to 2e-2 above it
+// (log-uniform), modal damping 1 %, standard normal shapes at m + 1 points; m items, each
+// within ±5 % of one of the ten lowest modes, mass 0.002 to 0.02, damping ratio 2 %. The items
+// couple several modes at once, so the first-order poles of a pair can be off by more than
+// their spacing (python's random_systems.modal_systems draws the same kind).
+System modal_system(std::mt19937_64& rng, int n, int m) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> g(0.0, 1.0);
+    const double w1 = 2.0 * kPi * 5.0;
+    std::vector<double> w;
+    for (int k = 0; k < n / 2; ++k) {
+        const double base = w1 * (1.0 + 59.0 * u(rng));
+        w.push_back(base);
+        w.push_back(base * (1.0 + std::exp(std::log(1e-4) + u(rng) * std::log(200.0))));
+    }
+    std::sort(w.begin(), w.end());
+    const Eigen::VectorXd freq = Eigen::Map<const Eigen::VectorXd>(w.data(), n);
+    std::vector<ModalStructure::NamedShapes> points;
+    for (int k = 0; k <= m; ++k) {
+        Eigen::VectorXd phi(n);
+        for (int i = 0; i < n; ++i) phi[i] = g(rng);
+        points.emplace_back("p" + std::to_string(k), phi);
+    }
+    auto structure =
+        std::make_shared<ModalStructure>(freq, points, Eigen::VectorXd::Constant(n, 0.01));
+    std::vector<Equipment> items;
+    for (int r = 0; r < m; ++r) {
+        const double wr =
+            freq[static_cast<Eigen::Index>(10 * u(rng))] * (1.0 + 0.1 * (u(rng) - 0.5));
+        const double mass = 0.002 * std::exp(u(rng) * std::log(10.0));
+        items.emplace_back(mass, mass * wr * wr, 2.0 * 0.02 * mass * wr,
+                           Point("p" + std::to_string(r)));
+    }
+    return System(structure, items, n, 0.0);
+}
+
+}  // namespace
+
+TEST(Poles, RootsOfNearlyRepeatedModesGoToTheirGroup) {
+    // Structures by modal data with nearly repeated modes, 60 to 100 modes and 4 to 8 items:
+    // where a first-order pole lies farther from its root than half the distance to the next
+    // pole, the refinement finds the root among the poles near it (refine_poles' second pass).
+    // Every pole of every system is refined; each equals a different exact eigenvalue to 1e-10
+    // and its residues the exact ones to 1e-9 of the item's largest, as in
+    // check_refined_random_systems.
+    std::mt19937_64 rng(20261224);
+    int checked = 0, beyond = 0;
+    for (int trial = 0; trial < 10; ++trial) {
+        const int n = 60 + 10 * (trial % 5), m = 4 + trial % 5;
+        const System s = modal_system(rng, n, m);
+        const Point xp("p" + std::to_string(m));
+        PoleModel fo;
+        if (!first_order_model(s, xp, fo)) continue;
+        const PoleModel ex = exact_pole_model(s, xp);
+        ASSERT_EQ(fo.size(), ex.size());
+        // the poles the first pass alone would miss: the exact root nearest to the seed no
+        // nearer than half the distance to the next pole
+        for (Eigen::Index j = 0; j < fo.size(); ++j) {
+            double gap = HUGE_VAL;
+            for (Eigen::Index q = 0; q < fo.size(); ++q) {
+                if (q != j) gap = std::min(gap, std::abs(fo.poles[q] - fo.poles[j]));
+            }
+            beyond += (ex.poles.array() - fo.poles[j]).abs().minCoeff() >= 0.5 * gap;
+        }
+        ASSERT_TRUE(refine_poles(s, fo, all_poles(fo))) << trial;
+        ++checked;
+        std::vector<char> taken(static_cast<std::size_t>(ex.size()), 0);
+        for (Eigen::Index j = 0; j < fo.size(); ++j) {
+            Eigen::Index k = 0;
+            (ex.poles.array() - fo.poles[j]).abs().minCoeff(&k);
+            EXPECT_LT(std::abs(ex.poles[k] - fo.poles[j]), 1e-10 * std::abs(ex.poles[k]))
+                << trial << " " << j;
+            EXPECT_FALSE(taken[static_cast<std::size_t>(k)]) << trial << " " << j;
+            taken[static_cast<std::size_t>(k)] = 1;
+            for (int r = 0; r < m; ++r) {
+                const double scale = ex.residues.row(r).cwiseAbs().maxCoeff();
+                EXPECT_LT(std::abs(ex.residues(r, k) - fo.residues(r, j)), 1e-9 * scale)
+                    << trial << " " << j << " " << r;
+            }
+        }
+    }
+    EXPECT_GE(checked, 8) << checked;
+    EXPECT_GE(beyond, 5) << beyond;  // the second pass is exercised
 }
 
 TEST(Poles, BlockShiftGivesTheRootsOfTheFactoredShift) {

@@ -276,6 +276,65 @@ def test_twin_refines_item_mode_poles_too():
     assert er.estimate == pytest.approx(e.estimate, rel=1e-6)  # as test_core_and_twin_agree
 
 
+# ------------------------------------------ structures by modal data, nearly repeated modes
+MODAL_CASES = rsys.modal_systems(16, seed=20261224)
+REFINEMENT_FAILED = "too far off its exact root"  # the refinement's fallback reason
+
+
+def _first_pass_misses(case) -> int:
+    """The first-order poles whose nearest exact root is no nearer than half the distance to
+    the next pole: the ones refine_poles' first pass cannot take."""
+    fo = be.pole_model(case.system, case.load.x)
+    pf = np.asarray(fo.poles)
+    pe = np.asarray(be.pole_model(case.system, case.load.x, modes="exact").poles)
+    misses = 0
+    for j, p in enumerate(pf):
+        others = np.abs(pf - p)
+        others[j] = np.inf
+        misses += np.min(np.abs(pe - p)) >= 0.5 * others.min()
+    return misses
+
+
+def test_modal_data_with_nearly_repeated_modes_is_refined_not_solved_densely():
+    """Structures by modal data with modes in nearly repeated pairs, several items on the low
+    ones (rsys.modal_systems): a pair's first-order poles can be off by more than their
+    spacing. The refinement still finds their roots among the poles near them (Part IV §2,
+    "Roots near a group"), so the default call takes the exact model only where the
+    perturbation analysis refuses a system. Every item within ERR of exact, bound above."""
+    premise = 0
+    for case in MODAL_CASES:
+        ex = rsys.exact_peaks(case)
+        est = estimate(case.system, case.load)  # with the bound: every pole refined
+        refused = "gamma" in est[0].fallback
+        if not refused:
+            premise += _first_pass_misses(case) > 0
+        for e, x in zip(est, ex, strict=True):
+            assert REFINEMENT_FAILED not in e.fallback, case.description
+            assert e.estimate == pytest.approx(x, rel=ERR), case.description
+            assert e.bound >= x, case.description
+    assert premise >= 5  # the cases where the first pass alone would fall back
+
+
+def test_twin_refines_nearly_repeated_modes_too():
+    """The twin's refinement follows the same two passes: on the smallest case whose first
+    pass misses a pole it takes no exact fallback either, and agrees with the core (one case:
+    the twin's dense scan takes about 9 s on it)."""
+    done = 0
+    for k, case in enumerate(MODAL_CASES):
+        if case.system.n_modes > 74 or _first_pass_misses(case) == 0:
+            continue
+        rcase = rsys.modal_systems(k + 1, seed=20261224, impl=ref)[k]  # the same system
+        ec = estimate(case.system, case.load)
+        er = rcase.system.peak_estimate(rcase.load, method="envelope")
+        for a, b in zip(ec, er, strict=True):
+            assert b.fallback == "" and a.fallback == ""
+            assert a.n_poles == b.n_poles
+            assert a.estimate == pytest.approx(b.estimate, rel=1e-6)  # as test_core_and_twin_agree
+        done += 1
+        break
+    assert done == 1
+
+
 def test_long_pulse_peak_during_the_pulse():
     """A slow load: the peak is the quasi-static response during the pulse."""
     T1 = 2 * math.pi / BEAM.frequencies(1)[0]

@@ -14,6 +14,7 @@ __all__ = [
     "FIRST_ORDER_MARGIN",
     "GROUP_COUPLING",
     "PARTICIPATION",
+    "REFINE_REGIONS",
     "RESONANT",
     "SPECTRUM_GUARD",
     "MAX_EIGENVALUE_SPREAD",
@@ -79,6 +80,10 @@ tolerance/8 of the estimate (an item mode's pole always is; Part IV §3)."""
 
 PARTICIPATION: float = 0.3
 """An item takes part in a mode when |m_r^½ ψ_r| is at least 0.3 of the mode's largest entry."""
+
+REFINE_REGIONS: int = 4
+"""A pole that found no exact root of its own tries this many sets of poles: its Ritz group, then
+that grown by the group of the nearest pole outside it, and so on (Part IV §2)."""
 
 DOMINANT_SHARE: float = 0.05
 """A pole is dominant at the peak when it carries at least 5 % of u_r there."""

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
-from ._constants import GROUP_COUPLING, PARTICIPATION, RESONANT
+from ._constants import GROUP_COUPLING, PARTICIPATION, REFINE_REGIONS, RESONANT
 from .perturbation import _find, _union, perturbation_modes
 
 __all__ = [
@@ -285,30 +285,62 @@ def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
 
     A pole takes the nearest exact eigenvalue not taken by a pole refined before, when that
     is nearer to it than half the distance to any other pole of the model (the rule of the
-    core's refinement). Returns False if some pole found none.
+    core's refinement). Where a pole finds none, a set S of poles (its Ritz group, or it
+    alone) grows by the group of the nearest pole outside it, up to REFINE_REGIONS times:
+    every pole of S not yet exact (the missed one first, then the others in order) takes the
+    nearest eigenvalue not taken that is nearer than half the distance to the nearest pole
+    outside S. Returns False if some pole found none.
     """
-    ok = True
     taken = [j for j in range(len(model)) if model.exact[j] and model.method != "exact"]
     used = {int(np.argmin(np.abs(exact.poles - model.poles[j]))) for j in taken}
-    for j in which:
-        if model.exact[j]:
-            continue
+
+    def take(j: int, others: np.ndarray) -> bool:
         seed = model.poles[j]
-        others = np.delete(model.poles, j)
         gap = float(np.min(np.abs(others - seed))) if others.size else math.inf
         radius = min(0.5 * gap, 0.5 * abs(seed))
         d = np.abs(exact.poles - seed)
         d[list(used)] = np.inf
         q = int(np.argmin(d))
         if not d[q] < radius:
-            ok = False
-            continue
+            return False
         used.add(q)
         s = exact.poles[q]
         model.first_order_error[j] = abs(s - seed) / abs(s)
         model.poles[j] = s
         model.residues[:, j] = exact.residues[:, q]
         model.exact[j] = True
+        return True
+
+    missed = [j for j in which if not model.exact[j] and not take(j, np.delete(model.poles, j))]
+    groups = np.asarray(model.groups)
+
+    def with_group(S: np.ndarray, q: int) -> None:
+        S[q] = True
+        if groups[q] >= 0:
+            S |= groups == groups[q]
+
+    ok = True
+    for j in missed:
+        if model.exact[j]:
+            continue  # taken in an earlier set
+        S = np.zeros(len(model), dtype=bool)
+        with_group(S, j)
+        found = False
+        for region in range(REFINE_REGIONS):
+            if region > 0 or groups[j] < 0:
+                if S.all():
+                    break
+                d = np.abs(model.poles - model.poles[j])
+                d[S] = np.inf
+                with_group(S, int(np.argmin(d)))
+            outside = model.poles[~S]
+            found = all(
+                model.exact[p] or take(p, outside)
+                for p in [j] + [int(q) for q in np.flatnonzero(S) if q != j]
+            )
+            if found:
+                break
+        ok = ok and found
     return ok
 
 
