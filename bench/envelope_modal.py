@@ -8,7 +8,7 @@
 Printed: the envelope's error (min / median / max), bound/exact, how many systems took the
 exact model and why (``fallback``), and the median time of ``peak_response(method=
 "envelope")`` and of ``peak_response(method="exact")`` (its default dt) with their ratio, each
-the best of ``--repeat`` calls. The exact peak for the errors is sampled at
+the best of ``--repeat`` calls, and the slowest envelope call. The exact peak for the errors is sampled at
 ``reference_dt(system)``, as in ``random_systems.exact_peaks``. docs/performance.md quotes it.
 """
 
@@ -77,6 +77,11 @@ def main() -> None:
     print(
         f"median time: envelope {te * 1e3:.2f} ms, exact {tx * 1e3:.2f} ms, exact/envelope "
         f"{tx / te:.1f}x (median of the ratios {np.median(np.array(t_exact) / t_env):.1f}x)"
+    )
+    slow = int(np.argmax(t_env))
+    print(
+        f"slowest envelope: {t_env[slow] * 1e3:.2f} ms (exact {t_exact[slow] * 1e3:.2f} ms); "
+        f"smallest exact/envelope {min(np.array(t_exact) / t_env):.1f}x"
     )
     print(f"machine: {platform.processor() or platform.machine()}, {platform.platform()}")
 

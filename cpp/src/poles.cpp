@@ -303,7 +303,7 @@ struct ModelWorkspace {
 // The buffers of refine_poles.
 struct RefineBuffers {
     Eigen::VectorXcd R;
-    std::vector<cd> deflate;
+    std::vector<cd> deflate, mates;    // roots divided out; those of the set S (second pass)
     std::vector<Eigen::Index> missed;  // the poles the first pass did not refine
     std::vector<char> in_set;          // the set S of the second pass
 };
@@ -628,13 +628,18 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
     std::vector<Eigen::Index>& missed = buf.missed;
     missed.clear();
     const Eigen::Index nP = model.size();
-    // Pole j's root: a root nearer to the seed than `radius` that no other pole has taken
-    // (its roots divided out and the search repeated up to `attempts` times). Stored, true if
-    // found.
+    // Pole j's root: a root nearer to the seed than `radius` that no other pole has taken,
+    // with the roots `mates` divided out (where the search lands on another's root, that too,
+    // and the search repeated, up to `attempts` searches). Stored, true if found. (A first
+    // search without the mates divided out, on root()'s faster paths, was tried: where the
+    // mates are close it can step out of the radius, and roots were missed.)
+    std::vector<cd>& mates = buf.mates;
+    mates.clear();  // the first pass divides none out
     auto refine = [&](Eigen::Index j, double radius, int attempts) {
         const cd seed = model.poles[j];
         cd s;
         bool ok = false;
+        deflate = mates;
         for (int attempt = 0; attempt < attempts && !ok; ++attempt) {
             if (!ch.root(seed, deflate, radius, s)) break;
             ok = std::norm(s - seed) < radius * radius;
@@ -657,21 +662,21 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
         model.exact[static_cast<std::size_t>(j)] = true;
         return true;
     };
-    // |z| as sqrt(|z|²) here and below: the value of std::abs without its hypot call
-    for (Eigen::Index j : which) {
-        if (model.exact[static_cast<std::size_t>(j)]) continue;
-        // The root belongs to this seed when it is nearer to it than half the distance to
-        // any other pole of the model (their roots lie near their own seeds); Newton's steps
-        // are kept within that radius.
+    // The root belongs to this seed when it is nearer to it than half the distance to any
+    // other pole of the model (their roots lie near their own seeds); Newton's steps are kept
+    // within that radius. |z| as sqrt(|z|²) here and below: the value of std::abs without its
+    // hypot call.
+    auto own_disc = [&](Eigen::Index j) {
         const cd seed = model.poles[j];
         double gap2 = HUGE_VAL;  // the squared distance to the nearest other pole
         for (Eigen::Index q = 0; q < nP; ++q) {
             if (q != j) gap2 = std::min(gap2, std::norm(model.poles[q] - seed));
         }
-        deflate.clear();
-        if (!refine(j, std::min(0.5 * std::sqrt(gap2), 0.5 * std::sqrt(std::norm(seed))), 3)) {
-            missed.push_back(j);
-        }
+        if (refine(j, std::min(0.5 * std::sqrt(gap2), 0.5 * std::sqrt(std::norm(seed))), 3)) return;
+        missed.push_back(j);
+    };
+    for (Eigen::Index j : which) {
+        if (!model.exact[static_cast<std::size_t>(j)]) own_disc(j);
     }
     // The poles of a Ritz group couple beyond their spacing (two nearly repeated modes of a
     // structure that one item couples), so a member's first-order error can exceed half the
@@ -679,12 +684,14 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
     // grouping left out a pole that couples as strongly, the same holds across groups. The
     // roots of such a set S of poles still lie near S, away from the poles outside it. So
     // where a pole found no root above, S starts as its group (or the pole alone) and grows
-    // by the group of the nearest pole outside it (up to kRefineRegions times): every pole of
-    // S not yet exact (the missed one first, the others in order) takes any root nearer to
-    // its seed than half the distance to the nearest pole outside S, with the roots that
-    // poles of S have taken divided out. S's roots go to S's poles one each, and a pole
-    // outside S keeps its own disc (of at most half its distance to any pole of S), as the
-    // poles went to their roots one each before.
+    // by the group of the nearest pole outside it (up to kRefineRegions times). S's poles not
+    // yet exact and not yet tried take their own discs first (as a refinement of every pole
+    // would have); then every pole of S still not exact (the missed one first, the others in
+    // order) takes any root nearer to its seed than half the distance to the nearest pole
+    // outside S, with the roots that poles of S have taken divided out. S's roots go to S's
+    // poles one each, and a pole outside S keeps its own disc (of at most half its distance
+    // to any pole of S), as the poles went to their roots one each before.
+    if (missed.empty()) return true;
     bool all = true;
     std::vector<char>& in_set = buf.in_set;
     in_set.assign(static_cast<std::size_t>(nP), 0);
@@ -696,7 +703,8 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
             if (group_of(p) == group_of(q)) in_set[static_cast<std::size_t>(p)] = 1;
         }
     };
-    for (Eigen::Index j : missed) {
+    for (std::size_t k = 0; k < missed.size(); ++k) {  // own_disc below may add to missed
+        const Eigen::Index j = missed[k];
         if (model.exact[static_cast<std::size_t>(j)]) continue;  // taken in an earlier set
         std::fill(in_set.begin(), in_set.end(), 0);
         add_group(j);
@@ -718,6 +726,14 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
                 if (nearest < 0) break;  // S is every pole: no larger set
                 add_group(nearest);
             }
+            // S's other poles first by their own discs (as a refinement of them all would
+            // take them), so that the larger radius below goes only to the poles that need it
+            for (Eigen::Index q = 0; q < nP; ++q) {
+                if (in_set[static_cast<std::size_t>(q)] &&
+                    !model.exact[static_cast<std::size_t>(q)] &&
+                    std::find(missed.begin(), missed.end(), q) == missed.end())
+                    own_disc(q);
+            }
             int members = 0;
             for (char c : in_set) members += c;
             found = true;
@@ -728,17 +744,18 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
                     continue;
                 const cd seed = model.poles[p];
                 double gap2 = HUGE_VAL;  // the squared distance to the nearest pole outside S
-                deflate.clear();
+                mates.clear();
                 for (Eigen::Index q = 0; q < nP; ++q) {
                     if (q == p) continue;
                     if (!in_set[static_cast<std::size_t>(q)]) {
                         gap2 = std::min(gap2, std::norm(model.poles[q] - seed));
                     } else if (model.exact[static_cast<std::size_t>(q)]) {
-                        deflate.push_back(model.poles[q]);
+                        mates.push_back(model.poles[q]);
                     }
                 }
                 found = refine(p, std::min(0.5 * std::sqrt(gap2), 0.5 * std::sqrt(std::norm(seed))),
                                2 + members);
+                mates.clear();
             }
         }
         if (!found) all = false;

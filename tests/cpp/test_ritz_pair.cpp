@@ -454,6 +454,32 @@ TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnRandomSystems) {
     EXPECT_GE(checked, 8);
 }
 
+TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnModalData) {
+    // The window of nearly repeated modes (its closest pair's first-order frequencies can be off
+    // by more than their gap; where an undamped root is not found in its disc, the exact modes
+    // give the window): the same as default_t_end's from the exact modes, to round-off, on the
+    // modal systems of RootsOfNearlyRepeatedModesGoToTheirGroup.
+    std::mt19937_64 rng(20261226);
+    int checked = 0;
+    for (int trial = 0; trial < 8; ++trial) {
+        const int n = 60 + 10 * (trial % 5), m = 4 + trial % 5;
+        const System s = modal_system(rng, n, m);
+        const ImpactLoad load = ImpactLoad::half_sine(1.0, 0.05, Point("p" + std::to_string(m)));
+        EnvelopeOptions o;
+        o.bound = false;
+        std::vector<EnvelopeEstimate> e;
+        try {
+            e = envelope_estimate(s, load, o);
+        } catch (const std::invalid_argument&) {
+            continue;
+        }
+        if (e[0].modes != "perturbation") continue;  // the exact model's window is exact anyway
+        ++checked;
+        EXPECT_NEAR(e[0].t_end / default_t_end(s, load), 1.0, 1e-9) << trial;
+    }
+    EXPECT_GE(checked, 6) << checked;
+}
+
 TEST(Poles, PerturbationShapesOfAnySignAreThePerturbationModes) {
     // the pole model's perturbation modes skip only the sign convention: every frequency is
     // the same and every shape the same or negated, exactly (a negation is exact)

@@ -286,10 +286,11 @@ def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
     A pole takes the nearest exact eigenvalue not taken by a pole refined before, when that
     is nearer to it than half the distance to any other pole of the model (the rule of the
     core's refinement). Where a pole finds none, a set S of poles (its Ritz group, or it
-    alone) grows by the group of the nearest pole outside it, up to REFINE_REGIONS times:
-    every pole of S not yet exact (the missed one first, then the others in order) takes the
-    nearest eigenvalue not taken that is nearer than half the distance to the nearest pole
-    outside S. Returns False if some pole found none.
+    alone) grows by the group of the nearest pole outside it, up to REFINE_REGIONS times: S's
+    poles not yet tried take their own discs first; then every pole of S not yet exact (the
+    missed one first, then the others in order) takes the nearest eigenvalue not taken that
+    is nearer than half the distance to the nearest pole outside S. Returns False if some
+    pole found none.
     """
     taken = [j for j in range(len(model)) if model.exact[j] and model.method != "exact"]
     used = {int(np.argmin(np.abs(exact.poles - model.poles[j]))) for j in taken}
@@ -311,7 +312,15 @@ def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
         model.exact[j] = True
         return True
 
-    missed = [j for j in which if not model.exact[j] and not take(j, np.delete(model.poles, j))]
+    missed: list[int] = []
+
+    def own_disc(j: int) -> None:
+        if not take(j, np.delete(model.poles, j)):
+            missed.append(j)
+
+    for j in which:
+        if not model.exact[j]:
+            own_disc(j)
     groups = np.asarray(model.groups)
 
     def with_group(S: np.ndarray, q: int) -> None:
@@ -320,7 +329,10 @@ def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
             S |= groups == groups[q]
 
     ok = True
-    for j in missed:
+    k = 0
+    while k < len(missed):  # own_disc below may add to missed
+        j = missed[k]
+        k += 1
         if model.exact[j]:
             continue  # taken in an earlier set
         S = np.zeros(len(model), dtype=bool)
@@ -333,6 +345,10 @@ def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
                 d = np.abs(model.poles - model.poles[j])
                 d[S] = np.inf
                 with_group(S, int(np.argmin(d)))
+            # S's other poles first by their own discs, as a refinement of them all would
+            for q in np.flatnonzero(S):
+                if not model.exact[q] and int(q) not in missed:
+                    own_disc(int(q))
             outside = model.poles[~S]
             found = all(
                 model.exact[p] or take(p, outside)
