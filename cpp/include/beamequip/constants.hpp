@@ -92,8 +92,9 @@ constexpr double kSameRoot = 1e-9;
 
 /// How many sets of poles a pole that found no root of its own tries in turn: its Ritz group,
 /// then that grown by the group of the nearest pole outside it, and so on (docs/derivation.md,
-/// Part IV §2, "Roots near a group"). Seeded FE-like systems with nearly repeated modes
-/// (tests/python/test_envelope.py) needed up to two; past it, the exact model is taken.
+/// Part IV §2, "Roots near a group"). Each set's searches cost more than the last's (a search
+/// per pole not yet exact, the set's roots divided out); past the last, the exact model is
+/// taken.
 constexpr int kRefineRegions = 4;
 
 }  // namespace beamequip
