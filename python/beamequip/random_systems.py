@@ -147,7 +147,7 @@ def modal_systems(
     seed : int
         Seed of ``numpy.random.default_rng``.
     n_modes, items : (int, int)
-        The ranges (inclusive) of n and m; n even, >= 20, m >= 1.
+        The ranges (inclusive) of n (its even values; from 20) and m (from 1).
     impl : module, optional
         ``beamequip`` (default) or ``beamequip.reference``: whose classes to build.
     """

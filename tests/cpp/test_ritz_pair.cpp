@@ -431,6 +431,27 @@ TEST(Poles, UndampedRootsOfManyItemsAreTheExactFrequencies) {
     EXPECT_GE(block_roots, 36) << block_roots;  // the block path is taken, not only the LU
 }
 
+namespace {
+
+// Whether the envelope's window of s under load was found from its own model's roots (false
+// where the perturbation analysis refuses s or the exact model is taken, whose window is exact
+// anyway); there it equals default_t_end's from the exact modes to round-off.
+bool window_is_default(const System& s, const ImpactLoad& load, int trial) {
+    EnvelopeOptions o;
+    o.bound = false;
+    std::vector<EnvelopeEstimate> e;
+    try {
+        e = envelope_estimate(s, load, o);
+    } catch (const std::invalid_argument&) {
+        return false;
+    }
+    if (e[0].modes != "perturbation") return false;
+    EXPECT_NEAR(e[0].t_end / default_t_end(s, load), 1.0, 1e-9) << trial;
+    return true;
+}
+
+}  // namespace
+
 TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnRandomSystems) {
     // the window from the undamped roots (undamped_root, seeded by the first-order model)
     // equals default_t_end's from the exact modes, to round-off, on 12 seeded systems
@@ -439,17 +460,7 @@ TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnRandomSystems) {
     int checked = 0;
     for (int trial = 0; trial < 12; ++trial) {
         const System s = random_system(rng, 1 + trial % 4);
-        EnvelopeOptions o;
-        o.bound = false;
-        std::vector<EnvelopeEstimate> e;
-        try {
-            e = envelope_estimate(s, load, o);
-        } catch (const std::invalid_argument&) {
-            continue;
-        }
-        if (e[0].modes != "perturbation") continue;  // the exact model's window is exact anyway
-        ++checked;
-        EXPECT_NEAR(e[0].t_end / default_t_end(s, load), 1.0, 1e-9) << trial;
+        checked += window_is_default(s, load, trial);
     }
     EXPECT_GE(checked, 8);
 }
@@ -465,17 +476,7 @@ TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnModalData) {
         const int n = 60 + 10 * (trial % 5), m = 4 + trial % 5;
         const System s = modal_system(rng, n, m);
         const ImpactLoad load = ImpactLoad::half_sine(1.0, 0.05, Point("p" + std::to_string(m)));
-        EnvelopeOptions o;
-        o.bound = false;
-        std::vector<EnvelopeEstimate> e;
-        try {
-            e = envelope_estimate(s, load, o);
-        } catch (const std::invalid_argument&) {
-            continue;
-        }
-        if (e[0].modes != "perturbation") continue;  // the exact model's window is exact anyway
-        ++checked;
-        EXPECT_NEAR(e[0].t_end / default_t_end(s, load), 1.0, 1e-9) << trial;
+        checked += window_is_default(s, load, trial);
     }
     EXPECT_GE(checked, 6) << checked;
 }

@@ -315,6 +315,29 @@ def test_modal_data_with_nearly_repeated_modes_is_refined_not_solved_densely():
     assert premise >= 5  # the cases where the first pass alone would fall back
 
 
+def test_modal_systems_are_seeded_and_checked():
+    """The generator: the same systems for the same seed, in the core's classes and the twin's;
+    a ValueError naming the parameter for a bad count or range."""
+    a = rsys.modal_systems(2, seed=7)
+    b = rsys.modal_systems(2, seed=7, impl=ref)
+    for x, y in zip(a, b, strict=True):
+        np.testing.assert_array_equal(
+            x.system.structure.frequencies(), y.system.structure.frequencies()
+        )
+        assert [e.stiffness for e in x.system.equipment] == [
+            e.stiffness for e in y.system.equipment
+        ]
+        assert x.description == y.description
+        assert x.system.n_modes % 2 == 0 and 60 <= x.system.n_modes <= 120
+    for kw, name in [
+        ({"count": 0}, "count"),
+        ({"n_modes": (10, 40)}, "n_modes"),
+        ({"items": (3, 2)}, "items"),
+    ]:
+        with pytest.raises(ValueError, match=name):
+            rsys.modal_systems(**{"count": 1, **kw})
+
+
 def test_twin_refines_nearly_repeated_modes_too():
     """The twin's refinement follows the same two passes: on the smallest case whose first
     pass misses a pole it takes no exact fallback either, and agrees with the core (one case:
