@@ -48,6 +48,11 @@ constexpr int kBlockItems = 12;
 // family: +1.7 % at m = 12 with it from twelve items on; −0.7 % at 16, −6.8 % at 32, −13 % at
 // 64).
 constexpr int kUndampedBlockItems = 16;
+// undamped_root gives up on a search whose iterate is kLostSteps steps of max_step from its
+// seed: a root there is no longer the seed's (its caller takes only a root within max_step),
+// and coming back would take two full steps more. Nearly repeated modes of a structure by modal
+// data sent Newton away for all its 50 steps on each path, an LU (and K solves) each.
+constexpr double kLostSteps = 3.0;
 
 // 1/D_i and d(1/D_i)/ds = −D_i' (1/D_i)² of n beam modes at s, in real arithmetic
 // (D = s² + c1 s + Ω², D' = 2s + c1): re, im of the one into (wre, wim), of the other into
@@ -831,6 +836,7 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
             }
             if (!(std::abs(den) > 0.0) || !std::isfinite(num)) break;
             ok = newton_step(x, -num / den, max_step, prev2);
+            if (!ok && std::abs(x - w_seed) >= kLostSteps * max_step) break;  // lost: det A
         }
         if (ok && std::abs(x - w_seed) < max_step) return finish(x);
     }
@@ -848,6 +854,7 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
         }
         if (!std::isfinite(gsum)) return finish(x);
         if (newton_step(x, -1.0 / gsum, max_step, prev2)) return finish(x);
+        if (std::abs(x - w_seed) >= kLostSteps * max_step) return false;  // lost
     }
     return false;
 }
