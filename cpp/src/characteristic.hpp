@@ -150,7 +150,8 @@ public:
     /// is then real symmetric (a quarter of the complex arithmetic), with the beam modes near
     /// i w_seed kept, the same two paths (the eigenvalue nearest zero where A is larger than
     /// 2 x 2, else det A) and the same stopping rule as root(), each step at most `max_step`
-    /// long. Returns false if it does not converge; on success `w` is the frequency [rad/s].
+    /// long. Returns false if it does not converge, or once its iterate is 3 max_step from the
+    /// seed (a root there is not the seed's); on success `w` is the frequency [rad/s].
     /// residues() is undefined after it until the next root(). From kUndampedBlockItems items on
     /// it is frozen_root with every damping zero (the block shift, A(iω) real, the root iω) first.
     bool undamped_root(double w_seed, double max_step, double& w);
