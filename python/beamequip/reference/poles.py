@@ -321,13 +321,6 @@ def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
     for j in which:
         if not model.exact[j]:
             own_disc(j)
-    groups = np.asarray(model.groups)
-
-    def with_group(S: np.ndarray, q: int) -> None:
-        S[q] = True
-        if groups[q] >= 0:
-            S |= groups == groups[q]
-
     ok = True
     k = 0
     while k < len(missed):  # own_disc below may add to missed
@@ -336,15 +329,15 @@ def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
         if model.exact[j]:
             continue  # taken in an earlier set
         S = np.zeros(len(model), dtype=bool)
-        with_group(S, j)
+        S[with_groups(model, [j])] = True
         found = False
         for region in range(REFINE_REGIONS):
-            if region > 0 or groups[j] < 0:
+            if region > 0 or model.groups[j] < 0:
                 if S.all():
                     break
                 d = np.abs(model.poles - model.poles[j])
                 d[S] = np.inf
-                with_group(S, int(np.argmin(d)))
+                S[with_groups(model, [int(np.argmin(d))])] = True
             # S's other poles first by their own discs, as a refinement of them all would
             for q in np.flatnonzero(S):
                 if not model.exact[q] and int(q) not in missed:
