@@ -5,11 +5,12 @@
     python bench/envelope_modal.py --count 20                        # n = 60 to 120, 2 to 8 items
     python bench/envelope_modal.py --count 10 --modes 400 400 --items 8 8
 
-Printed: the envelope's error (min / median / max), bound/exact, how many systems took the
-exact model and why (``fallback``), and the median time of ``peak_response(method=
+Printed: the median n, the envelope's error (min / median / max), bound/exact, how many
+systems took the exact model and why (``fallback``), the median time of ``peak_response(method=
 "envelope")`` and of ``peak_response(method="exact")`` (its default dt) with their ratio, each
-the best of ``--repeat`` calls, and the slowest envelope call. The exact peak for the errors is sampled at
-``reference_dt(system)``, as in ``random_systems.exact_peaks``. docs/performance.md quotes it.
+the best of ``--repeat`` calls, and the slowest envelope call. The exact peak for the errors is
+sampled at ``reference_dt(system)``, as in ``random_systems.exact_peaks``. docs/performance.md
+quotes it.
 """
 
 from __future__ import annotations
@@ -46,6 +47,7 @@ def main() -> None:
     cases = modal_systems(a.count, a.seed, tuple(a.modes), tuple(a.items))
     errors, ratios, t_env, t_exact = [], [], [], []
     reasons: collections.Counter[str] = collections.Counter()
+    whys: list[str] = []  # per system
     for case in cases:
         s, load = case.system, case.load
         with warnings.catch_warnings():
@@ -57,13 +59,16 @@ def main() -> None:
             ex = exact_peaks(case)
         errors += [e.estimate / x - 1.0 for e, x in zip(est, ex, strict=True)]
         ratios += [e.bound / x for e, x in zip(est, ex, strict=True)]
-        reasons[est[0].fallback.split(" (")[0] or "none (refined)"] += 1
+        why = est[0].fallback.split(" (")[0] or "none (refined)"
+        reasons[why] += 1
+        whys.append(why)
         t_env.append(te)
         t_exact.append(tx)
     err = np.array(errors)
+    n_median = np.median([case.system.n_modes for case in cases])
     print(
         f"{len(cases)} systems, {err.size} items (n = {a.modes[0]}..{a.modes[1]} modes, "
-        f"{a.items[0]}..{a.items[1]} items, seed {a.seed})"
+        f"median {n_median:.0f}; {a.items[0]}..{a.items[1]} items, seed {a.seed})"
     )
     print(
         f"envelope error: min {err.min():+.3e}  median {np.median(err):+.3e}  "
@@ -80,7 +85,8 @@ def main() -> None:
     )
     slow = int(np.argmax(t_env))
     print(
-        f"slowest envelope: {t_env[slow] * 1e3:.2f} ms (exact {t_exact[slow] * 1e3:.2f} ms); "
+        f"slowest envelope: {t_env[slow] * 1e3:.2f} ms (exact {t_exact[slow] * 1e3:.2f} ms; "
+        f"exact model taken: {whys[slow]}); "
         f"smallest exact/envelope {min(np.array(t_exact) / t_env):.1f}x"
     )
     print(f"machine: {platform.processor() or platform.machine()}, {platform.platform()}")
