@@ -56,6 +56,7 @@ add_library(beamequip_core STATIC
   cpp/src/ritz_pair.cpp
   cpp/src/characteristic.cpp
   cpp/src/envelope.cpp
+  cpp/src/window.cpp
   cpp/src/build_info.cpp)
 add_library(beamequip::core ALIAS beamequip_core)
 set_target_properties(beamequip_core PROPERTIES

@@ -10,11 +10,15 @@ namespace {
 
 using cd = std::complex<double>;
 
-// The beam modes whose poles lie within kKeptRadius |s| of s are kept as unknowns of A(s)
-// (near()), clearing the near poles of G from det A. A root's Newton steps stay within half the
-// gap to its neighbouring poles, far inside this radius, so a beam pole outside it is far from
-// the path; the radius sets K = |L| + m, and the LU of each step costs O(K³).
+// The beam modes whose poles lie within kKeptRadius |s| of s, and within kKeptSteps of a root
+// search's max_step, are kept as unknowns of A(s) (near()), clearing the near poles of G from
+// det A. A root's Newton steps stay within max_step of its seed (it gives up at kLostSteps of
+// them), so a beam pole outside the radius is at least five steps from the path; the radius
+// sets K = |L| + m, and the LU of each step costs O(K³). The quarter of |s| alone keeps every
+// mode of a dense spectrum within it: a hundred at |s| = 30 ω₁ for the 400 modes of a modal
+// structure whose modes are spread over [ω₁, 60 ω₁] (docs/performance.md, "Dense spectra").
 constexpr double kKeptRadius = 0.25;
+constexpr double kKeptSteps = 8.0;
 
 // frozen_root: at most kFrozenSteps steps; where a change of the null vector is more than
 // kFrozenRate of the one before, the shift is too far from the root and A is factored again at
@@ -252,14 +256,15 @@ void Characteristic::set_poles() {
     }
 }
 
-const std::vector<int>& Characteristic::near(cd s) {
-    keep_near(s, false);
+const std::vector<int>& Characteristic::near(cd s, double max_step) {
+    keep_near(s, false, max_step);
     return m_L;
 }
 
-void Characteristic::keep_near(cd s, bool undamped) {
+void Characteristic::keep_near(cd s, bool undamped, double max_step) {
     m_L.clear();
-    const double radius2 = kKeptRadius * kKeptRadius * std::norm(s);
+    double radius2 = kKeptRadius * kKeptRadius * std::norm(s);
+    if (max_step > 0.0) radius2 = std::min(radius2, kKeptSteps * kKeptSteps * max_step * max_step);
     for (int i = 0; i < m_n; ++i) {
         const cd si = undamped ? cd(0.0, m_Om[i]) : m_si[static_cast<std::size_t>(i)];
         if (std::norm(si - s) < radius2) m_L.push_back(i);
@@ -432,7 +437,7 @@ bool Characteristic::root(cd seed, const std::vector<cd>& deflate, double max_st
     // the cost that grows with the number of items; at K <= 2 the trace is the cheaper, its
     // two solves against the eigenvector's start). With roots to deflate, or should it not
     // settle within max_step of the seed, Newton on det A decides as before.
-    near(seed);  // the kept modes L, for all three
+    keep_near(seed, false, max_step);  // the kept modes L, for all three
     m_null_ready = false;
     m_block = false;
     if (deflate.empty() && static_cast<int>(m_L.size()) + m_m > 2) {
@@ -784,7 +789,7 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
         // the zero arrays of assign() in place of the damping, which they hold meanwhile
         m_c1.swap(m_no_damping_n);
         m_c.swap(m_no_damping_m);
-        keep_near(cd(0.0, w_seed), true);
+        keep_near(cd(0.0, w_seed), true, max_step);
         cd s = 0.0;
         const bool ok = frozen_root(cd(0.0, w_seed), max_step, s);
         m_c1.swap(m_no_damping_n);
@@ -796,7 +801,7 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
             return true;
         }
     }
-    keep_near(cd(0.0, w_seed), true);
+    keep_near(cd(0.0, w_seed), true, max_step);
     const int m = m_m, nl = static_cast<int>(m_L.size()), K = nl + m;
     auto finish = [&](double root) {
         w = root;
@@ -857,6 +862,37 @@ bool Characteristic::undamped_root(double w_seed, double max_step, double& w) {
         if (std::abs(x - w_seed) >= kLostSteps * max_step) return false;  // lost
     }
     return false;
+}
+
+int Characteristic::undamped_count(double w) {
+    // With f the items' spring forces, u their displacements and q the beam's modal
+    // coordinates, K − ω²M is congruent (a Schur complement) to the symmetric matrix of (q, u, f)
+    // whose f-block is −diag(1/k); eliminating u (−ω² diag(m), negative) and q
+    // (diag(Ω_i² − ω²)) instead leaves −T(iω). Sylvester: ν(ω) + m = m + #{Ω_i < ω} + pos(T).
+    const int m = m_m;
+    double* g = m_w.data();
+    double* gp = g + m_n;
+    inverse_d_undamped(m_n, m_Om2.data(), w, g, gp);
+    for (int i = 0; i < m_n; ++i) {
+        if (!std::isfinite(g[i])) return undamped_count(std::nextafter(w, HUGE_VAL));  // ω = Ω_i
+    }
+    const int below = modes_below(w);
+    m_T.resize(m, m);
+    const double w2 = w * w;
+    for (int r = 0; r < m; ++r) {
+        const double* pr = m_phi.row(r).data();
+        for (int q = r; q < m; ++q) {
+            const double* pq = m_phi.row(q).data();
+            double G = 0.0;
+            for (int i = 0; i < m_n; ++i) G += pr[i] * pq[i] * g[i];
+            m_T(r, q) = m_T(q, r) = G;
+        }
+        m_T(r, r) += 1.0 / m_k[r] - 1.0 / (m_mass[r] * w2);
+    }
+    m_inertia.compute(m_T, Eigen::EigenvaluesOnly);
+    m_null_ready = false;
+    if (m_inertia.info() != Eigen::Success) return -1;
+    return below + static_cast<int>((m_inertia.eigenvalues().array() > 0.0).count());
 }
 
 void Characteristic::residues(Eigen::VectorXcd& R) {

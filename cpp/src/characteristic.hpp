@@ -14,6 +14,7 @@
 // their poles from G). Only Ω_i, ζ_i and φ_i at the item and load points enter.
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <complex>
 #include <cstddef>
@@ -127,8 +128,10 @@ public:
     /// a characteristic kept between calls allocates nothing more for systems of one size.
     void assign(const System& system, const Eigen::VectorXd& phi_p);
 
-    /// The beam modes whose poles lie within a quarter of |s| of s (kKeptRadius): kept explicit.
-    const std::vector<int>& near(cd s);
+    /// The beam modes whose poles lie within a quarter of |s| of s (kKeptRadius) and, for a
+    /// root search with steps of at most max_step (> 0), within 8 max_step (kKeptSteps): kept
+    /// explicit by root() and undamped_root().
+    const std::vector<int>& near(cd s, double max_step = 0.0);
 
     /// A(s), the right-hand side b(s) per unit p and, with `derivative`, A'(s), for the modes
     /// L = near(seed).
@@ -155,6 +158,20 @@ public:
     /// residues() is undefined after it until the next root(). From kUndampedBlockItems items on
     /// it is frozen_root with every damping zero (the block shift, A(iω) real, the root iω) first.
     bool undamped_root(double w_seed, double max_step, double& w);
+
+    /// ν(ω): how many undamped natural frequencies (every damping left out) lie below ω > 0,
+    /// by Sylvester's law of inertia: #{i: Ω_i < ω} plus the positive eigenvalues of the items'
+    /// block T(iω) with every beam mode in G (m x m, no mode kept). Exact but where ω is within
+    /// round-off of a natural frequency (docs/derivation.md Part IV §3, "The root count").
+    /// O(m²n + m³); −1 if the eigen-solver fails. residues() is undefined after it until the
+    /// next root().
+    int undamped_count(double w);
+    /// #{i: Ω_i < ω}, the first term of undamped_count(), in O(n).
+    int modes_below(double w) const { return static_cast<int>((m_Om < w).count()); }
+    /// After undamped_count(w): the k-th smallest eigenvalue of T(iω), 0 <= k < m. Between two
+    /// neighbouring Ω_i it is continuous in ω, and at a root the one at k = m − pos(T) just
+    /// above it changes sign.
+    double count_eigenvalue(int k) const { return m_inertia.eigenvalues()[k]; }
 
     /// The residues of the m item displacements at the root found by the last root() call
     /// (one more evaluation and factorization there, but after frozen_root, whose null vector it
@@ -223,8 +240,9 @@ private:
     /// |A⁻¹u|; false where a norm is 0 or not finite.
     bool inverse_iteration(int passes, double& scale);
     /// The kept modes L: the beam modes whose poles (the damped ones, or with `undamped` the
-    /// undamped ±iΩ_i) lie within a quarter of |s| of s.
-    void keep_near(cd s, bool undamped);
+    /// undamped ±iΩ_i) lie within a quarter of |s| of s and, where max_step > 0, within
+    /// kKeptSteps max_step of it.
+    void keep_near(cd s, bool undamped, double max_step);
     /// A(iω) with every damping left out into m_Ar and, with `derivative`, dA/dω into m_Apr
     /// (the kept modes L set by the caller); 1/D_i and its ω-derivative per beam mode into m_w.
     void eval_undamped(double w, bool derivative);
@@ -249,6 +267,8 @@ private:
     Reusable<Eigen::MatrixXd> m_Ar, m_Apr;  // undamped_root(): A(iω), dA/dω
     Reusable<Eigen::VectorXd> m_vr, m_ur, m_diag_pr;
     SmallLUOf<double> m_lur;
+    Eigen::MatrixXd m_T;                                       // undamped_count(): T(iω), m x m
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> m_inertia;  // and its eigenvalues
     // factor_block(): the block's items, per item its diagonal entry 1/A_rr of A at the shift
     // and whether it is in the block; the block's matrix (its LU in m_lu); scratch
     std::vector<int> m_block_items;

@@ -11,12 +11,11 @@
 
 #include "beamequip/constants.hpp"
 #include "beamequip/green.hpp"  // phi12
-#include "beamequip/modal.hpp"  // beat_window
 #include "beamequip/validate.hpp"
 #include "characteristic.hpp"
-#include "modal_detail.hpp"
 #include "per_thread.hpp"
 #include "stable_sort.hpp"
+#include "window.hpp"
 
 namespace beamequip {
 
@@ -331,76 +330,6 @@ void with_groups(const PoleModel& model, const std::vector<Eigen::Index>& which,
     }
 }
 
-// The default window: the rule of default_t_end, beat_window, on the undamped exact natural
-// frequencies. Only the lowest and the closest pair matter: starting from the model's undamped
-// frequencies (exact for the exact model, Rayleigh quotients for the first-order one) they are
-// refined by Newton on the undamped characteristic matrix until the lowest and the closest pair
-// are all exact (the window is then default_t_end's, to round-off). Should two refine to one
-// root, the exact modes decide.
-double default_t_end_of(const System& system, double duration) {
-    return beat_window(exact_modes(system).frequencies, duration);
-}
-
-// The buffers of window().
-struct WindowBuffers {
-    Eigen::VectorXd w;
-    std::vector<char> exact;
-    std::vector<Eigen::Index> idx, merge, todo;
-};
-
-double window(const System& system, const PoleModel& model, double duration,
-              detail::Characteristic* ch, WindowBuffers& buf) {
-    Eigen::VectorXd& w = buf.w;
-    w = model.undamped_frequencies;
-    if (model.method == "exact") return detail::beat_window_in_place(w, duration);
-    const Eigen::Index n = w.size();
-    std::vector<char>& exact = buf.exact;
-    exact.assign(static_cast<std::size_t>(n), 0);
-    // the damped characteristic's data, its damping left out by undamped_root (no second
-    // set-up)
-    std::optional<detail::Characteristic> own;
-    if (!ch) ch = &own.emplace(system, model.x_p);
-    std::vector<Eigen::Index>& idx = buf.idx;
-    idx.resize(static_cast<std::size_t>(n));
-    for (Eigen::Index guard = 0; guard <= n; ++guard) {
-        std::iota(idx.begin(), idx.end(), Eigen::Index{0});
-        detail::stable_sort(idx.begin(), idx.end(),
-                            [&](Eigen::Index a, Eigen::Index b) { return w[a] < w[b]; }, buf.merge);
-        std::vector<Eigen::Index>& todo = buf.todo;
-        todo.clear();
-        if (!exact[static_cast<std::size_t>(idx[0])]) todo.push_back(idx[0]);
-        double gap = HUGE_VAL;
-        std::size_t close = 0;
-        for (std::size_t q = 1; q < idx.size(); ++q) {
-            const double g = w[idx[q]] - w[idx[q - 1]];
-            if (g > 0.0 && g < gap) {
-                gap = g;
-                close = q;
-            }
-        }
-        if (close > 0) {
-            for (Eigen::Index j : {idx[close - 1], idx[close]}) {
-                // the lowest is often one of the closest pair: refined once
-                if (!exact[static_cast<std::size_t>(j)] && j != idx[0]) todo.push_back(j);
-            }
-        }
-        if (todo.empty()) return detail::beat_window_in_place(w, duration);
-        for (Eigen::Index j : todo) {
-            double near = 0.5 * w[j];
-            for (Eigen::Index q = 0; q < n; ++q) {
-                if (q != j) near = std::min(near, 0.5 * std::abs(w[q] - w[j]));
-            }
-            double wr = 0.0;
-            const bool ok = near > 0.0 && ch->undamped_root(w[j], near, wr) &&
-                            std::abs(wr - w[j]) < near;
-            if (!ok) return default_t_end_of(system, duration);
-            w[j] = std::abs(wr);
-            exact[static_cast<std::size_t>(j)] = 1;
-        }
-    }
-    return detail::beat_window_in_place(w, duration);
-}
-
 // The buffers of one estimate, kept per thread from call to call (workspace()): a repeated
 // estimate of systems of one size reuses them, and the characteristic's matrices, instead of
 // allocating them again.
@@ -408,7 +337,7 @@ struct Workspace {
     std::optional<detail::Characteristic> characteristic;
     PoleModel model;
     Eigen::VectorXd phi_p;  // the load's mode shapes φ_i(x_p)
-    WindowBuffers window;
+    detail::WindowBuffers window;
     SearchBuffers search;
     Terms T;
     std::vector<Eigen::Index> order, summed, refine, doubtful, all, merge;
@@ -447,7 +376,7 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
     order.resize(static_cast<std::size_t>(nP));
     const double t_end = options.t_end > 0.0
                              ? options.t_end
-                             : window(system, model, P.duration(), ch, ws.window);
+                             : detail::model_window(system, model, P.duration(), ch, ws.window);
 
     std::vector<double>& c = ws.c;
     c.assign(static_cast<std::size_t>(nP), 0.0);

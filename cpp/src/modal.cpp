@@ -119,15 +119,30 @@ double beat_window(const Eigen::VectorXd& frequencies, double duration) {
     return detail::beat_window_in_place(w, duration);
 }
 
+namespace {
+// beat_window's rule: at least kBeatPeriods lowest periods, at most kBeatCapPeriods.
+constexpr double kBeatPeriods = 10.0;
+constexpr double kBeatCapPeriods = 1000.0;
+}  // namespace
+
+double detail::beat_window_rule(double w1, double min_gap, double duration) {
+    const double t1 = kTwoPi / w1;
+    const double beat = min_gap > 0.0 ? kTwoPi / min_gap : 0.0;
+    return duration + std::min(std::max(kBeatPeriods * t1, beat), kBeatCapPeriods * t1);
+}
+
+double detail::beat_cap_gap(double w1) {
+    return w1 / kBeatCapPeriods;
+}
+
 double detail::beat_window_in_place(Eigen::VectorXd& w, double duration) {
     std::sort(w.data(), w.data() + w.size());
-    const double t1 = kTwoPi / w[0];
-    double window = 10.0 * t1;
+    double min_gap = HUGE_VAL;
     for (Eigen::Index j = 1; j < w.size(); ++j) {
         const double gap = w[j] - w[j - 1];
-        if (gap > 0.0) window = std::max(window, kTwoPi / gap);
+        if (gap > 0.0) min_gap = std::min(min_gap, gap);
     }
-    return duration + std::min(window, 1000.0 * t1);
+    return beat_window_rule(w[0], min_gap, duration);
 }
 
 }  // namespace beamequip

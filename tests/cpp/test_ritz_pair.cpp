@@ -23,6 +23,7 @@
 #include "perturbation_detail.hpp"
 #include "ritz_pair.hpp"
 #include "stable_sort.hpp"
+#include "window.hpp"
 
 using namespace beamequip;
 using cd = std::complex<double>;
@@ -392,7 +393,7 @@ TEST(Poles, UndampedRootsAreTheExactFrequencies) {
             EXPECT_LT(std::abs(root - w[j]), 1e-9 * w[j]) << trial << " " << j;
             // the kept modes: those near i seed (the damping shifts their poles by O(zeta^2),
             // far less than the radius)
-            (static_cast<int>(ch.near(cd(0.0, seed)).size()) + m > 2 ? large : small) += 1;
+            (static_cast<int>(ch.near(cd(0.0, seed), gap).size()) + m > 2 ? large : small) += 1;
         }
     }
     EXPECT_GE(large, 40);  // both paths taken
@@ -479,6 +480,67 @@ TEST(Envelope, DefaultWindowIsTheExactMethodsWindowOnModalData) {
         checked += window_is_default(s, load, trial);
     }
     EXPECT_GE(checked, 6) << checked;
+}
+
+TEST(Poles, UndampedCountIsTheNumberOfExactFrequenciesBelow) {
+    // Characteristic::undamped_count (Sylvester's law of inertia on T(iω)) against the dense
+    // eigen-solution (exact_modes): at the midpoint of every gap between consecutive exact
+    // frequencies it is the number below, and on either side of each frequency, a tenth of its
+    // gaps off, too. Beam systems of 1 to 6 items and modal data with nearly repeated pairs
+    // of 4 to 8 items. No tolerance: a count is exact where ω is not within round-off of a
+    // root (the points are at least 1e-5 of a frequency from any: the modal pairs' gaps are
+    // 1e-4 of theirs and more).
+    std::mt19937_64 rng(20261224);
+    int checked = 0;
+    for (int trial = 0; trial < 16; ++trial) {
+        const bool modal = trial % 2 == 1;
+        const int m = modal ? 4 + trial % 5 : 1 + trial % 6;
+        const System s =
+            modal ? modal_system(rng, 60 + 10 * (trial % 3), m) : random_system(rng, m);
+        const Eigen::VectorXd w = exact_modes(s).frequencies;  // ascending
+        detail::Characteristic ch(s, modal ? Point("p" + std::to_string(m)) : Point(1.0));
+        for (Eigen::Index j = 0; j < w.size(); ++j) {
+            const double below = j == 0 ? w[0] : w[j] - w[j - 1];
+            const double above = j + 1 == w.size() ? w[j] : w[j + 1] - w[j];
+            const int k = static_cast<int>(j);
+            EXPECT_EQ(ch.undamped_count(w[j] - 0.1 * below), k) << trial << " " << j;
+            EXPECT_EQ(ch.undamped_count(w[j] + 0.1 * above), k + 1) << trial << " " << j;
+            if (j + 1 < w.size()) {
+                EXPECT_EQ(ch.undamped_count(0.5 * (w[j] + w[j + 1])), k + 1) << trial << " " << j;
+            }
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 500);
+}
+
+TEST(Envelope, WindowOfNearlyRepeatedModesIsCountedNotSolvedDensely) {
+    // Where Newton misses an undamped root of a nearly repeated pair in its disc, the window's
+    // root count settles the cluster around it (or proves the rule's cap) instead of the dense
+    // eigen-solution: on 12 seeded modal systems of 60 to 160 modes and 2 to 8 items the window
+    // is default_t_end's to 1e-9 (the dense solver's error in a gap the rule does not cap,
+    // about eps (w_max/w_1)² w_1 / (2 gap) <= 500 eps (w_max/w_1)², is at most 4e-10 here),
+    // none takes the exact modes, and at least eight take the count.
+    std::mt19937_64 rng(20261225);
+    int counted = 0, checked = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+        const int n = 60 + 20 * (trial % 6), m = 2 + trial % 7;
+        const System s = modal_system(rng, n, m);
+        const Point xp("p" + std::to_string(m));
+        PoleModel fo;
+        if (!first_order_model(s, xp, fo)) continue;
+        const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.02, xp);
+        detail::WindowBuffers buf;
+        detail::WindowRoute route = detail::WindowRoute::model;
+        const double t = detail::model_window(s, fo, load.duration(), nullptr, buf, &route);
+        EXPECT_NEAR(t / default_t_end(s, load), 1.0, 1e-9) << trial;
+        EXPECT_NE(static_cast<int>(route), static_cast<int>(detail::WindowRoute::exact_modes))
+            << trial;
+        counted += route == detail::WindowRoute::counted;
+        ++checked;
+    }
+    EXPECT_GE(checked, 10);
+    EXPECT_GE(counted, 8) << counted;
 }
 
 TEST(Poles, PerturbationShapesOfAnySignAreThePerturbationModes) {
