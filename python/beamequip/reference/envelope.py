@@ -85,7 +85,7 @@ def beat_window(frequencies: Any, duration: float) -> float:
     w = np.sort(np.asarray(frequencies, dtype=float))
     T1 = 2.0 * math.pi / w[0]
     gaps = np.diff(w)
-    gaps = gaps[gaps > 0.0]
+    gaps = gaps[gaps > 0.0]  # exactly equal frequencies are independent modes: no beat
     window = 10.0 * T1
     if gaps.size:
         window = max(window, 2.0 * math.pi / float(gaps.min()))

@@ -372,15 +372,9 @@ class System:
         """
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
-        w = self._exact_modes().frequencies
-        T1 = 2.0 * math.pi / w[0]
-        gaps = np.diff(w)
-        window = 10.0 * T1
-        gaps = gaps[gaps > 0.0]  # exactly equal frequencies are independent modes: no beat
-        if gaps.size:
-            window = max(window, 2.0 * math.pi / float(gaps.min()))
-        window = min(window, 1000.0 * T1)
-        return load.duration + window
+        from .envelope import beat_window  # the rule's one definition in the twin
+
+        return beat_window(self._exact_modes().frequencies, load.duration)
 
     # ------------------------------------------------------------------ time histories
     def _check_run(
