@@ -12,9 +12,9 @@ using cd = std::complex<double>;
 
 // The beam modes whose poles lie within kKeptRadius |s| of s, and within kKeptSteps of a root
 // search's max_step, are kept as unknowns of A(s) (near()), clearing the near poles of G from
-// det A. A root's Newton steps stay within max_step of its seed (it gives up at kLostSteps of
-// them), so a beam pole outside the radius is at least five steps from the path; the radius
-// sets K = |L| + m, and the LU of each step costs O(K³). The quarter of |s| alone keeps every
+// det A. A search takes a root only within max_step of its seed, so a beam pole left out lies at
+// least seven steps from any root taken (and undamped_root gives up kLostSteps out, five steps
+// inside the radius); the radius sets K = |L| + m, and the LU of each step costs O(K³). The quarter of |s| alone keeps every
 // mode of a dense spectrum within it: a hundred at |s| = 30 ω₁ for the 400 modes of a modal
 // structure whose modes are spread over [ω₁, 60 ω₁] (docs/performance.md, "Dense spectra").
 constexpr double kKeptRadius = 0.25;
