@@ -378,6 +378,14 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
                              ? options.t_end
                              : detail::model_window(system, model, P.duration(), ch, ws.window);
 
+    if (ch && model.strong_coupling) {
+        // residues without a first-order bound (PoleModel::strong_coupling): every pole exact
+        // before any is judged, so the summed sets are those of the exact model
+        std::vector<Eigen::Index>& all = ws.all;
+        all.resize(static_cast<std::size_t>(nP));
+        std::iota(all.begin(), all.end(), Eigen::Index{0});
+        if (!refine_poles(*ch, model, all)) return false;
+    }
     std::vector<double>& c = ws.c;
     c.assign(static_cast<std::size_t>(nP), 0.0);
     std::vector<std::vector<Eigen::Index>>& summed_sets = ws.summed_sets;
@@ -559,8 +567,9 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             fallback = "a first-order pole that carries the peak is too far off its exact root "
                        "to be refined";
         } catch (const std::invalid_argument& err) {
-            // the perturbation analysis refuses the system (a coupling too strong for first
-            // order, an item tuned to a mode above n_modes): the exact model has no such limit
+            // the perturbation analysis refuses the system (an item tuned to a mode above
+            // n_modes; a cluster too strongly coupled for first order is solved on its block,
+            // perturbation_modes_any_sign): the exact model has no such limit
             fallback = err.what();
         }
         PoleModel exact = exact_pole_model(system, x_p);

@@ -163,6 +163,11 @@ struct Core {
     Eigen::VectorXd sqrt_lam0;
     Eigen::MatrixXd Wg;    // (m, n)
     const Eigen::MatrixXd* g = nullptr;
+    // A cluster whose first-order block is not positive is solved by its block of E instead
+    // of refused (the pole model's modes: solve_cluster), and counted in blocks_solved (reset
+    // by perturbation_core; mutable: solve_cluster reads the core as const otherwise).
+    bool ritz_refused = false;
+    mutable int blocks_solved = 0;
 
     double W(int p, int q) const {
         if (p < m) return q >= m ? Wg(p, q - m) : 0.0;
@@ -286,6 +291,23 @@ void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, do
         }
     }
     eigh(B, mu, C);
+    // The coupling too strong for the method (an eigenvalue not positive, here or after the
+    // second-order split below): for the pole model the cluster is solved instead on its block
+    // of E itself (Eq. 1.12: diag(lam0) + W + V on its states, a principal block of
+    // M^-1/2 K M^-1/2, so positive definite), a Rayleigh-Ritz approximation whose poles the
+    // refinement then makes exact (docs/derivation.md Part IV §2, "Clusters first order
+    // refuses"). No second-order split: V is in the block.
+    auto ritz_block = [&] {
+        for (int a = 0; a < k; ++a) {
+            for (int b = 0; b < k; ++b) {
+                B(a, b) = (a == b ? lam0[Pa[a]] : 0.0) + c.W(Pa[a], Pa[b]) + c.V(Pa[a], Pa[b]);
+            }
+        }
+        eigh(B, mu, C);
+        check_positive(mu, Pa, k, m, *c.g);
+        ++c.blocks_solved;
+    };
+    if (c.ritz_refused && !(mu.array() > 0.0).all()) return ritz_block();
     check_positive(mu, Pa, k, m, *c.g);
     // second-order operator between block eigenvectors: C^T V_P C plus the van Vleck coupling
     // through the outside states, WQ = W[Q, Pa] C (the coupling of outside state q to vector a)
@@ -386,6 +408,7 @@ void solve_cluster(const int* Pa, int k, const int* Q, int nq, const Core& c, do
             }
         }
     }
+    if (c.ritz_refused && !(mu.array() > 0.0).all()) return ritz_block();
     check_positive(mu, Pa, k, m, *c.g);
 }
 
@@ -643,7 +666,8 @@ Workspace& workspace() { return detail::per_thread<Workspace>(); }
 // Shapes::none only the tuned pairs and the clusters (the same checks and errors; the mode
 // shapes are not assembled, and out's are emptied).
 void perturbation_core(const System& system, double tuning_threshold, Shapes shapes,
-                       ModalResult& out) {
+                       ModalResult& out, bool ritz_refused = false,
+                       bool* strong_coupling = nullptr) {
     const bool want_shapes = shapes != Shapes::none;
     require_positive("tuning_threshold", tuning_threshold);
     const double tau = tuning_threshold;
@@ -653,9 +677,12 @@ void perturbation_core(const System& system, double tuning_threshold, Shapes sha
     check_truncation(system, cpl.omegas, tau);
     const Core& core = ws.core;
     make_core(cpl, ws.core);
+    ws.core.ritz_refused = ritz_refused;
+    ws.core.blocks_solved = 0;
     std::vector<TunedPair>& pairs = out.tuned_pairs;
     form_clusters(core, cpl, tau, ws.parent, pairs, ws.tuned);
     solve_clusters(core, tau, ws.parent, want_shapes, ws.solved);
+    if (strong_coupling) *strong_coupling = core.blocks_solved > 0;
 
     out.method = "perturbation";
     detail::stable_sort(pairs.begin(), pairs.end(),
@@ -714,9 +741,10 @@ ModalResult perturbation_structure(const System& system, double tuning_threshold
 }
 
 namespace detail {
-void perturbation_modes_any_sign(const System& system, double tuning_threshold,
-                                 ModalResult& out) {
-    perturbation_core(system, tuning_threshold, Shapes::any_sign, out);
+void perturbation_modes_any_sign(const System& system, double tuning_threshold, ModalResult& out,
+                                 bool ritz_refused, bool* strong_coupling) {
+    perturbation_core(system, tuning_threshold, Shapes::any_sign, out, ritz_refused,
+                      strong_coupling);
 }
 
 void perturbation_structure(const System& system, double tuning_threshold, ModalResult& out) {

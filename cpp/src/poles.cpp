@@ -316,7 +316,8 @@ void first_order_pole_model(const System& system, const Point& x_p, const Eigen:
                             double tuning_threshold, bool all_rows, PoleModel& out) {
     const int m = system.n_equipment(), n = system.n_modes(), N = m + n;
     ModelWorkspace& ws = model_workspace();
-    detail::perturbation_modes_any_sign(system, tuning_threshold, ws.modes);
+    bool strong_coupling = false;
+    detail::perturbation_modes_any_sign(system, tuning_threshold, ws.modes, true, &strong_coupling);
     const Eigen::MatrixXd& F = ws.modes.shapes;
     const auto Fi = F.topRows(m);
     const auto Fb = F.bottomRows(n);
@@ -485,6 +486,7 @@ void first_order_pole_model(const System& system, const Point& x_p, const Eigen:
     detail::groups_of(parent, ritz);
 
     out.method = "perturbation";
+    out.strong_coupling = strong_coupling;
     out.x_p = x_p;
     std::vector<cd>& poles = ws.poles;
     std::vector<double>& weights = ws.weights;

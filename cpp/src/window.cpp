@@ -83,18 +83,17 @@ bool isolated_root(Characteristic& ch, Span s, double& root) {
     return true;
 }
 
-// Settle the cluster of the frequency at sorted position p by the root count: [lo, hi]
-// (positions in idx) grows until ν(b) − ν(a) equals its size, a and b halfway to the
+// Settle the cluster of the frequencies at sorted positions [lo, hi] (one frequency, or all)
+// by the root count: [lo, hi] grows until ν(b) − ν(a) equals its size, a and b halfway to the
 // frequencies outside it (a = 0 below the lowest, b twice the highest above it); its roots,
 // found in ascending order by bisection on ν, then replace its frequencies, exact. Where a span
 // of two or more roots is narrower than the cap gap of a lower bound of the lowest frequency,
 // the rule's cap is proven (`witness`: the span's width, a bound of the smallest gap): only the
 // lowest root still matters then.
 Counted count_cluster(Characteristic& ch, Eigen::VectorXd& w, std::vector<char>& exact,
-                      const std::vector<Eigen::Index>& idx, std::size_t p, double& witness,
-                      WindowBuffers& buf) {
+                      const std::vector<Eigen::Index>& idx, std::size_t lo, std::size_t hi,
+                      double& witness, WindowBuffers& buf) {
     const std::size_t n = idx.size();
-    std::size_t lo = p, hi = p;
     double a = 0.0, b = 0.0;
     int ca = 0, cb = 0;
     bool matched = false;
@@ -180,6 +179,11 @@ double model_window(const System& system, const PoleModel& model, double duratio
     w = model.undamped_frequencies;
     bool capped = false;
     double witness = 0.0;  // with capped: a bound of the smallest gap, below the cap gap
+    // the exact modes decide (a cluster the count does not settle)
+    auto dense = [&] {
+        if (route) *route = WindowRoute::exact_modes;
+        return beat_window(exact_modes(system).frequencies, duration);
+    };
     auto done = [&](WindowRoute r) {
         if (route) *route = r;
         return capped ? beat_window_rule(w.minCoeff(), witness, duration)
@@ -200,6 +204,15 @@ double model_window(const System& system, const PoleModel& model, double duratio
         stable_sort(
             idx.begin(), idx.end(), [&](Eigen::Index a, Eigen::Index b) { return w[a] < w[b]; },
             buf.merge);
+        if (guard == 0 && model.strong_coupling) {
+            // the Rayleigh quotients of blocks first order cannot hold need not show which
+            // pair is the closest: every frequency by the root count
+            const Counted c = count_cluster(*ch, w, exact, idx, 0, idx.size() - 1, witness, buf);
+            if (c == Counted::failed) return dense();
+            taken = WindowRoute::counted;
+            capped = c == Counted::capped;
+            continue;  // sorted again
+        }
         std::vector<Eigen::Index>& todo = buf.todo;
         todo.clear();
         if (!exact[static_cast<std::size_t>(idx[0])]) todo.push_back(idx[0]);
@@ -235,12 +248,8 @@ double model_window(const System& system, const PoleModel& model, double duratio
             }
             const auto p =
                 static_cast<std::size_t>(std::find(idx.begin(), idx.end(), j) - idx.begin());
-            const Counted c = count_cluster(*ch, w, exact, idx, p, witness, buf);
-            if (c == Counted::failed) {
-                capped = false;
-                if (route) *route = WindowRoute::exact_modes;
-                return beat_window(exact_modes(system).frequencies, duration);
-            }
+            const Counted c = count_cluster(*ch, w, exact, idx, p, p, witness, buf);
+            if (c == Counted::failed) return dense();
             taken = WindowRoute::counted;
             capped = capped || c == Counted::capped;
             break;  // the cluster's frequencies moved: sorted again

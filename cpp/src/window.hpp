@@ -39,8 +39,10 @@ struct WindowBuffers {
 /// each within half the distance to the nearest other frequency) until all three are exact.
 /// Where Newton does not settle a root in its disc, the root count (undamped_count) settles
 /// the cluster around it: its roots by bisection on the count and Newton, or the proof that
-/// two lie closer than the rule's cap gap. Should the count not settle a cluster, the exact
-/// modes give the window. `ch`: the characteristic of the system (nullptr: one is built);
+/// two lie closer than the rule's cap gap. A model with PoleModel::strong_coupling (Rayleigh
+/// quotients of blocks first order cannot hold, which need not show the closest pair) has
+/// every frequency by the count. Should the count not settle a cluster, the exact modes give
+/// the window. `ch`: the characteristic of the system (nullptr: one is built);
 /// `route`, if given, is set to the way taken.
 double model_window(const System& system, const PoleModel& model, double duration,
                     Characteristic* ch, WindowBuffers& buf, WindowRoute* route = nullptr);

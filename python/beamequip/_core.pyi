@@ -228,6 +228,7 @@ class PoleModel:
     exact: list[bool]
     groups: list[int]
     undamped_frequencies: _Array
+    strong_coupling: bool
     method: str
     x_p: _Point
 

@@ -209,7 +209,8 @@ def compare_estimates(count: int, seed: int = 0) -> list[dict[str, Any]]:
     ``spectrum_error``, ``envelope_error`` (estimate/exact − 1) and ``bound_ratio``. Where the
     perturbation analysis refuses a system (an item coupled too strongly for first order), §4
     has no estimate: ``spectrum`` and ``spectrum_error`` are NaN and ``formula`` "refused"
-    (the envelope estimate takes the exact modes there)."""
+    (the envelope estimate solves such a cluster on its block of the exact operator and refines
+    it, docs/derivation.md Part IV §2)."""
     import warnings
 
     from ._errors import InvalidArgumentError

@@ -45,6 +45,7 @@ x_p : float or str
         .def_readonly("exact", &PoleModel::exact)
         .def_readonly("groups", &PoleModel::groups)
         .def_readonly("undamped_frequencies", &PoleModel::undamped_frequencies)
+        .def_readonly("strong_coupling", &PoleModel::strong_coupling)
         .def_readonly("method", &PoleModel::method)
         .def_readonly("x_p", &PoleModel::x_p)
         .def("__repr__", [](const PoleModel& p) {

@@ -7,10 +7,11 @@
 #include <thread>
 #include <vector>
 
-#include "beamequip/beam.hpp"
 #include "beamequip/analysis.hpp"
+#include "beamequip/beam.hpp"
 #include "beamequip/envelope.hpp"
 #include "beamequip/modal.hpp"
+#include "beamequip/perturbation.hpp"
 #include "beamequip/poles.hpp"
 #include "beamequip/propagator.hpp"
 #include "paper.hpp"
@@ -162,12 +163,33 @@ TEST(Envelope, DefaultWindowIsTheExactMethodsWindow) {
     }
 }
 
-TEST(Envelope, StrongCouplingFallsBackToTheExactModel) {
+TEST(Envelope, StrongCouplingIsSolvedOnItsBlockAndRefined) {
+    // gamma = 1.5: the first-order block of the pair is not positive (perturbation_modes
+    // refuses it). The pole model solves the pair on its block of the exact operator and the
+    // refinement makes its poles exact: no exact model, the estimate within the envelope's
+    // tolerance of the exact peak (twice it, and 1e-4 for the exact peak's sampling, as below).
     const Beam b = paper::beam();
     const System s(b, {Equipment::tuned(b, 1, 1.5, 60.0, 0.0, 0.01)}, 10);
+    EXPECT_THROW(perturbation_modes(s, kDefaultTuningThreshold), std::invalid_argument);
+    const EnvelopeEstimate e = envelope_estimate(s, paper::pulse())[0];
+    EXPECT_EQ(e.modes, "perturbation");
+    EXPECT_EQ(e.fallback, "");
+    EXPECT_TRUE(e.refined);
+    // the window from every undamped root by the count (window.hpp), the exact one's to 1e-9
+    // (the dense solver's error in the gap)
+    EXPECT_NEAR(e.t_end / default_t_end(s, paper::pulse()), 1.0, 1e-9);
+    EXPECT_NEAR(e.estimate / exact_peak_of(s, paper::pulse(), 0, e.t_end), 1.0,
+                2.0 * kEnvelopeTolerance + 1e-4);
+}
+
+TEST(Envelope, ItemTunedAboveTheModesFallsBackToTheExactModel) {
+    // an item tuned to beam mode 12 of a 10-mode model: the perturbation analysis refuses it
+    // ("n_modes must be >= 12"), the exact model has no such limit
+    const Beam b = paper::beam();
+    const System s(b, {Equipment::tuned(b, 12, 0.01, 45.0, 0.0, 0.01)}, 10);
     const EnvelopeEstimate e = envelope_estimate(s, paper::pulse())[0];
     EXPECT_EQ(e.modes, "exact");
-    EXPECT_NE(e.fallback.find("gamma"), std::string::npos);
+    EXPECT_NE(e.fallback.find("n_modes"), std::string::npos) << e.fallback;
     EXPECT_NEAR(e.estimate / exact_peak_of(s, paper::pulse(), 0, e.t_end), 1.0,
                 2.0 * kEnvelopeTolerance + 1e-4);
 }
@@ -237,6 +259,7 @@ TEST(Envelope, RepeatedCallsOnOneThreadCarryNoState) {
                              {Equipment::tuned(b, 2, 0.004, 40.0, 0.0, 0.005),
                               Equipment::tuned(b, 3, 0.003, 100.0, 0.02, 0.02)},
                              12, 0.02));
+    systems.push_back(System(b, {Equipment::tuned(b, 12, 0.01, 45.0, 0.0, 0.01)}, 10));
     const std::vector<ImpactLoad> loads = {paper::pulse(),
                                            ImpactLoad::half_sine(2.0, 0.2, 70.0)};
     struct Case {
@@ -269,5 +292,6 @@ TEST(Envelope, RepeatedCallsOnOneThreadCarryNoState) {
     };
     for (std::size_t q = 0; q < cases.size(); ++q) check(q, "forward");
     for (std::size_t q = cases.size(); q-- > 0;) check(q, "reverse");
-    EXPECT_EQ(fresh[6][0].modes, "exact");  // the strongly coupled item: the exact model
+    EXPECT_EQ(fresh[6][0].modes, "perturbation");  // the strongly coupled item: its block
+    EXPECT_EQ(fresh[10][0].modes, "exact");        // tuned above the modes: the exact model
 }

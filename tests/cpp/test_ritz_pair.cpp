@@ -557,7 +557,7 @@ TEST(Poles, PerturbationShapesOfAnySignAreThePerturbationModes) {
             continue;
         }
         ModalResult any;
-        detail::perturbation_modes_any_sign(s, kDefaultTuningThreshold, any);
+        detail::perturbation_modes_any_sign(s, kDefaultTuningThreshold, any, false);
         ++checked;
         ASSERT_EQ(any.frequencies, signed_modes.frequencies) << trial;
         for (Eigen::Index j = 0; j < any.shapes.cols(); ++j) {

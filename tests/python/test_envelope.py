@@ -278,7 +278,6 @@ def test_twin_refines_item_mode_poles_too():
 
 # ------------------------------------------ structures by modal data, nearly repeated modes
 MODAL_CASES = rsys.modal_systems(16, seed=20261224)
-REFINEMENT_FAILED = "too far off its exact root"  # the refinement's fallback reason
 
 
 def _first_pass_misses(case) -> int:
@@ -299,17 +298,16 @@ def test_modal_data_with_nearly_repeated_modes_is_refined_not_solved_densely():
     """Structures by modal data with modes in nearly repeated pairs, several items on the low
     ones (rsys.modal_systems): a pair's first-order poles can be off by more than their
     spacing. The refinement still finds their roots among the poles near them (Part IV §2,
-    "Roots near a group"), so the default call takes the exact model only where the
-    perturbation analysis refuses a system. Every item within ERR of exact, bound above."""
+    "Roots near a group"), and a cluster first order refuses is solved on its block ("Clusters
+    first order refuses"): the default call never takes the exact model. Every item within ERR
+    of exact, bound above."""
     premise = 0
     for case in MODAL_CASES:
         ex = rsys.exact_peaks(case)
         est = estimate(case.system, case.load)  # with the bound: every pole refined
-        refused = "gamma" in est[0].fallback
-        if not refused:
-            premise += _first_pass_misses(case) > 0
+        premise += _first_pass_misses(case) > 0
         for e, x in zip(est, ex, strict=True):
-            assert REFINEMENT_FAILED not in e.fallback, case.description
+            assert e.modes == "perturbation" and e.fallback == "", case.description
             assert e.estimate == pytest.approx(x, rel=ERR), case.description
             assert e.bound >= x, case.description
     assert premise >= 5  # the cases where the first pass alone would fall back
@@ -375,10 +373,25 @@ def test_strong_coupling_refined_or_falls_back_to_exact_modes():
     e = estimate(s, PULSE)[0]
     assert e.modes == "perturbation" and e.refined and e.first_order_error > 0.0
     assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
-    # gamma = 1.5: the perturbation analysis refuses the system, the exact model takes over
+    # gamma = 1.5: first order refuses the pair (modes(method="perturbation") raises); the
+    # pole model solves it on its block of the exact operator and refines it (Part IV §2,
+    # "Clusters first order refuses"), in the core and in the twin
     s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 1.5, 60.0, 0.0, 0.01)], 10)
+    with pytest.raises(ValueError, match="gamma"):
+        s.modes(method="perturbation")
     e = estimate(s, PULSE)[0]
-    assert e.modes == "exact" and "gamma" in e.fallback
+    assert e.modes == "perturbation" and e.fallback == "" and e.refined
+    assert e.t_end == pytest.approx(s.default_t_end(PULSE), rel=1e-9)  # every root counted
+    assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
+    rb = ref.Beam(1.728e10, 0.3729, 120.0)
+    rs = ref.System(rb, [ref.Equipment.tuned(rb, 1, 1.5, 60.0, 0.0, 0.01)], 10)
+    t = rs.peak_estimate(ref.ImpactLoad.rectangular(1.0, 0.05, 90.0), method="envelope")[0]
+    assert t.modes == "perturbation" and t.fallback == ""
+    assert t.estimate == pytest.approx(e.estimate, rel=1e-6)
+    # an item tuned above the modes kept: refused for a reason no block mends, the exact model
+    s = be.System(BEAM, [be.Equipment.tuned(BEAM, 12, 0.01, 45.0, 0.0, 0.01)], 10)
+    e = estimate(s, PULSE)[0]
+    assert e.modes == "exact" and "n_modes" in e.fallback
     assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
 
 

@@ -58,6 +58,10 @@ struct PoleModel {
     /// The N undamped natural frequencies [rad/s], ascending: exact (exact_modes) for the
     /// exact model, the Rayleigh quotients of the perturbation modes for the first-order one.
     Eigen::VectorXd undamped_frequencies;
+    /// First-order model only: a cluster too strongly coupled for first order was solved on
+    /// its block of the exact operator. Its residues, and those of the modes it couples to,
+    /// carry no first-order bound, so the envelope refines every pole before it judges any.
+    bool strong_coupling = false;
 
     Eigen::Index size() const { return poles.size(); }
     /// Undamped-equivalent natural frequency |s_j| [rad/s].
@@ -74,10 +78,13 @@ struct PoleModel {
 PoleModel exact_pole_model(const System& system, const Point& x_p);
 
 /// First-order pole model: the perturbation modes (perturbation_modes(system, tau), any
-/// cluster), grouped where their damping or stiffness coupling is not negligible against their
-/// frequency gap, each group solved as a damped Rayleigh–Ritz block (Φ_gᵀ M̄ Φ_g, Φ_gᵀ C̄ Φ_g,
-/// Φ_gᵀ K̄ Φ_g), the products formed with the structure of Eq. 1.6 (diagonal + rank m).
-/// \throws std::invalid_argument  as perturbation_modes; x_p not a point of the structure
+/// cluster; a cluster too strongly coupled for first order, which perturbation_modes refuses,
+/// solved on its block of M̄^{-1/2} K̄ M̄^{-1/2} instead), grouped where their damping or
+/// stiffness coupling is not negligible against their frequency gap, each group solved as a
+/// damped Rayleigh–Ritz block (Φ_gᵀ M̄ Φ_g, Φ_gᵀ C̄ Φ_g, Φ_gᵀ K̄ Φ_g), the products formed with
+/// the structure of Eq. 1.6 (diagonal + rank m).
+/// \throws std::invalid_argument  as perturbation_modes for an item tuned above n_modes; x_p
+///         not a point of the structure
 /// With `all_rows` also the residues of the beam-modal unknowns (all_residues): the first-order
 /// closed form of every unknown.
 PoleModel first_order_pole_model(const System& system, const Point& x_p, double tuning_threshold,

@@ -217,6 +217,9 @@ def _estimate_with(
     if nP == 0:
         return out
     window = te
+    # residues without a first-order bound: every pole exact before any is judged
+    if exact is not None and model.strong_coupling and not refine(model, range(nP), exact):
+        return None
 
     def contributions(r: int) -> np.ndarray:
         """w_j |R_rj| max|q_j|: the bound of what each pole can add (Part IV §4)."""

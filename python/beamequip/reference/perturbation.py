@@ -49,6 +49,7 @@ from typing import Any
 
 import numpy as np
 
+from .._errors import InvalidArgumentError
 from . import _validate as _v
 from ._constants import ALPHA_MAX, DEFAULT_TUNING_THRESHOLD
 from .results import ModalResult
@@ -268,6 +269,7 @@ def _solve_clusters(
     tau: float,
     m: int,
     g: np.ndarray,
+    ritz_refused: bool = False,
 ) -> tuple[np.ndarray, np.ndarray, list[list[int]]]:
     """Step 2: solve every cluster; merge what a solved mode finds tuned to it, and repeat.
 
@@ -292,7 +294,7 @@ def _solve_clusters(
             inP = np.zeros(N, dtype=bool)
             inP[Pa] = True
             Q = np.flatnonzero(~inP)
-            mu, C = _solve_cluster(Pa, Q, lam0, W, V, tau, m, g)
+            mu, C = _solve_cluster(Pa, Q, lam0, W, V, tau, m, g, ritz_refused)
             for a in range(Pa.size):
                 num = W[np.ix_(Q, Pa)] @ C[:, a]  # first-order numerators
                 den = mu[a] - lam0[Q]
@@ -354,6 +356,7 @@ def _perturbation_core(
     Omegas: np.ndarray,
     g: np.ndarray,
     tuning_threshold: float,
+    ritz_refused: bool = False,
 ) -> tuple[np.ndarray, np.ndarray, list[TunedPair], list[Cluster]]:
     r"""First-order perturbation modes from plain arrays (§2.1, §3.1 + clusters).
 
@@ -365,6 +368,8 @@ def _perturbation_core(
     g : (m, n) signed :math:`g_{ri} = \sqrt{m_r}\varphi_i(x_r)`; exact zeros mean
         no coupling (nodes).
     tuning_threshold : τ > 0.
+    ritz_refused : a cluster whose first-order block is not positive is solved on its block of
+        E (diag(lam0) + W + V) instead of refused: the pole model's modes (``_solve_cluster``).
 
     Returns
     -------
@@ -384,7 +389,7 @@ def _perturbation_core(
     V = np.zeros((N, N))
     V[m:, m:] = (g * (omegas * omegas)[:, None]).T @ g
     parent, pairs = _form_clusters(omegas, Omegas, g, lam0, W, tau)
-    lam, Psi, clusters = _solve_clusters(parent, lam0, W, V, tau, m, g)
+    lam, Psi, clusters = _solve_clusters(parent, lam0, W, V, tau, m, g, ritz_refused)
     freqs, shapes, out_clusters = _assemble_modes(lam, Psi, masses, n, clusters)
     pairs.sort(key=lambda t: (t.item, t.mode))
     return freqs, shapes, pairs, out_clusters
@@ -399,6 +404,7 @@ def _solve_cluster(
     tau: float,
     m: int,
     g: np.ndarray,
+    ritz_refused: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
     r"""Eigenpairs of one cluster: its first-order block, split at second order where needed.
 
@@ -407,7 +413,10 @@ def _solve_cluster(
     Block eigenvalues that first order leaves degenerate on the scale of the
     second-order coupling S (|mu_a - mu_b| <= 2 tau |S_ab|) are grouped and
     the group is re-diagonalized with diag(mu) + S (textbook degenerate
-    perturbation theory at the next order).
+    perturbation theory at the next order). With ``ritz_refused``, eigenvalues that are not
+    all positive, at first or at second order (the coupling too strong for the method), give way
+    to the cluster's block of E itself, diag(lam0) + W + V on its states: positive definite, a Rayleigh-Ritz
+    approximation for the pole model to refine (docs/derivation.md Part IV §2).
     """
     k = Pa.size
     if k == 1:
@@ -425,6 +434,8 @@ def _solve_cluster(
                 w_item = sq[a] if Pa[a] < m else sq[b]
                 B[a, b] = W[Pa[a], Pa[b]] * 0.5 * (sq[a] + sq[b]) / w_item
     mu, C = np.linalg.eigh(B)
+    if ritz_refused and not np.all(mu > 0.0):
+        return _ritz_block(Pa, lam0, W, V, m, g)
     _check_positive(mu, Pa, m, g)
     # second-order operator between block eigenvectors: C^T V_P C plus the van Vleck
     # coupling through the outside states, WQ = W[Q, Pa] C (outside state q to vector a)
@@ -462,6 +473,18 @@ def _solve_cluster(
         nu, R = np.linalg.eigh(np.diag(mu[Ga]) + S[np.ix_(Ga, Ga)])
         C[:, Ga] = C[:, Ga] @ R
         mu[Ga] = nu
+    if ritz_refused and not np.all(mu > 0.0):
+        return _ritz_block(Pa, lam0, W, V, m, g)
+    _check_positive(mu, Pa, m, g)
+    return mu, C
+
+
+def _ritz_block(
+    Pa: np.ndarray, lam0: np.ndarray, W: np.ndarray, V: np.ndarray, m: int, g: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """A cluster's eigenpairs on its block of E, diag(lam0) + W + V (positive definite)."""
+    P = np.ix_(Pa, Pa)
+    mu, C = np.linalg.eigh(np.diag(lam0[Pa]) + W[P] + V[P])
     _check_positive(mu, Pa, m, g)
     return mu, C
 
@@ -600,6 +623,28 @@ def perturbation_modes(
     _check_truncation(system, omegas, tau)
     freqs, shapes, pairs, clusters = _perturbation_core(masses, omegas, Omegas, g, tau)
     return PerturbationResult(freqs, shapes, "perturbation", pairs, clusters)
+
+
+def pole_model_modes(system: Any, tuning_threshold: float) -> tuple[PerturbationResult, bool]:
+    """The first-order pole model's modes, and whether a cluster was too strongly coupled for
+    first order (the core's ``PoleModel::strong_coupling``): :func:`perturbation_modes` where it
+    holds; where it refuses a cluster's block ("gamma must be small ..."), the same analysis
+    with every such cluster solved on its block of E (``_solve_cluster``). The core counts the
+    blocks it so solves; the twin tries the plain analysis first, an independent way to the
+    same answer (the two agree until the first such cluster)."""
+    tau = _v.positive("tuning_threshold", tuning_threshold)
+    masses, omegas, Omegas, g = _coupling(system)
+    _check_truncation(system, omegas, tau)
+    try:
+        result = _perturbation_core(masses, omegas, Omegas, g, tau)
+        strong = False
+    except InvalidArgumentError as err:
+        if err.parameter != "gamma":
+            raise
+        result = _perturbation_core(masses, omegas, Omegas, g, tau, ritz_refused=True)
+        strong = True
+    freqs, shapes, pairs, clusters = result
+    return PerturbationResult(freqs, shapes, "perturbation", pairs, clusters), strong
 
 
 def perturbation_tuned_pairs(

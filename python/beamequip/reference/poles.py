@@ -32,7 +32,7 @@ import numpy as np
 
 from . import _validate as _v
 from ._constants import GROUP_COUPLING, PARTICIPATION, REFINE_REGIONS, RESONANT
-from .perturbation import _find, _union, perturbation_modes
+from .perturbation import _find, _union, pole_model_modes
 
 __all__ = [
     "PoleModel",
@@ -78,6 +78,9 @@ class PoleModel:
         self.groups = [-1 if groups is None else int(groups[k]) for k in order]
         self._shapes = None if shapes is None else np.asarray(shapes)[:, order]
         self.undamped_frequencies = np.zeros(0)  # set by the model functions
+        # first-order model: a cluster too strongly coupled for first order was solved on its
+        # block of E (every pole is refined before any is judged)
+        self.strong_coupling = False
         # (N, nP) residues of every unknown, items first (first_order_pole_model(all_rows=True))
         self.all_residues = (
             None if all_residues is None else np.asarray(all_residues, dtype=complex)[:, order]
@@ -138,7 +141,9 @@ def first_order_pole_model(
     m, n = system.n_equipment, system.n_modes
     N = m + n
     phip = system.load_vector(x_p)[m:]
-    F = perturbation_modes(system, tuning_threshold=tuning_threshold).shapes
+    # a cluster first order cannot hold on its block of E, for the refinement to make exact
+    modes, strong_coupling = pole_model_modes(system, tuning_threshold)
+    F = modes.shapes
     Fi, Fb = F[:m], F[m:]
     items = system.equipment
     mass = np.array([e.mass for e in items], dtype=float)
@@ -277,6 +282,7 @@ def first_order_pole_model(
         groups=groups,
     )
     pm.undamped_frequencies = np.sort(np.sqrt(lam))
+    pm.strong_coupling = strong_coupling
     return pm
 
 
