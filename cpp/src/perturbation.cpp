@@ -163,9 +163,9 @@ struct Core {
     Eigen::VectorXd sqrt_lam0;
     Eigen::MatrixXd Wg;    // (m, n)
     const Eigen::MatrixXd* g = nullptr;
-    // A cluster whose first-order block is not positive is solved by its block of E instead
-    // of refused (the pole model's modes: solve_cluster), and counted in blocks_solved (reset
-    // by perturbation_core; mutable: solve_cluster reads the core as const otherwise).
+    // A cluster with an eigenvalue that is not positive is solved on its block of E instead of
+    // refused (the pole model's modes: solve_cluster), and counted in blocks_solved (reset by
+    // perturbation_core; mutable: solve_cluster reads the core as const otherwise).
     bool ritz_refused = false;
     mutable int blocks_solved = 0;
 

@@ -11,10 +11,11 @@ namespace beamequip::detail {
 /// sign convention of ModalResult: each shape keeps the sign its cluster's solve gave it. For
 /// the first-order pole model, whose residues ψ (ψᵀ P) and Ritz blocks do not depend on the
 /// sign of a shape; the convention costs a pass over the N × N shapes per call. With
-/// `ritz_refused`, a cluster whose first-order block is not positive (which perturbation_modes
-/// refuses: "gamma must be small ...") is solved on its block of the exact operator instead, a
-/// Rayleigh–Ritz approximation for the pole model to refine; `strong_coupling`, if given, is
-/// set to whether any cluster was.
+/// `ritz_refused`, a cluster with an eigenvalue that is not positive, of its first-order block
+/// or after its second-order split (which perturbation_modes refuses: "gamma must be small
+/// ..."), is solved on its block of the exact operator instead, a Rayleigh–Ritz approximation
+/// for the pole model to refine; `strong_coupling`, if given, is set to whether any cluster
+/// was.
 void perturbation_modes_any_sign(const System& system, double tuning_threshold, ModalResult& out,
                                  bool ritz_refused, bool* strong_coupling = nullptr);
 
