@@ -368,7 +368,7 @@ def _perturbation_core(
     g : (m, n) signed :math:`g_{ri} = \sqrt{m_r}\varphi_i(x_r)`; exact zeros mean
         no coupling (nodes).
     tuning_threshold : τ > 0.
-    ritz_refused : a cluster whose first-order block is not positive is solved on its block of
+    ritz_refused : a cluster with an eigenvalue that is not positive is solved on its block of
         E (diag(lam0) + W + V) instead of refused: the pole model's modes (``_solve_cluster``).
 
     Returns
@@ -414,9 +414,10 @@ def _solve_cluster(
     second-order coupling S (|mu_a - mu_b| <= 2 tau |S_ab|) are grouped and
     the group is re-diagonalized with diag(mu) + S (textbook degenerate
     perturbation theory at the next order). With ``ritz_refused``, eigenvalues that are not
-    all positive, at first or at second order (the coupling too strong for the method), give way
-    to the cluster's block of E itself, diag(lam0) + W + V on its states: positive definite, a Rayleigh-Ritz
-    approximation for the pole model to refine (docs/derivation.md Part IV §2).
+    all positive, at first or at second order (the coupling too strong for the method), give
+    way to the cluster's block of E itself, diag(lam0) + W + V on its states: positive
+    definite, a Rayleigh-Ritz approximation for the pole model to refine (docs/derivation.md
+    Part IV §2).
     """
     k = Pa.size
     if k == 1:
@@ -625,7 +626,7 @@ def perturbation_modes(
     return PerturbationResult(freqs, shapes, "perturbation", pairs, clusters)
 
 
-def pole_model_modes(system: Any, tuning_threshold: float) -> tuple[PerturbationResult, bool]:
+def _pole_model_modes(system: Any, tuning_threshold: float) -> tuple[PerturbationResult, bool]:
     """The first-order pole model's modes, and whether a cluster was too strongly coupled for
     first order (the core's ``PoleModel::strong_coupling``): :func:`perturbation_modes` where it
     holds; where it refuses a cluster's block ("gamma must be small ..."), the same analysis

@@ -32,7 +32,7 @@ import numpy as np
 
 from . import _validate as _v
 from ._constants import GROUP_COUPLING, PARTICIPATION, REFINE_REGIONS, RESONANT
-from .perturbation import _find, _union, pole_model_modes
+from .perturbation import _find, _pole_model_modes, _union
 
 __all__ = [
     "PoleModel",
@@ -142,7 +142,7 @@ def first_order_pole_model(
     N = m + n
     phip = system.load_vector(x_p)[m:]
     # a cluster first order cannot hold on its block of E, for the refinement to make exact
-    modes, strong_coupling = pole_model_modes(system, tuning_threshold)
+    modes, strong_coupling = _pole_model_modes(system, tuning_threshold)
     F = modes.shapes
     Fi, Fb = F[:m], F[m:]
     items = system.equipment
