@@ -378,14 +378,16 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
                              ? options.t_end
                              : detail::model_window(system, model, P.duration(), ch, ws.window);
 
-    if (ch && model.strong_coupling) {
-        // residues without a first-order bound (PoleModel::strong_coupling): every pole exact
-        // before any is judged, so the summed sets are those of the exact model
+    // every pole of the model refined (false if one could not be)
+    auto refine_all = [&] {
         std::vector<Eigen::Index>& all = ws.all;
         all.resize(static_cast<std::size_t>(nP));
         std::iota(all.begin(), all.end(), Eigen::Index{0});
-        if (!refine_poles(*ch, model, all)) return false;
-    }
+        return refine_poles(*ch, model, all);
+    };
+    // residues without a first-order bound (PoleModel::strong_coupling): every pole exact
+    // before any is judged, so the summed sets are those of the exact model
+    if (ch && model.strong_coupling && !refine_all()) return false;
     std::vector<double>& c = ws.c;
     c.assign(static_cast<std::size_t>(nP), 0.0);
     std::vector<std::vector<Eigen::Index>>& summed_sets = ws.summed_sets;
@@ -519,12 +521,7 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
     // estimates do not depend on whether the bound is asked for); the poles left out are
     // then counted with their exact residues too.
     if (!options.bound) return true;
-    if (ch) {
-        std::vector<Eigen::Index>& all = ws.all;
-        all.resize(static_cast<std::size_t>(nP));
-        std::iota(all.begin(), all.end(), Eigen::Index{0});
-        if (!refine_poles(*ch, model, all)) return false;
-    }
+    if (ch && !refine_all()) return false;
     std::vector<char>& in_sum = ws.in_sum;
     in_sum.resize(static_cast<std::size_t>(nP));
     for (int r = 0; r < m; ++r) {
