@@ -83,10 +83,14 @@ constexpr double kLostSteps = 3.0;
 }
 
 // The same at s = iω with every damping zero: 1/D_i = 1/(Ω_i² − ω²) into g, its ω-derivative
-// 2ω/D_i² into gp.
+// 2ω/D_i² into gp (not written where gp is null: the root count needs no derivative).
 void inverse_d_undamped(int n, const double* __restrict Om2, double w, double* __restrict g,
                         double* __restrict gp) {
     const double w2 = w * w;
+    if (!gp) {
+        for (int i = 0; i < n; ++i) g[i] = 1.0 / (Om2[i] - w2);
+        return;
+    }
     for (int i = 0; i < n; ++i) {
         const double id = 1.0 / (Om2[i] - w2);
         g[i] = id;
@@ -871,8 +875,7 @@ int Characteristic::undamped_count(double w) {
     // (diag(Ω_i² − ω²)) instead leaves −T(iω). Sylvester: ν(ω) + m = m + #{Ω_i < ω} + pos(T).
     const int m = m_m;
     double* g = m_w.data();
-    double* gp = g + m_n;
-    inverse_d_undamped(m_n, m_Om2.data(), w, g, gp);
+    inverse_d_undamped(m_n, m_Om2.data(), w, g, nullptr);
     for (int i = 0; i < m_n; ++i) {
         if (!std::isfinite(g[i])) return undamped_count(std::nextafter(w, HUGE_VAL));  // ω = Ω_i
     }

@@ -588,6 +588,17 @@ def _check_truncation(system: Any, omegas: np.ndarray, tau: float) -> None:
             )
 
 
+def _inputs(
+    system: Any, tuning_threshold: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+    """The checked inputs of :func:`_perturbation_core` (masses, ω_r, Ω_i, g, τ): τ validated,
+    the coupling formed and the truncation checked, as every analysis of the twin begins."""
+    tau = _v.positive("tuning_threshold", tuning_threshold)
+    masses, omegas, Omegas, g = _coupling(system)
+    _check_truncation(system, omegas, tau)
+    return masses, omegas, Omegas, g, tau
+
+
 def perturbation_modes(
     system: Any, tuning_threshold: float = DEFAULT_TUNING_THRESHOLD
 ) -> PerturbationResult:
@@ -619,10 +630,7 @@ def perturbation_modes(
         mode above ``n_modes`` ("n_modes must be >= l ..."); a coupling so
         large that a block eigenvalue is not positive.
     """
-    tau = _v.positive("tuning_threshold", tuning_threshold)
-    masses, omegas, Omegas, g = _coupling(system)
-    _check_truncation(system, omegas, tau)
-    freqs, shapes, pairs, clusters = _perturbation_core(masses, omegas, Omegas, g, tau)
+    freqs, shapes, pairs, clusters = _perturbation_core(*_inputs(system, tuning_threshold))
     return PerturbationResult(freqs, shapes, "perturbation", pairs, clusters)
 
 
@@ -633,16 +641,14 @@ def _pole_model_modes(system: Any, tuning_threshold: float) -> tuple[Perturbatio
     with every such cluster solved on its block of E (``_solve_cluster``). The core counts the
     blocks it so solves; the twin tries the plain analysis first, an independent way to the
     same answer (the two agree until the first such cluster)."""
-    tau = _v.positive("tuning_threshold", tuning_threshold)
-    masses, omegas, Omegas, g = _coupling(system)
-    _check_truncation(system, omegas, tau)
+    inputs = _inputs(system, tuning_threshold)
     try:
-        result = _perturbation_core(masses, omegas, Omegas, g, tau)
+        result = _perturbation_core(*inputs)
         strong = False
     except InvalidArgumentError as err:
         if err.parameter != "gamma":
             raise
-        result = _perturbation_core(masses, omegas, Omegas, g, tau, ritz_refused=True)
+        result = _perturbation_core(*inputs, ritz_refused=True)
         strong = True
     freqs, shapes, pairs, clusters = result
     return PerturbationResult(freqs, shapes, "perturbation", pairs, clusters), strong
