@@ -5,6 +5,7 @@
     python bench/envelope_checks.py errors --seeds 1001-1010     # ~10 s
     python bench/envelope_checks.py margin --seeds 100-119       # ~10 s
     python bench/envelope_checks.py records --seeds 500-519 --out A.npy [--against B.npy]
+    python bench/envelope_checks.py critical --seeds 1-50     # ~15 s
 
 ``errors``: estimate/exact − 1 of the envelope estimate of every item, and bound/exact
 (``compare_estimates``, 60 systems a seed).
@@ -21,6 +22,9 @@ the poles of item modes are refined whatever their first-order bound.
 of those systems and of the paper's system at γ = 0.001, 0.01, 0.1 over 21 detunings, saved to
 ``--out`` (.npy); with ``--against`` an earlier file, the largest relative difference of each
 column. Run before and after a change that should not move the estimates (a speed-up).
+
+``critical``: as ``errors``, on ``near_critical_systems(60, seed)`` (items damped near
+critically), with the count of systems that took the exact model (``fallback``).
 """
 
 from __future__ import annotations
@@ -31,7 +35,12 @@ from typing import Any
 import numpy as np
 
 from beamequip import _core, paper
-from beamequip.random_systems import compare_estimates, exact_peaks, realistic_systems
+from beamequip.random_systems import (
+    compare_estimates,
+    exact_peaks,
+    near_critical_systems,
+    realistic_systems,
+)
 
 COUNT = 60  # systems a seed
 FIRST_ORDER_MARGIN = 8.0  # kFirstOrderMargin (constants.hpp), the margin under test
@@ -53,6 +62,27 @@ def errors(seeds: list[int]) -> None:
     )
     print(f"|error| > 5 %: {(abs(err) > 0.05).sum()}, > 10 %: {(abs(err) > 0.10).sum()}")
     print(f"bound/exact: min {ratio.min():.4f}; below 1: {(ratio < 1.0).sum()}")
+
+
+def critical(seeds: list[int]) -> None:
+    import warnings
+
+    err, ratio, exact_model = [], [], 0
+    for seed in seeds:
+        for case in near_critical_systems(COUNT, seed):
+            with warnings.catch_warnings():  # n = 3 and 10 truncate on purpose (W4)
+                warnings.simplefilter("ignore", _core.AccuracyWarning)
+                ex = exact_peaks(case)
+                est = case.system.peak_estimate(case.load, method="envelope")
+            exact_model += est[0].modes == "exact"
+            err += [e.estimate / x - 1.0 for e, x in zip(est, ex, strict=True)]
+            ratio += [e.bound / x for e, x in zip(est, ex, strict=True)]
+    e, b = np.array(err), np.array(ratio)
+    print(f"{e.size} items of {COUNT * len(seeds)} systems (seeds {seeds[0]}-{seeds[-1]})")
+    print(f"envelope error: min {e.min():+.3%}, median {np.median(e):+.2e}, max {e.max():+.3%}")
+    print(f"|error| > 1 %: {(abs(e) > 0.01).sum()}, > 5 %: {(abs(e) > 0.05).sum()}")
+    print(f"bound/exact: min {b.min():.4f}; below 1: {(b < 1.0).sum()}")
+    print(f"systems through the exact model: {exact_model}")
 
 
 def margin(seeds: list[int]) -> None:
@@ -135,7 +165,7 @@ def records(seeds: list[int], out: str, against: str | None) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("check", choices=["errors", "margin", "records"])
+    ap.add_argument("check", choices=["errors", "margin", "records", "critical"])
     ap.add_argument("--seeds", default="1001-1010", help="a seed or a range lo-hi")
     ap.add_argument("--out", default="envelope_records.npy", help="records: the file to write")
     ap.add_argument("--against", help="records: an earlier file to compare with")
@@ -143,7 +173,7 @@ def main() -> None:
     if a.check == "records":
         records(_seeds(a.seeds), a.out, a.against)
     else:
-        (errors if a.check == "errors" else margin)(_seeds(a.seeds))
+        {"errors": errors, "margin": margin, "critical": critical}[a.check](_seeds(a.seeds))
 
 
 if __name__ == "__main__":

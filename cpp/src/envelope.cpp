@@ -560,9 +560,12 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             detail::Characteristic& ch = ws.characteristic_of(system, phi_p);
             if (estimate_with(system, model, &ch, P, options, "", ws, out)) return out;
             // a first-order pole that matters was too far from its exact root to be refined
-            // (a strongly coupled cluster)
-            fallback = "a first-order pole that carries the peak is too far off its exact root "
-                       "to be refined";
+            // (a strongly coupled cluster), or found only roots of the other kind (an item
+            // damped near critically: its first-order pair is two real roots, or the reverse)
+            fallback =
+                "a first-order pole that carries the peak is too far off its exact root "
+                "to be refined, or its exact roots are of the other kind (real for a "
+                "complex pole: damping near critical)";
         } catch (const std::invalid_argument& err) {
             // the perturbation analysis refuses the system (an item tuned to a mode above
             // n_modes; a cluster too strongly coupled for first order is solved on its block,

@@ -630,9 +630,10 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
     std::vector<Eigen::Index>& missed = buf.missed;
     missed.clear();
     const Eigen::Index nP = model.size();
-    // Pole j's root: a root nearer to the seed than `radius` that no other pole has taken,
-    // with the roots `mates` divided out (where the search lands on another's root, that too,
-    // and the search repeated, up to `attempts` searches). Stored, true if found. (A first
+    // Pole j's root: a root of its kind (real for a real pole, not real for a complex one)
+    // nearer to the seed than `radius` that no other pole has taken, with the roots `mates`
+    // divided out (where the search lands on another's root or on one of the other kind, that
+    // too, and the search repeated, up to `attempts` searches). Stored, true if found. (A first
     // search without the mates divided out, on root()'s faster paths, was tried: where the
     // mates are close it can step out of the radius, and roots were missed.)
     std::vector<cd>& mates = buf.mates;
@@ -640,23 +641,36 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
     auto refine = [&](Eigen::Index j, double radius, int attempts) {
         const cd seed = model.poles[j];
         cd s;
-        bool ok = false;
+        bool ok = false, lower = false;
         deflate = mates;
         for (int attempt = 0; attempt < attempts && !ok; ++attempt) {
             if (!ch.root(seed, deflate, radius, s)) break;
-            ok = std::norm(s - seed) < radius * radius;
+            // and a root of the pole's kind: a complex pole (weight 2) stands for the pair s, s̄,
+            // which is no pair where s is real (s and s̄ one root by kSameRoot: an item damped
+            // near critically whose first-order pair is exactly two real roots); a real pole's
+            // root is real
+            const bool real_root =
+                4.0 * s.imag() * s.imag() <= kSameRoot * kSameRoot * std::norm(s);
+            ok = std::norm(s - seed) < radius * radius && real_root == (model.weights[j] == 1.0);
+            // a complex root below the axis is the other member of the pair s̄ (Im > 0, as
+            // every complex pole of a model), which another pole may have taken
+            lower = !real_root && s.imag() < 0.0;
+            const cd pair = lower ? std::conj(s) : s;
             for (Eigen::Index q = 0; q < nP && ok; ++q) {
                 if (q == j || !model.exact[static_cast<std::size_t>(q)]) continue;
-                if (std::norm(model.poles[q] - s) <= kSameRoot * kSameRoot * std::norm(s))
+                if (std::norm(model.poles[q] - pair) <= kSameRoot * kSameRoot * std::norm(s))
                     ok = false;
             }
             if (!ok) deflate.push_back(s);  // another pole's root: divide it out and retry
         }
         if (!ok) return false;
         ch.residues(R);
-        if (model.weights[j] == 1.0) {  // a real pole stays real
+        if (model.weights[j] == 1.0) {  // a real root: its round-off off the axis dropped
             s = cd(s.real(), 0.0);
             R = R.real().cast<cd>();
+        } else if (lower) {  // the pair by its member above the axis (R(s̄) = conj R(s))
+            s = std::conj(s);
+            R = R.conjugate().eval();
         }
         model.residues.col(j) = R;
         model.first_order_error[j] = std::sqrt(std::norm(s - seed) / std::norm(s));

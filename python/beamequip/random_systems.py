@@ -16,6 +16,8 @@ triangular pulse:
 
 ``modal_systems`` gives structures by their modal data instead, as an FE model's eigen-solution
 would (see its text): many modes, in nearly repeated pairs, with several items on the low ones.
+``near_critical_systems`` gives items damped near critically, where first order can put an
+item's pair on the wrong side of the real axis (see its text).
 
 ``exact_peaks`` gives the reference: the exact state-space solution sampled at
 dt = min(1e-4 s, T/200) for the shortest period T among the items and the fundamental, which
@@ -34,6 +36,7 @@ __all__ = [
     "Case",
     "realistic_systems",
     "modal_systems",
+    "near_critical_systems",
     "exact_peaks",
     "reference_dt",
     "compare_estimates",
@@ -185,6 +188,67 @@ def modal_systems(
         load = getattr(impl.ImpactLoad, kind)(1.0, td, f"p{m}")
         desc = f"modal data, n={w.size}, zeta={zeta[0]:.3f}, {m} items, {kind} t_d/T1={td / T1:.2f}"
         out.append(Case(system, load, ("modal",) * m, desc))
+    return out
+
+
+def near_critical_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]:
+    """``count`` random systems with items damped near critically, the same for the same seed.
+
+    Each system: the paper's or the floor beam (half each), n = 3, 10 or 20 modes, beam damping
+    0 (half) or uniform in [0, 5 %]; one to three items, each of frequency log-uniform in
+    [0.2, 20] Ω₁, mass log-uniform in [1e-4, 0.05] of the beam's, anywhere in [0.02, 0.98] L,
+    with damping ratio ζ = 1 + N(0, 1)·10^U(−5, −1) (near critical, over or under), or one in
+    three an ordinary item (ζ uniform in [0.1 %, 5 %]); a rectangular, half-sine or triangular
+    pulse of t_d log-uniform in [0.01, 3] T₁ anywhere in [0.02, 0.98] L. There an item's own
+    pair of poles lies within a few per cent of the real axis, and first order can give it as
+    complex where the exact roots are real, or the reverse (docs/derivation.md Part IV §2,
+    "A root of the pole's kind").
+
+    Parameters
+    ----------
+    count : int
+        Number of systems, >= 1.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+    impl : module, optional
+        ``beamequip`` (default) or ``beamequip.reference``: whose classes to build.
+    """
+    if impl is None:
+        import beamequip as impl
+    if int(count) != count or count < 1:
+        raise ValueError(f"count must be an integer >= 1, got {count!r}")
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(int(count)):
+        spec = PAPER_BEAM if rng.random() < 0.5 else FLOOR_BEAM
+        beam = impl.Beam(spec["EI"], spec["rhoA"], spec["L"])
+        L = spec["L"]
+        w1 = float(beam.frequencies(1)[0])
+        items: list[Any] = []
+        kinds: list[str] = []
+        for _r in range(int(rng.integers(1, 4))):
+            zeta = 1.0 + rng.normal() * 10.0 ** rng.uniform(-5.0, -1.0)
+            kinds.append("near-critical")
+            if rng.random() < 0.3:
+                zeta = rng.uniform(0.001, 0.05)
+                kinds[-1] = "detuned"
+            w = w1 * _log_uniform(rng, 0.2, 20.0)
+            mass = spec["rhoA"] * L * _log_uniform(rng, 1e-4, 0.05)
+            x = rng.uniform(0.02, 0.98) * L
+            items.append(impl.Equipment(mass, mass * w * w, 2.0 * zeta * mass * w, x))
+        n = int(rng.choice([3, 10, 20]))
+        zb = 0.0 if rng.random() < 0.5 else rng.uniform(0.0, 0.05)
+        system = impl.System(beam, items, n, zb)
+        T1 = 2.0 * math.pi / w1
+        td = T1 * _log_uniform(rng, 0.01, 3.0)
+        kind = KINDS[int(rng.integers(0, 3))]
+        load = getattr(impl.ImpactLoad, kind)(1.0, td, rng.uniform(0.02, 0.98) * L)
+        beam_name = "paper beam" if spec is PAPER_BEAM else "floor beam"
+        desc = (
+            f"{beam_name}, n={n}, zeta_b={zb:.3f}, items {'/'.join(kinds)}, {kind} "
+            f"t_d/T1={td / T1:.3f}"
+        )
+        out.append(Case(system, load, tuple(kinds), desc))
     return out
 
 

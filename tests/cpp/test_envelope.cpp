@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <numeric>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "beamequip/analysis.hpp"
@@ -180,6 +182,57 @@ TEST(Envelope, StrongCouplingIsSolvedOnItsBlockAndRefined) {
     EXPECT_NEAR(e.t_end / default_t_end(s, paper::pulse()), 1.0, 1e-9);
     EXPECT_NEAR(e.estimate / exact_peak_of(s, paper::pulse(), 0, e.t_end), 1.0,
                 2.0 * kEnvelopeTolerance + 1e-4);
+}
+
+TEST(Envelope, ItemDampedNearCriticallyKeepsEachPoleToARootOfItsKind) {
+    // Items damped near critically, where first order gives a pair as complex (one pole of
+    // weight 2) and the exact roots are two real ones (a), or two such items' pairs refine onto
+    // one complex pair, one pole above the real axis and one below it (b). A complex pole takes
+    // no real root and no pair another pole has taken, so the model is refined or the exact
+    // one taken: the estimate within the envelope's tolerance of the exact peak (twice it, and
+    // 1e-4 for the exact peak's sampling, as above), the bound above it. (Before, the estimate
+    // of (a) was 53 times the exact peak, that of (b)'s first item 14 times.)
+    const Beam b = paper::beam();
+    const double w1 = b.frequencies(1)[0], T1 = 2.0 * paper::kPi / w1;
+    auto item = [](double mass, double w, double zeta, double x) {
+        return Equipment(mass, mass * w * w, 2.0 * zeta * mass * w, x);
+    };
+    const std::vector<std::pair<System, ImpactLoad>> cases = {
+        {System(b, {item(0.0044748, 3.943 * w1, 0.9999, 73.32)}, 20, 0.002),
+         ImpactLoad::rectangular(1.0, 0.0146 * T1, 100.8)},
+        {System(b, {item(0.0086, 1.39 * w1, 0.99999, 46.2), item(0.98, 1.457 * w1, 0.994, 95.7)},
+                20, 0.009),
+         ImpactLoad::rectangular(1.0, 0.0095, 25.0)},
+    };
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+        const auto& [s, load] = cases[c];
+        for (const EnvelopeEstimate& e : envelope_estimate(s, load)) {
+            const double ex = exact_peak_of(s, load, e.item, e.t_end);
+            EXPECT_NEAR(e.estimate / ex, 1.0, 2.0 * kEnvelopeTolerance + 1e-4)
+                << "case " << c << " item " << e.item << " (" << e.fallback << ")";
+            EXPECT_GE(e.bound, ex) << "case " << c << " item " << e.item;
+        }
+        // every pole refined to a root of its kind, above the axis, each pair once
+        PoleModel pm = first_order_pole_model(s, load.x(), kDefaultTuningThreshold);
+        std::vector<Eigen::Index> all(static_cast<std::size_t>(pm.size()));
+        std::iota(all.begin(), all.end(), Eigen::Index{0});
+        refine_poles(s, pm, all);
+        for (Eigen::Index j = 0; j < pm.size(); ++j) {
+            if (!pm.exact[static_cast<std::size_t>(j)]) continue;
+            const std::complex<double> sj = pm.poles[j];
+            if (pm.weights[j] == 2.0) {
+                EXPECT_GT(sj.imag(), 0.5 * kSameRoot * std::abs(sj))
+                    << "case " << c << " pole " << j;
+            } else {
+                EXPECT_EQ(sj.imag(), 0.0) << "case " << c << " pole " << j;
+            }
+            for (Eigen::Index q = j + 1; q < pm.size(); ++q) {
+                if (!pm.exact[static_cast<std::size_t>(q)]) continue;
+                EXPECT_GT(std::abs(pm.poles[q] - sj), kSameRoot * std::abs(sj))
+                    << "case " << c << " poles " << j << ", " << q;
+            }
+        }
+    }
 }
 
 TEST(Envelope, ItemTunedAboveTheModesFallsBackToTheExactModel) {

@@ -395,6 +395,29 @@ def test_strong_coupling_refined_or_falls_back_to_exact_modes():
     assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
 
 
+NEAR_CRITICAL = rsys.near_critical_systems(16, seed=20261224)
+NEAR_CRITICAL_TWIN = rsys.near_critical_systems(16, seed=20261224, impl=ref)
+
+
+def test_items_damped_near_critically():
+    # A complex pole stands for a conjugate pair: it takes no real root and no pair another
+    # pole took (docs/derivation.md Part IV §2, "A root of the pole's kind"), else the exact
+    # model. Before the rule, systems 0, 1, 4 and 13 were 7 to 75 times their exact peaks,
+    # and the twin disagreed with the core on 0, 1, 4 and 8. The twin beside the core on all
+    # but the three where its NumPy search takes seconds: to 1e-6, as where one takes the
+    # exact model and the other refines, both have the exact poles (to the refinement's 1e-10).
+    for k, case in enumerate(NEAR_CRITICAL):
+        ex = rsys.exact_peaks(case)
+        core = estimate(case.system, case.load)
+        for e, x in zip(core, ex, strict=True):
+            assert e.estimate == pytest.approx(x, rel=ERR), (k, e.item, e.fallback, case)
+            assert e.bound >= x, (k, e.item)
+        if k not in (2, 12, 13):
+            twin = NEAR_CRITICAL_TWIN[k]
+            for e, t in zip(core, estimate(twin.system, twin.load), strict=True):
+                assert t.estimate == pytest.approx(e.estimate, rel=1e-6), (k, e.item)
+
+
 def test_modes_exact_and_perturbation_agree():
     """The summed poles of the default are refined to the exact roots: the same estimate."""
     for case in CASES[:15]:

@@ -92,9 +92,11 @@ PoleModel first_order_pole_model(const System& system, const Point& x_p, double 
 
 /// Refine the poles `which` of a first-order model to the exact roots of the characteristic
 /// equation, with exact residues (first_order_error and exact updated). A pole whose Newton
-/// iteration does not converge, or converges onto a pole refined before it, is retried with
-/// that pole deflated; if it still fails it is left first-order and the function returns
-/// false.
+/// iteration does not converge, converges onto a pole refined before it, or onto a root of
+/// the other kind (a real root for a complex pole, which stands for a conjugate pair: an item
+/// damped near critically; or a complex root for a real pole), is retried with that root
+/// deflated; if it still fails it is left first-order and the function returns false. A
+/// complex pole's root is kept above the real axis, as every complex pole of a model.
 bool refine_poles(const System& system, PoleModel& model, const std::vector<Eigen::Index>& which);
 
 }  // namespace beamequip

@@ -190,7 +190,9 @@ def envelope_estimate(
         if out is not None:
             return out
         fallback = (
-            "a first-order pole that carries the peak is too far off its exact root to be refined"
+            "a first-order pole that carries the peak is too far off its exact root to be "
+            "refined, or its exact roots are of the other kind (real for a complex pole: "
+            "damping near critical)"
         )
     out = _estimate_with(system, exact, None, pulse, te, tol, fallback, bound)
     assert out is not None

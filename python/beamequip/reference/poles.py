@@ -289,9 +289,10 @@ def first_order_pole_model(
 def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
     """Replace the first-order poles ``which`` by the exact ones they approximate.
 
-    A pole takes the nearest exact eigenvalue not taken by a pole refined before, when that
-    is nearer to it than half the distance to any other pole of the model (the rule of the
-    core's refinement). Where a pole finds none, a set S of poles (its Ritz group, or it
+    A pole takes the nearest exact eigenvalue of its kind (real for a real pole, not real for
+    a complex one) not taken by a pole refined before, when that is nearer to it than half
+    the distance to any other pole of the model (the rule of the core's refinement). Where a
+    pole finds none, a set S of poles (its Ritz group, or it
     alone) grows by the group of the nearest pole outside it, up to REFINE_REGIONS times: S's
     poles not yet tried take their own discs first; then every pole of S not yet exact (the
     missed one first, then the others in order) takes the nearest eigenvalue not taken that
@@ -307,6 +308,10 @@ def refine(model: PoleModel, which: Sequence[int], exact: PoleModel) -> bool:
         radius = min(0.5 * gap, 0.5 * abs(seed))
         d = np.abs(exact.poles - seed)
         d[list(used)] = np.inf
+        # an eigenvalue of the pole's kind only: a complex pole (weight 2) stands for a
+        # conjugate pair, which a real eigenvalue is not (an item damped near critically whose
+        # first-order pair is two real roots), and a real pole for a real eigenvalue
+        d[exact.weights != model.weights[j]] = np.inf
         q = int(np.argmin(d))
         if not d[q] < radius:
             return False
