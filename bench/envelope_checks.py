@@ -6,6 +6,7 @@
     python bench/envelope_checks.py margin --seeds 100-119       # ~10 s
     python bench/envelope_checks.py records --seeds 500-519 --out A.npy [--against B.npy]
     python bench/envelope_checks.py critical --seeds 1-50     # ~15 s
+    python bench/envelope_checks.py damping                   # ~10 s
 
 ``errors``: estimate/exact − 1 of the envelope estimate of every item, and bound/exact
 (``compare_estimates``, 60 systems a seed).
@@ -25,6 +26,11 @@ column. Run before and after a change that should not move the estimates (a spee
 
 ``critical``: as ``errors``, on ``near_critical_systems(60, seed)`` (items damped near
 critically), with the count of systems that took the exact model (``fallback``).
+
+``damping``: the first-order closed form (``response(method="closed_form")``) and §4
+(``method="spectrum"``) against the exact peak, for items of growing damping ratio on the
+paper's beam (20 modes, the rectangular pulse of the benchmarks): three tuned items and a
+detuned one. What the damping advisory W8 (``VALIDATED_DAMPING``) rests on.
 """
 
 from __future__ import annotations
@@ -83,6 +89,38 @@ def critical(seeds: list[int]) -> None:
     print(f"|error| > 1 %: {(abs(e) > 0.01).sum()}, > 5 %: {(abs(e) > 0.05).sum()}")
     print(f"bound/exact: min {b.min():.4f}; below 1: {(b < 1.0).sum()}")
     print(f"systems through the exact model: {exact_model}")
+
+
+def damping(_seeds: list[int]) -> None:
+    import warnings
+
+    b = _core.Beam(1.728e10, 0.3729, 120.0)
+    w1 = float(b.frequencies(1)[0])
+    load = _core.ImpactLoad.rectangular(1.0, 0.05, 90.0)
+    items = {
+        "tuned to mode 1, gamma 0.01": lambda z: _core.Equipment.tuned(b, 1, 0.01, 30.0, 0.0, z),
+        "tuned to mode 1, gamma 0.001": lambda z: _core.Equipment.tuned(b, 1, 0.001, 30.0, 0.0, z),
+        "tuned to mode 2, gamma 0.001": lambda z: _core.Equipment.tuned(b, 2, 0.001, 30.0, 0.0, z),
+        "detuned, 2.5 Omega_1": lambda z: _core.Equipment(
+            0.4, 0.4 * (2.5 * w1) ** 2, 2 * z * 0.4 * 2.5 * w1, 40.0
+        ),
+    }
+    ratios = (0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5)
+    print("closed form / §4 against the exact peak, by the item's damping ratio")
+    print("| item | " + " | ".join(f"{z:g}" for z in ratios) + " |")
+    print("|---|" + "---|" * len(ratios))
+    for name, item in items.items():
+        cells = []
+        for z in ratios:
+            s = _core.System(b, [item(z)], 20)
+            t = np.linspace(0.0, s.default_t_end(load), 20001)
+            with warnings.catch_warnings():  # the advice is what this measures, not news
+                warnings.simplefilter("ignore", _core.AccuracyWarning)
+                ex = np.abs(s.response(load, t, method="exact").equipment_displacement[:, 0])
+                cf = np.abs(s.response(load, t, method="closed_form").equipment_displacement[:, 0])
+                sp = s.peak_response(load, method="spectrum")[0]
+            cells.append(f"{cf.max() / ex.max() - 1:+.1%} / {sp / ex.max() - 1:+.1%}")
+        print(f"| {name} | " + " | ".join(cells) + " |")
 
 
 def margin(seeds: list[int]) -> None:
@@ -165,7 +203,7 @@ def records(seeds: list[int], out: str, against: str | None) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("check", choices=["errors", "margin", "records", "critical"])
+    ap.add_argument("check", choices=["errors", "margin", "records", "critical", "damping"])
     ap.add_argument("--seeds", default="1001-1010", help="a seed or a range lo-hi")
     ap.add_argument("--out", default="envelope_records.npy", help="records: the file to write")
     ap.add_argument("--against", help="records: an earlier file to compare with")
@@ -173,7 +211,8 @@ def main() -> None:
     if a.check == "records":
         records(_seeds(a.seeds), a.out, a.against)
     else:
-        {"errors": errors, "margin": margin, "critical": critical}[a.check](_seeds(a.seeds))
+        checks = {"errors": errors, "margin": margin, "critical": critical, "damping": damping}
+        checks[a.check](_seeds(a.seeds))
 
 
 if __name__ == "__main__":

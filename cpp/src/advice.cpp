@@ -60,6 +60,32 @@ std::vector<Advice> perturbation_advice(const System& system, double tau) {
     return out;
 }
 
+std::vector<Advice> damping_advice(const System& system, double tau) {
+    std::vector<Advice> out;
+    const Structure& st = system.structure();
+    const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
+    const Eigen::VectorXd& Om = system.beam_frequencies();
+    for (int r = 0; r < system.n_equipment(); ++r) {
+        const Equipment& e = system.equipment()[r];
+        const double zeta = e.damping_ratio();
+        if (!(zeta > kValidatedDamping)) continue;
+        for (int i = 0; i < system.n_modes(); ++i) {
+            if (st.is_node_value(i + 1, phi(r, i))) continue;
+            const double g = std::sqrt(e.mass()) * phi(r, i);
+            if (std::abs(detuning(e.frequency(), Om[i])) > tuning_edge(tau, g)) continue;
+            out.push_back({"damping", r,
+                           item_name(r) + " has the damping ratio " + format_value(zeta) +
+                               " and is tuned to beam mode " + std::to_string(i + 1) + ", beyond " +
+                               format_value(kValidatedDamping) +
+                               ", the largest at which the first-order closed form of a tuned "
+                               "pair is checked (it takes damping as small): use "
+                               "method='envelope' or compare with method='exact'"});
+            break;
+        }
+    }
+    return out;
+}
+
 std::vector<Advice> time_step_advice(const System& system, double dt) {
     std::vector<Advice> out;
     double w_items = system.beam_frequencies()[0];

@@ -47,10 +47,11 @@ PeakEstimates spectrum_estimates(const System& s, const ImpactLoad& load,
     return peak_estimate(s, load, o.tuning_threshold, o.spectrum);
 }
 
-// W1, W2, W4 and the guard W6: the cheap accurate estimate checks the paper's formula
+// W1, W2, W8, W4 and the guard W6: the cheap accurate estimate checks the paper's formula
 std::vector<Advice> spectrum_advice(const System& s, const ImpactLoad& load,
                                     const AnalysisOptions& o, const PeakEstimates& est) {
     std::vector<Advice> a = perturbation_advice(s, o.tuning_threshold);
+    append(a, damping_advice(s, o.tuning_threshold));
     append(a, truncation_advice(s, load));
     AnalysisOptions guard = o;
     guard.envelope_bound = false;  // the guard compares estimates only
@@ -190,6 +191,7 @@ Advised<TimeHistory> response(const System& system, const ImpactLoad& load,
     if (method == "closed_form") {
         TimeHistory h = closed_form_response(system, load, t, tau);
         std::vector<Advice> a = perturbation_advice(system, tau);
+        append(a, damping_advice(system, tau));
         append(a, truncation_advice(system, load));
         return {std::move(h), std::move(a)};
     }

@@ -13,7 +13,8 @@ class AccuracyWarning(UserWarning):
     ----------
     rule : str
         "mass_ratio" (W1), "tuning_threshold" (W2), "time_step" (W3), "truncation" (W4),
-        "envelope" (W5), "spectrum_vs_envelope" (W6), "window" (W7), or "" for a summary.
+        "envelope" (W5), "spectrum_vs_envelope" (W6), "window" (W7), "damping" (W8), or "" for
+        a summary.
     item : int or None
         The equipment index (0-based) the warning is about, None if it is about the system.
     """

@@ -41,6 +41,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("DEFAULT_TUNING_THRESHOLD") = beamequip::kDefaultTuningThreshold;
     m.attr("ALPHA_MAX") = beamequip::kAlphaMax;
     m.attr("VALIDATED_MASS_RATIO") = beamequip::kValidatedMassRatio;
+    m.attr("VALIDATED_DAMPING") = beamequip::kValidatedDamping;
     m.attr("STEPS_PER_PERIOD") = beamequip::kStepsPerPeriod;
     m.attr("MAX_EIGENVALUE_SPREAD") = beamequip::kMaxEigenvalueSpread;
     m.attr("TRUNCATION_FACTOR") = beamequip::kTruncationFactor;

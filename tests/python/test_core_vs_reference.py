@@ -178,6 +178,11 @@ ADVICE_CASES = [
         lambda s, p: s.peak_estimate(p),
     ),
     (
+        "tuned item damped beyond the checks",
+        dict(mass_ratio=0.01, damping_ratio=0.2),
+        lambda s, p: s.response(p, [0.0, 0.01], method="closed_form"),
+    ),
+    (
         "coarse step",
         dict(mass_ratio=0.01),
         lambda s, p: s.peak_response(p, method="newmark", dt=5e-3, t_end=0.2),

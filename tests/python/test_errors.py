@@ -832,6 +832,31 @@ def test_warns_detuned_near_the_tuning_threshold(impl, entry):
     assert not _fires(lambda: s.modes(method="perturbation", tuning_threshold=1.0), "detuned")
 
 
+# rule 8: a tuned item damped beyond VALIDATED_DAMPING = 0.1, the closed form and §4 (not the
+# perturbation's undamped modes, not the exact or envelope results)
+@pytest.mark.parametrize("entry", [e for e in PERTURBATION_ENTRIES if e != "modes(perturbation)"])
+def test_warns_tuned_item_damped_beyond_the_checks(impl, entry):
+    call = PERTURBATION_ENTRIES[entry]
+    p = paper.load(impl=impl)
+    with pytest.warns(
+        AccuracyWarning,
+        match=r"equipment\[0\] has the damping ratio 0\.15 and is tuned to beam mode 1, beyond 0\.1",
+    ):
+        call(_paper(impl, damping_ratio=0.15), p)
+    assert not _fires(lambda: call(_paper(impl, damping_ratio=0.09), p), "damping ratio")
+    # a detuned item (alpha = 0.5, beyond the threshold 0.3 at gamma = 0.01) is not a tuned pair
+    assert not _fires(
+        lambda: call(_paper(impl, damping_ratio=0.5, detuning=0.5), p), "damping ratio"
+    )
+    s = _paper(impl, damping_ratio=0.15)
+    for other in (
+        lambda: s.modes(method="perturbation"),
+        lambda: s.peak_response(p, method="exact"),
+        lambda: s.peak_response(p, method="envelope"),
+    ):
+        assert not _fires(other, "damping ratio")
+
+
 # rule 3: fewer than 20 steps per period for modes up to 3 max(item frequencies, Omega_1)
 STEP_ENTRIES = {
     "newmark": lambda s, p, dt: s.newmark(p, dt, 0.06),

@@ -18,7 +18,8 @@ namespace beamequip {
 
 /// One advisory.
 struct Advice {
-    /// The rule: "mass_ratio" (W1), "tuning_threshold" (W2), "time_step" (W3), "truncation" (W4).
+    /// The rule: "mass_ratio" (W1), "tuning_threshold" (W2), "time_step" (W3), "truncation" (W4),
+    /// "envelope" (W5), "spectrum_vs_envelope" (W6), "window" (W7), "damping" (W8).
     std::string rule;
     /// The equipment index (0-based) the advice is about, -1 if it is about the whole system.
     int item = -1;
@@ -32,6 +33,11 @@ struct Advice {
 ///    g) the tuning threshold, where the detuned formulas are least accurate (one message per
 ///    item, for the mode nearest to its threshold).
 std::vector<Advice> perturbation_advice(const System& system, double tuning_threshold);
+
+/// W8, for the first-order closed form and §4 (the perturbation's modes are undamped and need
+/// none): an item tuned to a beam mode (|alpha| <= tuning_edge(tau, g)) whose damping ratio
+/// exceeds kValidatedDamping (one message per item, for its first such mode).
+std::vector<Advice> damping_advice(const System& system, double tuning_threshold);
 
 /// W3: a time grid of step dt for Newmark or the sampled exact peak: every exact mode up to 3x
 /// the highest of (item frequencies, Omega_1) needs kStepsPerPeriod steps per period.

@@ -31,6 +31,12 @@ constexpr double kAlphaMax = 6.0 - 4.0 * 1.41421356237309504880;
 /// the tuned frequency errors reach 3.2% (mode 1) and 7.4% (mode 3)).
 constexpr double kValidatedMassRatio = 0.1;
 
+/// Largest damping ratio of an item tuned to a beam mode at which the first-order closed form is
+/// checked: on the paper's beam it is within 3.4 % of the exact peak up to 0.1 and 15 % low at
+/// 0.2 (`python bench/envelope_checks.py damping`), the first-order model taking damping as
+/// small beside the pair's coupling. Beyond it the advisory W8.
+constexpr double kValidatedDamping = 0.1;
+
 /// Steps per period below which a mode counts as under-resolved: 20 steps keep Newmark's period
 /// error (omega dt)^2/12 below 0.8% and the sampling loss of a peak, 1 - cos(pi/20), at 1.2%.
 constexpr double kStepsPerPeriod = 20.0;

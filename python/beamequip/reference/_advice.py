@@ -21,6 +21,7 @@ from ._constants import (
     SPECTRUM_GUARD,
     STEPS_PER_PERIOD,
     TRUNCATION_FACTOR,
+    VALIDATED_DAMPING,
     VALIDATED_MASS_RATIO,
 )
 from ._validate import fail, fmt
@@ -29,6 +30,7 @@ from .structure import MAX_MODES
 
 __all__ = [
     "Advice",
+    "damping_advice",
     "envelope_advice",
     "spectrum_guard_advice",
     "perturbation_advice",
@@ -44,8 +46,9 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Advice:
-    """One advisory: its rule ("mass_ratio", "tuning_threshold", "time_step", "truncation"),
-    the equipment index it is about (None for the whole system) and the sentence."""
+    """One advisory: its rule ("mass_ratio", "tuning_threshold", "time_step", "truncation",
+    "envelope", "spectrum_vs_envelope", "window", "damping"), the equipment index it is about
+    (None for the whole system) and the sentence."""
 
     rule: str
     item: int | None
@@ -96,6 +99,37 @@ def perturbation_advice(system: Any, tau: float) -> list[Advice]:
                     "mode 3 at 0.1); compare with method='exact'",
                 )
             )
+    return out
+
+
+def damping_advice(system: Any, tau: float) -> list[Advice]:
+    """W8 (the first-order closed form and §4): an item tuned to a beam mode whose damping
+    ratio exceeds VALIDATED_DAMPING, for its first such mode."""
+    out = []
+    st = system.structure
+    n = system.n_modes
+    Om = st.frequencies(n)
+    for r, e in enumerate(system.equipment):
+        zeta = e.damping_ratio
+        if not zeta > VALIDATED_DAMPING:
+            continue
+        phi = st.mode_shapes(n, e.x)
+        for i in range(n):
+            if st.is_node_value(i + 1, phi[i]):
+                continue
+            if abs(detuning(e.frequency, Om[i])) > tuning_edge(tau, math.sqrt(e.mass) * phi[i]):
+                continue
+            out.append(
+                Advice(
+                    "damping",
+                    r,
+                    f"equipment[{r}] has the damping ratio {fmt(zeta)} and is tuned to beam mode "
+                    f"{i + 1}, beyond {fmt(VALIDATED_DAMPING)}, the largest at which the "
+                    "first-order closed form of a tuned pair is checked (it takes damping as "
+                    "small): use method='envelope' or compare with method='exact'",
+                )
+            )
+            break
     return out
 
 

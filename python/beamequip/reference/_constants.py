@@ -22,6 +22,7 @@ __all__ = [
     "PI",
     "STEPS_PER_PERIOD",
     "TRUNCATION_FACTOR",
+    "VALIDATED_DAMPING",
     "VALIDATED_MASS_RATIO",
 ]
 
@@ -47,6 +48,10 @@ r"""Largest |α| ever treated as tuned: 6 − 4√2 = 0.343, i.e. ω/Ω_l within
 
 VALIDATED_MASS_RATIO: float = 0.1
 """Largest effective mass ratio the validation tables cover (Tables 1–2)."""
+
+VALIDATED_DAMPING: float = 0.1
+"""Largest damping ratio of a tuned item at which the first-order closed form is checked
+(``python bench/envelope_checks.py damping``); beyond it the advisory W8."""
 
 STEPS_PER_PERIOD: float = 20.0
 """20 steps per period: Newmark period error (ω dt)²/12 < 0.8%, peak sampling loss 1.2%."""

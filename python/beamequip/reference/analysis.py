@@ -78,9 +78,10 @@ def _spectrum_estimates(system: Any, load: Any, o: _Options) -> list[Any]:
 
 
 def _spectrum_advice(system: Any, load: Any, o: _Options, est: list[Any]) -> list[Advice]:
-    """W1, W2, W4 and the guard W6 (the envelope estimate checks the paper's formula)."""
+    """W1, W2, W8, W4 and the guard W6 (the envelope estimate checks the paper's formula)."""
     return (
         _advice.perturbation_advice(system, o.tuning_threshold)
+        + _advice.damping_advice(system, o.tuning_threshold)
         + _advice.truncation_advice(system, load)
         + _advice.spectrum_guard_advice(
             est, _envelope_of(system, load, o._replace(envelope_bound=False))
@@ -199,6 +200,7 @@ def response(
         return Advised(
             h,
             _advice.perturbation_advice(system, tuning_threshold)
+            + _advice.damping_advice(system, tuning_threshold)
             + _advice.truncation_advice(system, load),
         )
     return Advised(_exact.exact_response(system, load, t), _advice.truncation_advice(system, load))
