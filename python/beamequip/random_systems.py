@@ -61,6 +61,16 @@ def _log_uniform(rng: np.random.Generator, lo: float, hi: float) -> float:
     return math.exp(rng.uniform(math.log(lo), math.log(hi)))
 
 
+def _implementation(count: int, impl: Any) -> Any:
+    """The module whose classes a generator builds (``beamequip`` unless given), once ``count``
+    is checked (an integer >= 1)."""
+    if int(count) != count or count < 1:
+        raise ValueError(f"count must be an integer >= 1, got {count!r}")
+    if impl is None:
+        import beamequip as impl
+    return impl
+
+
 def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]:
     """``count`` random realistic systems (see the module's text), the same for the same seed.
 
@@ -73,10 +83,7 @@ def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]
     impl : module, optional
         ``beamequip`` (default) or ``beamequip.reference``: whose classes to build.
     """
-    if impl is None:
-        import beamequip as impl
-    if int(count) != count or count < 1:
-        raise ValueError(f"count must be an integer >= 1, got {count!r}")
+    impl = _implementation(count, impl)
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(int(count)):
@@ -154,10 +161,7 @@ def modal_systems(
     impl : module, optional
         ``beamequip`` (default) or ``beamequip.reference``: whose classes to build.
     """
-    if impl is None:
-        import beamequip as impl
-    if int(count) != count or count < 1:
-        raise ValueError(f"count must be an integer >= 1, got {count!r}")
+    impl = _implementation(count, impl)
     if n_modes[0] < 20 or n_modes[0] > n_modes[1]:
         raise ValueError(f"n_modes must be a range (lo, hi) with 20 <= lo <= hi, got {n_modes!r}")
     if items[0] < 1 or items[0] > items[1]:
@@ -213,10 +217,7 @@ def near_critical_systems(count: int, seed: int = 0, impl: Any = None) -> list[C
     impl : module, optional
         ``beamequip`` (default) or ``beamequip.reference``: whose classes to build.
     """
-    if impl is None:
-        import beamequip as impl
-    if int(count) != count or count < 1:
-        raise ValueError(f"count must be an integer >= 1, got {count!r}")
+    impl = _implementation(count, impl)
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(int(count)):
