@@ -647,8 +647,8 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
             if (!ch.root(seed, deflate, radius, s)) break;
             // and a root of the pole's kind: a complex pole (weight 2) stands for the pair s, s̄,
             // which is no pair where s is real (s and s̄ one root by kSameRoot: an item damped
-            // near critically whose first-order pair is exactly two real roots); a real pole's
-            // root is real
+            // near critically, its first-order pair complex where its exact roots are two real
+            // ones); a real pole's root is real
             const bool real_root =
                 4.0 * s.imag() * s.imag() <= kSameRoot * kSameRoot * std::norm(s);
             ok = std::norm(s - seed) < radius * radius && real_root == (model.weights[j] == 1.0);
@@ -661,7 +661,7 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
                 if (std::norm(model.poles[q] - pair) <= kSameRoot * kSameRoot * std::norm(s))
                     ok = false;
             }
-            if (!ok) deflate.push_back(s);  // another pole's root: divide it out and retry
+            if (!ok) deflate.push_back(s);  // not this pole's: divide it out and retry
         }
         if (!ok) return false;
         ch.residues(R);
