@@ -402,7 +402,7 @@ NEAR_CRITICAL_TWIN = rsys.near_critical_systems(16, seed=20261224, impl=ref)
 def test_items_damped_near_critically():
     # A complex pole stands for a conjugate pair: it takes no real root and no pair another
     # pole took (docs/derivation.md Part IV §2, "A root of the pole's kind"), else the exact
-    # model. Before the rule, systems 0, 1, 4 and 13 were 7 to 75 times their exact peaks,
+    # model. Before the rule, systems 0, 1, 4 and 13 were 8 to 75 times their exact peaks,
     # and the twin disagreed with the core on 0, 1, 4 and 8. The twin beside the core on all
     # but the three where its NumPy search takes seconds: to 1e-6, as where one takes the
     # exact model and the other refines, both have the exact poles (to the refinement's 1e-10).
