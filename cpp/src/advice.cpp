@@ -62,26 +62,25 @@ std::vector<Advice> perturbation_advice(const System& system, double tau) {
 
 std::vector<Advice> damping_advice(const System& system, double tau) {
     std::vector<Advice> out;
-    const Structure& st = system.structure();
-    const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
-    const Eigen::VectorXd& Om = system.beam_frequencies();
-    for (int r = 0; r < system.n_equipment(); ++r) {
-        const Equipment& e = system.equipment()[r];
-        const double zeta = e.damping_ratio();
-        if (!(zeta > kValidatedDamping)) continue;
-        for (int i = 0; i < system.n_modes(); ++i) {
-            if (st.is_node_value(i + 1, phi(r, i))) continue;
-            const double g = std::sqrt(e.mass()) * phi(r, i);
-            if (std::abs(detuning(e.frequency(), Om[i])) > tuning_edge(tau, g)) continue;
-            out.push_back({"damping", r,
-                           item_name(r) + " has the damping ratio " + format_value(zeta) +
-                               " and is tuned to beam mode " + std::to_string(i + 1) + ", beyond " +
-                               format_value(kValidatedDamping) +
-                               ", the largest at which the first-order closed form of a tuned "
-                               "pair is checked (it takes damping as small): use "
-                               "method='envelope' or compare with method='exact'"});
-            break;
-        }
+    const auto& items = system.equipment();
+    // the tuned pairs (the perturbation analysis's, the one definition) only where an item is
+    // damped beyond the checks: the common case costs no second analysis
+    const bool any = std::any_of(items.begin(), items.end(), [](const Equipment& e) {
+        return e.damping_ratio() > kValidatedDamping;
+    });
+    if (!any) return out;
+    int last = -1;  // the pairs come by item, then mode: each item's first is its lowest mode
+    for (const TunedPair& p : perturbation_tuned_pairs(system, tau)) {
+        const double zeta = items[static_cast<std::size_t>(p.item)].damping_ratio();
+        if (p.item == last || !(zeta > kValidatedDamping)) continue;
+        last = p.item;
+        out.push_back({"damping", p.item,
+                       item_name(p.item) + " has the damping ratio " + format_value(zeta) +
+                           " and is tuned to beam mode " + std::to_string(p.mode) + ", beyond " +
+                           format_value(kValidatedDamping) +
+                           ", the largest at which the first-order closed form of a tuned "
+                           "pair is checked (it takes damping as small): use "
+                           "method='envelope' or compare with method='exact'"});
     }
     return out;
 }

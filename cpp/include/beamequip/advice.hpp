@@ -35,8 +35,9 @@ struct Advice {
 std::vector<Advice> perturbation_advice(const System& system, double tuning_threshold);
 
 /// W8, for the first-order closed form and §4 (the perturbation's modes are undamped and need
-/// none): an item tuned to a beam mode (|alpha| <= tuning_edge(tau, g)) whose damping ratio
-/// exceeds kValidatedDamping (one message per item, for its first such mode).
+/// none): an item of a tuned pair (perturbation_tuned_pairs) whose damping ratio exceeds
+/// kValidatedDamping (one message per item, for its lowest such mode). Called after those
+/// methods succeeded, so the analysis's errors cannot arise here.
 std::vector<Advice> damping_advice(const System& system, double tuning_threshold);
 
 /// W3: a time grid of step dt for Newmark or the sampled exact peak: every exact mode up to 3x

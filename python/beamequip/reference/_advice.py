@@ -25,7 +25,7 @@ from ._constants import (
     VALIDATED_MASS_RATIO,
 )
 from ._validate import fail, fmt
-from .perturbation import detuning, tuning_edge
+from .perturbation import detuning, perturbation_tuned_pairs, tuning_edge
 from .structure import MAX_MODES
 
 __all__ = [
@@ -103,33 +103,29 @@ def perturbation_advice(system: Any, tau: float) -> list[Advice]:
 
 
 def damping_advice(system: Any, tau: float) -> list[Advice]:
-    """W8 (the first-order closed form and §4): an item tuned to a beam mode whose damping
-    ratio exceeds VALIDATED_DAMPING, for its first such mode."""
-    out = []
-    st = system.structure
-    n = system.n_modes
-    Om = st.frequencies(n)
-    for r, e in enumerate(system.equipment):
-        zeta = e.damping_ratio
-        if not zeta > VALIDATED_DAMPING:
+    """W8 (the first-order closed form and §4): an item of a tuned pair
+    (``perturbation_tuned_pairs``, the one definition) whose damping ratio exceeds
+    VALIDATED_DAMPING, for its lowest such mode. The pairs are formed only where some item is
+    damped that much."""
+    out: list[Advice] = []
+    zeta = [e.damping_ratio for e in system.equipment]
+    if not any(z > VALIDATED_DAMPING for z in zeta):
+        return out
+    warned: set[int] = set()
+    for p in perturbation_tuned_pairs(system, tau):  # by item, then mode
+        if p.item in warned or not zeta[p.item] > VALIDATED_DAMPING:
             continue
-        phi = st.mode_shapes(n, e.x)
-        for i in range(n):
-            if st.is_node_value(i + 1, phi[i]):
-                continue
-            if abs(detuning(e.frequency, Om[i])) > tuning_edge(tau, math.sqrt(e.mass) * phi[i]):
-                continue
-            out.append(
-                Advice(
-                    "damping",
-                    r,
-                    f"equipment[{r}] has the damping ratio {fmt(zeta)} and is tuned to beam mode "
-                    f"{i + 1}, beyond {fmt(VALIDATED_DAMPING)}, the largest at which the "
-                    "first-order closed form of a tuned pair is checked (it takes damping as "
-                    "small): use method='envelope' or compare with method='exact'",
-                )
+        warned.add(p.item)
+        out.append(
+            Advice(
+                "damping",
+                p.item,
+                f"equipment[{p.item}] has the damping ratio {fmt(zeta[p.item])} and is tuned to "
+                f"beam mode {p.mode}, beyond {fmt(VALIDATED_DAMPING)}, the largest at which the "
+                "first-order closed form of a tuned pair is checked (it takes damping as "
+                "small): use method='envelope' or compare with method='exact'",
             )
-            break
+        )
     return out
 
 
