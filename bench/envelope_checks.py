@@ -7,6 +7,8 @@
     python bench/envelope_checks.py records --seeds 500-519 --out A.npy [--against B.npy]
     python bench/envelope_checks.py critical --seeds 1-50     # ~15 s
     python bench/envelope_checks.py damping                   # ~10 s
+    python bench/envelope_checks.py supports --seeds 1-10     # ~30 s
+    python bench/envelope_checks.py limits                    # ~10 s
 
 ``errors``: estimate/exact − 1 of the envelope estimate of every item, and bound/exact
 (``compare_estimates``, 60 systems a seed).
@@ -26,6 +28,16 @@ column. Run before and after a change that should not move the estimates (a spee
 
 ``critical``: as ``errors``, on ``near_critical_systems(60, seed)`` (items damped near
 critically), with the count of systems that took the exact model (``fallback``).
+
+``supports``: as ``errors``, on the same draws on the other support cases
+(``realistic_systems(60, seed, supports=OTHER_SUPPORTS)``: clamped, clamped–pinned and cantilever
+beams, one drawn for each system), by support case, for §4 and the envelope.
+
+``limits``: the two limits of docs/derivation.md Part IV §5 that no advisory guards yet, by
+example: a tuned pair whose damping is within a relative 1e-8 of the pair's exceptional point
+(its two poles coalesce), and items within a few 1e-6 L of a support (cases a search outside the
+random sets found). The envelope estimate against the exact peak and against Newmark (dt
+1e-6 s, in physical coordinates: near a clamped end the modal exact solution loses its digits).
 
 ``damping``: the first-order closed form (``response(method="closed_form")``) and §4
 (``method="spectrum"``) against the exact peak, for items of growing damping ratio on the
@@ -68,6 +80,113 @@ def errors(seeds: list[int]) -> None:
     )
     print(f"|error| > 5 %: {(abs(err) > 0.05).sum()}, > 10 %: {(abs(err) > 0.10).sum()}")
     print(f"bound/exact: min {ratio.min():.4f}; below 1: {(ratio < 1.0).sum()}")
+
+
+OTHER_SUPPORTS = ("clamped-clamped", "clamped-pinned", "clamped-free")
+
+
+def supports(seeds: list[int]) -> None:
+    rows = [r for s in seeds for r in compare_estimates(COUNT, s, supports=OTHER_SUPPORTS)]
+    print(f"{len(rows)} items of {COUNT * len(seeds)} systems (seeds {seeds[0]}-{seeds[-1]})")
+    print(
+        "| supports | items | envelope: min / median / max | beyond ±1 % / ±5 % "
+        "| bound/exact, min | §4: min / max | §4 beyond ±10 % | §4 refused |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+    for name in OTHER_SUPPORTS:
+        sel = [r for r in rows if r["supports"] == name]
+        e = np.array([r["envelope_error"] for r in sel])
+        b = np.array([r["bound_ratio"] for r in sel])
+        sp = np.array([r["spectrum_error"] for r in sel])
+        ok = sp[~np.isnan(sp)]
+        print(
+            f"| {name} | {e.size} | {e.min():+.3%} / {np.median(e):+.1e} / {e.max():+.3%} "
+            f"| {(abs(e) > 0.01).sum()} / {(abs(e) > 0.05).sum()} | {b.min():.4f} "
+            f"| {ok.min():+.1%} / {ok.max():+.1%} | {(abs(ok) > 0.10).sum()} "
+            f"| {int(np.isnan(sp).sum())} |"
+        )
+
+
+def limits(_seeds: list[int]) -> None:
+    import warnings
+
+    def row(name: str, system: Any, load: Any) -> None:
+        with warnings.catch_warnings():  # the advice is not what this shows
+            warnings.simplefilter("ignore", _core.AccuracyWarning)
+            est = system.peak_estimate(load, method="envelope")
+            ex = system.peak_response(load, method="exact", dt=1e-5)
+            nm = system.peak_response(load, method="newmark", dt=1e-6)
+        for r, e in enumerate(est):
+            print(
+                f"| {name} | {r} | {e.estimate:.4e} | {ex[r]:.4e} | {nm[r]:.4e} "
+                f"| {e.estimate / nm[r] - 1:+.2%} | {e.modes} |"
+            )
+
+    print("| case | item | envelope | exact | Newmark | envelope/Newmark − 1 | modes |")
+    print("|---|---|---|---|---|---|---|")
+    b = _core.Beam(1.728e10, 0.3729, 120.0)
+    load = _core.ImpactLoad.rectangular(1.0, 0.05, 90.0)
+    zeta_ep = 0.09972759200621464  # the pair's exceptional point, to 16 digits
+    for d in (0.0, 1e-10, 3e-10, 1e-9, 1e-8):
+        item = _core.Equipment.tuned(b, 1, 0.01, 30.0, -0.009246360375151773, zeta_ep * (1 + d))
+        row(
+            f"tuned pair, ζ at (1 + {d:g}) × its exceptional point's",
+            _core.System(b, [item], 20),
+            load,
+        )
+    # items near a support: (case, (EI, rhoA, L, supports), items (mass, k, c, x), n_modes,
+    # beam damping ratio, (pulse kind, duration, x_p)); found by a search outside the random sets
+    near_support = [
+        (
+            "floor beam, two items 2e-6 L from a pinned end",
+            (1.698e7, 159.0, 6.0, "pinned-pinned"),
+            [
+                (9.164454523552264, 698025.9279229266, 225.63647823896818, 6.0 - 1.2e-5),
+                (6.141663646763668, 49542.718161080746, 2.8102684464123113, 6.0 - 1.2e-5),
+            ],
+            20,
+            0.0,
+            ("half_sine", 0.04974723743437203, 4.2),
+        ),
+        (
+            "paper beam, items 2.7e-6 L and 3.4e-4 L from a pinned end",
+            (1.728e10, 0.3729, 120.0, "pinned-pinned"),
+            [
+                (0.5471732209254673, 931655.7615255332, 46.86603540744587, 119.99967619921777),
+                (1.3293310102238716, 28530.061167268734, 7.385840776792781, 119.95868675991295),
+            ],
+            20,
+            0.01568064721400414,
+            ("triangular", 0.008385037277887177, 7.868217236943881),
+        ),
+        (
+            "clamped–pinned beam, items 1e-6 L and 1e-3 L from the clamped end",
+            (1.728e10, 0.3729, 120.0, "clamped-pinned"),
+            [
+                (0.06704950849934521, 379019.20806579967, 0.5777120959978612, 1.2e-4),
+                (0.13284138772141657, 27971.55164407637, 1.2514704704714208, 0.12),
+            ],
+            30,
+            0.0025674999325722703,
+            ("half_sine", 0.0006755570638604472, 59.012000059499286),
+        ),
+        (
+            "cantilever, item 1 at 1e-6 L from the clamped end",
+            (1.728e10, 0.3729, 120.0, "clamped-free"),
+            [
+                (0.011320642650536441, 32.71095197740702, 0.04269400572899962, 119.99988),
+                (0.28289808890395257, 2713.1530608068283, 0.13824023667083488, 1.2e-4),
+                (0.14308037110708796, 214.69689997147645, 0.24281169220994464, 120.0),
+            ],
+            30,
+            0.0032063411902829497,
+            ("triangular", 0.002459066960418486, 26.83704785485658),
+        ),
+    ]
+    for name, (EI, rhoA, L, sup), items, n, zb, (kind, td, xp) in near_support:
+        beam = _core.Beam(EI, rhoA, L, supports=sup)
+        system = _core.System(beam, [_core.Equipment(*i) for i in items], n, zb)
+        row(name, system, getattr(_core.ImpactLoad, kind)(1.0, td, xp))
 
 
 def critical(seeds: list[int]) -> None:
@@ -203,7 +322,10 @@ def records(seeds: list[int], out: str, against: str | None) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("check", choices=["errors", "margin", "records", "critical", "damping"])
+    ap.add_argument(
+        "check",
+        choices=["errors", "margin", "records", "critical", "damping", "supports", "limits"],
+    )
     ap.add_argument("--seeds", default="1001-1010", help="a seed or a range lo-hi")
     ap.add_argument("--out", default="envelope_records.npy", help="records: the file to write")
     ap.add_argument("--against", help="records: an earlier file to compare with")
@@ -211,7 +333,14 @@ def main() -> None:
     if a.check == "records":
         records(_seeds(a.seeds), a.out, a.against)
     else:
-        checks = {"errors": errors, "margin": margin, "critical": critical, "damping": damping}
+        checks = {
+            "errors": errors,
+            "margin": margin,
+            "critical": critical,
+            "damping": damping,
+            "supports": supports,
+            "limits": limits,
+        }
         checks[a.check](_seeds(a.seeds))
 
 

@@ -34,14 +34,26 @@ constexpr std::size_t kMaxCandidates = 8;
 // gives its maximum (see search()).
 constexpr double kQuadraticStep = 1e-5;
 
-// The load as the recurrences use it: knots, ∫|p| and the total variation including the jumps
-// from and to zero at the ends (Part IV §4).
+// The load as the recurrences use it: knots, the values divided by `scale`, ∫|p| and the total
+// variation including the jumps from and to zero at the ends (Part IV §4). The problem is
+// linear in p, so the estimates are computed for p / scale and multiplied by scale: the power
+// of two that brings max |p| into [1, 2). Dividing by a power of two is exact, so a load of any
+// other amplitude gives the same digits as before, and none overflows or underflows in the
+// products (u'², u u'') that a peak of 1e160 or 1e-160 [length] would square.
 struct Pulse {
     const Eigen::VectorXd& t;
     const Eigen::VectorXd& p;
+    double scale = 1.0;
     double abs_impulse = 0.0, variation = 0.0;
 
-    explicit Pulse(const ImpactLoad& load) : t(load.times()), p(load.values()) {
+    Pulse(const ImpactLoad& load, Eigen::VectorXd& scaled) : t(load.times()), p(scaled) {
+        const double top = load.values().cwiseAbs().maxCoeff();
+        if (top > 0.0) {
+            int e = 0;
+            std::frexp(top, &e);  // top = f 2^e, f in [0.5, 1)
+            scale = std::ldexp(1.0, e - 1);
+        }
+        scaled = load.values() / scale;
         const Eigen::Index n = t.size();
         variation = std::abs(p[0]) + std::abs(p[n - 1]);
         for (Eigen::Index k = 0; k + 1 < n; ++k) {
@@ -337,6 +349,7 @@ struct Workspace {
     std::optional<detail::Characteristic> characteristic;
     PoleModel model;
     Eigen::VectorXd phi_p;  // the load's mode shapes φ_i(x_p)
+    Eigen::VectorXd scaled_load;  // the load's values / Pulse::scale
     detail::WindowBuffers window;
     SearchBuffers search;
     Terms T;
@@ -467,6 +480,8 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
             }
             rest = 0.0;
             for (std::size_t q = k; q < order.size(); ++q) rest += c[static_cast<std::size_t>(order[q])];
+            // a non-finite term would never let the loop below end: the exact model instead
+            if (!std::isfinite(rest) || !std::isfinite(pk.value)) return false;
             if (rest <= options.tolerance * pk.value) break;
             // re-rank what is left out, and add poles until the rest is below the tolerance
             detail::stable_sort(order.begin() + static_cast<long>(k), order.end(), larger, ws.merge);
@@ -550,15 +565,26 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
     // the load position is checked before any fallback below
     Eigen::VectorXd& phi_p = ws.phi_p;
     system.load_shapes(x_p, phi_p);
-    const Pulse P(load);
+    const Pulse P(load, ws.scaled_load);
     std::vector<EnvelopeEstimate> out;
+    // the estimates of p / scale, in the load's own units
+    auto in_load_units = [&] {
+        for (EnvelopeEstimate& e : out) {
+            e.estimate *= P.scale;
+            e.bound *= P.scale;
+            e.neglected *= P.scale;
+        }
+    };
     if (options.modes != "exact") {
         std::string fallback;
         try {
             PoleModel& model = ws.model;
             first_order_pole_model(system, x_p, phi_p, options.tuning_threshold, false, model);
             detail::Characteristic& ch = ws.characteristic_of(system, phi_p);
-            if (estimate_with(system, model, &ch, P, options, "", ws, out)) return out;
+            if (estimate_with(system, model, &ch, P, options, "", ws, out)) {
+                in_load_units();
+                return out;
+            }
             // a first-order pole that matters was too far from its exact root to be refined
             // (a strongly coupled cluster), or found only roots of the other kind (an item
             // damped near critically: its first-order pair is two real roots, or the reverse)
@@ -574,10 +600,12 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
         }
         PoleModel exact = exact_pole_model(system, x_p);
         estimate_with(system, exact, nullptr, P, options, fallback, ws, out);
+        in_load_units();
         return out;
     }
     PoleModel exact = exact_pole_model(system, x_p);
     estimate_with(system, exact, nullptr, P, options, "", ws, out);
+    in_load_units();
     return out;
 }
 

@@ -134,6 +134,21 @@ void append_pole(PoleList& out, cd s, double w, const Eigen::MatrixXd& F, const 
     }
 }
 
+// A single mode damped exactly critically: its two real roots coincide, and a double pole has
+// no residue (its response is t e^{st}). The perturbation analysis refuses it, naming the
+// parameter (the envelope estimate then takes the exact model, whose eigen-solution splits it).
+[[noreturn]] void critical_mode(const System& system, int state) {
+    const std::string req =
+        "other than exactly critical for the first-order pole model (a double pole has no "
+        "residue; the exact model splits it)";
+    const int m = system.n_equipment();
+    if (state < m) {
+        const Equipment& e = system.equipment()[static_cast<std::size_t>(state)];
+        fail_item(state, "damping", req, e.damping());
+    }
+    fail(system.damping_parameter(state - m), req, system.damping_ratios()[state - m]);
+}
+
 // Append the poles of the damped block M ÿ + C ẏ + K y = b p (k generalized coordinates y,
 // physical shape F y): complex ones with weight 2 (Im > 0 kept), real ones with weight 1.
 // Kk: the block's size at compile time (2, the tuned pair: solved in closed form where
@@ -556,6 +571,7 @@ void first_order_pole_model(const System& system, const Point& x_p, const Eigen:
             } else {
                 const double q = std::sqrt(disc);
                 const double s1 = (-Cd[j] + q) / (2.0 * Md[j]), s2 = (-Cd[j] - q) / (2.0 * Md[j]);
+                if (s1 == s2) critical_mode(system, state);
                 fill(push(s1, 1.0, state), s1, bj / (Md[j] * (s1 - s2)));
                 fill(push(s2, 1.0, state), s2, bj / (Md[j] * (s2 - s1)));
             }
@@ -613,6 +629,14 @@ void first_order_pole_model(const System& system, const Point& x_p, const Eigen:
     } else {
         out.all_residues.resize(0, 0);
     }
+    // a group's double pole (its block damped exactly critically) has no residue either: the
+    // item rows, which the estimate uses, are checked (an m × nP block, not the N × nP one)
+    if (!out.residues.allFinite()) {
+        fail("damping",
+             "such that no pole of the first-order model is double (it has no "
+             "residue; the exact model splits it)",
+             "a double pole");
+    }
     out.first_order_error = Eigen::VectorXd::Constant(nP, -1.0);
     out.exact.assign(static_cast<std::size_t>(nP), false);
     out.undamped_frequencies = lam.sqrt().matrix();
@@ -665,6 +689,9 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
         }
         if (!ok) return false;
         ch.residues(R);
+        // a root where the characteristic's derivative vanishes (a double root: a mode damped
+        // exactly critically, a pair at its exceptional point) has no finite residue
+        if (!R.allFinite()) return false;
         if (model.weights[j] == 1.0) {  // a real root: its round-off off the axis dropped
             s = cd(s.real(), 0.0);
             R = R.real().cast<cd>();

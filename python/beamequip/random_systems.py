@@ -14,6 +14,10 @@ triangular pulse:
   each item at least 0.3 of its mode's peak amplitude away from a node;
 * loads: duration log-uniform in [0.05, 3] T₁, position uniform in [0.05, 0.95] L.
 
+The beams are simply supported unless ``supports`` says otherwise: then the same draws on a
+clamped, clamped–pinned or cantilever beam (one support case, or one drawn for each system),
+the node rule taken on that beam's own mode shapes.
+
 ``modal_systems`` gives structures by their modal data instead, as an FE model's eigen-solution
 would (see its text): many modes, in nearly repeated pairs, with several items on the low ones.
 ``near_critical_systems`` gives items damped near critically, where first order can put an
@@ -27,6 +31,7 @@ puts the sampling error of a peak below 1 − cos(π/200) = 1.2e-4.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -61,6 +66,14 @@ def _log_uniform(rng: np.random.Generator, lo: float, hi: float) -> float:
     return math.exp(rng.uniform(math.log(lo), math.log(hi)))
 
 
+def _peak_amplitudes(beam: Any, n: int) -> list[float]:
+    """max |φ_i| over the span of the beam's modes 1..n [1/sqrt(mass)], on a grid of 12 000
+    intervals (the antinodes of a pinned beam's first three modes lie on it; elsewhere the
+    grid's miss, below 1e-7 relative, only moves the node rule's 0.3 by as much)."""
+    x = np.linspace(0.0, beam.L, 12001)
+    return [float(np.max(np.abs(beam.mode_shape(i, x)))) for i in range(1, n + 1)]
+
+
 def _implementation(count: int, impl: Any) -> Any:
     """The module whose classes a generator builds (``beamequip`` unless given), once ``count``
     is checked (an integer >= 1)."""
@@ -71,7 +84,9 @@ def _implementation(count: int, impl: Any) -> Any:
     return impl
 
 
-def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]:
+def realistic_systems(
+    count: int, seed: int = 0, impl: Any = None, supports: str | Sequence[str] = "pinned-pinned"
+) -> list[Case]:
     """``count`` random realistic systems (see the module's text), the same for the same seed.
 
     Parameters
@@ -82,14 +97,24 @@ def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]
         Seed of ``numpy.random.default_rng``.
     impl : module, optional
         ``beamequip`` (default) or ``beamequip.reference``: whose classes to build.
+    supports : str or sequence of str, default "pinned-pinned"
+        The beams' support case (one of ``SUPPORTS``), or several: one of them drawn for each
+        system. The default draws exactly what earlier versions drew for the same seed.
     """
     impl = _implementation(count, impl)
+    choices = [supports] if isinstance(supports, str) else list(supports)
+    bad = [c for c in choices if c not in impl.SUPPORTS]
+    if bad or not choices:
+        raise ValueError(f"supports must be among {tuple(impl.SUPPORTS)}, got {supports!r}")
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(int(count)):
         spec = PAPER_BEAM if rng.random() < 0.5 else FLOOR_BEAM
-        beam = impl.Beam(spec["EI"], spec["rhoA"], spec["L"])
+        # a draw only where there is a choice: the default keeps the earlier systems
+        sup = choices[int(rng.integers(0, len(choices)))] if len(choices) > 1 else choices[0]
+        beam = impl.Beam(spec["EI"], spec["rhoA"], spec["L"], supports=sup)
         L = spec["L"]
+        peak = _peak_amplitudes(beam, 3)
         Om = beam.frequencies(3)
         zb = 0.0 if rng.random() < 0.3 else rng.uniform(0.0, 0.03)
         m = int(rng.integers(1, 4))
@@ -101,7 +126,7 @@ def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]
             while True:
                 x = rng.uniform(0.05, 0.95) * L
                 mode = int(rng.integers(1, 4))
-                if abs(math.sin(mode * math.pi * x / L)) > 0.3:
+                if abs(beam.mode_shape(mode, x)) > 0.3 * peak[mode - 1]:
                     break
             if cluster and r > 0 and rng.random() < 0.7:
                 prev = items[-1]
@@ -125,6 +150,8 @@ def realistic_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]
         kind = KINDS[int(rng.integers(0, 3))]
         load = getattr(impl.ImpactLoad, kind)(1.0, td, rng.uniform(0.05, 0.95) * L)
         beam_name = "paper beam" if spec is PAPER_BEAM else "floor beam"
+        if sup != "pinned-pinned":
+            beam_name += f" ({sup})"
         desc = f"{beam_name}, zeta_b={zb:.3f}, items {'/'.join(kinds)}, {kind} t_d/T1={td / T1:.2f}"
         out.append(Case(system, load, tuple(kinds), desc))
     return out
@@ -266,10 +293,13 @@ def exact_peaks(case: Case) -> np.ndarray:
     )
 
 
-def compare_estimates(count: int, seed: int = 0) -> list[dict[str, Any]]:
+def compare_estimates(
+    count: int, seed: int = 0, supports: str | Sequence[str] = "pinned-pinned"
+) -> list[dict[str, Any]]:
     """The §4 estimate and the envelope estimate of every item of ``count`` random systems
-    against the exact peak (:func:`exact_peaks`): one row per item, with ``system`` (its
-    index), ``item``, ``kind`` (tuned<l>/detuned/cluster), ``description``, ``exact``,
+    (``realistic_systems(count, seed, supports=supports)``) against the exact peak
+    (:func:`exact_peaks`): one row per item, with ``system`` (its index), ``item``, ``kind``
+    (tuned<l>/detuned/cluster), ``supports``, ``description``, ``exact``,
     ``spectrum`` (§4) with its ``formula``, ``envelope`` and ``bound`` [length], and the errors
     ``spectrum_error``, ``envelope_error`` (estimate/exact − 1) and ``bound_ratio``. Where the
     perturbation analysis refuses a system (an item coupled too strongly for first order), §4
@@ -282,7 +312,7 @@ def compare_estimates(count: int, seed: int = 0) -> list[dict[str, Any]]:
     from ._warnings import AccuracyWarning
 
     rows = []
-    for k, case in enumerate(realistic_systems(count, seed)):
+    for k, case in enumerate(realistic_systems(count, seed, supports=supports)):
         ex = exact_peaks(case)
         with warnings.catch_warnings():  # the errors are the point here, not the advice
             warnings.simplefilter("ignore", AccuracyWarning)
@@ -298,6 +328,7 @@ def compare_estimates(count: int, seed: int = 0) -> list[dict[str, Any]]:
                     "system": k,
                     "item": r,
                     "kind": case.items[r],
+                    "supports": case.system.structure.supports,
                     "description": case.description,
                     "exact": float(x),
                     "spectrum": s_est,

@@ -48,6 +48,16 @@ double exact_peak_of(const System& s, const ImpactLoad& load, int item, double t
     return exact_peak(s, load, dt, t_end)[item];
 }
 
+// The estimate of item 0 under paper::pulse() took the exact model, its fallback naming
+// `reason`, and is within the envelope's budget of the exact peak (2 tolerance + sampling).
+void expect_exact_model_fallback(const System& s, const std::string& reason) {
+    const EnvelopeEstimate e = envelope_estimate(s, paper::pulse())[0];
+    EXPECT_EQ(e.modes, "exact");
+    EXPECT_NE(e.fallback.find(reason), std::string::npos) << e.fallback;
+    EXPECT_NEAR(e.estimate / exact_peak_of(s, paper::pulse(), 0, e.t_end), 1.0,
+                2.0 * kEnvelopeTolerance + 1e-4);
+}
+
 }  // namespace
 
 TEST(Poles, RefinedFirstOrderModelIsTheExactOne) {
@@ -240,11 +250,32 @@ TEST(Envelope, ItemTunedAboveTheModesFallsBackToTheExactModel) {
     // ("n_modes must be >= 12"), the exact model has no such limit
     const Beam b = paper::beam();
     const System s(b, {Equipment::tuned(b, 12, 0.01, 45.0, 0.0, 0.01)}, 10);
-    const EnvelopeEstimate e = envelope_estimate(s, paper::pulse())[0];
-    EXPECT_EQ(e.modes, "exact");
-    EXPECT_NE(e.fallback.find("n_modes"), std::string::npos) << e.fallback;
-    EXPECT_NEAR(e.estimate / exact_peak_of(s, paper::pulse(), 0, e.t_end), 1.0,
-                2.0 * kEnvelopeTolerance + 1e-4);
+    expect_exact_model_fallback(s, "n_modes");
+}
+
+TEST(Envelope, BeamDampedExactlyCriticallyTakesTheExactModel) {
+    // ζ = 1 makes a beam mode a double pole, which has no residue: first order refuses it,
+    // naming the parameter, and the estimate takes the exact model (the residue's NaN used to
+    // keep the selection's loop from ending)
+    const Beam b = paper::beam();
+    const System s(b, {Equipment::tuned(b, 1, 0.01, 30.0, 0.0, 0.02)}, 4, 1.0);
+    EXPECT_THROW(first_order_pole_model(s, paper::kXp, kDefaultTuningThreshold),
+                 std::invalid_argument);
+    expect_exact_model_fallback(s, "beam_damping_ratio");
+}
+
+TEST(Envelope, LoadAmplitudeFarFromOneScalesExactly) {
+    // computed for p / 2^k: the same digits for any amplitude, no overflow at 1e300
+    const Beam b = paper::beam();
+    const System s(b, {Equipment::tuned(b, 1, 0.01, 30.0, 0.0, 0.02)}, 20);
+    const auto unit = envelope_estimate(s, ImpactLoad::rectangular(1.0, 0.05, paper::kXp))[0];
+    for (double k : {-950.0, -520.0, 540.0, 990.0}) {
+        const double a = std::ldexp(1.0, static_cast<int>(k));  // a power of two: exact
+        const auto e = envelope_estimate(s, ImpactLoad::rectangular(a, 0.05, paper::kXp))[0];
+        EXPECT_EQ(e.estimate, unit.estimate * a) << k;
+        EXPECT_EQ(e.bound, unit.bound * a) << k;
+        EXPECT_EQ(e.time, unit.time) << k;
+    }
 }
 
 TEST(Envelope, BadOptionsNameTheParameter) {

@@ -42,7 +42,8 @@ def exact(system, load, **kw):
 def to_reference(system, load):
     b = system.beam
     items = [ref.Equipment(e.mass, e.stiffness, e.damping, e.x) for e in system.equipment]
-    rs = ref.System(ref.Beam(b.EI, b.rhoA, b.L), items, system.n_modes, system.beam_damping_ratio)
+    beam = ref.Beam(b.EI, b.rhoA, b.L, supports=b.supports)
+    rs = ref.System(beam, items, system.n_modes, system.beam_damping_ratio)
     rl = ref.ImpactLoad.sampled(np.asarray(load.times), np.asarray(load.values), load.x)
     return rs, rl
 
@@ -395,6 +396,77 @@ def test_strong_coupling_refined_or_falls_back_to_exact_modes():
     assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
 
 
+OTHER_SUPPORTS = ("clamped-clamped", "clamped-pinned", "clamped-free")
+SUPPORTED = rsys.realistic_systems(24, seed=20261225, supports=OTHER_SUPPORTS)
+
+
+def test_other_supports_within_error_of_exact():
+    # The estimate is written in Omega_i and phi_i(point) only (Part IV): on the other support
+    # cases it keeps the error budget of ERR, and its bound is still a bound. The twin beside
+    # the core on every fourth system (the same poles and maximum, as in test_core_and_twin_agree).
+    assert {c.system.structure.supports for c in SUPPORTED} == set(OTHER_SUPPORTS)
+    for k, case in enumerate(SUPPORTED):
+        ex = rsys.exact_peaks(case)
+        core = estimate(case.system, case.load)
+        for e, x in zip(core, ex, strict=True):
+            assert e.estimate == pytest.approx(x, rel=ERR), (k, e.item, case.description)
+            assert e.bound >= x, (k, e.item, case.description)
+        if k % 4 == 0:
+            rs, rl = to_reference(case.system, case.load)
+            twin = rs.peak_estimate(rl, method="envelope")
+            for e, t in zip(core, twin, strict=True):
+                assert t.estimate == pytest.approx(e.estimate, rel=1e-6), (k, e.item)
+
+
+def test_other_supports_are_drawn_as_asked():
+    one = rsys.realistic_systems(3, seed=5, supports="clamped-free")
+    assert {c.system.structure.supports for c in one} == {"clamped-free"}
+    assert "clamped-free" in one[0].description
+    # the default draws what it always drew: the same systems as an explicit pinned-pinned
+    a = rsys.realistic_systems(4, seed=5)
+    b = rsys.realistic_systems(4, seed=5, supports="pinned-pinned")
+    assert [c.description for c in a] == [c.description for c in b]
+    with pytest.raises(ValueError, match="supports must be among"):
+        rsys.realistic_systems(2, seed=5, supports="free-free")
+    with pytest.raises(ValueError, match="supports must be among"):
+        rsys.realistic_systems(2, seed=5, supports=())
+
+
+@pytest.mark.parametrize("impl", [be, ref], ids=["core", "reference"])
+@pytest.mark.parametrize("n_modes", [3, 4, 20])
+def test_beam_damped_exactly_critically(impl, n_modes):
+    # A mode damped exactly critically is a double pole, which has no residue: first order
+    # refuses it, naming the parameter, and the estimate takes the exact model (the core's call
+    # never returned before: the residue's NaN kept the selection's loop going).
+    beam = impl.Beam(1.728e10, 0.3729, 120.0)
+    item = impl.Equipment.tuned(beam, 1, 0.01, 30.0, 0.0, 0.02)
+    s = impl.System(beam, [item], n_modes, 1.0)
+    load = impl.ImpactLoad.rectangular(1.0, 0.05, 90.0)
+    e = s.peak_estimate(load, method="envelope")[0]
+    x = s.peak_response(load, method="exact", dt=rsys.reference_dt(s))[0]
+    assert e.estimate == pytest.approx(x, rel=ERR) and e.bound >= x
+    if n_modes >= 4:  # mode 4 and above: no item mode near enough to split them
+        assert e.modes == "exact" and "critical" in e.fallback
+        with pytest.raises(ValueError, match="beam_damping_ratio must be other than exactly"):
+            impl.pole_model(s, load.x, "perturbation", 3.0, False)
+
+
+@pytest.mark.parametrize("impl", [be, ref], ids=["core", "reference"])
+def test_load_amplitude_far_from_one(impl):
+    # The problem is linear in the load; the core computes it for p / 2^k (exact) so that no
+    # product of the search (u'², u u'') overflows or underflows: peaks of 1e-290 to 1e290.
+    beam = impl.Beam(1.728e10, 0.3729, 120.0)
+    s = impl.System(beam, [impl.Equipment.tuned(beam, 1, 0.01, 30.0, 0.0, 0.02)], 20)
+    unit = s.peak_estimate(impl.ImpactLoad.rectangular(1.0, 0.05, 90.0), method="envelope")[0]
+    for a in (1e-285, 1e-157, 3.7, 1e165, 1e295):
+        e = s.peak_estimate(impl.ImpactLoad.rectangular(a, 0.05, 90.0), method="envelope")[0]
+        # a few ulps: the amplitude's own rounding in p and in the division below
+        assert e.estimate / a == pytest.approx(unit.estimate, rel=1e-13), a
+        assert e.bound / a == pytest.approx(unit.bound, rel=1e-13), a
+        # where |u| is flat at its maximum, its time is fixed only to ~sqrt(eps) relative
+        assert e.time == pytest.approx(unit.time, rel=1e-7), a
+
+
 NEAR_CRITICAL = rsys.near_critical_systems(16, seed=20261224)
 NEAR_CRITICAL_TWIN = rsys.near_critical_systems(16, seed=20261224, impl=ref)
 
@@ -403,19 +475,18 @@ def test_items_damped_near_critically():
     # A complex pole stands for a conjugate pair: it takes no real root and no pair another
     # pole took (docs/derivation.md Part IV §2, "A root of the pole's kind"), else the exact
     # model. Before the rule, systems 0, 1, 4 and 13 were 8 to 75 times their exact peaks,
-    # and the twin disagreed with the core on 0, 1, 4 and 8. The twin beside the core on all
-    # but the three where its NumPy search takes seconds: to 1e-6, as where one takes the
-    # exact model and the other refines, both have the exact poles (to the refinement's 1e-10).
+    # and the twin disagreed with the core on 0, 1, 4 and 8. The twin beside the core on every
+    # system: to 1e-6, as where one takes the exact model and the other refines, both have the
+    # exact poles (to the refinement's 1e-10).
     for k, case in enumerate(NEAR_CRITICAL):
         ex = rsys.exact_peaks(case)
         core = estimate(case.system, case.load)
         for e, x in zip(core, ex, strict=True):
             assert e.estimate == pytest.approx(x, rel=ERR), (k, e.item, e.fallback, case)
             assert e.bound >= x, (k, e.item)
-        if k not in (2, 12, 13):
-            twin = NEAR_CRITICAL_TWIN[k]
-            for e, t in zip(core, estimate(twin.system, twin.load), strict=True):
-                assert t.estimate == pytest.approx(e.estimate, rel=1e-6), (k, e.item)
+        twin = NEAR_CRITICAL_TWIN[k]
+        for e, t in zip(core, estimate(twin.system, twin.load), strict=True):
+            assert t.estimate == pytest.approx(e.estimate, rel=1e-6), (k, e.item)
 
 
 def test_modes_exact_and_perturbation_agree():

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -100,6 +100,20 @@ class PoleModel:
     def __repr__(self) -> str:
         x_p = f"'{self.x_p}'" if isinstance(self.x_p, str) else _v.fmt(self.x_p)
         return f"PoleModel(method={self.method!r}, n_poles={len(self)}, x_p={x_p})"
+
+
+def _critical_mode(system: Any, state: int) -> NoReturn:
+    """Refuse a single mode damped exactly critically: its two real roots coincide, and a
+    double pole has no residue (as the core; the envelope then takes the exact model)."""
+    req = (
+        "other than exactly critical for the first-order pole model (a double pole has no "
+        "residue; the exact model splits it)"
+    )
+    m = len(system.equipment)
+    if state < m:
+        _v.fail(f"equipment[{state}].damping", req, system.equipment[state].damping, item=state)
+    i = state - m
+    _v.fail(system._damping_parameter(i), req, float(system.damping_ratios[i]))
 
 
 def _dominant(system: Any, psi: np.ndarray) -> int:
@@ -235,6 +249,8 @@ def first_order_pole_model(
             else:
                 sq_disc = math.sqrt(disc)
                 r1, r2 = (-Cj + sq_disc) / (2.0 * Mj), (-Cj - sq_disc) / (2.0 * Mj)
+                if r1 == r2:
+                    _critical_mode(system, _dominant(system, psi))
                 roots += [
                     (complex(r1), 1.0, complex(bg[0] / (Mj * (r1 - r2)))),
                     (complex(r2), 1.0, complex(bg[0] / (Mj * (r2 - r1)))),

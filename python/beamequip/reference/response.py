@@ -339,28 +339,31 @@ def _convolve(
     :math:`q(a + h) = e^{sh}q(a) + q_0 h\varphi_1(sh) + \sigma h^2\varphi_2(sh)`.
     Returns (nt, nP) complex.
     """
-    nP = poles.size
-    out = np.zeros((t.size, nP), dtype=complex)
-    q = np.zeros(nP, dtype=complex)
-    # pieces: before the first knot (zero load, q stays 0), segments, after
+    t = np.asarray(t, dtype=float)
+    out = np.zeros((t.size, poles.size), dtype=complex)
+    a, b = times[:-1], times[1:]
+    q0 = values[:-1]
+    sl = (values[1:] - q0) / (b - a)
+    # q at every knot: the recurrence above, its φ's for all segments in one evaluation
+    h = (b - a)[:, None]
+    z = poles[None, :] * h
+    p1, p2 = _phi12(z)
+    ez = np.exp(z)
+    qk = np.zeros((times.size, poles.size), dtype=complex)
     for j in range(times.size - 1):
-        a, b = float(times[j]), float(times[j + 1])
-        q0 = float(values[j])
-        sl = (float(values[j + 1]) - q0) / (b - a)
-        sel = np.flatnonzero((t > a) & (t <= b))
-        if sel.size:
-            tau = (t[sel] - a)[:, None]
-            z = poles[None, :] * tau
-            p1, p2 = _phi12(z)
-            out[sel] = np.exp(z) * q[None, :] + q0 * tau * p1 + sl * tau * tau * p2
-        h = b - a
-        z = poles * h
-        p1, p2 = _phi12(z)
-        q = np.exp(z) * q + q0 * h * p1 + sl * h * h * p2
-    tl = float(times[-1])
-    sel = np.flatnonzero(t > tl)
-    if sel.size:
-        out[sel] = np.exp(poles[None, :] * (t[sel] - tl)[:, None]) * q[None, :]
+        qk[j + 1] = ez[j] * qk[j] + q0[j] * h[j] * p1[j] + sl[j] * h[j] * h[j] * p2[j]
+    # each time from the knot that starts its segment: before the first knot q = 0, after the
+    # last the free decay of q at that knot
+    seg = np.searchsorted(times, t, side="left") - 1  # times[seg] < t <= times[seg + 1]
+    inside = (seg >= 0) & (seg < times.size - 1)
+    k = seg[inside]
+    tau = (t[inside] - a[k])[:, None]
+    zt = poles[None, :] * tau
+    p1, p2 = _phi12(zt)
+    out[inside] = np.exp(zt) * qk[k] + q0[k, None] * tau * p1 + sl[k, None] * tau * tau * p2
+    after = t > times[-1]
+    if after.any():
+        out[after] = np.exp(poles[None, :] * (t[after] - times[-1])[:, None]) * qk[-1][None, :]
     return out
 
 
