@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "beamequip/constants.hpp"
+
 namespace beamequip::detail {
 
 namespace {
@@ -23,8 +25,8 @@ constexpr double kKeptSteps = 8.0;
 // frozen_root: at most kFrozenSteps steps; where a change of the null vector is more than
 // kFrozenRate of the one before, the shift is too far from the root and A is factored again at
 // the current s (at most kFrozenFactorizations times in all; eigen_root factors at every step).
-// Converged once a step is below 1e-14 |s| and the null vector's direction changes by at most
-// kFrozenNull (the round-off of inverse iteration itself: an error of the residues of that
+// Converged once a step is below kRootAccuracy |s| and the null vector's direction changes by
+// at most kFrozenNull (the round-off of inverse iteration itself: an error of the residues of that
 // order).
 constexpr int kFrozenSteps = 24;
 constexpr double kFrozenRate = 0.25;
@@ -114,14 +116,14 @@ void reset(Mat& A, Mat& Ap, Eigen::Index K, bool derivative) {
 // clipped), and `clipped` whether this one was. A step of relative size 1e-10 leaves an error
 // of the order of its square, far below the round-off of s. Earlier, once Newton is quadratic
 // near a simple root (e_{k+1} ~ C e_k², the steps being the errors, C ~ |delta_k|/|delta_{k-1}|²),
-// the error left after delta_k is ~ |delta_k|³/|delta_{k-1}|²: below 1e-14 |s| the step that
-// would measure it is not taken (the contraction condition keeps the estimate in the quadratic
+// the error left after delta_k is ~ |delta_k|³/|delta_{k-1}|²: below kRootAccuracy |s| the step
+// that would measure it is not taken (the contraction condition keeps the estimate in the quadratic
 // regime).
 bool converged(double step2, double prev2, bool clipped, double s2) {
     if (step2 <= 1e-20 * s2) return true;
     if (clipped || !(prev2 > 0.0) || step2 > 1e-4 * prev2) return false;
     const double r = step2 / s2, r1 = prev2 / s2;  // relative, squared
-    return r * r * r <= 1e-28 * r1 * r1;
+    return r * r * r <= kRootAccuracy * kRootAccuracy * r1 * r1;
 }
 
 // One Newton step of every loop below, real (on ω) or complex (on s): `delta` cut to
@@ -683,7 +685,7 @@ bool Characteristic::frozen_root(cd seed, double max_step, cd& s) {
         // this step is about rate x change (no rate before two residual steps)
         const double left =
             prev_change < HUGE_VAL ? change * std::min(1.0, change / prev_change) : change;
-        if (len <= 1e-14 * std::abs(s) && left <= kFrozenNull) {
+        if (len <= kRootAccuracy * std::abs(s) && left <= kFrozenNull) {
             m_root = s;
             m_null_ready = true;
             if (m_block) ++m_block_roots;

@@ -80,6 +80,29 @@ double pole_bound(const PoleModel& model, const Pulse& P, int r, Eigen::Index j)
            P.modal_bound(model.poles[j]);
 }
 
+// A summed pole whose term nearly cancels against a pole next to it: within kNearDouble |s_j|
+// of another pole of the model (or of its own conjugate), and carrying more than
+// kCancellation times the item's estimate. That is a nearly double pair (a damped tuned pair
+// near its exceptional point; damping near critical), whose residues grow as 1/|s_j − s_k|
+// and cancel: the estimate is their difference, and the residues from Newton's roots leave it
+// with too few digits there (Part IV §5, "A nearly double pair"); the exact model's
+// eigen-solution keeps them. Only the rare poles above the cancellation threshold are
+// compared, so the check costs nothing on most systems.
+bool cancels_with_a_near_pole(const PoleModel& model, const std::vector<Eigen::Index>& summed,
+                              const std::vector<double>& c, double estimate) {
+    const Eigen::Index nP = model.size();
+    for (Eigen::Index j : summed) {
+        if (!(c[static_cast<std::size_t>(j)] > kCancellation * estimate)) continue;
+        const cd sj = model.poles[j];
+        const double near2 = kNearDouble * kNearDouble * std::norm(sj);
+        if (model.weights[j] == 2.0 && 4.0 * sj.imag() * sj.imag() < near2) return true;
+        for (Eigen::Index k = 0; k < nP; ++k) {
+            if (k != j && std::norm(sj - model.poles[k]) < near2) return true;
+        }
+    }
+    return false;
+}
+
 // The summed poles of one item: weighted residues wR_j = w_j R_rj, so u = Re Σ wR_j q_j.
 struct Terms {
     std::vector<cd> s, wR;
@@ -350,6 +373,7 @@ struct Workspace {
     PoleModel model;
     Eigen::VectorXd phi_p;  // the load's mode shapes φ_i(x_p)
     Eigen::VectorXd scaled_load;  // the load's values / Pulse::scale
+    bool near_double = false;     // estimate_with refused a nearly double, cancelling pair
     detail::WindowBuffers window;
     SearchBuffers search;
     Terms T;
@@ -500,6 +524,10 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
             if (!model.exact[static_cast<std::size_t>(j)]) e.refined = false;
             e.first_order_error = std::max(e.first_order_error, model.first_order_error[j]);
         }
+        if (ch && cancels_with_a_near_pole(model, T.index, c, pk.value)) {
+            ws.near_double = true;
+            return false;
+        }
         // the dominant poles at the peak
         const Evaluator ev{T, P, ws.search.qk, T.s.size()};
         double u, du, d2u;
@@ -581,17 +609,24 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             PoleModel& model = ws.model;
             first_order_pole_model(system, x_p, phi_p, options.tuning_threshold, false, model);
             detail::Characteristic& ch = ws.characteristic_of(system, phi_p);
+            ws.near_double = false;
             if (estimate_with(system, model, &ch, P, options, "", ws, out)) {
                 in_load_units();
                 return out;
             }
             // a first-order pole that matters was too far from its exact root to be refined
             // (a strongly coupled cluster), or found only roots of the other kind (an item
-            // damped near critically: its first-order pair is two real roots, or the reverse)
+            // damped near critically: its first-order pair is two real roots, or the reverse);
+            // or a summed pair is nearly double and cancels (cancels_with_a_near_pole)
             fallback =
-                "a first-order pole that carries the peak is too far off its exact root "
-                "to be refined, or its exact roots are of the other kind (real for a "
-                "complex pole: damping near critical)";
+                ws.near_double
+                    ? "a summed pole's term cancels against a pole within a relative 1e-3 of "
+                      "it (a nearly double pair: a damped tuned pair near its exceptional "
+                      "point, or damping near critical), where the refined residues lose "
+                      "their digits"
+                    : "a first-order pole that carries the peak is too far off its exact root "
+                      "to be refined, or its exact roots are of the other kind (real for a "
+                      "complex pole: damping near critical)";
         } catch (const std::invalid_argument& err) {
             // the perturbation analysis refuses the system (an item tuned to a mode above
             // n_modes; a cluster too strongly coupled for first order is solved on its block,

@@ -24,6 +24,7 @@ from ._warnings import AccuracyWarning
 if TYPE_CHECKING:  # the names the core provides, for type checkers
     from ._core import (
         ALPHA_MAX,
+        CANCELLATION,
         DEFAULT_TUNING_THRESHOLD,
         DOMINANT_SHARE,
         ENVELOPE_TOLERANCE,
@@ -33,6 +34,7 @@ if TYPE_CHECKING:  # the names the core provides, for type checkers
         GROUP_COUPLING,
         MAX_EIGENVALUE_SPREAD,
         MODE_METHODS,
+        NEAR_DOUBLE,
         NODE_TOLERANCE,
         PARTICIPATION,
         PEAK_METHODS,
@@ -82,6 +84,7 @@ __version__ = _version()
 _CORE_NAMES = frozenset(
     {
         "ALPHA_MAX",
+        "CANCELLATION",
         "DEFAULT_TUNING_THRESHOLD",
         "DOMINANT_SHARE",
         "ENVELOPE_TOLERANCE",
@@ -91,6 +94,7 @@ _CORE_NAMES = frozenset(
         "GROUP_COUPLING",
         "MAX_EIGENVALUE_SPREAD",
         "MODE_METHODS",
+        "NEAR_DOUBLE",
         "NODE_TOLERANCE",
         "PARTICIPATION",
         "PEAK_METHODS",

@@ -29,6 +29,8 @@ RESONANT: float
 DOMINANT_SHARE: float
 FIRST_ORDER_MARGIN: float
 REFINE_REGIONS: int
+NEAR_DOUBLE: float
+CANCELLATION: float
 PARTICIPATION: float
 MODE_METHODS: tuple[str, ...]
 PEAK_METHODS: tuple[str, ...]

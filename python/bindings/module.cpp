@@ -54,6 +54,8 @@ PYBIND11_MODULE(_core, m) {
     m.attr("FIRST_ORDER_MARGIN") = beamequip::kFirstOrderMargin;
     m.attr("PARTICIPATION") = beamequip::kParticipation;
     m.attr("REFINE_REGIONS") = beamequip::kRefineRegions;
+    m.attr("NEAR_DOUBLE") = beamequip::kNearDouble;
+    m.attr("CANCELLATION") = beamequip::kCancellation;
 
     bind_structure(m);
     bind_model(m);

@@ -264,6 +264,24 @@ TEST(Envelope, BeamDampedExactlyCriticallyTakesTheExactModel) {
     expect_exact_model_fallback(s, "beam_damping_ratio");
 }
 
+TEST(Envelope, NearlyDoublePairTakesTheExactModel) {
+    // the paper's pair (gamma = 0.01) damped at its exceptional point, to 16 digits, and at a
+    // relative 1e-10 and 1e-9 from it: the pair's poles are 3e-8 to 4e-6 apart, its terms up to
+    // 6e8 times the peak, and the refined model's estimate was ×36 600, +5.7 % and +0.05 % off;
+    // the nearly double, cancelling pair takes the exact model. Far from the point (1 %) the
+    // refined model stays.
+    const Beam b = paper::beam();
+    const double zeta_ep = 0.09972759200621464, alpha_ep = -0.009246360375151773;
+    for (double d : {0.0, 1e-10, 1e-9}) {
+        const System s(b, {Equipment::tuned(b, 1, 0.01, 30.0, alpha_ep, zeta_ep * (1.0 + d))}, 20);
+        expect_exact_model_fallback(s, "nearly double pair");
+    }
+    const System far(b, {Equipment::tuned(b, 1, 0.01, 30.0, alpha_ep, zeta_ep * 1.01)}, 20);
+    const EnvelopeEstimate e = envelope_estimate(far, paper::pulse())[0];
+    EXPECT_EQ(e.modes, "perturbation");
+    EXPECT_EQ(e.fallback, "");
+}
+
 TEST(Envelope, LoadAmplitudeFarFromOneScalesExactly) {
     // computed for p / 2^k: the same digits for any amplitude, no overflow at 1e300
     const Beam b = paper::beam();

@@ -467,6 +467,72 @@ def test_load_amplitude_far_from_one(impl):
         assert e.time == pytest.approx(unit.time, rel=1e-7), a
 
 
+def _pair_gap2(beam, gamma, x, alpha, zeta, zb):
+    """(s_a − s_b)² / Ω₁² of the two exact poles nearest Ω₁: smooth through the exceptional
+    point, where the pair's square-root branch makes s_a − s_b itself singular."""
+    s = be.System(beam, [be.Equipment.tuned(beam, 1, gamma, x, alpha, zeta)], 20, zb)
+    p = np.asarray(be.pole_model(s, 90.0, modes="exact").poles)
+    w1 = float(beam.frequencies(1)[0])
+    a, b = p[np.argsort(np.abs(np.abs(p) - w1))[:2]]
+    return (a - b) ** 2 / w1**2
+
+
+def _exceptional_point(gamma, x, zb):
+    """(detuning, damping ratio) at which an item tuned to mode 1 of the paper's beam and the
+    mode form a double pole: Newton on (s_a − s_b)² = 0 (two real equations), from the
+    2-DOF scaling of the point found for γ = 0.01 at L/4 (α ∝ γ φ², ζ ∝ (γ φ²)^½)."""
+    f = gamma / 0.01 * math.sin(math.pi * x / 120.0) ** 2 / 0.5
+    v = np.array([-0.00925 * f, 0.0997 * math.sqrt(f)])
+    for _ in range(12):  # quadratic from this start; 12 steps reach the round-off floor
+        g = _pair_gap2(BEAM, gamma, x, *v, zb)
+        J = np.empty((2, 2))
+        for k in range(2):
+            h = np.zeros(2)
+            h[k] = 1e-7 * abs(v[k])
+            d = (_pair_gap2(BEAM, gamma, x, *(v + h), zb) - g) / h[k]
+            J[:, k] = [d.real, d.imag]
+        v = v + np.linalg.solve(J, [-g.real, -g.imag])
+    assert abs(_pair_gap2(BEAM, gamma, x, *v, zb)) < 1e-11  # the pair within 3e-6 |s|
+    return float(v[0]), float(v[1])
+
+
+_EP_RNG = np.random.default_rng(20261225)
+EXCEPTIONAL_POINTS = [
+    (g, x, zb, *_exceptional_point(g, x, zb))
+    for g, x, zb in zip(
+        _EP_RNG.uniform(0.003, 0.03, 5),
+        _EP_RNG.uniform(20.0, 55.0, 5),
+        [0.0, 0.01, 0.0, 0.005, 0.0],
+        strict=True,
+    )
+]
+
+
+@pytest.mark.parametrize("impl", [be, ref], ids=["core", "reference"])
+@pytest.mark.parametrize("case", range(len(EXCEPTIONAL_POINTS)))
+def test_nearly_double_pair_takes_the_exact_model(impl, case):
+    # A damped tuned pair at its exceptional point (to the round-off of the search above) and
+    # at a relative 1e-10 and 1e-9 of damping from it: the pair's residues grow as 1/|s_a − s_b|
+    # and cancel, and the refined model's residues were off by up to ×36 600 there (the paper's
+    # pair, `python bench/envelope_checks.py limits`). A summed pole within NEAR_DOUBLE of
+    # another carrying more than CANCELLATION times the estimate takes the exact model, whose
+    # eigen-solution keeps the digits; 1 % off the point the refined model stays.
+    gamma, x, zb, alpha, zeta = EXCEPTIONAL_POINTS[case]
+    beam = impl.Beam(1.728e10, 0.3729, 120.0)
+    load = impl.ImpactLoad.rectangular(1.0, 0.05, 90.0)
+    for d in (0.0, 1e-10, 1e-9, 1e-2):
+        item = impl.Equipment.tuned(beam, 1, gamma, x, alpha, zeta * (1.0 + d))
+        s = impl.System(beam, [item], 20, zb)
+        e = s.peak_estimate(load, method="envelope")[0]
+        xr = s.peak_response(load, method="exact", dt=rsys.reference_dt(s))[0]
+        assert e.estimate == pytest.approx(xr, rel=ERR), d
+        assert e.bound >= xr
+        if d < 1e-2:
+            assert e.modes == "exact" and "nearly double pair" in e.fallback, d
+        else:
+            assert e.modes == "perturbation" and e.fallback == ""
+
+
 NEAR_CRITICAL = rsys.near_critical_systems(16, seed=20261224)
 NEAR_CRITICAL_TWIN = rsys.near_critical_systems(16, seed=20261224, impl=ref)
 

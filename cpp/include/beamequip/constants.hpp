@@ -96,6 +96,21 @@ constexpr double kDominantShare = 0.05;
 /// before has converged to the wrong root.
 constexpr double kSameRoot = 1e-9;
 
+/// A root refined by Newton's method is converged once its step is below kRootAccuracy |s|
+/// (and, earlier, once the error its quadratic convergence leaves is).
+constexpr double kRootAccuracy = 1e-14;
+
+/// A summed pole within kNearDouble |s_j| of another pole (or of its conjugate) whose term
+/// exceeds kCancellation times the item's estimate is one of a nearly double pair whose
+/// residues cancel (a damped tuned pair near its exceptional point): the refined model's
+/// residues lose their digits there, and the envelope estimate takes the exact model
+/// (Part IV §5). Near the exceptional point of the paper's pair (γ = 0.01) the refined model was
+/// 0.5 % off at a relative pole distance of 2.5e-6 and 5.7 % at 1.4e-6 (its terms 2e5 times the
+/// estimate), within 0.03 % of the exact model from 4.5e-6 on: the rule takes the exact model
+/// from 1e-3 in, some 400 times farther out than the first error above 0.1 %.
+constexpr double kNearDouble = 1e-3;
+constexpr double kCancellation = 100.0;
+
 /// How many sets of poles a pole that found no root of its own tries in turn: its Ritz group,
 /// then that grown by the group of the nearest pole outside it, and so on (docs/derivation.md,
 /// Part IV §2, "Roots near a group"). Each set's searches cost more than the last's (a search

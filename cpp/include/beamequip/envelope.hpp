@@ -65,8 +65,8 @@ struct EnvelopeEstimate {
     std::vector<int> states;         ///< unperturbed state of each (0..m-1 item, m+i-1 beam mode i)
     std::string modes;               ///< "perturbation" or "exact" (the model actually used)
     /// Why the exact model replaced the first-order one ("" if it did not): the perturbation
-    /// analysis refused the system (its message), or a pole that carries the peak could not be
-    /// refined.
+    /// analysis refused the system (its message), a pole that carries the peak could not be
+    /// refined, or a summed pair is nearly double and cancels (kNearDouble, kCancellation).
     std::string fallback;
     /// Largest relative correction refine_poles made to a summed first-order pole (the
     /// perturbation's error where it matters); 0 for "exact".

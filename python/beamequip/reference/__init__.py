@@ -18,6 +18,7 @@ Public names: :class:`Structure`, :class:`Beam`, :class:`ModalStructure`, :data:
 from ._advice import required_n_modes, truncation_tail
 from ._constants import (
     ALPHA_MAX,
+    CANCELLATION,
     DEFAULT_TUNING_THRESHOLD,
     DOMINANT_SHARE,
     ENVELOPE_TOLERANCE,
@@ -25,6 +26,7 @@ from ._constants import (
     FIRST_ORDER_MARGIN,
     GROUP_COUPLING,
     MAX_EIGENVALUE_SPREAD,
+    NEAR_DOUBLE,
     NODE_TOLERANCE,
     PARTICIPATION,
     PI,
@@ -78,6 +80,8 @@ __all__ = [
     "FIRST_ORDER_MARGIN",
     "GROUP_COUPLING",
     "MAX_EIGENVALUE_SPREAD",
+    "NEAR_DOUBLE",
+    "CANCELLATION",
     "PARTICIPATION",
     "NODE_TOLERANCE",
     "PI",

@@ -15,6 +15,8 @@ __all__ = [
     "GROUP_COUPLING",
     "PARTICIPATION",
     "REFINE_REGIONS",
+    "NEAR_DOUBLE",
+    "CANCELLATION",
     "RESONANT",
     "SPECTRUM_GUARD",
     "MAX_EIGENVALUE_SPREAD",
@@ -89,6 +91,15 @@ PARTICIPATION: float = 0.3
 REFINE_REGIONS: int = 4
 """A pole that found no exact root of its own tries this many sets of poles: its Ritz group, then
 that grown by the group of the nearest pole outside it, and so on (Part IV §2)."""
+
+NEAR_DOUBLE: float = 1e-3
+"""Two poles within this relative distance (a pole and its conjugate too) are nearly double."""
+
+CANCELLATION: float = 100.0
+"""A summed pole of a nearly double pair whose term exceeds this times the item's estimate
+cancels against its partner (a damped tuned pair near its exceptional point): the refined
+model's residues lose their digits there, and the envelope estimate takes the exact model
+(Part IV §5)."""
 
 DOMINANT_SHARE: float = 0.05
 """A pole is dominant at the peak when it carries at least 5 % of u_r there."""

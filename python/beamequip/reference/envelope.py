@@ -17,7 +17,13 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
-from ._constants import DOMINANT_SHARE, ENVELOPE_TOLERANCE, FIRST_ORDER_MARGIN
+from ._constants import (
+    CANCELLATION,
+    DOMINANT_SHARE,
+    ENVELOPE_TOLERANCE,
+    FIRST_ORDER_MARGIN,
+    NEAR_DOUBLE,
+)
 from .poles import PoleModel, exact_pole_model, first_order_pole_model, refine, with_groups
 from .response import _convolve
 
@@ -31,6 +37,17 @@ __all__ = [
 
 ENVELOPE_MODES = ("perturbation", "exact")
 _SCAN = 32  # samples per period of the fastest summed pole
+# why the refined model is refused (the core's fallback messages)
+_NOT_REFINED = (
+    "a first-order pole that carries the peak is too far off its exact root to be "
+    "refined, or its exact roots are of the other kind (real for a complex pole: "
+    "damping near critical)"
+)
+_NEAR_DOUBLE = (
+    "a summed pole's term cancels against a pole within a relative 1e-3 of it (a nearly "
+    "double pair: a damped tuned pair near its exceptional point, or damping near critical), "
+    "where the refined residues lose their digits"
+)
 
 
 class EnvelopeEstimate:
@@ -106,6 +123,23 @@ def _pulse(load: Any) -> tuple[np.ndarray, np.ndarray, float, float]:
     return t, p, abs_impulse, variation
 
 
+def _cancels_with_a_near_pole(
+    model: PoleModel, summed: list[int], c: np.ndarray, estimate: float
+) -> bool:
+    """A summed pole carrying more than CANCELLATION times the estimate within NEAR_DOUBLE |s|
+    of another pole (or of its own conjugate): a nearly double pair whose residues cancel
+    (Part IV §5), which the refined model's residues do not resolve."""
+    s = np.asarray(model.poles)
+    big = [j for j in summed if c[j] > CANCELLATION * estimate]
+    for j in big:
+        others = np.delete(s, j)
+        if model.weights[j] == 2.0:
+            others = np.append(others, np.conj(s[j]))
+        if others.size and np.abs(others - s[j]).min() < NEAR_DOUBLE * abs(s[j]):
+            return True
+    return False
+
+
 def _sum(
     s: np.ndarray, wR: np.ndarray, t: np.ndarray, p: np.ndarray, times: np.ndarray
 ) -> np.ndarray:
@@ -179,7 +213,7 @@ def envelope_estimate(
     te = te if te > 0.0 else float(system.default_t_end(load))
     if modes == "exact":
         out = _estimate_with(system, exact, None, pulse, te, tol, "", bound)
-        assert out is not None
+        assert not isinstance(out, str)
         return out
     try:
         first = first_order_pole_model(system, xp, tau)
@@ -187,15 +221,11 @@ def envelope_estimate(
         fallback = str(err)
     else:
         out = _estimate_with(system, first, exact, pulse, te, tol, "", bound)
-        if out is not None:
+        if not isinstance(out, str):
             return out
-        fallback = (
-            "a first-order pole that carries the peak is too far off its exact root to be "
-            "refined, or its exact roots are of the other kind (real for a complex pole: "
-            "damping near critical)"
-        )
+        fallback = out
     out = _estimate_with(system, exact, None, pulse, te, tol, fallback, bound)
-    assert out is not None
+    assert not isinstance(out, str)
     return out
 
 
@@ -208,9 +238,10 @@ def _estimate_with(
     tol: float,
     fallback: str,
     bound: bool = True,
-) -> list[EnvelopeEstimate] | None:
-    """The estimates with ``model`` (refined from ``exact`` where it matters); None if a pole
-    that matters could not be refined."""
+) -> list[EnvelopeEstimate] | str:
+    """The estimates with ``model`` (refined from ``exact`` where it matters), or why the
+    refined model is refused: a pole that matters could not be refined, or a summed pair is
+    nearly double and cancels (:func:`_cancels_with_a_near_pole`)."""
     t, p, abs_impulse, variation = pulse
     duration = float(t[-1])
     nP = len(model)
@@ -221,7 +252,7 @@ def _estimate_with(
     window = te
     # residues without a first-order bound: every pole exact before any is judged
     if exact is not None and model.strong_coupling and not refine(model, range(nP), exact):
-        return None
+        return _NOT_REFINED
 
     def contributions(r: int) -> np.ndarray:
         """w_j |R_rj| max|q_j|: the bound of what each pole can add (Part IV §4)."""
@@ -245,7 +276,7 @@ def _estimate_with(
             summed = order[:k]
             if exact is not None:  # with their Ritz groups (a dark member may be under-ranked)
                 if not refine(model, with_groups(model, summed), exact):
-                    return None
+                    return _NOT_REFINED
                 c = contributions(r)
             rest = float(sum(c[j] for j in order[k:]))
             s = model.poles[summed]
@@ -266,7 +297,7 @@ def _estimate_with(
                 ]
                 if doubtful:
                     if not refine(model, doubtful, exact):
-                        return None
+                        return _NOT_REFINED
                     c = contributions(r)
             rest = float(sum(c[j] for j in order[k:]))
             if rest <= tol * value:
@@ -282,6 +313,8 @@ def _estimate_with(
         summed_sets[r] = list(summed)
         e.refined = all(model.exact[j] for j in summed)
         e.first_order_error = max([0.0] + [float(model.first_order_error[j]) for j in summed])
+        if exact is not None and _cancels_with_a_near_pole(model, list(summed), c, value):
+            return _NEAR_DOUBLE
         parts = (_convolve(s, t, p, np.array([when]))[0] * wR).real
         u = float(parts.sum())
         rank = np.argsort(-np.abs(parts), kind="stable")
@@ -295,7 +328,7 @@ def _estimate_with(
     if not bound:
         return out
     if exact is not None and not refine(model, range(nP), exact):
-        return None
+        return _NOT_REFINED
     for r in range(m):
         c = contributions(r)
         out[r].bound = float(c.sum())
