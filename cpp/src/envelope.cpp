@@ -103,6 +103,33 @@ bool cancels_with_a_near_pole(const PoleModel& model, const std::vector<Eigen::I
     return false;
 }
 
+// A summed pole of a beam mode that lies within kUncoupled |s_j| of the mode's own uncoupled
+// pole −ζΩ + iΩ(1 − ζ²)^½ and carries at least `tolerance` of the item's estimate: the items
+// couple to that mode so weakly (an item within a few 1e-6 L of a support, its mode shapes
+// ~1e-5 of their peaks) that its pole's shift is below what the characteristic's round-off
+// lets Newton's method resolve, and the refined residue (its sensitivity the inverse of that
+// distance) can be off by its own size (Part IV §5, "An item all but uncoupled"); the exact
+// model's eigen-solution is not.
+bool beside_its_uncoupled_pole(const System& system, const PoleModel& model,
+                               const std::vector<Eigen::Index>& summed,
+                               const std::vector<double>& c, double floor) {
+    const int m = system.n_equipment();
+    const Eigen::VectorXd& Om = system.beam_frequencies();
+    const Eigen::VectorXd& zeta = system.damping_ratios();
+    for (Eigen::Index j : summed) {
+        const int state = model.states[static_cast<std::size_t>(j)];
+        if (state < m || model.weights[j] != 2.0 || !(c[static_cast<std::size_t>(j)] >= floor)) {
+            continue;
+        }
+        const Eigen::Index i = state - m;
+        if (!(zeta[i] < 1.0)) continue;
+        const cd s0 = Om[i] * cd(-zeta[i], std::sqrt(1.0 - zeta[i] * zeta[i]));
+        const cd sj = model.poles[j];
+        if (std::norm(sj - s0) < kUncoupled * kUncoupled * std::norm(sj)) return true;
+    }
+    return false;
+}
+
 // The summed poles of one item: weighted residues wR_j = w_j R_rj, so u = Re Σ wR_j q_j.
 struct Terms {
     std::vector<cd> s, wR;
@@ -373,7 +400,8 @@ struct Workspace {
     PoleModel model;
     Eigen::VectorXd phi_p;  // the load's mode shapes φ_i(x_p)
     Eigen::VectorXd scaled_load;  // the load's values / Pulse::scale
-    bool near_double = false;     // estimate_with refused a nearly double, cancelling pair
+    // why estimate_with refused the refined model (none: a pole could not be refined)
+    enum class Refusal { none, near_double, uncoupled } refusal = Refusal::none;
     detail::WindowBuffers window;
     SearchBuffers search;
     Terms T;
@@ -525,7 +553,12 @@ bool estimate_with(const System& system, PoleModel& model, detail::Characteristi
             e.first_order_error = std::max(e.first_order_error, model.first_order_error[j]);
         }
         if (ch && cancels_with_a_near_pole(model, T.index, c, pk.value)) {
-            ws.near_double = true;
+            ws.refusal = Workspace::Refusal::near_double;
+            return false;
+        }
+        if (ch &&
+            beside_its_uncoupled_pole(system, model, T.index, c, options.tolerance * pk.value)) {
+            ws.refusal = Workspace::Refusal::uncoupled;
             return false;
         }
         // the dominant poles at the peak
@@ -609,7 +642,7 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             PoleModel& model = ws.model;
             first_order_pole_model(system, x_p, phi_p, options.tuning_threshold, false, model);
             detail::Characteristic& ch = ws.characteristic_of(system, phi_p);
-            ws.near_double = false;
+            ws.refusal = Workspace::Refusal::none;
             if (estimate_with(system, model, &ch, P, options, "", ws, out)) {
                 in_load_units();
                 return out;
@@ -617,16 +650,29 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             // a first-order pole that matters was too far from its exact root to be refined
             // (a strongly coupled cluster), or found only roots of the other kind (an item
             // damped near critically: its first-order pair is two real roots, or the reverse);
-            // or a summed pair is nearly double and cancels (cancels_with_a_near_pole)
-            fallback =
-                ws.near_double
-                    ? "a summed pole's term cancels against a pole within a relative 1e-3 of "
-                      "it (a nearly double pair: a damped tuned pair near its exceptional "
-                      "point, or damping near critical), where the refined residues lose "
-                      "their digits"
-                    : "a first-order pole that carries the peak is too far off its exact root "
-                      "to be refined, or its exact roots are of the other kind (real for a "
-                      "complex pole: damping near critical)";
+            // or a summed pair is nearly double and cancels (cancels_with_a_near_pole), or a
+            // summed beam pole is all but uncoupled (beside_its_uncoupled_pole)
+            switch (ws.refusal) {
+                case Workspace::Refusal::near_double:
+                    fallback =
+                        "a summed pole's term cancels against a pole within a relative 1e-3 of "
+                        "it (a nearly double pair: a damped tuned pair near its exceptional "
+                        "point, or damping near critical), where the refined residues lose "
+                        "their digits";
+                    break;
+                case Workspace::Refusal::uncoupled:
+                    fallback =
+                        "a summed beam-mode pole lies within a relative 1e-7 of the mode's "
+                        "uncoupled pole (the items all but uncoupled from it: an item within a "
+                        "few 1e-6 L of a support), where the refined residues lose their digits";
+                    break;
+                case Workspace::Refusal::none:
+                    fallback =
+                        "a first-order pole that carries the peak is too far off its exact root "
+                        "to be refined, or its exact roots are of the other kind (real for a "
+                        "complex pole: damping near critical)";
+                    break;
+            }
         } catch (const std::invalid_argument& err) {
             // the perturbation analysis refuses the system (an item tuned to a mode above
             // n_modes; a cluster too strongly coupled for first order is solved on its block,

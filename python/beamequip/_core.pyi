@@ -31,6 +31,7 @@ FIRST_ORDER_MARGIN: float
 REFINE_REGIONS: int
 NEAR_DOUBLE: float
 CANCELLATION: float
+UNCOUPLED: float
 PARTICIPATION: float
 MODE_METHODS: tuple[str, ...]
 PEAK_METHODS: tuple[str, ...]

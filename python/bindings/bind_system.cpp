@@ -310,8 +310,9 @@ modes : {'perturbation', 'exact'}, keyword-only
     'envelope': the pole model. 'perturbation' (default): first-order poles and residues (any
     cluster; one too strongly coupled for first order on its own block of the exact operator),
     the summed ones refined to exact; the exact model replaces it where the perturbation
-    analysis refuses the system (an item tuned above n_modes), a pole cannot be refined, or a
-    summed pair is nearly double and cancels (a damped tuned pair near its exceptional point)
+    analysis refuses the system (an item tuned above n_modes), a pole cannot be refined, a
+    summed pair is nearly double and cancels (a damped tuned pair near its exceptional point),
+    or a summed beam pole is all but uncoupled (an item a few 1e-6 L from a support)
     (``fallback`` says why). 'exact': the complex eigen-solution of the state matrix.
 t_end : float, keyword-only, optional
     'envelope': end of the window [s]; default: the rule of ``default_t_end`` on the model's

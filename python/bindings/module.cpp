@@ -56,6 +56,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("REFINE_REGIONS") = beamequip::kRefineRegions;
     m.attr("NEAR_DOUBLE") = beamequip::kNearDouble;
     m.attr("CANCELLATION") = beamequip::kCancellation;
+    m.attr("UNCOUPLED") = beamequip::kUncoupled;
 
     bind_structure(m);
     bind_model(m);

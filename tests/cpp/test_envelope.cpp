@@ -282,6 +282,27 @@ TEST(Envelope, NearlyDoublePairTakesTheExactModel) {
     EXPECT_EQ(e.fallback, "");
 }
 
+TEST(Envelope, ItemAllButUncoupledTakesTheExactModel) {
+    // two items 2e-6 L from a pinned end of a floor beam: beam mode 1's pole lies 1.2e-11 of
+    // |s| from its uncoupled pole, and its refined residue at item 1 was off by its own size
+    // (the estimate −28 %); within kUncoupled of it the estimate takes the exact model
+    const Beam b(1.698e7, 159.0, 6.0);
+    const System s(
+        b,
+        {Equipment(9.164454523552264, 698025.9279229266, 225.63647823896818, 6.0 - 1.2e-5),
+         Equipment(6.141663646763668, 49542.718161080746, 2.8102684464123113, 6.0 - 1.2e-5)},
+        20);
+    const ImpactLoad load = ImpactLoad::half_sine(1.0, 0.04974723743437203, 4.2);
+    const auto est = envelope_estimate(s, load);
+    for (int r = 0; r < 2; ++r) {
+        const EnvelopeEstimate& e = est[static_cast<std::size_t>(r)];
+        EXPECT_EQ(e.modes, "exact");
+        EXPECT_NE(e.fallback.find("all but uncoupled"), std::string::npos) << e.fallback;
+        EXPECT_NEAR(e.estimate / exact_peak_of(s, load, r, e.t_end), 1.0,
+                    2.0 * kEnvelopeTolerance + 1e-4);
+    }
+}
+
 TEST(Envelope, LoadAmplitudeFarFromOneScalesExactly) {
     // computed for p / 2^k: the same digits for any amplitude, no overflow at 1e300
     const Beam b = paper::beam();

@@ -92,6 +92,7 @@ CONSTANTS = (
     "REFINE_REGIONS",
     "NEAR_DOUBLE",
     "CANCELLATION",
+    "UNCOUPLED",
 )
 
 

@@ -111,6 +111,14 @@ constexpr double kRootAccuracy = 1e-14;
 constexpr double kNearDouble = 1e-3;
 constexpr double kCancellation = 100.0;
 
+/// A summed beam-mode pole within kUncoupled |s| of the mode's uncoupled pole, carrying at least
+/// the tolerance of the estimate: the items all but uncoupled from the mode (an item within a
+/// few 1e-6 L of a support), whose refined residue is then unreliable; the envelope estimate
+/// takes the exact model (Part IV §5). In the three such systems found (`python
+/// bench/envelope_checks.py limits`) the refined residues failed at distances of 1.2e-11 to
+/// 4e-9 and held at 9e-9; 1e-7 keeps a margin of 25 over the largest failure.
+constexpr double kUncoupled = 1e-7;
+
 /// How many sets of poles a pole that found no root of its own tries in turn: its Ritz group,
 /// then that grown by the group of the nearest pole outside it, and so on (docs/derivation.md,
 /// Part IV §2, "Roots near a group"). Each set's searches cost more than the last's (a search

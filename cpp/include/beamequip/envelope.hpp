@@ -66,7 +66,8 @@ struct EnvelopeEstimate {
     std::string modes;               ///< "perturbation" or "exact" (the model actually used)
     /// Why the exact model replaced the first-order one ("" if it did not): the perturbation
     /// analysis refused the system (its message), a pole that carries the peak could not be
-    /// refined, or a summed pair is nearly double and cancels (kNearDouble, kCancellation).
+    /// refined, a summed pair is nearly double and cancels (kNearDouble, kCancellation), or a
+    /// summed beam pole is all but uncoupled (kUncoupled).
     std::string fallback;
     /// Largest relative correction refine_poles made to a summed first-order pole (the
     /// perturbation's error where it matters); 0 for "exact".

@@ -17,6 +17,7 @@ __all__ = [
     "REFINE_REGIONS",
     "NEAR_DOUBLE",
     "CANCELLATION",
+    "UNCOUPLED",
     "RESONANT",
     "SPECTRUM_GUARD",
     "MAX_EIGENVALUE_SPREAD",
@@ -100,6 +101,12 @@ CANCELLATION: float = 100.0
 cancels against its partner (a damped tuned pair near its exceptional point): the refined
 model's residues lose their digits there, and the envelope estimate takes the exact model
 (Part IV §5)."""
+
+UNCOUPLED: float = 1e-7
+"""A summed beam-mode pole within this relative distance of the mode's uncoupled pole, carrying
+at least the tolerance of the estimate: the items all but uncoupled from the mode (an item
+within a few 1e-6 L of a support), where the refined residues are unreliable; the envelope
+estimate takes the exact model (Part IV §5)."""
 
 DOMINANT_SHARE: float = 0.05
 """A pole is dominant at the peak when it carries at least 5 % of u_r there."""

@@ -23,6 +23,7 @@ from ._constants import (
     ENVELOPE_TOLERANCE,
     FIRST_ORDER_MARGIN,
     NEAR_DOUBLE,
+    UNCOUPLED,
 )
 from .poles import PoleModel, exact_pole_model, first_order_pole_model, refine, with_groups
 from .response import _convolve
@@ -47,6 +48,11 @@ _NEAR_DOUBLE = (
     "a summed pole's term cancels against a pole within a relative 1e-3 of it (a nearly "
     "double pair: a damped tuned pair near its exceptional point, or damping near critical), "
     "where the refined residues lose their digits"
+)
+_UNCOUPLED = (
+    "a summed beam-mode pole lies within a relative 1e-7 of the mode's uncoupled pole (the "
+    "items all but uncoupled from it: an item within a few 1e-6 L of a support), where the "
+    "refined residues lose their digits"
 )
 
 
@@ -136,6 +142,25 @@ def _cancels_with_a_near_pole(
         if model.weights[j] == 2.0:
             others = np.append(others, np.conj(s[j]))
         if others.size and np.abs(others - s[j]).min() < NEAR_DOUBLE * abs(s[j]):
+            return True
+    return False
+
+
+def _beside_its_uncoupled_pole(
+    system: Any, model: PoleModel, summed: list[int], c: np.ndarray, floor: float
+) -> bool:
+    """A summed beam-mode pole carrying at least ``floor`` within UNCOUPLED |s| of the mode's
+    uncoupled pole −ζΩ + iΩ(1 − ζ²)^½: the items all but uncoupled from the mode (Part IV §5),
+    where the core's refined residues are unreliable (the twin takes the same model)."""
+    m = system.n_equipment
+    omega = np.asarray(system.structure.frequencies(system.n_modes))
+    zeta = np.asarray(system.damping_ratios)
+    for j in summed:
+        i = model.states[j] - m
+        if i < 0 or model.weights[j] != 2.0 or not c[j] >= floor or not zeta[i] < 1.0:
+            continue
+        s0 = omega[i] * complex(-zeta[i], math.sqrt(1.0 - zeta[i] ** 2))
+        if abs(model.poles[j] - s0) < UNCOUPLED * abs(model.poles[j]):
             return True
     return False
 
@@ -315,6 +340,10 @@ def _estimate_with(
         e.first_order_error = max([0.0] + [float(model.first_order_error[j]) for j in summed])
         if exact is not None and _cancels_with_a_near_pole(model, list(summed), c, value):
             return _NEAR_DOUBLE
+        if exact is not None and _beside_its_uncoupled_pole(
+            system, model, list(summed), c, tol * value
+        ):
+            return _UNCOUPLED
         parts = (_convolve(s, t, p, np.array([when]))[0] * wR).real
         u = float(parts.sum())
         rank = np.argsort(-np.abs(parts), kind="stable")
