@@ -33,11 +33,12 @@ critically), with the count of systems that took the exact model (``fallback``).
 (``realistic_systems(60, seed, supports=OTHER_SUPPORTS)``: clamped, clamped–pinned and cantilever
 beams, one drawn for each system), by support case, for §4 and the envelope.
 
-``limits``: the two limits of docs/derivation.md Part IV §5 that no advisory guards yet, by
-example: a tuned pair whose damping is within a relative 1e-8 of the pair's exceptional point
-(its two poles coalesce), and items within a few 1e-6 L of a support (cases a search outside the
-random sets found). The envelope estimate against the exact peak and against Newmark (dt
-1e-6 s, in physical coordinates: near a clamped end the modal exact solution loses its digits).
+``limits``: two limits of docs/derivation.md Part IV §5, by example: a tuned pair whose damping
+is within a relative 1e-8 of the pair's exceptional point (its two poles coalesce), and items
+within a few 1e-6 L of a support (cases a search outside the random sets found; both now take
+the exact model, the ``modes`` column). The envelope estimate against the exact peak and against
+Newmark (dt 1e-6 s, in physical coordinates: near a clamped end the modal exact solution loses
+its digits).
 
 ``damping``: the first-order closed form (``response(method="closed_form")``) and §4
 (``method="spectrum"``) against the exact peak, for items of growing damping ratio on the
