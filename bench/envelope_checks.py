@@ -57,6 +57,7 @@ from beamequip import _core, paper
 from beamequip.random_systems import (
     compare_estimates,
     exact_peaks,
+    found_near_support_systems,
     near_critical_systems,
     realistic_systems,
 )
@@ -135,59 +136,67 @@ def limits(_seeds: list[int]) -> None:
             _core.System(b, [item], 20),
             load,
         )
-    # items near a support: (case, (EI, rhoA, L, supports), items (mass, k, c, x), n_modes,
-    # beam damping ratio, (pulse kind, duration, x_p)); found by a search outside the random sets
-    near_support = [
-        (
-            "floor beam, two items 2e-6 L from a pinned end",
-            (1.698e7, 159.0, 6.0, "pinned-pinned"),
-            [
-                (9.164454523552264, 698025.9279229266, 225.63647823896818, 6.0 - 1.2e-5),
-                (6.141663646763668, 49542.718161080746, 2.8102684464123113, 6.0 - 1.2e-5),
-            ],
-            20,
-            0.0,
-            ("half_sine", 0.04974723743437203, 4.2),
-        ),
-        (
-            "paper beam, items 2.7e-6 L and 3.4e-4 L from a pinned end",
-            (1.728e10, 0.3729, 120.0, "pinned-pinned"),
-            [
-                (0.5471732209254673, 931655.7615255332, 46.86603540744587, 119.99967619921777),
-                (1.3293310102238716, 28530.061167268734, 7.385840776792781, 119.95868675991295),
-            ],
-            20,
-            0.01568064721400414,
-            ("triangular", 0.008385037277887177, 7.868217236943881),
-        ),
-        (
-            "clamped–pinned beam, items 1e-6 L and 1e-3 L from the clamped end",
-            (1.728e10, 0.3729, 120.0, "clamped-pinned"),
-            [
-                (0.06704950849934521, 379019.20806579967, 0.5777120959978612, 1.2e-4),
-                (0.13284138772141657, 27971.55164407637, 1.2514704704714208, 0.12),
-            ],
-            30,
-            0.0025674999325722703,
-            ("half_sine", 0.0006755570638604472, 59.012000059499286),
-        ),
-        (
-            "cantilever, item 1 at 1e-6 L from the clamped end",
-            (1.728e10, 0.3729, 120.0, "clamped-free"),
-            [
-                (0.011320642650536441, 32.71095197740702, 0.04269400572899962, 119.99988),
-                (0.28289808890395257, 2713.1530608068283, 0.13824023667083488, 1.2e-4),
-                (0.14308037110708796, 214.69689997147645, 0.24281169220994464, 120.0),
-            ],
-            30,
-            0.0032063411902829497,
-            ("triangular", 0.002459066960418486, 26.83704785485658),
-        ),
-    ]
-    for name, (EI, rhoA, L, sup), items, n, zb, (kind, td, xp) in near_support:
-        beam = _core.Beam(EI, rhoA, L, supports=sup)
-        system = _core.System(beam, [_core.Equipment(*i) for i in items], n, zb)
-        row(name, system, getattr(_core.ImpactLoad, kind)(1.0, td, xp))
+    for case in found_near_support_systems():
+        row(case.description, case.system, case.load)
+
+    # what the two rules rest on (docs/derivation.md Part IV §5): the exact pole model beside the
+    # refined one, which pole_model(refine=True) gives without either rule
+    print()
+    print("| tuned pair, ζ at (1 + d) × its exceptional point's | d | pair's distance / \\|s\\| |")
+    print("|---|---|---|")
+    for d in (0.0, 1e-10, 3e-10, 1e-9, 1e-8):
+        item = _core.Equipment.tuned(b, 1, 0.01, 30.0, -0.009246360375151773, zeta_ep * (1 + d))
+        p = np.asarray(_core.pole_model(_core.System(b, [item], 20), 90.0, modes="exact").poles)
+        w1 = float(b.frequencies(1)[0])
+        pa, pb = p[np.argsort(np.abs(np.abs(p) - w1))[:2]]
+        print(f"| | {d:g} | {abs(pa - pb) / abs(pa):.2e} |")
+    print()
+    print(
+        "| near-support case | beam modes' poles within 1e-7 of their uncoupled pole: distance "
+        "/ \\|s\\| where the refined residue is off by more than 1e-3 of the item's largest "
+        "(failed), and where not (held) | the worst pole: mode, distance, refined root's error, "
+        "Re s refined / exact, residue error refined / first order |"
+    )
+    print("|---|---|---|")
+    for case in found_near_support_systems():
+        s, m = case.system, case.system.n_equipment
+        xp = case.load.x
+        first = _core.pole_model(s, xp)
+        refined = _core.pole_model(s, xp, refine=True)
+        exact = _core.pole_model(s, xp, modes="exact")
+        Pe, Re = np.asarray(exact.poles), np.asarray(exact.residues)
+        W, Z = np.asarray(s.structure.frequencies(s.n_modes)), np.asarray(s.damping_ratios)
+        failed, held, worst = [], [], None
+        for j, st in enumerate(refined.states):
+            if st < m or refined.weights[j] != 2.0:
+                continue
+            sj = complex(refined.poles[j])
+            s0 = W[st - m] * complex(-Z[st - m], np.sqrt(1.0 - Z[st - m] ** 2))
+            dist = abs(sj - s0) / abs(sj)
+            k = int(np.argmin(np.abs(Pe - sj)))
+            scale = np.abs(Re).max(axis=1)
+            err = float(np.max(np.abs(np.asarray(refined.residues)[:, j] - Re[:, k]) / scale))
+            if dist < 1e-7:
+                (failed if err > 1e-3 else held).append(dist)
+            if worst is None or err > worst[0]:
+                jf = int(np.argmin(np.abs(np.asarray(first.poles) - sj)))
+                err1 = float(np.max(np.abs(np.asarray(first.residues)[:, jf] - Re[:, k]) / scale))
+                worst = (
+                    err,
+                    st - m + 1,
+                    dist,
+                    abs(sj - Pe[k]) / abs(sj),
+                    sj.real,
+                    Pe[k].real,
+                    err1,
+                )
+        span = f"{min(failed):.1e} … {max(failed):.1e}" if failed else "none"
+        top = f"{max(held):.1e}" if held else "none"
+        e, mode, dist, root, re1, re2, e1 = worst
+        print(
+            f"| {case.description} | failed {span}; held up to {top} | mode {mode}, {dist:.1e}, "
+            f"{root:.1e}, {re1:.2e} / {re2:.2e}, {e:.1e} / {e1:.1e} |"
+        )
 
 
 def critical(seeds: list[int]) -> None:

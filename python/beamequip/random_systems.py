@@ -21,7 +21,9 @@ the node rule taken on that beam's own mode shapes.
 ``modal_systems`` gives structures by their modal data instead, as an FE model's eigen-solution
 would (see its text): many modes, in nearly repeated pairs, with several items on the low ones.
 ``near_critical_systems`` gives items damped near critically, where first order can put an
-item's pair on the wrong side of the real axis (see its text).
+item's pair on the wrong side of the real axis (see its text). ``near_support_systems`` gives
+items a few 1e-6 L from a pinned end, and ``found_near_support_systems`` the four such systems a
+search outside these sets found (docs/derivation.md Part IV §5, "An item all but uncoupled").
 
 ``exact_peaks`` gives the reference: the exact state-space solution sampled at
 dt = min(1e-4 s, T/200) for the shortest period T among the items and the fundamental, which
@@ -42,6 +44,8 @@ __all__ = [
     "realistic_systems",
     "modal_systems",
     "near_critical_systems",
+    "near_support_systems",
+    "found_near_support_systems",
     "exact_peaks",
     "reference_dt",
     "compare_estimates",
@@ -277,6 +281,106 @@ def near_critical_systems(count: int, seed: int = 0, impl: Any = None) -> list[C
             f"t_d/T1={td / T1:.3f}"
         )
         out.append(Case(system, load, tuple(kinds), desc))
+    return out
+
+
+def near_support_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]:
+    """``count`` random pinned–pinned systems of two items, one 1e-6 to 5e-6 L from an end (either,
+    half each), the other uniform in [0.1, 0.9] L; the same for the same seed.
+
+    The paper's or the floor beam (half each), 20 modes, beam damping uniform in [0, 2 %]; item
+    masses log-uniform in [1e-3, 5e-2] of the beam's, frequencies uniform in [0.5, 3] Ω₁, damping
+    ratios uniform in [0.5 %, 5 %]; a rectangular, half-sine or triangular pulse of t_d uniform in
+    [0.1, 2] T₁ at a point uniform in [0.1, 0.9] L. Parameters as ``near_critical_systems``.
+    """
+    impl = _implementation(count, impl)
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(int(count)):
+        spec = (PAPER_BEAM, FLOOR_BEAM)[int(rng.integers(2))]
+        L = spec["L"]
+        beam = impl.Beam(spec["EI"], spec["rhoA"], L)
+        w1 = float(beam.frequencies(1)[0])
+        items = []
+        for x in (L * _log_uniform(rng, 1e-6, 5e-6), L * rng.uniform(0.1, 0.9)):
+            mass = spec["rhoA"] * L * _log_uniform(rng, 1e-3, 5e-2)
+            w = w1 * rng.uniform(0.5, 3.0)
+            items.append([mass, mass * w * w, 2.0 * rng.uniform(0.005, 0.05) * mass * w, x])
+        if rng.random() < 0.5:  # the other end
+            items[0][3] = L - items[0][3]
+        kind = KINDS[int(rng.integers(3))]
+        td = rng.uniform(0.1, 2.0) * 2.0 * math.pi / w1
+        zb = rng.uniform(0.0, 0.02)
+        system = impl.System(beam, [impl.Equipment(*i) for i in items], 20, zb)
+        load = getattr(impl.ImpactLoad, kind)(1.0, td, L * rng.uniform(0.1, 0.9))
+        desc = f"item 0 at {items[0][3] / L:.7f} L, zeta_b={zb:.3f}, {kind}"
+        out.append(Case(system, load, ("near-support", "detuned"), desc))
+    return out
+
+
+# The systems with items a few 1e-6 L from a support that a search outside the random sets found
+# (docs/derivation.md Part IV §5): (description, (EI, rhoA, L, supports), items (mass, k, c, x),
+# n_modes, beam damping ratio, (pulse, duration, x_p)). On the first three the refined model was
+# −28.2 %, +146.7 % and −4.4 % off; on the cantilever the modal exact solution loses its digits.
+_FOUND_NEAR_SUPPORT = [
+    (
+        "floor beam, two items 2e-6 L from a pinned end",
+        (1.698e7, 159.0, 6.0, "pinned-pinned"),
+        [
+            (9.164454523552264, 698025.9279229266, 225.63647823896818, 6.0 - 1.2e-5),
+            (6.141663646763668, 49542.718161080746, 2.8102684464123113, 6.0 - 1.2e-5),
+        ],
+        20,
+        0.0,
+        ("half_sine", 0.04974723743437203, 4.2),
+    ),
+    (
+        "paper beam, items 2.7e-6 L and 3.4e-4 L from a pinned end",
+        (1.728e10, 0.3729, 120.0, "pinned-pinned"),
+        [
+            (0.5471732209254673, 931655.7615255332, 46.86603540744587, 119.99967619921777),
+            (1.3293310102238716, 28530.061167268734, 7.385840776792781, 119.95868675991295),
+        ],
+        20,
+        0.01568064721400414,
+        ("triangular", 0.008385037277887177, 7.868217236943881),
+    ),
+    (
+        "clamped–pinned beam, items 1e-6 L and 1e-3 L from the clamped end",
+        (1.728e10, 0.3729, 120.0, "clamped-pinned"),
+        [
+            (0.06704950849934521, 379019.20806579967, 0.5777120959978612, 1.2e-4),
+            (0.13284138772141657, 27971.55164407637, 1.2514704704714208, 0.12),
+        ],
+        30,
+        0.0025674999325722703,
+        ("half_sine", 0.0006755570638604472, 59.012000059499286),
+    ),
+    (
+        "cantilever, item 1 at 1e-6 L from the clamped end",
+        (1.728e10, 0.3729, 120.0, "clamped-free"),
+        [
+            (0.011320642650536441, 32.71095197740702, 0.04269400572899962, 119.99988),
+            (0.28289808890395257, 2713.1530608068283, 0.13824023667083488, 1.2e-4),
+            (0.14308037110708796, 214.69689997147645, 0.24281169220994464, 120.0),
+        ],
+        30,
+        0.0032063411902829497,
+        ("triangular", 0.002459066960418486, 26.83704785485658),
+    ),
+]
+
+
+def found_near_support_systems(impl: Any = None) -> list[Case]:
+    """The four systems of ``_FOUND_NEAR_SUPPORT``, in its order (the cantilever last), in the
+    classes of ``impl`` (``beamequip`` unless given)."""
+    impl = _implementation(1, impl)
+    out = []
+    for desc, (EI, rhoA, L, sup), items, n, zb, (kind, td, xp) in _FOUND_NEAR_SUPPORT:
+        beam = impl.Beam(EI, rhoA, L, supports=sup)
+        system = impl.System(beam, [impl.Equipment(*i) for i in items], n, zb)
+        load = getattr(impl.ImpactLoad, kind)(1.0, td, xp)
+        out.append(Case(system, load, ("near-support",) * len(items), desc))
     return out
 
 

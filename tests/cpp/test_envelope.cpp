@@ -266,8 +266,9 @@ TEST(Envelope, BeamDampedExactlyCriticallyTakesTheExactModel) {
 
 TEST(Envelope, NearlyDoublePairTakesTheExactModel) {
     // the paper's pair (gamma = 0.01) damped at its exceptional point, to 16 digits, and at a
-    // relative 1e-10 and 1e-9 from it: the pair's poles are 3e-8 to 4e-6 apart, its terms up to
-    // 6e8 times the peak, and the refined model's estimate was ×36 600, +5.7 % and +0.05 % off;
+    // relative 1e-10 and 1e-9 from it: the pair's poles are 8.5e-7 to 4.5e-6 of |s| apart, and
+    // the refined model's estimate was ×36 600, +5.7 % and +0.05 % off (`python
+    // bench/envelope_checks.py limits`, at 7e41b02 for the errors);
     // the nearly double, cancelling pair takes the exact model. Far from the point (1 %) the
     // refined model stays.
     const Beam b = paper::beam();

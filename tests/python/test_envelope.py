@@ -13,6 +13,7 @@ to Newton's convergence.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -496,20 +497,24 @@ def _exceptional_point(gamma, x, zb):
     return float(v[0]), float(v[1])
 
 
-_EP_RNG = np.random.default_rng(20261225)
-EXCEPTIONAL_POINTS = [
-    (g, x, zb, *_exceptional_point(g, x, zb))
-    for g, x, zb in zip(
-        _EP_RNG.uniform(0.003, 0.03, 5),
-        _EP_RNG.uniform(20.0, 55.0, 5),
-        [0.0, 0.01, 0.0, 0.005, 0.0],
-        strict=True,
-    )
-]
+@functools.cache
+def _exceptional_points():
+    """Five (γ, x, ζ_b, detuning, damping ratio), γ and x drawn at random (seeded), found when
+    first asked for (not at collection)."""
+    rng = np.random.default_rng(20261225)
+    return [
+        (g, x, zb, *_exceptional_point(g, x, zb))
+        for g, x, zb in zip(
+            rng.uniform(0.003, 0.03, 5),
+            rng.uniform(20.0, 55.0, 5),
+            [0.0, 0.01, 0.0, 0.005, 0.0],
+            strict=True,
+        )
+    ]
 
 
 @pytest.mark.parametrize("impl", [be, ref], ids=["core", "reference"])
-@pytest.mark.parametrize("case", range(len(EXCEPTIONAL_POINTS)))
+@pytest.mark.parametrize("case", range(5))
 def test_nearly_double_pair_takes_the_exact_model(impl, case):
     # A damped tuned pair at its exceptional point (to the round-off of the search above) and
     # at a relative 1e-10 and 1e-9 of damping from it: the pair's residues grow as 1/|s_a − s_b|
@@ -517,7 +522,7 @@ def test_nearly_double_pair_takes_the_exact_model(impl, case):
     # pair, `python bench/envelope_checks.py limits`). A summed pole within NEAR_DOUBLE of
     # another carrying more than CANCELLATION times the estimate takes the exact model, whose
     # eigen-solution keeps the digits; 1 % off the point the refined model stays.
-    gamma, x, zb, alpha, zeta = EXCEPTIONAL_POINTS[case]
+    gamma, x, zb, alpha, zeta = _exceptional_points()[case]
     beam = impl.Beam(1.728e10, 0.3729, 120.0)
     load = impl.ImpactLoad.rectangular(1.0, 0.05, 90.0)
     for d in (0.0, 1e-10, 1e-9, 1e-2):
@@ -533,73 +538,29 @@ def test_nearly_double_pair_takes_the_exact_model(impl, case):
             assert e.modes == "perturbation" and e.fallback == ""
 
 
-# Items a few 1e-6 L from a pinned end (found by a search outside the random sets, `python
-# bench/envelope_checks.py limits`): beam (EI, ρA, L), items (mass, k, c, x), beam damping,
-# load (kind, duration, x_p); the refined model was −28.2 % and +146.7 % off (item 1, item 0).
-NEAR_SUPPORT = [
-    (
-        (1.698e7, 159.0, 6.0),
-        [
-            (9.164454523552264, 698025.9279229266, 225.63647823896818, 6.0 - 1.2e-5),
-            (6.141663646763668, 49542.718161080746, 2.8102684464123113, 6.0 - 1.2e-5),
-        ],
-        0.0,
-        ("half_sine", 0.04974723743437203, 4.2),
-    ),
-    (
-        (1.728e10, 0.3729, 120.0),
-        [
-            (0.5471732209254673, 931655.7615255332, 46.86603540744587, 119.99967619921777),
-            (1.3293310102238716, 28530.061167268734, 7.385840776792781, 119.95868675991295),
-        ],
-        0.01568064721400414,
-        ("triangular", 0.008385037277887177, 7.868217236943881),
-    ),
-]
-
-
-def _near_support_draws(count, seed):
-    """Random pinned–pinned systems of two items, one 1e-6 to 5e-6 L from an end."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for _ in range(count):
-        EI, rhoA, L = [(1.728e10, 0.3729, 120.0), (1.698e7, 159.0, 6.0)][rng.integers(2)]
-        w1 = math.pi**2 * math.sqrt(EI / rhoA) / L**2
-        items = []
-        for x in (L * 10 ** rng.uniform(-6.0, math.log10(5e-6)), L * rng.uniform(0.1, 0.9)):
-            mass = rhoA * L * 10 ** rng.uniform(-3.0, math.log10(5e-2))
-            w = w1 * rng.uniform(0.5, 3.0)
-            items.append((mass, mass * w * w, 2.0 * rng.uniform(0.005, 0.05) * mass * w, x))
-        if rng.random() < 0.5:  # the other end
-            items[0] = (*items[0][:3], L - items[0][3])
-        kind = ["rectangular", "half_sine", "triangular"][rng.integers(3)]
-        td = rng.uniform(0.1, 2.0) * 2.0 * math.pi / w1
-        out.append(
-            ((EI, rhoA, L), items, rng.uniform(0.0, 0.02), (kind, td, L * rng.uniform(0.1, 0.9)))
-        )
-    return out
-
-
 @pytest.mark.parametrize("impl", [be, ref], ids=["core", "reference"])
-@pytest.mark.parametrize("case", range(len(NEAR_SUPPORT) + 6))
+@pytest.mark.parametrize("case", range(3 + 6))
 def test_items_all_but_uncoupled_take_the_exact_model(impl, case):
     # An item a few 1e-6 L from a support couples to the beam's modes through shapes ~1e-5 of
-    # their peaks: a summed beam pole then lies within 1e-9 of its uncoupled pole, a shift below
+    # their peaks: a summed beam pole then lies within a few 1e-9 of its uncoupled pole, below
     # what the refinement resolves, and the refined residue at the item was off by its own size
     # (Part IV §5). Such a pole (within UNCOUPLED of it, carrying at least the tolerance) takes
-    # the exact model. The two systems found by the search, and six drawn at random (on these the
-    # rule need not fire, and the refined model is within the tolerance).
-    (EI, rhoA, L), items, zb, (kind, td, xp) = (NEAR_SUPPORT + _near_support_draws(6, 20261226))[
-        case
-    ]
-    beam = impl.Beam(EI, rhoA, L)
-    s = impl.System(beam, [impl.Equipment(*i) for i in items], 20, zb)
-    load = getattr(impl.ImpactLoad, kind)(1.0, td, xp)
+    # the exact model. The first three systems the search found (the refined model was −28.2 %,
+    # +146.7 % and −4.4 % off; the fourth, a cantilever, has no exact reference: the modal exact
+    # solution loses its digits at its clamped end), and six drawn at random (on these the rule
+    # need not fire, and the refined model is within the tolerance).
+    found = 3
+    c = (
+        rsys.found_near_support_systems(impl)[case]
+        if case < found
+        else rsys.near_support_systems(6, seed=20261226, impl=impl)[case - found]
+    )
+    s, load = c.system, c.load
     est = s.peak_estimate(load, method="envelope")
     xr = s.peak_response(load, method="exact", dt=rsys.reference_dt(s))
     for e, x in zip(est, xr, strict=True):
         assert e.estimate == pytest.approx(x, rel=ERR) and e.bound >= x
-    if case < len(NEAR_SUPPORT):
+    if case < found:
         assert est[0].modes == "exact" and "all but uncoupled" in est[0].fallback
 
 

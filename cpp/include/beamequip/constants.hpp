@@ -105,9 +105,10 @@ constexpr double kRootAccuracy = 1e-14;
 /// residues cancel (a damped tuned pair near its exceptional point): the refined model's
 /// residues lose their digits there, and the envelope estimate takes the exact model
 /// (Part IV §5). Near the exceptional point of the paper's pair (γ = 0.01) the refined model was
-/// 0.5 % off at a relative pole distance of 2.5e-6 and 5.7 % at 1.4e-6 (its terms 2e5 times the
-/// estimate), within 0.03 % of the exact model from 4.5e-6 on: the rule takes the exact model
-/// from 1e-3 in, some 400 times farther out than the first error above 0.1 %.
+/// 0.5 % off at a relative pole distance of 2.5e-6 and 5.7 % at 1.5e-6, within 0.03 % of the
+/// exact model from 4.5e-6 on (`python bench/envelope_checks.py limits`; its errors at 7e41b02,
+/// before the rule): the rule takes the exact model from 1e-3 in, some 400 times farther out
+/// than the first error above 0.1 %.
 constexpr double kNearDouble = 1e-3;
 constexpr double kCancellation = 100.0;
 
@@ -115,8 +116,8 @@ constexpr double kCancellation = 100.0;
 /// the tolerance of the estimate: the items all but uncoupled from the mode (an item within a
 /// few 1e-6 L of a support), whose refined residue is then unreliable; the envelope estimate
 /// takes the exact model (Part IV §5). In the three such systems found (`python
-/// bench/envelope_checks.py limits`) the refined residues failed at distances of 1.2e-11 to
-/// 4e-9 and held at 9e-9; 1e-7 keeps a margin of 25 over the largest failure.
+/// bench/envelope_checks.py limits`) the refined residues failed at distances of 1.4e-12 to
+/// 4.0e-9 and held up to 9.2e-9; 1e-7 keeps a margin of 25 over the largest failure.
 constexpr double kUncoupled = 1e-7;
 
 /// How many sets of poles a pole that found no root of its own tries in turn: its Ritz group,
