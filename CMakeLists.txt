@@ -42,6 +42,7 @@ add_library(beamequip_core STATIC
   cpp/src/system.cpp
   cpp/src/modal.cpp
   cpp/src/history.cpp
+  cpp/src/mode_polish.cpp
   cpp/src/newmark.cpp
   cpp/src/propagator.cpp
   cpp/src/spectrum.cpp

@@ -15,6 +15,7 @@
 #include "beamequip/perturbation.hpp"
 #include "beamequip/validate.hpp"
 #include "characteristic.hpp"
+#include "mode_polish.hpp"
 #include "per_thread.hpp"
 #include "perturbation_detail.hpp"
 #include "ritz_pair.hpp"
@@ -252,8 +253,6 @@ PoleModel exact_pole_model(const System& system, const Point& x_p) {
     As.topRightCorner(N, N) = W.asDiagonal();
     As.bottomLeftCorner(N, N) = -Eigen::MatrixXd(W.asDiagonal());
     As.bottomRightCorner(N, N) = -(Phi.transpose() * system.C() * Phi);
-    Eigen::VectorXd Bs = Eigen::VectorXd::Zero(2 * N);
-    Bs.tail(N) = Phi.transpose() * P;
     Eigen::EigenSolver<Eigen::MatrixXd> es(As);
     if (es.info() != Eigen::Success) {
         throw std::runtime_error("exact_pole_model: the eigen-solver did not converge");
@@ -266,15 +265,34 @@ PoleModel exact_pole_model(const System& system, const Point& x_p) {
                                  "precision (rcond of its eigenvectors " +
                                  format_value(lu.rcond()) + ")");
     }
+    Eigen::VectorXd Bs = Eigen::VectorXd::Zero(2 * N);
+    Bs.tail(N) = Phi.transpose() * P;
     const Eigen::VectorXcd b = lu.solve(Bs.cast<cd>());
-    const Eigen::MatrixXcd shape = (Phi * W.cwiseInverse().asDiagonal()).cast<cd>() *
-                                   V.topRows(N);  // u = Φ W⁻¹ (W η)
+    Eigen::MatrixXcd shape =
+        (Phi * W.cwiseInverse().asDiagonal()).cast<cd>() * V.topRows(N);  // u = Φ W⁻¹ (W η)
     const Eigen::VectorXd sqrt_mass = system.mass_diagonal().cwiseSqrt();
+    // As in the exact propagator: each mode polished (mode_polish.hpp), its load factor
+    // y_jᵀ P / (y_jᵀ (2 s_j M̄ + C̄) y_j) from the polished mode; a nearly defective mode (a
+    // pair near its exceptional point) keeps its dense shape and load factor.
+    detail::ModePolish polish(system);
+    const Eigen::VectorXcd Pc = P.cast<cd>();
+    Eigen::VectorXcd dense(N);
     PoleList list;
     for (Eigen::Index j = 0; j < 2 * N; ++j) {
         const bool real = lam[j].imag() == 0.0;
         if (!(lam[j].imag() > 0.0) && !real) continue;
-        list.add(real ? cd(lam[j].real(), 0.0) : lam[j], real ? 1.0 : 2.0, b[j], N) = shape.col(j);
+        const cd s = real ? cd(lam[j].real(), 0.0) : lam[j];
+        auto y = shape.col(j);
+        dense = y;
+        polish.polish(s, y);
+        const cd a = polish.normalization(s, y);
+        cd beta = b[j];
+        if (polish.condition(s, y, a) >= detail::kModalConditionFloor) {
+            beta = (y.transpose() * Pc)(0) / a;
+        } else {
+            y = dense;
+        }
+        list.add(s, real ? 1.0 : 2.0, beta, N) = y;
     }
     Eigen::MatrixXcd rows(m, static_cast<Eigen::Index>(list.size()));
     for (Eigen::Index j = 0; j < rows.cols(); ++j) rows.col(j) = list.shapes[static_cast<std::size_t>(j)].head(m);

@@ -8,6 +8,7 @@
 
 #include "beamequip/modal.hpp"
 #include "beamequip/validate.hpp"
+#include "mode_polish.hpp"
 
 namespace beamequip {
 
@@ -232,7 +233,8 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
                 Wc.col(r).tail(n) = -system.mode_shapes_at_items().row(r).transpose();
                 Wc.col(r) *= std::sqrt(system.equipment()[r].damping());
             }
-            ok = structured_modes(Phi.transpose() * Wc, W, f, ms) && ms.rcond > 1e-4;
+            ok = structured_modes(Phi.transpose() * Wc, W, f, ms) &&
+                 ms.rcond > detail::kModalConditionFloor;
             if (ok) m_setup = "structured";
         }
         if (!ok) {
@@ -244,7 +246,7 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
         // The modal form loses about eps/rcond(V): near an exceptional point (a damped
         // tuned pair whose poles coalesce) V degenerates, and the dense exponential keeps
         // full accuracy instead.
-        ok = ok && m_rcond > 1e-4;
+        ok = ok && m_rcond > detail::kModalConditionFloor;
         if (ok) {
             const int K = static_cast<int>(ms.lambda.size());
             const int m = m_m;
@@ -253,8 +255,28 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
             // u = Phi eta, u' = Phi eta'; Re(w V q) = Vr qr + Vi qi with w V = Vr - i Vi.
             const Eigen::VectorXd w =
                 Eigen::Map<const Eigen::VectorXd>(ms.weight.data(), K);
-            const Eigen::MatrixXcd Vu = (Phi.cast<cd>() * ms.Pu) * w.asDiagonal();
-            const Eigen::MatrixXcd Vv = (Phi.cast<cd>() * ms.Pv) * w.asDiagonal();
+            // The modes in Eq. 1.6 unknowns, each polished (mode_polish.hpp: entries far
+            // below the dense solution's round-off, an item the beam barely moves) and then
+            // normalized, a_j = y_jᵀ (2 λ_j M̄ + C̄) y_j, with b_j = y_jᵀ P / sqrt(a_j) from
+            // the polished mode: the same form both set-ups' modes take (structured_modes).
+            Eigen::MatrixXcd Y = Phi.cast<cd>() * ms.Pu;
+            detail::ModePolish polish(system);
+            const Eigen::VectorXcd Pc = P.cast<cd>();
+            Eigen::VectorXcd dense(N);
+            for (int k = 0; k < K; ++k) {
+                auto y = Y.col(k);
+                dense = y;
+                polish.polish(m_lambda[k], y);
+                const cd a = polish.normalization(m_lambda[k], y);
+                if (polish.condition(m_lambda[k], y, a) >= detail::kModalConditionFloor) {
+                    y /= std::sqrt(a);
+                    m_b[k] = (y.transpose() * Pc)(0);
+                } else {
+                    y = dense;  // nearly defective: the set-up's own shape and load factor
+                }
+            }
+            const Eigen::MatrixXcd Vu = Y * w.asDiagonal();
+            const Eigen::MatrixXcd Vv = Y * m_lambda.cwiseProduct(w.cast<cd>()).asDiagonal();
             m_Vur = Vu.real();
             m_Vui = -Vu.imag();
             m_Vvr = Vv.real();

@@ -321,7 +321,8 @@ def near_support_systems(count: int, seed: int = 0, impl: Any = None) -> list[Ca
 # The systems with items a few 1e-6 L from a support that a search outside the random sets found
 # (docs/derivation.md Part IV §5): (description, (EI, rhoA, L, supports), items (mass, k, c, x),
 # n_modes, beam damping ratio, (pulse, duration, x_p)). On the first three the refined model was
-# −28.2 %, +146.7 % and −4.4 % off; on the cantilever the modal exact solution loses its digits.
+# −28.2 %, +146.7 % and −4.4 % off; on the cantilever the core's modal exact solution lost its
+# digits until its modes were polished (Part I §4).
 _FOUND_NEAR_SUPPORT = [
     (
         "floor beam, two items 2e-6 L from a pinned end",

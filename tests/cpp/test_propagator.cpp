@@ -135,3 +135,31 @@ TEST(ExactPropagator, StructuredSetupEqualsTheGeneralEigenSolve) {
     EXPECT_EQ(ExactPropagator(damped, load).modal_setup(), "general");
     EXPECT_EQ(ExactPropagator(damped, load, PropagatorKind::dense).modal_setup(), "");
 }
+
+TEST(ExactPropagator, KeepsTheDigitsOfAnItemTheBeamBarelyMoves) {
+    // A cantilever with item 1 at 1e-6 L from the clamped end, where phi_i(x) ~ (beta_i x)^2:
+    // the item moves 1e-12 as much as the others, below the round-off the dense eigen-solves
+    // leave in its entries of the other modes (eps omega_max / gap of the largest), and its
+    // modal peak came out 3.6 times the true one (the dense form's, an exponential of the
+    // physical state matrix with no eigenvectors). The polish (mode_polish.hpp) solves those
+    // entries from Eq. 1.6's own rows. Both forms are exact: what is left between them is the
+    // round-off of the weakly coupled item's own rows, measured 7.5e-7 of its peak here (and
+    // 1.4e-7 at most on the other items); 1e-5 leaves a margin and is far below the
+    // factors the dense modes gave. With an undamped beam the structured set-up runs.
+    const Beam b(1.728e10, 0.3729, 120.0, Supports::ClampedFree);
+    const std::vector<Equipment> items = {
+        Equipment(0.011320642650536441, 32.71095197740702, 0.04269400572899962, 119.99988),
+        Equipment(0.28289808890395257, 2713.1530608068283, 0.13824023667083488, 1.2e-4),
+        Equipment(0.14308037110708796, 214.69689997147645, 0.24281169220994464, 120.0)};
+    const ImpactLoad load = ImpactLoad::triangular(1.0, 0.002459066960418486, 26.83704785485658);
+    for (const double zeta : {0.0032063411902829497, 0.0}) {
+        const System s(b, items, 30, zeta);
+        const Eigen::VectorXd modal = exact_peak(s, load, 5e-5, 0.6, PropagatorKind::modal);
+        const Eigen::VectorXd dense = exact_peak(s, load, 5e-5, 0.6, PropagatorKind::dense);
+        EXPECT_EQ(ExactPropagator(s, load).modal_setup(), zeta == 0.0 ? "structured" : "general");
+        for (int r = 0; r < 3; ++r) {
+            EXPECT_LT(std::abs(modal[r] - dense[r]), 1e-5 * dense[r])
+                << "zeta " << zeta << " item " << r << ": " << modal[r] << " vs " << dense[r];
+        }
+    }
+}

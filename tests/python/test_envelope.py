@@ -539,17 +539,18 @@ def test_nearly_double_pair_takes_the_exact_model(impl, case):
 
 
 @pytest.mark.parametrize("impl", [be, ref], ids=["core", "reference"])
-@pytest.mark.parametrize("case", range(3 + 6))
+@pytest.mark.parametrize("case", range(4 + 6))
 def test_items_all_but_uncoupled_take_the_exact_model(impl, case):
     # An item a few 1e-6 L from a support couples to the beam's modes through shapes ~1e-5 of
     # their peaks: a summed beam pole then lies within a few 1e-9 of its uncoupled pole, below
     # what the refinement resolves, and the refined residue at the item was off by its own size
     # (Part IV §5). Such a pole (within UNCOUPLED of it, carrying at least the tolerance) takes
-    # the exact model. The first three systems the search found (the refined model was −28.2 %,
-    # +146.7 % and −4.4 % off; the fourth, a cantilever, has no exact reference: the modal exact
-    # solution loses its digits at its clamped end), and six drawn at random (on these the rule
-    # need not fire, and the refined model is within the tolerance).
-    found = 3
+    # the exact model. The four systems the search found (on the first three the refined model
+    # was −28.2 %, +146.7 % and −4.4 % off; on the fourth, a cantilever, the rule need not
+    # fire, and its exact reference keeps its digits since the polish of the modes, Part I §4),
+    # and six drawn at random (on these the rule need not fire, and the refined model is within
+    # the tolerance).
+    found = 4
     c = (
         rsys.found_near_support_systems(impl)[case]
         if case < found
@@ -560,7 +561,7 @@ def test_items_all_but_uncoupled_take_the_exact_model(impl, case):
     xr = s.peak_response(load, method="exact", dt=rsys.reference_dt(s))
     for e, x in zip(est, xr, strict=True):
         assert e.estimate == pytest.approx(x, rel=ERR) and e.bound >= x
-    if case < found:
+    if case < 3:
         assert est[0].modes == "exact" and "all but uncoupled" in est[0].fallback
 
 

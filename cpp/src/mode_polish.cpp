@@ -1,0 +1,148 @@
+#include "mode_polish.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace beamequip::detail {
+
+namespace {
+
+using cd = std::complex<double>;
+
+// An entry is solved from its row where its denominator is at least this share of the sum of
+// its terms' magnitudes: the row then passes the relative error of the entries it is solved
+// from on amplified by at most 1 / kPolishSeparation, which leaves it good to ~1e-13 however
+// small it is. The entries nearer resonance, and always the nearest (the mode's carrier),
+// are kept. A detuning of 0.1 % between two items (items tuned to each other) is still
+// solved, so that neither's round-off swamps the other's tiny entry in its mode.
+constexpr double kPolishSeparation = 1e-3;
+// The polish may move an entry by at most this share of the mode's largest entry: the dense
+// solution is good to about eps ω_max / (relative gap) of it, at most ~1e-10 within the
+// eigenvalue spread exact_modes accepts (kMaxEigenvalueSpread) for gaps above 1e-2; a larger
+// move is an iteration that went astray (a cluster whose every entry is off its own
+// resonance), and the dense vector is kept.
+constexpr double kPolishAcceptance = 1e-8;
+// Sweeps of the rows: each multiplies the error by the coupling of the solved entries, which
+// is well below 1 where the polish matters (an item all but uncoupled).
+constexpr int kPolishSweeps = 30;
+// Converged when a sweep moves no entry by more than this share of the largest (round-off).
+constexpr double kPolishConverged = 1e-13;
+
+double max_abs(const Eigen::Ref<const Eigen::VectorXcd>& v) {
+    double out = 0.0;
+    for (Eigen::Index k = 0; k < v.size(); ++k) out = std::max(out, std::abs(v[k]));
+    return out;
+}
+
+}  // namespace
+
+ModePolish::ModePolish(const System& system)
+    : m_m(system.n_equipment()),
+      m_n(system.n_modes()),
+      m_mass(system.n_equipment()),
+      m_k(system.n_equipment()),
+      m_c(system.n_equipment()),
+      m_Omega(system.beam_frequencies()),
+      m_zeta(system.damping_ratios()),
+      m_phi(system.mode_shapes_at_items()),
+      m_y0(system.n_dof()),
+      m_w(system.n_equipment()),
+      m_F(system.n_equipment()),
+      m_d(system.n_dof()),
+      m_solve(system.n_dof()) {
+    for (int r = 0; r < m_m; ++r) {
+        const Equipment& e = system.equipment()[static_cast<std::size_t>(r)];
+        m_mass[r] = e.mass();
+        m_k[r] = e.stiffness();
+        m_c[r] = e.damping();
+    }
+}
+
+bool ModePolish::polish(cd s, Eigen::Ref<Eigen::VectorXcd> y) {
+    const int m = m_m, n = m_n;
+    if (m == 0) return true;
+    const cd s2 = s * s;
+    Eigen::Index carrier = 0;
+    double nearest = HUGE_VAL;
+    auto classify = [&](Eigen::Index k, double scale) {
+        const double rel = std::abs(m_d[k]) / scale;
+        m_solve[k] = rel >= kPolishSeparation;
+        if (rel < nearest) {
+            nearest = rel;
+            carrier = k;
+        }
+    };
+    for (int r = 0; r < m; ++r) {
+        const cd g = m_c[r] * s + m_k[r];
+        m_d[r] = m_mass[r] * s2 + g;
+        classify(r, m_mass[r] * std::abs(s2) + std::abs(g));
+    }
+    for (int i = 0; i < n; ++i) {
+        const double W = m_Omega[i], c = 2.0 * m_zeta[i] * W;
+        m_d[m + i] = s2 + c * s + W * W;
+        classify(m + i, std::abs(s2) + c * std::abs(s) + W * W);
+    }
+    if (!std::isfinite(nearest)) return false;
+    m_solve[carrier] = false;
+    m_y0 = y;
+    const double top0 = max_abs(m_y0);
+    if (!(top0 > 0.0)) return false;
+    bool converged = false;
+    for (int sweep = 0; sweep < kPolishSweeps && !converged; ++sweep) {
+        double moved = 0.0;
+        // items from the beam: u_r = g_r w_r / (m_r s² + g_r)
+        m_w.noalias() = m_phi.cast<cd>() * y.tail(n);
+        for (int r = 0; r < m; ++r) {
+            if (m_solve[r]) {
+                const cd u = (m_c[r] * s + m_k[r]) * m_w[r] / m_d[r];
+                moved = std::max(moved, std::abs(u - y[r]));
+                y[r] = u;
+            }
+            m_F[r] = s2 * m_mass[r] * y[r];  // the spring force on the beam, −g_r (u_r − w_r)
+        }
+        // beam modes from the items: D_i U_i = −Σ_r φ_i(x_r) s² m_r u_r
+        for (int i = 0; i < n; ++i) {
+            if (!m_solve[m + i]) continue;
+            cd f = 0.0;
+            for (int r = 0; r < m; ++r) f += m_phi(r, i) * m_F[r];
+            const cd U = -f / m_d[m + i];
+            moved = std::max(moved, std::abs(U - y[m + i]));
+            y[m + i] = U;
+        }
+        converged = moved <= kPolishConverged * max_abs(y);
+    }
+    if (!converged || !((y - m_y0).cwiseAbs().maxCoeff() <= kPolishAcceptance * top0)) {
+        y = m_y0;
+        return false;
+    }
+    return true;
+}
+
+cd ModePolish::normalization(cd s, const Eigen::Ref<const Eigen::VectorXcd>& y) const {
+    const int m = m_m, n = m_n;
+    // 2 s yᵀ M̄ y + yᵀ C̄ y, C̄ = diag(0, 2 ζ_i Ω_i) + Σ_r c_r w_r w_rᵀ, w_rᵀ y = u_r − w_r
+    cd mass = 0.0, damping = 0.0;
+    for (int r = 0; r < m; ++r) {
+        mass += m_mass[r] * y[r] * y[r];
+        cd w = 0.0;
+        for (int i = 0; i < n; ++i) w += m_phi(r, i) * y[m + i];
+        const cd stretch = y[r] - w;
+        damping += m_c[r] * stretch * stretch;
+    }
+    for (int i = 0; i < n; ++i) {
+        const cd U = y[m + i];
+        mass += U * U;
+        damping += 2.0 * m_zeta[i] * m_Omega[i] * U * U;
+    }
+    return 2.0 * s * mass + damping;
+}
+
+double ModePolish::condition(cd s, const Eigen::Ref<const Eigen::VectorXcd>& y, cd a) const {
+    double weighted = 0.0;
+    for (int r = 0; r < m_m; ++r) weighted += m_mass[r] * std::norm(y[r]);
+    for (int i = 0; i < m_n; ++i) weighted += std::norm(y[m_m + i]);
+    const double denominator = 2.0 * std::abs(s) * weighted;
+    return denominator > 0.0 ? std::abs(a) / denominator : 0.0;
+}
+
+}  // namespace beamequip::detail

@@ -1,0 +1,65 @@
+#pragma once
+/// \file mode_polish.hpp
+/// (internal) The structured polish of a complex mode of Eq. 1.6 found by a dense eigen-solve
+/// (docs/derivation.md (Part I) §4, "Weakly coupled items").
+///
+/// A dense eigen-solver fixes every entry of an eigenvector to about eps ‖A‖ / gap in absolute
+/// terms. An item the beam barely moves (a few 1e-6 L from a clamped end, where φ_i(x) grows
+/// as (β_i x)²) has entries far below that in the modes it does not dominate, and its exact
+/// displacement came out wrong by factors. Eq. 1.6 is diagonal plus rank m: for a mode y
+/// (the unknowns Y = (u, U), items first) at the pole s, with g_r = c_r s + k_r and
+/// w_r = Σ_i φ_i(x_r) U_i the beam's displacement under item r,
+///
+///     item r:      (m_r s² + g_r) u_r = g_r w_r,
+///     beam mode i: (s² + 2 ζ_i Ω_i s + Ω_i²) U_i = −s² Σ_r φ_i(x_r) m_r u_r,
+///
+/// so every entry off its own resonance (its denominator at least kPolishSeparation of the
+/// sum of its terms' magnitudes) follows from the others as a product of small factors, to
+/// full relative accuracy. The polish solves these rows for those entries, in sweeps; the
+/// entries nearer resonance, and always the nearest (the mode's carrier), are kept. It keeps
+/// the dense vector where the sweeps do not converge or would move an entry by more than the
+/// dense solution can be off.
+
+#include <Eigen/Core>
+#include <complex>
+
+#include "beamequip/system.hpp"
+
+namespace beamequip::detail {
+
+/// A complex mode is taken as nearly defective below this condition (ModePolish::condition;
+/// for the modes of the structured set-up it is their rcond): the exact propagator then takes
+/// its dense form, and the polish and the symmetric normalization are not used for the mode
+/// (near an exceptional point a_j vanishes and the pair's residues, which cancel, lose their
+/// digits in it; the dense eigenvectors' own load factors keep them).
+constexpr double kModalConditionFloor = 1e-4;
+
+class ModePolish {
+  public:
+    explicit ModePolish(const System& system);
+
+    /// Polish the mode y (N entries, Eq. 1.6 unknowns) of the pole s in place; false (y
+    /// unchanged) where the polish did not converge or would change y beyond
+    /// kPolishAcceptance of its largest entry.
+    bool polish(std::complex<double> s, Eigen::Ref<Eigen::VectorXcd> y);
+
+    /// yᵀ (2 s M̄ + C̄) y, from the structure of Eq. 1.6 (O(N m)): the modal superposition
+    /// of the quadratic eigenproblem is u = Σ_j y_j y_jᵀ P / (that) · ∫ e^{s_j (t − τ)} p.
+    std::complex<double> normalization(std::complex<double> s,
+                                       const Eigen::Ref<const Eigen::VectorXcd>& y) const;
+
+    /// |a| / (2 |s| Σ_k M̄_kk |y_k|²) with a = normalization(s, y): 1 for an undamped mode, 0
+    /// at an exceptional point.
+    double condition(std::complex<double> s, const Eigen::Ref<const Eigen::VectorXcd>& y,
+                     std::complex<double> a) const;
+
+  private:
+    int m_m = 0, m_n = 0;
+    Eigen::VectorXd m_mass, m_k, m_c;      // items: m_r, k_r, c_r
+    Eigen::VectorXd m_Omega, m_zeta;       // beam modes: Ω_i, ζ_i (unit modal masses)
+    Eigen::MatrixXd m_phi;                 // (m, n) φ_i(x_r)
+    Eigen::VectorXcd m_y0, m_w, m_F, m_d;  // buffers
+    Eigen::Array<bool, Eigen::Dynamic, 1> m_solve;
+};
+
+}  // namespace beamequip::detail
