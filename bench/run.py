@@ -73,6 +73,28 @@ def median_time(fn: Callable[[], Any], repeats: int, min_time: float = 0.0) -> f
     return statistics.median(times)
 
 
+def paired_times(
+    fa: Callable[[], Any], na: int, fb: Callable[[], Any], nb: int, rounds: int
+) -> tuple[float, float, float]:
+    """Per-call medians of fa and fb and the median of their ratio b / a, timed in alternating
+    batches (na calls of fa, then nb of fb, `rounds` times): a host whose speed drifts (a
+    shared VM) slows both sides of each pair alike, so the ratio holds where the separate
+    medians would not."""
+    ta, tb, ratio = [], [], []
+    for _ in range(rounds):
+        t0 = time.perf_counter()
+        for _ in range(na):
+            fa()
+        t1 = time.perf_counter()
+        for _ in range(nb):
+            fb()
+        t2 = time.perf_counter()
+        ta.append((t1 - t0) / na)
+        tb.append((t2 - t1) / nb)
+        ratio.append(tb[-1] / ta[-1])
+    return statistics.median(ta), statistics.median(tb), statistics.median(ratio)
+
+
 def make_system(mod, m: int, n: int):
     """m items, item r tuned to beam mode r + 1 at one of its antinodes (γ = 0.001, so the
     pairs stay disjoint); item 0 is the paper's item at L/4 tuned to mode 1, γ = 0.01 (as in
@@ -223,11 +245,18 @@ def bench_envelope(q: bool) -> list[Result]:
     sr = paper.system(1, 0.01, 0.0, 0.02, impl=ref)
     lc, lr = paper.load(), paper.load(impl=ref)
     rep = 5 if q else 15
-    env = median_time(lambda: sc.peak_response(lc, method="envelope"), rep, 0.3)
+    # the envelope and exact in alternating batches of about 2 ms each: their ratio is the
+    # target, and it holds on a host whose speed drifts
+    env, ex, ex_ratio = paired_times(
+        lambda: sc.peak_response(lc, method="envelope"),
+        200,
+        lambda: sc.peak_response(lc, method="exact", dt=1e-4),
+        4,
+        rep,
+    )
     env_r = median_time(lambda: sr.peak_response(lr, method="envelope"), 3 if q else 5)
     spec = median_time(lambda: sc.peak_response(lc, method="spectrum"), rep, 0.3)
     bound = median_time(lambda: sc.peak_estimate(lc, method="envelope"), rep, 0.3)
-    ex = median_time(lambda: sc.peak_response(lc, method="exact", dt=1e-4), rep)
     return [
         Result(
             "peak_response envelope (paper, m=1 n=20)",
@@ -236,9 +265,15 @@ def bench_envelope(q: bool) -> list[Result]:
             env,
             1,
             env_r,
-            notes=f"exact/envelope: {ex / env:.0f}x; spectrum (with its envelope guard): "
-            f"{spec / env:.2f}x envelope; with the bound: {bound / env:.1f}x envelope",
-            extra={"exact_s": ex, "spectrum_s": spec, "envelope_bound_s": bound},
+            notes=f"exact/envelope: {ex_ratio:.0f}x (median of {rep} paired batches); "
+            f"spectrum (with its envelope guard): {spec / env:.2f}x envelope; with the bound: "
+            f"{bound / env:.1f}x envelope",
+            extra={
+                "exact_s": ex,
+                "exact_ratio": ex_ratio,
+                "spectrum_s": spec,
+                "envelope_bound_s": bound,
+            },
         ),
     ]
 
@@ -864,7 +899,7 @@ def targets(results: list[Result], cpp: list[dict], native: list[dict]) -> list[
             fmt_time(env.core_per_unit),
             env.core_per_unit <= 10e-6,
         )
-        ratio = env.extra["exact_s"] / env.core_per_unit
+        ratio = env.extra["exact_ratio"]
         row("issue 10: ... >= 100x faster than method='exact'", f"{ratio:.0f}x", ratio >= 100)
     grid = [(m, n, seconds(f"BM_EnvelopeEstimate/m:{m}/n:{n}")) for m, n in ((1, 20), (10, 20))]
     grid += [(1, 100, seconds("BM_EnvelopeEstimate/m:1/n:100"))]
