@@ -28,9 +28,10 @@ constexpr int kPolishSweeps = 30;
 // Converged when a sweep moves no entry by more than this share of the largest (round-off).
 constexpr double kPolishConverged = 1e-13;
 
-double max_abs(const Eigen::Ref<const Eigen::VectorXcd>& v) {
+// max_k |v_k|² (squared magnitudes throughout: no hypot in the loops)
+double max_norm(const Eigen::Ref<const Eigen::VectorXcd>& v) {
     double out = 0.0;
-    for (Eigen::Index k = 0; k < v.size(); ++k) out = std::max(out, std::abs(v[k]));
+    for (Eigen::Index k = 0; k < v.size(); ++k) out = std::max(out, std::norm(v[k]));
     return out;
 }
 
@@ -62,40 +63,47 @@ bool ModePolish::polish(cd s, Eigen::Ref<Eigen::VectorXcd> y) {
     const int m = m_m, n = m_n;
     if (m == 0) return true;
     const cd s2 = s * s;
+    const double abs_s = std::abs(s), abs_s2 = abs_s * abs_s;
+    const double sep2 = kPolishSeparation * kPolishSeparation;
     Eigen::Index carrier = 0;
-    double nearest = HUGE_VAL;
+    double nearest = HUGE_VAL;  // the smallest |denominator|² / scale²
     auto classify = [&](Eigen::Index k, double scale) {
-        const double rel = std::abs(m_d[k]) / scale;
-        m_solve[k] = rel >= kPolishSeparation;
-        if (rel < nearest) {
-            nearest = rel;
+        const double rel2 = std::norm(m_d[k]) / (scale * scale);
+        m_solve[k] = rel2 >= sep2;
+        if (rel2 < nearest) {
+            nearest = rel2;
             carrier = k;
         }
     };
     for (int r = 0; r < m; ++r) {
         const cd g = m_c[r] * s + m_k[r];
         m_d[r] = m_mass[r] * s2 + g;
-        classify(r, m_mass[r] * std::abs(s2) + std::abs(g));
+        classify(r, m_mass[r] * abs_s2 + std::abs(g));
     }
     for (int i = 0; i < n; ++i) {
         const double W = m_Omega[i], c = 2.0 * m_zeta[i] * W;
         m_d[m + i] = s2 + c * s + W * W;
-        classify(m + i, std::abs(s2) + c * std::abs(s) + W * W);
+        classify(m + i, abs_s2 + c * abs_s + W * W);
     }
     if (!std::isfinite(nearest)) return false;
     m_solve[carrier] = false;
     m_y0 = y;
-    const double top0 = max_abs(m_y0);
+    const double top0 = max_norm(m_y0);
     if (!(top0 > 0.0)) return false;
+    const double converged2 = kPolishConverged * kPolishConverged;
     bool converged = false;
     for (int sweep = 0; sweep < kPolishSweeps && !converged; ++sweep) {
-        double moved = 0.0;
+        double moved = 0.0;  // the largest |change|² of the sweep
         // items from the beam: u_r = g_r w_r / (m_r s² + g_r)
-        m_w.noalias() = m_phi.cast<cd>() * y.tail(n);
+        for (int r = 0; r < m; ++r) {
+            cd w = 0.0;
+            for (int i = 0; i < n; ++i) w += m_phi(r, i) * y[m + i];
+            m_w[r] = w;
+        }
         for (int r = 0; r < m; ++r) {
             if (m_solve[r]) {
                 const cd u = (m_c[r] * s + m_k[r]) * m_w[r] / m_d[r];
-                moved = std::max(moved, std::abs(u - y[r]));
+                moved = std::max(moved, std::norm(u - y[r]));
                 y[r] = u;
             }
             m_F[r] = s2 * m_mass[r] * y[r];  // the spring force on the beam, −g_r (u_r − w_r)
@@ -106,12 +114,15 @@ bool ModePolish::polish(cd s, Eigen::Ref<Eigen::VectorXcd> y) {
             cd f = 0.0;
             for (int r = 0; r < m; ++r) f += m_phi(r, i) * m_F[r];
             const cd U = -f / m_d[m + i];
-            moved = std::max(moved, std::abs(U - y[m + i]));
+            moved = std::max(moved, std::norm(U - y[m + i]));
             y[m + i] = U;
         }
-        converged = moved <= kPolishConverged * max_abs(y);
+        converged = moved <= converged2 * max_norm(y);
     }
-    if (!converged || !((y - m_y0).cwiseAbs().maxCoeff() <= kPolishAcceptance * top0)) {
+    double change = 0.0;
+    for (Eigen::Index k = 0; k < y.size(); ++k)
+        change = std::max(change, std::norm(y[k] - m_y0[k]));
+    if (!converged || !(change <= kPolishAcceptance * kPolishAcceptance * top0)) {
         y = m_y0;
         return false;
     }
