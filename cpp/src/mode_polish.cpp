@@ -9,24 +9,7 @@ namespace {
 
 using cd = std::complex<double>;
 
-// An entry is solved from its row where its denominator is at least this share of the sum of
-// its terms' magnitudes: the row then passes the relative error of the entries it is solved
-// from on amplified by at most 1 / kPolishSeparation, which leaves it good to ~1e-13 however
-// small it is. The entries nearer resonance, and always the nearest (the mode's carrier),
-// are kept. A detuning of 0.1 % between two items (items tuned to each other) is still
-// solved, so that neither's round-off swamps the other's tiny entry in its mode.
-constexpr double kPolishSeparation = 1e-3;
-// The polish may move an entry by at most this share of the mode's largest entry: the dense
-// solution is good to about eps ω_max / (relative gap) of it, at most ~1e-10 within the
-// eigenvalue spread exact_modes accepts (kMaxEigenvalueSpread) for gaps above 1e-2; a larger
-// move is an iteration that went astray (a cluster whose every entry is off its own
-// resonance), and the dense vector is kept.
-constexpr double kPolishAcceptance = 1e-8;
-// Sweeps of the rows: each multiplies the error by the coupling of the solved entries, which
-// is well below 1 where the polish matters (an item all but uncoupled).
-constexpr int kPolishSweeps = 30;
-// Converged when a sweep moves no entry by more than this share of the largest (round-off).
-constexpr double kPolishConverged = 1e-13;
+// kPolishSeparation, kPolishAcceptance, kPolishConverged, kPolishSweeps: constants.hpp
 
 // max_k |v_k|² (squared magnitudes throughout: no hypot in the loops)
 double max_norm(const Eigen::Ref<const Eigen::VectorXcd>& v) {

@@ -23,16 +23,10 @@
 #include <Eigen/Core>
 #include <complex>
 
+#include "beamequip/constants.hpp"
 #include "beamequip/system.hpp"
 
 namespace beamequip::detail {
-
-/// A complex mode is taken as nearly defective below this condition (ModePolish::condition;
-/// for the modes of the structured set-up it is their rcond): the exact propagator then takes
-/// its dense form, and the polish and the symmetric normalization are not used for the mode
-/// (near an exceptional point a_j vanishes and the pair's residues, which cancel, lose their
-/// digits in it; the dense eigenvectors' own load factors keep them).
-constexpr double kModalConditionFloor = 1e-4;
 
 class ModePolish {
   public:
@@ -40,7 +34,7 @@ class ModePolish {
 
     /// Polish the mode y (N entries, Eq. 1.6 unknowns) of the pole s in place; false (y
     /// unchanged) where the polish did not converge or would change y beyond
-    /// kPolishAcceptance of its largest entry.
+    /// kPolishAcceptance of its largest entry (constants.hpp).
     bool polish(std::complex<double> s, Eigen::Ref<Eigen::VectorXcd> y);
 
     /// yᵀ (2 s M̄ + C̄) y, from the structure of Eq. 1.6 (O(N m)): the modal superposition

@@ -287,7 +287,7 @@ PoleModel exact_pole_model(const System& system, const Point& x_p) {
         polish.polish(s, y);
         const cd a = polish.normalization(s, y);
         cd beta = b[j];
-        if (polish.condition(s, y, a) >= detail::kModalConditionFloor) {
+        if (polish.condition(s, y, a) >= kModalConditionFloor) {
             beta = (y.transpose() * Pc)(0) / a;
         } else {
             y = dense;

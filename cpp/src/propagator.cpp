@@ -233,8 +233,8 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
                 Wc.col(r).tail(n) = -system.mode_shapes_at_items().row(r).transpose();
                 Wc.col(r) *= std::sqrt(system.equipment()[r].damping());
             }
-            ok = structured_modes(Phi.transpose() * Wc, W, f, ms) &&
-                 ms.rcond > detail::kModalConditionFloor;
+            ok =
+                structured_modes(Phi.transpose() * Wc, W, f, ms) && ms.rcond > kModalConditionFloor;
             if (ok) m_setup = "structured";
         }
         if (!ok) {
@@ -246,7 +246,7 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
         // The modal form loses about eps/rcond(V): near an exceptional point (a damped
         // tuned pair whose poles coalesce) V degenerates, and the dense exponential keeps
         // full accuracy instead.
-        ok = ok && m_rcond > detail::kModalConditionFloor;
+        ok = ok && m_rcond > kModalConditionFloor;
         if (ok) {
             const int K = static_cast<int>(ms.lambda.size());
             const int m = m_m;
@@ -268,7 +268,7 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
                 dense = y;
                 polish.polish(m_lambda[k], y);
                 const cd a = polish.normalization(m_lambda[k], y);
-                if (polish.condition(m_lambda[k], y, a) >= detail::kModalConditionFloor) {
+                if (polish.condition(m_lambda[k], y, a) >= kModalConditionFloor) {
                     y /= std::sqrt(a);
                     m_b[k] = (y.transpose() * Pc)(0);
                 } else {

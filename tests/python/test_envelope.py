@@ -310,7 +310,7 @@ def test_modal_data_with_nearly_repeated_modes_is_refined_not_solved_densely():
         premise += _first_pass_misses(case) > 0
         for e, x in zip(est, ex, strict=True):
             assert e.modes == "perturbation" and e.fallback == "", case.description
-            assert e.estimate == pytest.approx(x, rel=ERR), case.description
+            assert e.estimate == pytest.approx(x, rel=ERR, abs=0.0), case.description
             assert e.bound >= x, case.description
     assert premise >= 5  # the cases where the first pass alone would fall back
 
@@ -410,7 +410,7 @@ def test_other_supports_within_error_of_exact():
         ex = rsys.exact_peaks(case)
         core = estimate(case.system, case.load)
         for e, x in zip(core, ex, strict=True):
-            assert e.estimate == pytest.approx(x, rel=ERR), (k, e.item, case.description)
+            assert e.estimate == pytest.approx(x, rel=ERR, abs=0.0), (k, e.item, case.description)
             assert e.bound >= x, (k, e.item, case.description)
         if k % 4 == 0:
             rs, rl = to_reference(case.system, case.load)
@@ -445,7 +445,7 @@ def test_beam_damped_exactly_critically(impl, n_modes):
     load = impl.ImpactLoad.rectangular(1.0, 0.05, 90.0)
     e = s.peak_estimate(load, method="envelope")[0]
     x = s.peak_response(load, method="exact", dt=rsys.reference_dt(s))[0]
-    assert e.estimate == pytest.approx(x, rel=ERR) and e.bound >= x
+    assert e.estimate == pytest.approx(x, rel=ERR, abs=0.0) and e.bound >= x
     if n_modes >= 4:  # mode 4 and above: no item mode near enough to split them
         assert e.modes == "exact" and "critical" in e.fallback
         with pytest.raises(ValueError, match="beam_damping_ratio must be other than exactly"):
@@ -560,7 +560,9 @@ def test_items_all_but_uncoupled_take_the_exact_model(impl, case):
     est = s.peak_estimate(load, method="envelope")
     xr = s.peak_response(load, method="exact", dt=rsys.reference_dt(s))
     for e, x in zip(est, xr, strict=True):
-        assert e.estimate == pytest.approx(x, rel=ERR) and e.bound >= x
+        # abs=0: these peaks are 1e-18 to 1e-6, and pytest.approx's default 1e-12 absolute
+        # tolerance would pass any estimate of the smaller ones
+        assert e.estimate == pytest.approx(x, rel=ERR, abs=0.0) and e.bound >= x
     if case < 3:
         assert est[0].modes == "exact" and "all but uncoupled" in est[0].fallback
 
@@ -580,7 +582,7 @@ def test_items_damped_near_critically():
         ex = rsys.exact_peaks(case)
         core = estimate(case.system, case.load)
         for e, x in zip(core, ex, strict=True):
-            assert e.estimate == pytest.approx(x, rel=ERR), (k, e.item, e.fallback, case)
+            assert e.estimate == pytest.approx(x, rel=ERR, abs=0.0), (k, e.item, e.fallback, case)
             assert e.bound >= x, (k, e.item)
         twin = NEAR_CRITICAL_TWIN[k]
         for e, t in zip(core, estimate(twin.system, twin.load), strict=True):

@@ -120,6 +120,36 @@ constexpr double kCancellation = 100.0;
 /// 4.0e-9 and held up to 9.2e-9; 1e-7 keeps a margin of 25 over the largest failure.
 constexpr double kUncoupled = 1e-7;
 
+/// The polish of the exact solution's complex modes (docs/derivation.md, Part I §4, "Weakly
+/// coupled items"): each entry of a mode off its own resonance is solved from its row of
+/// Eq. 1.6, where its denominator is at least kPolishSeparation of the sum of its terms'
+/// magnitudes. The row then passes the relative error of what it is solved from on amplified by
+/// at most 1 / kPolishSeparation, which leaves the entry good to ~1e-13 however small it is. The
+/// entries nearer resonance, and always the nearest (the mode's carrier), are kept. A detuning
+/// of 0.1 % between two items (items tuned to each other) is still solved, so that neither's
+/// round-off swamps the other's tiny entry in its mode.
+constexpr double kPolishSeparation = 1e-3;
+/// The polish may move an entry by at most kPolishAcceptance of the mode's largest. The dense
+/// solution is good to about eps ω_max / (relative gap) of it, at most ~1e-10 within the
+/// eigenvalue spread exact_modes accepts (kMaxEigenvalueSpread) for gaps above 1e-2. A larger
+/// move is a sweep that went astray (a cluster whose every entry is off its own resonance), and
+/// the dense vector is kept.
+constexpr double kPolishAcceptance = 1e-8;
+/// The polish's sweeps: converged once a sweep moves no entry by more than kPolishConverged of
+/// the largest (round-off), at most kPolishSweeps of them (each multiplies the error by the
+/// coupling of the solved entries, well below 1 where the polish matters; one to three sweeps
+/// on the paper's system).
+constexpr double kPolishConverged = 1e-13;
+constexpr int kPolishSweeps = 30;
+/// A complex mode is taken as nearly defective below this condition,
+/// |a| / (2 |s| Σ_k M̄_kk |y_k|²) with a = yᵀ (2 s M̄ + C̄) y (1 for an undamped mode, 0 at an
+/// exceptional point; for the modes of the exact propagator's structured set-up it is their
+/// rcond). The exact propagator then takes its dense form where the set-up's worst mode is below
+/// it, and no nearly defective mode takes the polish or the symmetric normalization: near an
+/// exceptional point a vanishes and the pair's residues, which cancel, lose their digits in it,
+/// and the dense eigenvectors' own load factors keep them.
+constexpr double kModalConditionFloor = 1e-4;
+
 /// How many sets of poles a pole that found no root of its own tries in turn: its Ritz group,
 /// then that grown by the group of the nearest pole outside it, and so on (docs/derivation.md,
 /// Part IV §2, "Roots near a group"). Each set's searches cost more than the last's (a search

@@ -17,6 +17,11 @@ __all__ = [
     "REFINE_REGIONS",
     "NEAR_DOUBLE",
     "CANCELLATION",
+    "MODAL_CONDITION_FLOOR",
+    "POLISH_ACCEPTANCE",
+    "POLISH_CONVERGED",
+    "POLISH_SEPARATION",
+    "POLISH_SWEEPS",
     "UNCOUPLED",
     "RESONANT",
     "SPECTRUM_GUARD",
@@ -110,3 +115,25 @@ estimate takes the exact model (Part IV §5)."""
 
 DOMINANT_SHARE: float = 0.05
 """A pole is dominant at the peak when it carries at least 5 % of u_r there."""
+
+POLISH_SEPARATION: float = 1e-3
+"""The polish of the exact solution's complex modes (docs/derivation.md, Part I §4, "Weakly
+coupled items") solves each entry off its own resonance from its row of Eq. 1.6 where the
+row's denominator is at least this share of the sum of its terms' magnitudes; the entries
+nearer resonance, and always the nearest (the mode's carrier), are kept."""
+
+POLISH_ACCEPTANCE: float = 1e-8
+"""The polish may move an entry by at most this share of the mode's largest; beyond it (a sweep
+gone astray) the dense vector is kept."""
+
+POLISH_CONVERGED: float = 1e-13
+"""The polish's sweeps have converged once one moves no entry by more than this share of the
+largest."""
+
+POLISH_SWEEPS: int = 30
+"""At most this many sweeps of the polish; the dense vector is kept if they do not converge."""
+
+MODAL_CONDITION_FLOOR: float = 1e-4
+"""A complex mode with |a| / (2 |s| Σ_k M̄_kk |y_k|²) below this, a = yᵀ(2sM̄ + C̄)y, is nearly
+defective (a pair near its exceptional point): it keeps its dense shape and load factor, with
+no polish or symmetric normalization."""

@@ -31,7 +31,17 @@ from typing import Any, NoReturn
 import numpy as np
 
 from . import _validate as _v
-from ._constants import GROUP_COUPLING, PARTICIPATION, REFINE_REGIONS, RESONANT
+from ._constants import (
+    GROUP_COUPLING,
+    MODAL_CONDITION_FLOOR,
+    PARTICIPATION,
+    POLISH_ACCEPTANCE,
+    POLISH_CONVERGED,
+    POLISH_SEPARATION,
+    POLISH_SWEEPS,
+    REFINE_REGIONS,
+    RESONANT,
+)
 from .perturbation import _find, _pole_model_modes, _union
 
 __all__ = [
@@ -121,8 +131,49 @@ def _dominant(system: Any, psi: np.ndarray) -> int:
     return int(np.argmax(sq * np.abs(psi)))
 
 
+def _polished(system: Any, s: complex, y: np.ndarray) -> np.ndarray | None:
+    """The mode ``y`` (Eq. 1.6 unknowns) of the pole ``s`` with every entry off its own
+    resonance solved from its row of Eq. 1.6 (docs/derivation.md, Part I §4, "Weakly coupled
+    items"): an item's u_r = g_r w_r / (m_r s² + g_r), a beam mode's
+    U_i = −s² Σ_r φ_i(x_r) m_r u_r / (s² + 2ζ_iΩ_i s + Ω_i²), in sweeps; the entries within
+    POLISH_SEPARATION of resonance, and the nearest, kept. None where the sweeps do not
+    converge or would move an entry by more than POLISH_ACCEPTANCE of the largest."""
+    eq = system.equipment
+    m, n = len(eq), system.n_modes
+    if m == 0:
+        return y
+    mass = np.array([e.mass for e in eq])
+    g = np.array([e.damping for e in eq]) * s + np.array([e.stiffness for e in eq])
+    W = np.asarray(system.structure.frequencies(n), dtype=float)
+    cb = 2.0 * np.asarray(system.damping_ratios) * W
+    phi = system._phi_r  # (m, n) φ_i(x_r)
+    d = np.concatenate([mass * s * s + g, s * s + cb * s + W * W])
+    scale = np.concatenate([mass * abs(s) ** 2 + np.abs(g), abs(s) ** 2 + cb * abs(s) + W * W])
+    rel = np.abs(d) / scale
+    solve = rel >= POLISH_SEPARATION
+    solve[int(np.argmin(rel))] = False
+    items, modes = solve[:m], solve[m:]
+    out = y.copy()
+    for _ in range(POLISH_SWEEPS):
+        before = out.copy()
+        w = phi @ out[m:]
+        out[:m][items] = g[items] * w[items] / d[:m][items]
+        force = s * s * mass * out[:m]
+        out[m:][modes] = -(phi.T[modes] @ force) / d[m:][modes]
+        if np.max(np.abs(out - before)) <= POLISH_CONVERGED * np.max(np.abs(out)):
+            break
+    else:
+        return None
+    if not np.max(np.abs(out - y)) <= POLISH_ACCEPTANCE * np.max(np.abs(y)):
+        return None
+    return out
+
+
 def exact_pole_model(system: Any, x_p: float | str) -> PoleModel:
-    """Exact poles and residues from the complex eigen-solution of the modal state matrix."""
+    """Exact poles and residues from the complex eigen-solution of the modal state matrix, each
+    mode polished (``_polished``) and its load factor y_jᵀP / (y_jᵀ(2 s_j M̄ + C̄) y_j) taken
+    from it, except a nearly defective mode (below MODAL_CONDITION_FLOOR), which keeps the
+    eigen-solution's own."""
     P = system.load_vector(x_p)
     modes = system.modes()
     Phi, W = modes.shapes, modes.frequencies
@@ -137,6 +188,16 @@ def exact_pole_model(system: Any, x_p: float | str) -> PoleModel:
     shape = (Phi / W[None, :]) @ V[:N, :]  # u = Φ W⁻¹ (W η)
     keep = (lam.imag > 0.0) | (lam.imag == 0.0)
     lam, shape, b = lam[keep], shape[:, keep], b[keep]
+    mass = np.diag(system.M)
+    for j in range(lam.size):
+        y = _polished(system, complex(lam[j]), shape[:, j])
+        if y is None:
+            y = shape[:, j]
+        a = y @ ((2.0 * lam[j]) * system.M + system.C) @ y
+        condition = abs(a) / (2.0 * abs(lam[j]) * float(np.sum(mass * np.abs(y) ** 2)))
+        if condition >= MODAL_CONDITION_FLOOR:
+            shape[:, j] = y
+            b[j] = (y @ P) / a
     weights = np.where(lam.imag > 0.0, 2.0, 1.0)
     real = lam.imag == 0.0
     residues = shape[:m, :] * b[None, :]
