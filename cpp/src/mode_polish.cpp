@@ -29,7 +29,7 @@ ModePolish::ModePolish(const System& system)
       m_Omega(system.beam_frequencies()),
       m_zeta(system.damping_ratios()),
       m_phi(system.mode_shapes_at_items()),
-      m_y0(system.n_dof()),
+      m_dense(system.n_dof()),
       m_w(system.n_equipment()),
       m_F(system.n_equipment()),
       m_d(system.n_dof()),
@@ -70,8 +70,7 @@ bool ModePolish::polish(cd s, Eigen::Ref<Eigen::VectorXcd> y) {
     }
     if (!std::isfinite(nearest)) return false;
     m_solve[carrier] = false;
-    m_y0 = y;
-    const double top0 = max_norm(m_y0);
+    const double top0 = max_norm(m_dense);
     if (!(top0 > 0.0)) return false;
     const double converged2 = kPolishConverged * kPolishConverged;
     bool converged = false;
@@ -104,12 +103,22 @@ bool ModePolish::polish(cd s, Eigen::Ref<Eigen::VectorXcd> y) {
     }
     double change = 0.0;
     for (Eigen::Index k = 0; k < y.size(); ++k)
-        change = std::max(change, std::norm(y[k] - m_y0[k]));
+        change = std::max(change, std::norm(y[k] - m_dense[k]));
     if (!converged || !(change <= kPolishAcceptance * kPolishAcceptance * top0)) {
-        y = m_y0;
+        y = m_dense;
         return false;
     }
     return true;
+}
+
+cd ModePolish::polished_mode(cd s, Eigen::Ref<Eigen::VectorXcd> y, const Eigen::VectorXcd& P,
+                             cd dense_factor) {
+    m_dense = y;
+    polish(s, y);
+    const cd a = normalization(s, y);
+    if (condition(s, y, a) >= kModalConditionFloor) return (y.transpose() * P)(0) / a;
+    y = m_dense;
+    return dense_factor;
 }
 
 cd ModePolish::normalization(cd s, const Eigen::Ref<const Eigen::VectorXcd>& y) const {

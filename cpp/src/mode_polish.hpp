@@ -32,9 +32,20 @@ class ModePolish {
   public:
     explicit ModePolish(const System& system);
 
-    /// Polish the mode y (N entries, Eq. 1.6 unknowns) of the pole s in place; false (y
-    /// unchanged) where the polish did not converge or would change y beyond
-    /// kPolishAcceptance of its largest entry (constants.hpp).
+    /// The mode y of the pole s polished in place, and its load factor y_jᵀ P / a_j
+    /// (a_j = normalization(s, y)): with y, u = Σ_j y_j (load factor) ∫ e^{s_j (t − τ)} p, the
+    /// form both of the exact propagator's set-ups and the exact pole model give their modes.
+    /// A nearly defective mode (condition below kModalConditionFloor: near an exceptional
+    /// point a_j vanishes and the pair's residues, which cancel, lose their digits in it)
+    /// keeps the dense y and `dense_factor`, the eigen-solution's own load factor for it.
+    std::complex<double> polished_mode(std::complex<double> s, Eigen::Ref<Eigen::VectorXcd> y,
+                                       const Eigen::VectorXcd& P,
+                                       std::complex<double> dense_factor);
+
+  private:
+    /// Polish the mode y (N entries, Eq. 1.6 unknowns) of the pole s in place, y equal to
+    /// m_dense on entry; false (y unchanged) where the polish did not converge or would change
+    /// y beyond kPolishAcceptance of its largest entry (constants.hpp).
     bool polish(std::complex<double> s, Eigen::Ref<Eigen::VectorXcd> y);
 
     /// yᵀ (2 s M̄ + C̄) y, from the structure of Eq. 1.6 (O(N m)): the modal superposition
@@ -47,12 +58,11 @@ class ModePolish {
     double condition(std::complex<double> s, const Eigen::Ref<const Eigen::VectorXcd>& y,
                      std::complex<double> a) const;
 
-  private:
     int m_m = 0, m_n = 0;
-    Eigen::VectorXd m_mass, m_k, m_c;      // items: m_r, k_r, c_r
-    Eigen::VectorXd m_Omega, m_zeta;       // beam modes: Ω_i, ζ_i (unit modal masses)
-    Eigen::MatrixXd m_phi;                 // (m, n) φ_i(x_r)
-    Eigen::VectorXcd m_y0, m_w, m_F, m_d;  // buffers
+    Eigen::VectorXd m_mass, m_k, m_c;         // items: m_r, k_r, c_r
+    Eigen::VectorXd m_Omega, m_zeta;          // beam modes: Ω_i, ζ_i (unit modal masses)
+    Eigen::MatrixXd m_phi;                    // (m, n) φ_i(x_r)
+    Eigen::VectorXcd m_dense, m_w, m_F, m_d;  // buffers: m_dense the mode as given
     Eigen::Array<bool, Eigen::Dynamic, 1> m_solve;
 };
 

@@ -271,27 +271,17 @@ PoleModel exact_pole_model(const System& system, const Point& x_p) {
     Eigen::MatrixXcd shape =
         (Phi * W.cwiseInverse().asDiagonal()).cast<cd>() * V.topRows(N);  // u = Φ W⁻¹ (W η)
     const Eigen::VectorXd sqrt_mass = system.mass_diagonal().cwiseSqrt();
-    // As in the exact propagator: each mode polished (mode_polish.hpp), its load factor
-    // y_jᵀ P / (y_jᵀ (2 s_j M̄ + C̄) y_j) from the polished mode; a nearly defective mode (a
-    // pair near its exceptional point) keeps its dense shape and load factor.
+    // As in the exact propagator: each mode polished with its load factor
+    // (ModePolish::polished_mode).
     detail::ModePolish polish(system);
     const Eigen::VectorXcd Pc = P.cast<cd>();
-    Eigen::VectorXcd dense(N);
     PoleList list;
     for (Eigen::Index j = 0; j < 2 * N; ++j) {
         const bool real = lam[j].imag() == 0.0;
         if (!(lam[j].imag() > 0.0) && !real) continue;
         const cd s = real ? cd(lam[j].real(), 0.0) : lam[j];
         auto y = shape.col(j);
-        dense = y;
-        polish.polish(s, y);
-        const cd a = polish.normalization(s, y);
-        cd beta = b[j];
-        if (polish.condition(s, y, a) >= kModalConditionFloor) {
-            beta = (y.transpose() * Pc)(0) / a;
-        } else {
-            y = dense;
-        }
+        const cd beta = polish.polished_mode(s, y, Pc, b[j]);
         list.add(s, real ? 1.0 : 2.0, beta, N) = y;
     }
     Eigen::MatrixXcd rows(m, static_cast<Eigen::Index>(list.size()));

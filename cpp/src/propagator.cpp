@@ -37,13 +37,12 @@ void phi_functions(cd z, cd& e, cd& f0, cd& f1) {
     }
 }
 
-
 // The complex modes kept by the modal form: one of each conjugate pair (weight 2) and the real
 // ones (weight 1). In undamped modal coordinates eta (u = Phi eta): mode j contributes
-// Pu_j q_j to eta and Pv_j q_j to eta', with q_j' = lambda_j q_j + b_j p(t).
+// Pu_j q_j to eta (and lambda_j Pu_j q_j to eta'), with q_j' = lambda_j q_j + b_j p(t).
 struct ModalSet {
     Eigen::VectorXcd lambda, b;
-    Eigen::MatrixXcd Pu, Pv;  // (N, K)
+    Eigen::MatrixXcd Pu;  // (N, K)
     std::vector<double> weight;
     double rcond = 0.0;  // of the eigenvector set (1 = orthogonal, 0 = defective)
 };
@@ -82,13 +81,11 @@ bool general_modes(const Eigen::MatrixXd& D, const Eigen::VectorXd& W, const Eig
     out.lambda.resize(K);
     out.b.resize(K);
     out.Pu.resize(N, K);
-    out.Pv.resize(N, K);
     const Eigen::VectorXcd w_inv = W.cwiseInverse().cast<cd>();
     for (Eigen::Index k = 0; k < K; ++k) {
         out.lambda[k] = lam[keep[k]];
         out.b[k] = b[keep[k]];
         out.Pu.col(k) = w_inv.cwiseProduct(V.col(keep[k]).head(N));  // eta = (omega eta)/omega
-        out.Pv.col(k) = V.col(keep[k]).tail(N);
     }
     return true;
 }
@@ -113,7 +110,6 @@ bool structured_modes(const Eigen::MatrixXd& Zc, const Eigen::VectorXd& W,
     out.lambda.resize(N);
     out.b.resize(N);
     out.Pu.resize(N, N);
-    out.Pv.resize(N, N);
     out.weight.assign(static_cast<std::size_t>(N), 2.0);
     out.rcond = 1.0;
     const Eigen::VectorXd w2 = W.cwiseProduct(W);
@@ -173,7 +169,6 @@ bool structured_modes(const Eigen::MatrixXd& Zc, const Eigen::VectorXd& W,
         const cd s = std::sqrt(a);
         out.lambda[j] = lam;
         out.Pu.col(j) = eta / s;
-        out.Pv.col(j) = lam * out.Pu.col(j);
         out.b[j] = (out.Pu.col(j).transpose() * f.cast<cd>())(0);
     }
     // Distinct roots (each undamped mode gave its own) and completeness.
@@ -255,26 +250,13 @@ ExactPropagator::ExactPropagator(const System& system, const ImpactLoad& load,
             // u = Phi eta, u' = Phi eta'; Re(w V q) = Vr qr + Vi qi with w V = Vr - i Vi.
             const Eigen::VectorXd w =
                 Eigen::Map<const Eigen::VectorXd>(ms.weight.data(), K);
-            // The modes in Eq. 1.6 unknowns, each polished (mode_polish.hpp: entries far
-            // below the dense solution's round-off, an item the beam barely moves) and then
-            // normalized, a_j = y_jᵀ (2 λ_j M̄ + C̄) y_j, with b_j = y_jᵀ P / sqrt(a_j) from
-            // the polished mode: the same form both set-ups' modes take (structured_modes).
+            // The modes in Eq. 1.6 unknowns, each polished with its load factor
+            // (ModePolish::polished_mode); the velocity rows are λ_j times them.
             Eigen::MatrixXcd Y = Phi.cast<cd>() * ms.Pu;
             detail::ModePolish polish(system);
             const Eigen::VectorXcd Pc = P.cast<cd>();
-            Eigen::VectorXcd dense(N);
-            for (int k = 0; k < K; ++k) {
-                auto y = Y.col(k);
-                dense = y;
-                polish.polish(m_lambda[k], y);
-                const cd a = polish.normalization(m_lambda[k], y);
-                if (polish.condition(m_lambda[k], y, a) >= kModalConditionFloor) {
-                    y /= std::sqrt(a);
-                    m_b[k] = (y.transpose() * Pc)(0);
-                } else {
-                    y = dense;  // nearly defective: the set-up's own shape and load factor
-                }
-            }
+            for (int k = 0; k < K; ++k)
+                m_b[k] = polish.polished_mode(m_lambda[k], Y.col(k), Pc, m_b[k]);
             const Eigen::MatrixXcd Vu = Y * w.asDiagonal();
             const Eigen::MatrixXcd Vv = Y * m_lambda.cwiseProduct(w.cast<cd>()).asDiagonal();
             m_Vur = Vu.real();
