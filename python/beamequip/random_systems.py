@@ -88,6 +88,21 @@ def _implementation(count: int, impl: Any) -> Any:
     return impl
 
 
+def _support_choices(supports: str | Sequence[str], impl: Any) -> list[str]:
+    """``supports`` as a list of support cases, each one of ``impl.SUPPORTS`` (else ValueError)."""
+    choices = [supports] if isinstance(supports, str) else list(supports)
+    bad = [c for c in choices if c not in impl.SUPPORTS]
+    if bad or not choices:
+        raise ValueError(f"supports must be among {tuple(impl.SUPPORTS)}, got {supports!r}")
+    return choices
+
+
+def _draw_support(rng: np.random.Generator, choices: list[str]) -> str:
+    """One of ``choices``; a draw only where there is a choice, so that a single support case
+    keeps the systems earlier versions drew for the same seed."""
+    return choices[int(rng.integers(0, len(choices)))] if len(choices) > 1 else choices[0]
+
+
 def realistic_systems(
     count: int, seed: int = 0, impl: Any = None, supports: str | Sequence[str] = "pinned-pinned"
 ) -> list[Case]:
@@ -106,16 +121,12 @@ def realistic_systems(
         system. The default draws exactly what earlier versions drew for the same seed.
     """
     impl = _implementation(count, impl)
-    choices = [supports] if isinstance(supports, str) else list(supports)
-    bad = [c for c in choices if c not in impl.SUPPORTS]
-    if bad or not choices:
-        raise ValueError(f"supports must be among {tuple(impl.SUPPORTS)}, got {supports!r}")
+    choices = _support_choices(supports, impl)
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(int(count)):
         spec = PAPER_BEAM if rng.random() < 0.5 else FLOOR_BEAM
-        # a draw only where there is a choice: the default keeps the earlier systems
-        sup = choices[int(rng.integers(0, len(choices)))] if len(choices) > 1 else choices[0]
+        sup = _draw_support(rng, choices)
         beam = impl.Beam(spec["EI"], spec["rhoA"], spec["L"], supports=sup)
         L = spec["L"]
         peak = _peak_amplitudes(beam, 3)
@@ -284,29 +295,35 @@ def near_critical_systems(count: int, seed: int = 0, impl: Any = None) -> list[C
     return out
 
 
-def near_support_systems(count: int, seed: int = 0, impl: Any = None) -> list[Case]:
-    """``count`` random pinned–pinned systems of two items, one 1e-6 to 5e-6 L from an end (either,
-    half each), the other uniform in [0.1, 0.9] L; the same for the same seed.
+def near_support_systems(
+    count: int, seed: int = 0, impl: Any = None, supports: str | Sequence[str] = "pinned-pinned"
+) -> list[Case]:
+    """``count`` random systems of two items, one 1e-6 to 5e-6 L from an end, the other uniform
+    in [0.1, 0.9] L; the same for the same seed.
 
     The paper's or the floor beam (half each), 20 modes, beam damping uniform in [0, 2 %]; item
     masses log-uniform in [1e-3, 5e-2] of the beam's, frequencies uniform in [0.5, 3] Ω₁, damping
     ratios uniform in [0.5 %, 5 %]; a rectangular, half-sine or triangular pulse of t_d uniform in
-    [0.1, 2] T₁ at a point uniform in [0.1, 0.9] L. Parameters as ``near_critical_systems``.
+    [0.1, 2] T₁ at a point uniform in [0.1, 0.9] L. Parameters as ``near_critical_systems``, and
+    ``supports`` as ``realistic_systems``. On a pinned–pinned beam the item near an end is at
+    either end (half each); on the others at x = 0, the end clamped in every one of them.
     """
     impl = _implementation(count, impl)
+    choices = _support_choices(supports, impl)
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(int(count)):
         spec = (PAPER_BEAM, FLOOR_BEAM)[int(rng.integers(2))]
+        sup = _draw_support(rng, choices)
         L = spec["L"]
-        beam = impl.Beam(spec["EI"], spec["rhoA"], L)
+        beam = impl.Beam(spec["EI"], spec["rhoA"], L, supports=sup)
         w1 = float(beam.frequencies(1)[0])
         items = []
         for x in (L * _log_uniform(rng, 1e-6, 5e-6), L * rng.uniform(0.1, 0.9)):
             mass = spec["rhoA"] * L * _log_uniform(rng, 1e-3, 5e-2)
             w = w1 * rng.uniform(0.5, 3.0)
             items.append([mass, mass * w * w, 2.0 * rng.uniform(0.005, 0.05) * mass * w, x])
-        if rng.random() < 0.5:  # the other end
+        if sup == "pinned-pinned" and rng.random() < 0.5:  # the other end
             items[0][3] = L - items[0][3]
         kind = KINDS[int(rng.integers(3))]
         td = rng.uniform(0.1, 2.0) * 2.0 * math.pi / w1
@@ -314,6 +331,8 @@ def near_support_systems(count: int, seed: int = 0, impl: Any = None) -> list[Ca
         system = impl.System(beam, [impl.Equipment(*i) for i in items], 20, zb)
         load = getattr(impl.ImpactLoad, kind)(1.0, td, L * rng.uniform(0.1, 0.9))
         desc = f"item 0 at {items[0][3] / L:.7f} L, zeta_b={zb:.3f}, {kind}"
+        if sup != "pinned-pinned":
+            desc = f"{sup}, {desc}"
         out.append(Case(system, load, ("near-support", "detuned"), desc))
     return out
 

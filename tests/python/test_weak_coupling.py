@@ -12,8 +12,6 @@ independent check, not a port.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -21,51 +19,24 @@ import beamequip as core
 import beamequip.reference as ref
 from beamequip import random_systems as rs
 
-# Both are exact; what separates them is the round-off of the weakly coupled item's own rows:
-# at most 2.2e-6 of an item's peak on these cases (20 of them with 16 random ones, seed 2026),
-# and 5e-9 where the items are a few 1e-6 L from a pinned end. 2e-5 keeps a margin of about 9;
-# the dense modes gave factors (3.6 on the cantilever) and 5e-5 on the clamped–pinned beam.
+# Both are exact. What separates them after the polish is measured, not derived: at most 7.8e-7
+# of an item's peak on the four found systems, and 1.86e-5 on the drawn ones. That worst case is
+# a cantilever's item 2.8e-6 L from the clamped end, at 3e-11 of the other item's peak, where
+# Newmark at dt/4 agrees with the twin to 5.6e-7; what is left there is about 2 eps of the
+# system's largest response. 2e-5 was set from the first draws (2.2e-6) and is not raised; its
+# margin on this set is thin. Without the polish, 12 of the 16 fail (the worst, the cantilever,
+# by a factor 3.6).
 REL = 2e-5
 
 CLAMPED = ("clamped-free", "clamped-pinned", "clamped-clamped")
 
 
-def _random_clamped_cases(count: int, seed: int, impl) -> list[tuple]:
-    """``count`` random systems with item 0 1e-6 to 5e-6 L from the clamped end at x = 0 and
-    item 1 uniform in [0.3, 1] L, on the paper's beam with a clamped end (the support case
-    uniform over CLAMPED), 20 modes, beam damping uniform in [0, 1 %]; masses log-uniform in
-    [1e-3, 2e-2] of the beam's, frequencies uniform in [0.5, 3] Ω₁, damping ratios in
-    [0.5 %, 5 %]; a triangular or half-sine pulse of t_d in [0.05, 1] T₁ at [0.2, 0.8] L."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for _ in range(count):
-        sup = CLAMPED[int(rng.integers(len(CLAMPED)))]
-        EI, rhoA, L = 1.728e10, 0.3729, 120.0
-        beam = impl.Beam(EI, rhoA, L, supports=sup)
-        w1 = float(beam.frequencies(1)[0])
-        items = []
-        for x in (
-            L * math.exp(rng.uniform(math.log(1e-6), math.log(5e-6))),
-            L * rng.uniform(0.3, 1.0),
-        ):
-            mass = rhoA * L * math.exp(rng.uniform(math.log(1e-3), math.log(2e-2)))
-            w = w1 * rng.uniform(0.5, 3.0)
-            items.append(
-                impl.Equipment(mass, mass * w * w, 2.0 * rng.uniform(0.005, 0.05) * mass * w, x)
-            )
-        zb = rng.uniform(0.0, 0.01)
-        kind = ("triangular", "half_sine")[int(rng.integers(2))]
-        td = rng.uniform(0.05, 1.0) * 2.0 * math.pi / w1
-        load = getattr(impl.ImpactLoad, kind)(1.0, td, L * rng.uniform(0.2, 0.8))
-        out.append(
-            (impl.System(beam, items, 20, zb), load, f"{sup}, item 0 at {items[0].x / L:.2e} L")
-        )
-    return out
-
-
 def _cases(impl):
-    found = [(c.system, c.load, c.description) for c in rs.found_near_support_systems(impl)]
-    return found + _random_clamped_cases(12, 2026, impl)
+    # the four systems a search found, and 12 drawn with an item 1e-6 to 5e-6 L from a
+    # clamped end
+    cases = rs.found_near_support_systems(impl)
+    cases += rs.near_support_systems(12, seed=2026, impl=impl, supports=CLAMPED)
+    return [(c.system, c.load, c.description) for c in cases]
 
 
 @pytest.mark.parametrize("k", range(4 + 12))
