@@ -71,6 +71,7 @@ double clamped_root(Supports s, int i) {
 //                                    (1 - sigma) e^z = 2 (E + cos z + sin z)/(1 + E^2 + 2 E cos z)
 struct ClampedMode {
     double z, sigma, a, b;
+    double mirror;  // clamped-clamped: phi(L - x) = mirror phi(x), (-1)^(i+1); otherwise 0
 };
 
 ClampedMode clamped_mode(Supports s, int i) {
@@ -89,12 +90,42 @@ ClampedMode clamped_mode(Supports s, int i) {
     }
     m.a = 0.5 * (1.0 + m.sigma);
     m.b = 0.5 * one_minus_sigma_ez;
+    m.mirror = s == Supports::ClampedClamped ? (i % 2 == 1 ? 1.0 : -1.0) : 0.0;
     return m;
 }
 
-// (rhoA L)^{1/2} phi(x) of a clamped mode at xi = x / L in [0, 1].
-double clamped_value(const ClampedMode& m, double xi) {
+// Within beta x <= kNearClampedEnd of a clamped end the mode is
+//   cosh t - cos t - sigma (sinh t - sin t) = 2 sum_k [t^(4k+2)/(4k+2)! - sigma t^(4k+3)/(4k+3)!],
+// t = beta x, which the exponential form below gives only as a difference of terms of order 1:
+// to eps / t^2 relative, 1e-5 for an item 1e-6 L from the end. The series' terms fall by t^4 /
+// 360 and more, so five pairs leave less than t^20 / 20! (1e-18 at t = 1); at t = 1 the
+// exponential form is good to about 3e-16, so the two meet to round-off.
+constexpr double kNearClampedEnd = 1.0;
+
+double near_clamped_end(double sigma, double t) {
+    const double t2 = t * t, t4 = t2 * t2;
+    double cosh_cos = 0.0,
+           sinh_sin = 0.0;  // (cosh t - cos t) / (2 t^2), (sinh t - sin t) / (2 t^3)
+    // the terms 1/(4k+2)! and 1/(4k+3)!, k = 4 down to 0 (Horner in t^4)
+    constexpr double even[5] = {1.0 / 2.0, 1.0 / 720.0, 1.0 / 3628800.0, 1.0 / 87178291200.0,
+                                1.0 / 6402373705728000.0};
+    constexpr double odd[5] = {1.0 / 6.0, 1.0 / 5040.0, 1.0 / 39916800.0, 1.0 / 1307674368000.0,
+                               1.0 / 121645100408832000.0};
+    for (int k = 4; k >= 0; --k) {
+        cosh_cos = cosh_cos * t4 + even[k];
+        sinh_sin = sinh_sin * t4 + odd[k];
+    }
+    return 2.0 * t2 * (cosh_cos - sigma * t * sinh_sin);
+}
+
+// (rhoA L)^{1/2} phi(x) of a clamped mode at xi = x / L in [0, 1], xi_far = (L - x) / L (formed
+// from L - x, which is exact for x >= L/2, so that it keeps its digits next to x = L).
+double clamped_value(const ClampedMode& m, double xi, double xi_far) {
     const double bx = m.z * xi;
+    if (bx <= kNearClampedEnd) return near_clamped_end(m.sigma, bx);
+    if (m.mirror != 0.0 && m.z * xi_far <= kNearClampedEnd) {
+        return m.mirror * near_clamped_end(m.sigma, m.z * xi_far);
+    }
     return m.a * std::exp(-bx) + m.b * std::exp(-(m.z - bx)) - std::cos(bx) +
            m.sigma * std::sin(bx);
 }
@@ -181,7 +212,8 @@ double Beam::mode_shape(int i, const Point& p) const {
     require_mode("i", i);
     const double x = coordinate("x", p);
     if (m_supports == Supports::PinnedPinned) return m_amp * std::sin(i * kPi * x / m_L);
-    return clamped_value(clamped_mode(m_supports, i), x / m_L) / std::sqrt(m_rhoA * m_L);
+    return clamped_value(clamped_mode(m_supports, i), x / m_L, (m_L - x) / m_L) /
+           std::sqrt(m_rhoA * m_L);
 }
 
 Eigen::VectorXd Beam::mode_shapes(int n, const Point& p) const {
@@ -198,9 +230,9 @@ void Beam::mode_shapes_into(int n, const Point& p, Eigen::VectorXd& phi) const {
         for (int i = 0; i < n; ++i) phi[i] = m_amp * std::sin((i + 1) * kPi * x / m_L);
         return;
     }
-    const double scale = 1.0 / std::sqrt(m_rhoA * m_L);
+    const double scale = 1.0 / std::sqrt(m_rhoA * m_L), xi = x / m_L, xi_far = (m_L - x) / m_L;
     for (int i = 0; i < n; ++i) {
-        phi[i] = scale * clamped_value(clamped_mode(m_supports, i + 1), x / m_L);
+        phi[i] = scale * clamped_value(clamped_mode(m_supports, i + 1), xi, xi_far);
     }
 }
 
@@ -218,14 +250,14 @@ std::vector<double> Beam::nodes(int i) const {
     const int cells = 8 * (i + 1);
     double lo = 0.0, f_lo = 0.0;
     for (int k = 1; k < cells; ++k) {
-        const double xi = static_cast<double>(k) / cells, f = clamped_value(m, xi);
+        const double xi = static_cast<double>(k) / cells, f = clamped_value(m, xi, 1.0 - xi);
         if (f == 0.0) out.push_back(xi * m_L);  // a zero on the grid itself
         if (k > 1 && ((f_lo < 0.0 && f > 0.0) || (f_lo > 0.0 && f < 0.0))) {
             double a = lo, b = xi, fa = f_lo;
             for (int it = 0; it < 200; ++it) {
                 const double mid = 0.5 * (a + b);
                 if (mid <= a || mid >= b) break;
-                const double fm = clamped_value(m, mid);
+                const double fm = clamped_value(m, mid, 1.0 - mid);
                 if (fm == 0.0) {
                     a = b = mid;
                     break;

@@ -279,7 +279,7 @@ PoleModel exact_pole_model(const System& system, const Point& x_p) {
     for (Eigen::Index j = 0; j < 2 * N; ++j) {
         const bool real = lam[j].imag() == 0.0;
         if (!(lam[j].imag() > 0.0) && !real) continue;
-        const cd s = real ? cd(lam[j].real(), 0.0) : lam[j];
+        cd s = real ? cd(lam[j].real(), 0.0) : lam[j];
         auto y = shape.col(j);
         const cd beta = polish.polished_mode(s, y, Pc, b[j]);
         list.add(s, real ? 1.0 : 2.0, beta, N) = y;

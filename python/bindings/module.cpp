@@ -59,8 +59,6 @@ PYBIND11_MODULE(_core, m) {
     m.attr("UNCOUPLED") = beamequip::kUncoupled;
     m.attr("POLISH_SEPARATION") = beamequip::kPolishSeparation;
     m.attr("POLISH_ACCEPTANCE") = beamequip::kPolishAcceptance;
-    m.attr("POLISH_CONVERGED") = beamequip::kPolishConverged;
-    m.attr("POLISH_SWEEPS") = beamequip::kPolishSweeps;
     m.attr("MODAL_CONDITION_FLOOR") = beamequip::kModalConditionFloor;
 
     bind_structure(m);

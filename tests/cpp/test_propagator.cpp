@@ -2,10 +2,13 @@
 // kernel against the full state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <vector>
 
 #include "beamequip/beam.hpp"
+#include "beamequip/poles.hpp"
 #include "beamequip/propagator.hpp"
 
 using namespace beamequip;
@@ -142,10 +145,13 @@ TEST(ExactPropagator, KeepsTheDigitsOfAnItemTheBeamBarelyMoves) {
     // leave in its entries of the other modes (eps omega_max / gap of the largest), and its
     // modal peak came out 3.6 times the true one (the dense form's, an exponential of the
     // physical state matrix with no eigenvectors). The polish (mode_polish.hpp) solves those
-    // entries from Eq. 1.6's own rows. Both forms are exact: what is left between them is the
-    // round-off of the weakly coupled item's own rows, measured 7.5e-7 of its peak here (and
-    // 1.4e-7 at most on the other items); 1e-5 leaves a margin and is far below the
-    // factors the dense modes gave. With an undamped beam the structured set-up runs.
+    // entries from Eq. 1.6's own rows and refines each pole by a Newton step. Both forms are
+    // exact: what is left between them is the dense form's round-off over its 12 000 products
+    // of the step's exponential, measured 1.4e-7 of a peak at most (3.5e-8 on item 1), while
+    // the modal form agrees with the twin's balanced exponential to 5e-12 (test_weak_coupling.py
+    // holds that on 64 systems); 1e-6 leaves a margin of 7 over the dense form and is far below
+    // the factors the dense modes gave (7.5e-7 on item 1 before the linear solve, the carrier
+    // by size and the Newton step). With an undamped beam the structured set-up runs.
     const Beam b(1.728e10, 0.3729, 120.0, Supports::ClampedFree);
     const std::vector<Equipment> items = {
         Equipment(0.011320642650536441, 32.71095197740702, 0.04269400572899962, 119.99988),
@@ -158,8 +164,22 @@ TEST(ExactPropagator, KeepsTheDigitsOfAnItemTheBeamBarelyMoves) {
         const Eigen::VectorXd dense = exact_peak(s, load, 5e-5, 0.6, PropagatorKind::dense);
         EXPECT_EQ(ExactPropagator(s, load).modal_setup(), zeta == 0.0 ? "structured" : "general");
         for (int r = 0; r < 3; ++r) {
-            EXPECT_LT(std::abs(modal[r] - dense[r]), 1e-5 * dense[r])
+            EXPECT_LT(std::abs(modal[r] - dense[r]), 1e-6 * dense[r])
                 << "zeta " << zeta << " item " << r << ": " << modal[r] << " vs " << dense[r];
         }
+        // Item 1's coupling to the beam, m_r phi_i(x_r)^2, is ~1e-22 of a modal mass: its pole
+        // is its own, the root of m s^2 + c s + k, to that. The dense solve had it to eps
+        // lambda_max of the undamped modes (~1e-10 relative on such an item); the Newton step
+        // takes it to the round-off of its row, a few eps (0 and 1.5e-16 measured).
+        const Equipment& e = items[1];
+        const std::complex<double> own =
+            (-e.damping() + std::sqrt(std::complex<double>(e.damping() * e.damping() -
+                                                           4.0 * e.mass() * e.stiffness()))) /
+            (2.0 * e.mass());
+        const PoleModel pm = exact_pole_model(s, load.x());
+        double nearest = HUGE_VAL;
+        for (Eigen::Index j = 0; j < pm.poles.size(); ++j)
+            nearest = std::min(nearest, std::abs(pm.poles[j] - own));
+        EXPECT_LT(nearest, 1e-14 * std::abs(own)) << "zeta " << zeta;
     }
 }

@@ -47,17 +47,23 @@ def _mp_root(supports: str, i: int) -> Any:
     return z
 
 
-def _mp_shape(supports: str, i: int, xi: float) -> float:
-    """The textbook shape (rhoA L)^{1/2} phi_i at x/L = xi: cosh - cos - sigma (sinh - sin),
-    at 200 digits (where the cancellation of cosh and sinh, 1e165 at mode 120, costs nothing)."""
+def _mp_shape_at(supports: str, i: int, x: float, length: float) -> float:
+    """The textbook shape (rhoA L)^{1/2} phi_i at the double x on a span of the double L, at
+    200 digits (x/L formed there, so that L - x keeps its digits next to x = L)."""
     with mp.workdps(200):
         z = _mp_root(supports, i)
         if supports == "clamped-free":
             sigma = (mp.sinh(z) - mp.sin(z)) / (mp.cosh(z) + mp.cos(z))
         else:
             sigma = (mp.cosh(z) - mp.cos(z)) / (mp.sinh(z) - mp.sin(z))
-        bx = z * mp.mpf(xi)
+        bx = z * mp.mpf(x) / mp.mpf(length)
         return float(mp.cosh(bx) - mp.cos(bx) - sigma * (mp.sinh(bx) - mp.sin(bx)))
+
+
+def _mp_shape(supports: str, i: int, xi: float) -> float:
+    """The textbook shape (rhoA L)^{1/2} phi_i at x/L = xi: cosh - cos - sigma (sinh - sin),
+    at 200 digits (where the cancellation of cosh and sinh, 1e165 at mode 120, costs nothing)."""
+    return _mp_shape_at(supports, i, xi, 1.0)
 
 
 def _roots(impl: ModuleType, supports: str, n: int) -> np.ndarray:
@@ -150,6 +156,33 @@ def test_high_modes_stay_accurate(impl: ModuleType, supports: str, i: int) -> No
     for xi in (0.0, 0.013, 0.25, 0.5, 0.77, 0.999, 1.0):
         got = b.mode_shape(i, xi * L) / scale
         assert got == pytest.approx(_mp_shape(supports, i, xi), abs=1e-12 * math.sqrt(2))
+
+
+@pytest.mark.parametrize("supports", CLAMPED)
+def test_shapes_keep_their_digits_next_to_a_clamped_end(impl: ModuleType, supports: str) -> None:
+    """Within 1e-8 to 1e-2 L of a clamped end (both ends of a clamped-clamped beam), where phi
+    grows as (beta x)^2, every shape to 1e-13 of itself. The exponential form alone holds it only
+    to eps/(beta x)^2 (4.3e-6 on mode 1 of a clamped-pinned beam at 1.8e-6 L); the series near
+    the end is exact to round-off, and what is left is the rounding of its inputs (x/L, the root
+    to a few ulp, sigma): some 20 eps, 4e-15. 1e-13 keeps a margin of 20 over that."""
+    rng = np.random.default_rng(20261225)
+    b = impl.Beam(1.698e7, 159.0, 6.0, supports)  # the floor beam (SI)
+    length = b.L
+    scale = 1.0 / math.sqrt(b.rhoA * length)
+    distances = length * 10.0 ** rng.uniform(-8.0, -2.0, 12)
+    points = list(distances)
+    if supports == "clamped-clamped":
+        points += [length - d for d in distances]
+    modes = (1, 2, 5, 20)
+    worst = 0.0
+    for x in points:
+        got = b.mode_shapes(20, float(x)) / scale
+        for i in modes:
+            want = _mp_shape_at(supports, i, float(x), length)
+            worst = max(worst, abs(got[i - 1] / want - 1.0))
+            # the one-mode entry point too
+            assert b.mode_shape(i, float(x)) / scale == pytest.approx(got[i - 1], rel=1e-15)
+    assert worst < 1e-13, worst
 
 
 def _derivatives(b: Any, i: int, x0: float, side: int) -> tuple[float, float, float, float]:

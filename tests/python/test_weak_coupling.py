@@ -1,17 +1,33 @@
 """The exact solution keeps its digits for an item the beam barely moves.
 
 An item a few 1e-6 L from a clamped end, where every mode shape grows as (β_i x)², moves 1e-12
-as much as the other items. The dense eigen-solves fix every entry of a mode to about
-eps ω_max / gap of its largest, far above the item's entries in the modes it does not
-dominate: the core's modal exact peak of such an item came out 3.6 times the true one (the
-cantilever of ``random_systems.found_near_support_systems``). The core now solves those
-entries from the rows of Eq. 1.6 (``cpp/src/mode_polish.hpp``). The reference is the twin's
-exact solution, a Padé exponential of the physical state matrix (no eigenvectors at all): an
-independent check, not a port.
+as much as the other items. Three things lost its digits there, each now fixed
+(docs/derivation.md, Part I §4, "Weakly coupled items", and Part V §3):
+
+- the mode shapes themselves: the exponential form holds φ_i near a clamped end only to
+  eps / (β x)² relative (4.3e-6 at 1.8e-6 L), so that the core and the twin described two
+  systems that differed by that much in the item's coupling;
+- the dense eigen-solves fix every entry of a mode to about eps of its largest, far above the
+  item's entries in the modes it does not dominate (the core's modal exact peak of such an item
+  came out 3.6 times the true one): the modes are polished from the rows of Eq. 1.6
+  (``cpp/src/mode_polish.hpp``), the solved items' rows at once, with the mode's largest entry
+  kept (an item tiny in its mode but nearest its resonance was once kept instead, and the
+  polish was refused: 5.5e-5 off);
+- the poles keep eps λ_max of the undamped modes from the dense solve, and the residues of a
+  pair 0.25 % apart then 1e-9 off: one Newton step on yᵀQ(s)y = 0 takes each pole to round-off.
+
+The references are independent of the code under test: the twin's exact solution, a Padé
+exponential of the physical state matrix (no eigenvectors at all), and mpmath's roots and null
+vectors of Q(s) = s²M̄ + sC̄ + K̄ at 40 digits.
 """
 
 from __future__ import annotations
 
+import functools
+from types import ModuleType
+from typing import Any
+
+import mpmath as mp
 import numpy as np
 import pytest
 
@@ -19,28 +35,32 @@ import beamequip as core
 import beamequip.reference as ref
 from beamequip import random_systems as rs
 
-# Both are exact. What separates them after the polish is measured, not derived: at most 7.8e-7
-# of an item's peak on the four found systems, and 1.86e-5 on the drawn ones. That worst case is
-# a cantilever's item 2.8e-6 L from the clamped end, at 3e-11 of the other item's peak, where
-# Newmark at dt/4 agrees with the twin to 5.6e-7; what is left there is about 2 eps of the
-# system's largest response. 2e-5 was set from the first draws (2.2e-6) and is not raised; its
-# margin on this set is thin. Without the polish, 12 of the 16 fail (the worst, the cantilever,
-# by a factor 3.6).
-REL = 2e-5
+# Both solutions are exact; what separates them is round-off. The twin's march multiplies the
+# state by its exponential up to ~1e4 times (each product good to eps of the item's own
+# entries, which its balancing keeps apart from the beam's), ~1e-12 relative; the modal sum's
+# poles and residues are good to ~1e-14 (against mpmath below), with a cancellation of ~10
+# between the item's own mode and the beam's. Measured: at most 3.1e-12 on these 64 cases and
+# on 92 more drawn by near_support_systems (seeds 2026, 11 and 12). Before the three fixes the
+# same cases were off by up to 5.5e-5 (and the cantilever by a factor 3.6); 1e-10 keeps a margin
+# of 30 over the measured round-off.
+REL = 1e-10
 
 CLAMPED = ("clamped-free", "clamped-pinned", "clamped-clamped")
+N_CLAMPED, N_PINNED = 30, 30
 
 
-def _cases(impl):
-    # the four systems a search found, and 12 drawn with an item 1e-6 to 5e-6 L from a
-    # clamped end
+def _cases(impl: ModuleType) -> list[tuple[Any, Any, str]]:
+    # the four systems a search found, 30 drawn with an item 1e-6 to 5e-6 L from a clamped end
+    # (seed 0: its 23rd is the case of the kept tiny carrier) and 30 from a pinned end (seed 5:
+    # its 6th had a pole off by 1e-11 and its item's peak by 2.9e-7)
     cases = rs.found_near_support_systems(impl)
-    cases += rs.near_support_systems(12, seed=2026, impl=impl, supports=CLAMPED)
+    cases += rs.near_support_systems(N_CLAMPED, seed=0, impl=impl, supports=CLAMPED)
+    cases += rs.near_support_systems(N_PINNED, seed=5, impl=impl)
     return [(c.system, c.load, c.description) for c in cases]
 
 
-@pytest.mark.parametrize("k", range(4 + 12))
-def test_exact_keeps_the_digits_of_an_item_the_beam_barely_moves(k):
+@pytest.mark.parametrize("k", range(4 + N_CLAMPED + N_PINNED))
+def test_exact_keeps_the_digits_of_an_item_the_beam_barely_moves(k: int) -> None:
     s_c, load_c, desc = _cases(core)[k]
     s_r, load_r, _ = _cases(ref)[k]
     dt = rs.reference_dt(s_c)
@@ -49,3 +69,111 @@ def test_exact_keeps_the_digits_of_an_item_the_beam_barely_moves(k):
     want = np.asarray(s_r.peak_response(load_r, method="exact", dt=dt, t_end=t_end))
     # every item against its own peak, however small
     np.testing.assert_array_less(np.abs(got - want), REL * want, err_msg=desc)
+
+
+@functools.cache
+def _mp_poles(k: int) -> tuple[np.ndarray, np.ndarray]:
+    """The four lowest roots of det Q(s) of case k (the twin's matrices: the two
+    implementations' differ by round-off) and the items' residues y_r yᵀP / yᵀQ'(s)y, at 40
+    digits: Newton on the Rayleigh functional from the twin's dense poles, with y the null
+    vector of Q(s) with its largest entry (in the mass metric, from a first solve) fixed to 1."""
+    system, load, _ = _cases(ref)[k]
+    dense = np.linalg.eigvals(
+        np.block(
+            [
+                [np.zeros((system.n_dof, system.n_dof)), np.eye(system.n_dof)],
+                [-np.linalg.solve(system.M, system.K), -np.linalg.solve(system.M, system.C)],
+            ]
+        )
+    )
+    dense = dense[dense.imag >= 0.0]
+    near = dense[np.argsort(np.abs(dense))[:4]]
+    M, C, K = (np.asarray(a, dtype=float) for a in (system.M, system.C, system.K))
+    P = np.asarray(system.load_vector(load.x), dtype=float)
+    N, m = M.shape[0], system.n_equipment
+    poles, residues = [], []
+    with mp.workdps(40):
+        Mm, Cm, Km = (mp.matrix(a.tolist()) for a in (M, C, K))
+        Pm = mp.matrix(P.tolist())
+
+        def solve(A: list[list[Any]], b: list[Any]) -> list[Any]:
+            # Gaussian elimination with partial pivoting, the pivot chosen by its magnitude in
+            # doubles (mpmath's lu_solve takes its magnitudes at full precision: 10x slower)
+            n = len(b)
+            for col in range(n):
+                p = max(range(col, n), key=lambda i: abs(complex(A[i][col])))
+                A[col], A[p] = A[p], A[col]
+                b[col], b[p] = b[p], b[col]
+                inv = 1 / A[col][col]
+                for i in range(col + 1, n):
+                    f = A[i][col] * inv
+                    if f:
+                        row, top = A[i], A[col]
+                        for j in range(col + 1, n):
+                            row[j] -= f * top[j]
+                        b[i] -= f * b[col]
+            x = [mp.mpc(0)] * n
+            for i in range(n - 1, -1, -1):
+                acc = b[i]
+                for j in range(i + 1, n):
+                    acc -= A[i][j] * x[j]
+                x[i] = acc / A[i][i]
+            return x
+
+        def null_vector(s: Any, c: int) -> Any:
+            Q = s * s * Mm + s * Cm + Km
+            rest = [k for k in range(N) if k != c]
+            x = solve([[Q[i, j] for j in rest] for i in rest], [-Q[i, c] for i in rest])
+            y = mp.matrix(N, 1)
+            y[c] = 1
+            for t, k in enumerate(rest):
+                y[k] = x[t]
+            return Q, y
+
+        for s0 in near:
+            s = mp.mpc(complex(s0))
+            # the carrier: the largest entry of the null vector found with the first one fixed
+            _, y = null_vector(s, 0)
+            c = int(np.argmax([float(abs(y[k]) * mp.sqrt(Mm[k, k])) for k in range(N)]))
+            for _ in range(30):
+                Q, y = null_vector(s, c)
+                f = sum(y[i] * sum(Q[i, k] * y[k] for k in range(N)) for i in range(N))
+                a = sum(
+                    y[i] * sum((2 * s * Mm[i, k] + Cm[i, k]) * y[k] for k in range(N))
+                    for i in range(N)
+                )
+                step = f / a
+                s -= step
+                if abs(step) <= mp.mpf(10) ** -32 * abs(s):
+                    break
+            Q, y = null_vector(s, c)
+            a = sum(
+                y[i] * sum((2 * s * Mm[i, k] + Cm[i, k]) * y[k] for k in range(N)) for i in range(N)
+            )
+            yP = sum(y[k] * Pm[k] for k in range(N))
+            poles.append(complex(s))
+            residues.append([complex(y[r] * yP / a) for r in range(m)])
+    return np.array(poles), np.array(residues).T
+
+
+# the found systems and the two drawn cases named in _cases
+ORACLE_CASES = (0, 1, 2, 3, 4 + 22, 4 + N_CLAMPED + 5)
+
+
+@pytest.mark.parametrize("k", ORACLE_CASES)
+def test_exact_poles_and_residues_against_40_digits(impl: ModuleType, k: int) -> None:
+    """The exact pole model's four lowest poles and their residues at every item (the modes an
+    item the beam barely moves takes part in) against mpmath. The pole to 1e-13 relative and
+    each residue to 1e-11 of itself: the Newton step leaves the pole at the round-off of the
+    terms of Q(s) (a few eps), and the polished entries carry it with the 1/rel of their rows
+    (at most 1e3, POLISH_SEPARATION) on a few eps: ~1e-13, and 1e-11 keeps a margin of 100. The
+    dense solution alone was off by up to 1.5e-2 (an item's entry in the other item's mode) and
+    its poles by 9.5e-11."""
+    system, load, desc = _cases(impl)[k]
+    model = impl.pole_model(system, load.x, modes="exact")
+    want_s, want_R = _mp_poles(k)
+    order = [int(np.argmin(np.abs(model.poles - s))) for s in want_s]
+    got_s, got_R = model.poles[order], np.asarray(model.residues)[:, order]
+    assert np.abs(got_s - want_s).max() <= 1e-13 * np.abs(want_s).max(), desc
+    rel = np.abs(got_R - want_R) / np.abs(want_R)
+    assert rel.max() <= 1e-11, (desc, rel)

@@ -132,15 +132,9 @@ constexpr double kPolishSeparation = 1e-3;
 /// The polish may move an entry by at most kPolishAcceptance of the mode's largest. The dense
 /// solution is good to about eps ω_max / (relative gap) of it, at most ~1e-10 within the
 /// eigenvalue spread exact_modes accepts (kMaxEigenvalueSpread) for gaps above 1e-2. A larger
-/// move is a sweep that went astray (a cluster whose every entry is off its own resonance), and
-/// the dense vector is kept.
+/// move is a solve that went astray (the solved items' system nearly singular: another pole
+/// at s), and the dense vector is kept.
 constexpr double kPolishAcceptance = 1e-8;
-/// The polish's sweeps: converged once a sweep moves no entry by more than kPolishConverged of
-/// the largest (round-off), at most kPolishSweeps of them (each multiplies the error by the
-/// coupling of the solved entries, well below 1 where the polish matters; one to three sweeps
-/// on the paper's system).
-constexpr double kPolishConverged = 1e-13;
-constexpr int kPolishSweeps = 30;
 /// A complex mode is taken as nearly defective below this condition,
 /// |a| / (2 |s| Σ_k M̄_kk |y_k|²) with a = yᵀ (2 s M̄ + C̄) y (1 for an undamped mode, 0 at an
 /// exceptional point; for the modes of the exact propagator's structured set-up it is their

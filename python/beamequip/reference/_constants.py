@@ -19,9 +19,7 @@ __all__ = [
     "CANCELLATION",
     "MODAL_CONDITION_FLOOR",
     "POLISH_ACCEPTANCE",
-    "POLISH_CONVERGED",
     "POLISH_SEPARATION",
-    "POLISH_SWEEPS",
     "UNCOUPLED",
     "RESONANT",
     "SPECTRUM_GUARD",
@@ -123,15 +121,8 @@ row's denominator is at least this share of the sum of its terms' magnitudes; th
 nearer resonance, and always the nearest (the mode's carrier), are kept."""
 
 POLISH_ACCEPTANCE: float = 1e-8
-"""The polish may move an entry by at most this share of the mode's largest; beyond it (a sweep
-gone astray) the dense vector is kept."""
-
-POLISH_CONVERGED: float = 1e-13
-"""The polish's sweeps have converged once one moves no entry by more than this share of the
-largest."""
-
-POLISH_SWEEPS: int = 30
-"""At most this many sweeps of the polish; the dense vector is kept if they do not converge."""
+"""The polish may move an entry by at most this share of the mode's largest; beyond it (a solve
+gone astray: the solved items' system nearly singular) the dense vector is kept."""
 
 MODAL_CONDITION_FLOOR: float = 1e-4
 """A complex mode with |a| / (2 |s| Σ_k M̄_kk |y_k|²) below this, a = yᵀ(2sM̄ + C̄)y, is nearly

@@ -49,9 +49,10 @@ def _clamped_root(supports: str, i: int) -> float:
     return z
 
 
-def _clamped_mode(supports: str, i: int) -> tuple[float, float, float, float]:
-    """(z, σ, a, b) of mode i clamped at x = 0: (ρA L)^{1/2} φ(x) = a e^{-βx} + b e^{-β(L-x)}
-    - cos βx + σ sin βx, with σ and b = (1 - σ) e^z / 2 written in E = e^{-z}."""
+def _clamped_mode(supports: str, i: int) -> tuple[float, float, float, float, float]:
+    """(z, σ, a, b, mirror) of mode i clamped at x = 0: (ρA L)^{1/2} φ(x) = a e^{-βx} +
+    b e^{-β(L-x)} - cos βx + σ sin βx, with σ and b = (1 - σ) e^z / 2 written in E = e^{-z};
+    mirror = (-1)^(i+1) on a clamped-clamped beam (φ(L - x) = mirror φ(x)), else 0."""
     z = _clamped_root(supports, i)
     E, c, s = math.exp(-z), math.cos(z), math.sin(z)
     if supports == "clamped-free":
@@ -62,14 +63,45 @@ def _clamped_mode(supports: str, i: int) -> tuple[float, float, float, float]:
         D = 1.0 - E * E - 2.0 * E * s
         sigma = (1.0 + E * E - 2.0 * E * c) / D
         one_minus_sigma_ez = 2.0 * (c - s - E) / D
-    return z, sigma, 0.5 * (1.0 + sigma), 0.5 * one_minus_sigma_ez
+    mirror = (1.0 if i % 2 == 1 else -1.0) if supports == "clamped-clamped" else 0.0
+    return z, sigma, 0.5 * (1.0 + sigma), 0.5 * one_minus_sigma_ez, mirror
 
 
-def _clamped_value(mode: tuple[float, float, float, float], xi: Any) -> Any:
-    """(ρA L)^{1/2} φ at xi = x/L (a float or an array)."""
-    z, sigma, a, b = mode
+# Within β x <= this of a clamped end the exponential form is a difference of terms of order 1
+# for a value of order (β x)² (eps / (β x)² relative: 1e-5 for an item 1e-6 L from the end),
+# and _near_clamped_end takes over; at 1 the two agree to round-off (as the core's beam.cpp).
+_NEAR_CLAMPED_END = 1.0
+# 1 / (4k + 3)!, k = 0..4: sinh t - sin t = 2 Σ t^(4k+3) / (4k+3)!, the rest below t^23 / 23!
+_SINH_SIN = tuple(1.0 / math.factorial(4 * k + 3) for k in range(5))
+
+
+def _near_clamped_end(sigma: float, t: np.ndarray) -> np.ndarray:
+    """cosh t - cos t - σ (sinh t - sin t) without cancellation for t <= 1: the first as
+    2 (sinh²(t/2) + sin²(t/2)), the second by its series (an independent form of the core's,
+    which takes both by their series)."""
+    h = 0.5 * t
+    cosh_cos = 2.0 * (np.sinh(h) ** 2 + np.sin(h) ** 2)
+    t4 = t**4
+    series = np.zeros_like(t)
+    for c in reversed(_SINH_SIN):
+        series = series * t4 + c
+    return cosh_cos - sigma * 2.0 * t**3 * series
+
+
+def _clamped_value(mode: tuple[float, float, float, float, float], xi: Any, xi_far: Any) -> Any:
+    """(ρA L)^{1/2} φ at xi = x/L (a float or an array); xi_far = (L - x)/L, formed from L - x
+    (exact for x >= L/2) so that it keeps its digits next to x = L."""
+    z, sigma, a, b, mirror = mode
     bx = z * np.asarray(xi, dtype=np.float64)
-    return a * np.exp(-bx) + b * np.exp(-(z - bx)) - np.cos(bx) + sigma * np.sin(bx)
+    far = z * np.asarray(xi_far, dtype=np.float64)
+    out = a * np.exp(-bx) + b * np.exp(-(z - bx)) - np.cos(bx) + sigma * np.sin(bx)
+    near = bx <= _NEAR_CLAMPED_END
+    out = np.where(near, _near_clamped_end(sigma, np.minimum(bx, _NEAR_CLAMPED_END)), out)
+    if mirror != 0.0:
+        near_far = (far <= _NEAR_CLAMPED_END) & ~near
+        tail = mirror * _near_clamped_end(sigma, np.minimum(far, _NEAR_CLAMPED_END))
+        out = np.where(near_far, tail, out)
+    return out
 
 
 class Beam(Structure):
@@ -201,7 +233,12 @@ class Beam(Structure):
         scale = 1.0 / math.sqrt(self._rhoA * self._L)
         return np.array(
             [
-                scale * float(_clamped_value(_clamped_mode(self._supports, i), xs / self._L))
+                scale
+                * float(
+                    _clamped_value(
+                        _clamped_mode(self._supports, i), xs / self._L, (self._L - xs) / self._L
+                    )
+                )
                 for i in range(1, n + 1)
             ],
             dtype=np.float64,
@@ -229,12 +266,14 @@ class Beam(Structure):
             if self._supports == "pinned-pinned":
                 return self._amp * math.sin(i * math.pi * xs / self._L)
             mode = _clamped_mode(self._supports, i)
-            return float(_clamped_value(mode, xs / self._L)) / math.sqrt(self._rhoA * self._L)
+            value = _clamped_value(mode, xs / self._L, (self._L - xs) / self._L)
+            return float(value) / math.sqrt(self._rhoA * self._L)
         xa = _v.in_beam_array("x", x, self._L)
         if self._supports == "pinned-pinned":
             return self._amp * np.sin(i * math.pi * xa / self._L)
         mode = _clamped_mode(self._supports, i)
-        return _clamped_value(mode, xa / self._L) / math.sqrt(self._rhoA * self._L)
+        value = _clamped_value(mode, xa / self._L, (self._L - xa) / self._L)
+        return value / math.sqrt(self._rhoA * self._L)
 
     def mode_shapes(self, n: int, x: Any) -> np.ndarray:
         r"""All modes at one point: :math:`(\varphi_1(x), .., \varphi_n(x))`.
@@ -271,7 +310,7 @@ class Beam(Structure):
         lo, f_lo = 0.0, 0.0
         for k in range(1, cells):
             xi = k / cells
-            f = float(_clamped_value(mode, xi))
+            f = float(_clamped_value(mode, xi, 1.0 - xi))
             if f == 0.0:
                 out.append(xi * self._L)
             if k > 1 and ((f_lo < 0.0 < f) or (f < 0.0 < f_lo)):
@@ -280,7 +319,7 @@ class Beam(Structure):
                     mid = 0.5 * (a + b)
                     if mid <= a or mid >= b:
                         break
-                    fm = float(_clamped_value(mode, mid))
+                    fm = float(_clamped_value(mode, mid, 1.0 - mid))
                     if fm == 0.0:
                         a = b = mid
                         break

@@ -36,9 +36,7 @@ from ._constants import (
     MODAL_CONDITION_FLOOR,
     PARTICIPATION,
     POLISH_ACCEPTANCE,
-    POLISH_CONVERGED,
     POLISH_SEPARATION,
-    POLISH_SWEEPS,
     REFINE_REGIONS,
     RESONANT,
 )
@@ -134,10 +132,12 @@ def _dominant(system: Any, psi: np.ndarray) -> int:
 def _polished(system: Any, s: complex, y: np.ndarray) -> np.ndarray | None:
     """The mode ``y`` (Eq. 1.6 unknowns) of the pole ``s`` with every entry off its own
     resonance solved from its row of Eq. 1.6 (docs/derivation.md, Part I §4, "Weakly coupled
-    items"): an item's u_r = g_r w_r / (m_r s² + g_r), a beam mode's
-    U_i = −s² Σ_r φ_i(x_r) m_r u_r / (s² + 2ζ_iΩ_i s + Ω_i²), in sweeps; the entries within
-    POLISH_SEPARATION of resonance, and the nearest, kept. None where the sweeps do not
-    converge or would move an entry by more than POLISH_ACCEPTANCE of the largest."""
+    items"): a beam mode's U_i = −s² Σ_r φ_i(x_r) m_r u_r / (s² + 2ζ_iΩ_i s + Ω_i²) put into the
+    items' rows u_r = g_r w_r / (m_r s² + g_r), which are then solved at once for the solved
+    items, and the beam modes from them. Kept: the largest entry in the mass metric (the
+    carrier), and every entry within POLISH_SEPARATION × min(1, its share of the carrier) of its
+    own resonance. None where the result is not finite or would move an entry by more than
+    POLISH_ACCEPTANCE of the largest."""
     eq = system.equipment
     m, n = len(eq), system.n_modes
     if m == 0:
@@ -150,19 +150,30 @@ def _polished(system: Any, s: complex, y: np.ndarray) -> np.ndarray | None:
     d = np.concatenate([mass * s * s + g, s * s + cb * s + W * W])
     scale = np.concatenate([mass * abs(s) ** 2 + np.abs(g), abs(s) ** 2 + cb * abs(s) + W * W])
     rel = np.abs(d) / scale
-    solve = rel >= POLISH_SEPARATION
-    solve[int(np.argmin(rel))] = False
+    # the carrier, the largest entry in the mass metric, kept; each other entry solved where
+    # its row's amplification 1/rel of round-off beats the dense entry's eps · top / |y_k|
+    weighted = np.sqrt(np.diag(system.M)) * np.abs(y)
+    share = weighted / np.max(weighted)
+    solve = (rel > 0.0) & (rel >= POLISH_SEPARATION * np.minimum(1.0, share))
+    solve[int(np.argmax(weighted))] = False
     items, modes = solve[:m], solve[m:]
     out = y.copy()
-    for _ in range(POLISH_SWEEPS):
-        before = out.copy()
-        w = phi @ out[m:]
-        out[:m][items] = g[items] * w[items] / d[:m][items]
-        force = s * s * mass * out[:m]
-        out[m:][modes] = -(phi.T[modes] @ force) / d[m:][modes]
-        if np.max(np.abs(out - before)) <= POLISH_CONVERGED * np.max(np.abs(out)):
-            break
-    else:
+    D = d[m:]
+    # w_r = (the kept modes under item r) − s² Σ_q H_rq m_q u_q over the solved modes
+    H = (phi[:, modes] / D[modes]) @ phi[:, modes].T
+    kept = phi[:, ~modes] @ out[m:][~modes]
+    S, fixed = np.flatnonzero(items), np.flatnonzero(~items)
+    if S.size:
+        s2 = s * s
+        A = np.diag(d[:m][S] / g[S]) + s2 * H[np.ix_(S, S)] * mass[S][None, :]
+        rhs = kept[S] - s2 * H[np.ix_(S, fixed)] @ (mass[fixed] * out[:m][fixed])
+        with np.errstate(all="ignore"):
+            try:
+                out[S] = np.linalg.solve(A, rhs)
+            except np.linalg.LinAlgError:  # exactly singular: another pole at s
+                return None
+    out[m:][modes] = -(phi.T[modes] @ (s * s * mass * out[:m])) / D[modes]
+    if not np.all(np.isfinite(out)):
         return None
     if not np.max(np.abs(out - y)) <= POLISH_ACCEPTANCE * np.max(np.abs(y)):
         return None
@@ -171,9 +182,9 @@ def _polished(system: Any, s: complex, y: np.ndarray) -> np.ndarray | None:
 
 def exact_pole_model(system: Any, x_p: float | str) -> PoleModel:
     """Exact poles and residues from the complex eigen-solution of the modal state matrix, each
-    mode polished (``_polished``) and its load factor y_jᵀP / (y_jᵀ(2 s_j M̄ + C̄) y_j) taken
-    from it, except a nearly defective mode (below MODAL_CONDITION_FLOOR), which keeps the
-    eigen-solution's own."""
+    mode polished (``_polished``), its pole refined by a Newton step on y_jᵀQ(s)y_j = 0, and
+    its load factor y_jᵀP / (y_jᵀ(2 s_j M̄ + C̄) y_j) taken from it, except a nearly defective
+    mode (below MODAL_CONDITION_FLOOR), which keeps the eigen-solution's own."""
     P = system.load_vector(x_p)
     modes = system.modes()
     Phi, W = modes.shapes, modes.frequencies
@@ -189,13 +200,33 @@ def exact_pole_model(system: Any, x_p: float | str) -> PoleModel:
     keep = (lam.imag > 0.0) | (lam.imag == 0.0)
     lam, shape, b = lam[keep], shape[:, keep], b[keep]
     mass = np.diag(system.M)
+    M, C, K = system.M, system.C, system.K
+
+    def condition_of(s: complex, y: np.ndarray, a: complex) -> float:
+        return abs(a) / (2.0 * abs(s) * float(np.sum(mass * np.abs(y) ** 2)))
+
     for j in range(lam.size):
-        y = _polished(system, complex(lam[j]), shape[:, j])
+        s = complex(lam[j])
+        y = _polished(system, s, shape[:, j])
+        if y is not None:
+            # one Newton step on yᵀQ(s)y = 0 (Q = s²M̄ + sC̄ + K̄, here with the dense matrices;
+            # its derivative is a): the pole to its own round-off where the dense solve had
+            # eps λ_max of the undamped modes; at most POLISH_ACCEPTANCE of |s|, as the core
+            a0 = y @ ((2.0 * s) * M + C) @ y
+            if condition_of(s, y, a0) >= MODAL_CONDITION_FLOOR:
+                step = (y @ ((s * s) * M + s * C + K) @ y) / a0
+                if np.isfinite(step) and 0.0 < abs(step) <= POLISH_ACCEPTANCE * abs(s):
+                    s1 = s - step
+                    if lam[j].imag == 0.0:
+                        s1 = complex(s1.real, 0.0)
+                    y1 = _polished(system, s1, shape[:, j])
+                    if y1 is not None:
+                        s, y = s1, y1
+                        lam[j] = s1
         if y is None:
             y = shape[:, j]
-        a = y @ ((2.0 * lam[j]) * system.M + system.C) @ y
-        condition = abs(a) / (2.0 * abs(lam[j]) * float(np.sum(mass * np.abs(y) ** 2)))
-        if condition >= MODAL_CONDITION_FLOOR:
+        a = y @ ((2.0 * lam[j]) * M + C) @ y
+        if condition_of(complex(lam[j]), y, a) >= MODAL_CONDITION_FLOOR:
             shape[:, j] = y
             b[j] = (y @ P) / a
     weights = np.where(lam.imag > 0.0, 2.0, 1.0)
