@@ -655,16 +655,19 @@ std::vector<EnvelopeEstimate> envelope_estimate(const System& system, const Impa
             switch (ws.refusal) {
                 case Workspace::Refusal::near_double:
                     fallback =
-                        "a summed pole's term cancels against a pole within a relative 1e-3 of "
-                        "it (a nearly double pair: a damped tuned pair near its exceptional "
+                        "a summed pole's term cancels against a pole within a relative " +
+                        format_value(kNearDouble) +
+                        " of it (a nearly double pair: a damped tuned pair near its exceptional "
                         "point, or damping near critical), where the refined residues lose "
                         "their digits";
                     break;
                 case Workspace::Refusal::uncoupled:
                     fallback =
-                        "a summed beam-mode pole lies within a relative 1e-7 of the mode's "
-                        "uncoupled pole (the items all but uncoupled from it: an item within a "
-                        "few 1e-6 L of a support), where the refined residues lose their digits";
+                        "a summed beam-mode pole lies within a relative " +
+                        format_value(kUncoupled) +
+                        " of the mode's uncoupled pole (the items all but uncoupled from it: an "
+                        "item within a few 1e-6 L of a support), where the refined residues "
+                        "lose their digits";
                     break;
                 case Workspace::Refusal::none:
                     fallback =

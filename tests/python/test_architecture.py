@@ -259,18 +259,18 @@ def test_automatic_n_modes(impl) -> None:
 
 def test_truncation_tail_agrees_and_is_the_tail_sum() -> None:
     for n in (1, 2, 5, 20, 3000):
-        assert _core.truncation_tail(n) == pytest.approx(ref.truncation_tail(n), rel=1e-13)
+        assert _core.truncation_tail(n) == pytest.approx(ref.truncation_tail(n), rel=1e-13, abs=0.0)
     exact = sum(i**-4.0 for i in range(3, 200001)) / (math.pi**4 / 90)
-    assert ref.truncation_tail(2) == pytest.approx(exact, rel=1e-9)
+    assert ref.truncation_tail(2) == pytest.approx(exact, rel=1e-9, abs=0.0)
 
 
 def test_equipment_from_frequency(impl) -> None:
     e = impl.Equipment.from_frequency(mass=60.0, frequency=13.0, damping_ratio=0.03, x=2.0)
     w = 2 * math.pi * 13.0
-    assert e.stiffness == pytest.approx(60.0 * w * w, rel=1e-15)
-    assert e.damping_ratio == pytest.approx(0.03, rel=1e-14)
+    assert e.stiffness == pytest.approx(60.0 * w * w, rel=1e-15, abs=0.0)
+    assert e.damping_ratio == pytest.approx(0.03, rel=1e-14, abs=0.0)
     f = impl.Equipment.from_frequency(mass=60.0, omega=w, damping_ratio=0.03, x=2.0)
-    assert f.frequency == pytest.approx(e.frequency, rel=1e-15)
+    assert f.frequency == pytest.approx(e.frequency, rel=1e-15, abs=0.0)
     for kw in ({}, {"frequency": 13.0, "omega": w}):
         with pytest.raises(InvalidArgumentError):
             impl.Equipment.from_frequency(mass=60.0, x=2.0, **kw)

@@ -246,9 +246,13 @@ def test_respond(tmp_path: Path, capsys: pytest.CaptureFixture[str], method: str
     peak = float(np.max(np.abs(u)))
     assert f"{peak:.5e}" in out
     if method == "newmark":
-        assert peak == pytest.approx(float(s.peak_response(load, method="newmark")[0]), rel=1e-9)
+        assert peak == pytest.approx(
+            float(s.peak_response(load, method="newmark")[0]), rel=1e-9, abs=0.0
+        )
     if method == "exact":
-        assert peak == pytest.approx(float(s.peak_response(load, method="exact")[0]), rel=1e-9)
+        assert peak == pytest.approx(
+            float(s.peak_response(load, method="exact")[0]), rel=1e-9, abs=0.0
+        )
     assert "u_1_relative" in rows[0]
 
 
@@ -274,7 +278,7 @@ def test_peak(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert "tuned (Eq. 4.1.5)" in out and "Newmark" in out
     row = read_csv(csv_path)[0]
     assert row["formula"] == "tuned" and float(row["relative_error"]) == pytest.approx(
-        est.estimate / ex - 1, rel=1e-8
+        est.estimate / ex - 1, rel=1e-8, abs=0.0
     )
 
 

@@ -131,7 +131,7 @@ def test_newmark_history_and_peak(seed):
 @pytest.mark.parametrize("seed", SEEDS[:6])
 def test_default_t_end(seed):
     (_, sc, lc), (_, sr, lr) = random_case(seed)
-    assert sc.default_t_end(lc) == pytest.approx(sr.default_t_end(lr), rel=1e-9)
+    assert sc.default_t_end(lc) == pytest.approx(sr.default_t_end(lr), rel=1e-9, abs=0.0)
 
 
 def test_equipment_tuned_agrees():
@@ -140,7 +140,7 @@ def test_equipment_tuned_agrees():
         ea = mod_a.Equipment.tuned(ba, 3, 0.05, 17.0, -0.2, 0.03)
         eb = mod_b.Equipment.tuned(bb, 3, 0.05, 17.0, -0.2, 0.03)
         for name in ("mass", "stiffness", "damping", "x", "frequency", "damping_ratio"):
-            assert getattr(ea, name) == pytest.approx(getattr(eb, name), rel=1e-13)
+            assert getattr(ea, name) == pytest.approx(getattr(eb, name), rel=1e-13, abs=0.0)
 
 
 BAD_CALLS = [

@@ -112,7 +112,7 @@ def test_peak_time_is_where_the_exact_response_peaks():
         for r, e in enumerate(estimate(case.system, case.load)):
             h = case.system.response(case.load, np.array([e.time]), method="exact")
             u = abs(h.equipment_displacement[0, r])
-            assert u == pytest.approx(e.estimate, rel=ERR), case.description
+            assert u == pytest.approx(e.estimate, rel=ERR, abs=0.0), case.description
 
 
 # ---------------------------------------------------------------- Fig. 3 sweeps
@@ -122,7 +122,7 @@ def test_fig3_sweep_within_error(gamma):
         s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, gamma, 30.0, alpha, 0.001)], 20)
         ex = exact(s, PULSE)[0]
         e = estimate(s, PULSE)[0]
-        assert e.estimate == pytest.approx(ex, rel=ERR), alpha
+        assert e.estimate == pytest.approx(ex, rel=ERR, abs=0.0), alpha
         assert e.bound >= ex
 
 
@@ -140,7 +140,7 @@ def test_several_items_on_one_mode(n_items):
     s = be.System(BEAM, _items_on_one_mode(n_items), 20)
     ex = exact(s, PULSE)
     for r, e in enumerate(estimate(s, PULSE)):
-        assert e.estimate == pytest.approx(ex[r], rel=ERR)
+        assert e.estimate == pytest.approx(ex[r], rel=ERR, abs=0.0)
         assert e.bound >= ex[r]
         assert e.refined
 
@@ -152,7 +152,7 @@ def test_items_tuned_to_each_other():
     s = be.System(BEAM, items, 20)
     ex = exact(s, PULSE)
     for r, e in enumerate(estimate(s, PULSE)):
-        assert e.estimate == pytest.approx(ex[r], rel=ERR)
+        assert e.estimate == pytest.approx(ex[r], rel=ERR, abs=0.0)
 
 
 def _many_items(seed):
@@ -190,7 +190,7 @@ def test_many_items_within_error_of_exact(seed):
     assert s.n_equipment >= 12
     ex = exact(s, load)
     for r, e in enumerate(estimate(s, load)):
-        assert e.estimate == pytest.approx(ex[r], rel=ERR), (seed, r)
+        assert e.estimate == pytest.approx(ex[r], rel=ERR, abs=0.0), (seed, r)
         assert e.bound >= ex[r], (seed, r)
 
 
@@ -262,7 +262,7 @@ def test_item_mode_poles_are_refined_before_they_are_judged(case):
     s, load, r = _floor_case(case)
     e = estimate(s, load)[r]
     ex = exact(s, load)[r]
-    assert e.estimate == pytest.approx(ex, rel=ERR)
+    assert e.estimate == pytest.approx(ex, rel=ERR, abs=0.0)
     assert e.neglected <= 2 * TOLERANCE * e.estimate  # the premise of ERR
     assert e.bound >= ex
 
@@ -275,7 +275,9 @@ def test_twin_refines_item_mode_poles_too():
     rs, rl = to_reference(s, load)
     er = rs.peak_estimate(rl, method="envelope")[r]
     assert er.n_poles == e.n_poles
-    assert er.estimate == pytest.approx(e.estimate, rel=1e-6)  # as test_core_and_twin_agree
+    assert er.estimate == pytest.approx(
+        e.estimate, rel=1e-6, abs=0.0
+    )  # as test_core_and_twin_agree
 
 
 # ------------------------------------------ structures by modal data, nearly repeated modes
@@ -352,7 +354,9 @@ def test_twin_refines_nearly_repeated_modes_too():
         for a, b in zip(ec, er, strict=True):
             assert b.fallback == "" and a.fallback == ""
             assert a.n_poles == b.n_poles
-            assert a.estimate == pytest.approx(b.estimate, rel=1e-6)  # as test_core_and_twin_agree
+            assert a.estimate == pytest.approx(
+                b.estimate, rel=1e-6, abs=0.0
+            )  # as test_core_and_twin_agree
         done += 1
         break
     assert done == 1
@@ -366,7 +370,7 @@ def test_long_pulse_peak_during_the_pulse():
     s = be.System(BEAM, [be.Equipment(0.02, 0.02 * w * w, 2 * 0.02 * 0.02 * w, 60.0)], 20)
     e = estimate(s, load)[0]
     assert e.during_pulse
-    assert e.estimate == pytest.approx(exact(s, load)[0], rel=ERR)
+    assert e.estimate == pytest.approx(exact(s, load)[0], rel=ERR, abs=0.0)
 
 
 def test_strong_coupling_refined_or_falls_back_to_exact_modes():
@@ -374,7 +378,7 @@ def test_strong_coupling_refined_or_falls_back_to_exact_modes():
     s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.8, 60.0, 0.0, 0.01)], 10)
     e = estimate(s, PULSE)[0]
     assert e.modes == "perturbation" and e.refined and e.first_order_error > 0.0
-    assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
+    assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR, abs=0.0)
     # gamma = 1.5: first order refuses the pair (modes(method="perturbation") raises); the
     # pole model solves it on its block of the exact operator and refines it (Part IV §2,
     # "Clusters first order refuses"), in the core and in the twin
@@ -383,18 +387,18 @@ def test_strong_coupling_refined_or_falls_back_to_exact_modes():
         s.modes(method="perturbation")
     e = estimate(s, PULSE)[0]
     assert e.modes == "perturbation" and e.fallback == "" and e.refined
-    assert e.t_end == pytest.approx(s.default_t_end(PULSE), rel=1e-9)  # every root counted
-    assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
+    assert e.t_end == pytest.approx(s.default_t_end(PULSE), rel=1e-9, abs=0.0)  # every root counted
+    assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR, abs=0.0)
     rb = ref.Beam(1.728e10, 0.3729, 120.0)
     rs = ref.System(rb, [ref.Equipment.tuned(rb, 1, 1.5, 60.0, 0.0, 0.01)], 10)
     t = rs.peak_estimate(ref.ImpactLoad.rectangular(1.0, 0.05, 90.0), method="envelope")[0]
     assert t.modes == "perturbation" and t.fallback == ""
-    assert t.estimate == pytest.approx(e.estimate, rel=1e-6)
+    assert t.estimate == pytest.approx(e.estimate, rel=1e-6, abs=0.0)
     # an item tuned above the modes kept: refused for a reason no block mends, the exact model
     s = be.System(BEAM, [be.Equipment.tuned(BEAM, 12, 0.01, 45.0, 0.0, 0.01)], 10)
     e = estimate(s, PULSE)[0]
     assert e.modes == "exact" and "n_modes" in e.fallback
-    assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR)
+    assert e.estimate == pytest.approx(exact(s, PULSE)[0], rel=ERR, abs=0.0)
 
 
 OTHER_SUPPORTS = ("clamped-clamped", "clamped-pinned", "clamped-free")
@@ -416,7 +420,7 @@ def test_other_supports_within_error_of_exact():
             rs, rl = to_reference(case.system, case.load)
             twin = rs.peak_estimate(rl, method="envelope")
             for e, t in zip(core, twin, strict=True):
-                assert t.estimate == pytest.approx(e.estimate, rel=1e-6), (k, e.item)
+                assert t.estimate == pytest.approx(e.estimate, rel=1e-6, abs=0.0), (k, e.item)
 
 
 def test_other_supports_are_drawn_as_asked():
@@ -462,10 +466,10 @@ def test_load_amplitude_far_from_one(impl):
     for a in (1e-285, 1e-157, 3.7, 1e165, 1e295):
         e = s.peak_estimate(impl.ImpactLoad.rectangular(a, 0.05, 90.0), method="envelope")[0]
         # a few ulps: the amplitude's own rounding in p and in the division below
-        assert e.estimate / a == pytest.approx(unit.estimate, rel=1e-13), a
-        assert e.bound / a == pytest.approx(unit.bound, rel=1e-13), a
+        assert e.estimate / a == pytest.approx(unit.estimate, rel=1e-13, abs=0.0), a
+        assert e.bound / a == pytest.approx(unit.bound, rel=1e-13, abs=0.0), a
         # where |u| is flat at its maximum, its time is fixed only to ~sqrt(eps) relative
-        assert e.time == pytest.approx(unit.time, rel=1e-7), a
+        assert e.time == pytest.approx(unit.time, rel=1e-7, abs=0.0), a
 
 
 def _pair_gap2(beam, gamma, x, alpha, zeta, zb):
@@ -530,7 +534,7 @@ def test_nearly_double_pair_takes_the_exact_model(impl, case):
         s = impl.System(beam, [item], 20, zb)
         e = s.peak_estimate(load, method="envelope")[0]
         xr = s.peak_response(load, method="exact", dt=rsys.reference_dt(s))[0]
-        assert e.estimate == pytest.approx(xr, rel=ERR), d
+        assert e.estimate == pytest.approx(xr, rel=ERR, abs=0.0), d
         assert e.bound >= xr
         if d < 1e-2:
             assert e.modes == "exact" and "nearly double pair" in e.fallback, d
@@ -586,7 +590,7 @@ def test_items_damped_near_critically():
             assert e.bound >= x, (k, e.item)
         twin = NEAR_CRITICAL_TWIN[k]
         for e, t in zip(core, estimate(twin.system, twin.load), strict=True):
-            assert t.estimate == pytest.approx(e.estimate, rel=1e-6), (k, e.item)
+            assert t.estimate == pytest.approx(e.estimate, rel=1e-6, abs=0.0), (k, e.item)
 
 
 def test_modes_exact_and_perturbation_agree():
@@ -595,7 +599,7 @@ def test_modes_exact_and_perturbation_agree():
         a = estimate(case.system, case.load)
         b = estimate(case.system, case.load, modes="exact")
         for x, y in zip(a, b, strict=True):
-            assert x.estimate == pytest.approx(y.estimate, rel=1e-7), case.description
+            assert x.estimate == pytest.approx(y.estimate, rel=1e-7, abs=0.0), case.description
             assert y.first_order_error == 0.0 and y.modes == "exact"
 
 
@@ -621,12 +625,12 @@ def test_core_and_twin_agree(modes):
             # the same poles (refined by Newton in the core, by the dense eigen-solution in the
             # twin: both exact to ~1e-12) and the same maximum (sparse scan + Newton against a
             # dense scan + golden section, both converged to ~1e-9)
-            assert a.estimate == pytest.approx(b.estimate, rel=1e-6), case.description
+            assert a.estimate == pytest.approx(b.estimate, rel=1e-6, abs=0.0), case.description
             assert a.n_poles == b.n_poles
             assert a.time == pytest.approx(b.time, rel=1e-5, abs=1e-9)
             # the bound sums every pole: exact ones (both ~1e-12) and first-order ones (the same
             # formulas in both, ~1e-15)
-            assert a.bound == pytest.approx(b.bound, rel=1e-8)
+            assert a.bound == pytest.approx(b.bound, rel=1e-8, abs=0.0)
 
 
 # ---------------------------------------------------------------- errors and edge cases
@@ -665,14 +669,14 @@ def test_load_at_a_node_of_every_coupled_mode():
     """Item and load at midspan: only odd modes respond; the even ones are skipped."""
     s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.01, 60.0, 0.0, 0.01)], 10)
     load = be.ImpactLoad.rectangular(1.0, 0.05, 60.0)
-    assert estimate(s, load)[0].estimate == pytest.approx(exact(s, load)[0], rel=ERR)
+    assert estimate(s, load)[0].estimate == pytest.approx(exact(s, load)[0], rel=ERR, abs=0.0)
 
 
 def test_explicit_window():
     s = be.System(BEAM, [be.Equipment.tuned(BEAM, 1, 0.01, 30.0, 0.0, 0.001)], 20)
     e = estimate(s, PULSE, t_end=0.1)[0]
     assert e.t_end == 0.1 and e.time <= 0.1
-    assert e.estimate == pytest.approx(exact(s, PULSE, t_end=0.1)[0], rel=ERR)
+    assert e.estimate == pytest.approx(exact(s, PULSE, t_end=0.1)[0], rel=ERR, abs=0.0)
 
 
 def test_where_the_paper_formula_is_refused_the_envelope_still_estimates():

@@ -1123,4 +1123,4 @@ def test_ill_conditioned_stiffness_does_not_give_a_plausible_wrong_frequency(req
             return
     if any(issubclass(r.category, AccuracyWarning) for r in rec):
         return
-    assert w == pytest.approx(rigid, rel=1e-3)
+    assert w == pytest.approx(rigid, rel=1e-3, abs=0.0)

@@ -172,8 +172,8 @@ def test_mode_shape_scalar_array_and_mode_shapes_agree(impl):
 def test_equipment_attributes(impl):
     e = impl.Equipment(2.0, 800.0, 4.0, 30.0)
     assert (e.mass, e.stiffness, e.damping, e.x) == (2.0, 800.0, 4.0, 30.0)
-    assert e.frequency == pytest.approx(20.0, rel=1e-15)
-    assert e.damping_ratio == pytest.approx(4.0 / (2.0 * 40.0), rel=1e-15)
+    assert e.frequency == pytest.approx(20.0, rel=1e-15, abs=0.0)
+    assert e.damping_ratio == pytest.approx(4.0 / (2.0 * 40.0), rel=1e-15, abs=0.0)
 
 
 @pytest.mark.parametrize(
@@ -193,9 +193,9 @@ def test_equipment_tuned_reproduces_definitions(impl, mode, gamma, x, alpha, xi)
     e = impl.Equipment.tuned(beam, mode, gamma, x, detuning=alpha, damping_ratio=xi)
     assert e.x == x
     s = math.sin(mode * math.pi * x / L)
-    assert 2.0 * e.mass / (RHOA * L) * s * s == pytest.approx(gamma, rel=1e-12)
+    assert 2.0 * e.mass / (RHOA * L) * s * s == pytest.approx(gamma, rel=1e-12, abs=0.0)
     om = math.sqrt(e.stiffness / e.mass)
-    assert e.frequency == pytest.approx(om, rel=1e-14)
+    assert e.frequency == pytest.approx(om, rel=1e-14, abs=0.0)
     om_l = omega_hand(mode)
     assert (om - om_l) / (0.5 * (om + om_l)) == pytest.approx(alpha, rel=1e-12, abs=1e-12)
     assert e.damping / (2.0 * math.sqrt(e.stiffness * e.mass)) == pytest.approx(
@@ -267,9 +267,9 @@ def test_assembly_is_the_energy_of_the_lagrangian(impl):
             e.damping * (u[r] - y_at[r]) ** 2 for r, e in enumerate(items)
         )
         kin = 0.5 * sum(e.mass * u[r] ** 2 for r, e in enumerate(items)) + 0.5 * np.sum(U**2)
-        assert 0.5 * Y @ sys_.K @ Y == pytest.approx(strain, rel=1e-12)
-        assert 0.5 * Y @ sys_.C @ Y == pytest.approx(diss, rel=1e-12)
-        assert 0.5 * Y @ sys_.M @ Y == pytest.approx(kin, rel=1e-12)
+        assert 0.5 * Y @ sys_.K @ Y == pytest.approx(strain, rel=1e-12, abs=0.0)
+        assert 0.5 * Y @ sys_.C @ Y == pytest.approx(diss, rel=1e-12, abs=0.0)
+        assert 0.5 * Y @ sys_.M @ Y == pytest.approx(kin, rel=1e-12, abs=0.0)
     # symmetric (Eq. 1.6), up to the rounding of k_r phi_i phi_j in either order
     for A in (sys_.M, sys_.C, sys_.K):
         np.testing.assert_allclose(A, A.T, rtol=0, atol=1e-15 * np.abs(A).max())
@@ -345,7 +345,7 @@ def test_exact_modes_with_equipment(impl):
     # gap ~ sqrt(gamma) Omega_1 to first order in gamma (docs/derivation.md Part I §7, Part II §3): 10%
     W1 = omega_hand(1)
     assert w[0] < W1 < w[1]
-    assert (w[1] - w[0]) / W1 == pytest.approx(math.sqrt(0.01), rel=0.1)
+    assert (w[1] - w[0]) / W1 == pytest.approx(math.sqrt(0.01), rel=0.1, abs=0.0)
 
 
 def test_modes_unknown_method(impl):
@@ -372,7 +372,7 @@ def test_load_factories_and_evaluate(impl):
     tri = impl.ImpactLoad.triangular(A, td, x)
     np.testing.assert_allclose(tri.times, [0.0, td / 2, td])
     np.testing.assert_array_equal(tri.values, [0.0, A, 0.0])
-    assert tri.evaluate(td / 4) == pytest.approx(A / 2, rel=1e-14)
+    assert tri.evaluate(td / 4) == pytest.approx(A / 2, rel=1e-14, abs=0.0)
 
     hs = impl.ImpactLoad.half_sine(A, td, x, n_segments=8)
     tk = np.arange(9) * td / 8
@@ -388,7 +388,7 @@ def test_load_factories_and_evaluate(impl):
     smp = impl.ImpactLoad.sampled([0.01, 0.02, 0.05], [1.0, -3.0, 2.0], 10.0)
     assert smp.duration == 0.05
     assert smp.evaluate(0.005) == 0.0 and smp.evaluate(0.01) == 1.0
-    assert smp.evaluate(0.015) == pytest.approx(-1.0, rel=1e-14)
+    assert smp.evaluate(0.015) == pytest.approx(-1.0, rel=1e-14, abs=0.0)
     assert smp.evaluate(0.05) == 2.0 and smp.evaluate(0.0500001) == 0.0
 
 
@@ -480,9 +480,9 @@ def test_newmark_one_dof_step_peak(impl):
     expected = phi_hand(1, xp) * phi_hand(1, x) * 2 * F / W1**2
     y = hist.beam_displacement(x)
     assert y.shape == hist.t.shape
-    assert np.abs(y).max() == pytest.approx(abs(expected), rel=1e-4)
+    assert np.abs(y).max() == pytest.approx(abs(expected), rel=1e-4, abs=0.0)
     assert np.abs(hist.displacement[:, 0]).max() == pytest.approx(
-        abs(phi_hand(1, xp) * 2 * F / W1**2), rel=1e-4
+        abs(phi_hand(1, xp) * 2 * F / W1**2), rel=1e-4, abs=0.0
     )
     # the crest is at T_1/2 (period elongation (Omega dt)^2/12 is negligible)
     assert abs(hist.t[np.argmax(np.abs(y))] - T1 / 2) <= 2 * dt
@@ -669,7 +669,7 @@ def test_default_t_end(impl):
         w = sys_.modes().frequencies
         T1, dw = 2 * math.pi / w[0], np.diff(w).min()
         want = 0.05 + min(max(10 * T1, 2 * math.pi / dw), 1000 * T1)
-        assert sys_.default_t_end(load) == pytest.approx(want, rel=1e-12)
+        assert sys_.default_t_end(load) == pytest.approx(want, rel=1e-12, abs=0.0)
         # the window holds the beat maximum, pi/dw after the impulse
         assert sys_.default_t_end(load) > 0.05 + math.pi / dw
     # two almost identical free oscillators at a support: a gap of ~5e-8 rad/s,
@@ -677,11 +677,11 @@ def test_default_t_end(impl):
     twins = [impl.Equipment(0.1, 1e3, 0.0, 0.0), impl.Equipment(0.1, 1e3 * (1 + 1e-9), 0.0, 0.0)]
     sys_ = impl.System(beam, twins, 3)
     T1 = sys_.modes().periods.max()
-    assert sys_.default_t_end(load) == pytest.approx(0.05 + 1000 * T1, rel=1e-12)
+    assert sys_.default_t_end(load) == pytest.approx(0.05 + 1000 * T1, rel=1e-12, abs=0.0)
     # bare beam: 10 T_1
     sys_ = impl.System(beam, [], 4)
     assert sys_.default_t_end(load) == pytest.approx(
-        0.05 + 10 * 2 * math.pi / omega_hand(1), rel=1e-12
+        0.05 + 10 * 2 * math.pi / omega_hand(1), rel=1e-12, abs=0.0
     )
 
 
@@ -726,7 +726,7 @@ def test_paper_example_newmark_peak_against_expm(impl, gamma):
     t, ue = _EXACT_CACHE[key]
     inside = t <= t_end
     exact_peak = ue[inside].max()
-    assert peak[0] == pytest.approx(exact_peak, rel=3e-3)
+    assert peak[0] == pytest.approx(exact_peak, rel=3e-3, abs=0.0)
     # the beat decays (xi > 0): the next beat's crest is lower
     assert ue[~inside].max() < exact_peak
     # the crest lies well inside the window, after the pulse
@@ -1081,7 +1081,7 @@ def test_core_agrees_with_reference(core, reference, seed):
     _close(lc.evaluate(ts), lr.evaluate(ts))
     for a, b in ((0.001, 0.0123), (-0.01, 0.04), (0.0101, 0.0102)):
         _close(lc.step_moments(a, b), lr.step_moments(a, b))
-    assert sc.default_t_end(lc) == pytest.approx(sr.default_t_end(lr), rel=1e-10)
+    assert sc.default_t_end(lc) == pytest.approx(sr.default_t_end(lr), rel=1e-10, abs=0.0)
     hc, hr = sc.newmark(lc, 1e-4, 0.03), sr.newmark(lr, 1e-4, 0.03)
     _close(hc.t, hr.t)
     for attr in ("displacement", "velocity", "acceleration", "equipment_relative_displacement"):

@@ -83,8 +83,8 @@ def test_steel_floor_example() -> None:
     rack, pump, sensor = s.equipment
     assert rack.frequency / (2 * math.pi) == pytest.approx(13.0)
     assert rack.damping_ratio == pytest.approx(0.03)
-    assert pump.frequency / (2 * math.pi) == pytest.approx(4.5, rel=1e-3)
-    assert pump.damping_ratio == pytest.approx(0.05, rel=1e-3)
+    assert pump.frequency / (2 * math.pi) == pytest.approx(4.5, rel=1e-3, abs=0.0)
+    assert pump.damping_ratio == pytest.approx(0.05, rel=1e-3, abs=0.0)
     assert sensor.mass == 1.5 and sensor.x == 4.5
     # half-sine of 64 segments: zero at both ends, peak = amplitude
     assert inp.load.values.size == 65 and inp.system.n_modes == 30

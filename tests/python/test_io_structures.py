@@ -73,7 +73,7 @@ def test_modal_structure_from_csv(tmp_path: Path) -> None:
     assert [e.x for e in inp.system.equipment] == ["A", "B"] and inp.load.x == "P"
     assert inp.system.n_modes == 2  # every mode of the structure
     e = inp.system.equipment[1]
-    assert e.mass * 0.04**2 == pytest.approx(0.01, rel=1e-14)  # gamma = m phi_2(B)^2
+    assert e.mass * 0.04**2 == pytest.approx(0.01, rel=1e-14, abs=0.0)  # gamma = m phi_2(B)^2
 
 
 def test_modal_structure_from_npz(tmp_path: Path) -> None:

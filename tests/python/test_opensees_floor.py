@@ -77,8 +77,8 @@ def test_the_modes_are_openseess(floor: ModuleType, result: dict) -> None:
     cantilever's (the middle support a node): OpenSees's lumped model within its O(h^2)."""
     W = result["structure"].frequencies()
     wave = np.sqrt(floor.EI / floor.RHOA)
-    assert W[0] == pytest.approx((np.pi / floor.SPAN) ** 2 * wave, rel=1e-3)
-    assert W[1] == pytest.approx((3.9266023 / floor.SPAN) ** 2 * wave, rel=1e-3)
+    assert W[0] == pytest.approx((np.pi / floor.SPAN) ** 2 * wave, rel=1e-3, abs=0.0)
+    assert W[1] == pytest.approx((3.9266023 / floor.SPAN) ** 2 * wave, rel=1e-3, abs=0.0)
     assert result["structure"].is_node(2, "P") is False
 
 

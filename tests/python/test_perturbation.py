@@ -120,11 +120,11 @@ def test_tuned_pair_parameters_signed_zeta(impl):
             (p,) = pt.tuned_pairs
             W3 = b.frequencies(3)[2]
             assert (p.item, p.mode) == (0, 3)
-            assert p.Omega == pytest.approx((item.frequency + W3) / 2, rel=1e-12)
+            assert p.Omega == pytest.approx((item.frequency + W3) / 2, rel=1e-12, abs=0.0)
             assert p.alpha == pytest.approx(alpha, abs=1e-12)
-            assert p.gamma == pytest.approx(0.01, rel=1e-12)
+            assert p.gamma == pytest.approx(0.01, rel=1e-12, abs=0.0)
             zeta = sign * (math.sqrt(alpha**2 + 0.01) - alpha) / 0.1
-            assert p.zeta == pytest.approx(zeta, rel=1e-9)
+            assert p.zeta == pytest.approx(zeta, rel=1e-9, abs=0.0)
             # the pair's modes: (1, -zeta) upper, (zeta, 1) lower in (sqrt(m) u, U_3).
             # The block is solved exactly; its ratio is zeta at alpha/(1 + alpha/2)
             # instead of alpha: equal at alpha = 0, 1.1% apart at alpha = 0.05.
@@ -137,8 +137,8 @@ def test_tuned_pair_parameters_signed_zeta(impl):
             up = S[1 + 2, j_hi] / (sm * S[0, j_hi])
             lo = S[1 + 2, j_lo] / (sm * S[0, j_lo])
             tol = 1e-12 if alpha == 0 else 0.015
-            assert up == pytest.approx(-p.zeta, rel=tol)
-            assert lo == pytest.approx(1 / p.zeta, rel=tol)
+            assert up == pytest.approx(-p.zeta, rel=tol, abs=0.0)
+            assert lo == pytest.approx(1 / p.zeta, rel=tol, abs=0.0)
 
 
 def test_block_eigenvalues_are_the_exact_2x2_block(impl):
@@ -178,7 +178,7 @@ def test_tuned_frequency_error_is_first_order(impl):
         assert 0.93 < k < 1.07, (mode, x, k)
         c = (1.0 + level_shift(b, mode, x, n)) / 4.0
         # the tuned pair's leading coefficient, within the O(γ^1/2) = 1% next term
-        assert pair[0] / gammas[0] == pytest.approx(c, rel=0.05), (mode, x)
+        assert pair[0] / gammas[0] == pytest.approx(c, rel=0.05, abs=0.0), (mode, x)
 
 
 def test_detuned_orders(impl):
@@ -418,7 +418,7 @@ def test_item_without_coupling(impl):
     expect = np.zeros(s.n_dof)
     expect[0] = 1 / math.sqrt(m)
     np.testing.assert_allclose(P[:, j], expect, atol=1e-15)
-    assert pt.frequencies[j] == pytest.approx(W1, rel=1e-14)
+    assert pt.frequencies[j] == pytest.approx(W1, rel=1e-14, abs=0.0)
 
 
 def test_zero_coupling_pair_parameters_refused(reference):
@@ -450,13 +450,15 @@ def test_tables(reference):
     assert max(abs(r["relative_error"]) for r in t1) < 0.035
     # at α = 0 our block equals Eqs. 3.1.3-3.1.4 (away from the second-order split)
     for r in t1:
-        assert r["perturbation_frequency"] == pytest.approx(r["paper_frequency"], rel=1e-12)
+        assert r["perturbation_frequency"] == pytest.approx(
+            r["paper_frequency"], rel=1e-12, abs=0.0
+        )
     # the shape error is O(γ) in the tuned pair (not γ-independent as §5.1 says
     # of the paper's unnormalized vectors, whose error is ~2(1 - 2^-1/2)^2 = 0.17)
     for x in (L / 4, L / 2):
         e = [r["shape_error"] for r in t1 if r["tuned"] and r["position"] == x and r["mode"] == 1]
-        assert e[1] / e[0] == pytest.approx(10, rel=0.1) and e[2] / e[1] == pytest.approx(
-            10, rel=0.1
+        assert e[1] / e[0] == pytest.approx(10, rel=0.1, abs=0.0) and e[2] / e[1] == pytest.approx(
+            10, rel=0.1, abs=0.0
         )
         p = [r["paper_shape_error"] for r in t1 if r["tuned"] and r["position"] == x]
         assert all(0.16 < v < 0.25 for v in p)
@@ -498,7 +500,7 @@ def test_rho_theta_are_the_roots_of_the_damped_pair(reference):
         # first order: relative error O(ε) with ε ~ 1e-3
         assert s[1].imag - s[0].imag == pytest.approx(theta, rel=5e-3, abs=2e-6)
         assert abs(s[1].real - s[0].real) == pytest.approx(rho, rel=5e-3, abs=2e-6)
-        assert -(s[0].real + s[1].real) == pytest.approx(xi, rel=5e-3)
+        assert -(s[0].real + s[1].real) == pytest.approx(xi, rel=5e-3, abs=0.0)
     # the printed ξ²α² (no factor 4) would give ρ = 4.6e-4 here, not 7.9e-4
     s = _damped_pair_roots(1e-3, 1e-3, 1e-6)
     assert abs(s[1].real - s[0].real) > 7.5e-4
@@ -511,9 +513,9 @@ def test_fig2_claim(reference):
 
     d = fig2_data(alphas=np.linspace(-0.5, 0.5, 20001), xis=[0.01], gammas=[0.01])
     peak = d["max_over_alpha"][0, 0]
-    assert peak == pytest.approx(0.01 / (2 * math.sqrt(0.01 - 1e-4)), rel=0.02)
+    assert peak == pytest.approx(0.01 / (2 * math.sqrt(0.01 - 1e-4)), rel=0.02, abs=0.0)
     assert 0.04 < 0.0500 < peak < 0.0503
-    assert abs(d["argmax_alpha"][0, 0]) == pytest.approx(math.sqrt(0.0099), rel=0.05)
+    assert abs(d["argmax_alpha"][0, 0]) == pytest.approx(math.sqrt(0.0099), rel=0.05, abs=0.0)
     assert rho_over_theta(0.049, 0.01, 0.01) < 0.04 < rho_over_theta(0.051, 0.01, 0.01)
     assert rho_over_theta(0.0, 0.01, 0.01) == 0.0
     assert d["rho_over_theta"].shape == (1, 1, 20001)

@@ -67,10 +67,10 @@ def assert_same(rs, rp, cp):
     assert len(cp.tuned_pairs) == len(rp.tuned_pairs)
     for c, r in zip(cp.tuned_pairs, rp.tuned_pairs, strict=True):
         assert (c.item, c.mode) == (r.item, r.mode)
-        assert c.Omega == pytest.approx(r.Omega, rel=1e-12)
+        assert c.Omega == pytest.approx(r.Omega, rel=1e-12, abs=0.0)
         assert c.alpha == pytest.approx(r.alpha, rel=1e-12, abs=1e-14)
-        assert c.gamma == pytest.approx(r.gamma, rel=1e-12)
-        assert c.zeta == pytest.approx(r.zeta, rel=1e-12)
+        assert c.gamma == pytest.approx(r.gamma, rel=1e-12, abs=0.0)
+        assert c.zeta == pytest.approx(r.zeta, rel=1e-12, abs=0.0)
     assert [(tuple(c.items), tuple(c.modes)) for c in cp.clusters] == [
         (c.items, c.modes) for c in rp.clusters
     ]
@@ -217,8 +217,8 @@ def test_own_equipment_tuned_gives_the_same_system(core):
     ):
         r = ref.Equipment.tuned(rb, mode, g, x, detuning=a)
         c = core.Equipment.tuned(cb, mode, g, x, detuning=a)
-        assert c.mass == pytest.approx(r.mass, rel=1e-15)
-        assert c.stiffness == pytest.approx(r.stiffness, rel=1e-15)
+        assert c.mass == pytest.approx(r.mass, rel=1e-15, abs=0.0)
+        assert c.stiffness == pytest.approx(r.stiffness, rel=1e-15, abs=0.0)
         rs = ref.System(rb, [r], 8)
         cs = core.System(cb, [c], 8)
         assert_same(rs, rs.modes(method="perturbation"), cs.modes(method="perturbation"))

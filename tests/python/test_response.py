@@ -168,7 +168,7 @@ def test_spectrum_shape_and_errors():
     s = sp.response_spectrum(load, [[10.0, 20.0], [30.0, 40.0]], 0.05)
     assert s.SD.shape == (2, 2) and s.SV.shape == (2, 2)
     s1 = sp.response_spectrum(load, 30.0, 0.05)
-    assert s1.SD.shape == (1,) and s1.SD[0] == pytest.approx(s.SD[1, 0], rel=1e-14)
+    assert s1.SD.shape == (1,) and s1.SD[0] == pytest.approx(s.SD[1, 0], rel=1e-14, abs=0.0)
     with pytest.raises(ValueError, match=r"omega.*-1"):
         sp.response_spectrum(load, [1.0, -1.0], 0.0)
     with pytest.raises(ValueError, match=r"damping_ratio.*1"):
@@ -282,7 +282,7 @@ def test_exact_grid_independent_and_peak():
     # the propagation is exact, so the step only changes round-off
     assert np.abs(hf[::8] - hc).max() <= 1e-10 * np.abs(hf).max()
     pk = ex.exact_peak(s, PULSE, 2.5e-5, 0.1)
-    assert pk[0] == pytest.approx(np.abs(hf[:, 0]).max(), rel=1e-10)
+    assert pk[0] == pytest.approx(np.abs(hf[:, 0]).max(), rel=1e-10, abs=0.0)
     # Newmark (second order) converges to it: error ratio ~4 when dt halves
     # (equipment coordinate: its content is low-frequency, Omega dt << 1)
     e1 = np.abs(s.newmark(PULSE, 1e-4, 0.1).displacement[:, 0] - hf[::4, 0]).max()

@@ -327,7 +327,7 @@ def test_tuned_estimate_with_theta_zero_is_finite():
     er = paper_system(ref, 1e-4, 0.0, xi=0.05).peak_estimate(pulse(ref))[0]
     assert ec.formula == er.formula == "tuned"
     assert ec.theta < 1e-6 and ec.Gamma == pytest.approx(1.0, abs=1e-9)
-    assert ec.estimate == pytest.approx(er.estimate, rel=1e-10)
+    assert ec.estimate == pytest.approx(er.estimate, rel=1e-10, abs=0.0)
 
 
 def test_peak_estimate_record_parity():
@@ -356,7 +356,7 @@ def test_peak_estimate_record_parity():
 def test_exact_peak_core_vs_reference(gamma, alpha, xi):
     sc, sr = paper_system(core, gamma, alpha, xi), paper_system(ref, gamma, alpha, xi)
     t_end = sr.default_t_end(pulse(ref))
-    assert sc.default_t_end(pulse(core)) == pytest.approx(t_end, rel=1e-12)
+    assert sc.default_t_end(pulse(core)) == pytest.approx(t_end, rel=1e-12, abs=0.0)
     pc = sc.peak_response(pulse(core), method="exact", dt=2e-4)
     pr = sr.peak_response(pulse(ref), method="exact", dt=2e-4)
     np.testing.assert_allclose(pc, pr, rtol=1e-9)
@@ -479,4 +479,4 @@ def test_spectrum_piece_map_keeps_its_digits_for_short_pieces():
         v = s / lw**2 + u0 * c - lw * y0 * sn
     exact = float(np.hypot(x, v / lw))
     got = core.response_spectrum(core.ImpactLoad.sampled(t, p, 0.0), [w], 0.0, True).SD[0]
-    assert got == pytest.approx(exact, rel=1e-11)
+    assert got == pytest.approx(exact, rel=1e-11, abs=0.0)

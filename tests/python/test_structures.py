@@ -106,7 +106,7 @@ def test_frequencies_scale_with_the_beam(impl: ModuleType) -> None:
     """Omega_i = (beta_i L)^2 / L^2 sqrt(EI/rhoA): a cantilever of the paper's section."""
     b = impl.Beam(EI, RHOA, L, "clamped-free")
     want = (float(_mp_root("clamped-free", 1)) / L) ** 2 * math.sqrt(EI / RHOA)
-    assert b.frequencies(1)[0] == pytest.approx(want, rel=1e-13)
+    assert b.frequencies(1)[0] == pytest.approx(want, rel=1e-13, abs=0.0)
 
 
 def test_core_and_twin_agree(core: ModuleType, reference: ModuleType) -> None:
@@ -181,7 +181,9 @@ def test_shapes_keep_their_digits_next_to_a_clamped_end(impl: ModuleType, suppor
             want = _mp_shape_at(supports, i, float(x), length)
             worst = max(worst, abs(got[i - 1] / want - 1.0))
             # the one-mode entry point too
-            assert b.mode_shape(i, float(x)) / scale == pytest.approx(got[i - 1], rel=1e-15)
+            assert b.mode_shape(i, float(x)) / scale == pytest.approx(
+                got[i - 1], rel=1e-15, abs=0.0
+            )
     assert worst < 1e-13, worst
 
 
@@ -249,12 +251,12 @@ def test_tuned_item_has_the_mass_ratio(impl: ModuleType, supports: str) -> None:
     b = impl.Beam(EI, RHOA, L, supports)
     for mode, x in ((1, 30.0), (2, 100.0), (3, 55.0)):
         e = impl.Equipment.tuned(b, mode, 0.02, x, 0.1)
-        assert e.mass * b.mode_shape(mode, x) ** 2 == pytest.approx(0.02, rel=1e-14)
+        assert e.mass * b.mode_shape(mode, x) ** 2 == pytest.approx(0.02, rel=1e-14, abs=0.0)
         Om = b.frequencies(mode)[-1]
-        assert e.frequency == pytest.approx(Om * 2.1 / 1.9, rel=1e-14)
+        assert e.frequency == pytest.approx(Om * 2.1 / 1.9, rel=1e-14, abs=0.0)
         if supports == "pinned-pinned":
             s = math.sin(mode * math.pi * x / L)
-            assert e.mass == pytest.approx(0.02 * RHOA * L / (2 * s * s), rel=1e-14)
+            assert e.mass == pytest.approx(0.02 * RHOA * L / (2 * s * s), rel=1e-14, abs=0.0)
 
 
 def test_tuned_at_a_node_is_refused(impl: ModuleType) -> None:
@@ -442,7 +444,7 @@ def test_modal_structure_reproduces_the_beam(impl: ModuleType, case: Any) -> Non
             assert [(p.item, p.mode) for p in mb.tuned_pairs] == [
                 (p.item, p.mode) for p in mm.tuned_pairs
             ]
-        assert sb.default_t_end(lb) == pytest.approx(sm.default_t_end(lm), rel=1e-12)
+        assert sb.default_t_end(lb) == pytest.approx(sm.default_t_end(lm), rel=1e-12, abs=0.0)
         t_end = 0.3
         for method in impl.PEAK_METHODS:
             _close(

@@ -45,14 +45,14 @@ _NOT_REFINED = (
     "damping near critical)"
 )
 _NEAR_DOUBLE = (
-    "a summed pole's term cancels against a pole within a relative 1e-3 of it (a nearly "
-    "double pair: a damped tuned pair near its exceptional point, or damping near critical), "
-    "where the refined residues lose their digits"
+    f"a summed pole's term cancels against a pole within a relative {_v.fmt(NEAR_DOUBLE)} of "
+    "it (a nearly double pair: a damped tuned pair near its exceptional point, or damping near "
+    "critical), where the refined residues lose their digits"
 )
 _UNCOUPLED = (
-    "a summed beam-mode pole lies within a relative 1e-7 of the mode's uncoupled pole (the "
-    "items all but uncoupled from it: an item within a few 1e-6 L of a support), where the "
-    "refined residues lose their digits"
+    f"a summed beam-mode pole lies within a relative {_v.fmt(UNCOUPLED)} of the mode's "
+    "uncoupled pole (the items all but uncoupled from it: an item within a few 1e-6 L of a "
+    "support), where the refined residues lose their digits"
 )
 
 
