@@ -16,6 +16,40 @@ namespace {
 
 using cd = std::complex<double>;
 
+// e^A through a diagonal similarity with powers of two (exact), B = D⁻¹ A D with each row's
+// and column's off-diagonal 1-norms brought within a factor of 2 of each other, e^A =
+// D e^B D⁻¹. The state matrix mixes displacements and velocities (scales apart by the
+// frequencies, up to Ω_n ~ 1e5 on a 30-mode cantilever) and an item the beam barely moves
+// couples by 1e-11: unbalanced, the scaling and squaring amplifies the large entries'
+// round-off into the small ones (1.4e-7 of an item's peak over 12 000 steps on
+// ExactPropagator.KeepsTheDigitsOfAnItemTheBeamBarelyMoves's cantilever).
+Eigen::MatrixXd balanced_exp(const Eigen::MatrixXd& A) {
+    const Eigen::Index n = A.rows();
+    Eigen::MatrixXd B = A;
+    Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+    for (int sweep = 0; sweep < 100; ++sweep) {
+        bool done = true;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            double c = B.col(i).cwiseAbs().sum() - std::abs(B(i, i));
+            double r = B.row(i).cwiseAbs().sum() - std::abs(B(i, i));
+            if (c == 0.0 || r == 0.0) continue;
+            const double total = c + r;
+            double f = 1.0;
+            while (c < 0.5 * r) c *= 2.0, r *= 0.5, f *= 2.0;
+            while (c >= 2.0 * r) c *= 0.5, r *= 2.0, f *= 0.5;
+            if (c + r < 0.95 * total) {
+                done = false;
+                d[i] *= f;
+                B.col(i) *= f;
+                B.row(i) /= f;
+            }
+        }
+        if (done) break;
+    }
+    const Eigen::MatrixXd E = B.exp();
+    return d.asDiagonal() * E * d.cwiseInverse().asDiagonal();
+}
+
 // psi0 = (e^z - 1)/z and psi1 = (e^z - 1 - z)/z^2 (times h and 1 respectively by the caller),
 // by their Taylor series where the closed forms cancel.
 void phi_functions(cd z, cd& e, cd& f0, cd& f1) {
@@ -318,7 +352,7 @@ void ExactPropagator::prepare(double h, StepCache& c) const {
         aug.topLeftCorner(n, n) = m_A * h;
         aug.block(0, n, n, 1) = m_B * h;
         aug(n, n + 1) = h;
-        const Eigen::MatrixXd E = aug.exp();
+        const Eigen::MatrixXd E = balanced_exp(aug);
         c.Phi = E.topLeftCorner(n, n);
         c.Ga = E.block(0, n, n, 1);
         c.Gb = E.block(0, n + 1, n, 1) / h;  // gain of the slope (p1 - p0)/h, times h

@@ -146,12 +146,12 @@ TEST(ExactPropagator, KeepsTheDigitsOfAnItemTheBeamBarelyMoves) {
     // modal peak came out 3.6 times the true one (the dense form's, an exponential of the
     // physical state matrix with no eigenvectors). The polish (mode_polish.hpp) solves those
     // entries from Eq. 1.6's own rows and refines each pole by a Newton step. Both forms are
-    // exact: what is left between them is the dense form's round-off over its 12 000 products
-    // of the step's exponential, measured 1.4e-7 of a peak at most (3.5e-8 on item 1), while
-    // the modal form agrees with the twin's balanced exponential to 5e-12 (test_weak_coupling.py
-    // holds that on 64 systems); 1e-6 leaves a margin of 7 over the dense form and is far below
-    // the factors the dense modes gave (7.5e-7 on item 1 before the linear solve, the carrier
-    // by size and the Newton step). With an undamped beam the structured set-up runs.
+    // exact: what is left between them is round-off, the dense form's over its 12 000
+    // products of the step's balanced exponential (about k eps relative, 3e-12) and the modal
+    // form's poles and residues at a few eps; measured at most 1.4e-12 of a peak. 1e-10 leaves
+    // a margin of 70; before, the modal form was off by 7.5e-7 on item 1 (the sweeps of the
+    // polish, the poles of the dense solve) and the dense one by 1.4e-7 (its exponential
+    // unbalanced). With an undamped beam the structured set-up runs.
     const Beam b(1.728e10, 0.3729, 120.0, Supports::ClampedFree);
     const std::vector<Equipment> items = {
         Equipment(0.011320642650536441, 32.71095197740702, 0.04269400572899962, 119.99988),
@@ -164,7 +164,7 @@ TEST(ExactPropagator, KeepsTheDigitsOfAnItemTheBeamBarelyMoves) {
         const Eigen::VectorXd dense = exact_peak(s, load, 5e-5, 0.6, PropagatorKind::dense);
         EXPECT_EQ(ExactPropagator(s, load).modal_setup(), zeta == 0.0 ? "structured" : "general");
         for (int r = 0; r < 3; ++r) {
-            EXPECT_LT(std::abs(modal[r] - dense[r]), 1e-6 * dense[r])
+            EXPECT_LT(std::abs(modal[r] - dense[r]), 1e-10 * dense[r])
                 << "zeta " << zeta << " item " << r << ": " << modal[r] << " vs " << dense[r];
         }
         // Item 1's coupling to the beam, m_r phi_i(x_r)^2, is ~1e-22 of a modal mass: its pole
