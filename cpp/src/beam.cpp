@@ -94,18 +94,12 @@ ClampedMode clamped_mode(Supports s, int i) {
     return m;
 }
 
-// Within beta x <= kNearClampedEnd of a clamped end the mode is
-//   cosh t - cos t - sigma (sinh t - sin t) = 2 sum_k [t^(4k+2)/(4k+2)! - sigma t^(4k+3)/(4k+3)!],
-// t = beta x, which the exponential form below gives only as a difference of terms of order 1:
-// to eps / t^2 relative, 1e-5 for an item 1e-6 L from the end. The series' terms fall by t^4 /
-// 360 and more, so five pairs leave less than t^20 / 20! (1e-18 at t = 1); at t = 1 the
-// exponential form is good to about 3e-16, so the two meet to round-off.
-constexpr double kNearClampedEnd = 1.0;
-
+// cosh t - cos t - sigma (sinh t - sin t) by its series, for t = beta x <= kNearClampedEnd
+// (constants.hpp) of a clamped end, where the exponential form below cancels
 double near_clamped_end(double sigma, double t) {
     const double t2 = t * t, t4 = t2 * t2;
-    double cosh_cos = 0.0,
-           sinh_sin = 0.0;  // (cosh t - cos t) / (2 t^2), (sinh t - sin t) / (2 t^3)
+    // (cosh t - cos t) / (2 t^2) and (sinh t - sin t) / (2 t^3)
+    double cosh_cos = 0.0, sinh_sin = 0.0;
     // the terms 1/(4k+2)! and 1/(4k+3)!, k = 4 down to 0 (Horner in t^4)
     constexpr double even[5] = {1.0 / 2.0, 1.0 / 720.0, 1.0 / 3628800.0, 1.0 / 87178291200.0,
                                 1.0 / 6402373705728000.0};

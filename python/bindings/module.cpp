@@ -60,6 +60,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("POLISH_SEPARATION") = beamequip::kPolishSeparation;
     m.attr("POLISH_ACCEPTANCE") = beamequip::kPolishAcceptance;
     m.attr("MODAL_CONDITION_FLOOR") = beamequip::kModalConditionFloor;
+    m.attr("NEAR_CLAMPED_END") = beamequip::kNearClampedEnd;
 
     bind_structure(m);
     bind_model(m);

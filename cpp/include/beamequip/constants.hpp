@@ -135,6 +135,13 @@ constexpr double kPolishSeparation = 1e-3;
 /// move is a solve that went astray (the solved items' system nearly singular: another pole
 /// at s), and the dense vector is kept.
 constexpr double kPolishAcceptance = 1e-8;
+/// Within β x ≤ kNearClampedEnd of a clamped end a beam's mode shape is taken by its series,
+/// cosh t − cos t − σ(sinh t − sin t) = 2 Σ_k [t^{4k+2}/(4k+2)! − σ t^{4k+3}/(4k+3)!], t = β x
+/// (docs/derivation.md, Part V §3): the exponential form is there a difference of terms of
+/// order 1 for a value of order t², good to eps / t² relative only (1e-5 for an item 1e-6 L from
+/// the end). At t = 1 that form is good to about 3e-16 and five pairs of the series leave
+/// t^22 / 22! (2e-21 of the first term): the two meet to round-off.
+constexpr double kNearClampedEnd = 1.0;
 /// A complex mode is taken as nearly defective below this condition,
 /// |a| / (2 |s| Σ_k M̄_kk |y_k|²) with a = yᵀ (2 s M̄ + C̄) y (1 for an undamped mode, 0 at an
 /// exceptional point; for the modes of the exact propagator's structured set-up it is their

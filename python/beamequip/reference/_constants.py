@@ -18,6 +18,7 @@ __all__ = [
     "NEAR_DOUBLE",
     "CANCELLATION",
     "MODAL_CONDITION_FLOOR",
+    "NEAR_CLAMPED_END",
     "POLISH_ACCEPTANCE",
     "POLISH_SEPARATION",
     "UNCOUPLED",
@@ -123,6 +124,11 @@ nearer resonance, and always the nearest (the mode's carrier), are kept."""
 POLISH_ACCEPTANCE: float = 1e-8
 """The polish may move an entry by at most this share of the mode's largest; beyond it (a solve
 gone astray: the solved items' system nearly singular) the dense vector is kept."""
+
+NEAR_CLAMPED_END: float = 1.0
+"""Within β x <= this of a clamped end a beam's mode shape is taken without the exponential
+form, which cancels there (good to eps / (β x)² relative only; docs/derivation.md, Part V §3);
+at 1 the two forms meet to round-off."""
 
 MODAL_CONDITION_FLOOR: float = 1e-4
 """A complex mode with |a| / (2 |s| Σ_k M̄_kk |y_k|²) below this, a = yᵀ(2sM̄ + C̄)y, is nearly

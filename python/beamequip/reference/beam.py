@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
+from ._constants import NEAR_CLAMPED_END
 from .structure import Structure
 
 __all__ = ["SUPPORTS", "Beam"]
@@ -67,10 +68,6 @@ def _clamped_mode(supports: str, i: int) -> tuple[float, float, float, float, fl
     return z, sigma, 0.5 * (1.0 + sigma), 0.5 * one_minus_sigma_ez, mirror
 
 
-# Within β x <= this of a clamped end the exponential form is a difference of terms of order 1
-# for a value of order (β x)² (eps / (β x)² relative: 1e-5 for an item 1e-6 L from the end),
-# and _near_clamped_end takes over; at 1 the two agree to round-off (as the core's beam.cpp).
-_NEAR_CLAMPED_END = 1.0
 # 1 / (4k + 3)!, k = 0..4: sinh t - sin t = 2 Σ t^(4k+3) / (4k+3)!, the rest below t^23 / 23!
 _SINH_SIN = tuple(1.0 / math.factorial(4 * k + 3) for k in range(5))
 
@@ -95,11 +92,11 @@ def _clamped_value(mode: tuple[float, float, float, float, float], xi: Any, xi_f
     bx = z * np.asarray(xi, dtype=np.float64)
     far = z * np.asarray(xi_far, dtype=np.float64)
     out = a * np.exp(-bx) + b * np.exp(-(z - bx)) - np.cos(bx) + sigma * np.sin(bx)
-    near = bx <= _NEAR_CLAMPED_END
-    out = np.where(near, _near_clamped_end(sigma, np.minimum(bx, _NEAR_CLAMPED_END)), out)
+    near = bx <= NEAR_CLAMPED_END
+    out = np.where(near, _near_clamped_end(sigma, np.minimum(bx, NEAR_CLAMPED_END)), out)
     if mirror != 0.0:
-        near_far = (far <= _NEAR_CLAMPED_END) & ~near
-        tail = mirror * _near_clamped_end(sigma, np.minimum(far, _NEAR_CLAMPED_END))
+        near_far = (far <= NEAR_CLAMPED_END) & ~near
+        tail = mirror * _near_clamped_end(sigma, np.minimum(far, NEAR_CLAMPED_END))
         out = np.where(near_far, tail, out)
     return out
 
