@@ -159,6 +159,7 @@ bool ModePolish::polish(cd s, Eigen::Ref<Eigen::VectorXcd> y) {
 cd ModePolish::polished_mode(cd& s, Eigen::Ref<Eigen::VectorXcd> y, const Eigen::VectorXcd& P,
                              cd dense_factor) {
     m_dense = y;
+    const cd dense_pole = s;
     if (polish(s, y)) {
         // The pole by one Newton step on the Rayleigh functional yᵀQ(s)y = 0 (its derivative
         // is a = yᵀ(2sM̄ + C̄)y): the dense solve gives s only to about eps λ_max of the
@@ -184,7 +185,10 @@ cd ModePolish::polished_mode(cd& s, Eigen::Ref<Eigen::VectorXcd> y, const Eigen:
     }
     const cd a = normalization(s, y);
     if (condition(s, y, a) >= kModalConditionFloor) return (y.transpose() * P)(0) / a;
+    // nearly defective: the eigen-solution's own mode, pole and load factor, which belong
+    // together
     y = m_dense;
+    s = dense_pole;
     return dense_factor;
 }
 

@@ -41,9 +41,9 @@ class ModePolish {
     /// form both of the exact propagator's set-ups and the exact pole model give their modes.
     /// A nearly defective mode (condition below kModalConditionFloor: near an exceptional
     /// point a_j vanishes and the pair's residues, which cancel, lose their digits in it)
-    /// keeps the dense y and `dense_factor`, the eigen-solution's own load factor for it.
-    /// The pole s is refined with the mode (one Newton step on yᵀQ(s)y = 0, taken where the
-    /// polish holds and the step is at most kPolishAcceptance of |s|), and updated in place.
+    /// keeps the dense y, its pole and `dense_factor`, the eigen-solution's own load factor.
+    /// Otherwise the pole s is refined with the mode (one Newton step on yᵀQ(s)y = 0, taken
+    /// where the polish holds and the step is at most kPolishAcceptance of |s|), in place.
     std::complex<double> polished_mode(std::complex<double>& s, Eigen::Ref<Eigen::VectorXcd> y,
                                        const Eigen::VectorXcd& P,
                                        std::complex<double> dense_factor);

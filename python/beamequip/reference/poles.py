@@ -206,7 +206,7 @@ def exact_pole_model(system: Any, x_p: float | str) -> PoleModel:
         return abs(a) / (2.0 * abs(s) * float(np.sum(mass * np.abs(y) ** 2)))
 
     for j in range(lam.size):
-        s = complex(lam[j])
+        s = dense_pole = complex(lam[j])
         y = _polished(system, s, shape[:, j])
         if y is not None:
             # one Newton step on yᵀQ(s)y = 0 (Q = s²M̄ + sC̄ + K̄, here with the dense matrices;
@@ -229,6 +229,8 @@ def exact_pole_model(system: Any, x_p: float | str) -> PoleModel:
         if condition_of(complex(lam[j]), y, a) >= MODAL_CONDITION_FLOOR:
             shape[:, j] = y
             b[j] = (y @ P) / a
+        else:  # nearly defective: the eigen-solution's own mode, pole and load factor
+            lam[j] = dense_pole
     weights = np.where(lam.imag > 0.0, 2.0, 1.0)
     real = lam.imag == 0.0
     residues = shape[:m, :] * b[None, :]
