@@ -9,6 +9,7 @@
     python bench/envelope_checks.py damping                   # ~10 s
     python bench/envelope_checks.py supports --seeds 1-10     # ~30 s
     python bench/envelope_checks.py limits                    # ~10 s
+    python bench/envelope_checks.py exact --seeds 0           # ~2 min
 
 ``errors``: estimate/exact − 1 of the envelope estimate of every item, and bound/exact
 (``compare_estimates``, 60 systems a seed).
@@ -40,6 +41,15 @@ the exact model, the ``modes`` column). The envelope estimate against the exact 
 Newmark (dt 1e-6 s, in physical coordinates: near a clamped end the modal exact solution loses
 its digits).
 
+``exact``: the core's ``method="exact"`` (complex modes, polished) against the twin's (an
+exponential of the physical state matrix), the relative difference of every item's peak
+against its own, on the systems of ``tests/python/test_weak_coupling.py`` and more of the same
+kind: the four found near-support systems, ``near_support_systems(30, seed)`` on the clamped
+beams and on the pinned one, for each seed, and ``realistic_systems(20, seed)`` (dt of
+``reference_dt``, t_end at most 1 s as in the test: the twin's exponential is the slow one).
+The largest and the median difference of each set. It uses the public API only, so it also
+runs with an older package installed.
+
 ``damping``: the first-order closed form (``response(method="closed_form")``) and §4
 (``method="spectrum"``) against the exact peak, for items of growing damping ratio on the
 paper's beam (20 modes, the rectangular pulse of the benchmarks): three tuned items and a
@@ -53,13 +63,17 @@ from typing import Any
 
 import numpy as np
 
+import beamequip as core
+import beamequip.reference as twin
 from beamequip import _core, paper
 from beamequip.random_systems import (
     compare_estimates,
     exact_peaks,
     found_near_support_systems,
     near_critical_systems,
+    near_support_systems,
     realistic_systems,
+    reference_dt,
 )
 
 COUNT = 60  # systems a seed
@@ -305,6 +319,35 @@ def margin(seeds: list[int]) -> None:
         print(f"  the envelope's error on those items: {min(errs):+.3%} to {max(errs):+.3%}")
 
 
+def exact(seeds: list[int]) -> None:
+    clamped = ("clamped-free", "clamped-pinned", "clamped-clamped")
+    sets: list[tuple[str, Any]] = [("found near-support systems", found_near_support_systems)]
+    for s in seeds:
+        sets += [
+            (
+                f"near_support_systems(30, seed={s}), clamped",
+                lambda impl, s=s: near_support_systems(30, s, impl, supports=clamped),
+            ),
+            (
+                f"near_support_systems(30, seed={s}), pinned",
+                lambda impl, s=s: near_support_systems(30, s, impl),
+            ),
+            (f"realistic_systems(20, seed={s})", lambda impl, s=s: realistic_systems(20, s, impl)),
+        ]
+    print("| set | items | core exact vs twin exact: largest / median relative difference |")
+    print("|---|---|---|")
+    for name, draw in sets:
+        diffs = []
+        for c, t in zip(draw(core), draw(twin), strict=True):
+            dt = reference_dt(c.system)
+            t_end = min(float(c.system.default_t_end(c.load)), 1.0)
+            got = np.asarray(c.system.peak_response(c.load, method="exact", dt=dt, t_end=t_end))
+            want = np.asarray(t.system.peak_response(t.load, method="exact", dt=dt, t_end=t_end))
+            diffs.extend(np.abs(got - want) / want)
+        d = np.asarray(diffs)
+        print(f"| {name} | {d.size} | {d.max():.2g} / {np.median(d):.2g} |", flush=True)
+
+
 def records(seeds: list[int], out: str, against: str | None) -> None:
     cases = [(c.system, c.load) for s in seeds for c in realistic_systems(COUNT, s)]
     cases += [
@@ -334,7 +377,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument(
         "check",
-        choices=["errors", "margin", "records", "critical", "damping", "supports", "limits"],
+        choices=[
+            "errors",
+            "margin",
+            "records",
+            "critical",
+            "damping",
+            "supports",
+            "limits",
+            "exact",
+        ],
     )
     ap.add_argument("--seeds", default="1001-1010", help="a seed or a range lo-hi")
     ap.add_argument("--out", default="envelope_records.npy", help="records: the file to write")
@@ -350,6 +402,7 @@ def main() -> None:
             "damping": damping,
             "supports": supports,
             "limits": limits,
+            "exact": exact,
         }
         checks[a.check](_seeds(a.seeds))
 

@@ -4,7 +4,9 @@
 // per call = (Ir of 301 calls − Ir of 1 call) / 300; callgrind_annotate --inclusive=yes splits it
 // by function (docs/performance.md, the last section). Modes: env (peak_response envelope),
 // envb (peak_estimate envelope, with the bound), spec (peak_response spectrum, with its guard),
-// sec4 (spectrum_peak: the §4 formula alone, BM_SpectrumEstimate's call),
+// sec4 (spectrum_peak: the §4 formula alone, BM_SpectrumEstimate's call), setup and setupd
+// (the construction of an ExactPropagator on that system: its beam undamped, the structured
+// set-up, and with 2 % beam damping, the general one),
 // and grid M N: envelope_peak without the bound on BM_EnvelopeEstimate's system of M items
 // and N modes (bench_systems.hpp), for the scaling in items and modes, and band M N: the same on
 // BM_EnvelopeEstimateBand's system (make_band_system: M items in one frequency band), e.g.
@@ -17,6 +19,7 @@
 #include "beamequip/beam.hpp"
 #include "beamequip/envelope.hpp"
 #include "beamequip/peak.hpp"
+#include "beamequip/propagator.hpp"
 #include "bench_systems.hpp"
 
 int main(int argc, char** argv) {
@@ -35,8 +38,15 @@ int main(int argc, char** argv) {
     }
     const Beam beam = bench::paper_beam();
     // one item at L/4 tuned to mode 1, gamma = 0.01, damping ratio 0.02 (bench/run.py's case)
-    const System s(beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.02)}, 20);
+    const System s(beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.02)}, 20,
+                   what == "setupd" ? 0.02 : 0.0);
     const ImpactLoad load = ImpactLoad::rectangular(1.0, 0.05, 90.0);
+    if (what == "setup" || what == "setupd") {
+        std::size_t n = 0;
+        for (int k = 0; k < calls; ++k) n += ExactPropagator(s, load).modal_setup().size();
+        std::printf("%s: %d constructions (%zu)\n", what.c_str(), calls, n);
+        return 0;
+    }
     double sum = 0.0;
     for (int k = 0; k < calls; ++k) {
         if (what == "sec4") {

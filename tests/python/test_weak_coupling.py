@@ -39,10 +39,10 @@ from beamequip import random_systems as rs
 # state by its exponential up to ~1e4 times (each product good to eps of the item's own
 # entries, which its balancing keeps apart from the beam's), ~1e-12 relative; the modal sum's
 # poles and residues are good to ~1e-14 (against mpmath below), with a cancellation of ~10
-# between the item's own mode and the beam's. Measured: at most 3.1e-12 on these 64 cases and
-# on 92 more drawn by near_support_systems (seeds 2026, 11 and 12). Before the three fixes the
-# same cases were off by up to 5.5e-5 (and the cantilever by a factor 3.6); 1e-10 keeps a margin
-# of 30 over the measured round-off.
+# between the item's own mode and the beam's. Measured by `python bench/envelope_checks.py exact
+# --seeds 0-12` (these 64 systems among 2091 items of such draws): at most 3.6e-12. Before the
+# three fixes the same command gave up to 1.7e-3 (and the cantilever without any polish was off
+# by a factor 3.6); 1e-10 keeps a margin of about 30 over the measured round-off.
 REL = 1e-10
 
 CLAMPED = ("clamped-free", "clamped-pinned", "clamped-clamped")
@@ -130,6 +130,11 @@ def _mp_poles(k: int) -> tuple[np.ndarray, np.ndarray]:
                 y[k] = x[t]
             return Q, y
 
+        def derivative(s: Any, y: Any) -> Any:  # yᵀQ'(s)y = yᵀ(2sM̄ + C̄)y
+            return sum(
+                y[i] * sum((2 * s * Mm[i, k] + Cm[i, k]) * y[k] for k in range(N)) for i in range(N)
+            )
+
         for s0 in near:
             s = mp.mpc(complex(s0))
             # the carrier: the largest entry of the null vector found with the first one fixed
@@ -138,18 +143,13 @@ def _mp_poles(k: int) -> tuple[np.ndarray, np.ndarray]:
             for _ in range(30):
                 Q, y = null_vector(s, c)
                 f = sum(y[i] * sum(Q[i, k] * y[k] for k in range(N)) for i in range(N))
-                a = sum(
-                    y[i] * sum((2 * s * Mm[i, k] + Cm[i, k]) * y[k] for k in range(N))
-                    for i in range(N)
-                )
+                a = derivative(s, y)
                 step = f / a
                 s -= step
                 if abs(step) <= mp.mpf(10) ** -32 * abs(s):
                     break
             Q, y = null_vector(s, c)
-            a = sum(
-                y[i] * sum((2 * s * Mm[i, k] + Cm[i, k]) * y[k] for k in range(N)) for i in range(N)
-            )
+            a = derivative(s, y)
             yP = sum(y[k] * Pm[k] for k in range(N))
             poles.append(complex(s))
             residues.append([complex(y[r] * yP / a) for r in range(m)])
