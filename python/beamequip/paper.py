@@ -217,9 +217,12 @@ def fig4_data(
     """Fig. 4: the damped beat u(t) of the tuned item (α = 0, ξ = 0.05, γ = 0.01).
 
     Returns the closed-form history (§3.2, ``response(method="closed_form")``) and its
-    envelope 2|Σ_j c_j q_j(t)| beside the exact one, and the beat period measured from the
+    envelope 2|Σ_j c_j q_j(t)| beside the exact one, the beat period measured from the
     exact history (the mean spacing of the minima of its envelope) next to the prediction
-    2π/(θΩ) with θ of Eq. 3.2.12 (the paper: about 0.5 s).
+    2π/(θΩ) with θ of Eq. 3.2.12 (the paper: about 0.5 s), and the item's two peak
+    estimates: §4's (``spectrum_estimate``) and the envelope estimate's record
+    (``envelope_estimate``, ``envelope_bound`` [in/lb] and ``envelope_time`` [s], when it
+    peaks).
     """
     s = system(mass_ratio=gamma, detuning=detuning, damping_ratio=damping_ratio)
     p = load()
@@ -228,6 +231,7 @@ def fig4_data(
     cf = s.response(p, t, method="closed_form")
     closed = cf.equipment_displacement[:, 0]
     pair = s.modes(method="perturbation").tuned_pairs[0]
+    envelope = s.peak_estimate(p, method="envelope")[0]
     A = pair.gamma - damping_ratio**2 + pair.alpha**2
     theta = math.sqrt(0.5 * (math.hypot(A, 2 * damping_ratio * pair.alpha) + A))
     return {
@@ -239,6 +243,10 @@ def fig4_data(
         "beat_period_predicted": 2 * math.pi / (theta * pair.Omega),
         "theta": theta,
         "Omega": pair.Omega,
+        "spectrum_estimate": s.peak_estimate(p, method="spectrum")[0].estimate,
+        "envelope_estimate": envelope.estimate,
+        "envelope_bound": envelope.bound,
+        "envelope_time": envelope.time,
     }
 
 

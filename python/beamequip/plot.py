@@ -682,7 +682,9 @@ def fig4(data: dict[str, Any], units: str = "in/lb") -> Any:
 
     ``data`` is ``beamequip.paper.fig4_data()``; the envelope drawn is the closed form's,
     2|Σ_j c_j q_j(t)| (``closed_form_envelope``); the measured and predicted beat periods are
-    given in the title.
+    given in the title. The two peak estimates are marked where ``data`` has them: the
+    envelope estimate at its time (on the side of the exact history's sign there) and the §4
+    estimate as a level ±.
     """
     t = np.asarray(data["t"])
     ex = np.asarray(data["exact"])
@@ -695,6 +697,23 @@ def fig4(data: dict[str, Any], units: str = "in/lb") -> Any:
     ax.plot(t, cf * f, color=_COLORS[1], lw=0.8, alpha=0.75, label="closed form (§3.2)")
     ax.plot(t, env * f, "k--", lw=1.1, label="envelope of the closed form, 2|Σ c_j q_j(t)|")
     ax.plot(t, -env * f, "k--", lw=1.1)
+    if "spectrum_estimate" in data:
+        level = float(data["spectrum_estimate"]) * f
+        ax.axhline(level, color=_COLORS[2], lw=1.0, ls=":", label="§4 estimate (±)")
+        ax.axhline(-level, color=_COLORS[2], lw=1.0, ls=":")
+    if "envelope_estimate" in data:
+        te = float(data["envelope_time"])
+        side = 1.0 if np.interp(te, t, ex) >= 0.0 else -1.0
+        ax.plot(
+            [te],
+            [side * float(data["envelope_estimate"]) * f],
+            "o",
+            ms=6,
+            mfc="none",
+            mec="k",
+            mew=1.2,
+            label="envelope estimate (its peak and time)",
+        )
     meas = data.get("beat_period_measured")
     pred = data["beat_period_predicted"]
     txt = (

@@ -109,6 +109,8 @@ def collect(dt: float = 1e-4, quick: bool = False) -> PaperResults:
     f4["closed_form_max_difference"] = float(np.max(np.abs(cf4 - ex4))) / f4["exact_peak"]
     m = f4["beat_period_measured"]
     f4["beat_period_error"] = (f4["beat_period_predicted"] / m - 1.0) if m else math.nan
+    f4["spectrum_error"] = f4["spectrum_estimate"] / f4["exact_peak"] - 1.0
+    f4["envelope_error"] = f4["envelope_estimate"] / f4["exact_peak"] - 1.0
     random = compare_estimates(N_RANDOM_QUICK if quick else N_RANDOM_FULL, RANDOM_SEED)
     return PaperResults(
         dt,
@@ -522,7 +524,12 @@ def sections(res: PaperResults) -> list[Section]:
             "Fig. 4: the damped beat of a tuned item",
             [
                 Table(
-                    ["quantity", "closed form / predicted", "exact / measured", "error"],
+                    [
+                        "quantity",
+                        "closed form / predicted / estimated",
+                        "exact / measured",
+                        "error",
+                    ],
                     [
                         [
                             "beat period [s]",
@@ -536,6 +543,18 @@ def sections(res: PaperResults) -> list[Section]:
                             f"{f4['exact_peak']:.4e}",
                             fmt_err(f4["closed_form_peak_error"]),
                         ],
+                        [
+                            "peak |u| [in], §4",
+                            f"{f4['spectrum_estimate']:.4e}",
+                            f"{f4['exact_peak']:.4e}",
+                            fmt_err(f4["spectrum_error"]),
+                        ],
+                        [
+                            f"peak |u| [in], envelope (t = {f4['envelope_time']:.4f} s)",
+                            f"{f4['envelope_estimate']:.4e}",
+                            f"{f4['exact_peak']:.4e}",
+                            fmt_err(f4["envelope_error"]),
+                        ],
                     ],
                     "lrrr",
                 ),
@@ -548,7 +567,9 @@ def sections(res: PaperResults) -> list[Section]:
             intro="α = 0, γ = 0.01, ξ = 0.05: the closed-form history of §3.2 against the exact one. "
             "The beat period is measured as the mean spacing of the envelope's nodes in the "
             "exact history and predicted as 2π/(θΩ) (θ of Eq. 3.2.12); the paper says "
-            "about 0.5 s.",
+            "about 0.5 s. The item's two peak estimates stand beside its exact peak: §4's "
+            "(the paper's formula) and the envelope estimate's, marked in the figure at the "
+            "time it gives.",
             text_title="Fig. 4: damped beat of the tuned item (α = 0, γ = 0.01, ξ = 0.05)",
         )
     )

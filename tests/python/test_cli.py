@@ -129,6 +129,9 @@ def test_paper_prints_the_tables(paper_quick: subprocess.CompletedProcess[str]) 
     f4 = paper.fig4_data()
     assert f"{f4['beat_period_measured']:.4f}" in out
     assert f"{f4['beat_period_predicted']:.4f}" in out
+    # ... and the item's two peak estimates beside its exact peak
+    assert f"{f4['spectrum_estimate']:.4e}" in out
+    assert f"{f4['envelope_estimate']:.4e}" in out and f"t = {f4['envelope_time']:.4f} s" in out
     # the summary comes last (CI shows the tail)
     tail = out.strip().splitlines()[-25:]
     assert any("Summary" in t for t in tail) or any("largest error" in t for t in tail)

@@ -126,6 +126,22 @@ def test_fig3_sweep_within_error(gamma):
         assert e.bound >= ex
 
 
+def test_fig4_estimates_beside_the_exact_history():
+    """The envelope record of paper.fig4_data() (the report's Fig. 4 and its table): within ERR
+    of the peak of the exact history beside it (sampled every 1e-4 s, below T/200), its bound
+    above that peak, and the history at its time as large as the estimate (interpolated
+    linearly between samples: (Ω dt)²/8 = 3e-5 of the amplitude at most, within ERR)."""
+    from beamequip import paper
+
+    f4 = paper.fig4_data()
+    t, u = np.asarray(f4["t"]), np.asarray(f4["exact"])
+    peak = float(np.max(np.abs(u)))
+    assert f4["envelope_estimate"] == pytest.approx(peak, rel=ERR, abs=0.0)
+    assert f4["envelope_bound"] >= peak
+    at_time = abs(float(np.interp(f4["envelope_time"], t, u)))
+    assert at_time == pytest.approx(f4["envelope_estimate"], rel=ERR, abs=0.0)
+
+
 # ---------------------------------------------------------------- clusters
 def _items_on_one_mode(n_items, same_frequency=True):
     items = []
