@@ -5,6 +5,7 @@ damping ratios. :class:`~beamequip.reference.Beam` and
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from typing import Any
 
 import numpy as np
@@ -19,8 +20,8 @@ MAX_MODES: int = 100000
 ``Structure::kMaxModes``)."""
 
 
-class Structure:
-    """The interface of a primary structure (not constructed directly).
+class Structure(ABC):
+    """The interface of a primary structure (abstract: not constructed directly).
 
     Modes are numbered from 1, frequencies ascend in i and shapes are mass-normalized, so
     that the structure's generalized mass is the identity and its stiffness diag(Ω_i²)
@@ -31,30 +32,30 @@ class Structure:
 
     # ---------------------------------------------------------------- what each kind gives
     @property
+    @abstractmethod
     def mode_count(self) -> int | None:
         """The number of modes the structure has (None for a beam: every mode number)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def frequencies(self, n: int) -> np.ndarray:
         """Ω_1..Ω_n [rad/s]."""
-        raise NotImplementedError
 
+    @abstractmethod
     def mode_shape(self, i: int, x: Any) -> float | np.ndarray:
         """φ_i at the point x [1/sqrt(mass)]."""
-        raise NotImplementedError
 
+    @abstractmethod
     def mode_shapes(self, n: int, x: Any) -> np.ndarray:
         """(φ_1(x), ..., φ_n(x)) at one point."""
-        raise NotImplementedError
 
+    @abstractmethod
     def mode_amplitude(self, i: int) -> float:
         """The scale of mode i that the node test measures a value against."""
-        raise NotImplementedError
 
+    @abstractmethod
     def check_point(self, name: str, x: Any, item: int | None = None) -> float | str:
         """Return the point x after checking that the structure has it (InvalidArgumentError
         naming ``name`` otherwise)."""
-        raise NotImplementedError
 
     def _damping_ratios(self, n: int) -> np.ndarray | None:
         """ζ_1..ζ_n of the structure's own modal damping, or None (the core's
