@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "beamequip/beam.hpp"
 #include "beamequip/validate.hpp"
@@ -57,6 +58,39 @@ std::string spread_cause(const System& system) {
     }
     return cause;
 }
+
+// λ_j = ψᵀK̄ψ / ψᵀM̄ψ of each mode, with K̄ = diag(0, Ω²) + Σ_r k_r w_r w_rᵀ of Eq. 1.6 summed
+// term by term (docs/derivation.md Part I §2): every term is ≥ 0, so the sum keeps its
+// digits, where the solver's eigenvalues hold only about eps λ_max. An item's stretch
+// u_r − y(x_r) is a difference, but its rounding moves k_r × stretch² by at most about
+// 2 eps m_r λ u_r², within 2 eps of the quotient. The quotient of a computed shape is then
+// off by Σ_k (eps λ_max)² / |λ_k − λ_j| (its error in the other modes, squared).
+Eigen::VectorXd rayleigh_quotients(const System& system, const Eigen::MatrixXd& shapes) {
+    const int m = system.n_equipment(), n = system.n_modes();
+    const Eigen::VectorXd& Om = system.beam_frequencies();
+    const Eigen::VectorXd& mass = system.mass_diagonal();
+    const Eigen::MatrixXd& phi = system.mode_shapes_at_items();
+    Eigen::VectorXd out(shapes.cols());
+    for (Eigen::Index j = 0; j < shapes.cols(); ++j) {
+        const double* psi = shapes.col(j).data();
+        double stiffness = 0.0, inertia = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const double U = psi[m + i];
+            stiffness += Om[i] * Om[i] * U * U;
+            inertia += U * U;
+        }
+        for (int r = 0; r < m; ++r) {
+            double y = 0.0;  // the structure's displacement under item r
+            for (int i = 0; i < n; ++i) y += phi(r, i) * psi[m + i];
+            const double stretch = psi[r] - y;
+            stiffness +=
+                system.equipment()[static_cast<std::size_t>(r)].stiffness() * stretch * stretch;
+            inertia += mass[r] * psi[r] * psi[r];
+        }
+        out[j] = stiffness / inertia;
+    }
+    return out;
+}
 }  // namespace
 
 Eigen::VectorXd ModalResult::periods() const {
@@ -93,20 +127,42 @@ ModalResult exact_modes(const System& system) {
         throw std::runtime_error("exact_modes: K is not positive definite (smallest eigenvalue " +
                                  format_value(lambda.minCoeff()) + ")");
     }
-    // The solver fixes every eigenvalue to about eps * lambda_max: beyond a spread of 1e12 the
-    // lowest ones keep fewer than four correct digits, a plausible wrong answer. Refuse it.
+    // The solver fixes every eigenvalue to about eps * lambda_max and every shape to
+    // eps * lambda_max / gap: beyond a spread of 1e12 the lowest modes keep fewer than four
+    // correct digits, a plausible wrong answer (the Rayleigh quotients below would keep the
+    // frequencies better, but not the shapes). Refuse it.
     const double spread = lambda.maxCoeff() / lambda.minCoeff();
     if (spread > kMaxEigenvalueSpread) {
         throw InvalidArgument("K",
                               "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= " +
                                   format_value(kMaxEigenvalueSpread) +
-                                  " (beyond it the lowest frequencies lose their digits; " +
+                                  " (beyond it the lowest modes lose their digits; " +
                                   spread_cause(system) + ")",
                               format_beyond(spread, kMaxEigenvalueSpread), spread);
     }
-    out.frequencies = lambda.cwiseSqrt();
     out.shapes = inv_sqrt_m.asDiagonal() * solver.eigenvectors();
     normalize_signs(system.mass_diagonal(), out.shapes);
+    // The eigenvalues by the shapes' Rayleigh quotients (7e-10 relative on a cantilever's
+    // lowest mode before, round-off now); a quotient that is not positive (no valid input gives
+    // one) keeps the solver's value. Two that round-off reorders are put back in order, with
+    // their shapes.
+    Eigen::VectorXd polished = rayleigh_quotients(system, out.shapes);
+    for (Eigen::Index j = 0; j < polished.size(); ++j) {
+        if (!(polished[j] > 0.0) || !std::isfinite(polished[j])) polished[j] = lambda[j];
+    }
+    if (!std::is_sorted(polished.data(), polished.data() + polished.size())) {
+        std::vector<Eigen::Index> order(static_cast<std::size_t>(polished.size()));
+        for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<Eigen::Index>(k);
+        std::stable_sort(order.begin(), order.end(),
+                         [&](Eigen::Index a, Eigen::Index b) { return polished[a] < polished[b]; });
+        const Eigen::VectorXd values = polished;
+        const Eigen::MatrixXd columns = out.shapes;
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            polished[static_cast<Eigen::Index>(k)] = values[order[k]];
+            out.shapes.col(static_cast<Eigen::Index>(k)) = columns.col(order[k]);
+        }
+    }
+    out.frequencies = polished.cwiseSqrt();
     return out;
 }
 

@@ -83,11 +83,17 @@ def test_exact_modes(seed):
     (_, sc, _), (_, sr, _) = random_case(seed)
     mc, mr = sc.modes(), sr.modes()
     close(mc.frequencies, mr.frequencies)  # normwise, relative to the largest
-    # Mode by mode: a backward-stable eigen-solver fixes λ_j = ω_j² to about eps·λ_max, so
-    # ω_j (and T_j) agree to eps·λ_max/(2λ_j) relative, which exceeds 1e-10 for the lowest
-    # modes when λ spans seven decades (n = 30, a soft item).
+    # Mode by mode: both take λ_j = ω_j² as the Rayleigh quotient of the shape, summed as the
+    # non-negative terms of K̄ (docs/derivation.md Part I §2). Each is then off by N eps (the
+    # sum's rounding) plus Σ_k (eps λ_max)²/|λ_k − λ_j| (the shape's own error, the solver
+    # fixing it only to eps λ_max/gap), at most N (eps λ_max)²/gap_j: ω_j agree to half the
+    # sum of the two, taken here 10 times over. (The solver's eigenvalues alone agreed only to
+    # eps λ_max/(2λ_j), above 1e-10 on the lowest modes when λ spans seven decades.)
+    eps = np.finfo(float).eps
     lam = mr.frequencies**2
-    bound = np.maximum(RTOL, 100 * np.finfo(float).eps * lam[-1] / (2 * lam))
+    N = lam.size
+    gap = np.minimum(np.r_[np.inf, np.diff(lam)], np.r_[np.diff(lam), np.inf])
+    bound = 10 * (N * eps + N * (eps * lam[-1]) ** 2 / (gap * lam))
     assert np.all(np.abs(mc.periods - mr.periods) <= bound * mr.periods)
     assert np.all(np.abs(mc.frequencies - mr.frequencies) <= bound * mr.frequencies)
     # Shapes: a backward-stable symmetric eigen-solver perturbs eigenvector j by about

@@ -348,6 +348,58 @@ def test_exact_modes_with_equipment(impl):
     assert (w[1] - w[0]) / W1 == pytest.approx(math.sqrt(0.01), rel=0.1, abs=0.0)
 
 
+def _frequencies_at_40_digits(sys_: Any) -> np.ndarray:
+    """sqrt of the eigenvalues of M̄^{-1/2} K̄ M̄^{-1/2}, with K̄ = diag(0, Ω²) + Σ_r k_r w_r w_rᵀ
+    formed at 40 digits from the double inputs (Ω_i, φ_i(x_r), k_r, m_r): the exact frequencies
+    of the system the implementation was given, not of its assembled (rounded) K̄."""
+    mp = pytest.importorskip("mpmath")
+    mp.mp.dps = 40
+    st, n, items = sys_.structure, sys_.n_modes, sys_.equipment
+    m = len(items)
+    N = m + n
+    omega = [mp.mpf(float(v)) for v in st.frequencies(n)]
+    K = mp.zeros(N, N)
+    for i in range(n):
+        K[m + i, m + i] = omega[i] ** 2
+    mass = [mp.mpf(1)] * N
+    for r, e in enumerate(items):
+        w = [mp.mpf(0)] * N
+        w[r] = mp.mpf(1)
+        for i, v in enumerate(st.mode_shapes(n, e.x)):
+            w[m + i] = -mp.mpf(float(v))
+        for a in range(N):
+            for b in range(N):
+                K[a, b] += mp.mpf(float(e.stiffness)) * w[a] * w[b]
+        mass[r] = mp.mpf(float(e.mass))
+    A = mp.matrix(N, N)
+    for a in range(N):
+        for b in range(N):
+            A[a, b] = K[a, b] / mp.sqrt(mass[a] * mass[b])
+    return np.array(sorted(float(mp.sqrt(v)) for v in mp.eigsy(A, eigvals_only=True)))
+
+
+@pytest.mark.parametrize("supports", ["pinned-pinned", "clamped-clamped", "clamped-free"])
+def test_exact_frequencies_to_round_off_against_40_digits(impl, supports):
+    """Every exact frequency to 1e-13 of mpmath's. The eigen-solver alone fixes λ_j only to
+    about eps λ_max (λ spans 3e8 here, with the soft item): the eigenvalues taken as it gives
+    them were off by 5.6e-10 to 1.4e-8 on these systems, in both implementations. The Rayleigh
+    quotient of each shape, summed as the non-negative terms of K̄ (docs/derivation.md Part I
+    §2), is off by at most N eps (N = 23 terms: 5e-15) plus (eps λ_max)² / gap from the
+    shape's own error (below 1e-17 for these gaps): 1e-13 keeps a margin of 20."""
+    beam = impl.Beam(EI, RHOA, L, supports=supports)
+    W1 = float(beam.frequencies(1)[0])
+    items = [
+        impl.Equipment.tuned(beam, 1, 0.01, 37.0, detuning=0.02, damping_ratio=0.01),
+        impl.Equipment.tuned(beam, 3, 0.003, 70.0, detuning=-0.05, damping_ratio=0.01),
+        # a soft item, 0.05 Ω₁ (λ_max/λ_min = 3e8 with 20 modes)
+        impl.Equipment.from_frequency(mass=0.01, omega=0.05 * W1, damping_ratio=0.02, x=0.61 * L),
+    ]
+    sys_ = impl.System(beam, items, 20)
+    got = np.asarray(sys_.modes().frequencies)
+    want = _frequencies_at_40_digits(sys_)
+    assert np.max(np.abs(got / want - 1.0)) < 1e-13
+
+
 def test_modes_unknown_method(impl):
     sys_ = impl.System(paper_beam(impl), [], 2)
     with pytest.raises(ValueError, match="method") as info:

@@ -41,8 +41,9 @@ constexpr double kValidatedDamping = 0.1;
 /// error (omega dt)^2/12 below 0.8% and the sampling loss of a peak, 1 - cos(pi/20), at 1.2%.
 constexpr double kStepsPerPeriod = 20.0;
 
-/// Largest eigenvalue spread lambda_max/lambda_min exact_modes() accepts: eps * 1e12 = 2e-4,
-/// so the lowest eigenvalue keeps about four correct digits.
+/// Largest eigenvalue spread lambda_max/lambda_min exact_modes() accepts: the solver fixes a
+/// shape to eps lambda_max / gap, eps * 1e12 = 2e-4, so the lowest mode's shape keeps about
+/// four correct digits (its frequency, a Rayleigh quotient, keeps more: derivation Part I §2).
 constexpr double kMaxEigenvalueSpread = 1e12;
 
 /// The beam modes worth retaining reach this multiple of the highest item frequency and of

@@ -64,7 +64,8 @@ STEPS_PER_PERIOD: float = 20.0
 """20 steps per period: Newmark period error (ω dt)²/12 < 0.8%, peak sampling loss 1.2%."""
 
 MAX_EIGENVALUE_SPREAD: float = 1e12
-"""Largest λ_max/λ_min that exact modes accept (ε·1e12 = 2e-4: four digits left)."""
+"""Largest λ_max/λ_min that exact modes accept (ε·1e12 = 2e-4: four digits left in the lowest
+shape)."""
 
 TRUNCATION_FACTOR: float = 3.0
 """The retained beam modes reach this multiple of the highest item frequency and of 2π/t_rise."""

@@ -337,18 +337,38 @@ class System:
                     f"exact_modes: K is not positive definite (smallest eigenvalue {_v.fmt(lam[0])})"
                 )
             spread = lam[-1] / lam[0]
-            if spread > MAX_EIGENVALUE_SPREAD:  # eps * 1e12: the lowest keep ~4 digits
+            if spread > MAX_EIGENVALUE_SPREAD:  # eps * 1e12: the lowest shapes keep ~4 digits
                 _v.fail(
                     "K",
                     "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= "
-                    f"{_v.fmt(MAX_EIGENVALUE_SPREAD)} (beyond it the lowest frequencies lose "
+                    f"{_v.fmt(MAX_EIGENVALUE_SPREAD)} (beyond it the lowest modes lose "
                     f"their digits; {_spread_cause(self)})",
                     float(spread),
                     shown=_format_beyond(float(spread), MAX_EIGENVALUE_SPREAD),
                 )
-            freqs = np.sqrt(lam)
-            self._modes = ModalResult(freqs, shapes, "exact", [])
+            # the eigenvalues by the shapes' Rayleigh quotients, which keep their digits where
+            # eigh's hold about eps * lambda_max (docs/derivation.md Part I §2); one that is not
+            # positive keeps eigh's, and a pair that round-off reorders is put back in order
+            polished = self._rayleigh_quotients(shapes)
+            lam = np.where((polished > 0.0) & np.isfinite(polished), polished, lam)
+            order = np.argsort(lam, kind="stable")
+            freqs = np.sqrt(lam[order])
+            self._modes = ModalResult(freqs, shapes[:, order], "exact", [])
         return self._modes
+
+    def _rayleigh_quotients(self, shapes: np.ndarray) -> np.ndarray:
+        """ψᵀK̄ψ / ψᵀM̄ψ of each column of ``shapes``, K̄ = diag(0, Ω²) + Σ_r k_r w_r w_rᵀ taken
+        as its sum of squares (every term ≥ 0): Ω_i² U_i² over the modes and k_r (u_r − y_r)²
+        over the items, y_r the structure's displacement under item r."""
+        m = len(self._eq)
+        omega = self._structure.frequencies(self._n)
+        k = np.array([e.stiffness for e in self._eq], dtype=np.float64).reshape(m, 1)
+        mass = np.array([e.mass for e in self._eq], dtype=np.float64).reshape(m, 1)
+        items, modes = shapes[:m], shapes[m:]
+        stretch = items - self._phi_r @ modes
+        stiffness = ((omega**2)[:, None] * modes**2).sum(axis=0) + (k * stretch**2).sum(axis=0)
+        inertia = (modes**2).sum(axis=0) + (mass * items**2).sum(axis=0)
+        return np.asarray(stiffness / inertia)
 
     def default_t_end(self, load: ImpactLoad) -> float:
         r"""Default response window that contains the beat maximum of a tuned pair.
