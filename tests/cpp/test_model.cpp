@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "beamequip/beam.hpp"
@@ -139,4 +140,25 @@ TEST(Modal, BareBeamAndOrthogonality) {
     const Eigen::VectorXd w2 = q.frequencies.cwiseProduct(q.frequencies);
     EXPECT_LT((W - Eigen::MatrixXd(w2.asDiagonal())).cwiseAbs().maxCoeff() / w2.maxCoeff(), 1e-10);
     for (int j = 1; j < 12; ++j) EXPECT_GT(q.frequencies[j], q.frequencies[j - 1]);
+}
+
+TEST(Modal, AModeWithANodeAtTheItemKeepsItsFrequencyToRoundOff) {
+    // An item at L/2 sits on a node of every even mode: its coupling there is the rounding of
+    // sin(i pi / 2), ~1e-16, which moves Omega_i by ~1e-32 relative. The exact frequency of such
+    // a mode is then Omega_i to the rounding of the Rayleigh quotient, a few eps (docs/
+    // derivation.md Part I §2); the eigen-solver's own eigenvalue held it only to
+    // eps lambda_max / lambda_i (mode 2 here: 2.3e-13 off, 1056 eps).
+    const Beam b = paper_beam();
+    const int n = 20;
+    const System s(b, {Equipment::tuned(b, 1, 0.01, 60.0, 0.0, 0.01)}, n);
+    const ModalResult r = exact_modes(s);
+    for (int i = 2; i <= n; i += 2) {
+        const double Om = b.frequency(i);
+        double nearest = r.frequencies[0];
+        for (Eigen::Index j = 1; j < r.frequencies.size(); ++j) {
+            if (std::abs(r.frequencies[j] - Om) < std::abs(nearest - Om))
+                nearest = r.frequencies[j];
+        }
+        EXPECT_LE(std::abs(nearest / Om - 1.0), 8.0 * std::numeric_limits<double>::epsilon()) << i;
+    }
 }
