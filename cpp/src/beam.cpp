@@ -72,6 +72,9 @@ double clamped_root(Supports s, int i) {
 struct ClampedMode {
     double z, sigma, a, b;
     double mirror;  // clamped-clamped: phi(L - x) = mirror phi(x), (-1)^(i+1); otherwise 0
+    // clamped-pinned: (rhoA L)^{1/2} phi = pinned_sin sin t + pinned_sinh sinh t about the
+    // pinned end, t = beta (L - x); otherwise 0
+    double pinned_sin, pinned_sinh;
 };
 
 ClampedMode clamped_mode(Supports s, int i) {
@@ -91,6 +94,13 @@ ClampedMode clamped_mode(Supports s, int i) {
     m.a = 0.5 * (1.0 + m.sigma);
     m.b = 0.5 * one_minus_sigma_ez;
     m.mirror = s == Supports::ClampedClamped ? (i % 2 == 1 ? 1.0 : -1.0) : 0.0;
+    if (s == Supports::ClampedPinned) {
+        // the exponential form with x = L - xi_L, cos(z - t) and sin(z - t) expanded: the
+        // cos t and cosh t parts vanish by the pinned end's conditions (sigma sin z = cos z,
+        // a e^{-z} = -b), which leaves -(sin z + sigma cos z) sin t - 2 b sinh t
+        m.pinned_sin = -(sn + m.sigma * c);
+        m.pinned_sinh = -2.0 * m.b;
+    }
     return m;
 }
 
@@ -120,8 +130,21 @@ double clamped_value(const ClampedMode& m, double xi, double xi_far) {
     if (m.mirror != 0.0 && m.z * xi_far <= kNearClampedEnd) {
         return m.mirror * near_clamped_end(m.sigma, m.z * xi_far);
     }
+    if (m.pinned_sin != 0.0 && m.z * xi_far <= kNearPinnedEnd) {
+        const double t = m.z * xi_far;
+        return m.pinned_sin * std::sin(t) + m.pinned_sinh * std::sinh(t);
+    }
     return m.a * std::exp(-bx) + m.b * std::exp(-(m.z - bx)) - std::cos(bx) +
            m.sigma * std::sin(bx);
+}
+
+// sin(i pi x / L) of a pinned-pinned beam from the nearer end: for x > L/2 as
+// (-1)^(i+1) sin(i pi (L - x) / L), L - x being exact there, so that phi keeps its digits next
+// to x = L as next to x = 0 (the direct form holds it to eps L / (L - x) relative only).
+double pinned_sine(int i, double x, double L) {
+    if (!(x > 0.5 * L)) return std::sin(i * kPi * x / L);
+    const double s = std::sin(i * kPi * (L - x) / L);
+    return i % 2 == 1 ? s : -s;
 }
 
 }  // namespace
@@ -205,7 +228,7 @@ void Beam::check_point(const std::string& name, const Point& p, int item) const 
 double Beam::mode_shape(int i, const Point& p) const {
     require_mode("i", i);
     const double x = coordinate("x", p);
-    if (m_supports == Supports::PinnedPinned) return m_amp * std::sin(i * kPi * x / m_L);
+    if (m_supports == Supports::PinnedPinned) return m_amp * pinned_sine(i, x, m_L);
     return clamped_value(clamped_mode(m_supports, i), x / m_L, (m_L - x) / m_L) /
            std::sqrt(m_rhoA * m_L);
 }
@@ -221,7 +244,7 @@ void Beam::mode_shapes_into(int n, const Point& p, Eigen::VectorXd& phi) const {
     const double x = coordinate("x", p);
     phi.resize(n);
     if (m_supports == Supports::PinnedPinned) {
-        for (int i = 0; i < n; ++i) phi[i] = m_amp * std::sin((i + 1) * kPi * x / m_L);
+        for (int i = 0; i < n; ++i) phi[i] = m_amp * pinned_sine(i + 1, x, m_L);
         return;
     }
     const double scale = 1.0 / std::sqrt(m_rhoA * m_L), xi = x / m_L, xi_far = (m_L - x) / m_L;
@@ -274,7 +297,7 @@ std::vector<double> Beam::nodes(int i) const {
 
 double Beam::tuned_mass(int l, const Point& x, double mass_ratio) const {
     if (m_supports != Supports::PinnedPinned) return Structure::tuned_mass(l, x, mass_ratio);
-    const double s = std::sin(l * kPi * coordinate("x", x) / m_L);
+    const double s = pinned_sine(l, coordinate("x", x), m_L);
     return mass_ratio * m_rhoA * m_L / (2.0 * s * s);
 }
 

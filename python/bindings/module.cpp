@@ -61,6 +61,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("POLISH_ACCEPTANCE") = beamequip::kPolishAcceptance;
     m.attr("MODAL_CONDITION_FLOOR") = beamequip::kModalConditionFloor;
     m.attr("NEAR_CLAMPED_END") = beamequip::kNearClampedEnd;
+    m.attr("NEAR_PINNED_END") = beamequip::kNearPinnedEnd;
 
     bind_structure(m);
     bind_model(m);

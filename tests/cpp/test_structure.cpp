@@ -179,6 +179,32 @@ TEST(Structure, ModeShapesIntoAreTheModeShapes) {
     EXPECT_EQ(checked, 4 * 4 + 2 + 1);
 }
 
+// Next to a pin a shape vanishes linearly, phi(L - d) = d phi_s (1 + O((beta d)^2 / 6)): its
+// slope phi(L - d) / d must come out the same at d = 1e-9 L and 1e-8 L to (beta d)^2 / 6
+// (7e-14 on mode 20 at 1e-8 L) and round-off: 1e-13; and on the pinned-pinned beam
+// |phi_i(L - d)| = |phi_i(d)|, to round-off. The direct forms held phi there only to eps L / d,
+// 2e-7 relative at 1e-9 L (docs/derivation.md Part V §3).
+TEST(Structure, ShapesKeepTheirDigitsNextToAPin) {
+    const double L = paper::kL;
+    // the points as doubles, and their distances to the ends exactly (L - x is exact here)
+    const double x1 = L - 1e-9 * L, x2 = L - 1e-8 * L, d1 = L - x1, d2 = L - x2;
+    for (Supports sp : {Supports::PinnedPinned, Supports::ClampedPinned}) {
+        const Beam b(paper::kEI, paper::kRhoA, L, sp);
+        const Eigen::VectorXd near = b.mode_shapes(20, x1) / d1;
+        const Eigen::VectorXd less_near = b.mode_shapes(20, x2) / d2;
+        for (int i = 0; i < 20; ++i) {
+            EXPECT_NEAR(near[i] / less_near[i], 1.0, 1e-13)
+                << supports_name(sp) << " mode " << i + 1;
+        }
+        if (sp == Supports::PinnedPinned) {
+            const Eigen::VectorXd start = b.mode_shapes(20, d1) / d1;
+            for (int i = 0; i < 20; ++i) {
+                EXPECT_NEAR(std::abs(near[i] / start[i]), 1.0, 1e-14) << "mode " << i + 1;
+            }
+        }
+    }
+}
+
 TEST(Structure, ErrorsNameTheirParameter) {
     using NS = ModalStructure::NamedShapes;
     const Eigen::Vector2d w(10.0, 20.0), phi(0.1, 0.2);

@@ -187,6 +187,39 @@ def test_shapes_keep_their_digits_next_to_a_clamped_end(impl: ModuleType, suppor
     assert worst < 1e-13, worst
 
 
+@pytest.mark.parametrize("supports", ["pinned-pinned", "clamped-pinned"])
+def test_shapes_keep_their_digits_next_to_a_pinned_end(impl: ModuleType, supports: str) -> None:
+    """Within 1e-8 to 1e-2 L of the pinned end x = L (and of x = 0 on a pinned-pinned beam),
+    where phi vanishes linearly, every shape to 1e-13 of itself. The direct forms hold it only to
+    eps L / (L - x) there (sin(i pi x / L) at x next to L, and the clamped-pinned exponential form,
+    a difference of terms of order 1): up to 6.6e-9 at 1e-8 L in both implementations before.
+    sin(i pi (L - x) / L), with L - x exact, and A sin t + B sinh t about the pin leave the
+    rounding of their inputs (the root to a few ulp, x/L, pi): some 20 eps, 4e-15. 1e-13 keeps
+    a margin of 20."""
+    rng = np.random.default_rng(20261226)
+    b = impl.Beam(1.698e7, 159.0, 6.0, supports)  # the floor beam (SI)
+    length = b.L
+    scale = 1.0 / math.sqrt(b.rhoA * length)
+    distances = length * 10.0 ** rng.uniform(-8.0, -2.0, 12)
+    points = [length - d for d in distances]
+    if supports == "pinned-pinned":
+        points += list(distances)
+    worst = 0.0
+    for x in points:
+        got = b.mode_shapes(20, float(x)) / scale
+        for i in (1, 2, 5, 20):
+            if supports == "pinned-pinned":
+                with mp.workdps(60):
+                    want = float(mp.sqrt(2) * mp.sin(i * mp.pi * mp.mpf(float(x)) / mp.mpf(length)))
+            else:
+                want = _mp_shape_at(supports, i, float(x), length)
+            worst = max(worst, abs(got[i - 1] / want - 1.0))
+            assert b.mode_shape(i, float(x)) / scale == pytest.approx(
+                got[i - 1], rel=1e-15, abs=0.0
+            )
+    assert worst < 1e-13, worst
+
+
 def _derivatives(b: Any, i: int, x0: float, side: int) -> tuple[float, float, float, float]:
     """phi, phi', phi'', phi''' at an end by one-sided differences (7 points, h = L/(400 i)),
     each divided by beta^k times the amplitude so that O(1) means 'not zero'."""

@@ -143,6 +143,14 @@ constexpr double kPolishAcceptance = 1e-8;
 /// the end). At t = 1 that form is good to about 3e-16 and five pairs of the series leave
 /// t^22 / 22! (2e-21 of the first term): the two meet to round-off.
 constexpr double kNearClampedEnd = 1.0;
+/// Within β (L − x) ≤ kNearPinnedEnd of the pinned end x = L of a clamped–pinned beam its mode
+/// shape is taken in the form about that end, A sin t + B sinh t, t = β (L − x), with
+/// A = −(sin z + σ cos z), B = −2b (docs/derivation.md, Part V §3): both terms are of order t
+/// there, where the exponential form is a difference of terms of order 1 good to eps / t
+/// relative only (2e-10 for an item 1e-6 L from the end). B, of order e^{−z}, holds only an
+/// absolute eps, which B sinh t passes on as about eps t: a few eps of φ up to t = 1, where
+/// the exponential form is good to about 3e-16 (the two meet to round-off).
+constexpr double kNearPinnedEnd = 1.0;
 /// A complex mode is taken as nearly defective below this condition,
 /// |a| / (2 |s| Σ_k M̄_kk |y_k|²) with a = yᵀ (2 s M̄ + C̄) y (1 for an undamped mode, 0 at an
 /// exceptional point; for the modes of the exact propagator's structured set-up it is their

@@ -19,6 +19,7 @@ __all__ = [
     "CANCELLATION",
     "MODAL_CONDITION_FLOOR",
     "NEAR_CLAMPED_END",
+    "NEAR_PINNED_END",
     "POLISH_ACCEPTANCE",
     "POLISH_SEPARATION",
     "UNCOUPLED",
@@ -130,6 +131,12 @@ NEAR_CLAMPED_END: float = 1.0
 """Within β x <= this of a clamped end a beam's mode shape is taken without the exponential
 form, which cancels there (good to eps / (β x)² relative only; docs/derivation.md, Part V §3);
 at 1 the two forms meet to round-off."""
+
+NEAR_PINNED_END: float = 1.0
+"""Within β (L − x) <= this of the pinned end x = L of a clamped–pinned beam its mode shape is
+taken in the form about that end, A sin t + B sinh t (the exponential form cancels there, good
+to eps / (β (L − x)) relative only; docs/derivation.md, Part V §3); at 1 the two meet to
+round-off."""
 
 MODAL_CONDITION_FLOOR: float = 1e-4
 """A complex mode with |a| / (2 |s| Σ_k M̄_kk |y_k|²) below this, a = yᵀ(2sM̄ + C̄)y, is nearly

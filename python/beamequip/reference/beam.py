@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from . import _validate as _v
-from ._constants import NEAR_CLAMPED_END
+from ._constants import NEAR_CLAMPED_END, NEAR_PINNED_END
 from .structure import Structure
 
 __all__ = ["SUPPORTS", "Beam"]
@@ -50,10 +50,17 @@ def _clamped_root(supports: str, i: int) -> float:
     return z
 
 
-def _clamped_mode(supports: str, i: int) -> tuple[float, float, float, float, float]:
-    """(z, σ, a, b, mirror) of mode i clamped at x = 0: (ρA L)^{1/2} φ(x) = a e^{-βx} +
+_Mode = tuple[float, float, float, float, float, float, float]
+
+
+def _clamped_mode(supports: str, i: int) -> _Mode:
+    """(z, σ, a, b, mirror, A, B) of mode i clamped at x = 0: (ρA L)^{1/2} φ(x) = a e^{-βx} +
     b e^{-β(L-x)} - cos βx + σ sin βx, with σ and b = (1 - σ) e^z / 2 written in E = e^{-z};
-    mirror = (-1)^(i+1) on a clamped-clamped beam (φ(L - x) = mirror φ(x)), else 0."""
+    mirror = (-1)^(i+1) on a clamped-clamped beam (φ(L - x) = mirror φ(x)), else 0; on a
+    clamped-pinned beam (ρA L)^{1/2} φ = A sin t + B sinh t about the pinned end, t = β(L - x),
+    A and B from the exponential form's slope and third derivative there (φ = φ″ = 0 at a pin
+    leaves the sine and the sinh: β(A + B) and β³(B - A) are -φ′ and -φ‴ at x = L), else
+    A = B = 0."""
     z = _clamped_root(supports, i)
     E, c, s = math.exp(-z), math.cos(z), math.sin(z)
     if supports == "clamped-free":
@@ -65,7 +72,12 @@ def _clamped_mode(supports: str, i: int) -> tuple[float, float, float, float, fl
         sigma = (1.0 + E * E - 2.0 * E * c) / D
         one_minus_sigma_ez = 2.0 * (c - s - E) / D
     mirror = (1.0 if i % 2 == 1 else -1.0) if supports == "clamped-clamped" else 0.0
-    return z, sigma, 0.5 * (1.0 + sigma), 0.5 * one_minus_sigma_ez, mirror
+    a, b = 0.5 * (1.0 + sigma), 0.5 * one_minus_sigma_ez
+    A = B = 0.0
+    if supports == "clamped-pinned":
+        A = -(s + sigma * c)
+        B = a * E - b
+    return z, sigma, a, b, mirror, A, B
 
 
 # 1 / (4k + 3)!, k = 0..4: sinh t - sin t = 2 Σ t^(4k+3) / (4k+3)!, the rest below t^23 / 23!
@@ -85,10 +97,10 @@ def _near_clamped_end(sigma: float, t: np.ndarray) -> np.ndarray:
     return cosh_cos - sigma * 2.0 * t**3 * series
 
 
-def _clamped_value(mode: tuple[float, float, float, float, float], xi: Any, xi_far: Any) -> Any:
+def _clamped_value(mode: _Mode, xi: Any, xi_far: Any) -> Any:
     """(ρA L)^{1/2} φ at xi = x/L (a float or an array); xi_far = (L - x)/L, formed from L - x
     (exact for x >= L/2) so that it keeps its digits next to x = L."""
-    z, sigma, a, b, mirror = mode
+    z, sigma, a, b, mirror, A, B = mode
     bx = z * np.asarray(xi, dtype=np.float64)
     far = z * np.asarray(xi_far, dtype=np.float64)
     out = a * np.exp(-bx) + b * np.exp(-(z - bx)) - np.cos(bx) + sigma * np.sin(bx)
@@ -98,7 +110,21 @@ def _clamped_value(mode: tuple[float, float, float, float, float], xi: Any, xi_f
         near_far = (far <= NEAR_CLAMPED_END) & ~near
         tail = mirror * _near_clamped_end(sigma, np.minimum(far, NEAR_CLAMPED_END))
         out = np.where(near_far, tail, out)
+    if A != 0.0:
+        t = np.minimum(far, NEAR_PINNED_END)
+        out = np.where((far <= NEAR_PINNED_END) & ~near, A * np.sin(t) + B * np.sinh(t), out)
     return out
+
+
+def _pinned_sine(i: Any, x: Any, length: float) -> Any:
+    """sin(iπx/L) of a pinned-pinned beam from the nearer end: for x > L/2 as
+    (-1)^(i+1) sin(iπ(L - x)/L), L - x exact there, so that φ keeps its digits next to x = L
+    (the direct form holds it to eps L/(L - x) relative only)."""
+    i = np.asarray(i, dtype=np.float64)
+    x = np.asarray(x, dtype=np.float64)
+    sign = np.where(np.mod(i, 2.0) == 1.0, 1.0, -1.0)
+    far = sign * np.sin(i * math.pi * ((length - x) / length))
+    return np.where(x > 0.5 * length, far, np.sin(i * math.pi * x / length))
 
 
 class Beam(Structure):
@@ -226,7 +252,7 @@ class Beam(Structure):
         """(φ_1 .. φ_n) at one checked coordinate."""
         if self._supports == "pinned-pinned":
             i = np.arange(1, n + 1, dtype=np.float64)
-            return self._amp * np.sin(i * math.pi * xs / self._L)
+            return np.asarray(self._amp * _pinned_sine(i, xs, self._L))
         scale = 1.0 / math.sqrt(self._rhoA * self._L)
         return np.array(
             [
@@ -261,13 +287,13 @@ class Beam(Structure):
         if isinstance(x, str) or np.ndim(x) == 0:
             xs = self.check_point("x", x)
             if self._supports == "pinned-pinned":
-                return self._amp * math.sin(i * math.pi * xs / self._L)
+                return self._amp * float(_pinned_sine(i, xs, self._L))
             mode = _clamped_mode(self._supports, i)
             value = _clamped_value(mode, xs / self._L, (self._L - xs) / self._L)
             return float(value) / math.sqrt(self._rhoA * self._L)
         xa = _v.in_beam_array("x", x, self._L)
         if self._supports == "pinned-pinned":
-            return self._amp * np.sin(i * math.pi * xa / self._L)
+            return np.asarray(self._amp * _pinned_sine(i, xa, self._L))
         mode = _clamped_mode(self._supports, i)
         value = _clamped_value(mode, xa / self._L, (self._L - xa) / self._L)
         return value / math.sqrt(self._rhoA * self._L)
@@ -334,7 +360,7 @@ class Beam(Structure):
         """γ/φ_l(x)²; on the simply supported beam in the paper's form γρAL/(2 sin²(lπx/L))."""
         if self._supports != "pinned-pinned":
             return super()._tuned_mass(l, x, mass_ratio)
-        s = math.sin(l * math.pi * self.check_point("x", x) / self._L)
+        s = float(_pinned_sine(l, self.check_point("x", x), self._L))
         return mass_ratio * self._rhoA * self._L / (2.0 * s * s)
 
     def _units_hint(self) -> str:
