@@ -142,10 +142,10 @@ ModalResult exact_modes(const System& system) {
     }
     out.shapes = inv_sqrt_m.asDiagonal() * solver.eigenvectors();
     normalize_signs(system.mass_diagonal(), out.shapes);
-    // The eigenvalues by the shapes' Rayleigh quotients (7e-10 relative on a cantilever's
-    // lowest mode before, round-off now); a quotient that is not positive (no valid input gives
-    // one) keeps the solver's value. Two that round-off reorders are put back in order, with
-    // their shapes.
+    // The eigenvalues by the shapes' Rayleigh quotients: the solver's were 5.6e-10 to 1.4e-8
+    // off on the systems of test_exact_frequencies_to_round_off_against_40_digits, these are
+    // within 1e-13. A quotient that is not positive (no valid input gives one) keeps the
+    // solver's value; two that round-off reorders are put back in order, with their shapes.
     Eigen::VectorXd polished = rayleigh_quotients(system, out.shapes);
     for (Eigen::Index j = 0; j < polished.size(); ++j) {
         if (!(polished[j] > 0.0) || !std::isfinite(polished[j])) polished[j] = lambda[j];
