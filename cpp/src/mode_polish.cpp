@@ -32,6 +32,7 @@ ModePolish::ModePolish(const System& system)
       m_zeta(system.damping_ratios()),
       m_phi(system.mode_shapes_at_items()),
       m_dense(system.n_dof()),
+      m_w(system.n_equipment()),
       m_F(system.n_equipment()),
       m_g(system.n_equipment()),
       m_d(system.n_dof()),
@@ -167,6 +168,7 @@ cd ModePolish::polished_mode(cd& s, Eigen::Ref<Eigen::VectorXcd> y, const Eigen:
         // apart then off by 1e-9), the step from a polished y to the round-off of s's own
         // terms. It is taken only where it moves s by at most kPolishAcceptance of |s|, as
         // the polish moves the entries; a nearly defective mode keeps the dense pole.
+        beam_under_items(y);  // once for both forms at (s, y)
         const cd a0 = normalization(s, y);
         if (condition(s, y, a0) >= kModalConditionFloor) {
             const cd step = rayleigh(s, y) / a0;
@@ -183,6 +185,7 @@ cd ModePolish::polished_mode(cd& s, Eigen::Ref<Eigen::VectorXcd> y, const Eigen:
             }
         }
     }
+    beam_under_items(y);
     const cd a = normalization(s, y);
     if (condition(s, y, a) >= kModalConditionFloor) return (y.transpose() * P)(0) / a;
     // nearly defective: the eigen-solution's own mode, pole and load factor, which belong
@@ -192,15 +195,22 @@ cd ModePolish::polished_mode(cd& s, Eigen::Ref<Eigen::VectorXcd> y, const Eigen:
     return dense_factor;
 }
 
+void ModePolish::beam_under_items(const Eigen::Ref<const Eigen::VectorXcd>& y) {
+    const int m = m_m, n = m_n;
+    for (int r = 0; r < m; ++r) {
+        cd w = 0.0;
+        for (int i = 0; i < n; ++i) w += m_phi(r, i) * y[m + i];
+        m_w[r] = w;
+    }
+}
+
 cd ModePolish::normalization(cd s, const Eigen::Ref<const Eigen::VectorXcd>& y) const {
     const int m = m_m, n = m_n;
     // 2 s yᵀ M̄ y + yᵀ C̄ y, C̄ = diag(0, 2 ζ_i Ω_i) + Σ_r c_r w_r w_rᵀ, w_rᵀ y = u_r − w_r
     cd mass = 0.0, damping = 0.0;
     for (int r = 0; r < m; ++r) {
         mass += m_mass[r] * y[r] * y[r];
-        cd w = 0.0;
-        for (int i = 0; i < n; ++i) w += m_phi(r, i) * y[m + i];
-        const cd stretch = y[r] - w;
+        const cd stretch = y[r] - m_w[r];
         damping += m_c[r] * stretch * stretch;
     }
     for (int i = 0; i < n; ++i) {
@@ -218,11 +228,9 @@ cd ModePolish::rayleigh(cd s, const Eigen::Ref<const Eigen::VectorXcd>& y) {
     // (m_r s² + g_r) u_r − g_r w_r, beam mode i's D_i U_i − Σ_r φ_i(x_r) g_r (u_r − w_r)
     cd out = 0.0;
     for (int r = 0; r < m; ++r) {
-        cd w = 0.0;
-        for (int i = 0; i < n; ++i) w += m_phi(r, i) * y[m + i];
         const cd g = m_c[r] * s + m_k[r];
-        out += y[r] * ((m_mass[r] * s2 + g) * y[r] - g * w);
-        m_F[r] = g * (y[r] - w);
+        out += y[r] * ((m_mass[r] * s2 + g) * y[r] - g * m_w[r]);
+        m_F[r] = g * (y[r] - m_w[r]);
     }
     for (int i = 0; i < n; ++i) {
         const double W = m_Omega[i], c = 2.0 * m_zeta[i] * W;

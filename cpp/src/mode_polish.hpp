@@ -54,13 +54,18 @@ class ModePolish {
     /// change y beyond kPolishAcceptance of its largest entry (constants.hpp).
     bool polish(std::complex<double> s, Eigen::Ref<Eigen::VectorXcd> y);
 
-    /// yᵀ (2 s M̄ + C̄) y, from the structure of Eq. 1.6 (O(N m)): the modal superposition
-    /// of the quadratic eigenproblem is u = Σ_j y_j y_jᵀ P / (that) · ∫ e^{s_j (t − τ)} p.
+    /// m_w = the beam's displacement under each item, w_r = Σ_i φ_i(x_r) y_{m+i} (O(n m)),
+    /// which normalization() and rayleigh() read: call it first for the y they are given.
+    void beam_under_items(const Eigen::Ref<const Eigen::VectorXcd>& y);
+
+    /// yᵀ (2 s M̄ + C̄) y, from the structure of Eq. 1.6 (O(N m), with m_w of this y): the
+    /// modal superposition of the quadratic eigenproblem is
+    /// u = Σ_j y_j y_jᵀ P / (that) · ∫ e^{s_j (t − τ)} p.
     std::complex<double> normalization(std::complex<double> s,
                                        const Eigen::Ref<const Eigen::VectorXcd>& y) const;
 
-    /// yᵀ Q(s) y, Q(s) = s² M̄ + s C̄ + K̄, from the rows of Eq. 1.6 (O(N m)): 0 at a pole
-    /// with its mode, and its derivative in s is normalization(s, y).
+    /// yᵀ Q(s) y, Q(s) = s² M̄ + s C̄ + K̄, from the rows of Eq. 1.6 (O(N m), with m_w of this
+    /// y): 0 at a pole with its mode, and its derivative in s is normalization(s, y).
     std::complex<double> rayleigh(std::complex<double> s,
                                   const Eigen::Ref<const Eigen::VectorXcd>& y);
 
@@ -73,10 +78,11 @@ class ModePolish {
     Eigen::VectorXd m_mass, m_k, m_c;         // items: m_r, k_r, c_r
     Eigen::VectorXd m_Omega, m_zeta;          // beam modes: Ω_i, ζ_i (unit modal masses)
     Eigen::MatrixXd m_phi;                    // (m, n) φ_i(x_r)
-    // buffers: m_dense the mode as given; m_g the items' c_r s + k_r, m_d every row's
+    // buffers: m_dense the mode as given; m_w the beam under the items (beam_under_items);
+    // m_g the items' c_r s + k_r, m_d every row's
     // denominator, m_inv_d 1 / D_i of the solved beam modes (0 for the kept); m_H the solved
     // items' rows of s² H_rq m_q, m_A and m_rhs their system, m_index which items they are
-    Eigen::VectorXcd m_dense, m_F, m_g, m_d, m_inv_d, m_rhs;
+    Eigen::VectorXcd m_dense, m_w, m_F, m_g, m_d, m_inv_d, m_rhs;
     Eigen::MatrixXcd m_H, m_A;
     Eigen::PartialPivLU<Eigen::MatrixXcd> m_lu;
     std::vector<int> m_index;
