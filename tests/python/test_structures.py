@@ -49,8 +49,11 @@ def _mp_root(supports: str, i: int) -> Any:
 
 def _mp_shape_at(supports: str, i: int, x: float, length: float) -> float:
     """The textbook shape (rhoA L)^{1/2} phi_i at the double x on a span of the double L, at
-    200 digits (x/L formed there, so that L - x keeps its digits next to x = L)."""
+    200 digits (x/L formed there, so that L - x keeps its digits next to x = L); on a
+    pinned-pinned beam sqrt(2) sin(i pi x / L)."""
     with mp.workdps(200):
+        if supports == "pinned-pinned":  # sqrt(2) sin(i pi x / L)
+            return float(mp.sqrt(2) * mp.sin(i * mp.pi * mp.mpf(x) / mp.mpf(length)))
         z = _mp_root(supports, i)
         if supports == "clamped-free":
             sigma = (mp.sinh(z) - mp.sin(z)) / (mp.cosh(z) + mp.cos(z))
@@ -158,6 +161,32 @@ def test_high_modes_stay_accurate(impl: ModuleType, supports: str, i: int) -> No
         assert got == pytest.approx(_mp_shape(supports, i, xi), abs=1e-12 * math.sqrt(2))
 
 
+def _worst_error_next_to(impl: ModuleType, supports: str, seed: int, ends: str) -> float:
+    """The largest relative error of modes 1, 2, 5 and 20 of the floor beam (SI) against
+    mpmath, at 12 distances log-uniform in 1e-8 to 1e-2 L (seeded) from the start x = 0 and/or
+    the end x = L (``ends`` holds "start", "end" or both); mode_shape is checked against
+    mode_shapes at each point too."""
+    rng = np.random.default_rng(seed)
+    b = impl.Beam(1.698e7, 159.0, 6.0, supports)
+    length = b.L
+    scale = 1.0 / math.sqrt(b.rhoA * length)
+    distances = length * 10.0 ** rng.uniform(-8.0, -2.0, 12)
+    points = (list(distances) if "start" in ends else []) + (
+        [length - d for d in distances] if "end" in ends else []
+    )
+    worst = 0.0
+    for x in points:
+        got = b.mode_shapes(20, float(x)) / scale
+        for i in (1, 2, 5, 20):
+            want = _mp_shape_at(supports, i, float(x), length)
+            worst = max(worst, abs(got[i - 1] / want - 1.0))
+            # the one-mode entry point too
+            assert b.mode_shape(i, float(x)) / scale == pytest.approx(
+                got[i - 1], rel=1e-15, abs=0.0
+            )
+    return worst
+
+
 @pytest.mark.parametrize("supports", CLAMPED)
 def test_shapes_keep_their_digits_next_to_a_clamped_end(impl: ModuleType, supports: str) -> None:
     """Within 1e-8 to 1e-2 L of a clamped end (both ends of a clamped-clamped beam), where phi
@@ -165,25 +194,8 @@ def test_shapes_keep_their_digits_next_to_a_clamped_end(impl: ModuleType, suppor
     to eps/(beta x)^2 (4.3e-6 on mode 1 of a clamped-pinned beam at 1.8e-6 L); the series near
     the end is exact to round-off, and what is left is the rounding of its inputs (x/L, the root
     to a few ulp, sigma): some 20 eps, 4e-15. 1e-13 keeps a margin of 20 over that."""
-    rng = np.random.default_rng(20261225)
-    b = impl.Beam(1.698e7, 159.0, 6.0, supports)  # the floor beam (SI)
-    length = b.L
-    scale = 1.0 / math.sqrt(b.rhoA * length)
-    distances = length * 10.0 ** rng.uniform(-8.0, -2.0, 12)
-    points = list(distances)
-    if supports == "clamped-clamped":
-        points += [length - d for d in distances]
-    modes = (1, 2, 5, 20)
-    worst = 0.0
-    for x in points:
-        got = b.mode_shapes(20, float(x)) / scale
-        for i in modes:
-            want = _mp_shape_at(supports, i, float(x), length)
-            worst = max(worst, abs(got[i - 1] / want - 1.0))
-            # the one-mode entry point too
-            assert b.mode_shape(i, float(x)) / scale == pytest.approx(
-                got[i - 1], rel=1e-15, abs=0.0
-            )
+    ends = "start end" if supports == "clamped-clamped" else "start"
+    worst = _worst_error_next_to(impl, supports, 20261225, ends)
     assert worst < 1e-13, worst
 
 
@@ -192,31 +204,13 @@ def test_shapes_keep_their_digits_next_to_a_pinned_end(impl: ModuleType, support
     """Within 1e-8 to 1e-2 L of the pinned end x = L (and of x = 0 on a pinned-pinned beam),
     where phi vanishes linearly, every shape to 1e-13 of itself. The direct forms hold it only to
     eps L / (L - x) there (sin(i pi x / L) at x next to L, and the clamped-pinned exponential form,
-    a difference of terms of order 1): up to 6.6e-9 at 1e-8 L in both implementations before.
+    a difference of terms of order 1): 2.7e-9 and 1.1e-8 on these points in both implementations
+    before (pinned-pinned, clamped-pinned; 28bcab3's package).
     sin(i pi (L - x) / L), with L - x exact, and A sin t + B sinh t about the pin leave the
     rounding of their inputs (the root to a few ulp, x/L, pi): some 20 eps, 4e-15. 1e-13 keeps
     a margin of 20."""
-    rng = np.random.default_rng(20261226)
-    b = impl.Beam(1.698e7, 159.0, 6.0, supports)  # the floor beam (SI)
-    length = b.L
-    scale = 1.0 / math.sqrt(b.rhoA * length)
-    distances = length * 10.0 ** rng.uniform(-8.0, -2.0, 12)
-    points = [length - d for d in distances]
-    if supports == "pinned-pinned":
-        points += list(distances)
-    worst = 0.0
-    for x in points:
-        got = b.mode_shapes(20, float(x)) / scale
-        for i in (1, 2, 5, 20):
-            if supports == "pinned-pinned":
-                with mp.workdps(60):
-                    want = float(mp.sqrt(2) * mp.sin(i * mp.pi * mp.mpf(float(x)) / mp.mpf(length)))
-            else:
-                want = _mp_shape_at(supports, i, float(x), length)
-            worst = max(worst, abs(got[i - 1] / want - 1.0))
-            assert b.mode_shape(i, float(x)) / scale == pytest.approx(
-                got[i - 1], rel=1e-15, abs=0.0
-            )
+    ends = "start end" if supports == "pinned-pinned" else "end"
+    worst = _worst_error_next_to(impl, supports, 20261226, ends)
     assert worst < 1e-13, worst
 
 
