@@ -345,7 +345,11 @@ class System:
     ) -> TimeHistory: ...
 
 def response_spectrum(
-    load: ImpactLoad, omega: ArrayLike, damping_ratio: float, residual: bool = False
+    load: ImpactLoad,
+    omega: ArrayLike,
+    damping_ratio: float,
+    residual: bool = False,
+    threads: int = 1,
 ) -> ResponseSpectrum: ...
 def required_n_modes(
     structure: Structure, equipment: Iterable[Equipment], load: ImpactLoad | None = None

@@ -112,8 +112,8 @@ def input_error(
 ) -> InputError:
     """An error of the core as an :class:`InputError` under the TOML key its parameter came
     from: ``keys`` (the parameters of the constructor just called) first, then the
-    item the error names (``equipment[k].<field>``, k from 1), then the system-wide
-    parameters; ``default`` otherwise. When the key names the parameter the text is
+    system-wide parameters, then the item the error names (``equipment[k].<field>``, k from
+    1); ``default`` otherwise. When the key names the parameter the text is
     ``"must be <requirement>, got <value>"``, else the whole message; items are named as
     :func:`item_label` does."""
     from ._errors import InvalidArgumentError
@@ -121,17 +121,25 @@ def input_error(
     if not isinstance(exc, InvalidArgumentError):
         return InputError(path, default, relabel(str(exc), item_names))
     name = exc.parameter.split("[", 1)[0]
+    # the caller's own parameters: each key names its parameter
     key: str | None = (keys or {}).get(name)
+    from_caller = key is not None
+    if key is None:
+        # a system-wide parameter keeps its key also where the error names the item that
+        # needs it (n_modes too few for the mode an item is tuned to)
+        key = _CORE_KEYS.get(exc.parameter, _CORE_KEYS.get(name))
     if key is None and exc.item is not None:
         field = (
             exc.parameter.split("].", 1)[1] if "]." in exc.parameter else _ITEM_KEYS.get(name, name)
         )
         key = f"equipment[{exc.item + 1}]" + (f".{field}" if field else "")
     if key is None:
-        key = _CORE_KEYS.get(exc.parameter, _CORE_KEYS.get(name))
-    if key is None:
         return InputError(path, default, relabel(str(exc), item_names))
-    named = key.rsplit(".", 1)[-1] in (name, _ITEM_KEYS.get(name)) or key == _CORE_KEYS.get(name)
+    named = (
+        from_caller
+        or key.rsplit(".", 1)[-1] in (name, _ITEM_KEYS.get(name))
+        or key == _CORE_KEYS.get(name)
+    )
     what = f"must be {exc.requirement}, got {exc.shown}" if named else str(exc)
     return InputError(path, key, relabel(what, item_names))
 

@@ -11,6 +11,7 @@ import subprocess
 import sys
 import warnings
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -312,6 +313,78 @@ def test_rules_are_shared(impl) -> None:
     np.testing.assert_equal(
         ref.Beam(EI, RHOA, L).is_node(3, 40.0), beamequip.Beam(EI, RHOA, L).is_node(3, 40.0)
     )
+
+
+def _signature_names(params: str) -> tuple[str, ...]:
+    """The parameters of a pybind11 signature line's "(...)", each name with "=" if it has a
+    default ("*" for the keyword-only marker): commas inside [] and () belong to the types."""
+    parts, depth, cur = [], 0, ""
+    for ch in params:
+        if ch in "[(":
+            depth += 1
+        elif ch in "])":
+            depth -= 1
+        if ch == "," and depth == 0:
+            parts.append(cur)
+            cur = ""
+        else:
+            cur += ch
+    parts.append(cur)
+    return tuple(
+        p.split(":")[0].split("=")[0].strip() + ("=" if "=" in p else "")
+        for p in parts
+        if p.strip()
+    )
+
+
+def _stub_names(fn: Any) -> tuple[str, ...]:
+    """The same for a stub's ``def``."""
+    a = fn.args
+    pos = a.posonlyargs + a.args
+    first_default = len(pos) - len(a.defaults)
+    names = [x.arg + ("=" if i >= first_default else "") for i, x in enumerate(pos)]
+    if a.vararg:
+        names.append("*" + a.vararg.arg)
+    elif a.kwonlyargs:
+        names.append("*")
+    names += [
+        x.arg + ("=" if d is not None else "")
+        for x, d in zip(a.kwonlyargs, a.kw_defaults, strict=True)
+    ]
+    if a.kwarg:
+        names.append("**" + a.kwarg.arg)
+    return tuple(names)
+
+
+def test_the_stubs_have_the_core_signatures() -> None:
+    """Every function and method of _core.pyi takes the parameters (names, order, defaults,
+    keyword-only) that the compiled one's signature line gives, overload for overload: a stub
+    without a parameter makes a type checker reject a documented call."""
+    import ast
+
+    tree = ast.parse((ROOT / "python" / "beamequip" / "_core.pyi").read_text(encoding="utf-8"))
+    owners: list[tuple[Any, list[Any]]] = []
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            owners.append((_core, [node]))
+        elif isinstance(node, ast.ClassDef):
+            owners.append((getattr(_core, node.name), node.body))
+    checked = 0
+    for owner, body in owners:
+        stubs: dict[str, set[tuple[str, ...]]] = {}
+        for fn in body:
+            if isinstance(fn, ast.FunctionDef):
+                stubs.setdefault(fn.name, set()).add(_stub_names(fn))
+        for name, sigs in stubs.items():
+            obj = getattr(owner, name)
+            if isinstance(obj, property):
+                continue
+            lines = (obj.__doc__ or "").splitlines()
+            pattern = rf"(?:\d+\. )?{re.escape(name)}\((.*)\)(?: -> .*)?"
+            found = {_signature_names(m[1]) for ln in lines if (m := re.fullmatch(pattern, ln))}
+            assert found == sigs, f"{getattr(owner, '__name__', '')}.{name}"
+            checked += 1
+    assert checked >= 30  # the functions and methods (37 today): the loop reached them
 
 
 def test_the_stubs_cover_the_core() -> None:

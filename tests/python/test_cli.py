@@ -403,6 +403,16 @@ BAD_FILES = {
         "beam.span",
         "unknown key",
     ),
+    # the core's error names the item that needs the modes; the key is still n_modes' own
+    "too_few_modes": (
+        lambda t: (
+            t.replace("mode = 1 ", "mode = 12 ")
+            .replace("x = 30.0 ", "x = 35.0 ")
+            .replace("n_modes = 20", "n_modes = 10")
+        ),
+        "analysis.n_modes",
+        "must be >= 1",
+    ),
     "negative_EI": (lambda t: t.replace("EI = 1.728e10", "EI = -1.728e10"), "beam.EI", "positive"),
     "bad_kind": (
         lambda t: t.replace('kind = "rectangular"', 'kind = "square"'),

@@ -93,6 +93,8 @@ def test_uniform_damping_needs_a_file_without_its_own(tmp_path: Path) -> None:
     text = MODAL_TOML.replace('file = "modes.csv"', 'file = "modes.csv"\ndamping_ratio = 0.05')
     err = error(write(tmp_path, text))
     assert err.key == "structure.damping_ratio" and "damping ratios of its own" in str(err)
+    # the key names the parameter: the text is what it must be, not the core's name for it
+    assert err.what.startswith("must be 0 when"), err.what
 
 
 def test_unknown_point(tmp_path: Path) -> None:
