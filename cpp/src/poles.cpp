@@ -120,9 +120,13 @@ struct PoleList {
 };
 
 // Append the pole s (weight w) with the physical shape ψ = F y (F real: the real and imaginary
-// parts of y as two real products) and load factor β.
+// parts of y as two real products) and load factor β. A block's damping Φ_gᵀ C̄ Φ_g is positive
+// semi-definite (every damper non-negative), so none of its poles lies right of the imaginary
+// axis: an undamped block's poles come out of the non-symmetric eigen-solve with real parts of
+// round-off of either sign, and a positive one, a negative damping ratio, is taken as 0.
 template <class Vec>
 void append_pole(PoleList& out, cd s, double w, const Eigen::MatrixXd& F, const Vec& y, cd beta) {
+    s.real(std::min(s.real(), 0.0));
     Eigen::VectorXcd& psi = out.add(s, w, beta, F.rows());
     // ψ_p = Σ_a F(p, a) y_a, summed in the order of a (no temporary for the product)
     for (Eigen::Index p = 0; p < F.rows(); ++p) {

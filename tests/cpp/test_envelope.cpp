@@ -13,6 +13,7 @@
 #include "beamequip/beam.hpp"
 #include "beamequip/envelope.hpp"
 #include "beamequip/modal.hpp"
+#include "beamequip/peak.hpp"
 #include "beamequip/perturbation.hpp"
 #include "beamequip/poles.hpp"
 #include "beamequip/propagator.hpp"
@@ -418,4 +419,23 @@ TEST(Envelope, RepeatedCallsOnOneThreadCarryNoState) {
     for (std::size_t q = cases.size(); q-- > 0;) check(q, "reverse");
     EXPECT_EQ(fresh[6][0].modes, "perturbation");  // the strongly coupled item: its block
     EXPECT_EQ(fresh[10][0].modes, "exact");        // tuned above the modes: the exact model
+}
+
+TEST(Poles, UndampedClusterHasNoPoleRightOfTheAxis) {
+    // Two identical undamped items tuned to mode 1 (no damper anywhere): the cluster's Ritz
+    // block (three states) goes through the non-symmetric eigen-solve, whose poles carry real
+    // parts of round-off of either sign. A positive one is a negative damping ratio, which the
+    // §4 estimate refused (-3.4e-19); every pole lies on or left of the axis, within round-off.
+    const System s(paper::beam(),
+                   {paper::item(0.01, 0.0, 0.0, 1, 71.69261079821078),
+                    paper::item(0.01, 0.0, 0.0, 1, 19.441084943322924)},
+                   20);
+    const PoleModel pm = first_order_pole_model(s, paper::kXp, kDefaultTuningThreshold);
+    for (Eigen::Index j = 0; j < pm.size(); ++j) {
+        EXPECT_LE(pm.poles[j].real(), 0.0) << j;
+        EXPECT_LE(std::abs(pm.poles[j].real()), 1e-12 * std::abs(pm.poles[j])) << j;
+        EXPECT_GE(pm.damping_ratio(j), 0.0) << j;
+    }
+    const Eigen::VectorXd est = spectrum_peak(s, paper::pulse(), kDefaultTuningThreshold);
+    for (Eigen::Index r = 0; r < est.size(); ++r) EXPECT_GT(est[r], 0.0) << r;
 }

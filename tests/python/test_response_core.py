@@ -20,6 +20,7 @@ Tolerances (each is set by what separates the two implementations):
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -260,6 +261,46 @@ def test_closed_form_covers_every_cluster():
         out[mod] = (cf.displacement, [e.estimate for e in est])
     col_close(out[core][0], out[ref][0], 1e-10)
     np.testing.assert_allclose(out[core][1], out[ref][1], rtol=1e-10)
+
+
+def _undamped_clusters(seed: int, count: int) -> list[tuple[int, list[tuple[float, float, float]]]]:
+    """Seeded clusters of an undamped system: 2 to 4 undamped items tuned to mode 1, 2 or 3,
+    half of them identical (γ = 0.01, α = 0, a mode in several tuned pairs), the rest of
+    γ log-uniform in [1e-4, 0.03] and α in ±0.05; positions away from the mode's nodes."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(count):
+        mode, k, same = int(rng.integers(1, 4)), int(rng.integers(2, 5)), rng.random() < 0.5
+        items = []
+        for _ in range(k):
+            x = LEN * float(rng.uniform(0.02, 0.98))
+            while abs(math.sin(mode * math.pi * x / LEN)) < 0.2:
+                x = LEN * float(rng.uniform(0.02, 0.98))
+            g = 0.01 if same else float(10 ** rng.uniform(-4, -1.5))
+            items.append((x, g, 0.0 if same else float(rng.uniform(-0.05, 0.05))))
+        out.append((mode, items))
+    return out
+
+
+@pytest.mark.parametrize("mod", [core, ref], ids=["core", "reference"])
+def test_undamped_clusters_have_no_pole_right_of_the_axis(mod):
+    """No damper at all: every pole of the first-order model lies on the imaginary axis, and
+    the §4 estimate takes a damping ratio of 0 for each. The block's non-symmetric eigen-solve
+    (a cluster of three or more states) gives real parts of round-off of either sign; the
+    core took a positive one as a damping ratio of -3e-19 and refused it (two identical items
+    on mode 1). Round-off of the eigen-solve: |Re s| <= 1e-12 |s|. (The twin's estimate takes
+    0.5 s a system: it checks the first 10.)"""
+    for mode, items in _undamped_clusters(11, 40 if mod is core else 10):
+        beam = mod.Beam(EI, RHOA, LEN)
+        sys_ = mod.System(beam, [mod.Equipment.tuned(beam, mode, g, x, a) for x, g, a in items], 20)
+        pm = mod.pole_model(sys_, X_P)
+        assert np.all(pm.poles.real <= 0.0), (mode, items)
+        assert np.all(np.abs(pm.poles.real) <= 1e-12 * np.abs(pm.poles)), (mode, items)
+        load = pulse(mod)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", core.AccuracyWarning)
+            est = sys_.peak_response(load, method="spectrum")
+        assert np.all(np.isfinite(est)) and np.all(est > 0.0), (mode, items)
 
 
 # ============================================================== peak estimates

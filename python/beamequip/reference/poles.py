@@ -369,7 +369,10 @@ def first_order_pole_model(
         for j in range(ev.size):
             if ev[j].imag < 0.0:
                 continue
-            s = complex(ev[j].real, 0.0) if ev[j].imag == 0.0 else complex(ev[j])
+            # Cg ⪰ 0: no pole right of the imaginary axis; an undamped block's real parts are
+            # round-off of either sign, and a positive one a negative damping ratio
+            re = min(float(ev[j].real), 0.0)
+            s = complex(re, 0.0) if ev[j].imag == 0.0 else complex(re, ev[j].imag)
             psi = F[:, g] @ V[:kk, j] / wbar
             poles.append(s)
             weights.append(2.0 if s.imag > 0.0 else 1.0)
