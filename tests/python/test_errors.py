@@ -664,26 +664,21 @@ def test_wrong_dimension_array_is_a_value_error(request, impl, call, name):
 
 
 def test_scalar_or_2d_omega(request, impl):
-    """The reference returns the spectrum in omega's shape ((1,) for a scalar, (2, 2) for a
-    2-D array); the core must either do the same or refuse with a ValueError naming omega."""
+    """A scalar omega is a spectrum of one frequency; a 2-D omega is refused by both
+    implementations with a ValueError naming omega (the twin returned omega's shape)."""
     load = _rect(impl)
-    for omega, shape in ((30.0, (1,)), (np.full((2, 2), 30.0), (2, 2))):
-        try:
-            s = impl.response_spectrum(load, omega, 0.05)
-        except ValueError as exc:
-            assert re.search(_names("omega"), str(exc))
-        else:
-            assert np.asarray(s.SD).shape == shape and np.all(np.isfinite(s.SD))
+    s = impl.response_spectrum(load, 30.0, 0.05)
+    assert np.asarray(s.SD).shape == (1,) and np.all(np.isfinite(s.SD))
+    with pytest.raises(ValueError, match=_names("omega") + ".*one-dimensional.*shape \\(2, 2\\)"):
+        impl.response_spectrum(load, np.full((2, 2), 30.0), 0.05)
 
 
 def test_beam_displacement_2d_positions(request, impl):
+    """An array of positions is one axis: a 2-D one is refused naming x, in both."""
     h = _sys(impl, n=3).newmark(_rect(impl), 5e-4, 0.005)
-    try:
-        y = h.beam_displacement(np.full((2, 2), 10.0))
-    except ValueError as exc:
-        assert re.search(_names("x"), str(exc))
-    else:
-        assert np.all(np.isfinite(y)) and np.asarray(y).shape[0] == h.t.size
+    assert np.asarray(h.beam_displacement(np.full(4, 10.0))).shape == (h.t.size, 4)
+    with pytest.raises(ValueError, match=_names("x") + ".*one-dimensional.*shape \\(2, 2\\)"):
+        h.beam_displacement(np.full((2, 2), 10.0))
 
 
 def test_non_numeric_times_are_a_type_error(impl):

@@ -165,10 +165,12 @@ def test_spectrum_vs_solve_ivp(kind, xi):
 
 def test_spectrum_shape_and_errors():
     load = ref.ImpactLoad.triangular(1.0, 0.02, 0.0)
-    s = sp.response_spectrum(load, [[10.0, 20.0], [30.0, 40.0]], 0.05)
-    assert s.SD.shape == (2, 2) and s.SV.shape == (2, 2)
+    s = sp.response_spectrum(load, [10.0, 20.0, 30.0, 40.0], 0.05)
+    assert s.SD.shape == (4,) and s.SV.shape == (4,)
     s1 = sp.response_spectrum(load, 30.0, 0.05)
-    assert s1.SD.shape == (1,) and s1.SD[0] == pytest.approx(s.SD[1, 0], rel=1e-14, abs=0.0)
+    assert s1.SD.shape == (1,) and s1.SD[0] == pytest.approx(s.SD[2], rel=1e-14, abs=0.0)
+    with pytest.raises(ValueError, match=r"omega must be a one-dimensional array"):
+        sp.response_spectrum(load, [[10.0, 20.0], [30.0, 40.0]], 0.05)
     with pytest.raises(ValueError, match=r"omega.*-1"):
         sp.response_spectrum(load, [1.0, -1.0], 0.0)
     with pytest.raises(ValueError, match=r"damping_ratio.*1"):

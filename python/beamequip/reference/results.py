@@ -206,7 +206,9 @@ class TimeHistory:
         st = self._structure
         if isinstance(x, str) or np.ndim(x) == 0:
             return modal @ st.mode_shapes(self._n, x)
-        xa = _v.finite_array("x", x).reshape(-1)
+        xa = _v.finite_array("x", x)
+        if xa.ndim != 1:  # as the core: positions along the structure, one axis
+            _v.fail("x", "a one-dimensional array", f"shape {xa.shape}")
         phi = np.array([st.mode_shapes(self._n, float(v)) for v in xa]).reshape(xa.size, self._n)
         return modal @ phi.T  # (nt, len(x))
 

@@ -378,7 +378,7 @@ def response_spectrum(
     Returns
     -------
     ResponseSpectrum
-        Arrays shaped like ``omega`` (1-D for a scalar).
+        Arrays of omega's length (one entry for a scalar).
     """
     times = getattr(load, "times", None)
     values = getattr(load, "values", None)
@@ -387,10 +387,11 @@ def response_spectrum(
     times = np.asarray(times, dtype=np.float64)
     values = np.asarray(values, dtype=np.float64)
     w = np.atleast_1d(_v.finite_array("omega", omega)).astype(np.float64)
+    if w.ndim != 1:  # as the core: a spectrum is a function of one frequency axis
+        _v.fail("omega", "a one-dimensional array", f"shape {w.shape}")
     if w.size == 0:
         _v.fail("omega", "a non-empty array", "an empty array")
     shape = w.shape
-    w = w.reshape(-1)
     bad = ~(w > 0.0)
     if bad.any():
         _v.fail("omega", "positive and finite", w[np.flatnonzero(bad)[0]])
