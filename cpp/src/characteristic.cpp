@@ -900,6 +900,80 @@ int Characteristic::undamped_count(double w) {
     return below + static_cast<int>((m_inertia.eigenvalues().array() > 0.0).count());
 }
 
+void Characteristic::polish_item_entries(cd s, bool formed) {
+    // The null vector's solve fixes the items' entries only to the backward error of the whole
+    // of A, whose kept modes' rows (D ~ |s|²) dwarf an item's (1/κ_r + 1/(m_r s²) + G_rr).
+    // An item the mode barely moves (one next to a clamped end, at a beam mode's pole) has a
+    // force f_r far below that: its residue came out up to 4e3 times too large. Its own row of
+    // A v = 0 gives it from terms of its own size: f_r = −(Σ_{k≠r} A_rk v_k) / A_rr. Solved,
+    // by the rule of ModePolish: every item but the mode's largest entry in the mass metric
+    // (U_a as it is, u_r = −f_r/(m_r s²) weighted by √m_r) whose row is off resonance,
+    // rel ≥ kPolishSeparation · min(1, share), all at once, A_SS f_S = −Σ_{k∉S} A_Sk v_k
+    // (sweeps from row to row need not converge: two such items near each other in
+    // frequency), from A as formed (`formed`). After frozen_root (kFrozenItems items or more)
+    // A is not formed, and its entries would cost O(m² n) a pole, 10 % of the estimate at
+    // m = 10 and 19 % at 64 (two sweeps from row to row over φᵀv: docs/derivation.md Part IV
+    // §2, "Residue"): its null vector is kept as it is.
+    if (!formed) return;
+    const int m = m_m, nl = static_cast<int>(m_L.size());
+    const double abs_s2 = std::norm(s);
+    const double abs_s4 = abs_s2 * abs_s2;
+    m_polish_index.clear();
+    double top2 = 0.0;  // the largest entry in the mass metric, squared
+    int carrier = -1;   // an item, or -1: a kept beam mode
+    for (int a = 0; a < nl; ++a) top2 = std::max(top2, std::norm(m_v[a]));
+    for (int r = 0; r < m; ++r) {
+        const double w2 = std::norm(m_v[nl + r]) / (m_mass[r] * abs_s4);
+        if (w2 > top2) top2 = w2, carrier = r;
+    }
+    if (!(top2 > 0.0) || !std::isfinite(top2)) return;
+    const double sep2 = kPolishSeparation * kPolishSeparation;
+    for (int r = 0; r < m; ++r) {
+        if (r == carrier) continue;
+        const double share2 = std::norm(m_v[nl + r]) / (m_mass[r] * abs_s4) / top2;
+        const cd Arr = m_A(nl + r, nl + r);
+        const cd G = Arr - m_diag[nl + r];  // G_rr = Σ_{i∉L} φ_i(x_r)² / D_i
+        // rel = |A_rr| / (|1/κ_r| + 1/(m_r |s|²) + |G_rr|), compared squared
+        const double scale = 1.0 / std::sqrt(std::norm(m_k[r] + m_c[r] * s)) +
+                             1.0 / (m_mass[r] * abs_s2) + std::sqrt(std::norm(G));
+        const double rel2 = std::norm(Arr) / (scale * scale);
+        if (rel2 > 0.0 && rel2 >= sep2 * std::min(1.0, share2)) m_polish_index.push_back(r);
+    }
+    const int p = static_cast<int>(m_polish_index.size());
+    if (p == 0) return;
+    m_polish_rhs.resize(p);
+    // −Σ_{k∉S} A_rk v_k and A_SS
+    auto& A = m_polish_lu_matrix;
+    A.resize(p, p);
+    for (int a = 0; a < p; ++a) {
+        const int r = m_polish_index[static_cast<std::size_t>(a)];
+        cd acc = 0.0;
+        for (int k = 0; k < nl; ++k) acc += mul(m_A(nl + r, k), m_v[k]);
+        std::size_t next = 0;
+        for (int q = 0; q < m; ++q) {
+            if (next < m_polish_index.size() && m_polish_index[next] == q) {
+                ++next;
+                continue;
+            }
+            acc += mul(m_A(nl + r, nl + q), m_v[nl + q]);
+        }
+        m_polish_rhs[a] = -acc;
+        for (int b = 0; b < p; ++b) {
+            A(a, b) = m_A(nl + r, nl + m_polish_index[static_cast<std::size_t>(b)]);
+        }
+    }
+    if (!m_polish_lu.factor(A)) return;  // singular: another pole at s; the entries stay
+    m_polish_lu.solve(m_polish_rhs.data());
+    for (int a = 0; a < p; ++a) {
+        if (!std::isfinite(m_polish_rhs[a].real()) || !std::isfinite(m_polish_rhs[a].imag())) {
+            return;
+        }
+    }
+    for (int a = 0; a < p; ++a) {
+        m_v[nl + m_polish_index[static_cast<std::size_t>(a)]] = m_polish_rhs[a];
+    }
+}
+
 void Characteristic::residues(Eigen::VectorXcd& R) {
     const int m = m_m, nl = static_cast<int>(m_L.size());
     cd s = m_root;
@@ -937,6 +1011,7 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
             inverse_iteration(2, scale);  // a zero or non-finite norm leaves R not finite
         }
     }
+    polish_item_entries(s, !m_null_ready);
     // Eq. IV.3
     const cd den = derivative_form(m_v.map());
     const cd vb = (m_v.map().transpose() * m_b.map()).value();

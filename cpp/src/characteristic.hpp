@@ -209,6 +209,11 @@ private:
     /// out = A(s) v (K entries each) at the s of the last weights(), without forming A, and
     /// vᵀA'(s)v (derivative_form) from the same sums: O(mn).
     cd apply(const cd* v, cd* out) const;
+    /// The entries of m_v (the null vector at the root s, A(s) in m_A where `formed`) of the
+    /// items off their own resonance, solved again from their own rows of A v = 0, so that a
+    /// force far below the vector's largest entry keeps its digits (residues(); not after
+    /// frozen_root, `formed` false, which forms no A).
+    void polish_item_entries(cd s, bool formed);
     /// derivative_form of v (K entries), leaving y_i = φ_iᵀ v (over the items) in m_y.
     cd form_and_project(const cd* v) const;
     /// b(s), the right-hand side per unit p, into m_b at the s of the last weights(): O(mn).
@@ -263,6 +268,12 @@ private:
     Reusable<Eigen::MatrixXcd> m_A, m_Ap;
     Reusable<Eigen::VectorXcd> m_b, m_v, m_u, m_diag_p;  // m_diag_p: the diagonal part of A'
     Reusable<Eigen::VectorXcd> m_diag, m_r;               // the diagonal part of A; scratch
+    // polish_item_entries(): the items solved (ascending), their block of A and its LU, and
+    // the right-hand side
+    std::vector<int> m_polish_index;
+    SmallLU::Matrix m_polish_lu_matrix;
+    SmallLU m_polish_lu;
+    Reusable<Eigen::VectorXcd> m_polish_rhs;
     SmallLU m_lu;
     Reusable<Eigen::MatrixXd> m_Ar, m_Apr;  // undamped_root(): A(iω), dA/dω
     Reusable<Eigen::VectorXd> m_vr, m_ur, m_diag_pr;

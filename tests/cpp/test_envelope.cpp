@@ -439,3 +439,32 @@ TEST(Poles, UndampedClusterHasNoPoleRightOfTheAxis) {
     const Eigen::VectorXd est = spectrum_peak(s, paper::pulse(), kDefaultTuningThreshold);
     for (Eigen::Index r = 0; r < est.size(); ++r) EXPECT_GT(est[r], 0.0) << r;
 }
+
+TEST(Poles, RefinedResiduesOfAnItemNextToAClampedEndKeepTheirDigits) {
+    // A 1920 kg item 1.3 mm from the clamped end of a 12 m beam: at the beam modes' poles its
+    // force is far below the null vector's largest entry, which the solve fixes only to eps of
+    // that; its residues came out up to 4e3 times too large. Solved from its own row, each
+    // refined residue equals the exact model's to 1e-7 of itself (the poles' round-off passed
+    // on by |s| over the distance to the next pole; measured ~1e-9).
+    const Beam b(5.12e8, 800.0, 12.0, Supports::ClampedClamped);
+    const System s(
+        b,
+        {Equipment(0.5260484567731878, 9616.442868592087, 3.3242260552898824, 7.106138716744708),
+         Equipment(1920.0, 26781518.78874778, 14583.365231350159, 0.001302624442138947)},
+        30, 0.028637772026404922);
+    const double x_p = 7.96766111415957;
+    const PoleModel ex = exact_pole_model(s, x_p);
+    PoleModel fo = first_order_pole_model(s, x_p, kDefaultTuningThreshold);
+    std::vector<Eigen::Index> all(static_cast<std::size_t>(fo.size()));
+    std::iota(all.begin(), all.end(), Eigen::Index{0});
+    ASSERT_TRUE(refine_poles(s, fo, all));
+    for (Eigen::Index j = 0; j < fo.size(); ++j) {
+        Eigen::Index k = 0;
+        (ex.poles.array() - fo.poles[j]).abs().minCoeff(&k);
+        for (int r = 0; r < s.n_equipment(); ++r) {
+            const std::complex<double> want = ex.weights[k] * ex.residues(r, k);
+            const std::complex<double> got = fo.weights[j] * fo.residues(r, j);
+            EXPECT_LT(std::abs(got - want), 1e-7 * std::abs(want)) << j << " " << r;
+        }
+    }
+}

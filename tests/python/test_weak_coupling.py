@@ -24,6 +24,7 @@ vectors of Q(s) = s²M̄ + sC̄ + K̄ at 40 digits.
 from __future__ import annotations
 
 import functools
+import warnings
 from types import ModuleType
 from typing import Any
 
@@ -177,3 +178,86 @@ def test_exact_poles_and_residues_against_40_digits(impl: ModuleType, k: int) ->
     assert np.abs(got_s - want_s).max() <= 1e-13 * np.abs(want_s).max(), desc
     rel = np.abs(got_R - want_R) / np.abs(want_R)
     assert rel.max() <= 1e-11, (desc, rel)
+
+
+def _near_clamped_end_systems(seed: int, count: int) -> list[tuple[Any, float]]:
+    """Seeded systems of the core with one item 1e-6 to 3e-3 L from a clamped end (mass
+    0.1 to 2000 kg on a 12 m, 800 kg/m beam, 0.3 to 3 Ω₁) beside an ordinary item near one
+    of the three lowest modes; the load anywhere in [0.1, 0.9] L."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(count):
+        beam = core.Beam(5.12e8, 800.0, 12.0, supports=str(rng.choice(CLAMPED_SUPPORTS)))
+        W = beam.frequencies(3)
+        near = core.Equipment.from_frequency(
+            mass=float(10 ** rng.uniform(-1, 3.3)),
+            omega=float(W[0] * rng.uniform(0.3, 3.0)),
+            damping_ratio=0.02,
+            x=12.0 * float(10 ** rng.uniform(-6, -2.5)),
+        )
+        other = core.Equipment.from_frequency(
+            mass=float(10 ** rng.uniform(0, 2.5)),
+            omega=float(W[int(rng.integers(0, 3))] * rng.uniform(0.9, 1.1)),
+            damping_ratio=0.01,
+            x=12.0 * float(rng.uniform(0.2, 0.8)),
+        )
+        items = [near, other] if rng.random() < 0.5 else [other, near]
+        system = core.System(beam, items, 20, float(rng.uniform(0.0, 0.03)))
+        out.append((system, 12.0 * float(rng.uniform(0.1, 0.9))))
+    return out
+
+
+CLAMPED_SUPPORTS = ("clamped-clamped", "clamped-pinned", "clamped-free")
+
+
+def test_refined_residues_of_an_item_the_mode_barely_moves() -> None:
+    """The refinement's residues (Newton on the characteristic matrix, the residue from its
+    null vector) against the exact model's (polished modes), each relative to itself. The
+    null vector's solve leaves every entry off by eps of its largest, and the force of an item
+    next to a clamped end at a beam mode's pole is far below that: on these systems its
+    residues came out up to 0.26 off (median 2e-11), and the bound and the share left out with
+    them (on the system of the next test a false W5 that peak_response did not give). Each such
+    entry is now solved from its own row. What is left: the poles' round-off, which a residue
+    passes on amplified by |s| / (the distance to the next pole), ~1e-12 · 1e4 ~ 1e-8 at most
+    here; measured 2.7e-10 (median 1e-15)."""
+    worst = 0.0
+    for system, x_p in _near_clamped_end_systems(3, 30):
+        ex = core.pole_model(system, x_p, modes="exact")
+        rf = core.pole_model(system, x_p, refine=True)
+        R_ex = np.asarray(ex.residues) * np.asarray(ex.weights)
+        R_rf = np.asarray(rf.residues) * np.asarray(rf.weights)
+        for j, s in enumerate(np.asarray(rf.poles)):
+            i = int(np.argmin(np.abs(np.asarray(ex.poles) - s)))
+            scale = np.abs(R_ex[:, i])
+            assert np.all(scale > 0.0)
+            worst = max(worst, float(np.max(np.abs(R_rf[:, j] - R_ex[:, i]) / scale)))
+    assert worst <= 1e-7, worst
+
+
+def test_estimate_and_response_give_one_advice_for_an_item_next_to_a_clamped_end() -> None:
+    """A 1920 kg item 1.3 mm from a clamped end (an independent check's system): with its
+    residues as they were, peak_estimate (every pole refined, for the bound) counted the poles
+    left out at 108 % of its estimate and warned (W5), while peak_response, on first-order
+    residues, did not; the estimate itself was right (+0.04 %). Now the share left out is the
+    same both ways, 0.47 %, no warning from either, and the bound the twin's (whose refined
+    poles are its exact model's) to 1e-10."""
+    records = {}
+    for mod in (core, ref):
+        beam = mod.Beam(5.12e8, 800.0, 12.0, supports="clamped-clamped")
+        items = [
+            mod.Equipment(
+                0.5260484567731878, 9616.442868592087, 3.3242260552898824, 7.106138716744708
+            ),
+            mod.Equipment(1920.0, 26781518.78874778, 14583.365231350159, 0.001302624442138947),
+        ]
+        load = mod.ImpactLoad.rectangular(1.0, 0.006654805705401457, 7.96766111415957)
+        system = mod.System(beam, items, 30, 0.028637772026404922)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", core.AccuracyWarning)
+            records[mod] = system.peak_estimate(load, method="envelope")
+            system.peak_response(load, method="envelope")
+    for e in records[core]:
+        assert e.neglected <= 0.01 * e.estimate, e
+    np.testing.assert_allclose(
+        [e.bound for e in records[core]], [e.bound for e in records[ref]], rtol=1e-10, atol=0.0
+    )
