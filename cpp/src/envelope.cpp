@@ -295,7 +295,17 @@ Peak search(const Terms& T, const Pulse& P, double t_end, SearchBuffers& B) {
             z[j] = T.wR[j] * q[j];
             E[j] = detail::exp_finite(T.s[j] * h);
         }
-        const long nsteps = static_cast<long>(std::ceil((t_end - td) / h - 1e-9));
+        // as many samples as a time grid may have steps (kMaxSteps): beyond, the count
+        // overflowed and the free vibration was left out without a word
+        const double samples = std::ceil((t_end - td) / h - 1e-9);
+        if (!(samples <= kMaxSteps)) {
+            fail("t_end",
+                 "<= " + format_value(td + kMaxSteps * h) + " (" + std::to_string(kMaxSteps) +
+                     " samples of the envelope's search, " + format_value(h) +
+                     " apart: 1/8 of the fastest summed pole's period)",
+                 t_end);
+        }
+        const long nsteps = static_cast<long>(samples);
         for (long i = 1; i <= nsteps; ++i) {
             double u = 0.0;
             if (i < nsteps) {

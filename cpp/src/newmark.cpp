@@ -3,26 +3,39 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "beamequip/modal.hpp"
 #include "beamequip/validate.hpp"
 
 namespace beamequip {
 
 void check_newmark_options(const System& system, const ImpactLoad& load,
                            const NewmarkOptions& o) {
-    require_positive("dt", o.dt);
-    require_finite("t_end", o.t_end);
-    if (o.t_end < o.dt) fail("t_end", ">= dt (" + format_value(o.dt) + ")", o.t_end);
+    step_count(o.dt, o.t_end);
     require_positive("beta", o.beta);
     require_finite("gamma", o.gamma);
     if (o.gamma < 0.5) fail("gamma", ">= 0.5 (unconditionally unstable below)", o.gamma);
     system.structure().check_point("load.x", load.x());
+    if (2.0 * o.beta < o.gamma) {
+        // conditionally stable (linear acceleration, beta = 1/6, gamma = 1/2): the history grows
+        // without bound once omega_max dt > 1/sqrt(gamma/2 - beta) (the undamped limit; damping
+        // only raises it), and came out inf and NaN without a word
+        const double limit = 1.0 / std::sqrt(0.5 * o.gamma - o.beta);
+        const double w_max = exact_modes(system).frequencies.maxCoeff();
+        if (o.dt * w_max > limit) {
+            fail("dt",
+                 "<= " + format_value(limit / w_max) + " (beta = " + format_value(o.beta) +
+                     " < gamma/2 is stable only for omega_max dt <= 1/sqrt(gamma/2 - beta) = " +
+                     format_value(limit) + ", omega_max = " + format_value(w_max) + " rad/s)",
+                 o.dt);
+        }
+    }
 }
 
 NewmarkStepper::NewmarkStepper(const System& system, const ImpactLoad& load,
                                const NewmarkOptions& o)
     : m_system(system), m_load(load), m_dt(o.dt), m_beta(o.beta), m_gamma(o.gamma) {
     check_newmark_options(system, load, o);
-    m_n_steps = static_cast<int>(std::floor(o.t_end / o.dt + 1e-9));
+    m_n_steps = step_count(o.dt, o.t_end);
     const double b = m_beta, g = m_gamma, dt = m_dt;
     const int N = system.n_dof();
     m_m = system.n_equipment();

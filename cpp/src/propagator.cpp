@@ -485,10 +485,7 @@ int ExactPropagator::drop_negligible_modes(const Eigen::VectorXd& item_scale, do
 
 namespace {
 int grid_steps(double dt, double t_end) {
-    require_positive("dt", dt);
-    require_finite("t_end", t_end);
-    if (t_end < dt) fail("t_end", ">= dt (" + format_value(dt) + ")", t_end);
-    return static_cast<int>(std::floor(t_end / dt + 1e-9));
+    return step_count(dt, t_end);
 }
 }  // namespace
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "beamequip/constants.hpp"
+
 namespace beamequip {
 
 namespace {
@@ -58,6 +60,20 @@ void require_finite(std::string_view name, double v) {
 
 void require_positive(std::string_view name, double v) {
     if (!std::isfinite(v) || !(v > 0.0)) fail(std::string(name), "positive and finite", v);
+}
+
+int step_count(double dt, double t_end) {
+    require_positive("dt", dt);
+    require_finite("t_end", t_end);
+    if (t_end < dt) fail("t_end", ">= dt (" + format_value(dt) + ")", t_end);
+    const double steps = std::floor(t_end / dt + 1e-9);
+    if (!(steps <= kMaxSteps)) {
+        fail("t_end",
+             "<= " + format_value(kMaxSteps * dt) + " (" + std::to_string(kMaxSteps) +
+                 " steps of dt = " + format_value(dt) + ")",
+             t_end);
+    }
+    return static_cast<int>(steps);
 }
 
 void require_non_negative(std::string_view name, double v) {

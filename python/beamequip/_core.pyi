@@ -37,6 +37,7 @@ POLISH_ACCEPTANCE: float
 MODAL_CONDITION_FLOOR: float
 NEAR_CLAMPED_END: float
 NEAR_PINNED_END: float
+MAX_STEPS: int
 PARTICIPATION: float
 MODE_METHODS: tuple[str, ...]
 PEAK_METHODS: tuple[str, ...]

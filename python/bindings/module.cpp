@@ -62,6 +62,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("MODAL_CONDITION_FLOOR") = beamequip::kModalConditionFloor;
     m.attr("NEAR_CLAMPED_END") = beamequip::kNearClampedEnd;
     m.attr("NEAR_PINNED_END") = beamequip::kNearPinnedEnd;
+    m.attr("MAX_STEPS") = beamequip::kMaxSteps;
 
     bind_structure(m);
     bind_model(m);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "beamequip/beam.hpp"
+#include "beamequip/errors.hpp"
 #include "beamequip/newmark.hpp"
 #include "paper.hpp"
 
@@ -108,6 +109,25 @@ TEST(Newmark, RejectsBadOptions) {
     const ImpactLoad outside = ImpactLoad::rectangular(1.0, 0.05, 200.0);
     o.t_end = 1.0;
     EXPECT_THROW(newmark_peak(c.system, outside, o), std::invalid_argument);
+    // more steps than an int counts (kMaxSteps): the count overflowed and the peak came out 0
+    o.dt = 1e-4;
+    o.t_end = 3e5;
+    try {
+        newmark_peak(c.system, load, o);
+        ADD_FAILURE() << "3e9 steps accepted";
+    } catch (const InvalidArgument& e) {
+        EXPECT_EQ(e.parameter(), "t_end");
+    }
+    // linear acceleration (beta = 1/6) beyond omega_max dt = 2 sqrt(3): the history blew up
+    o.t_end = 1.0;
+    o.beta = 1.0 / 6.0;
+    o.dt = 4.0 / c.system.structure().frequencies(c.system.n_modes()).maxCoeff();
+    try {
+        newmark_peak(c.system, load, o);
+        ADD_FAILURE() << "an unstable step accepted";
+    } catch (const InvalidArgument& e) {
+        EXPECT_EQ(e.parameter(), "dt");
+    }
 }
 
 namespace {

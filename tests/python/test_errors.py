@@ -330,7 +330,41 @@ ROWS: list[Row] = [
         OK,
         "",
     ),
+    # steps beyond MAX_STEPS: the core's count overflowed and every peak came out 0
+    (
+        "newmark t_end beyond MAX_STEPS steps",
+        lambda I: _sys(I).newmark(_rect(I), 1e-300, 1.0),
+        "t_end",
+        1.0,
+        OK,
+        "",
+    ),
+    # linear acceleration (beta = 1/6, gamma = 1/2) beyond its stability limit: inf and NaN
+    (
+        "newmark conditionally stable dt",
+        lambda I: _sys(I).newmark(_rect(I), 1e-3, 0.01, beta=1.0 / 6.0, gamma=0.5),
+        "dt",
+        1e-3,
+        OK,
+        "",
+    ),
     # ---- peak_response
+    (
+        "peak exact t_end beyond MAX_STEPS steps",
+        lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=1e-4, t_end=3e5),
+        "t_end",
+        3e5,
+        OK,
+        "",
+    ),
+    (
+        "peak newmark t_end beyond MAX_STEPS steps",
+        lambda I: _sys(I).peak_response(_rect(I), method="newmark", dt=1e-6, t_end=2200.0),
+        "t_end",
+        2200.0,
+        OK,
+        "",
+    ),
     (
         "peak exact dt 0",
         lambda I: _sys(I).peak_response(_rect(I), method="exact", dt=0.0, t_end=0.1),
@@ -1119,3 +1153,27 @@ def test_ill_conditioned_stiffness_does_not_give_a_plausible_wrong_frequency(req
     if any(issubclass(r.category, AccuracyWarning) for r in rec):
         return
     assert w == pytest.approx(rigid, rel=1e-3, abs=0.0)
+
+
+def test_envelope_window_beyond_its_samples_is_refused() -> None:
+    """The envelope's search samples the free vibration 8 times a period of its fastest pole;
+    at t_end = 1e17 s their count overflowed, and the core returned the peak during the pulse
+    alone (3.33e-6 for 1.014e-5) without a word. Beyond MAX_STEPS samples it refuses, naming
+    t_end. (The twin's scan holds its samples in memory: it runs out of it first.)"""
+    s = _sys(beamequip, n=20)
+    with pytest.raises(ValueError, match=_names("t_end") + r".*samples of the envelope's search"):
+        s.peak_response(_rect(beamequip), method="envelope", t_end=1e17)
+
+
+def test_linear_acceleration_within_its_stability_limit(impl) -> None:
+    """beta = 1/6, gamma = 1/2 is stable for omega_max dt <= 2 sqrt(3): at half that dt the
+    history is finite and its peak the average-acceleration one's to 1e-3 (both second order;
+    the item's mode takes ~1e4 steps a period here, an error ~(omega dt)^2 / 12 ~ 1e-9, and the
+    highest modes, near the limit, carry a share of the peak far below 1e-3)."""
+    s = _sys(impl)
+    w_max = float(np.max(s.modes().frequencies))
+    dt = 0.5 * 2.0 * math.sqrt(3.0) / w_max
+    lin = s.newmark(_rect(impl), dt, 0.1, beta=1.0 / 6.0, gamma=0.5).equipment_displacement
+    avg = s.newmark(_rect(impl), dt, 0.1).equipment_displacement
+    assert np.all(np.isfinite(lin))
+    np.testing.assert_allclose(np.max(np.abs(lin)), np.max(np.abs(avg)), rtol=1e-3, atol=0.0)

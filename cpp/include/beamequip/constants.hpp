@@ -151,6 +151,11 @@ constexpr double kNearClampedEnd = 1.0;
 /// absolute eps, which B sinh t passes on as about eps t: a few eps of φ up to t = 1, where
 /// the exponential form is good to about 3e-16 (the two meet to round-off).
 constexpr double kNearPinnedEnd = 1.0;
+
+/// The most steps of dt a time grid may take (Newmark, the exact method's samples): the count
+/// and the samples t_0 ... t_n are ints. Beyond it the count overflowed and the peaks came out
+/// 0 without a word; t_end ≤ kMaxSteps dt is required instead.
+constexpr int kMaxSteps = 2147483646;
 /// A complex mode is taken as nearly defective below this condition,
 /// |a| / (2 |s| Σ_k M̄_kk |y_k|²) with a = yᵀ (2 s M̄ + C̄) y (1 for an undamped mode, 0 at an
 /// exceptional point; for the modes of the exact propagator's structured set-up it is their

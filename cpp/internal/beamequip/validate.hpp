@@ -35,6 +35,10 @@ void require_point(std::string_view name, const Point& p);
 /// Require a finite value in the closed interval [0, length].
 void require_in_beam(std::string_view name, double x, double length);
 
+/// The steps of a time grid t_k = k dt, k = 0 .. floor(t_end/dt + 1e-9): dt positive and
+/// finite, t_end finite and >= dt, and at most kMaxSteps steps (docs/api.md).
+int step_count(double dt, double t_end);
+
 /// value formatted so that it reads differently from `limit` (more digits than %.6g when the
 /// two would print alike): "1.0000004e+12" beside a limit of 1e12, not "1e+12".
 std::string format_beyond(double value, double limit);

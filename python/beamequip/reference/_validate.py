@@ -34,6 +34,7 @@ __all__ = [
     "finite_array",
     "in_beam_array",
     "choice",
+    "step_count",
 ]
 
 
@@ -155,3 +156,18 @@ def choice(name: str, value: Any, valid: Sequence[str]) -> str:
         listed = ", ".join(repr(v) for v in valid)
         fail(name, f"one of {listed}", fmt(value))
     return value
+
+
+def step_count(dt: Any, t_end: Any) -> int:
+    """The steps of a time grid t_k = k dt, k = 0 .. floor(t_end/dt + 1e-9): dt positive and
+    finite, t_end finite and >= dt, at most MAX_STEPS steps (the core's rule, docs/api.md)."""
+    from ._constants import MAX_STEPS
+
+    dtv = positive("dt", dt)
+    te = finite("t_end", t_end)
+    if not te >= dtv:
+        fail("t_end", f">= dt ({fmt(dtv)})", te)
+    steps = math.floor(te / dtv + 1e-9)
+    if not steps <= MAX_STEPS:
+        fail("t_end", f"<= {fmt(MAX_STEPS * dtv)} ({MAX_STEPS} steps of dt = {fmt(dtv)})", te)
+    return int(steps)

@@ -405,11 +405,8 @@ def exact_peak(system: Any, load: Any, dt: Any, t_end: Any) -> np.ndarray:
     ndarray, shape (m,)
     """
     M, C, K, P = _check(system, load)
-    dtv = _v.positive("dt", dt)
-    te = _v.finite("t_end", t_end)
-    if not te >= dtv:
-        _v.fail("t_end", f">= dt ({_v.fmt(dtv)})", te)
-    n_steps = int(math.floor(te / dtv + 1e-9))
+    n_steps = _v.step_count(dt, t_end)
+    dtv = float(dt)
     m = int(system.n_equipment)
     peak = np.zeros(m)
     if m == 0:

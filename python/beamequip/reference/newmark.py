@@ -24,21 +24,15 @@ reference that the compiled core is checked and benchmarked against.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator
 
 import numpy as np
 
 from .load import ImpactLoad
 
-__all__ = ["n_steps_for", "integrate"]
+__all__ = ["integrate"]
 
 _CHUNK = 4096  # steps whose load moments are computed at once (bounded memory)
-
-
-def n_steps_for(dt: float, t_end: float) -> int:
-    """Number of steps, ``floor(t_end/dt + 1e-9)`` (``docs/api.md``)."""
-    return int(math.floor(t_end / dt + 1e-9))
 
 
 def _load_chunks(

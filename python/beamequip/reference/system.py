@@ -15,7 +15,6 @@ from ._constants import DEFAULT_TUNING_THRESHOLD, ENVELOPE_TOLERANCE, MAX_EIGENV
 from .beam import Beam
 from .equipment import Equipment
 from .load import ImpactLoad
-from .newmark import n_steps_for
 from .results import ModalResult, TimeHistory
 from .structure import Structure
 
@@ -403,15 +402,26 @@ class System:
         if not isinstance(load, ImpactLoad):
             raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
         xp = self._structure.check_point("load.x", load.x)
-        dtv = _v.positive("dt", dt)
-        te = _v.finite("t_end", t_end)
-        if not te >= dtv:
-            _v.fail("t_end", f">= dt ({_v.fmt(dtv)})", te)
+        n_steps = _v.step_count(dt, t_end)
+        dtv, te = float(dt), float(t_end)
         b = _v.positive("beta", beta)
         g = _v.finite("gamma", gamma)
         if g < 0.5:
             _v.fail("gamma", ">= 0.5 (unconditionally unstable below)", g)
-        return dtv, te, b, g, n_steps_for(dtv, te), self.load_vector(xp)
+        if 2.0 * b < g:
+            # conditionally stable: the history grows without bound once omega_max dt exceeds
+            # 1/sqrt(gamma/2 - beta) (the undamped limit; damping only raises it)
+            limit = 1.0 / math.sqrt(0.5 * g - b)
+            w_max = float(np.max(self.modes().frequencies))
+            if dtv * w_max > limit:
+                _v.fail(
+                    "dt",
+                    f"<= {_v.fmt(limit / w_max)} (beta = {_v.fmt(b)} < gamma/2 is stable only "
+                    f"for omega_max dt <= 1/sqrt(gamma/2 - beta) = {_v.fmt(limit)}, omega_max = "
+                    f"{_v.fmt(w_max)} rad/s)",
+                    dtv,
+                )
+        return dtv, te, b, g, n_steps, self.load_vector(xp)
 
     def newmark(
         self,
