@@ -132,6 +132,12 @@ int modes_reaching(const Structure& structure, double needed, int start) {
 
 int required_n_modes(const Structure& structure, const std::vector<Equipment>& equipment,
                      const ImpactLoad* load) {
+    // the points as System checks them (an item or a load off the structure returned a count)
+    for (std::size_t r = 0; r < equipment.size(); ++r) {
+        const int item = static_cast<int>(r);
+        structure.check_point(item_name(item) + ".x", equipment[r].x(), item);
+    }
+    if (load) structure.check_point("load.x", load->x());
     // a structure given by its modes: every mode it has (its FE model chose them)
     if (structure.bounded()) return structure.mode_count();
     return std::min(modes_reaching(structure, truncation_frequency(equipment, load), 1),

@@ -42,7 +42,10 @@ ImpactLoad ImpactLoad::half_sine(double amplitude, double duration, const Point&
                                  int n_segments) {
     require_finite("amplitude", amplitude);
     require_positive("duration", duration);
-    if (n_segments < 1) fail("n_segments", ">= 1", static_cast<double>(n_segments));
+    // one segment joins sin 0 = 0 to sin pi = 0: the zero load, every peak 0
+    if (n_segments < 2) {
+        fail("n_segments", ">= 2 (one segment is the zero load)", static_cast<double>(n_segments));
+    }
     Eigen::VectorXd t(n_segments + 1), p(n_segments + 1);
     for (int k = 0; k <= n_segments; ++k) {
         t[k] = duration * k / n_segments;

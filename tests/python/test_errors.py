@@ -1177,3 +1177,15 @@ def test_linear_acceleration_within_its_stability_limit(impl) -> None:
     avg = s.newmark(_rect(impl), dt, 0.1).equipment_displacement
     assert np.all(np.isfinite(lin))
     np.testing.assert_allclose(np.max(np.abs(lin)), np.max(np.abs(avg)), rtol=1e-3, atol=0.0)
+
+
+def test_required_n_modes_checks_its_points(impl) -> None:
+    """An item or a load off the beam: refused as System refuses them (it returned 2)."""
+    beam = _beam(impl)
+    item = impl.Equipment.tuned(beam, 1, 0.01, 30.0)
+    far = impl.Equipment(1.0, 1e4, 0.0, 300.0)
+    with pytest.raises(ValueError, match=_names("load.x") + r".*got 300"):
+        impl.required_n_modes(beam, [item], impl.ImpactLoad.rectangular(1.0, 0.05, 300.0))
+    with pytest.raises(ValueError, match=r"equipment\[1\]\.x.*got 300"):
+        impl.required_n_modes(beam, [item, far], impl.ImpactLoad.rectangular(1.0, 0.05, 90.0))
+    assert impl.required_n_modes(beam, [item], impl.ImpactLoad.rectangular(1.0, 0.05, 90.0)) >= 1

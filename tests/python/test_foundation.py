@@ -911,6 +911,12 @@ BAD: list[tuple[str, Callable[[Any], Any], str, Any]] = [
         "n_segments",
         0,
     ),
+    (  # one segment joins sin 0 = 0 to sin pi = 0: it was the zero load, accepted
+        "half_sine one segment",
+        lambda I: I.ImpactLoad.half_sine(1.0, 0.05, 90.0, n_segments=1),
+        "n_segments",
+        1,
+    ),
     (
         "triangular duration negative",
         lambda I: I.ImpactLoad.triangular(1.0, -1.0, 90.0),

@@ -29,7 +29,8 @@ public:
     /// p(t) = amplitude for 0 <= t <= duration, else 0.
     static ImpactLoad rectangular(double amplitude, double duration, const Point& x);
     /// p(t) = amplitude sin(pi t / duration) on [0, duration], as its piecewise-linear
-    /// interpolant on n_segments equal segments (interpolation error <= (pi/n)^2/8 * amplitude).
+    /// interpolant on n_segments equal segments (interpolation error <= (pi/n)^2/8 * amplitude;
+    /// n_segments >= 2: one segment is the zero load).
     static ImpactLoad half_sine(double amplitude, double duration, const Point& x,
                                 int n_segments = 256);
     /// Symmetric triangle: 0 at t = 0, amplitude at duration/2, 0 at duration.

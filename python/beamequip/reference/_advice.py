@@ -174,6 +174,12 @@ def _modes_reaching(structure: Any, needed: float, start: int) -> int:
 def required_n_modes(structure: Any, equipment: Any, load: Any = None) -> int:
     """The automatic n_modes: every mode of a ModalStructure; on a beam the truncation rule,
     the smallest n with Ω_n >= :func:`truncation_frequency` (at most MAX_MODES)."""
+    # the points as System checks them (an item or a load off the structure returned a count)
+    equipment = list(equipment)
+    for r, e in enumerate(equipment):
+        structure.check_point(f"equipment[{r}].x", e.x, item=r)
+    if load is not None:
+        structure.check_point("load.x", load.x)
     if structure.bounded:
         return int(structure.mode_count)
     return min(

@@ -104,11 +104,13 @@ class ImpactLoad:
         x : float or str
             Point of application: a coordinate [length] or a point name.
         n_segments : int, optional
-            Number of linear segments n, >= 1.
+            Number of linear segments n, >= 2 (one is the zero load).
         """
         a = _v.finite("amplitude", amplitude)
         td = _v.positive("duration", duration)
         n = _v.integer_at_least("n_segments", n_segments, 1)
+        if n < 2:  # one segment joins sin 0 = 0 to sin pi = 0: the zero load
+            _v.fail("n_segments", ">= 2 (one segment is the zero load)", n)
         k = np.arange(n + 1, dtype=np.float64)
         t = k * td / n
         p = a * np.sin(math.pi * k / n)
