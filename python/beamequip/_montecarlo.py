@@ -17,6 +17,7 @@ from ._errors import InvalidArgumentError
 from ._parallel import (
     ProgressBar,
     check_chunk_size,
+    check_count,
     chunk_bounds,
     cluster_chunk_size,
     merge_records,
@@ -197,12 +198,6 @@ class MonteCarloResult:
 
 
 # ----------------------------------------------------------------------------- sampling
-def _count(name: str, v: Any, minimum: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < minimum:
-        raise InvalidArgumentError(name, f"an integer >= {minimum}", repr(v))
-    return int(v)
-
-
 def _draw_samples(vary: Mapping[str, Any], samples: int, seed: int = 0) -> dict[str, np.ndarray]:
     """The samples of each varied parameter, (samples,) each, in the order of ``PARAMETERS``.
 
@@ -212,8 +207,8 @@ def _draw_samples(vary: Mapping[str, Any], samples: int, seed: int = 0) -> dict[
     array is taken as the samples themselves (correlated samples come in this way). Names
     not in ``PARAMETERS`` are the caller's to reject (the core's ``check_variations``).
     """
-    samples = _count("samples", samples, 1)
-    seed = _count("seed", seed, 0)
+    samples = check_count("samples", samples, 1)
+    seed = check_count("seed", seed, 0)
     out: dict[str, np.ndarray] = {}
     for j, name in enumerate(PARAMETERS):
         if name not in vary:
@@ -340,15 +335,17 @@ def monte_carlo(
         Ctrl-C (a KeyboardInterrupt): the local pool stops within one configuration, a
         cluster's pending tasks are cancelled; ``.result`` holds the completed samples.
     """
-    samples = _count("samples", samples, 1)
-    item = _count("item", item, 0)
+    samples = check_count("samples", samples, 1)
+    item = check_count("item", item, 0)
     if isinstance(vary, (str, bytes)) or not isinstance(vary, Mapping):
         raise InvalidArgumentError("vary", "a mapping of parameter to distribution", repr(vary))
+    if not vary:  # nothing varied: every sample the same system (it failed in NumPy after the run)
+        raise InvalidArgumentError("vary", "a mapping of at least one parameter", repr(vary))
     # the names (the core's list) and the item first, then every sample, before any work
     _core.check_variations(system, load, {name: np.empty(0) for name in vary}, item)
     columns = _draw_samples(vary, samples, seed)
     _core.check_variations(system, load, columns, item)
-    n_threads = 0 if threads is None else _count("threads", threads, 1)
+    n_threads = 0 if threads is None else check_count("threads", threads, 1)
     options: dict[str, Any] = dict(
         item=item,
         methods=list(methods),

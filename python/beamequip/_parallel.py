@@ -46,15 +46,17 @@ def chunk_bounds(n: int, chunk_size: int) -> list[tuple[int, int]]:
     return [(b, min(b + chunk_size, n)) for b in range(0, n, chunk_size)]
 
 
+def check_count(name: str, v: Any, minimum: int) -> int:
+    """``v`` as an int >= ``minimum`` (a bool or a float is not one), else
+    InvalidArgumentError naming it: the counts of sweeps and Monte Carlo runs."""
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < minimum:
+        raise InvalidArgumentError(name, f"an integer >= {minimum}", repr(v))
+    return int(v)
+
+
 def check_chunk_size(chunk_size: Any) -> int:
     """``chunk_size`` as an int >= 1, else InvalidArgumentError naming it."""
-    if (
-        isinstance(chunk_size, bool)
-        or not isinstance(chunk_size, (int, np.integer))
-        or chunk_size < 1
-    ):
-        raise InvalidArgumentError("chunk_size", "an integer >= 1", repr(chunk_size))
-    return int(chunk_size)
+    return check_count("chunk_size", chunk_size, 1)
 
 
 def cluster_chunk_size(client: Any, n: int) -> int:

@@ -15,6 +15,7 @@ from ._errors import InvalidArgumentError
 from ._parallel import (
     ProgressBar,
     check_chunk_size,
+    check_count,
     chunk_bounds,
     cluster_chunk_size,
     merge_records,
@@ -179,9 +180,10 @@ def sweep(
     a = _axis("detuning", detuning)
     x = _positions(position)
     z = _axis("damping_ratio", damping_ratio)
-    n_threads = (os.cpu_count() or 1) if threads is None else int(threads)
-    if n_threads < 1:
-        raise InvalidArgumentError("threads", ">= 1", float(n_threads), shown=str(threads))
+    # (threads = 1.5 ran on one thread, chunk_size = 0 of a local run was not looked at)
+    n_threads = (os.cpu_count() or 1) if threads is None else check_count("threads", threads, 1)
+    if chunk_size is not None:
+        check_chunk_size(chunk_size)
     total = max(len(g), 1) * max(len(a), 1) * max(len(x), 1) * max(len(z), 1)
     options: dict[str, Any] = dict(
         item=item,

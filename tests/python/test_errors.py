@@ -758,6 +758,9 @@ SWEEP_ROWS = [
     ("methods empty", dict(methods=()), "methods", "empty"),
     ("methods unknown", dict(methods=("spectrum", "foo")), "methods", "'foo'"),
     ("threads 0", dict(threads=0), "threads", 0),
+    # (1.5 ran on one thread, a local run's chunk_size was not looked at)
+    ("threads 1.5", dict(threads=1.5), "threads", "1.5"),
+    ("chunk_size 0", dict(chunk_size=0), "chunk_size", "0"),
     ("dt 0", dict(dt=0.0, methods=("exact",)), "dt", 0.0),
     ("dt nan", dict(dt=NAN, methods=("exact",)), "dt", NAN),
     ("t_end negative", dict(t_end=-1.0, methods=("exact",)), "t_end", -1.0),

@@ -33,6 +33,10 @@ def _base() -> tuple[Any, Any]:
     return paper.system(n_modes=10), paper.load()
 
 
+# one parameter varied (the item's frequency over a few per cent), for the checks of the others
+ONE_VARIED: dict[str, Any] = {"frequency": st.uniform(145.0, 5.0)}
+
+
 def _every_parameter() -> dict[str, Any]:
     """A distribution for each of the seven parameters, around the paper's system."""
     s, ld = _base()
@@ -263,14 +267,15 @@ def test_ctrl_c_stops_a_threaded_sweep_within_a_second() -> None:
         (dict(vary={"damping_ratio": st.norm(0.0, 0.01)}), r"damping_ratio\[\d+\]", "-"),
         (dict(vary={"position": st.uniform(100, 40)}), r"position\[\d+\]", "1"),
         (dict(vary={"load_duration": [0.05, 0.05, 0.0, 0.05, 0.05]}), r"load_duration\[2\]", "0"),
-        (dict(vary={}, samples=0), "samples", "0"),
-        (dict(vary={}, samples=2.5), "samples", "2.5"),
-        (dict(vary={}, seed=-1), "seed", "-1"),
-        (dict(vary={}, item=1), "item", "1"),
-        (dict(vary={}, methods=("foo",)), "methods", "'foo'"),
-        (dict(vary={}, chunk_size=0), "chunk_size", "0"),
-        (dict(vary={}, threads=0), "threads", "0"),
-        (dict(vary={}, dt=0.0, methods=("exact",)), "dt", "0"),
+        (dict(vary={}), "vary", "{}"),  # nothing varied: it failed in NumPy after the run
+        (dict(vary=ONE_VARIED, samples=0), "samples", "0"),
+        (dict(vary=ONE_VARIED, samples=2.5), "samples", "2.5"),
+        (dict(vary=ONE_VARIED, seed=-1), "seed", "-1"),
+        (dict(vary=ONE_VARIED, item=1), "item", "1"),
+        (dict(vary=ONE_VARIED, methods=("foo",)), "methods", "'foo'"),
+        (dict(vary=ONE_VARIED, chunk_size=0), "chunk_size", "0"),
+        (dict(vary=ONE_VARIED, threads=0), "threads", "0"),
+        (dict(vary=ONE_VARIED, dt=0.0, methods=("exact",)), "dt", "0"),
         (dict(vary=[("frequency", 1.0)]), "vary", "[("),
     ],
 )
