@@ -900,21 +900,19 @@ int Characteristic::undamped_count(double w) {
     return below + static_cast<int>((m_inertia.eigenvalues().array() > 0.0).count());
 }
 
-void Characteristic::polish_item_entries(cd s, bool formed) {
+void Characteristic::polish_item_entries(cd s) {
     // The null vector's solve fixes the items' entries only to the backward error of the whole
     // of A, whose kept modes' rows (D ~ |s|²) dwarf an item's (1/κ_r + 1/(m_r s²) + G_rr).
     // An item the mode barely moves (one next to a clamped end, at a beam mode's pole) has a
-    // force f_r far below that: its residue came out up to 4e3 times too large. Its own row of
+    // force f_r far below that: its residues kept no digit. Its own row of
     // A v = 0 gives it from terms of its own size: f_r = −(Σ_{k≠r} A_rk v_k) / A_rr. Solved,
     // by the rule of ModePolish: every item but the mode's largest entry in the mass metric
     // (U_a as it is, u_r = −f_r/(m_r s²) weighted by √m_r) whose row is off resonance,
     // rel ≥ kPolishSeparation · min(1, share), all at once, A_SS f_S = −Σ_{k∉S} A_Sk v_k
     // (sweeps from row to row need not converge: two such items near each other in
-    // frequency), from A as formed (`formed`). After frozen_root (kFrozenItems items or more)
-    // A is not formed, and its entries would cost O(m² n) a pole, 10 % of the estimate at
-    // m = 10 and 19 % at 64 (two sweeps from row to row over φᵀv: docs/derivation.md Part IV
-    // §2, "Residue"): its null vector is kept as it is.
-    if (!formed) return;
+    // frequency), from A as residues() formed it at the root. After frozen_root (kFrozenItems
+    // items or more) A is not formed, and forming its rows would cost O(m² n) a pole: that
+    // null vector is kept as it is (docs/derivation.md Part IV §2, "Residue").
     const int m = m_m, nl = static_cast<int>(m_L.size());
     const double abs_s2 = std::norm(s);
     const double abs_s4 = abs_s2 * abs_s2;
@@ -1011,7 +1009,7 @@ void Characteristic::residues(Eigen::VectorXcd& R) {
             inverse_iteration(2, scale);  // a zero or non-finite norm leaves R not finite
         }
     }
-    polish_item_entries(s, !m_null_ready);
+    if (!m_null_ready) polish_item_entries(s);  // frozen_root's null vector: no A formed
     // Eq. IV.3
     const cd den = derivative_form(m_v.map());
     const cd vb = (m_v.map().transpose() * m_b.map()).value();

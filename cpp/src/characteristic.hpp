@@ -209,11 +209,10 @@ private:
     /// out = A(s) v (K entries each) at the s of the last weights(), without forming A, and
     /// vᵀA'(s)v (derivative_form) from the same sums: O(mn).
     cd apply(const cd* v, cd* out) const;
-    /// The entries of m_v (the null vector at the root s, A(s) in m_A where `formed`) of the
-    /// items off their own resonance, solved again from their own rows of A v = 0, so that a
-    /// force far below the vector's largest entry keeps its digits (residues(); not after
-    /// frozen_root, `formed` false, which forms no A).
-    void polish_item_entries(cd s, bool formed);
+    /// The entries of m_v (the null vector at the root s, A(s) in m_A) of the items off their
+    /// own resonance, solved again from their own rows of A v = 0, so that a force far below
+    /// the vector's largest entry keeps its digits (residues(), where it formed A).
+    void polish_item_entries(cd s);
     /// derivative_form of v (K entries), leaving y_i = φ_iᵀ v (over the items) in m_y.
     cd form_and_project(const cd* v) const;
     /// b(s), the right-hand side per unit p, into m_b at the s of the last weights(): O(mn).

@@ -443,9 +443,9 @@ TEST(Poles, UndampedClusterHasNoPoleRightOfTheAxis) {
 TEST(Poles, RefinedResiduesOfAnItemNextToAClampedEndKeepTheirDigits) {
     // A 1920 kg item 1.3 mm from the clamped end of a 12 m beam: at the beam modes' poles its
     // force is far below the null vector's largest entry, which the solve fixes only to eps of
-    // that; its residues came out up to 4e3 times too large. Solved from its own row, each
-    // refined residue equals the exact model's to 1e-7 of itself (the poles' round-off passed
-    // on by |s| over the distance to the next pole; measured ~1e-9).
+    // that; its residues kept no digit (28bcab3's core fails 47 of these 64 checks). Solved
+    // from its own row, each refined residue equals the exact model's to 1e-7 of itself (the
+    // poles' round-off passed on by |s| over the distance to the next pole).
     const Beam b(5.12e8, 800.0, 12.0, Supports::ClampedClamped);
     const System s(
         b,

@@ -710,3 +710,28 @@ def test_where_the_paper_formula_is_refused_the_envelope_still_estimates():
     d = error_distribution([r["spectrum_error"] for r in rows])
     assert d["refused"] == len(refused) and math.isfinite(d["min"]) and math.isfinite(d["max"])
     assert d["outside_10"] >= len(refused)
+
+
+def test_a_later_beat_can_exceed_the_default_window() -> None:
+    """The limit docs/derivation.md Part I §5 states, on the system where an independent check
+    found it: three items on an undamped 12 m beam, the slowest of them 1.4 mm from a support.
+    Over the default window the envelope estimate is the exact peak's (to 1 %: the estimate's
+    own accuracy); their phases line up again after it, and over six windows the third item
+    peaks 4.8 % higher (the first 1.8 %). If the window rule ever takes this in, this test and
+    that paragraph change together."""
+    beam = be.Beam(512000000.0000002, 800.0, 12.0, supports="pinned-pinned")
+    items = [
+        be.Equipment(1920.0, 1426449846.4935653, 3309.854199367486, 3.0093989418032905),
+        be.Equipment(318.3443014176228, 843052.1031916221, 32.7646658978354, 6.194716758332287),
+        be.Equipment(1920.0, 104654458.77326235, 11200.139513349539, 11.998580583620912),
+    ]
+    load = be.ImpactLoad.triangular(1.0, 0.01137407511997915, 11.999966569055058)
+    system = be.System(beam, items, 30, 0.0)
+    window = system.default_t_end(load)
+    est = system.peak_response(load, method="envelope")
+    exact = system.peak_response(load, method="exact", dt=1.8223938371802277e-05)
+    np.testing.assert_allclose(est, exact, rtol=0.01, atol=0.0)
+    later = system.peak_response(load, method="envelope", t_end=6.0 * window)
+    gain = later / est - 1.0
+    assert gain[2] == pytest.approx(0.048, abs=0.002), gain
+    assert gain[0] == pytest.approx(0.018, abs=0.002), gain

@@ -20,6 +20,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from .._errors import InvalidArgumentError, format_value
+from ._constants import MAX_STEPS
 
 __all__ = [
     "fail",
@@ -161,8 +162,6 @@ def choice(name: str, value: Any, valid: Sequence[str]) -> str:
 def step_count(dt: Any, t_end: Any) -> int:
     """The steps of a time grid t_k = k dt, k = 0 .. floor(t_end/dt + 1e-9): dt positive and
     finite, t_end finite and >= dt, at most MAX_STEPS steps (the core's rule, docs/api.md)."""
-    from ._constants import MAX_STEPS
-
     dtv = positive("dt", dt)
     te = finite("t_end", t_end)
     if not te >= dtv:
