@@ -10,6 +10,7 @@
     python bench/envelope_checks.py supports --seeds 1-10     # ~30 s
     python bench/envelope_checks.py limits                    # ~10 s
     python bench/envelope_checks.py exact --seeds 0           # ~2 min
+    python bench/envelope_checks.py identical --seeds 10-100  # ~10 s
 
 ``errors``: estimate/exact − 1 of the envelope estimate of every item, and bound/exact
 (``compare_estimates``, 60 systems a seed).
@@ -49,6 +50,12 @@ beams and on the pinned one, for each seed, and ``realistic_systems(20, seed)`` 
 ``reference_dt``, t_end at most 1 s as in the test: the twin's exponential is the slow one).
 The largest and the median difference of each set. It uses the public API only, so it also
 runs with an older package installed.
+
+``identical``: m identical items at one point (the paper's item, γ = 0.01, ξ = 0.001, at L/4,
+tuned to mode 1; m from the seed range's ends and the tens between, or 200 with --seeds 200),
+whose relative modes share one root: wall time of the default envelope call, of
+``modes="exact"`` and of ``method="exact"`` (dt 1e-4), one call each, and the envelope's largest
+error against the exact peak.
 
 ``damping``: the first-order closed form (``response(method="closed_form")``) and §4
 (``method="spectrum"``) against the exact peak, for items of growing damping ratio on the
@@ -373,6 +380,32 @@ def records(seeds: list[int], out: str, against: str | None) -> None:
             print(f"{name}: largest relative difference {col.max():.3g}")
 
 
+def identical(seeds: list[int]) -> None:
+    import time
+    import warnings
+
+    beam = paper.beam()
+    load = paper.load()
+    counts = sorted({seeds[0], seeds[-1], *[m for m in seeds if m % 10 == 0]})
+    print("| items | envelope (default) | modes='exact' | method='exact' | envelope error, max |")
+    print("|---|---|---|---|---|")
+    for m in counts:
+        item = core.Equipment.tuned(beam, 1, 0.01, paper.X_QUARTER, 0.0, 0.001)
+        system = core.System(beam, [item] * m, 20)
+        times = []
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # the clusters' accuracy advice is not measured here
+            for kw in ({"method": "envelope"}, {"method": "envelope", "modes": "exact"}):
+                t0 = time.perf_counter()
+                env = np.asarray(system.peak_response(load, **kw))
+                times.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            ex = np.asarray(system.peak_response(load, method="exact", dt=1e-4))
+            times.append(time.perf_counter() - t0)
+        err = float(np.max(np.abs(env / ex - 1.0)))
+        print(f"| {m} | {times[0]:.3g} s | {times[1]:.3g} s | {times[2]:.3g} s | {err:.2e} |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument(
@@ -386,6 +419,7 @@ def main() -> None:
             "supports",
             "limits",
             "exact",
+            "identical",
         ],
     )
     ap.add_argument("--seeds", default="1001-1010", help="a seed or a range lo-hi")
@@ -403,6 +437,7 @@ def main() -> None:
             "supports": supports,
             "limits": limits,
             "exact": exact,
+            "identical": identical,
         }
         checks[a.check](_seeds(a.seeds))
 

@@ -9,7 +9,8 @@
 // set-up, and with 2 % beam damping, the general one),
 // and grid M N: envelope_peak without the bound on BM_EnvelopeEstimate's system of M items
 // and N modes (bench_systems.hpp), for the scaling in items and modes, and band M N: the same on
-// BM_EnvelopeEstimateBand's system (make_band_system: M items in one frequency band), e.g.
+// BM_EnvelopeEstimateBand's system (make_band_system: M items in one frequency band), and same M N:
+// M identical items at one point (one degenerate cluster), e.g.
 //   valgrind --tool=callgrind build/dev/bench/cpp/beamequip_profile grid 6 10 20   (and 1 ...)
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +38,19 @@ int main(int argc, char** argv) {
         return 0;
     }
     const Beam beam = bench::paper_beam();
+    if (what == "same") {
+        // M identical items at one point (the paper's item, tuned to mode 1): one cluster of
+        // M + 1 states whose M - 1 relative modes share one frequency
+        const int m = argc > 3 ? std::atoi(argv[3]) : 10, n = argc > 4 ? std::atoi(argv[4]) : 20;
+        const std::vector<Equipment> items(m, Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.001));
+        const System s(beam, items, n);
+        EnvelopeOptions o;
+        o.bound = false;
+        double sum = 0.0;
+        for (int k = 0; k < calls; ++k) sum += envelope_peak(s, bench::pulse(), o)[0];
+        std::printf("same m=%d n=%d: %d calls, mean %.9g\n", m, n, calls, sum / calls);
+        return 0;
+    }
     // one item at L/4 tuned to mode 1, gamma = 0.01, damping ratio 0.02 (bench/run.py's case)
     const System s(beam, {Equipment::tuned(beam, 1, 0.01, 30.0, 0.0, 0.02)}, 20,
                    what == "setupd" ? 0.02 : 0.0);

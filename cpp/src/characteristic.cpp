@@ -157,6 +157,14 @@ bool small_log_det_derivative(int K, const Scalar* a, const Scalar* ap, Scalar& 
     return true;
 }
 
+// s within kSameRoot |s| of one of `roots`
+bool on_a_root(cd s, const std::vector<cd>& roots) {
+    for (const cd& d : roots) {
+        if (std::norm(s - d) <= kSameRoot * kSameRoot * std::norm(s)) return true;
+    }
+    return false;
+}
+
 }  // namespace
 
 template <class Scalar>
@@ -721,6 +729,11 @@ bool Characteristic::det_root(cd seed, const std::vector<cd>& deflate, double ma
     double prev2 = 0.0;  // |delta|² of the previous step (0: none, or clipped)
     const int K = static_cast<int>(m_L.size()) + m_m;
     for (int it = 0; it < 50; ++it) {
+        // on a root divided out (to kSameRoot, as the caller judges a root taken): that root
+        // again, a multiple one (identical items at one point, whose relative modes share the
+        // item's pole). The quotient's Newton would only creep back to it, and A is singular
+        // there to round-off, so that each search of the caller's would end on it: no new root
+        if (on_a_root(s, deflate)) return false;
         eval(s);
         // (det A)'/det A = tr(A⁻¹ A'): in closed form up to 2 x 2, else column by column
         cd g = 0.0;

@@ -144,8 +144,9 @@ public:
     /// on the eigenvalue of A nearest zero (with A factored once where that converges fast,
     /// frozen_root; else O(K²) a step besides the factorization), or on
     /// det A itself with the roots `deflate` divided out (given any, or where the first does
-    /// not settle within max_step of the seed). Returns false if it does not converge; on
-    /// success `s` is the root and residues() gives the residues there.
+    /// not settle within max_step of the seed). Returns false if it does not converge, or once
+    /// its iterate is within kSameRoot of a root divided out (a multiple root: no new one
+    /// there); on success `s` is the root and residues() gives the residues there.
     bool root(cd seed, const std::vector<cd>& deflate, double max_step, cd& s);
 
     /// A root s = iω near i w_seed of det A with every damping (items and structure) left

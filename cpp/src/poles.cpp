@@ -327,10 +327,18 @@ struct ModelWorkspace {
     SortBuffers sort;
 };
 
+// refine_poles skips the search from a seed on a root taken before from kTakenSeedItems items
+// on: a search there costs an LU or two of A (K >= m), and the scan of the poles taken costs
+// the paper's system (one item) 0.66 % more instructions taken from one item on
+// (beamequip_profile env), where no seed sits on a taken root. Either way the pole finds no
+// root of its own there.
+constexpr int kTakenSeedItems = 6;
+
 // The buffers of refine_poles.
 struct RefineBuffers {
     Eigen::VectorXcd R;
     std::vector<cd> deflate, mates;    // roots divided out; those of the set S (second pass)
+    std::vector<cd> taken;             // the roots of the poles exact so far
     std::vector<Eigen::Index> missed;  // the poles the first pass did not refine
     std::vector<char> in_set;          // the set S of the second pass
 };
@@ -666,6 +674,10 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
     std::vector<Eigen::Index>& missed = buf.missed;
     missed.clear();
     const Eigen::Index nP = model.size();
+    // the roots taken, gathered at the first search (most calls search none)
+    std::vector<cd>& taken = buf.taken;
+    bool gathered = false;
+    const bool skip_taken_seeds = ch.n_items() >= kTakenSeedItems;
     // Pole j's root: a root of its kind (real for a real pole, not real for a complex one)
     // nearer to the seed than `radius` that no other pole has taken, with the roots `mates`
     // divided out (where the search lands on another's root or on one of the other kind, that
@@ -678,6 +690,22 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
         const cd seed = model.poles[j];
         cd s;
         bool ok = false, lower = false;
+        // a seed on a root another pole took (to kSameRoot: identical items at one point, whose
+        // relative modes share the item's pole): the search would end on that root, and the
+        // next, with it divided out, finds none (Characteristic::det_root)
+        if (skip_taken_seeds) {
+            if (!gathered) {
+                taken.clear();
+                taken.reserve(static_cast<std::size_t>(nP));  // the refined ones join it
+                for (Eigen::Index q = 0; q < nP; ++q) {
+                    if (model.exact[static_cast<std::size_t>(q)]) taken.push_back(model.poles[q]);
+                }
+                gathered = true;
+            }
+            for (const cd& t : taken) {
+                if (std::norm(t - seed) <= kSameRoot * kSameRoot * std::norm(seed)) return false;
+            }
+        }
         deflate = mates;
         for (int attempt = 0; attempt < attempts && !ok; ++attempt) {
             if (!ch.root(seed, deflate, radius, s)) break;
@@ -715,6 +743,7 @@ bool refine_poles(detail::Characteristic& ch, PoleModel& model,
         model.first_order_error[j] = std::sqrt(std::norm(s - seed) / std::norm(s));
         model.poles[j] = s;
         model.exact[static_cast<std::size_t>(j)] = true;
+        if (gathered) taken.push_back(s);
         return true;
     };
     // The root belongs to this seed when it is nearer to it than half the distance to any

@@ -364,6 +364,27 @@ TEST(Poles, BlockShiftGivesTheRootsOfTheFactoredShift) {
     EXPECT_GE(block_roots, 100) << block_roots;  // the block path is taken, not only the LU
 }
 
+TEST(Poles, ARootDividedOutIsNotFoundAgain) {
+    // Identical items at one point: their relative motions leave the beam at rest, so the
+    // item's own pole s_i is a root of multiplicity m - 1, and first order puts m - 1 seeds on
+    // it. A search with s_i divided out used to end on s_i again, or creep back to it for all
+    // its 50 steps (the quotient's Newton converges only linearly to a multiple root), each
+    // step an LU, search after search: 30 such items took 3.4e9 instructions, 25 times the
+    // cost of the exact model the estimate then falls back to (docs/performance.md).
+    for (int m : {3, 4, 8}) {
+        const Equipment e = paper::item(0.01, 0.0, 0.02);
+        const System s(paper::beam(), std::vector<Equipment>(static_cast<std::size_t>(m), e), 10);
+        const double w = std::sqrt(e.stiffness() / e.mass());
+        const double xi = e.damping_ratio();
+        const cd s_i(-xi * w, w * std::sqrt(1.0 - xi * xi));
+        detail::Characteristic ch(s, paper::kXp);
+        cd root;
+        ASSERT_TRUE(ch.root(s_i, {}, 0.1 * std::abs(s_i), root)) << m;
+        EXPECT_LT(std::abs(root - s_i), kSameRoot * std::abs(s_i)) << m;
+        EXPECT_FALSE(ch.root(s_i, {s_i}, 0.1 * std::abs(s_i), root)) << m << " " << root;
+    }
+}
+
 TEST(Poles, RefinedPolesOfFewItemsAreExact) {
     // 1 to 3 items: near the low modes the matrix is 2 x 2 or smaller (Newton on det A)
     const int checked = check_refined_random_systems(1, 30, 11);

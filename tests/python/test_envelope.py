@@ -161,6 +161,24 @@ def test_several_items_on_one_mode(n_items):
         assert e.refined
 
 
+@pytest.mark.parametrize("n_items", [2, 5, 12])
+def test_identical_items_at_one_point(n_items):
+    """Identical items at one point: their relative motions leave the beam at rest, so the
+    item's own pole is a root of multiplicity n - 1 that the load does not excite. The estimate
+    is within ERR of the exact peak, bounded by `bound`, and equal to the twin's (which refines
+    from its dense eigen-solution) to 1e-9: both sum exact poles, whose round-off differs."""
+    items = [be.Equipment.tuned(BEAM, 1, 0.01, 30.0, 0.0, 0.001)] * n_items
+    s = be.System(BEAM, items, 20)
+    ex = exact(s, PULSE)
+    got = estimate(s, PULSE)
+    rs, rl = to_reference(s, PULSE)
+    want = rs.peak_estimate(rl, method="envelope")
+    for r, e in enumerate(got):
+        assert e.estimate == pytest.approx(ex[r], rel=ERR, abs=0.0)
+        assert e.bound >= ex[r]
+        assert e.estimate == pytest.approx(want[r].estimate, rel=1e-9, abs=0.0)
+
+
 def test_items_tuned_to_each_other():
     """Two items of equal frequency between beam modes 1 and 2: coupled through the beam only."""
     w = 2.0 * BEAM.frequencies(1)[0]
