@@ -35,6 +35,9 @@ std::vector<EnvelopeEstimate> envelope_of(const System& s, const ImpactLoad& loa
                                           const AnalysisOptions& o) {
     EnvelopeOptions eo;
     eo.modes = o.modes;
+    // an explicit window must be one: the core's 0 (its default window) is not a value to take
+    // from the caller, who would get the default where newmark and exact refuse it
+    if (o.t_end) require_positive("t_end", *o.t_end);
     eo.t_end = o.t_end ? *o.t_end : 0.0;
     eo.tuning_threshold = o.tuning_threshold;
     eo.tolerance = o.tolerance;

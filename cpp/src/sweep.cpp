@@ -109,8 +109,10 @@ SweepResult sweep(const System& base, const ImpactLoad& load, const SweepGrid& a
             const bool estimate =
                 std::find(estimates.begin(), estimates.end(), method) != estimates.end();
             if (!estimate && !ao.t_end) {
-                // one window per configuration for every time-integration method
-                ao.t_end = std::max(o.t_end == 0.0 ? default_t_end(s, load) : o.t_end, o.dt);
+                // one window per configuration for every time-integration method; a default
+                // window shorter than dt is refused as peak_response refuses it (it was
+                // stretched to one step of dt, a peak of no meaning)
+                ao.t_end = o.t_end == 0.0 ? default_t_end(s, load) : o.t_end;
             }
             Advised<PeakResponse> r = peak_response(s, load, method, ao);
             out.peaks(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(j)) =

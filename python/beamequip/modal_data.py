@@ -115,10 +115,33 @@ def _read_npz(path: Path) -> ModalData:
     return w, dict(zip(names, shapes, strict=True)), zeta
 
 
+def _csv_name_problem(name: str) -> str | None:
+    """Why `name` would not read back as the same point column, or None."""
+    if name in _RESERVED:
+        return "is a column of the format's own (" + ", ".join(_RESERVED) + ")"
+    if name != name.strip():
+        return "has leading or trailing white space (the reader strips it)"
+    if "," in name or "\n" in name or "\r" in name:
+        return "contains the separator ',' or a line break"
+    return None
+
+
 def write_modal_csv(path: str | Path, structure: Any) -> None:
-    """Write a ModalStructure (or the modal data of one) as the CSV format above."""
+    """Write a ModalStructure (or the modal data of one) as the CSV format above.
+
+    Raises
+    ------
+    ValueError
+        A point name that would not read back as itself (``points['A,B']``): one of the
+        format's own columns, with white space around it, or with a comma or a line
+        break in it. Nothing is written then.
+    """
     w = np.asarray(structure.frequencies(), dtype=float)
     points: dict[str, np.ndarray] = structure.points
+    for name in points:
+        why = _csv_name_problem(name)
+        if why:
+            raise ValueError(f"points[{name!r}]: the point name {why}; rename the point")
     zeta = structure.damping_ratios
     head = ["mode", "omega"] + (["damping_ratio"] if zeta is not None else []) + list(points)
     lines = ["# mode shapes mass-normalized (Phi^T M Phi = I); omega in rad/s", ",".join(head)]

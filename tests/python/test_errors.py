@@ -413,6 +413,23 @@ ROWS: list[Row] = [
         OK,
         "",
     ),
+    # (0 was taken as the envelope's default window, where newmark and exact refuse it)
+    (
+        "peak envelope t_end 0",
+        lambda I: _sys(I).peak_response(_rect(I), method="envelope", t_end=0.0),
+        "t_end",
+        0.0,
+        OK,
+        "",
+    ),
+    (
+        "peak_estimate envelope t_end negative",
+        lambda I: _sys(I).peak_estimate(_rect(I), method="envelope", t_end=-1.0),
+        "t_end",
+        -1.0,
+        OK,
+        "",
+    ),
     (
         "peak newmark t_end inf",
         lambda I: _sys(I).peak_response(_rect(I), method="newmark", dt=1e-3, t_end=INF),
@@ -764,6 +781,8 @@ SWEEP_ROWS = [
     ("dt 0", dict(dt=0.0, methods=("exact",)), "dt", 0.0),
     ("dt nan", dict(dt=NAN, methods=("exact",)), "dt", NAN),
     ("t_end negative", dict(t_end=-1.0, methods=("exact",)), "t_end", -1.0),
+    # (the default window, 0.497844 s, was stretched to one step of dt: a peak of no meaning)
+    ("dt above the default window", dict(dt=10.0, methods=("exact",)), "t_end", 0.497844),
     ("t_end inf", dict(t_end=INF, methods=("exact",)), "t_end", INF),
     ("tuning_threshold 0", dict(tuning_threshold=0.0), "tuning_threshold", 0.0),
     ("spectrum unknown", dict(spectrum="foo"), "spectrum", "'foo'"),

@@ -189,6 +189,27 @@ def test_csv_writer_round_trip(tmp_path: Path) -> None:
     np.testing.assert_array_equal(z, [0.01, 0.02])
 
 
+@pytest.mark.parametrize("name", ["A,B", "omega", "mode", "frequency", "damping_ratio", " A", " "])
+def test_csv_writer_refuses_a_name_that_would_not_read_back(tmp_path: Path, name: str) -> None:
+    """'A,B' wrote a file that did not read back (3 columns for 4), 'omega' one with the column
+    twice, ' A' came back as 'A': each is refused, naming the point, and nothing is written."""
+    st = be.ModalStructure([1.0, 2.5], {name: [0.1, -0.2], "N2": [0.3, 0.4]})
+    with pytest.raises(ValueError, match=r"points\[" + repr(name).replace("(", r"\(") + r"\]"):
+        write_modal_csv(tmp_path / "m.csv", st)
+    assert not (tmp_path / "m.csv").exists()
+
+
+def test_csv_writer_round_trips_names_with_other_separators(tmp_path: Path) -> None:
+    """The reader splits on the first of ',', ';', tab the header holds: the writer's comma
+    comes first, so a name with a semicolon, a tab or an inner space reads back as itself."""
+    names = ["A;1", "B\t2", "node 3"]
+    st = be.ModalStructure([1.0, 2.5], {n: [0.1 * k, -0.2] for k, n in enumerate(names, 1)})
+    write_modal_csv(tmp_path / "m.csv", st)
+    _, pts, _ = read_modal_data(tmp_path / "m.csv")
+    assert list(pts) == names
+    np.testing.assert_array_equal(pts["B\t2"], [0.2, -0.2])
+
+
 def test_cli_on_a_modal_structure(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """beamequip modes / peak / sweep over named points."""
     from beamequip import cli

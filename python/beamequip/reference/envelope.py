@@ -224,7 +224,7 @@ def envelope_estimate(
 ) -> list[EnvelopeEstimate]:
     """Envelope estimate of every item (the API of the core's ``envelope_estimate``)."""
     _v.choice("modes", modes, ENVELOPE_MODES)
-    te = 0.0 if t_end is None else _v.nonnegative("t_end", t_end)
+    te = 0.0 if t_end is None else _v.positive("t_end", t_end)
     tau = _v.positive("tuning_threshold", tuning_threshold)
     tol = _v.finite("tolerance", tolerance)
     if not 0.0 < tol < 1.0:
