@@ -113,6 +113,26 @@ void normalize_signs(const Eigen::VectorXd& mass_diagonal, Eigen::MatrixXd& shap
 }
 
 ModalResult exact_modes(const System& system) {
+    // The solver fixes every eigenvalue to about eps * lambda_max and every shape to
+    // eps * lambda_max / gap: beyond a spread of 1e12 the lowest modes keep fewer than four
+    // correct digits, a plausible wrong answer (the Rayleigh quotients below would keep the
+    // frequencies better, but not the shapes). Refuse it.
+    auto refuse = [&](double spread, const std::string& shown) {
+        throw InvalidArgument("K",
+                              "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= " +
+                                  format_value(kMaxEigenvalueSpread) +
+                                  " (beyond it the lowest modes lose their digits; " +
+                                  spread_cause(system) + ")",
+                              shown, spread);
+    };
+    // Before the O(N³) solve: lambda_max >= max_k A_kk and lambda_min <= min_k A_kk (the
+    // Rayleigh quotients of unit vectors), so a diagonal that spans more than the limit proves
+    // the spread beyond it (5000 beam modes took minutes to be refused after the solve)
+    const Eigen::VectorXd diag = system.K().diagonal().cwiseQuotient(system.mass_diagonal());
+    const double diag_spread = diag.maxCoeff() / diag.minCoeff();
+    if (diag_spread > kMaxEigenvalueSpread) {
+        refuse(diag_spread, "at least " + format_beyond(diag_spread, kMaxEigenvalueSpread));
+    }
     const Eigen::VectorXd inv_sqrt_m = system.mass_diagonal().cwiseSqrt().cwiseInverse();
     const Eigen::MatrixXd A =
         inv_sqrt_m.asDiagonal() * system.K() * inv_sqrt_m.asDiagonal();
@@ -127,19 +147,8 @@ ModalResult exact_modes(const System& system) {
         throw std::runtime_error("exact_modes: K is not positive definite (smallest eigenvalue " +
                                  format_value(lambda.minCoeff()) + ")");
     }
-    // The solver fixes every eigenvalue to about eps * lambda_max and every shape to
-    // eps * lambda_max / gap: beyond a spread of 1e12 the lowest modes keep fewer than four
-    // correct digits, a plausible wrong answer (the Rayleigh quotients below would keep the
-    // frequencies better, but not the shapes). Refuse it.
     const double spread = lambda.maxCoeff() / lambda.minCoeff();
-    if (spread > kMaxEigenvalueSpread) {
-        throw InvalidArgument("K",
-                              "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= " +
-                                  format_value(kMaxEigenvalueSpread) +
-                                  " (beyond it the lowest modes lose their digits; " +
-                                  spread_cause(system) + ")",
-                              format_beyond(spread, kMaxEigenvalueSpread), spread);
-    }
+    if (spread > kMaxEigenvalueSpread) refuse(spread, format_beyond(spread, kMaxEigenvalueSpread));
     out.shapes = inv_sqrt_m.asDiagonal() * solver.eigenvectors();
     normalize_signs(system.mass_diagonal(), out.shapes);
     // The eigenvalues by the shapes' Rayleigh quotients: the solver's were 5.6e-10 to 1.4e-8

@@ -38,6 +38,7 @@ MODAL_CONDITION_FLOOR: float
 NEAR_CLAMPED_END: float
 NEAR_PINNED_END: float
 MAX_STEPS: int
+MAX_COUNT: int
 PARTICIPATION: float
 MODE_METHODS: tuple[str, ...]
 PEAK_METHODS: tuple[str, ...]

@@ -18,6 +18,7 @@ from ._parallel import (
     ProgressBar,
     check_chunk_size,
     check_count,
+    check_system_and_load,
     chunk_bounds,
     cluster_chunk_size,
     merge_records,
@@ -328,6 +329,8 @@ def monte_carlo(
 
     Raises
     ------
+    TypeError
+        ``system`` not a System, or ``load`` not an ImpactLoad.
     InvalidArgumentError
         An unknown parameter, a distribution without ``rvs``, a bad sampled value (named with
         its sample number, e.g. ``mass[17]``), samples < 1, ... — before any work starts.
@@ -335,6 +338,7 @@ def monte_carlo(
         Ctrl-C (a KeyboardInterrupt): the local pool stops within one configuration, a
         cluster's pending tasks are cancelled; ``.result`` holds the completed samples.
     """
+    check_system_and_load("system", system, load)
     samples = check_count("samples", samples, 1)
     item = check_count("item", item, 0)
     if isinstance(vary, (str, bytes)) or not isinstance(vary, Mapping):

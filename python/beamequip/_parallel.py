@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _core
 from ._errors import InvalidArgumentError
 from ._warnings import AccuracyWarning
 
@@ -25,6 +26,8 @@ __all__ = [
     "Gathered",
     "ProgressBar",
     "check_chunk_size",
+    "check_count",
+    "check_system_and_load",
     "chunk_bounds",
     "cluster_chunk_size",
     "merge_records",
@@ -52,6 +55,15 @@ def check_count(name: str, v: Any, minimum: int) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < minimum:
         raise InvalidArgumentError(name, f"an integer >= {minimum}", repr(v))
     return int(v)
+
+
+def check_system_and_load(name: str, system: Any, load: Any) -> None:
+    """TypeError unless ``system`` is a System and ``load`` an ImpactLoad: the grid of a sweep
+    or a Monte Carlo run (None failed on its first attribute, or in pybind11's signature)."""
+    if not isinstance(system, _core.System):
+        raise TypeError(f"{name} must be a System, got {type(system).__name__}")
+    if not isinstance(load, _core.ImpactLoad):
+        raise TypeError(f"load must be an ImpactLoad, got {type(load).__name__}")
 
 
 def check_chunk_size(chunk_size: Any) -> int:

@@ -16,6 +16,7 @@ from ._parallel import (
     ProgressBar,
     check_chunk_size,
     check_count,
+    check_system_and_load,
     chunk_bounds,
     cluster_chunk_size,
     merge_records,
@@ -165,10 +166,13 @@ def sweep(
 
     Raises
     ------
+    TypeError
+        ``base_system`` not a System, or ``load`` not an ImpactLoad.
     KeyboardInterrupt
         Ctrl-C: the pool stops within one configuration (on a cluster, the pending tasks are
         cancelled).
     """
+    check_system_and_load("base_system", base_system, load)
     n_items = base_system.n_equipment
     if isinstance(item, bool) or not isinstance(item, (int, np.integer)) or not 0 <= item < n_items:
         raise InvalidArgumentError("item", f"an index in [0, {n_items})", repr(item))

@@ -109,23 +109,35 @@ inline int as_count(py::handle v, const char* name, int minimum) {
         throw py::type_error(std::string(name) + " must be an integer, got " +
                              py::repr(v).cast<std::string>());
     }
+    const std::string at_most = "<= " + std::to_string(beamequip::kMaxCount) +
+                                " (the largest count the core takes, MAX_COUNT)";
     long long n = 0;
     if (py::isinstance<py::int_>(v) || py::hasattr(v, "__index__")) {
-        n = py::int_(py::reinterpret_borrow<py::object>(v)).cast<long long>();
+        // compared as Python ints: one beyond long long must not reach the cast
+        const py::int_ i(py::reinterpret_borrow<py::object>(v));
+        if (i > py::int_(beamequip::kMaxCount)) {
+            throw beamequip::InvalidArgument(name, at_most, py::str(i).cast<std::string>(),
+                                             i.cast<double>());
+        }
+        if (i < py::int_(minimum)) {
+            throw beamequip::InvalidArgument(name, ">= " + std::to_string(minimum),
+                                             py::str(i).cast<std::string>(), i.cast<double>());
+        }
+        n = i.cast<long long>();
     } else if (py::isinstance<py::float_>(v) || py::hasattr(v, "__float__")) {
         const double x = py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
-        if (!(std::isfinite(x) && x == std::floor(x) && std::abs(x) < 1e9)) {
+        if (!(std::isfinite(x) && x == std::floor(x))) {
             throw beamequip::InvalidArgument(
                 name, "an integer >= " + std::to_string(minimum), fmt(x), x);
+        }
+        if (x > beamequip::kMaxCount) throw beamequip::InvalidArgument(name, at_most, fmt(x), x);
+        if (x < minimum) {
+            throw beamequip::InvalidArgument(name, ">= " + std::to_string(minimum), fmt(x), x);
         }
         n = static_cast<long long>(x);
     } else {
         throw py::type_error(std::string(name) + " must be an integer, got " +
                              std::string(py::str(py::type::of(v).attr("__name__"))));
-    }
-    if (n < minimum || n > 1000000000LL) {
-        throw beamequip::InvalidArgument(name, ">= " + std::to_string(minimum),
-                                         std::to_string(n), static_cast<double>(n));
     }
     return static_cast<int>(n);
 }

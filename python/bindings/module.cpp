@@ -63,6 +63,7 @@ PYBIND11_MODULE(_core, m) {
     m.attr("NEAR_CLAMPED_END") = beamequip::kNearClampedEnd;
     m.attr("NEAR_PINNED_END") = beamequip::kNearPinnedEnd;
     m.attr("MAX_STEPS") = beamequip::kMaxSteps;
+    m.attr("MAX_COUNT") = beamequip::kMaxCount;
 
     bind_structure(m);
     bind_model(m);

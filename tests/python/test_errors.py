@@ -653,6 +653,31 @@ def test_bad_input(request, impl, call, name, value, where, reason):
     assert _shown(value) in str(info.value), str(info.value)
 
 
+# ---- counts beyond MAX_COUNT: the core's 2**63 failed in pybind11's cast ("Unable to cast",
+# a RuntimeError), 2**31 said "must be >= 1", and the twin returned an empty array
+BIG = [
+    ("frequencies n 2**63", lambda I: _beam(I).frequencies(2**63), "n", "9223372036854775808"),
+    ("frequencies n -2**63", lambda I: _beam(I).frequencies(-(2**63)), "n", "-9223372036854775808"),
+    ("mode_shape i 2**31", lambda I: _beam(I).mode_shape(2**31, 30.0), "i", "2147483648"),
+    ("System n_modes 1e10", lambda I: I.System(_beam(I), [], 1e10), "n_modes", "1e+10"),
+    (
+        "tuned mode MAX_COUNT + 1",
+        lambda I: I.Equipment.tuned(_beam(I), I.MAX_COUNT + 1, 0.01, 30.0),
+        "mode",
+        "1000000001",
+    ),
+]
+
+
+@pytest.mark.parametrize("call, name, shown", [c[1:] for c in BIG], ids=[c[0] for c in BIG])
+def test_count_beyond_max_count(impl, call, name, shown):
+    with pytest.raises(ValueError, match=_names(name)) as info:
+        call(impl)
+    msg = str(info.value)
+    assert "got " + shown in msg, msg
+    assert ("<= 1000000000" in msg) == (not shown.startswith("-")), msg
+
+
 # ---- non-integer counts and non-numbers: TypeError from pybind11, ValueError in the reference
 COUNTS = [
     ("System n_modes 1.5", lambda I: I.System(_beam(I), [], 1.5), "n_modes"),
@@ -798,6 +823,15 @@ def test_sweep_bad_grid(kw, name, value):
     with pytest.raises(ValueError, match=_names(name)) as info:
         _sweep(**kw)
     assert _shown(value) in str(info.value), str(info.value)
+
+
+def test_sweep_of_another_type_is_a_type_error():
+    """None failed on its first attribute (AttributeError: 'NoneType' object has no attribute
+    'n_equipment'); now a TypeError naming the parameter, before any other check."""
+    with pytest.raises(TypeError, match=r"^base_system must be a System, got NoneType$"):
+        beamequip.sweep(None, paper.load(), mass_ratio=[0.01])
+    with pytest.raises(TypeError, match=r"^load must be an ImpactLoad, got str$"):
+        beamequip.sweep(paper.system(), "load", mass_ratio=[0.01])
 
 
 def test_sweep_without_equipment():
@@ -1175,6 +1209,27 @@ def test_ill_conditioned_stiffness_does_not_give_a_plausible_wrong_frequency(req
     if any(issubclass(r.category, AccuracyWarning) for r in rec):
         return
     assert w == pytest.approx(rigid, rel=1e-3, abs=0.0)
+
+
+@pytest.mark.parametrize("n", [1001, 2000])
+def test_too_many_modes_are_refused_before_the_eigen_solve(impl, n):
+    """The diagonal of M^-1/2 K M^-1/2 bounds the spread from below (lambda_max >= its largest
+    entry, lambda_min <= its smallest): from about 1000 pinned beam modes (Omega_n/Omega_1 =
+    n^2) it proves the spread beyond 1e12, and the call is refused before the O(N^3) solve,
+    'got at least ...'. (5000 modes took minutes to be refused after it, 2000 took 6.8 s.)
+    The limit value shown has the digits that set it apart from 1e+12."""
+    s = _sys(impl, n=n)
+    # the top entry is Omega_n^2 + k phi_n(x)^2, the smallest the tuned item's k/m = Omega_1^2:
+    # the bound is (Omega_n / Omega_1)^2 = n^4 on the pinned beam, raised by k phi_n^2 / Omega_1^2
+    # (a few 1e-6 of it here)
+    lower = (n**2 + 0.0) ** 2
+    with pytest.raises(ValueError, match=_names("K") + r".*the \d+ beam modes retained") as info:
+        s.modes()
+    msg = str(info.value)
+    assert "got at least " in msg, msg
+    assert info.value.shown.startswith("at least ")
+    bound = float(info.value.shown.removeprefix("at least "))
+    assert 1e12 < lower <= bound <= lower * (1.0 + 1e-4), bound
 
 
 def test_envelope_window_beyond_its_samples_is_refused() -> None:

@@ -288,6 +288,16 @@ def test_bad_input_is_named(kw: dict[str, Any], name: str, shown: str) -> None:
     assert shown in str(info.value), str(info.value)
 
 
+def test_a_system_or_load_of_another_type_is_a_type_error() -> None:
+    """None failed in pybind11's check_variations with its whole signature; sweep's with an
+    AttributeError naming nothing (test_errors.py::test_sweep_of_another_type_is_a_type_error)."""
+    s, ld = _base()
+    with pytest.raises(TypeError, match=r"^system must be a System, got NoneType$"):
+        beamequip.monte_carlo(None, ld, 5, vary=ONE_VARIED)
+    with pytest.raises(TypeError, match=r"^load must be an ImpactLoad, got System$"):
+        beamequip.monte_carlo(s, s, 5, vary=ONE_VARIED)
+
+
 def test_negative_mass_names_the_first_bad_sample() -> None:
     s, ld = _base()
     masses = np.full(10, 0.03)

@@ -156,6 +156,10 @@ constexpr double kNearPinnedEnd = 1.0;
 /// and the samples t_0 ... t_n are ints. Beyond it the count overflowed and the peaks came out
 /// 0 without a word; t_end ≤ kMaxSteps dt is required instead.
 constexpr int kMaxSteps = 2147483646;
+/// The largest count the Python API takes (modes, segments, a mode number): it is an int in
+/// the core. A larger integer is refused naming its parameter (2**63 failed in the conversion
+/// with pybind11's "Unable to cast", and the twin returned an empty array).
+constexpr int kMaxCount = 1000000000;
 /// A complex mode is taken as nearly defective below this condition,
 /// |a| / (2 |s| Σ_k M̄_kk |y_k|²) with a = yᵀ (2 s M̄ + C̄) y (1 for an undamped mode, 0 at an
 /// exceptional point; for the modes of the exact propagator's structured set-up it is their

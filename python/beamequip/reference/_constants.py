@@ -21,6 +21,7 @@ __all__ = [
     "NEAR_CLAMPED_END",
     "NEAR_PINNED_END",
     "MAX_STEPS",
+    "MAX_COUNT",
     "POLISH_ACCEPTANCE",
     "POLISH_SEPARATION",
     "UNCOUPLED",
@@ -134,14 +135,17 @@ form, which cancels there (good to eps / (β x)² relative only; docs/derivation
 at 1 the two forms meet to round-off."""
 
 NEAR_PINNED_END: float = 1.0
-
-# The most steps of dt a time grid may take (the core's step count is an int): constants.hpp
-# kMaxSteps.
-MAX_STEPS: int = 2147483646
 """Within β (L − x) <= this of the pinned end x = L of a clamped–pinned beam its mode shape is
 taken in the form about that end, A sin t + B sinh t (the exponential form cancels there, good
 to eps / (β (L − x)) relative only; docs/derivation.md, Part V §3); at 1 the two meet to
 round-off."""
+
+MAX_STEPS: int = 2147483646
+"""The most steps of dt a time grid may take (the core's step count is an int; kMaxSteps)."""
+
+MAX_COUNT: int = 1000000000
+"""The largest count the API takes (modes, segments, a mode number): an int in the core
+(kMaxCount)."""
 
 MODAL_CONDITION_FLOOR: float = 1e-4
 """A complex mode with |a| / (2 |s| Σ_k M̄_kk |y_k|²) below this, a = yᵀ(2sM̄ + C̄)y, is nearly

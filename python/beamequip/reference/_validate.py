@@ -20,7 +20,7 @@ from typing import Any, NoReturn
 import numpy as np
 
 from .._errors import InvalidArgumentError, format_value
-from ._constants import MAX_STEPS
+from ._constants import MAX_COUNT, MAX_STEPS
 
 __all__ = [
     "fail",
@@ -99,13 +99,16 @@ def integer_at_least(name: str, value: Any, minimum: int) -> int:
         raise TypeError(f"{name} must be an integer, got {value!r}")
     try:
         n = operator.index(value)
+        shown = str(n)
     except TypeError:
         v = as_float(name, value)
         if not (math.isfinite(v) and v == math.floor(v)):
             fail(name, f"an integer >= {minimum}", v)
-        n = int(v)
+        n, shown = int(v), fmt(v)  # as the core shows a float
+    if n > MAX_COUNT:
+        fail(name, f"<= {MAX_COUNT} (the largest count the core takes, MAX_COUNT)", n, shown=shown)
     if n < minimum:
-        fail(name, f">= {minimum}", n, shown=str(n))
+        fail(name, f">= {minimum}", n, shown=shown)
     return int(n)
 
 

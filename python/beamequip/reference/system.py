@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -318,8 +318,25 @@ class System:
         _advice.warn(r.advice)
         return r.result
 
+    def _refuse_spread(self, spread: float, shown: str) -> NoReturn:
+        _v.fail(
+            "K",
+            "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= "
+            f"{_v.fmt(MAX_EIGENVALUE_SPREAD)} (beyond it the lowest modes lose "
+            f"their digits; {_spread_cause(self)})",
+            spread,
+            shown=shown,
+        )
+
     def _exact_modes(self) -> ModalResult:
         if self._modes is None:
+            # before eigh: lambda_max >= max A_kk and lambda_min <= min A_kk (Rayleigh quotients
+            # of unit vectors), so a diagonal spanning more than the limit proves the spread
+            diag = np.diag(self._K) / np.diag(self._M)
+            diag_spread = float(diag.max() / diag.min())
+            if diag_spread > MAX_EIGENVALUE_SPREAD:
+                shown = _format_beyond(diag_spread, MAX_EIGENVALUE_SPREAD)
+                self._refuse_spread(diag_spread, f"at least {shown}")
             s = 1.0 / np.sqrt(np.diag(self._M))  # M^{-1/2}
             A = s[:, None] * self._K * s[None, :]
             A = 0.5 * (A + A.T)
@@ -337,13 +354,8 @@ class System:
                 )
             spread = lam[-1] / lam[0]
             if spread > MAX_EIGENVALUE_SPREAD:  # eps * 1e12: the lowest shapes keep ~4 digits
-                _v.fail(
-                    "K",
-                    "such that lambda_max/lambda_min of M^-1/2 K M^-1/2 is <= "
-                    f"{_v.fmt(MAX_EIGENVALUE_SPREAD)} (beyond it the lowest modes lose "
-                    f"their digits; {_spread_cause(self)})",
-                    float(spread),
-                    shown=_format_beyond(float(spread), MAX_EIGENVALUE_SPREAD),
+                self._refuse_spread(
+                    float(spread), _format_beyond(float(spread), MAX_EIGENVALUE_SPREAD)
                 )
             # the eigenvalues by the shapes' Rayleigh quotients, which keep their digits where
             # eigh's hold about eps * lambda_max (docs/derivation.md Part I §2); one that is not
