@@ -89,6 +89,36 @@ def test_response_spectrum_core_vs_reference(kind, xi, residual):
     assert a.residual == b.residual == residual
 
 
+def _impulse_peak_factor(xi: float) -> float:
+    """max_t of omega h(t), h the unit impulse response e^(-xi w t) sin(w_d t) / w_d."""
+    if xi == 0.0:
+        return 1.0
+    q = math.sqrt(1.0 - xi * xi)
+    return math.exp(-xi / q * math.atan2(q, xi))
+
+
+@pytest.mark.parametrize("mod", [core, ref], ids=["core", "reference"])
+@pytest.mark.parametrize("kind", ["rectangular", "half_sine", "triangular"])
+def test_response_spectrum_in_the_impulse_regime(mod, kind):
+    """An oscillator whose period is far beyond the pulse sees an impulse: SD -> f(xi) |I| / omega
+    with I the load's impulse, off by O((omega t_d)^2) (the impulse's first moment only shifts
+    the peak in time). The piecewise solution's particular part a/omega^2 cancels against the
+    free vibration there, a relative round-off of about eps / (omega t_d)^2 a piece, which
+    grows as omega t_d falls: the spectrum keeps four digits down to omega t_d = 1e-5 (measured
+    at most 9e-5 there, in the twin's half-sine; the core 6e-6), and loses them below about
+    1e-7 (docs/api.md). Tolerance: 200 eps / (omega t_d)^2 + (omega t_d)^2."""
+    t_d = 0.05
+    load = getattr(mod.ImpactLoad, kind)(1.0, t_d, 90.0)
+    t, p = np.asarray(load.times), np.asarray(load.values)
+    impulse = float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(t)))  # exact for its chords
+    wt = np.logspace(-5, -3, 9)
+    for xi in (0.0, 0.05, 0.3, 0.9):
+        sd = np.asarray(mod.response_spectrum(load, wt / t_d, xi).SD)
+        err = np.abs(sd * (wt / t_d) / (impulse * _impulse_peak_factor(xi)) - 1.0)
+        tol = 200 * np.finfo(float).eps / wt**2 + wt**2
+        assert np.all(err <= tol), (xi, err, tol)
+
+
 def test_response_spectrum_exports_and_errors():
     for mod in (core, ref):
         assert mod.response_spectrum is not None and mod.ResponseSpectrum is not None
