@@ -483,15 +483,9 @@ int ExactPropagator::drop_negligible_modes(const Eigen::VectorXd& item_scale, do
     return dropped;
 }
 
-namespace {
-int grid_steps(double dt, double t_end) {
-    return step_count(dt, t_end);
-}
-}  // namespace
-
 TimeHistory exact_response(const System& system, const ImpactLoad& load, double dt, double t_end,
                            PropagatorKind kind) {
-    const int n = grid_steps(dt, t_end);
+    const int n = step_count(dt, t_end);
     Eigen::VectorXd t(n + 1);
     for (int k = 0; k <= n; ++k) t[k] = k * dt;
     return exact_response_at(system, load, t, kind);
@@ -530,7 +524,7 @@ TimeHistory exact_response_at(const System& system, const ImpactLoad& load,
 
 Eigen::VectorXd exact_peak(const System& system, const ImpactLoad& load, double dt, double t_end,
                            PropagatorKind kind) {
-    const int n = grid_steps(dt, t_end);
+    const int n = step_count(dt, t_end);
     ExactPropagator p(system, load, kind);
     Eigen::VectorXd peak = Eigen::VectorXd::Zero(system.n_equipment());
     for (int k = 1; k <= n; ++k) {

@@ -187,7 +187,7 @@ def sweep(
     # (threads = 1.5 ran on one thread, chunk_size = 0 of a local run was not looked at)
     n_threads = (os.cpu_count() or 1) if threads is None else check_count("threads", threads, 1)
     if chunk_size is not None:
-        check_chunk_size(chunk_size)
+        chunk_size = check_chunk_size(chunk_size)
     total = max(len(g), 1) * max(len(a), 1) * max(len(x), 1) * max(len(z), 1)
     options: dict[str, Any] = dict(
         item=item,
@@ -283,7 +283,7 @@ def _on_cluster(
     bar: ProgressBar,
 ) -> list[dict[str, Any]]:
     """The grid in chunks on a Dask cluster, in grid order; Ctrl-C cancels it and is raised."""
-    size = cluster_chunk_size(client, total) if chunk_size is None else check_chunk_size(chunk_size)
+    size = cluster_chunk_size(client, total) if chunk_size is None else chunk_size  # checked
     bounds = chunk_bounds(total, size)
     got = run_cluster(
         client,

@@ -109,14 +109,16 @@ inline int as_count(py::handle v, const char* name, int minimum) {
         throw py::type_error(std::string(name) + " must be an integer, got " +
                              py::repr(v).cast<std::string>());
     }
-    const std::string at_most = "<= " + std::to_string(beamequip::kMaxCount) +
-                                " (the largest count the core takes, MAX_COUNT)";
+    const auto at_most = [] {  // built only for the message
+        return "<= " + std::to_string(beamequip::kMaxCount) +
+               " (the largest count the core takes, MAX_COUNT)";
+    };
     long long n = 0;
     if (py::isinstance<py::int_>(v) || py::hasattr(v, "__index__")) {
         // compared as Python ints: one beyond long long must not reach the cast
         const py::int_ i(py::reinterpret_borrow<py::object>(v));
         if (i > py::int_(beamequip::kMaxCount)) {
-            throw beamequip::InvalidArgument(name, at_most, py::str(i).cast<std::string>(),
+            throw beamequip::InvalidArgument(name, at_most(), py::str(i).cast<std::string>(),
                                              i.cast<double>());
         }
         if (i < py::int_(minimum)) {
@@ -130,7 +132,7 @@ inline int as_count(py::handle v, const char* name, int minimum) {
             throw beamequip::InvalidArgument(
                 name, "an integer >= " + std::to_string(minimum), fmt(x), x);
         }
-        if (x > beamequip::kMaxCount) throw beamequip::InvalidArgument(name, at_most, fmt(x), x);
+        if (x > beamequip::kMaxCount) throw beamequip::InvalidArgument(name, at_most(), fmt(x), x);
         if (x < minimum) {
             throw beamequip::InvalidArgument(name, ">= " + std::to_string(minimum), fmt(x), x);
         }

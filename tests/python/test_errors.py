@@ -1216,7 +1216,7 @@ def test_too_many_modes_are_refused_before_the_eigen_solve(impl, n):
     """The diagonal of M^-1/2 K M^-1/2 bounds the spread from below (lambda_max >= its largest
     entry, lambda_min <= its smallest): from about 1000 pinned beam modes (Omega_n/Omega_1 =
     n^2) it proves the spread beyond 1e12, and the call is refused before the O(N^3) solve,
-    'got at least ...'. (5000 modes took minutes to be refused after it, 2000 took 6.8 s.)
+    'got at least ...' (the solve came first, the refusal after it).
     The limit value shown has the digits that set it apart from 1e+12."""
     s = _sys(impl, n=n)
     # the top entry is Omega_n^2 + k phi_n(x)^2, the smallest the tuned item's k/m = Omega_1^2:
